@@ -1,0 +1,113 @@
+//! The design file as written: TOML tables in the units people use (mm, MPa, degrees).
+
+use serde::Deserialize;
+
+/// The whole design file. Unknown keys are errors.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignFile {
+    /// Design name; defaults to the file's stem.
+    pub name: Option<String>,
+    /// `[pattern]`: the cell geometry.
+    pub pattern: PatternTable,
+    /// `[hinges]`: the fold hinges; the paper's values when omitted.
+    #[serde(default)]
+    pub hinges: HingesTable,
+    /// `[strings]`: the elastic strings; the paper's values when omitted.
+    #[serde(default)]
+    pub strings: StringsTable,
+}
+
+/// `[pattern]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PatternTable {
+    /// Sector angle of the a–c panels (degrees).
+    pub alpha: f64,
+    /// Sector angle of the b–c panels (degrees).
+    pub beta: f64,
+    /// Length of crease X (mm).
+    pub a: f64,
+    /// Length of creases c1, c2 (mm).
+    pub c: f64,
+    /// ψ in the rest state (degrees).
+    pub rest_psi: f64,
+}
+
+/// `[hinges]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HingesTable {
+    /// Panel Young's modulus E_p (MPa).
+    #[serde(default = "paper::panel_modulus")]
+    pub panel_modulus: f64,
+    /// Panel Poisson's ratio ν.
+    #[serde(default = "paper::poisson")]
+    pub poisson: f64,
+    /// Panel thickness at the hinge t (mm).
+    #[serde(default = "paper::thickness")]
+    pub thickness: f64,
+    /// K_f (N·mm/(mm·rad)), overriding Eq. 22.
+    pub k_f: Option<f64>,
+}
+
+/// `[strings]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StringsTable {
+    /// E_s (MPa).
+    #[serde(default = "paper::string_modulus")]
+    pub modulus: f64,
+    /// Ogden exponents [α1, α2].
+    #[serde(default = "paper::ogden")]
+    pub ogden: [f64; 2],
+    /// A_s, total in one cell (mm²).
+    #[serde(default = "paper::string_area")]
+    pub area: f64,
+    /// W_s (mm); W0 when omitted.
+    pub rest_length: Option<f64>,
+}
+
+impl Default for HingesTable {
+    fn default() -> Self {
+        HingesTable {
+            panel_modulus: paper::panel_modulus(),
+            poisson: paper::poisson(),
+            thickness: paper::thickness(),
+            k_f: None,
+        }
+    }
+}
+
+impl Default for StringsTable {
+    fn default() -> Self {
+        StringsTable {
+            modulus: paper::string_modulus(),
+            ogden: paper::ogden(),
+            area: paper::string_area(),
+            rest_length: None,
+        }
+    }
+}
+
+/// The paper's values (Eq. 22 and the Fig. 3 strings), used for omitted keys.
+mod paper {
+    pub fn panel_modulus() -> f64 {
+        1000.0
+    }
+    pub fn poisson() -> f64 {
+        0.3
+    }
+    pub fn thickness() -> f64 {
+        0.2
+    }
+    pub fn string_modulus() -> f64 {
+        12.0
+    }
+    pub fn ogden() -> [f64; 2] {
+        [5.0, 1.0]
+    }
+    pub fn string_area() -> f64 {
+        3.0
+    }
+}

@@ -1,0 +1,112 @@
+//! The design file: TOML parsed into raw tables, then validated into a typed [`Design`].
+//!
+//! Two explicit steps, as in ripgrep's `lowargs` → `hiargs`: [`DesignFile`] mirrors the file,
+//! with unknown keys rejected so typos are caught; [`Design::from_file`] checks every field and
+//! converts degrees to radians, reporting every problem at once.
+
+mod error;
+mod file;
+mod validate;
+
+pub use error::{DesignError, FieldError};
+pub use file::{DesignFile, HingesTable, PatternTable, StringsTable};
+
+use crate::mechanics::{EnergyModel, OgdenLaw, StringSet, hinge_stiffness_eq22};
+use crate::pattern::MorphCell;
+
+/// The embedded default design: the paper's prototype (`templates/prototype.toml`).
+pub const DEFAULT_DESIGN: &str = include_str!("../../templates/prototype.toml");
+
+/// A validated design. Angles in radians, lengths in mm, moduli in MPa.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    /// Name used in reports and file names.
+    pub name: String,
+    /// The cell geometry.
+    pub pattern: PatternSpec,
+    /// The fold hinges.
+    pub hinges: HingeSpec,
+    /// The elastic strings.
+    pub strings: StringSpec,
+}
+
+/// The cell geometry of a validated design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PatternSpec {
+    /// Sector angle of the a–c panels (rad).
+    pub alpha: f64,
+    /// Sector angle of the b–c panels (rad), below `alpha`.
+    pub beta: f64,
+    /// Length of crease X (mm).
+    pub a: f64,
+    /// Length of the c creases (mm).
+    pub c: f64,
+    /// ψ in the as-built rest state (rad), below 2β.
+    pub rest_psi: f64,
+}
+
+/// The fold hinges of a validated design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HingeSpec {
+    /// Young's modulus of the panel material (MPa), for Eq. 22.
+    pub panel_modulus: f64,
+    /// Poisson's ratio of the panel material, for Eq. 22.
+    pub poisson: f64,
+    /// Panel thickness at the hinge (mm), for Eq. 22.
+    pub thickness: f64,
+    /// K_f given directly (N·mm/(mm·rad)), overriding Eq. 22.
+    pub k_f_override: Option<f64>,
+}
+
+/// The strings of a validated design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StringSpec {
+    /// Initial tangent modulus E_s (MPa).
+    pub modulus: f64,
+    /// Ogden exponents α1, α2.
+    pub ogden: [f64; 2],
+    /// Total cross-section A_s in one cell (mm²).
+    pub area: f64,
+    /// Rest length W_s (mm); `None` means W0, strings just taut at rest.
+    pub rest_length: Option<f64>,
+}
+
+impl Design {
+    /// Parses and validates a design from TOML text. `default_name` names a design without `name`.
+    pub fn from_toml(text: &str, default_name: &str) -> Result<Design, DesignError> {
+        let file: DesignFile = toml::from_str(text).map_err(|err| DesignError::Syntax(err.to_string()))?;
+        Design::from_file(file, default_name)
+    }
+
+    /// The embedded default design, the paper's prototype.
+    pub fn default_design() -> Design {
+        Design::from_toml(DEFAULT_DESIGN, "prototype").expect("the embedded default design is valid")
+    }
+
+    /// The Morph cell of this design.
+    pub fn cell(&self) -> MorphCell {
+        let p = &self.pattern;
+        MorphCell::new(p.alpha, p.beta, p.a, p.c, p.rest_psi)
+    }
+
+    /// K_f (N): the override, or Eq. 22.
+    pub fn hinge_stiffness(&self) -> f64 {
+        let h = &self.hinges;
+        h.k_f_override.unwrap_or_else(|| hinge_stiffness_eq22(self.pattern.a, h.panel_modulus, h.poisson, h.thickness))
+    }
+
+    /// The string material.
+    pub fn string_law(&self) -> OgdenLaw {
+        let [alpha1, alpha2] = self.strings.ogden;
+        OgdenLaw { modulus: self.strings.modulus, alpha1, alpha2 }
+    }
+
+    /// The paper's rigid energy model, with the strings anchored at the panel corners.
+    pub fn energy_model(&self) -> EnergyModel {
+        let cell = self.cell();
+        let rest_width = cell.at(cell.rest_s()).width;
+        let rest_length = self.strings.rest_length.unwrap_or(rest_width);
+        let strings = StringSet::corner_anchored(self.string_law(), self.strings.area, rest_length);
+        EnergyModel::new(cell, self.hinge_stiffness(), strings)
+    }
+}

@@ -1,0 +1,40 @@
+//! The crate's error type and the exit code each kind of error maps to.
+
+use crate::design::DesignError;
+use std::path::PathBuf;
+
+/// Everything that can stop a morphcut command.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The design file is invalid.
+    #[error("{path}: {source}")]
+    Design {
+        /// Where the design came from (a path, or "<embedded default>").
+        path: String,
+        /// What is wrong with it.
+        source: DesignError,
+    },
+    /// The design is valid but the cell would not snap.
+    #[error("{0}")]
+    NotBistable(String),
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+}
+
+impl Error {
+    /// The process exit code: 2 for an invalid design, 3 for a valid design that does not snap,
+    /// 1 for anything else (usage errors are 2, from the argument parser).
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Design { .. } => 2,
+            Error::NotBistable(_) => 3,
+            Error::Io { .. } => 1,
+        }
+    }
+}

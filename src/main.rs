@@ -1,0 +1,43 @@
+//! The `morphcut` command line: parses arguments, calls the library, maps errors to exit codes.
+
+use clap::{Parser, Subcommand};
+use morphcut::commands;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// From a Morph origami-string design to a checked, snapping prototype.
+#[derive(Parser)]
+#[command(name = "morphcut", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check that the cell snaps: stable states, barrier, snap forces and band limits.
+    ///
+    /// Exit codes: 0 bistable, 3 valid but not bistable, 2 invalid design or usage, 1 other.
+    Check {
+        /// Design file (TOML); the embedded default (the paper's prototype) when omitted.
+        design: Option<PathBuf>,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Check { design, json } => commands::load_design(design.as_deref())
+            .and_then(|design| commands::check(&design, *json, &mut std::io::stdout().lock()).map(drop)),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("morphcut: {err}");
+            ExitCode::from(err.exit_code())
+        }
+    }
+}

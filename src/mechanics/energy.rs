@@ -1,0 +1,109 @@
+//! U_T along the folding path (Eq. 18) and its analytic derivatives.
+
+use super::StringSet;
+use crate::pattern::{Crease, MorphCell, PathPoint};
+
+/// The rigid-origami energy of one cell: linear fold hinges plus tension-only strings.
+///
+/// `U_T(s) = ½ K_f Σ ℓ_i (γ_i(s) − γ_i,0)² + Σ_j A_j W_s 𝒲(κ_j W(s) / W_s)`.
+///
+/// Derivatives are taken with respect to the path parameter `s`, where every term is finite;
+/// the force is `dU/dL = (dU/ds) / (dL/ds)`, and `dL/ds > 0` on the whole path. This avoids the
+/// 0·∞ form of the printed Eqs. 19–21 at ψmax.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnergyModel {
+    cell: MorphCell,
+    hinge_stiffness: f64,
+    rest_dihedral: [f64; 4],
+    strings: StringSet,
+}
+
+/// The energy and its derivatives at one point of the path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnergyPoint {
+    /// The folded state.
+    pub point: PathPoint,
+    /// Energy in the fold hinges (N·mm).
+    pub hinge_energy: f64,
+    /// Energy in the strings (N·mm).
+    pub string_energy: f64,
+    /// U_T (N·mm).
+    pub energy: f64,
+    /// dU_T/ds (N·mm/rad).
+    pub slope: f64,
+    /// dU_T/dL (N), the force along L (Eq. 20, corrected).
+    pub force: f64,
+}
+
+impl EnergyModel {
+    /// The model of `cell` with hinge modulus `hinge_stiffness` (K_f, N) and `strings`; the
+    /// hinges are stress-free in the cell's rest state.
+    pub fn new(cell: MorphCell, hinge_stiffness: f64, strings: StringSet) -> Self {
+        let rest_dihedral = cell.at(cell.rest_s()).dihedral;
+        EnergyModel { cell, hinge_stiffness, rest_dihedral, strings }
+    }
+
+    /// The cell.
+    pub fn cell(&self) -> &MorphCell {
+        &self.cell
+    }
+
+    /// The strings.
+    pub fn strings(&self) -> &StringSet {
+        &self.strings
+    }
+
+    /// K_f (N).
+    pub fn hinge_stiffness(&self) -> f64 {
+        self.hinge_stiffness
+    }
+
+    /// The same model with other strings.
+    pub fn with_strings(&self, strings: StringSet) -> Self {
+        EnergyModel { strings, ..self.clone() }
+    }
+
+    /// Energy, slope and force at path parameter `s`.
+    pub fn at(&self, s: f64) -> EnergyPoint {
+        let point = self.cell.at(s);
+        let mut hinge_energy = 0.0;
+        let mut hinge_slope = 0.0;
+        for crease in Crease::ALL {
+            let i = crease.index();
+            let weight = self.hinge_stiffness * self.cell.crease_length(crease);
+            let turn = point.dihedral[i] - self.rest_dihedral[i];
+            hinge_energy += 0.5 * weight * turn * turn;
+            hinge_slope += weight * turn * point.rate.dihedral[i];
+        }
+        let string_energy = self.strings.energy(point.width);
+        let string_slope = self.strings.energy_slope(point.width) * point.rate.width;
+        let slope = hinge_slope + string_slope;
+        let force = slope / point.rate.length;
+        EnergyPoint { hinge_energy, string_energy, energy: hinge_energy + string_energy, slope, force, point }
+    }
+
+    /// dU_T/ds at `s`.
+    pub fn slope(&self, s: f64) -> f64 {
+        self.at(s).slope
+    }
+
+    /// dU_T/dL at `s` (N).
+    pub fn force(&self, s: f64) -> f64 {
+        self.at(s).force
+    }
+
+    /// The path parameters where a string turns slack or taut (`κ_j W(s) = W_s`), where the
+    /// energy's second derivative jumps. Each lies on both sides of ψmax, `±s`.
+    pub fn taut_switch_points(&self) -> Vec<f64> {
+        let max_width = 2.0 * self.cell.c() * self.cell.beta().sin();
+        let mut points = Vec::new();
+        for width in self.strings.taut_widths() {
+            if width > 0.0 && width < max_width {
+                let psi = 2.0 * (width / (2.0 * self.cell.c())).asin();
+                let s = self.cell.s_at_psi(psi);
+                points.extend([s, -s]);
+            }
+        }
+        points
+    }
+}

@@ -1,0 +1,149 @@
+//! Stable states, the energy barrier and the force extremes of a cell along its path.
+
+use super::{EnergyModel, EnergyPoint, Stationary, StationaryKind, stationary_points};
+use crate::numerics::minimize;
+
+/// How finely the path is sampled before roots and extremes are refined.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnalysisSettings {
+    /// Number of evenly spaced samples of the open path `(−β, β)`, to which the rest, ψmax,
+    /// reverted and slack/taut points are added. Refinement makes the results independent of it
+    /// once features of dU/ds are resolved.
+    pub samples: usize,
+}
+
+impl Default for AnalysisSettings {
+    fn default() -> Self {
+        AnalysisSettings { samples: 512 }
+    }
+}
+
+/// Absolute tolerance of the force-extreme search on the path parameter (rad). A minimiser
+/// locates an extremum only to about sqrt(ε) relative; the extreme value itself is accurate to
+/// a few ε.
+const EXTREME_TOL: f64 = 1e-12;
+
+/// Two nodes closer than this are the same node (rad).
+const NODE_MERGE_TOL: f64 = 1e-13;
+
+/// The energy barrier between the expanded and the reverted stable state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Barrier {
+    /// The barrier top.
+    pub top: EnergyPoint,
+    /// Height above the expanded state, the energy to snap from rest (N·mm).
+    pub forward: f64,
+    /// Height above the reverted state, the energy to snap back (N·mm).
+    pub reverse: f64,
+}
+
+/// An extreme of the force dU/dL.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceExtreme {
+    /// Path parameter.
+    pub s: f64,
+    /// Cell length there (mm).
+    pub length: f64,
+    /// dU/dL (N).
+    pub value: f64,
+}
+
+/// What the rigid model says about a design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stability {
+    /// Every root of dU/ds, ascending in `s`.
+    pub stationary: Vec<Stationary>,
+    /// The local minima of U, ordered from the rest state along the path (descending `s`).
+    pub stable_states: Vec<EnergyPoint>,
+    /// The barrier between the first two stable states; `None` when the cell is monostable.
+    pub barrier: Option<Barrier>,
+    /// The most negative dU/dL: the peak push needed to compress the cell from rest.
+    pub force_min: ForceExtreme,
+    /// The most positive dU/dL: the peak pull needed to bring it back.
+    pub force_max: ForceExtreme,
+}
+
+impl Stability {
+    /// Whether the cell snaps between two stable states.
+    pub fn is_bistable(&self) -> bool {
+        self.barrier.is_some()
+    }
+}
+
+/// The sample nodes of the path for `model`: an even grid plus every special point, ascending.
+fn path_nodes(model: &EnergyModel, settings: &AnalysisSettings) -> Vec<f64> {
+    let (lo, hi) = model.cell().path_bounds();
+    let n = settings.samples.max(8);
+    let mut nodes: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * (i as f64 + 0.5) / n as f64).collect();
+    let rest = model.cell().rest_s();
+    nodes.extend([rest, -rest, 0.0]);
+    nodes.extend(model.taut_switch_points());
+    nodes.sort_by(f64::total_cmp);
+    nodes.dedup_by(|p, q| (*p - *q).abs() <= NODE_MERGE_TOL);
+    nodes
+}
+
+fn minima_descending(stationary: &[Stationary]) -> impl Iterator<Item = f64> + '_ {
+    stationary.iter().rev().filter(|p| p.kind == StationaryKind::Minimum).map(|p| p.s)
+}
+
+/// Whether `model` has two stable states, without the rest of the analysis.
+pub fn is_bistable(model: &EnergyModel, settings: &AnalysisSettings) -> bool {
+    let stationary = stationary_points(|s| model.slope(s), &path_nodes(model, settings));
+    minima_descending(&stationary).nth(1).is_some()
+}
+
+/// The full stability analysis of `model`.
+pub fn analyze(model: &EnergyModel, settings: &AnalysisSettings) -> Stability {
+    let nodes = path_nodes(model, settings);
+    let stationary = stationary_points(|s| model.slope(s), &nodes);
+    let stable_states: Vec<EnergyPoint> = minima_descending(&stationary).map(|s| model.at(s)).collect();
+
+    let barrier = match stable_states.as_slice() {
+        [expanded, reverted, ..] => {
+            let (lo, hi) = (reverted.point.s, expanded.point.s);
+            stationary
+                .iter()
+                .filter(|p| p.kind == StationaryKind::Maximum && lo < p.s && p.s < hi)
+                .map(|p| model.at(p.s))
+                .max_by(|p, q| p.energy.total_cmp(&q.energy))
+                .map(|top| Barrier {
+                    forward: top.energy - expanded.energy,
+                    reverse: top.energy - reverted.energy,
+                    top,
+                })
+        }
+        _ => None,
+    };
+
+    // Forces between the two stable states; for a monostable cell, from its rest state to the
+    // reverted point where W is back at W0.
+    let cell = model.cell();
+    let (window_lo, window_hi) = match (stable_states.first(), &barrier) {
+        (Some(expanded), Some(_)) => (stable_states[1].point.s, expanded.point.s),
+        (Some(expanded), None) => (cell.reverted_s().min(expanded.point.s), expanded.point.s),
+        (None, _) => (cell.reverted_s(), cell.rest_s()),
+    };
+    let force_min = force_extreme(model, &nodes, window_lo, window_hi, 1.0);
+    let force_max = force_extreme(model, &nodes, window_lo, window_hi, -1.0);
+    Stability { stationary, stable_states, barrier, force_min, force_max }
+}
+
+/// The minimum of `sign·dU/dL` over `[lo, hi]`: the best sample node, refined by Brent's
+/// minimiser between its neighbours.
+fn force_extreme(model: &EnergyModel, nodes: &[f64], lo: f64, hi: f64, sign: f64) -> ForceExtreme {
+    let mut window: Vec<f64> = vec![lo];
+    window.extend(nodes.iter().copied().filter(|&s| lo < s && s < hi));
+    window.push(hi);
+    let objective = |s: f64| sign * model.force(s);
+    let values: Vec<f64> = window.iter().map(|&s| objective(s)).collect();
+    let best = (0..window.len()).min_by(|&i, &j| values[i].total_cmp(&values[j])).unwrap_or(0);
+    let (left, right) = (window[best.saturating_sub(1)], window[(best + 1).min(window.len() - 1)]);
+    let (s, value) = if right > left {
+        let (s, value) = minimize(objective, left, right, EXTREME_TOL);
+        if value <= values[best] { (s, value) } else { (window[best], values[best]) }
+    } else {
+        (window[best], values[best])
+    };
+    ForceExtreme { s, length: model.cell().length_at(s), value: sign * value }
+}

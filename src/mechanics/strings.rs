@@ -1,0 +1,78 @@
+//! The elastic strings of one cell: their material, rest length and where they are anchored.
+
+use super::OgdenLaw;
+
+/// One string (band, or bundle of bands) across the cell's width.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Strand {
+    /// Which vertex pair it spans, for reports: "front" (A1–A2) or "rear" (B1–B2).
+    pub name: &'static str,
+    /// Cross-sectional area (mm²).
+    pub area: f64,
+    /// Span between its anchors as a fraction of the cell width W. Anchors at the panel corners
+    /// give 1; anchor holes inset along the c creases give less (see [`StringSet::anchored`]).
+    pub span_factor: f64,
+}
+
+/// The strings of one cell, all of one material and one rest length W_s.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StringSet {
+    /// The string material.
+    pub law: OgdenLaw,
+    /// Unstretched length W_s between the anchors (mm).
+    pub rest_length: f64,
+    /// The strings; their areas add up to A_s.
+    pub strands: Vec<Strand>,
+}
+
+impl StringSet {
+    /// The paper's model: strings anchored at the panel corners, spanning exactly W, with total
+    /// cross-section `total_area` (A_s) shared by the front and the rear pair.
+    pub fn corner_anchored(law: OgdenLaw, total_area: f64, rest_length: f64) -> Self {
+        Self::anchored(law, total_area, rest_length, [1.0, 1.0])
+    }
+
+    /// Strings whose front and rear spans are `span_factors` times W.
+    ///
+    /// An anchor hole on panel A1 at `(a − δa)·e_X + (c − δc)·e_c1` spans `2(c − δc)·sin(ψ/2)` to
+    /// its mirror on A2: the span is W scaled by `1 − δc/c`, whatever the inset along X.
+    pub fn anchored(law: OgdenLaw, total_area: f64, rest_length: f64, span_factors: [f64; 2]) -> Self {
+        let strands = vec![
+            Strand { name: "front", area: 0.5 * total_area, span_factor: span_factors[0] },
+            Strand { name: "rear", area: 0.5 * total_area, span_factor: span_factors[1] },
+        ];
+        StringSet { law, rest_length, strands }
+    }
+
+    /// Total cross-section A_s (mm²).
+    pub fn total_area(&self) -> f64 {
+        self.strands.iter().map(|strand| strand.area).sum()
+    }
+
+    /// Stored energy `Σ A_j·W_s·𝒲(κ_j W / W_s)` at cell width `width` (N·mm).
+    pub fn energy(&self, width: f64) -> f64 {
+        self.strands
+            .iter()
+            .map(|strand| {
+                let stretch = strand.span_factor * width / self.rest_length;
+                strand.area * self.rest_length * self.law.energy_density(stretch)
+            })
+            .sum()
+    }
+
+    /// dU_strings/dW at width `width`: `Σ A_j·κ_j·𝒲'(κ_j W / W_s)` (N).
+    pub fn energy_slope(&self, width: f64) -> f64 {
+        self.strands
+            .iter()
+            .map(|strand| {
+                let stretch = strand.span_factor * width / self.rest_length;
+                strand.area * strand.span_factor * self.law.nominal_stress(stretch)
+            })
+            .sum()
+    }
+
+    /// The cell widths at which a strand turns from slack to taut, `W = W_s / κ_j`.
+    pub fn taut_widths(&self) -> impl Iterator<Item = f64> + '_ {
+        self.strands.iter().map(|strand| self.rest_length / strand.span_factor)
+    }
+}

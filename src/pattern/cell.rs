@@ -1,0 +1,194 @@
+//! The fixed shape of one Morph cell and the map from path parameter to folded state.
+
+use super::{Crease, PathPoint, PathRate, dihedral_angle};
+use crate::numerics::find_root;
+use nalgebra::Vector3;
+
+/// Absolute tolerance on the path parameter when inverting the path (rad; about 1e-14 of the
+/// path's length, so every reported length is at full f64 precision).
+const PATH_INVERSION_TOL: f64 = 1e-15;
+
+/// One Morph cell: sector angles α > β, edge lengths a, b, c (b from Eq. 4) and its rest state.
+///
+/// Callers validate the design first (see [`crate::design`]): `0 < β < α < 90°`, positive lengths
+/// and `0 < ψ0 < 2β`. Within that domain every method here is finite.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MorphCell {
+    alpha: f64,
+    beta: f64,
+    a: f64,
+    b: f64,
+    c: f64,
+    rest_s: f64,
+}
+
+impl MorphCell {
+    /// Builds the cell from its design variables; angles in radians, lengths in mm.
+    pub fn new(alpha: f64, beta: f64, a: f64, c: f64, rest_psi: f64) -> Self {
+        debug_assert!(0.0 < beta && beta < alpha && alpha < std::f64::consts::FRAC_PI_2);
+        debug_assert!(0.0 < rest_psi && rest_psi < 2.0 * beta);
+        let b = a * alpha.cos() / beta.cos();
+        let mut cell = MorphCell { alpha, beta, a, b, c, rest_s: 0.0 };
+        cell.rest_s = cell.s_at_psi(rest_psi);
+        cell
+    }
+
+    /// Sector angle of the a–c panels A1 and A2 (rad).
+    pub fn alpha(&self) -> f64 {
+        self.alpha
+    }
+
+    /// Sector angle of the b–c panels B1 and B2 (rad).
+    pub fn beta(&self) -> f64 {
+        self.beta
+    }
+
+    /// Length of crease X (mm).
+    pub fn a(&self) -> f64 {
+        self.a
+    }
+
+    /// Length of crease Y (mm), `a·cos α / cos β` by Eq. 4.
+    pub fn b(&self) -> f64 {
+        self.b
+    }
+
+    /// Length of creases c1 and c2 (mm).
+    pub fn c(&self) -> f64 {
+        self.c
+    }
+
+    /// Length of a crease (mm).
+    pub fn crease_length(&self, crease: Crease) -> f64 {
+        match crease {
+            Crease::X => self.a,
+            Crease::Y => self.b,
+            Crease::C1 | Crease::C2 => self.c,
+        }
+    }
+
+    /// The path parameter of the rest state, `s0 > 0`.
+    pub fn rest_s(&self) -> f64 {
+        self.rest_s
+    }
+
+    /// The path parameter of the reverted state, where ψ is back at ψ0: `−s0`.
+    pub fn reverted_s(&self) -> f64 {
+        -self.rest_s
+    }
+
+    /// The open interval of the path, `(−β, β)`; at its ends ψ = 0 and the cell is folded flat.
+    pub fn path_bounds(&self) -> (f64, f64) {
+        (-self.beta, self.beta)
+    }
+
+    /// ψmax = 2β, reached at `s = 0` where crease Y is flat.
+    pub fn psi_max(&self) -> f64 {
+        2.0 * self.beta
+    }
+
+    /// The path parameter on the rest side (`s ≥ 0`) where ψ takes the value `psi`.
+    ///
+    /// From `cos(ψ/2) = cos β / cos s`: `tan s = sqrt(sin(β + ψ/2) sin(β − ψ/2)) / cos β`, written
+    /// so that no difference of nearly equal cosines appears.
+    pub fn s_at_psi(&self, psi: f64) -> f64 {
+        let half = 0.5 * psi;
+        let product = ((self.beta + half).sin() * (self.beta - half).sin()).max(0.0);
+        product.sqrt().atan2(self.beta.cos())
+    }
+
+    /// The path parameter at which the cell length is `length` (mm), or `None` outside the open
+    /// range of lengths the path reaches. L is strictly increasing in `s`.
+    pub fn s_at_length(&self, length: f64) -> Option<f64> {
+        let (lo, hi) = self.path_bounds();
+        let f = |s: f64| self.length_at(s) - length;
+        let (f_lo, f_hi) = (f(lo), f(hi));
+        if !(f_lo < 0.0 && f_hi > 0.0) {
+            return None;
+        }
+        Some(find_root(f, lo, hi, f_lo, f_hi, PATH_INVERSION_TOL))
+    }
+
+    /// The state of the cell at path parameter `s` in `(−β, β)`.
+    pub fn at(&self, s: f64) -> PathPoint {
+        let (sin_s, cos_s) = s.sin_cos();
+        let cos_b = self.beta.cos();
+        let cos_a = self.alpha.cos();
+
+        // ψ/2 from cos(ψ/2) = cos β / cos s, with cos²s − cos²β = sin(β+s)·sin(β−s).
+        let sin_half_psi = ((self.beta + s).sin() * (self.beta - s).sin()).max(0.0).sqrt() / cos_s;
+        let cos_half_psi = cos_b / cos_s;
+        let half_psi = sin_half_psi.atan2(cos_half_psi);
+        let d_half_psi = -cos_b * sin_s / (cos_s * cos_s * sin_half_psi);
+
+        // φF from cos φF = (cos α / cos β)·cos s, with
+        // sin²φF = (sin(α+β)·sin(α−β) + cos²α·sin²s) / cos²β.
+        let ratio = cos_a / cos_b;
+        let cos_phi_f = ratio * cos_s;
+        let sin_phi_f =
+            ((self.alpha + self.beta).sin() * (self.alpha - self.beta).sin() + cos_a * cos_a * sin_s * sin_s).sqrt()
+                / cos_b;
+        let phi_front = sin_phi_f.atan2(cos_phi_f);
+        let d_phi_front = ratio * sin_s / sin_phi_f;
+        let phi = phi_front + s;
+        let d_phi = 1.0 + d_phi_front;
+
+        // L² = a² + b² − 2ab cos φ = (a − b)² + 4ab sin²(φ/2), free of cancellation.
+        let (a, b, c) = (self.a, self.b, self.c);
+        let length = ((a - b).powi(2) + 4.0 * a * b * (0.5 * phi).sin().powi(2)).sqrt();
+        let d_length = a * b * phi.sin() * d_phi / length;
+        let width = 2.0 * c * sin_half_psi;
+        let d_width = 2.0 * c * cos_half_psi * d_half_psi;
+
+        let creases = [
+            Vector3::new(sin_phi_f, 0.0, cos_phi_f),
+            Vector3::new(0.0, sin_half_psi, cos_half_psi),
+            Vector3::new(-sin_s, 0.0, cos_s),
+            Vector3::new(0.0, -sin_half_psi, cos_half_psi),
+        ];
+        let d_creases = [
+            Vector3::new(cos_phi_f, 0.0, -sin_phi_f) * d_phi_front,
+            Vector3::new(0.0, cos_half_psi, -sin_half_psi) * d_half_psi,
+            Vector3::new(-cos_s, 0.0, -sin_s),
+            Vector3::new(0.0, -cos_half_psi, -sin_half_psi) * d_half_psi,
+        ];
+        let mut dihedral = [0.0; 4];
+        let mut d_dihedral = [0.0; 4];
+        for i in 0..4 {
+            let (prev, next) = ((i + 3) % 4, (i + 1) % 4);
+            let angle = dihedral_angle(
+                &creases[i],
+                &creases[prev],
+                &creases[next],
+                &d_creases[i],
+                &d_creases[prev],
+                &d_creases[next],
+            );
+            dihedral[i] = angle.angle;
+            d_dihedral[i] = angle.rate;
+        }
+        PathPoint {
+            s,
+            psi: 2.0 * half_psi,
+            phi_front,
+            phi,
+            width,
+            length,
+            creases,
+            dihedral,
+            rate: PathRate {
+                psi: 2.0 * d_half_psi,
+                phi: d_phi,
+                width: d_width,
+                length: d_length,
+                creases: d_creases,
+                dihedral: d_dihedral,
+            },
+        }
+    }
+
+    /// The cell length L at `s`, without the rest of the state (mm).
+    pub fn length_at(&self, s: f64) -> f64 {
+        self.at(s).length
+    }
+}

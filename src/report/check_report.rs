@@ -1,0 +1,232 @@
+//! The check report: geometry, stable states, barrier, forces, limits and verdict.
+
+use crate::design::Design;
+use crate::mechanics::{EnergyModel, EnergyPoint, ForceExtreme, Limits, Stability};
+use crate::units::rad_to_deg;
+use serde::Serialize;
+
+/// Everything `check` reports. Lengths mm, energies N·mm, forces (dU/dL) N, moduli MPa.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckReport {
+    /// Design name.
+    pub name: String,
+    /// Whether the cell snaps between two stable states.
+    pub bistable: bool,
+    /// One sentence: the verdict and, for a monostable design, which limit it crossed.
+    pub verdict: String,
+    /// Cell geometry and its key states.
+    pub geometry: GeometryReport,
+    /// The strings as analysed.
+    pub strings: StringsReport,
+    /// Local minima of U_T, from the rest state along the folding path.
+    pub stable_states: Vec<StableStateReport>,
+    /// The barrier between the first two stable states; null when monostable.
+    pub barrier: Option<BarrierReport>,
+    /// Extremes of dU_T/dL between the stable states.
+    pub force: ForceReport,
+    /// The programmability limits.
+    pub limits: LimitsReport,
+}
+
+/// Geometry of the cell and its rest (0), ψmax (1) and reverted (2) states.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct GeometryReport {
+    /// Sector angle α (degrees).
+    pub alpha_deg: f64,
+    /// Sector angle β (degrees).
+    pub beta_deg: f64,
+    /// Crease length a (mm).
+    pub a: f64,
+    /// Crease length b from Eq. 4 (mm).
+    pub b: f64,
+    /// Crease length c (mm).
+    pub c: f64,
+    /// ψ at rest (degrees).
+    pub rest_psi_deg: f64,
+    /// Width at rest (mm).
+    pub W0: f64,
+    /// Length at rest (mm).
+    pub L0: f64,
+    /// Width at ψmax (mm).
+    pub W1: f64,
+    /// Length at ψmax (mm).
+    pub L1: f64,
+    /// Width in the reverted state, equal to W0 (mm).
+    pub W2: f64,
+    /// Length in the reverted state (mm).
+    pub L2: f64,
+    /// ψmax = 2β (degrees).
+    pub psi_max_deg: f64,
+    /// Hinge modulus K_f (N·mm/(mm·rad)).
+    pub k_f: f64,
+}
+
+/// The strings as analysed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StringsReport {
+    /// W_s (mm), W0 when the design omits it.
+    pub rest_length: f64,
+    /// E_s (MPa).
+    pub modulus: f64,
+    /// A_s (mm²).
+    pub area: f64,
+    /// α1, α2.
+    pub ogden: [f64; 2],
+}
+
+/// A stable state.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct StableStateReport {
+    /// Cell length (mm).
+    pub L: f64,
+    /// Cell width (mm).
+    pub W: f64,
+    /// ψ (degrees).
+    pub psi_deg: f64,
+    /// U_T (N·mm).
+    pub energy: f64,
+    /// Hinge part of U_T (N·mm).
+    pub hinge_energy: f64,
+    /// String part of U_T (N·mm).
+    pub string_energy: f64,
+}
+
+/// The barrier top and its heights.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct BarrierReport {
+    /// Cell length at the top (mm).
+    pub L: f64,
+    /// Cell width at the top (mm).
+    pub W: f64,
+    /// U_T at the top (N·mm).
+    pub energy: f64,
+    /// Height above the expanded state (N·mm).
+    pub forward: f64,
+    /// Height above the reverted state (N·mm).
+    pub reverse: f64,
+}
+
+/// Extremes of dU_T/dL.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ForceReport {
+    /// The most negative force: the peak push from rest.
+    pub min: ForceValue,
+    /// The most positive force: the peak pull back from the reverted state.
+    pub max: ForceValue,
+}
+
+/// A force and where it acts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct ForceValue {
+    /// Cell length (mm).
+    pub L: f64,
+    /// dU_T/dL (N).
+    pub value: f64,
+}
+
+/// The longest and the softest band that still snaps; null where none does.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimitsReport {
+    /// Largest W_s, all else fixed (mm).
+    pub max_string_rest_length: Option<f64>,
+    /// Smallest E_s, all else fixed (MPa).
+    pub min_string_modulus: Option<f64>,
+}
+
+impl CheckReport {
+    /// The report of `design`, analysed as `model` with the result `stability` and `limits`.
+    pub fn new(design: &Design, model: &EnergyModel, stability: &Stability, limits: &Limits) -> Self {
+        let cell = model.cell();
+        let rest = cell.at(cell.rest_s());
+        let flat_y = cell.at(0.0);
+        let reverted = cell.at(cell.reverted_s());
+        let strings = model.strings();
+        let geometry = GeometryReport {
+            alpha_deg: rad_to_deg(cell.alpha()),
+            beta_deg: rad_to_deg(cell.beta()),
+            a: cell.a(),
+            b: cell.b(),
+            c: cell.c(),
+            rest_psi_deg: rad_to_deg(rest.psi),
+            W0: rest.width,
+            L0: rest.length,
+            W1: flat_y.width,
+            L1: flat_y.length,
+            W2: reverted.width,
+            L2: reverted.length,
+            psi_max_deg: rad_to_deg(cell.psi_max()),
+            k_f: model.hinge_stiffness(),
+        };
+        let stable_states = stability.stable_states.iter().map(stable_state).collect();
+        let barrier = stability.barrier.as_ref().map(|barrier| BarrierReport {
+            L: barrier.top.point.length,
+            W: barrier.top.point.width,
+            energy: barrier.top.energy,
+            forward: barrier.forward,
+            reverse: barrier.reverse,
+        });
+        let limits_report =
+            LimitsReport { max_string_rest_length: limits.max_rest_length, min_string_modulus: limits.min_modulus };
+        let bistable = stability.is_bistable();
+        CheckReport {
+            name: design.name.clone(),
+            bistable,
+            verdict: verdict(bistable, strings.rest_length, strings.law.modulus, limits),
+            geometry,
+            strings: StringsReport {
+                rest_length: strings.rest_length,
+                modulus: strings.law.modulus,
+                area: strings.total_area(),
+                ogden: [strings.law.alpha1, strings.law.alpha2],
+            },
+            stable_states,
+            barrier,
+            force: ForceReport { min: force_value(&stability.force_min), max: force_value(&stability.force_max) },
+            limits: limits_report,
+        }
+    }
+}
+
+fn stable_state(state: &EnergyPoint) -> StableStateReport {
+    StableStateReport {
+        L: state.point.length,
+        W: state.point.width,
+        psi_deg: rad_to_deg(state.point.psi),
+        energy: state.energy,
+        hinge_energy: state.hinge_energy,
+        string_energy: state.string_energy,
+    }
+}
+
+fn force_value(extreme: &ForceExtreme) -> ForceValue {
+    ForceValue { L: extreme.length, value: extreme.value }
+}
+
+/// The verdict sentence; for a monostable design it names each limit crossed and by how much.
+fn verdict(bistable: bool, rest_length: f64, modulus: f64, limits: &Limits) -> String {
+    if bistable {
+        return "bistable: the cell snaps between its expanded and reverted states".to_string();
+    }
+    let mut reasons = Vec::new();
+    if let Some(max) = limits.max_rest_length.filter(|&max| rest_length > max) {
+        reasons.push(format!(
+            "strings.rest_length = {rest_length:.3} mm is {:.3} mm longer than the longest band that still snaps ({max:.3} mm)",
+            rest_length - max
+        ));
+    }
+    if let Some(min) = limits.min_modulus.filter(|&min| modulus < min) {
+        reasons.push(format!(
+            "strings.modulus = {modulus:.3} MPa is {:.3} MPa softer than the softest band that still snaps ({min:.3} MPa)",
+            min - modulus
+        ));
+    }
+    if reasons.is_empty() {
+        "not bistable: no band length or stiffness within the searched range makes this cell snap; change the pattern or the hinges".to_string()
+    } else {
+        format!("not bistable: {}; shorten or stiffen the bands", reasons.join(", and "))
+    }
+}

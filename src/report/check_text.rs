@@ -1,0 +1,85 @@
+//! The human-readable form of a [`CheckReport`]: short, aligned, with units.
+
+use super::CheckReport;
+use std::fmt::Write;
+
+/// Renders `report` as a few lines of text for a terminal.
+pub fn render_text(report: &CheckReport) -> String {
+    let mut out = String::new();
+    let g = &report.geometry;
+    let s = &report.strings;
+    // Writing into a String cannot fail.
+    let _ = writeln!(out, "morphcut check: {}", report.name);
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "geometry   alpha = {:.2}°, beta = {:.2}°, a = {:.3} mm, b = {:.3} mm, c = {:.3} mm",
+        g.alpha_deg, g.beta_deg, g.a, g.b, g.c
+    );
+    let _ =
+        writeln!(out, "           rest      psi = {:7.3}°  W0 = {:8.4} mm  L0 = {:8.4} mm", g.rest_psi_deg, g.W0, g.L0);
+    let _ =
+        writeln!(out, "           psi_max   psi = {:7.3}°  W1 = {:8.4} mm  L1 = {:8.4} mm", g.psi_max_deg, g.W1, g.L1);
+    let _ =
+        writeln!(out, "           reverted  psi = {:7.3}°  W2 = {:8.4} mm  L2 = {:8.4} mm", g.rest_psi_deg, g.W2, g.L2);
+    let _ = writeln!(out, "hinges     K_f = {:.6} N*mm/(mm*rad)", g.k_f);
+    let _ = writeln!(
+        out,
+        "strings    E_s = {} MPa, ogden = [{}, {}], A_s = {} mm^2, W_s = {:.4} mm",
+        s.modulus, s.ogden[0], s.ogden[1], s.area, s.rest_length
+    );
+    let _ = writeln!(out);
+    let _ = writeln!(out, "stable states (from rest along the folding path)");
+    for (i, state) in report.stable_states.iter().enumerate() {
+        let label = match i {
+            0 => "expanded",
+            1 => "reverted",
+            _ => "",
+        };
+        let _ = writeln!(
+            out,
+            "  {}  L = {:8.4} mm  W = {:8.4} mm  psi = {:7.3}°  U = {:.6} N*mm  {label}",
+            i + 1,
+            state.L,
+            state.W,
+            state.psi_deg,
+            state.energy
+        );
+    }
+    match &report.barrier {
+        Some(b) => {
+            let _ = writeln!(out, "barrier    L = {:8.4} mm  W = {:8.4} mm  U = {:.6} N*mm", b.L, b.W, b.energy);
+            let _ = writeln!(
+                out,
+                "           forward {:.6} N*mm (to snap), reverse {:.6} N*mm (to snap back)",
+                b.forward, b.reverse
+            );
+        }
+        None => {
+            let _ = writeln!(out, "barrier    none: the cell has a single stable state");
+        }
+    }
+    let f = &report.force;
+    let _ = writeln!(out, "force      peak push {:+.6} N at L = {:.4} mm", f.min.value, f.min.L);
+    let _ = writeln!(out, "           peak pull {:+.6} N at L = {:.4} mm", f.max.value, f.max.L);
+    let limit = |value: Option<f64>, unit: &str| match value {
+        Some(v) => format!("{v:.4} {unit}"),
+        None => "none found".to_string(),
+    };
+    let l = &report.limits;
+    let _ = writeln!(
+        out,
+        "limits     longest band that snaps  W_s <= {}  (design {:.4} mm)",
+        limit(l.max_string_rest_length, "mm"),
+        s.rest_length
+    );
+    let _ = writeln!(
+        out,
+        "           softest band that snaps  E_s >= {}  (design {} MPa)",
+        limit(l.min_string_modulus, "MPa"),
+        s.modulus
+    );
+    let _ = writeln!(out);
+    let _ = writeln!(out, "verdict    {}", report.verdict);
+    out
+}

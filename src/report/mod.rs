@@ -1,0 +1,9 @@
+//! What `morphcut check` reports, as one serialisable structure rendered as JSON or as text.
+
+mod check_report;
+mod check_text;
+
+pub use check_report::{
+    BarrierReport, CheckReport, ForceReport, ForceValue, GeometryReport, LimitsReport, StableStateReport, StringsReport,
+};
+pub use check_text::render_text;
