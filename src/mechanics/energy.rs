@@ -107,3 +107,73 @@ impl EnergyModel {
         points
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mechanics::OgdenLaw;
+    use crate::units::deg_to_rad;
+
+    /// Central-difference step on the path parameter (rad).
+    const FD_STEP: f64 = 1e-6;
+    /// Agreement with the central difference, relative to the derivative's scale on the path.
+    const FD_REL_TOL: f64 = 1e-6;
+
+    fn models() -> Vec<EnergyModel> {
+        let law = OgdenLaw { modulus: 12.0, alpha1: 5.0, alpha2: 1.0 };
+        let paper = MorphCell::new(deg_to_rad(60.0), deg_to_rad(45.0), 25.0, 20.0, deg_to_rad(60.0));
+        let skew = MorphCell::new(deg_to_rad(70.0), deg_to_rad(35.0), 15.0, 30.0, deg_to_rad(40.0));
+        vec![
+            EnergyModel::new(paper.clone(), 0.044, StringSet::corner_anchored(law, 3.0, 20.0)),
+            EnergyModel::new(paper, 0.044, StringSet::anchored(law, 3.0, 22.0, [0.9, 0.8])),
+            EnergyModel::new(skew, 0.1, StringSet::corner_anchored(OgdenLaw { alpha2: -2.0, ..law }, 1.0, 18.0)),
+        ]
+    }
+
+    #[test]
+    fn slope_and_force_match_central_differences() {
+        for model in models() {
+            let (lo, hi) = model.cell().path_bounds();
+            let scale =
+                (0..50).map(|i| model.slope(lo + (hi - lo) * (i as f64 + 0.5) / 50.0).abs()).fold(0.0, f64::max);
+            for t in [0.1, 0.25, 0.4, 0.5, 0.55, 0.7, 0.85] {
+                let s = lo + t * (hi - lo);
+                let here = model.at(s);
+                let (ahead, behind) = (model.at(s + FD_STEP), model.at(s - FD_STEP));
+                let fd_slope = (ahead.energy - behind.energy) / (2.0 * FD_STEP);
+                assert!(
+                    (fd_slope - here.slope).abs() <= FD_REL_TOL * scale,
+                    "dU/ds at {s}: {} vs {fd_slope}",
+                    here.slope
+                );
+                let fd_force = (ahead.energy - behind.energy) / (ahead.point.length - behind.point.length);
+                let force_scale = scale / here.point.rate.length;
+                assert!(
+                    (fd_force - here.force).abs() <= FD_REL_TOL * force_scale,
+                    "dU/dL at {s}: {} vs {fd_force}",
+                    here.force
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn hinges_are_stress_free_at_rest() {
+        for model in models() {
+            let rest = model.at(model.cell().rest_s());
+            assert!(rest.hinge_energy.abs() < 1e-28);
+        }
+    }
+
+    #[test]
+    fn strings_switch_between_slack_and_taut_at_the_switch_points() {
+        let model = &models()[0];
+        let rest = model.cell().rest_s();
+        assert_eq!(model.at(rest + 1e-3).string_energy, 0.0, "slack beyond the rest state");
+        assert!(model.at(rest - 1e-3).string_energy > 0.0, "taut towards psi_max");
+        for s in model.taut_switch_points() {
+            let width = model.cell().at(s).width;
+            assert!((width - model.strings().rest_length).abs() < 1e-12);
+        }
+    }
+}

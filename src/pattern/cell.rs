@@ -192,3 +192,87 @@ impl MorphCell {
         self.at(s).length
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::deg_to_rad;
+
+    /// Central-difference step on the path parameter (rad).
+    const FD_STEP: f64 = 1e-6;
+    /// Agreement of an analytic rate with its central difference, relative to the rate's scale.
+    const FD_REL_TOL: f64 = 1e-7;
+
+    fn cells() -> Vec<MorphCell> {
+        [(60.0, 45.0, 25.0, 20.0, 60.0), (75.0, 30.0, 10.0, 40.0, 20.0), (45.5, 45.0, 25.0, 20.0, 89.0)]
+            .into_iter()
+            .map(|(alpha, beta, a, c, psi)| MorphCell::new(deg_to_rad(alpha), deg_to_rad(beta), a, c, deg_to_rad(psi)))
+            .collect()
+    }
+
+    fn check_rate(name: &str, s: f64, analytic: f64, value: impl Fn(f64) -> f64, scale: f64) {
+        let fd = (value(s + FD_STEP) - value(s - FD_STEP)) / (2.0 * FD_STEP);
+        assert!(
+            (fd - analytic).abs() <= FD_REL_TOL * scale.max(analytic.abs()),
+            "d{name}/ds at s = {s}: analytic {analytic}, central difference {fd}"
+        );
+    }
+
+    #[test]
+    fn every_rate_matches_its_central_difference() {
+        for cell in cells() {
+            let (lo, hi) = cell.path_bounds();
+            for t in [0.05, 0.2, 0.4, 0.5, 0.6, 0.8, 0.95] {
+                let s = lo + t * (hi - lo);
+                let p = cell.at(s);
+                check_rate("psi", s, p.rate.psi, |s| cell.at(s).psi, 1.0);
+                check_rate("phi", s, p.rate.phi, |s| cell.at(s).phi, 1.0);
+                check_rate("W", s, p.rate.width, |s| cell.at(s).width, cell.c());
+                check_rate("L", s, p.rate.length, |s| cell.at(s).length, cell.a());
+                for i in 0..4 {
+                    check_rate("gamma", s, p.rate.dihedral[i], |s| cell.at(s).dihedral[i], 1.0);
+                    for k in 0..3 {
+                        check_rate("e", s, p.rate.creases[i][k], |s| cell.at(s).creases[i][k], 1.0);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rates_are_finite_and_length_increases_through_psi_max() {
+        for cell in cells() {
+            let p = cell.at(0.0);
+            assert!(p.rate.length > 0.0 && p.rate.dihedral.iter().all(|r| r.is_finite()));
+            assert!((p.dihedral[2] - std::f64::consts::PI).abs() < 1e-15, "gamma3 at psi_max = {}", p.dihedral[2]);
+            assert!((p.psi - cell.psi_max()).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn the_length_lookup_inverts_the_path() {
+        for cell in cells() {
+            let (lo, hi) = cell.path_bounds();
+            for t in [0.01, 0.3, 0.5, 0.77, 0.99] {
+                let s = lo + t * (hi - lo);
+                let found = cell.s_at_length(cell.at(s).length).expect("inside the path");
+                assert!((found - s).abs() < 1e-12, "s = {s}, found {found}");
+            }
+            assert_eq!(cell.s_at_length(0.5 * cell.at(lo).length), None);
+            assert_eq!(cell.s_at_length(2.0 * cell.at(hi).length), None);
+        }
+    }
+
+    #[test]
+    fn the_rest_and_reverted_states_share_psi() {
+        for cell in cells() {
+            let rest = cell.at(cell.rest_s());
+            let reverted = cell.at(cell.reverted_s());
+            assert!((rest.psi - reverted.psi).abs() < 1e-14);
+            assert!((rest.width - reverted.width).abs() < 1e-12);
+            assert!(reverted.length < rest.length);
+            assert!(rest.dihedral.iter().all(|&gamma| gamma < std::f64::consts::PI));
+            assert!(reverted.dihedral[2] > std::f64::consts::PI, "Y is a valley once reverted");
+        }
+    }
+}
