@@ -3,7 +3,7 @@
 use serde::Deserialize;
 
 /// The whole design file. Unknown keys are errors.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DesignFile {
     /// Design name; defaults to the file's stem.
@@ -16,10 +16,65 @@ pub struct DesignFile {
     /// `[strings]`: the elastic strings; the paper's values when omitted.
     #[serde(default)]
     pub strings: StringsTable,
+    /// `[fabrication]`: sheets, laser and layer dimensions; the paper's prototype when omitted.
+    #[serde(default)]
+    pub fabrication: FabricationTable,
+}
+
+/// `[fabrication]`. Every length in mm.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FabricationTable {
+    /// Sheet size [width, height] the laser cuts from.
+    pub sheet: [f64; 2],
+    /// Gap between pieces, and between pieces and the sheet edge.
+    pub spacing: f64,
+    /// Laser kerf; cut outlines are offset by half of it. 0 turns compensation off.
+    pub kerf: f64,
+    /// Width of the engraved hinge bands (1.5 mm in the paper).
+    pub hinge_width: f64,
+    /// Hinge band length; the crease length less twice `hinge_end_clearance` when omitted.
+    pub hinge_length: Option<f64>,
+    /// Unengraved length left at each end of a crease.
+    pub hinge_end_clearance: f64,
+    /// Depth of the glue tabs.
+    pub tab_depth: f64,
+    /// Cover size as a fraction of the panel's dimensions (0.925 in the paper).
+    pub cover_scale: f64,
+    /// Margin of the decorative paper inside the panel's free edges.
+    pub decor_margin: f64,
+    /// Distance of each anchor hole's centre from both edges at the panel's far corner.
+    pub anchor_inset: f64,
+    /// Diameter of the anchor holes.
+    pub anchor_hole: f64,
+    /// Cross-section of one band strand [width, thickness] (Mobilon 55x2x0.3: [2.0, 0.3]).
+    pub band_section: [f64; 2],
+    /// Band length added at each end for tying it off at the anchor.
+    pub tie_allowance: f64,
+}
+
+impl Default for FabricationTable {
+    fn default() -> Self {
+        FabricationTable {
+            sheet: [300.0, 200.0],
+            spacing: 3.0,
+            kerf: 0.0,
+            hinge_width: 1.5,
+            hinge_length: None,
+            hinge_end_clearance: 2.0,
+            tab_depth: 6.0,
+            cover_scale: 0.925,
+            decor_margin: 0.5,
+            anchor_inset: 2.5,
+            anchor_hole: 1.2,
+            band_section: [2.0, 0.3],
+            tie_allowance: 10.0,
+        }
+    }
 }
 
 /// `[pattern]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PatternTable {
     /// Sector angle of the a–c panels (degrees).
@@ -35,7 +90,7 @@ pub struct PatternTable {
 }
 
 /// `[hinges]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HingesTable {
     /// Panel Young's modulus E_p (MPa).
@@ -52,7 +107,7 @@ pub struct HingesTable {
 }
 
 /// `[strings]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StringsTable {
     /// E_s (MPa).

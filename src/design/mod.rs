@@ -9,7 +9,7 @@ mod file;
 mod validate;
 
 pub use error::{DesignError, FieldError};
-pub use file::{DesignFile, HingesTable, PatternTable, StringsTable};
+pub use file::{DesignFile, FabricationTable, HingesTable, PatternTable, StringsTable};
 
 use crate::mechanics::{EnergyModel, OgdenLaw, StringSet, hinge_stiffness_eq22};
 use crate::pattern::MorphCell;
@@ -28,6 +28,8 @@ pub struct Design {
     pub hinges: HingeSpec,
     /// The elastic strings.
     pub strings: StringSpec,
+    /// Sheets, laser and layer dimensions (mm), validated.
+    pub fabrication: FabricationTable,
 }
 
 /// The cell geometry of a validated design.

@@ -70,6 +70,8 @@ impl Design {
             findings.add("strings.ogden", ogden, "the two exponents must differ (Eq. 16 divides by alpha1 - alpha2)");
         }
 
+        check_fabrication(&file.fabrication, &mut findings);
+
         if !findings.0.is_empty() {
             return Err(DesignError::Invalid(findings.0));
         }
@@ -90,6 +92,7 @@ impl Design {
                 k_f_override: h.k_f,
             },
             strings: StringSpec { modulus: s.modulus, ogden: s.ogden, area: s.area, rest_length: s.rest_length },
+            fabrication: file.fabrication,
         })
     }
 }
@@ -146,6 +149,53 @@ fn check_pattern(p: &super::PatternTable, findings: &mut Findings) {
             format!(
                 "must be below psi_max = 2*beta = {}°, where crease Y goes flat; the rest state lies before it",
                 2.0 * beta
+            ),
+        );
+    }
+}
+
+/// Sizes must be positive (the kerf may be zero); fractions must lie in (0, 1].
+fn check_fabrication(f: &super::FabricationTable, findings: &mut Findings) {
+    findings.positive("fabrication.sheet[0]", f.sheet[0], " mm");
+    findings.positive("fabrication.sheet[1]", f.sheet[1], " mm");
+    for (field, value) in [
+        ("fabrication.spacing", f.spacing),
+        ("fabrication.hinge_width", f.hinge_width),
+        ("fabrication.tab_depth", f.tab_depth),
+        ("fabrication.anchor_inset", f.anchor_inset),
+        ("fabrication.anchor_hole", f.anchor_hole),
+        ("fabrication.band_section[0]", f.band_section[0]),
+        ("fabrication.band_section[1]", f.band_section[1]),
+    ] {
+        findings.positive(field, value, " mm");
+    }
+    if let Some(length) = f.hinge_length {
+        findings.positive("fabrication.hinge_length", length, " mm");
+    }
+    for (field, value) in [
+        ("fabrication.kerf", f.kerf),
+        ("fabrication.hinge_end_clearance", f.hinge_end_clearance),
+        ("fabrication.decor_margin", f.decor_margin),
+        ("fabrication.tie_allowance", f.tie_allowance),
+    ] {
+        if !(value.is_finite() && value >= 0.0) {
+            findings.add(field, format!("{value} mm"), "must be zero or positive");
+        }
+    }
+    if !(f.cover_scale > 0.0 && f.cover_scale <= 1.0) {
+        findings.add(
+            "fabrication.cover_scale",
+            format!("{}", f.cover_scale),
+            "must lie in (0, 1]: the cover is a fraction of its panel",
+        );
+    }
+    if f.anchor_hole.is_finite() && f.anchor_inset.is_finite() && f.anchor_inset < 0.5 * f.anchor_hole {
+        findings.add(
+            "fabrication.anchor_inset",
+            format!("{} mm", f.anchor_inset),
+            format!(
+                "must be at least half of fabrication.anchor_hole ({} mm), or the hole breaks through the panel edge",
+                f.anchor_hole
             ),
         );
     }

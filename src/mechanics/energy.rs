@@ -92,17 +92,16 @@ impl EnergyModel {
         self.at(s).force
     }
 
-    /// The path parameters where a string turns slack or taut (`κ_j W(s) = W_s`), where the
+    /// The path parameters where the strings turn slack or taut (`W(s) = W_s`), where the
     /// energy's second derivative jumps. Each lies on both sides of ψmax, `±s`.
     pub fn taut_switch_points(&self) -> Vec<f64> {
         let max_width = 2.0 * self.cell.c() * self.cell.beta().sin();
         let mut points = Vec::new();
-        for width in self.strings.taut_widths() {
-            if width > 0.0 && width < max_width {
-                let psi = 2.0 * (width / (2.0 * self.cell.c())).asin();
-                let s = self.cell.s_at_psi(psi);
-                points.extend([s, -s]);
-            }
+        let width = self.strings.taut_width();
+        if width < max_width {
+            let psi = 2.0 * (width / (2.0 * self.cell.c())).asin();
+            let s = self.cell.s_at_psi(psi);
+            points.extend([s, -s]);
         }
         points
     }

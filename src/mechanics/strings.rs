@@ -9,8 +9,9 @@ pub struct Strand {
     pub name: &'static str,
     /// Cross-sectional area (mm²).
     pub area: f64,
-    /// Span between its anchors as a fraction of the cell width W. Anchors at the panel corners
-    /// give 1; anchor holes inset along the c creases give less (see [`StringSet::anchored`]).
+    /// Span between its anchors as a fraction κ of the cell width W. Anchors at the panel corners
+    /// give 1; anchor holes inset from the corners give less (see [`StringSet::anchored`]). The
+    /// strand is cut to `κ·W_s` between its anchors, so its stretch is W / W_s whatever κ is.
     pub span_factor: f64,
 }
 
@@ -19,7 +20,8 @@ pub struct Strand {
 pub struct StringSet {
     /// The string material.
     pub law: OgdenLaw,
-    /// Unstretched length W_s between the anchors (mm).
+    /// Rest length W_s in terms of the cell width (mm): the strings are taut where W > W_s. A
+    /// strand's own length between its anchors is `span_factor · W_s`.
     pub rest_length: f64,
     /// The strings; their areas add up to A_s.
     pub strands: Vec<Strand>,
@@ -35,7 +37,8 @@ impl StringSet {
     /// Strings whose front and rear spans are `span_factors` times W.
     ///
     /// An anchor hole on panel A1 at `(a − δa)·e_X + (c − δc)·e_c1` spans `2(c − δc)·sin(ψ/2)` to
-    /// its mirror on A2: the span is W scaled by `1 − δc/c`, whatever the inset along X.
+    /// its mirror on A2: the span is W scaled by `1 − δc/c`, whatever the inset along X. Shorter
+    /// spans carry shorter strands, so they store less energy at the same stretch.
     pub fn anchored(law: OgdenLaw, total_area: f64, rest_length: f64, span_factors: [f64; 2]) -> Self {
         let strands = vec![
             Strand { name: "front", area: 0.5 * total_area, span_factor: span_factors[0] },
@@ -49,30 +52,23 @@ impl StringSet {
         self.strands.iter().map(|strand| strand.area).sum()
     }
 
-    /// Stored energy `Σ A_j·W_s·𝒲(κ_j W / W_s)` at cell width `width` (N·mm).
+    /// The strands' effective cross-section `Σ A_j κ_j` (mm²): their volume over W_s.
+    fn effective_area(&self) -> f64 {
+        self.strands.iter().map(|strand| strand.area * strand.span_factor).sum()
+    }
+
+    /// Stored energy `Σ A_j·(κ_j W_s)·𝒲(W / W_s)` at cell width `width` (N·mm).
     pub fn energy(&self, width: f64) -> f64 {
-        self.strands
-            .iter()
-            .map(|strand| {
-                let stretch = strand.span_factor * width / self.rest_length;
-                strand.area * self.rest_length * self.law.energy_density(stretch)
-            })
-            .sum()
+        self.effective_area() * self.rest_length * self.law.energy_density(width / self.rest_length)
     }
 
-    /// dU_strings/dW at width `width`: `Σ A_j·κ_j·𝒲'(κ_j W / W_s)` (N).
+    /// dU_strings/dW at width `width`: `Σ A_j·κ_j·𝒲'(W / W_s)` (N).
     pub fn energy_slope(&self, width: f64) -> f64 {
-        self.strands
-            .iter()
-            .map(|strand| {
-                let stretch = strand.span_factor * width / self.rest_length;
-                strand.area * strand.span_factor * self.law.nominal_stress(stretch)
-            })
-            .sum()
+        self.effective_area() * self.law.nominal_stress(width / self.rest_length)
     }
 
-    /// The cell widths at which a strand turns from slack to taut, `W = W_s / κ_j`.
-    pub fn taut_widths(&self) -> impl Iterator<Item = f64> + '_ {
-        self.strands.iter().map(|strand| self.rest_length / strand.span_factor)
+    /// The cell width at which the strands turn from slack to taut: W_s.
+    pub fn taut_width(&self) -> f64 {
+        self.rest_length
     }
 }
