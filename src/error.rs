@@ -17,6 +17,12 @@ pub enum Error {
     /// The design is valid but the cell would not snap.
     #[error("{0}")]
     NotBistable(String),
+    /// The design cannot be fabricated as specified (a fabrication key to change).
+    #[error("{0}")]
+    Fabrication(#[from] crate::layers::FabricationError),
+    /// The output folder cannot take this build.
+    #[error("{0}")]
+    Output(String),
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
@@ -32,9 +38,9 @@ impl Error {
     /// 1 for anything else (usage errors are 2, from the argument parser).
     pub fn exit_code(&self) -> u8 {
         match self {
-            Error::Design { .. } => 2,
+            Error::Design { .. } | Error::Fabrication(_) => 2,
             Error::NotBistable(_) => 3,
-            Error::Io { .. } => 1,
+            Error::Io { .. } | Error::Output(_) => 1,
         }
     }
 }

@@ -18,6 +18,8 @@
 
 pub mod commands;
 pub mod design;
+pub mod export;
+pub mod layers;
 pub mod error;
 pub mod mechanics;
 pub mod numerics;

@@ -1,7 +1,7 @@
 //! The `morphcut` command line: parses arguments, calls the library, maps errors to exit codes.
 
 use clap::{Parser, Subcommand};
-use morphcut::commands;
+use morphcut::commands::{self, BuildOptions, DxfVersion, Format};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -25,6 +25,25 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Check the cell, then write its layered prototype as laser-cutter files.
+    ///
+    /// Refuses (exit 3) to write a cell that would not snap, unless --force is given.
+    Build {
+        /// Design file (TOML); the embedded default (the paper's prototype) when omitted.
+        design: Option<PathBuf>,
+        /// Output folder [default: morphcut-out/<design name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Formats to write, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "svg,dxf")]
+        format: Vec<Format>,
+        /// DXF dialect.
+        #[arg(long, value_enum, default_value_t)]
+        dxf_version: DxfVersion,
+        /// Write the files even if the cell would not snap.
+        #[arg(long)]
+        force: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -32,6 +51,11 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Check { design, json } => commands::load_design(design.as_deref())
             .and_then(|design| commands::check(&design, *json, &mut std::io::stdout().lock()).map(drop)),
+        Command::Build { design, out, format, dxf_version, force } => {
+            let options = BuildOptions { out: out.clone(), formats: format.clone(), dxf_version: *dxf_version, force: *force };
+            commands::load_design(design.as_deref())
+                .and_then(|design| commands::build(&design, &options, &mut std::io::stdout().lock()).map(drop))
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,8 +1,10 @@
 //! The CLI's commands as library functions: each takes validated inputs and a writer, so `main`
 //! only parses arguments and maps errors to exit codes.
 
+mod build;
 mod check;
 mod load;
 
+pub use build::{BuildOptions, DxfVersion, Format, build};
 pub use check::check;
 pub use load::load_design;

@@ -1,0 +1,144 @@
+//! `morphcut build`: check the cell, then write its layered prototype as laser-cutter files.
+
+use crate::Error;
+use crate::design::Design;
+use crate::export::{Manifest, ManifestEntry, write_dxf_r12, write_dxf_r2000, write_output_dir, write_svg};
+use crate::layers::{BillOfMaterials, Sheet, fabricate, layout};
+use crate::mechanics::{AnalysisSettings, EnergyModel, StringSet, analyze};
+use std::io::Write;
+use std::path::PathBuf;
+
+/// A file format `build` can write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// SVG sheets in mm.
+    Svg,
+    /// DXF sheets (R2000 by default).
+    Dxf,
+}
+
+/// Which DXF dialect to write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum DxfVersion {
+    /// LWPOLYLINE, $INSUNITS = 4 (mm), $MEASUREMENT = 1.
+    #[default]
+    R2000,
+    /// POLYLINE/VERTEX/SEQEND, for shops that ask for R12.
+    R12,
+}
+
+/// What to build and where.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BuildOptions {
+    /// Output folder; `morphcut-out/<design name>` when `None`.
+    pub out: Option<PathBuf>,
+    /// Formats to write.
+    pub formats: Vec<Format>,
+    /// DXF dialect.
+    pub dxf_version: DxfVersion,
+    /// Write the files even when the cell would not snap.
+    pub force: bool,
+}
+
+/// The model with the strings as built: anchored at the holes, with whole strands.
+fn anchored_model(ideal: &EnergyModel, span_factors: [f64; 2], area_built: f64) -> EnergyModel {
+    let strings = ideal.strings();
+    ideal.with_strings(StringSet::anchored(strings.law, area_built, strings.rest_length, span_factors))
+}
+
+/// Builds `design` into its output folder and writes a summary to `out`.
+pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Result<PathBuf, Error> {
+    let settings = AnalysisSettings::default();
+    let ideal = design.energy_model();
+    let fabrication = fabricate(design)?;
+    let bom = BillOfMaterials::new(design, &fabrication, ideal.strings().rest_length);
+    let built = anchored_model(&ideal, fabrication.anchors.span_factors, bom.area_built);
+    let (ideal_check, built_check) = (analyze(&ideal, &settings), analyze(&built, &settings));
+
+    let mut summary = String::new();
+    let barrier = |check: &crate::mechanics::Stability| match &check.barrier {
+        Some(b) => format!("bistable, barrier {:.3} N*mm forward / {:.3} N*mm reverse, peak push {:.3} N", b.forward, b.reverse, -check.force_min.value),
+        None => "NOT bistable".to_string(),
+    };
+    summary += &format!("morphcut build: {}\n", design.name);
+    summary += &format!("  corner-anchored model: {}\n", barrier(&ideal_check));
+    summary += &format!(
+        "  as built (holes {:.2} mm in, spans {:.4} W front / {:.4} W rear, A_s {:.2} mm^2): {}\n",
+        design.fabrication.anchor_inset,
+        fabrication.anchors.span_factors[0],
+        fabrication.anchors.span_factors[1],
+        bom.area_built,
+        barrier(&built_check)
+    );
+    if !(ideal_check.is_bistable() && built_check.is_bistable()) && !options.force {
+        out.write_all(summary.as_bytes()).map_err(stdout_error)?;
+        return Err(Error::NotBistable(
+            "the cell would not snap (see the summary above; `morphcut check` says which limit it crosses); nothing written. Use --force to write the files anyway".into(),
+        ));
+    }
+
+    let sheets = layout(&fabrication.pieces, &design.fabrication)?;
+    let (files, entries) = render(design, &sheets, &bom, options);
+    let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(&design.name));
+    write_output_dir(&dir, &files, &Manifest { design: design.name.clone(), files: entries })?;
+
+    for warning in &fabrication.warnings {
+        summary += &format!("  note: {warning}\n");
+    }
+    if bom.area_built != bom.area_design {
+        summary += &format!(
+            "  note: A_s = {} mm^2 asks for {:.2} strands of {:.2} mm^2 per string; whole strands give {:.2} mm^2, used in the as-built check\n",
+            bom.area_design,
+            0.5 * bom.area_design / bom.bands[0].strand_area,
+            bom.bands[0].strand_area,
+            bom.area_built
+        );
+    }
+    summary += "\n  material     pieces  area (mm^2)  thickness (mm)\n";
+    for line in &bom.materials {
+        summary += &format!("  {:<12} {:>6}  {:>11.0}  {:>14.2}\n", line.material.key(), line.pieces, line.area, line.material.thickness());
+    }
+    summary += &format!("\n  bands (cut length includes {} mm per end for tying)\n", bom.tie_allowance);
+    for band in &bom.bands {
+        summary += &format!(
+            "  {:<5} {} strands of {:.2} mm^2, rest length {:.2} mm between anchors, cut {:.2} mm\n",
+            band.position, band.strands, band.strand_area, band.rest_length, band.cut_length
+        );
+    }
+    summary += &format!("\nwrote {} files to {}\n", files.len() + 1, dir.display());
+    out.write_all(summary.as_bytes()).map_err(stdout_error)?;
+    Ok(dir)
+}
+
+fn stdout_error(source: std::io::Error) -> Error {
+    Error::Io { path: "<stdout>".into(), source }
+}
+
+/// Every output file's name and bytes, and its manifest entry.
+fn render(design: &Design, sheets: &[Sheet], bom: &BillOfMaterials, options: &BuildOptions) -> (Vec<(String, Vec<u8>)>, Vec<ManifestEntry>) {
+    let mut files = Vec::new();
+    let mut entries = Vec::new();
+    for sheet in sheets {
+        let stem = format!("{}-{}-{}", design.name, sheet.material.key(), sheet.number);
+        for format in &options.formats {
+            let (extension, kind, bytes) = match (format, options.dxf_version) {
+                (Format::Svg, _) => ("svg", "svg", write_svg(sheet)),
+                (Format::Dxf, DxfVersion::R2000) => ("dxf", "dxf-r2000", write_dxf_r2000(sheet)),
+                (Format::Dxf, DxfVersion::R12) => ("dxf", "dxf-r12", write_dxf_r12(sheet)),
+            };
+            let file = format!("{stem}.{extension}");
+            entries.push(ManifestEntry {
+                file: file.clone(),
+                format: kind.into(),
+                layer: sheet.material.key().into(),
+                material: sheet.material.description().into(),
+                sheet: Some(sheet.number),
+            });
+            files.push((file, bytes));
+        }
+    }
+    let bom_file = format!("{}-bom.csv", design.name);
+    entries.push(ManifestEntry { file: bom_file.clone(), format: "csv".into(), layer: "bom".into(), material: String::new(), sheet: None });
+    files.push((bom_file, bom.to_csv().into_bytes()));
+    (files, entries)
+}

@@ -1,0 +1,118 @@
+//! DXF R12 sheets, written by hand: R12 has no LWPOLYLINE and no units header, and the `dxf`
+//! crate's R12 output is broken (it drops LWPOLYLINEs and writes R13 subclass markers).
+//!
+//! Closed POLYLINE / VERTEX / SEQEND, CIRCLE and TEXT entities on one layer per operation.
+
+use super::{COORD_DECIMALS, Operation};
+use crate::layers::Sheet;
+use crate::layers::polygon::P2;
+use std::fmt::Write;
+
+/// Renders `sheet` as a DXF R12 (AC1009) file.
+pub fn write_dxf_r12(sheet: &Sheet) -> Vec<u8> {
+    let mut out = Dxf(String::new());
+    out.pair(0, "SECTION");
+    out.pair(2, "HEADER");
+    out.pair(9, "$ACADVER");
+    out.pair(1, "AC1009");
+    out.pair(9, "$EXTMIN");
+    out.point(0.0, 0.0);
+    out.pair(9, "$EXTMAX");
+    out.point(sheet.size[0], sheet.size[1]);
+    out.pair(0, "ENDSEC");
+
+    out.pair(0, "SECTION");
+    out.pair(2, "TABLES");
+    out.pair(0, "TABLE");
+    out.pair(2, "LTYPE");
+    out.pair(70, "1");
+    out.pair(0, "LTYPE");
+    out.pair(2, "CONTINUOUS");
+    out.pair(70, "0");
+    out.pair(3, "Solid line");
+    out.pair(72, "65");
+    out.pair(73, "0");
+    out.pair(40, "0.0");
+    out.pair(0, "ENDTAB");
+    out.pair(0, "TABLE");
+    out.pair(2, "LAYER");
+    out.pair(70, &Operation::ALL.len().to_string());
+    for op in Operation::ALL {
+        out.pair(0, "LAYER");
+        out.pair(2, op.dxf_layer());
+        out.pair(70, "0");
+        out.pair(62, &op.aci().to_string());
+        out.pair(6, "CONTINUOUS");
+    }
+    out.pair(0, "ENDTAB");
+    out.pair(0, "ENDSEC");
+
+    out.pair(0, "SECTION");
+    out.pair(2, "ENTITIES");
+    for piece in &sheet.pieces {
+        for area in &piece.engraved {
+            out.polyline(Operation::Engrave, area);
+        }
+    }
+    for hole in sheet.pieces.iter().flat_map(|p| &p.holes) {
+        out.entity("CIRCLE", Operation::InnerCut);
+        out.point(hole.center.x, hole.center.y);
+        out.number(40, hole.radius);
+    }
+    out.polyline(Operation::OuterCut, &sheet.reference);
+    for piece in &sheet.pieces {
+        out.polyline(Operation::OuterCut, &piece.outline);
+    }
+    for label in sheet.pieces.iter().flat_map(|p| &p.labels).chain(std::iter::once(&sheet.reference_label)) {
+        let (x, y) = (label.at.x, label.at.y - 0.5 * label.height);
+        out.entity("TEXT", Operation::Annotate);
+        out.point(x, y);
+        out.number(40, label.height);
+        out.pair(1, &label.text);
+        out.pair(72, "1"); // centred on the alignment point
+        out.number(11, x);
+        out.number(21, y);
+        out.number(31, 0.0);
+    }
+    out.pair(0, "ENDSEC");
+    out.pair(0, "EOF");
+    out.0.into_bytes()
+}
+
+/// A DXF text being written, one group code and value per pair of lines.
+struct Dxf(String);
+
+impl Dxf {
+    fn pair(&mut self, code: u16, value: &str) {
+        // Writing into a String cannot fail.
+        let _ = write!(self.0, "{code:>3}\n{value}\n");
+    }
+
+    fn number(&mut self, code: u16, value: f64) {
+        let value = super::round_coord(value);
+        self.pair(code, &format!("{value:.COORD_DECIMALS$}"));
+    }
+
+    fn point(&mut self, x: f64, y: f64) {
+        self.number(10, x);
+        self.number(20, y);
+        self.number(30, 0.0);
+    }
+
+    fn entity(&mut self, kind: &str, op: Operation) {
+        self.pair(0, kind);
+        self.pair(8, op.dxf_layer());
+    }
+
+    fn polyline(&mut self, op: Operation, points: &[P2]) {
+        self.entity("POLYLINE", op);
+        self.pair(66, "1");
+        self.point(0.0, 0.0);
+        self.pair(70, "1"); // closed
+        for p in points {
+            self.entity("VERTEX", op);
+            self.point(p.x, p.y);
+        }
+        self.entity("SEQEND", op);
+    }
+}

@@ -1,0 +1,81 @@
+//! DXF R2000 sheets through the `dxf` crate: closed LWPOLYLINEs, circles and text on one layer
+//! per operation, in millimetres.
+
+use super::{Operation, round_coord};
+use crate::layers::polygon::P2;
+use crate::layers::{Label, Sheet};
+use chrono::TimeZone;
+use dxf::entities::{Circle, Entity, EntityType, LwPolyline, Text};
+use dxf::enums::{AcadVersion, DrawingUnits, HorizontalTextJustification, Units};
+use dxf::tables::Layer;
+use dxf::{Color, Drawing, LwPolylineVertex, Point};
+
+/// Renders `sheet` as a DXF R2000 file.
+pub fn write_dxf_r2000(sheet: &Sheet) -> Vec<u8> {
+    let mut drawing = Drawing::new();
+    let header = &mut drawing.header;
+    header.version = AcadVersion::R2000;
+    header.default_drawing_units = Units::Millimeters; // $INSUNITS = 4
+    header.drawing_units = DrawingUnits::Metric; // $MEASUREMENT = 1
+    // Reproducible bytes: no clock, no random GUIDs.
+    let epoch = chrono::Utc.timestamp_opt(0, 0).single().expect("the epoch exists");
+    header.creation_date = epoch.with_timezone(&chrono::Local);
+    header.update_date = header.creation_date;
+    header.creation_date_universal = epoch;
+    header.update_date_universal = epoch;
+    header.fingerprint_guid = uuid::Uuid::nil();
+    header.version_guid = uuid::Uuid::nil();
+    header.minimum_drawing_extents = Point::new(0.0, 0.0, 0.0);
+    header.maximum_drawing_extents = Point::new(round_coord(sheet.size[0]), round_coord(sheet.size[1]), 0.0);
+
+    for op in Operation::ALL {
+        drawing.add_layer(Layer { name: op.dxf_layer().to_string(), color: Color::from_index(op.aci()), ..Default::default() });
+    }
+    let on_layer = |op: Operation, specific: EntityType| {
+        let mut entity = Entity::new(specific);
+        entity.common.layer = op.dxf_layer().to_string();
+        entity.common.color = Color::by_layer();
+        entity
+    };
+    let polyline = |points: &[P2]| {
+        let mut line = LwPolyline::default();
+        line.vertices = points
+            .iter()
+            .map(|p| LwPolylineVertex { x: round_coord(p.x), y: round_coord(p.y), ..Default::default() })
+            .collect();
+        line.set_is_closed(true);
+        EntityType::LwPolyline(line)
+    };
+    for piece in &sheet.pieces {
+        for area in &piece.engraved {
+            drawing.add_entity(on_layer(Operation::Engrave, polyline(area)));
+        }
+    }
+    for hole in sheet.pieces.iter().flat_map(|p| &p.holes) {
+        let centre = Point::new(round_coord(hole.center.x), round_coord(hole.center.y), 0.0);
+        drawing.add_entity(on_layer(Operation::InnerCut, EntityType::Circle(Circle::new(centre, round_coord(hole.radius)))));
+    }
+    drawing.add_entity(on_layer(Operation::OuterCut, polyline(&sheet.reference)));
+    for piece in &sheet.pieces {
+        drawing.add_entity(on_layer(Operation::OuterCut, polyline(&piece.outline)));
+    }
+    for label in sheet.pieces.iter().flat_map(|p| &p.labels).chain(std::iter::once(&sheet.reference_label)) {
+        drawing.add_entity(on_layer(Operation::Annotate, EntityType::Text(text(label))));
+    }
+    let mut out = Vec::new();
+    drawing.save(&mut out).expect("writing a DXF to memory cannot fail");
+    out
+}
+
+/// A centred TEXT entity: DXF places centred text at its second alignment point.
+fn text(label: &Label) -> Text {
+    let at = Point::new(round_coord(label.at.x), round_coord(label.at.y - 0.5 * label.height), 0.0);
+    Text {
+        location: at.clone(),
+        second_alignment_point: at,
+        text_height: round_coord(label.height),
+        value: label.text.clone(),
+        horizontal_text_justification: HorizontalTextJustification::Center,
+        ..Default::default()
+    }
+}

@@ -1,0 +1,30 @@
+//! Writers: every output format is filled from the same [`Sheet`](crate::layers::Sheet)
+//! description, and every writer returns bytes, so a build renders everything before it writes
+//! anything.
+//!
+//! Coordinates are written at a fixed precision ([`COORD_DECIMALS`]) and nothing time-dependent
+//! is written, so two builds of one design give identical bytes.
+
+mod dxf_r12;
+mod dxf_r2000;
+mod manifest;
+mod operation;
+mod output_dir;
+mod svg_sheet;
+
+pub use dxf_r12::write_dxf_r12;
+pub use dxf_r2000::write_dxf_r2000;
+pub use manifest::{Manifest, ManifestEntry};
+pub use operation::Operation;
+pub use output_dir::write_output_dir;
+pub use svg_sheet::write_svg;
+
+/// Decimal places of every written coordinate: 0.1 µm, far below any laser's resolution.
+pub const COORD_DECIMALS: usize = 4;
+
+/// Rounds a coordinate (mm) to the written precision.
+pub fn round_coord(value: f64) -> f64 {
+    let scale = 10f64.powi(COORD_DECIMALS as i32);
+    let rounded = (value * scale).round() / scale;
+    if rounded == 0.0 { 0.0 } else { rounded }
+}

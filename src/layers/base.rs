@@ -1,0 +1,213 @@
+//! The base layer: the panels laid flat around O, closed at a seam with a glue tab.
+
+use super::polygon::{P2, convex_overlap};
+use super::{AnchorPlan, FabricationError, Hole, Label, Material, Piece};
+use crate::design::FabricationTable;
+use crate::pattern::{Crease, MorphCell, Panel};
+use nalgebra::Vector2;
+
+/// Slope of a glue tab's sides (60°, as paper-model tools use), as the cotangent.
+const TAB_SIDE_COT: f64 = 0.577_350_269_189_625_8; // 1 / tan 60°
+/// Shortest top edge a tab keeps (mm); deeper tabs on short seams are made shallower.
+const TAB_MIN_TOP: f64 = 1.0;
+/// Overlap below this is touching, not overlap (mm).
+const OVERLAP_TOL: f64 = 1e-6;
+
+/// One panel laid flat: `point(u, v) = origin + u·dirs[0] + v·dirs[1]` for `u ∈ [0, lengths[0]]`
+/// along its first crease and `v ∈ [0, lengths[1]]` along its second.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlatPanel {
+    /// Which panel.
+    pub panel: Panel,
+    /// Its corner at the central vertex O.
+    pub origin: P2,
+    /// Unit directions of its first and second crease.
+    pub dirs: [Vector2<f64>; 2],
+    /// Lengths of its first and second crease (mm).
+    pub lengths: [f64; 2],
+    /// Its corner angle (rad).
+    pub sector: f64,
+}
+
+impl FlatPanel {
+    /// The point with oblique coordinates `(u, v)`.
+    pub fn point(&self, u: f64, v: f64) -> P2 {
+        self.origin + self.dirs[0] * u + self.dirs[1] * v
+    }
+
+    /// The parallelogram `[u0, u1] × [v0, v1]`, counter-clockwise.
+    pub fn quad(&self, [u0, u1]: [f64; 2], [v0, v1]: [f64; 2]) -> Vec<P2> {
+        vec![self.point(u0, v0), self.point(u1, v0), self.point(u1, v1), self.point(u0, v1)]
+    }
+
+    /// The whole panel.
+    pub fn outline(&self) -> Vec<P2> {
+        self.quad([0.0, self.lengths[0]], [0.0, self.lengths[1]])
+    }
+
+    /// Its anchor hole, near the far corner.
+    pub fn anchor(&self, anchors: &AnchorPlan) -> Hole {
+        let delta = anchors.edge_inset[if matches!(self.panel, Panel::A1 | Panel::A2) { 0 } else { 1 }];
+        Hole { center: self.point(self.lengths[0] - delta, self.lengths[1] - delta), radius: anchors.radius }
+    }
+
+    /// Label height that fits the panel (mm).
+    pub fn label_height(&self) -> f64 {
+        (0.12 * self.lengths[0].min(self.lengths[1]) * self.sector.sin()).clamp(1.5, 4.0)
+    }
+}
+
+/// The base pieces and what the other layers need from them.
+pub struct BaseLayout {
+    /// The base pieces (one, or two when a single fan's tab would overlap it).
+    pub pieces: Vec<Piece>,
+    /// Every panel as laid flat, in [`Panel::ALL`] order.
+    pub panels: Vec<FlatPanel>,
+    /// The glue tabs, for their adhesive.
+    pub tabs: Vec<Piece>,
+}
+
+fn direction(angle: f64) -> Vector2<f64> {
+    Vector2::new(angle.cos(), angle.sin())
+}
+
+/// Lays the panels `order` out as a fan around the origin, starting along angle 0.
+fn fan(cell: &MorphCell, order: &[Panel]) -> Vec<FlatPanel> {
+    let mut angle = 0.0;
+    order
+        .iter()
+        .map(|&panel| {
+            let [first, second] = panel.creases();
+            let sector = if matches!(panel, Panel::A1 | Panel::A2) { cell.alpha() } else { cell.beta() };
+            let flat = FlatPanel {
+                panel,
+                origin: P2::origin(),
+                dirs: [direction(angle), direction(angle + sector)],
+                lengths: [cell.crease_length(first), cell.crease_length(second)],
+                sector,
+            };
+            angle += sector;
+            flat
+        })
+        .collect()
+}
+
+/// The engraved band centred on the segment from `start` along unit `dir` for `length`.
+fn band(start: P2, dir: Vector2<f64>, length: f64, width: f64) -> Vec<P2> {
+    let normal = Vector2::new(-dir.y, dir.x) * (0.5 * width);
+    let end = start + dir * length;
+    vec![start - normal, end - normal, end + normal, start + normal]
+}
+
+/// The hinge band on a crease of length `crease_length` along `dir` from the origin.
+fn hinge_band(fab: &FabricationTable, dir: Vector2<f64>, crease_length: f64) -> Vec<P2> {
+    let length = fab.hinge_length.unwrap_or(crease_length - 2.0 * fab.hinge_end_clearance);
+    band(P2::origin() + dir * (0.5 * (crease_length - length)), dir, length, fab.hinge_width)
+}
+
+fn check_hinge_lengths(cell: &MorphCell, fab: &FabricationTable) -> Result<(), FabricationError> {
+    let shortest = Crease::ALL.iter().map(|&c| cell.crease_length(c)).fold(f64::INFINITY, f64::min);
+    let (field, value, length) = match fab.hinge_length {
+        Some(length) => ("fabrication.hinge_length", length, length),
+        None => ("fabrication.hinge_end_clearance", fab.hinge_end_clearance, shortest - 2.0 * fab.hinge_end_clearance),
+    };
+    if length <= 0.0 || length > shortest {
+        return Err(FabricationError {
+            field: field.into(),
+            value: format!("{value} mm"),
+            reason: format!("leaves a hinge band of {length:.2} mm on the shortest crease ({shortest:.2} mm); it must be between 0 and the crease length"),
+        });
+    }
+    Ok(())
+}
+
+/// The glue tab on the seam edge from the origin along `dir` (length `length`), on its
+/// counter-clockwise side, and its root's hinge band.
+fn tab(fab: &FabricationTable, dir: Vector2<f64>, length: f64) -> (Vec<P2>, Vec<P2>) {
+    let normal = Vector2::new(-dir.y, dir.x);
+    let margin = fab.hinge_end_clearance;
+    let root = length - 2.0 * margin;
+    let depth = fab.tab_depth.min(0.5 * (root - TAB_MIN_TOP) / TAB_SIDE_COT).max(0.0);
+    let at = |along: f64, out: f64| P2::origin() + dir * along + normal * out;
+    let shape = vec![
+        at(length - margin, 0.0),
+        at(length - margin - depth * TAB_SIDE_COT, depth),
+        at(margin + depth * TAB_SIDE_COT, depth),
+        at(margin, 0.0),
+    ];
+    (shape, band(at(margin, 0.0), dir, root, fab.hinge_width))
+}
+
+/// Builds the base: a single fan closed at c2 when its tab fits, else two fans closed at c1
+/// and c2.
+pub fn base_pieces(cell: &MorphCell, fab: &FabricationTable, anchors: &AnchorPlan) -> Result<BaseLayout, FabricationError> {
+    check_hinge_lengths(cell, fab)?;
+    let single = [Panel::A2, Panel::A1, Panel::B1, Panel::B2];
+    let layout = build_fans(cell, fab, anchors, &[&single[..]]);
+    if !tab_overlaps(&layout) {
+        return Ok(layout);
+    }
+    Ok(build_fans(cell, fab, anchors, &[&[Panel::A2, Panel::A1], &[Panel::B1, Panel::B2]]))
+}
+
+fn tab_overlaps(layout: &BaseLayout) -> bool {
+    layout.pieces.iter().zip(&layout.tabs).any(|(piece, tab)| {
+        layout
+            .panels
+            .iter()
+            .filter(|flat| piece.name.contains(flat.panel.name()))
+            .any(|flat| convex_overlap(&flat.outline(), &tab.outline, OVERLAP_TOL))
+    })
+}
+
+fn build_fans(cell: &MorphCell, fab: &FabricationTable, anchors: &AnchorPlan, fans: &[&[Panel]]) -> BaseLayout {
+    let mut panels: Vec<Option<FlatPanel>> = vec![None; 4];
+    let mut pieces = Vec::new();
+    let mut tabs = Vec::new();
+    let seam_count = fans.len();
+    for (index, order) in fans.iter().enumerate() {
+        let flats = fan(cell, order);
+        let names: Vec<&str> = order.iter().map(|p| p.name()).collect();
+        let name = format!("base {}", names.join("-"));
+        let mut outline = vec![P2::origin()];
+        let mut engraved = Vec::new();
+        let mut labels = Vec::new();
+        let mut holes = Vec::new();
+        for (k, flat) in flats.iter().enumerate() {
+            outline.push(flat.point(flat.lengths[0], 0.0));
+            outline.push(flat.point(flat.lengths[0], flat.lengths[1]));
+            if k > 0 {
+                engraved.push(hinge_band(fab, flat.dirs[0], flat.lengths[0]));
+            }
+            let centre = flat.point(0.45 * flat.lengths[0], 0.45 * flat.lengths[1]);
+            labels.push(Label { at: centre, height: flat.label_height(), text: flat.panel.name().to_string() });
+            holes.push(flat.anchor(anchors));
+        }
+        let last = flats.last().expect("a fan has panels");
+        let seam_length = last.lengths[1];
+        outline.push(last.point(0.0, seam_length));
+        // The fan's closing seam carries the tab; its partner edge opens the next fan.
+        let (tab_shape, tab_hinge) = tab(fab, last.dirs[1], seam_length);
+        outline.extend(tab_shape.iter().copied());
+        outline.dedup();
+        engraved.push(tab_hinge);
+        let seam_label = format!("S{}", index + 1);
+        let tab_centre = super::piece::centroid(&tab_shape);
+        labels.push(Label { at: tab_centre, height: 0.3 * fab.tab_depth.clamp(3.0, 10.0), text: seam_label.clone() });
+        tabs.push(Piece::labelled(&format!("tab {seam_label} ({})", last.panel.name()), Material::Base, tab_shape, 2.0));
+        for flat in flats {
+            let slot = flat.panel.index();
+            panels[slot] = Some(flat);
+        }
+        pieces.push(Piece { name, material: Material::Base, outline, holes, engraved, labels });
+    }
+    // Seam labels on the partner edges: fan k opens with the partner of the seam closing fan k−1.
+    for (index, order) in fans.iter().enumerate() {
+        let opening = panels[order[0].index()].as_ref().expect("every panel placed");
+        let seam_label = format!("S{}", (index + seam_count - 1) % seam_count + 1);
+        let inward = Vector2::new(-opening.dirs[0].y, opening.dirs[0].x);
+        let at = opening.point(0.5 * opening.lengths[0], 0.0) + inward * (0.5 * fab.hinge_width + 2.5);
+        pieces[index].labels.push(Label { at, height: 2.5, text: seam_label });
+    }
+    BaseLayout { pieces, panels: panels.into_iter().map(|p| p.expect("every panel placed")).collect(), tabs }
+}

@@ -1,0 +1,160 @@
+//! Packing the pieces onto sheets: one material per sheet, as many sheets as it takes.
+
+use super::polygon::{P2, bounds, offset_polygon, rotate};
+use super::{FabricationError, Label, Material, Piece};
+use crate::design::FabricationTable;
+use nalgebra::Vector2;
+
+/// The scale-check rectangle every sheet carries (mm), as boxes.py draws it.
+pub const REFERENCE_SIZE: [f64; 2] = [100.0, 10.0];
+/// Height of the reference rectangle's label (mm).
+const REFERENCE_LABEL_HEIGHT: f64 = 3.0;
+
+/// One sheet to put in the laser.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sheet {
+    /// Its material.
+    pub material: Material,
+    /// 1-based number among the sheets of that material.
+    pub number: usize,
+    /// Width and height (mm).
+    pub size: [f64; 2],
+    /// The pieces, placed, with kerf compensation applied to their cuts.
+    pub pieces: Vec<Piece>,
+    /// The 100 mm × 10 mm reference rectangle, an outer cut.
+    pub reference: Vec<P2>,
+    /// Its label, with the kerf.
+    pub reference_label: Label,
+}
+
+/// A piece turned to its smallest bounding box and moved to the origin.
+struct Placed {
+    piece: Piece,
+    size: [f64; 2],
+}
+
+fn transform(piece: &Piece, f: impl Fn(&P2) -> P2) -> Piece {
+    let mut out = piece.clone();
+    out.outline = piece.outline.iter().map(&f).collect();
+    out.engraved = piece.engraved.iter().map(|poly| poly.iter().map(&f).collect()).collect();
+    for hole in &mut out.holes {
+        hole.center = f(&hole.center);
+    }
+    for label in &mut out.labels {
+        label.at = f(&label.at);
+    }
+    out
+}
+
+/// Applies the kerf: outlines grow and holes shrink by half of it.
+fn compensate_kerf(piece: &Piece, kerf: f64) -> Piece {
+    let mut out = piece.clone();
+    out.outline = offset_polygon(&piece.outline, 0.5 * kerf);
+    for hole in &mut out.holes {
+        hole.radius -= 0.5 * kerf;
+    }
+    out
+}
+
+/// Turns `piece` so that one of its outline edges lies along x and its bounding box is the
+/// smallest such; then moves it to the origin.
+fn orient(piece: &Piece) -> Placed {
+    let n = piece.outline.len();
+    let area_at = |angle: f64| {
+        let (lo, hi) = bounds(rotate(&piece.outline, angle));
+        (hi.x - lo.x) * (hi.y - lo.y)
+    };
+    let best = (0..n)
+        .map(|i| {
+            let edge = piece.outline[(i + 1) % n] - piece.outline[i];
+            -edge.y.atan2(edge.x)
+        })
+        .min_by(|a, b| area_at(*a).total_cmp(&area_at(*b)))
+        .unwrap_or(0.0);
+    settle(piece, best)
+}
+
+fn settle(piece: &Piece, angle: f64) -> Placed {
+    let rotation = nalgebra::Rotation2::new(angle);
+    let turned = transform(piece, |p| rotation * p);
+    let (lo, hi) = bounds(turned.outline.iter().copied());
+    let moved = transform(&turned, |p| p - lo.coords);
+    Placed { piece: moved, size: [hi.x - lo.x, hi.y - lo.y] }
+}
+
+/// Packs `pieces` onto sheets of `fab.sheet`, by material, in shelves; each piece is turned to
+/// its tightest box, and a quarter turn more when that fits the shelf better.
+pub fn layout(pieces: &[Piece], fab: &FabricationTable) -> Result<Vec<Sheet>, FabricationError> {
+    let [width, height] = fab.sheet;
+    let gap = fab.spacing;
+    let reserved = REFERENCE_SIZE[1] + REFERENCE_LABEL_HEIGHT + 2.0 * gap;
+    if width < REFERENCE_SIZE[0] + 2.0 * gap || height < reserved + gap {
+        return Err(FabricationError {
+            field: "fabrication.sheet".into(),
+            value: format!("[{width}, {height}] mm"),
+            reason: format!(
+                "is too small for the {} x {} mm reference rectangle every sheet carries; use a sheet of at least {:.0} x {:.0} mm",
+                REFERENCE_SIZE[0],
+                REFERENCE_SIZE[1],
+                REFERENCE_SIZE[0] + 2.0 * gap,
+                reserved + gap
+            ),
+        });
+    }
+    let usable = [width - 2.0 * gap, height - reserved - gap];
+    let mut sheets = Vec::new();
+    for material in Material::ALL {
+        let mut placed: Vec<Placed> = Vec::new();
+        for piece in pieces.iter().filter(|p| p.material == material) {
+            let mut fit = orient(&compensate_kerf(piece, fab.kerf));
+            // Prefer the orientation that lies flat (wider than tall) when it fits.
+            if fit.size[1] > fit.size[0] || fit.size[0] > usable[0] {
+                let turned = settle(&fit.piece, std::f64::consts::FRAC_PI_2);
+                if turned.size[0] <= usable[0] && turned.size[1] <= usable[1] {
+                    fit = turned;
+                }
+            }
+            if fit.size[0] > usable[0] || fit.size[1] > usable[1] {
+                return Err(FabricationError {
+                    field: "fabrication.sheet".into(),
+                    value: format!("[{width}, {height}] mm"),
+                    reason: format!(
+                        "cannot hold piece '{}' ({:.1} x {:.1} mm) with {gap} mm spacing and the reference rectangle; use a larger sheet",
+                        piece.name, fit.size[0], fit.size[1]
+                    ),
+                });
+            }
+            placed.push(fit);
+        }
+        placed.sort_by(|a, b| b.size[1].total_cmp(&a.size[1]).then(b.size[0].total_cmp(&a.size[0])));
+        let mut number = 0;
+        let mut current: Option<Sheet> = None;
+        let (mut x, mut y, mut shelf) = (gap, reserved, 0.0);
+        for item in placed {
+            if current.is_some() && x + item.size[0] > width - gap {
+                (x, y, shelf) = (gap, y + shelf + gap, 0.0);
+            }
+            if current.is_none() || y + item.size[1] > height - gap {
+                sheets.extend(current.take());
+                number += 1;
+                current = Some(empty_sheet(material, number, fab));
+                (x, y, shelf) = (gap, reserved, 0.0);
+            }
+            let offset = Vector2::new(x, y);
+            current.as_mut().expect("a sheet is open").pieces.push(transform(&item.piece, |p| p + offset));
+            x += item.size[0] + gap;
+            shelf = f64::max(shelf, item.size[1]);
+        }
+        sheets.extend(current);
+    }
+    Ok(sheets)
+}
+
+fn empty_sheet(material: Material, number: usize, fab: &FabricationTable) -> Sheet {
+    let gap = fab.spacing;
+    let [w, h] = REFERENCE_SIZE;
+    let reference = vec![P2::new(gap, gap), P2::new(gap + w, gap), P2::new(gap + w, gap + h), P2::new(gap, gap + h)];
+    let text = format!("100 x 10 mm reference, kerf {} mm: {} sheet {number}", fab.kerf, material.key());
+    let reference_label = Label { at: P2::new(gap + 0.5 * w, gap + h + 0.5 * gap + 0.5 * REFERENCE_LABEL_HEIGHT), height: REFERENCE_LABEL_HEIGHT * 0.8, text };
+    Sheet { material, number, size: fab.sheet, pieces: Vec::new(), reference, reference_label }
+}

@@ -1,0 +1,71 @@
+//! Pieces cut to one panel: its cover and its decorative paper.
+
+use super::base::FlatPanel;
+use super::polygon::{P2, inside_convex};
+use super::{AnchorPlan, Hole, Material, Piece};
+use crate::design::FabricationTable;
+
+/// The cover of `flat`: the panel scaled by `cover_scale` about its centre, with each edge on a
+/// crease pulled back to clear the hinge band. Returns the warnings for every edge pulled back.
+pub fn cover(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> (Piece, Vec<String>) {
+    let name = flat.panel.name();
+    let mut warnings = Vec::new();
+    let clear = 0.5 * fab.hinge_width;
+    let mut ranges = [[0.0; 2]; 2];
+    for axis in 0..2 {
+        let length = flat.lengths[axis];
+        let scaled = 0.5 * (1.0 - fab.cover_scale) * length;
+        // Distance to the crease edge across this axis is (coordinate)·sin θ.
+        let needed = clear / flat.sector.sin();
+        let start = if scaled < needed {
+            let overlap = (needed - scaled) * flat.sector.sin();
+            let crease = flat.panel.creases()[1 - axis].name();
+            warnings.push(format!(
+                "cover of panel {name} at {:.1} % would overlap the hinge band on crease {crease} by {overlap:.2} mm; trimmed to clear it",
+                100.0 * fab.cover_scale
+            ));
+            needed
+        } else {
+            scaled
+        };
+        ranges[axis] = [start, length - scaled];
+    }
+    let outline = flat.quad(ranges[0], ranges[1]);
+    let piece = with_anchor(Piece::labelled(&format!("cover {name}"), Material::Cover, outline, flat.label_height()), flat, anchors);
+    (piece, warnings)
+}
+
+/// The decorative paper of `flat` for the cell's outer face: clear of the hinge bands on the
+/// crease edges, `decor_margin` inside the free edges, and mirrored, since it is seen from the
+/// other side.
+pub fn decorative(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> Piece {
+    let sin = flat.sector.sin();
+    let start = 0.5 * fab.hinge_width / sin + fab.decor_margin / sin;
+    let ranges = flat.lengths.map(|length| [start, length - fab.decor_margin / sin]);
+    let outline = flat.quad(ranges[0], ranges[1]);
+    let name = format!("decor {} (outer face)", flat.panel.name());
+    let piece = with_anchor(Piece::labelled(&name, Material::Decorative, outline, flat.label_height()), flat, anchors);
+    mirror(piece)
+}
+
+/// Punches the panel's anchor hole through `piece` when the piece holds it whole.
+fn with_anchor(mut piece: Piece, flat: &FlatPanel, anchors: &AnchorPlan) -> Piece {
+    let hole: Hole = flat.anchor(anchors);
+    if inside_convex(&piece.outline, &hole.center, hole.radius) {
+        piece.holes.push(hole);
+    }
+    piece
+}
+
+/// Mirrors a piece across the y axis, keeping its outline counter-clockwise.
+fn mirror(mut piece: Piece) -> Piece {
+    let flip = |p: &P2| P2::new(-p.x, p.y);
+    piece.outline = piece.outline.iter().rev().map(flip).collect();
+    for hole in &mut piece.holes {
+        hole.center = flip(&hole.center);
+    }
+    for label in &mut piece.labels {
+        label.at = flip(&label.at);
+    }
+    piece
+}
