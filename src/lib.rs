@@ -18,9 +18,9 @@
 
 pub mod commands;
 pub mod design;
+pub mod error;
 pub mod export;
 pub mod layers;
-pub mod error;
 pub mod mechanics;
 pub mod numerics;
 pub mod pattern;

@@ -52,7 +52,8 @@ fn main() -> ExitCode {
         Command::Check { design, json } => commands::load_design(design.as_deref())
             .and_then(|design| commands::check(&design, *json, &mut std::io::stdout().lock()).map(drop)),
         Command::Build { design, out, format, dxf_version, force } => {
-            let options = BuildOptions { out: out.clone(), formats: format.clone(), dxf_version: *dxf_version, force: *force };
+            let options =
+                BuildOptions { out: out.clone(), formats: format.clone(), dxf_version: *dxf_version, force: *force };
             commands::load_design(design.as_deref())
                 .and_then(|design| commands::build(&design, &options, &mut std::io::stdout().lock()).map(drop))
         }

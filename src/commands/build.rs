@@ -57,7 +57,10 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
 
     let mut summary = String::new();
     let barrier = |check: &crate::mechanics::Stability| match &check.barrier {
-        Some(b) => format!("bistable, barrier {:.3} N*mm forward / {:.3} N*mm reverse, peak push {:.3} N", b.forward, b.reverse, -check.force_min.value),
+        Some(b) => format!(
+            "bistable, barrier {:.3} N*mm forward / {:.3} N*mm reverse, peak push {:.3} N",
+            b.forward, b.reverse, -check.force_min.value
+        ),
         None => "NOT bistable".to_string(),
     };
     summary += &format!("morphcut build: {}\n", design.name);
@@ -70,7 +73,8 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
         bom.area_built,
         barrier(&built_check)
     );
-    if !(ideal_check.is_bistable() && built_check.is_bistable()) && !options.force {
+    let snaps = ideal_check.is_bistable() && built_check.is_bistable();
+    if !snaps && !options.force {
         out.write_all(summary.as_bytes()).map_err(stdout_error)?;
         return Err(Error::NotBistable(
             "the cell would not snap (see the summary above; `morphcut check` says which limit it crosses); nothing written. Use --force to write the files anyway".into(),
@@ -96,7 +100,13 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     }
     summary += "\n  material     pieces  area (mm^2)  thickness (mm)\n";
     for line in &bom.materials {
-        summary += &format!("  {:<12} {:>6}  {:>11.0}  {:>14.2}\n", line.material.key(), line.pieces, line.area, line.material.thickness());
+        summary += &format!(
+            "  {:<12} {:>6}  {:>11.0}  {:>14.2}\n",
+            line.material.key(),
+            line.pieces,
+            line.area,
+            line.material.thickness()
+        );
     }
     summary += &format!("\n  bands (cut length includes {} mm per end for tying)\n", bom.tie_allowance);
     for band in &bom.bands {
@@ -115,7 +125,12 @@ fn stdout_error(source: std::io::Error) -> Error {
 }
 
 /// Every output file's name and bytes, and its manifest entry.
-fn render(design: &Design, sheets: &[Sheet], bom: &BillOfMaterials, options: &BuildOptions) -> (Vec<(String, Vec<u8>)>, Vec<ManifestEntry>) {
+fn render(
+    design: &Design,
+    sheets: &[Sheet],
+    bom: &BillOfMaterials,
+    options: &BuildOptions,
+) -> (Vec<(String, Vec<u8>)>, Vec<ManifestEntry>) {
     let mut files = Vec::new();
     let mut entries = Vec::new();
     for sheet in sheets {
@@ -138,7 +153,13 @@ fn render(design: &Design, sheets: &[Sheet], bom: &BillOfMaterials, options: &Bu
         }
     }
     let bom_file = format!("{}-bom.csv", design.name);
-    entries.push(ManifestEntry { file: bom_file.clone(), format: "csv".into(), layer: "bom".into(), material: String::new(), sheet: None });
+    entries.push(ManifestEntry {
+        file: bom_file.clone(),
+        format: "csv".into(),
+        layer: "bom".into(),
+        material: String::new(),
+        sheet: None,
+    });
     files.push((bom_file, bom.to_csv().into_bytes()));
     (files, entries)
 }

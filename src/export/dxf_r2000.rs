@@ -29,7 +29,11 @@ pub fn write_dxf_r2000(sheet: &Sheet) -> Vec<u8> {
     header.maximum_drawing_extents = Point::new(round_coord(sheet.size[0]), round_coord(sheet.size[1]), 0.0);
 
     for op in Operation::ALL {
-        drawing.add_layer(Layer { name: op.dxf_layer().to_string(), color: Color::from_index(op.aci()), ..Default::default() });
+        drawing.add_layer(Layer {
+            name: op.dxf_layer().to_string(),
+            color: Color::from_index(op.aci()),
+            ..Default::default()
+        });
     }
     let on_layer = |op: Operation, specific: EntityType| {
         let mut entity = Entity::new(specific);
@@ -38,11 +42,13 @@ pub fn write_dxf_r2000(sheet: &Sheet) -> Vec<u8> {
         entity
     };
     let polyline = |points: &[P2]| {
-        let mut line = LwPolyline::default();
-        line.vertices = points
-            .iter()
-            .map(|p| LwPolylineVertex { x: round_coord(p.x), y: round_coord(p.y), ..Default::default() })
-            .collect();
+        let mut line = LwPolyline {
+            vertices: points
+                .iter()
+                .map(|p| LwPolylineVertex { x: round_coord(p.x), y: round_coord(p.y), ..Default::default() })
+                .collect(),
+            ..Default::default()
+        };
         line.set_is_closed(true);
         EntityType::LwPolyline(line)
     };
@@ -53,7 +59,10 @@ pub fn write_dxf_r2000(sheet: &Sheet) -> Vec<u8> {
     }
     for hole in sheet.pieces.iter().flat_map(|p| &p.holes) {
         let centre = Point::new(round_coord(hole.center.x), round_coord(hole.center.y), 0.0);
-        drawing.add_entity(on_layer(Operation::InnerCut, EntityType::Circle(Circle::new(centre, round_coord(hole.radius)))));
+        drawing.add_entity(on_layer(
+            Operation::InnerCut,
+            EntityType::Circle(Circle::new(centre, round_coord(hole.radius))),
+        ));
     }
     drawing.add_entity(on_layer(Operation::OuterCut, polyline(&sheet.reference)));
     for piece in &sheet.pieces {

@@ -19,12 +19,14 @@ pub fn write_output_dir(dir: &Path, files: &[(String, Vec<u8>)], manifest: &Mani
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let manifest_path = dir.join(MANIFEST_FILE);
     let previous: Vec<String> = match std::fs::read_to_string(&manifest_path) {
-        Ok(text) => serde_json::from_str::<Manifest>(&text).map(|m| m.files.into_iter().map(|f| f.file).collect()).map_err(|err| {
-            Error::Output(format!(
-                "{} exists but is not a morphcut manifest ({err}); choose another --out folder",
-                manifest_path.display()
-            ))
-        })?,
+        Ok(text) => serde_json::from_str::<Manifest>(&text)
+            .map(|m| m.files.into_iter().map(|f| f.file).collect())
+            .map_err(|err| {
+                Error::Output(format!(
+                    "{} exists but is not a morphcut manifest ({err}); choose another --out folder",
+                    manifest_path.display()
+                ))
+            })?,
         Err(_) if !manifest_path.exists() => Vec::new(),
         Err(source) => return Err(Error::Io { path: manifest_path, source }),
     };

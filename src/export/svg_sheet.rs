@@ -34,7 +34,8 @@ pub fn write_svg(sheet: &Sheet) -> Vec<u8> {
             Operation::Engrave => {
                 for piece in &sheet.pieces {
                     for area in &piece.engraved {
-                        group = group.add(Path::new().set("d", polygon(area)).set("fill", op.svg_color()).set("stroke", "none"));
+                        group = group
+                            .add(Path::new().set("d", polygon(area)).set("fill", op.svg_color()).set("stroke", "none"));
                     }
                 }
             }
@@ -42,7 +43,8 @@ pub fn write_svg(sheet: &Sheet) -> Vec<u8> {
                 for hole in sheet.pieces.iter().flat_map(|p| &p.holes) {
                     let (cx, cy) = at(&hole.center);
                     let circle = Circle::new().set("cx", cx).set("cy", cy).set("r", round_coord(hole.radius));
-                    group = group.add(circle.set("fill", "none").set("stroke", op.svg_color()).set("stroke-width", HAIRLINE));
+                    group = group
+                        .add(circle.set("fill", "none").set("stroke", op.svg_color()).set("stroke-width", HAIRLINE));
                 }
             }
             Operation::OuterCut => {

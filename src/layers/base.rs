@@ -115,7 +115,9 @@ fn check_hinge_lengths(cell: &MorphCell, fab: &FabricationTable) -> Result<(), F
         return Err(FabricationError {
             field: field.into(),
             value: format!("{value} mm"),
-            reason: format!("leaves a hinge band of {length:.2} mm on the shortest crease ({shortest:.2} mm); it must be between 0 and the crease length"),
+            reason: format!(
+                "leaves a hinge band of {length:.2} mm on the shortest crease ({shortest:.2} mm); it must be between 0 and the crease length"
+            ),
         });
     }
     Ok(())
@@ -140,7 +142,11 @@ fn tab(fab: &FabricationTable, dir: Vector2<f64>, length: f64) -> (Vec<P2>, Vec<
 
 /// Builds the base: a single fan closed at c2 when its tab fits, else two fans closed at c1
 /// and c2.
-pub fn base_pieces(cell: &MorphCell, fab: &FabricationTable, anchors: &AnchorPlan) -> Result<BaseLayout, FabricationError> {
+pub fn base_pieces(
+    cell: &MorphCell,
+    fab: &FabricationTable,
+    anchors: &AnchorPlan,
+) -> Result<BaseLayout, FabricationError> {
     check_hinge_lengths(cell, fab)?;
     let single = [Panel::A2, Panel::A1, Panel::B1, Panel::B2];
     let layout = build_fans(cell, fab, anchors, &[&single[..]]);
@@ -194,7 +200,12 @@ fn build_fans(cell: &MorphCell, fab: &FabricationTable, anchors: &AnchorPlan, fa
         let seam_label = format!("S{}", index + 1);
         let tab_centre = super::piece::centroid(&tab_shape);
         labels.push(Label { at: tab_centre, height: 0.3 * fab.tab_depth.clamp(3.0, 10.0), text: seam_label.clone() });
-        tabs.push(Piece::labelled(&format!("tab {seam_label} ({})", last.panel.name()), Material::Base, tab_shape, 2.0));
+        tabs.push(Piece::labelled(
+            &format!("tab {seam_label} ({})", last.panel.name()),
+            Material::Base,
+            tab_shape,
+            2.0,
+        ));
         for flat in flats {
             let slot = flat.panel.index();
             panels[slot] = Some(flat);

@@ -63,16 +63,30 @@ impl BillOfMaterials {
             .zip(fabrication.anchors.span_factors)
             .map(|(&position, kappa)| {
                 let rest = kappa * rest_length;
-                BandLine { position, strands, strand_area, rest_length: rest, cut_length: rest + 2.0 * fab.tie_allowance }
+                BandLine {
+                    position,
+                    strands,
+                    strand_area,
+                    rest_length: rest,
+                    cut_length: rest + 2.0 * fab.tie_allowance,
+                }
             })
             .collect();
         let area_built = bands.iter().map(|b| b.strands as f64 * b.strand_area).sum();
-        BillOfMaterials { materials, bands, tie_allowance: fab.tie_allowance, area_design: design.strings.area, area_built }
+        BillOfMaterials {
+            materials,
+            bands,
+            tie_allowance: fab.tie_allowance,
+            area_design: design.strings.area,
+            area_built,
+        }
     }
 
     /// The bill as CSV: one row per material, then one per string.
     pub fn to_csv(&self) -> String {
-        let mut out = String::from("item,description,thickness_mm,pieces,area_mm2,strands,strand_section_mm2,rest_length_mm,cut_length_mm\n");
+        let mut out = String::from(
+            "item,description,thickness_mm,pieces,area_mm2,strands,strand_section_mm2,rest_length_mm,cut_length_mm\n",
+        );
         for line in &self.materials {
             out += &format!(
                 "{},{},{:.2},{},{:.1},,,,\n",

@@ -155,6 +155,10 @@ fn empty_sheet(material: Material, number: usize, fab: &FabricationTable) -> She
     let [w, h] = REFERENCE_SIZE;
     let reference = vec![P2::new(gap, gap), P2::new(gap + w, gap), P2::new(gap + w, gap + h), P2::new(gap, gap + h)];
     let text = format!("100 x 10 mm reference, kerf {} mm: {} sheet {number}", fab.kerf, material.key());
-    let reference_label = Label { at: P2::new(gap + 0.5 * w, gap + h + 0.5 * gap + 0.5 * REFERENCE_LABEL_HEIGHT), height: REFERENCE_LABEL_HEIGHT * 0.8, text };
+    let reference_label = Label {
+        at: P2::new(gap + 0.5 * w, gap + h + 0.5 * gap + 0.5 * REFERENCE_LABEL_HEIGHT),
+        height: REFERENCE_LABEL_HEIGHT * 0.8,
+        text,
+    };
     Sheet { material, number, size: fab.sheet, pieces: Vec::new(), reference, reference_label }
 }

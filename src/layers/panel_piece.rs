@@ -12,7 +12,7 @@ pub fn cover(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> 
     let mut warnings = Vec::new();
     let clear = 0.5 * fab.hinge_width;
     let mut ranges = [[0.0; 2]; 2];
-    for axis in 0..2 {
+    for (axis, range) in ranges.iter_mut().enumerate() {
         let length = flat.lengths[axis];
         let scaled = 0.5 * (1.0 - fab.cover_scale) * length;
         // Distance to the crease edge across this axis is (coordinate)·sin θ.
@@ -28,10 +28,14 @@ pub fn cover(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> 
         } else {
             scaled
         };
-        ranges[axis] = [start, length - scaled];
+        *range = [start, length - scaled];
     }
     let outline = flat.quad(ranges[0], ranges[1]);
-    let piece = with_anchor(Piece::labelled(&format!("cover {name}"), Material::Cover, outline, flat.label_height()), flat, anchors);
+    let piece = with_anchor(
+        Piece::labelled(&format!("cover {name}"), Material::Cover, outline, flat.label_height()),
+        flat,
+        anchors,
+    );
     (piece, warnings)
 }
 

@@ -51,7 +51,10 @@ impl Piece {
     /// The adhesive sheet that bonds this piece: the same outline and holes.
     pub fn as_adhesive(&self, name: &str) -> Piece {
         let height = self.labels.first().map_or(2.0, |label| label.height);
-        Piece { holes: self.holes.clone(), ..Piece::labelled(name, super::Material::Adhesive, self.outline.clone(), height) }
+        Piece {
+            holes: self.holes.clone(),
+            ..Piece::labelled(name, super::Material::Adhesive, self.outline.clone(), height)
+        }
     }
 
     /// Area of material used: the outline less the holes (mm²).

@@ -42,10 +42,11 @@ pub fn rotate(points: &[P2], angle: f64) -> Vec<P2> {
 
 /// Axis-aligned bounds `(min, max)`.
 pub fn bounds(points: impl IntoIterator<Item = P2>) -> (P2, P2) {
-    points.into_iter().fold(
-        (P2::new(f64::INFINITY, f64::INFINITY), P2::new(f64::NEG_INFINITY, f64::NEG_INFINITY)),
-        |(lo, hi), p| (P2::new(lo.x.min(p.x), lo.y.min(p.y)), P2::new(hi.x.max(p.x), hi.y.max(p.y))),
-    )
+    points
+        .into_iter()
+        .fold((P2::new(f64::INFINITY, f64::INFINITY), P2::new(f64::NEG_INFINITY, f64::NEG_INFINITY)), |(lo, hi), p| {
+            (P2::new(lo.x.min(p.x), lo.y.min(p.y)), P2::new(hi.x.max(p.x), hi.y.max(p.y)))
+        })
 }
 
 /// Whether two convex polygons overlap with positive area (separating-axis test; touching
@@ -57,9 +58,10 @@ pub fn convex_overlap(first: &[P2], second: &[P2], tolerance: f64) -> bool {
             let edge = polygon[(i + 1) % n] - polygon[i];
             let axis = Vector2::new(-edge.y, edge.x).normalize();
             let project = |points: &[P2]| {
-                points.iter().map(|p| p.coords.dot(&axis)).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-                    (lo.min(x), hi.max(x))
-                })
+                points
+                    .iter()
+                    .map(|p| p.coords.dot(&axis))
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)))
             };
             let (a, b) = (project(first), project(second));
             if a.1 <= b.0 + tolerance || b.1 <= a.0 + tolerance {

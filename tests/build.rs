@@ -1,0 +1,207 @@
+//! `morphcut build` as a user runs it, with the files checked by independent readers.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn morphcut(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_morphcut")).args(args).output().expect("morphcut runs")
+}
+
+/// A fresh, empty folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("build").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.parent().unwrap()).unwrap();
+    dir
+}
+
+/// Whether an external checker may be skipped: only off CI.
+fn require_tool(available: bool, tool: &str) -> bool {
+    if !available && std::env::var_os("CI").is_some() {
+        panic!("{tool} is required when CI is set; .ci/run installs it");
+    }
+    if !available {
+        eprintln!("skipping: {tool} not installed");
+    }
+    available
+}
+
+fn build_default(dir: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["build", "--out", dir.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    morphcut(&args)
+}
+
+fn manifest(dir: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+fn read_dxf(path: &Path) -> Option<Value> {
+    let available = Command::new("python3").args(["-c", "import ezdxf"]).status().is_ok_and(|s| s.success());
+    if !require_tool(available, "python3 with ezdxf") {
+        return None;
+    }
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/checkers/read_dxf.py");
+    let output = Command::new("python3").args([script, path.to_str().unwrap()]).output().unwrap();
+    assert!(output.status.success(), "ezdxf rejects {}: {}", path.display(), String::from_utf8_lossy(&output.stderr));
+    Some(serde_json::from_slice(&output.stdout).unwrap())
+}
+
+fn polygons<'a>(dxf: &'a Value, layer: &'a str) -> impl Iterator<Item = Vec<[f64; 2]>> + 'a {
+    dxf["entities"].as_array().unwrap().iter().filter(move |e| e["layer"] == layer && e.get("points").is_some()).map(
+        |e| e["points"].as_array().unwrap().iter().map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()]).collect(),
+    )
+}
+
+fn side_lengths(points: &[[f64; 2]]) -> Vec<f64> {
+    (0..points.len())
+        .map(|i| {
+            let (p, q) = (points[i], points[(i + 1) % points.len()]);
+            (q[0] - p[0]).hypot(q[1] - p[1])
+        })
+        .collect()
+}
+
+#[test]
+fn builds_every_layer_as_svg_and_dxf_listed_in_the_manifest() {
+    let dir = scratch("default");
+    let output = build_default(&dir, &[]);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    let manifest = manifest(&dir);
+    let files = manifest["files"].as_array().unwrap();
+    for layer in ["base", "adhesive", "cover", "decorative"] {
+        for format in ["svg", "dxf-r2000"] {
+            assert!(files.iter().any(|f| f["layer"] == layer && f["format"] == format), "{layer} as {format}");
+        }
+    }
+    for file in files {
+        assert!(dir.join(file["file"].as_str().unwrap()).is_file(), "{file}");
+    }
+    let summary = String::from_utf8(output.stdout).unwrap();
+    assert!(summary.contains("as built"), "{summary}");
+    assert!(summary.contains("strands"), "{summary}");
+    let bom = std::fs::read_to_string(dir.join("prototype-bom.csv")).unwrap();
+    assert!(bom.lines().count() == 7, "4 materials and 2 strings: {bom}");
+}
+
+#[test]
+fn two_builds_are_byte_identical() {
+    let (first, second) = (scratch("repro-1"), scratch("repro-2"));
+    build_default(&first, &["--format", "svg,dxf"]);
+    build_default(&second, &["--format", "svg,dxf"]);
+    for entry in std::fs::read_dir(&first).unwrap() {
+        let name = entry.unwrap().file_name();
+        assert_eq!(std::fs::read(first.join(&name)).unwrap(), std::fs::read(second.join(&name)).unwrap(), "{name:?}");
+    }
+}
+
+#[test]
+fn refuses_a_cell_that_would_not_snap_and_writes_nothing() {
+    let dir = scratch("monostable");
+    let design = dir.with_extension("toml");
+    std::fs::write(
+        &design,
+        "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[strings]\nrest_length = 27.5\n",
+    )
+    .unwrap();
+    let output = morphcut(&["build", design.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(3));
+    assert!(!dir.exists(), "nothing written");
+    let forced = morphcut(&["build", design.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--force"]);
+    assert_eq!(forced.status.code(), Some(0));
+    assert!(dir.join("manifest.json").is_file());
+}
+
+#[test]
+fn never_replaces_a_file_it_did_not_write() {
+    let dir = scratch("foreign");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("prototype-base-1.svg"), "mine").unwrap();
+    let output = build_default(&dir, &[]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("was not written by morphcut"));
+    assert_eq!(std::fs::read_to_string(dir.join("prototype-base-1.svg")).unwrap(), "mine");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "no half-written files left");
+    // Its own earlier output it does replace.
+    let own = scratch("own");
+    assert_eq!(build_default(&own, &[]).status.code(), Some(0));
+    assert_eq!(build_default(&own, &[]).status.code(), Some(0));
+}
+
+#[test]
+fn svg_sheets_render_at_their_size_in_millimetres() {
+    let dir = scratch("svg");
+    build_default(&dir, &["--format", "svg"]);
+    let svg = std::fs::read_to_string(dir.join("prototype-base-1.svg")).unwrap();
+    assert!(
+        svg.contains(r#"width="300mm""#)
+            && svg.contains(r#"height="200mm""#)
+            && svg.contains(r#"viewBox="0 0 300 200""#)
+    );
+    let available = Command::new("rsvg-convert").arg("--version").output().is_ok();
+    if !require_tool(available, "rsvg-convert") {
+        return;
+    }
+    let png = dir.join("base.png");
+    let status = Command::new("rsvg-convert")
+        .args([
+            "-d",
+            "254",
+            "-p",
+            "254",
+            "-o",
+            png.to_str().unwrap(),
+            dir.join("prototype-base-1.svg").to_str().unwrap(),
+        ])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let bytes = std::fs::read(&png).unwrap();
+    let (width, height) =
+        (u32::from_be_bytes(bytes[16..20].try_into().unwrap()), u32::from_be_bytes(bytes[20..24].try_into().unwrap()));
+    assert_eq!((width, height), (3000, 2000), "10 px per mm");
+}
+
+#[test]
+fn dxf_files_pass_ezdxf_and_carry_the_design_dimensions() {
+    for version in ["r2000", "r12"] {
+        let dir = scratch(&format!("dxf-{version}"));
+        let output = build_default(&dir, &["--format", "dxf", "--dxf-version", version]);
+        assert_eq!(output.status.code(), Some(0));
+        let Some(base) = read_dxf(&dir.join("prototype-base-1.dxf")) else { return };
+        assert_eq!(base["audit_errors"], 0, "{version}");
+        for (layer, colour) in [("CUT", 7), ("CUT_INNER", 5), ("ENGRAVE", 3), ("ANNOTATE", 1)] {
+            assert_eq!(base["layers"][layer], colour, "{version} layer {layer}");
+        }
+        if version == "r2000" {
+            assert_eq!(base["version"], "AC1015");
+            assert_eq!(base["insunits"], 4);
+            assert_eq!(base["measurement"], 1);
+        } else {
+            assert_eq!(base["version"], "AC1009");
+        }
+        // Hinge bands: three folds inside the fan and one at the tab's root, each 1.5 mm wide.
+        let bands: Vec<_> = polygons(&base, "ENGRAVE").collect();
+        assert_eq!(bands.len(), 4, "{version}: every crease once, as a hinge band or a seam");
+        for band in &bands {
+            let sides = side_lengths(band);
+            assert!((sides[1] - 1.5).abs() < 0.01 && (sides[3] - 1.5).abs() < 0.01, "{version}: {sides:?}");
+        }
+        // The fan outline holds every panel edge: a = 25, b = 17.678, c = 20 (to 0.01 mm).
+        let outline = polygons(&base, "CUT").find(|p| p.len() > 4).expect("the base outline");
+        let sides = side_lengths(&outline);
+        for expected in [25.0, 17.677_67, 20.0] {
+            assert!(sides.iter().any(|s| (s - expected).abs() < 0.01), "{version}: edge {expected} in {sides:?}");
+        }
+        // Anchor holes: one per panel, 1.2 mm across.
+        let holes: Vec<_> = base["entities"].as_array().unwrap().iter().filter(|e| e["type"] == "CIRCLE").collect();
+        assert_eq!(holes.len(), 4);
+        assert!(holes.iter().all(|h| (h["radius"].as_f64().unwrap() - 0.6).abs() < 1e-9));
+        let texts: Vec<&str> = base["entities"].as_array().unwrap().iter().filter_map(|e| e["text"].as_str()).collect();
+        assert_eq!(texts.iter().filter(|t| **t == "S1").count(), 2, "seam labels pair up: {texts:?}");
+        for panel in ["A1", "A2", "B1", "B2"] {
+            assert!(texts.contains(&panel), "panel {panel} named");
+        }
+    }
+}

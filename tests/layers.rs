@@ -1,0 +1,126 @@
+//! Geometric invariants of the fabrication pieces and their sheet layout.
+
+use morphcut::design::Design;
+use morphcut::layers::polygon::{bounds, convex_overlap, inside_convex, signed_area};
+use morphcut::layers::{Material, fabricate, layout};
+
+/// Agreement of measured lengths (mm).
+const LENGTH_TOL: f64 = 1e-9;
+
+fn design(fabrication: &str) -> Design {
+    let text =
+        format!("[pattern]\nalpha = 60\nbeta = 45\na = 60\nc = 50\nrest_psi = 60\n[fabrication]\n{fabrication}\n");
+    Design::from_toml(&text, "big").expect("valid")
+}
+
+#[test]
+fn covers_are_the_scaled_panels_inside_them_when_the_panels_are_large() {
+    let design = design("");
+    let fabrication = fabricate(&design).unwrap();
+    assert!(fabrication.warnings.is_empty(), "{:?}", fabrication.warnings);
+    let covers: Vec<_> = fabrication.pieces.iter().filter(|p| p.material == Material::Cover).collect();
+    assert_eq!(covers.len(), 4);
+    let cell = design.cell();
+    for cover in covers {
+        let sides: Vec<f64> = (0..4).map(|i| (cover.outline[(i + 1) % 4] - cover.outline[i]).norm()).collect();
+        let (long, short) = if cover.name.contains('A') { (cell.a(), cell.c()) } else { (cell.c(), cell.b()) };
+        let expected = [0.925 * long.max(short), 0.925 * long.min(short)];
+        let (max, min) = (sides.iter().cloned().fold(0.0, f64::max), sides.iter().cloned().fold(f64::MAX, f64::min));
+        assert!(
+            (max - expected[0]).abs() < LENGTH_TOL && (min - expected[1]).abs() < LENGTH_TOL,
+            "{}: {sides:?}",
+            cover.name
+        );
+    }
+}
+
+#[test]
+fn small_panels_get_covers_trimmed_clear_of_the_hinges_with_a_note() {
+    let design = Design::default_design();
+    let fabrication = fabricate(&design).unwrap();
+    assert!(fabrication.warnings.iter().any(|w| w.contains("trimmed") && w.contains("mm")));
+    let base = &fabrication.pieces[0];
+    for cover in fabrication.pieces.iter().filter(|p| p.material == Material::Cover) {
+        for band in &base.engraved {
+            assert!(!convex_overlap(&cover.outline, band, 1e-9), "{} overlaps a hinge band", cover.name);
+        }
+    }
+}
+
+#[test]
+fn the_tab_forces_two_base_pieces_when_the_fan_leaves_no_room() {
+    let text = "[pattern]\nalpha = 89\nbeta = 88\na = 40\nc = 30\nrest_psi = 90\n";
+    let design = Design::from_toml(text, "wide").unwrap();
+    let fabrication = fabricate(&design).unwrap();
+    let bases: Vec<_> = fabrication.pieces.iter().filter(|p| p.name.starts_with("base")).collect();
+    assert_eq!(bases.len(), 2, "{:?}", bases.iter().map(|p| &p.name).collect::<Vec<_>>());
+    let labels: Vec<&str> = bases.iter().flat_map(|p| p.labels.iter().map(|l| l.text.as_str())).collect();
+    for seam in ["S1", "S2"] {
+        assert_eq!(labels.iter().filter(|l| **l == seam).count(), 2, "{seam} pairs up: {labels:?}");
+    }
+}
+
+#[test]
+fn sheets_hold_every_piece_without_overlap() {
+    for fab in ["sheet = [160, 160]", "sheet = [300, 200]\nkerf = 0.2"] {
+        let design = design(fab);
+        let fabrication = fabricate(&design).unwrap();
+        let sheets = layout(&fabrication.pieces, &design.fabrication).unwrap();
+        let placed: usize = sheets.iter().map(|s| s.pieces.len()).sum();
+        assert_eq!(placed, fabrication.pieces.len());
+        for sheet in &sheets {
+            let mut boxes = vec![bounds(sheet.reference.iter().copied())];
+            for piece in &sheet.pieces {
+                assert_eq!(piece.material, sheet.material);
+                let (lo, hi) = bounds(piece.outline.iter().copied());
+                assert!(
+                    lo.x >= 0.0 && lo.y >= 0.0 && hi.x <= sheet.size[0] && hi.y <= sheet.size[1],
+                    "{} off the sheet",
+                    piece.name
+                );
+                for hole in &piece.holes {
+                    assert!(hole.radius > 0.0);
+                }
+                boxes.push((lo, hi));
+            }
+            for i in 0..boxes.len() {
+                for j in i + 1..boxes.len() {
+                    let (a, b) = (boxes[i], boxes[j]);
+                    let apart = a.1.x <= b.0.x || b.1.x <= a.0.x || a.1.y <= b.0.y || b.1.y <= a.0.y;
+                    assert!(apart, "{fab}: boxes {i} and {j} overlap on {:?} sheet {}", sheet.material, sheet.number);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn kerf_grows_outlines_by_half_of_it_and_shrinks_holes() {
+    let plain = design("");
+    let kerfed = design("kerf = 0.2");
+    let cut = |d: &Design| {
+        let fabrication = fabricate(d).unwrap();
+        let sheets = layout(&fabrication.pieces, &d.fabrication).unwrap();
+        let pieces: Vec<_> = sheets.iter().flat_map(|s| &s.pieces).cloned().collect();
+        (
+            pieces.iter().find(|p| p.name == "cover A1").unwrap().clone(),
+            pieces.iter().find(|p| p.name.starts_with("base")).unwrap().clone(),
+        )
+    };
+    let ((a, base_a), (b, base_b)) = (cut(&plain), cut(&kerfed));
+    let perimeter: f64 = (0..4).map(|i| (a.outline[(i + 1) % 4] - a.outline[i]).norm()).sum();
+    let grown = signed_area(&b.outline) - signed_area(&a.outline);
+    assert!((grown - 0.1 * perimeter).abs() < 0.01 * grown, "area grows by about kerf/2 x perimeter: {grown}");
+    assert!((base_a.holes[0].radius - base_b.holes[0].radius - 0.1).abs() < 1e-12);
+    let centre = b.outline.iter().fold(nalgebra::Vector2::zeros(), |sum, p| sum + p.coords) / 4.0;
+    assert!(inside_convex(&b.outline, &nalgebra::Point2::from(centre), 1.0));
+}
+
+#[test]
+fn a_piece_larger_than_the_sheet_is_a_clear_error() {
+    let design = design("sheet = [110, 40]");
+    let fabrication = fabricate(&design).unwrap();
+    let err = layout(&fabrication.pieces, &design.fabrication).unwrap_err();
+    assert_eq!(err.field, "fabrication.sheet");
+    assert!(err.reason.contains("cannot hold piece"), "{err}");
+}
