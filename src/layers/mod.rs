@@ -66,8 +66,8 @@ pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
     }
     let adhesive: Vec<Piece> = covers
         .iter()
-        .map(|cover| cover.as_adhesive(&format!("adhesive under {}", cover.name)))
-        .chain(decor.iter().map(|piece| piece.as_adhesive(&format!("adhesive under {}", piece.name))))
+        .map(|cover| cover.as_adhesive(&format!("adhesive, {}", cover.name)))
+        .chain(decor.iter().map(|piece| piece.as_adhesive(&format!("adhesive, {}", piece.name))))
         .chain(base.tabs.iter().map(|tab| tab.as_adhesive(&tab.name)))
         .collect();
     pieces.extend(covers);

@@ -47,7 +47,7 @@ pub fn decorative(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan
     let start = 0.5 * fab.hinge_width / sin + fab.decor_margin / sin;
     let ranges = flat.lengths.map(|length| [start, length - fab.decor_margin / sin]);
     let outline = flat.quad(ranges[0], ranges[1]);
-    let name = format!("decor {} (outer face)", flat.panel.name());
+    let name = format!("decor {} outer", flat.panel.name());
     let piece = with_anchor(Piece::labelled(&name, Material::Decorative, outline, flat.label_height()), flat, anchors);
     mirror(piece)
 }

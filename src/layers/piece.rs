@@ -3,6 +3,11 @@
 use super::Material;
 use super::polygon::{P2, signed_area};
 
+/// Fraction of a piece's smaller extent a label may span.
+const LABEL_FILL: f64 = 0.7;
+/// Width of one character over the label height, for sans-serif text drawn at 1.4 × height.
+const LABEL_ASPECT: f64 = 0.8;
+
 /// A circular hole, cut from the inside.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hole {
@@ -41,10 +46,14 @@ pub struct Piece {
 }
 
 impl Piece {
-    /// A plain piece with an outline and a centred name label.
+    /// A plain piece with an outline and a centred name label, no taller than `label_height` and
+    /// small enough to fit inside the piece whichever way the layout turns it.
     pub fn labelled(name: &str, material: Material, outline: Vec<P2>, label_height: f64) -> Piece {
         let at = centroid(&outline);
-        let labels = vec![Label { at, height: label_height, text: name.to_string() }];
+        let (lo, hi) = super::polygon::bounds(outline.iter().copied());
+        let room = (hi.x - lo.x).min(hi.y - lo.y);
+        let height = label_height.min(LABEL_FILL * room / (LABEL_ASPECT * name.chars().count() as f64));
+        let labels = vec![Label { at, height, text: name.to_string() }];
         Piece { name: name.to_string(), material, outline, holes: Vec::new(), engraved: Vec::new(), labels }
     }
 
