@@ -50,7 +50,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Check { design, json } => commands::load_design(design.as_deref())
-            .and_then(|design| commands::check(&design, *json, &mut std::io::stdout().lock()).map(drop)),
+            .and_then(|design| commands::check(&design, *json, &mut std::io::stdout().lock()))
+            .and_then(
+                |report| if report.bistable { Ok(()) } else { Err(morphcut::Error::NotBistable(report.verdict)) },
+            ),
         Command::Build { design, out, format, dxf_version, force } => {
             let options =
                 BuildOptions { out: out.clone(), formats: format.clone(), dxf_version: *dxf_version, force: *force };

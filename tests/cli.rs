@@ -51,6 +51,11 @@ fn json_has_the_documented_shape() {
     assert!(json["force"]["max"]["value"].as_f64().unwrap() > 0.0);
     assert!(json["limits"]["max_string_rest_length"].is_f64());
     assert!(json["limits"]["min_string_modulus"].is_f64());
+    let built = &json["as_built"];
+    assert_eq!(built["bistable"], true);
+    assert!(built["span_factors"][0].as_f64().unwrap() < 1.0, "holes inset from the corners shorten the span");
+    assert_eq!(built["stable_states"].as_array().unwrap().len(), 2);
+    assert!(built["barrier"]["forward"].is_f64());
 }
 
 #[test]
@@ -138,4 +143,18 @@ fn a_missing_file_exits_1_and_usage_errors_exit_2() {
     assert_eq!(output.status.code(), Some(1));
     assert!(stderr(&output).contains("/nonexistent/design.toml"));
     assert_eq!(morphcut(&["check", "--bogus"]).status.code(), Some(2));
+}
+
+#[test]
+fn a_design_that_cannot_be_fabricated_is_still_analysed() {
+    // b = 10·cos 75° / cos 30° = 2.99 mm: too short for the default anchor holes.
+    let path = design_file("tiny_b", "[pattern]\nalpha = 75\nbeta = 30\na = 10\nc = 40\nrest_psi = 20\n");
+    let output = morphcut(&["check", "--json", path.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert!(json["as_built"].is_null());
+    assert!(json["fabrication_problem"].as_str().unwrap().contains("fabrication.anchor_inset"));
+    let build = morphcut(&["build", path.to_str().unwrap(), "--out", env!("CARGO_TARGET_TMPDIR")]);
+    assert_eq!(build.status.code(), Some(2), "build refuses it as a design error");
+    assert!(stderr(&build).contains("fabrication.anchor_inset"));
 }

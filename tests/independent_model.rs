@@ -195,18 +195,8 @@ fn assert_agrees(what: &str, ours: f64, reference: f64) {
 
 fn compare(toml: &str, reference: &Reference) {
     let design = Design::from_toml(toml, "case").expect("valid design");
-    let report: CheckReport = match check(&design, true, &mut Vec::new()) {
-        Ok(report) => report,
-        Err(morphcut::Error::NotBistable(_)) => {
-            // Re-run to get the report of a monostable design.
-            let model = design.energy_model();
-            let settings = Default::default();
-            let stability = morphcut::mechanics::analyze(&model, &settings);
-            let limits = morphcut::mechanics::programmability_limits(&model, &settings);
-            CheckReport::new(&design, &model, &stability, &limits)
-        }
-        Err(other) => panic!("{other}"),
-    };
+    let report: CheckReport = check(&design, true, &mut Vec::new()).expect("a report");
+    let landscape = &report.landscape;
     let g = &report.geometry;
     assert_agrees("b", g.b, reference.b);
     assert_agrees("L0", g.L0, reference.l_rest);
@@ -219,8 +209,8 @@ fn compare(toml: &str, reference: &Reference) {
     let mut minima = reference.extrema(|x| reference.energy(x), 1.0);
     minima.reverse(); // from rest (long) to reverted (short)
     let maxima = reference.extrema(|x| reference.energy(x), -1.0);
-    assert_eq!(report.stable_states.len(), minima.len(), "number of stable states");
-    for (state, &length) in report.stable_states.iter().zip(&minima) {
+    assert_eq!(landscape.stable_states.len(), minima.len(), "number of stable states");
+    for (state, &length) in landscape.stable_states.iter().zip(&minima) {
         assert_agrees("stable L", state.L, length);
         assert_agrees("stable W", state.W, reference.width(length));
         assert_agrees("stable energy", state.energy, reference.energy(length));
@@ -230,14 +220,14 @@ fn compare(toml: &str, reference: &Reference) {
     let window = if bistable { (minima[1], minima[0]) } else { (reference.l_reverted, minima[0]) };
     if bistable {
         let top = maxima.iter().copied().find(|&x| window.0 < x && x < window.1).expect("a barrier");
-        let barrier = report.barrier.as_ref().expect("barrier reported");
+        let barrier = landscape.barrier.as_ref().expect("barrier reported");
         assert_agrees("barrier L", barrier.L, top);
         assert_agrees("barrier W", barrier.W, reference.width(top));
         assert_agrees("barrier energy", barrier.energy, reference.energy(top));
         assert_agrees("barrier forward", barrier.forward, reference.energy(top) - reference.energy(minima[0]));
         assert_agrees("barrier reverse", barrier.reverse, reference.energy(top) - reference.energy(minima[1]));
     } else {
-        assert!(report.barrier.is_none());
+        assert!(landscape.barrier.is_none());
     }
     let xs = reference.grid(window.0, window.1);
     let arg = |sign: f64| {
@@ -247,10 +237,10 @@ fn compare(toml: &str, reference: &Reference) {
         golden(|x| sign * reference.force(x), xs[i.saturating_sub(1)], xs[(i + 1).min(xs.len() - 1)])
     };
     let (at_min, at_max) = (arg(1.0), arg(-1.0));
-    assert_agrees("force min", report.force.min.value, reference.force(at_min));
-    assert_agrees("force min L", report.force.min.L, at_min);
-    assert_agrees("force max", report.force.max.value, reference.force(at_max));
-    assert_agrees("force max L", report.force.max.L, at_max);
+    assert_agrees("force min", landscape.force.min.value, reference.force(at_min));
+    assert_agrees("force min L", landscape.force.min.L, at_min);
+    assert_agrees("force max", landscape.force.max.value, reference.force(at_max));
+    assert_agrees("force max L", landscape.force.max.L, at_max);
 
     let w1 = reference.width(reference.l_flat);
     let longest = bisect(|w| reference.with_rest_length(w).reverted_bump(), 0.5 * reference.rest_length.min(w1), w1);

@@ -1,10 +1,11 @@
 //! `morphcut build`: check the cell, then write its layered prototype as laser-cutter files.
 
+use super::as_built::{AsBuilt, as_built};
 use crate::Error;
 use crate::design::Design;
 use crate::export::{Manifest, ManifestEntry, write_dxf_r12, write_dxf_r2000, write_output_dir, write_svg};
-use crate::layers::{BillOfMaterials, Sheet, fabricate, layout};
-use crate::mechanics::{AnalysisSettings, EnergyModel, StringSet, analyze};
+use crate::layers::{BillOfMaterials, Sheet, layout};
+use crate::mechanics::{AnalysisSettings, analyze};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -40,19 +41,11 @@ pub struct BuildOptions {
     pub force: bool,
 }
 
-/// The model with the strings as built: anchored at the holes, with whole strands.
-fn anchored_model(ideal: &EnergyModel, span_factors: [f64; 2], area_built: f64) -> EnergyModel {
-    let strings = ideal.strings();
-    ideal.with_strings(StringSet::anchored(strings.law, area_built, strings.rest_length, span_factors))
-}
-
 /// Builds `design` into its output folder and writes a summary to `out`.
 pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Result<PathBuf, Error> {
     let settings = AnalysisSettings::default();
     let ideal = design.energy_model();
-    let fabrication = fabricate(design)?;
-    let bom = BillOfMaterials::new(design, &fabrication, ideal.strings().rest_length);
-    let built = anchored_model(&ideal, fabrication.anchors.span_factors, bom.area_built);
+    let AsBuilt { fabrication, bom, model: built } = as_built(design, &ideal)?;
     let (ideal_check, built_check) = (analyze(&ideal, &settings), analyze(&built, &settings));
 
     let mut summary = String::new();

@@ -1,10 +1,12 @@
 //! The CLI's commands as library functions: each takes validated inputs and a writer, so `main`
 //! only parses arguments and maps errors to exit codes.
 
+mod as_built;
 mod build;
 mod check;
 mod load;
 
+pub use as_built::{AsBuilt, as_built};
 pub use build::{BuildOptions, DxfVersion, Format, build};
 pub use check::check;
 pub use load::load_design;

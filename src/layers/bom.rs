@@ -38,7 +38,7 @@ pub struct BillOfMaterials {
     pub bands: Vec<BandLine>,
     /// Tying allowance at each end of a strand (mm).
     pub tie_allowance: f64,
-    /// The cross-section the design asks for (A_s, mm²) and the one the whole strands give.
+    /// The cross-section the design asks for (A_s, mm²).
     pub area_design: f64,
     /// The cross-section of the strands as cut (mm²).
     pub area_built: f64,

@@ -1,5 +1,6 @@
 //! The check report: geometry, stable states, barrier, forces, limits and verdict.
 
+use crate::commands::AsBuilt;
 use crate::design::Design;
 use crate::mechanics::{EnergyModel, EnergyPoint, ForceExtreme, Limits, Stability};
 use crate::units::rad_to_deg;
@@ -18,14 +19,43 @@ pub struct CheckReport {
     pub geometry: GeometryReport,
     /// The strings as analysed.
     pub strings: StringsReport,
+    /// Stable states, barrier and forces of the paper's model (strings at the panel corners).
+    #[serde(flatten)]
+    pub landscape: LandscapeReport,
+    /// The programmability limits.
+    pub limits: LimitsReport,
+    /// The same analysis for the cell as built: strings at the anchor holes, whole strands;
+    /// null when the design cannot be fabricated as specified.
+    pub as_built: Option<AsBuiltReport>,
+    /// Why the design cannot be fabricated as specified, if it cannot.
+    pub fabrication_problem: Option<String>,
+}
+
+/// The energy landscape of one model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LandscapeReport {
     /// Local minima of U_T, from the rest state along the folding path.
     pub stable_states: Vec<StableStateReport>,
     /// The barrier between the first two stable states; null when monostable.
     pub barrier: Option<BarrierReport>,
     /// Extremes of dU_T/dL between the stable states.
     pub force: ForceReport,
-    /// The programmability limits.
-    pub limits: LimitsReport,
+}
+
+/// The cell as built: where the strings are anchored and what that does.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AsBuiltReport {
+    /// Anchor hole centre's distance from both edges at the corner (mm).
+    pub anchor_inset: f64,
+    /// Anchor span over W, front and rear.
+    pub span_factors: [f64; 2],
+    /// Cross-section of the whole strands (mm²).
+    pub string_area: f64,
+    /// Whether the cell as built snaps.
+    pub bistable: bool,
+    /// Its stable states, barrier and forces.
+    #[serde(flatten)]
+    pub landscape: LandscapeReport,
 }
 
 /// Geometry of the cell and its rest (0), ψmax (1) and reverted (2) states.
@@ -138,8 +168,15 @@ pub struct LimitsReport {
 }
 
 impl CheckReport {
-    /// The report of `design`, analysed as `model` with the result `stability` and `limits`.
-    pub fn new(design: &Design, model: &EnergyModel, stability: &Stability, limits: &Limits) -> Self {
+    /// The report of `design`, analysed as `model` with the result `stability` and `limits`,
+    /// and as built: the fabricated cell with its analysis, or why it cannot be fabricated.
+    pub fn new(
+        design: &Design,
+        model: &EnergyModel,
+        stability: &Stability,
+        limits: &Limits,
+        built: Result<(&AsBuilt, &Stability), String>,
+    ) -> Self {
         let cell = model.cell();
         let rest = cell.at(cell.rest_s());
         let flat_y = cell.at(0.0);
@@ -161,14 +198,6 @@ impl CheckReport {
             psi_max_deg: rad_to_deg(cell.psi_max()),
             k_f: model.hinge_stiffness(),
         };
-        let stable_states = stability.stable_states.iter().map(stable_state).collect();
-        let barrier = stability.barrier.as_ref().map(|barrier| BarrierReport {
-            L: barrier.top.point.length,
-            W: barrier.top.point.width,
-            energy: barrier.top.energy,
-            forward: barrier.forward,
-            reverse: barrier.reverse,
-        });
         let limits_report =
             LimitsReport { max_string_rest_length: limits.max_rest_length, min_string_modulus: limits.min_modulus };
         let bistable = stability.is_bistable();
@@ -183,10 +212,33 @@ impl CheckReport {
                 area: strings.total_area(),
                 ogden: [strings.law.alpha1, strings.law.alpha2],
             },
-            stable_states,
-            barrier,
-            force: ForceReport { min: force_value(&stability.force_min), max: force_value(&stability.force_max) },
+            landscape: LandscapeReport::new(stability),
             limits: limits_report,
+            as_built: built.as_ref().ok().map(|(built, built_stability)| AsBuiltReport {
+                anchor_inset: design.fabrication.anchor_inset,
+                span_factors: built.fabrication.anchors.span_factors,
+                string_area: built.bom.area_built,
+                bistable: built_stability.is_bistable(),
+                landscape: LandscapeReport::new(built_stability),
+            }),
+            fabrication_problem: built.err(),
+        }
+    }
+}
+
+impl LandscapeReport {
+    /// The landscape of one analysis.
+    pub fn new(stability: &Stability) -> Self {
+        LandscapeReport {
+            stable_states: stability.stable_states.iter().map(stable_state).collect(),
+            barrier: stability.barrier.as_ref().map(|barrier| BarrierReport {
+                L: barrier.top.point.length,
+                W: barrier.top.point.width,
+                energy: barrier.top.energy,
+                forward: barrier.forward,
+                reverse: barrier.reverse,
+            }),
+            force: ForceReport { min: force_value(&stability.force_min), max: force_value(&stability.force_max) },
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The human-readable form of a [`CheckReport`]: short, aligned, with units.
 
-use super::CheckReport;
+use super::{CheckReport, LandscapeReport};
 use std::fmt::Write;
 
 /// Renders `report` as a few lines of text for a terminal.
@@ -30,38 +30,7 @@ pub fn render_text(report: &CheckReport) -> String {
     );
     let _ = writeln!(out);
     let _ = writeln!(out, "stable states (from rest along the folding path)");
-    for (i, state) in report.stable_states.iter().enumerate() {
-        let label = match i {
-            0 => "expanded",
-            1 => "reverted",
-            _ => "",
-        };
-        let _ = writeln!(
-            out,
-            "  {}  L = {:8.4} mm  W = {:8.4} mm  psi = {:7.3}°  U = {:.6} N*mm  {label}",
-            i + 1,
-            state.L,
-            state.W,
-            state.psi_deg,
-            state.energy
-        );
-    }
-    match &report.barrier {
-        Some(b) => {
-            let _ = writeln!(out, "barrier    L = {:8.4} mm  W = {:8.4} mm  U = {:.6} N*mm", b.L, b.W, b.energy);
-            let _ = writeln!(
-                out,
-                "           forward {:.6} N*mm (to snap), reverse {:.6} N*mm (to snap back)",
-                b.forward, b.reverse
-            );
-        }
-        None => {
-            let _ = writeln!(out, "barrier    none: the cell has a single stable state");
-        }
-    }
-    let f = &report.force;
-    let _ = writeln!(out, "force      peak push {:+.6} N at L = {:.4} mm", f.min.value, f.min.L);
-    let _ = writeln!(out, "           peak pull {:+.6} N at L = {:.4} mm", f.max.value, f.max.L);
+    render_landscape(&mut out, &report.landscape);
     let limit = |value: Option<f64>, unit: &str| match value {
         Some(v) => format!("{v:.4} {unit}"),
         None => "none found".to_string(),
@@ -80,6 +49,57 @@ pub fn render_text(report: &CheckReport) -> String {
         s.modulus
     );
     let _ = writeln!(out);
+    if let Some(b) = &report.as_built {
+        let _ = writeln!(
+            out,
+            "as built   strings at holes {} mm in (spans {:.4} W front, {:.4} W rear), whole strands A_s = {:.2} mm^2",
+            b.anchor_inset, b.span_factors[0], b.span_factors[1], b.string_area
+        );
+        render_landscape(&mut out, &b.landscape);
+    }
+    if let Some(problem) = &report.fabrication_problem {
+        let _ = writeln!(out, "as built   cannot be fabricated as specified: {problem}");
+    }
+    let _ = writeln!(out);
     let _ = writeln!(out, "verdict    {}", report.verdict);
+    if report.as_built.as_ref().is_some_and(|b| !b.bistable) {
+        let _ = writeln!(out, "           but as built the cell does NOT snap: `build` will refuse it");
+    }
     out
+}
+
+/// Stable states, barrier and forces, one per line.
+fn render_landscape(out: &mut String, landscape: &LandscapeReport) {
+    for (i, state) in landscape.stable_states.iter().enumerate() {
+        let label = match i {
+            0 => "expanded",
+            1 => "reverted",
+            _ => "",
+        };
+        let _ = writeln!(
+            out,
+            "  {}  L = {:8.4} mm  W = {:8.4} mm  psi = {:7.3}°  U = {:.6} N*mm  {label}",
+            i + 1,
+            state.L,
+            state.W,
+            state.psi_deg,
+            state.energy
+        );
+    }
+    match &landscape.barrier {
+        Some(b) => {
+            let _ = writeln!(out, "barrier    L = {:8.4} mm  W = {:8.4} mm  U = {:.6} N*mm", b.L, b.W, b.energy);
+            let _ = writeln!(
+                out,
+                "           forward {:.6} N*mm (to snap), reverse {:.6} N*mm (to snap back)",
+                b.forward, b.reverse
+            );
+        }
+        None => {
+            let _ = writeln!(out, "barrier    none: the cell has a single stable state");
+        }
+    }
+    let f = &landscape.force;
+    let _ = writeln!(out, "force      peak push {:+.6} N at L = {:.4} mm", f.min.value, f.min.L);
+    let _ = writeln!(out, "           peak pull {:+.6} N at L = {:.4} mm", f.max.value, f.max.L);
 }
