@@ -17,7 +17,7 @@ fn design(fabrication: &str) -> Design {
 fn covers_are_the_scaled_panels_inside_them_when_the_panels_are_large() {
     let design = design("");
     let fabrication = fabricate(&design).unwrap();
-    assert!(fabrication.warnings.is_empty(), "{:?}", fabrication.warnings);
+    assert!(fabrication.warnings.iter().all(|w| !w.contains("trimmed")), "{:?}", fabrication.warnings);
     let covers: Vec<_> = fabrication.pieces.iter().filter(|p| p.material == Material::Cover).collect();
     assert_eq!(covers.len(), 4);
     let cell = design.cell();
@@ -123,4 +123,16 @@ fn a_piece_larger_than_the_sheet_is_a_clear_error() {
     let err = layout(&fabrication.pieces, &design.fabrication).unwrap_err();
     assert_eq!(err.field, "fabrication.sheet");
     assert!(err.reason.contains("cannot hold piece"), "{err}");
+}
+
+#[test]
+fn an_anchor_hole_across_a_cover_edge_notches_it_with_a_note() {
+    // a = 60: the 92.5 % cover's edge lies 1.95 mm in from the panel edge, the hole reaches 1.9 mm.
+    let design = design("");
+    let fabrication = fabricate(&design).unwrap();
+    let noted: Vec<_> = fabrication.warnings.iter().filter(|w| w.contains("notches")).collect();
+    assert!(!noted.is_empty(), "{:?}", fabrication.warnings);
+    for cover in fabrication.pieces.iter().filter(|p| p.material == Material::Cover) {
+        assert_eq!(cover.holes.len(), 1, "{}: every cover carries its anchor hole", cover.name);
+    }
 }

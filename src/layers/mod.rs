@@ -62,7 +62,9 @@ pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
         let (cover, trims) = panel_piece::cover(flat, fab, &anchors);
         warnings.extend(trims);
         covers.push(cover);
-        decor.push(panel_piece::decorative(flat, fab, &anchors));
+        let (piece, notch) = panel_piece::decorative(flat, fab, &anchors);
+        warnings.extend(notch);
+        decor.push(piece);
     }
     let adhesive: Vec<Piece> = covers
         .iter()

@@ -31,34 +31,44 @@ pub fn cover(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> 
         *range = [start, length - scaled];
     }
     let outline = flat.quad(ranges[0], ranges[1]);
-    let piece = with_anchor(
-        Piece::labelled(&format!("cover {name}"), Material::Cover, outline, flat.label_height()),
-        flat,
-        anchors,
-    );
+    let piece = Piece::labelled(&format!("cover {name}"), Material::Cover, outline, flat.label_height());
+    let (piece, notch) = with_anchor(piece, flat, anchors);
+    warnings.extend(notch);
     (piece, warnings)
 }
 
 /// The decorative paper of `flat` for the cell's outer face: clear of the hinge bands on the
 /// crease edges, `decor_margin` inside the free edges, and mirrored, since it is seen from the
-/// other side.
-pub fn decorative(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> Piece {
+/// other side. Returns a warning when the anchor hole notches its edge.
+pub fn decorative(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> (Piece, Option<String>) {
     let sin = flat.sector.sin();
     let start = 0.5 * fab.hinge_width / sin + fab.decor_margin / sin;
     let ranges = flat.lengths.map(|length| [start, length - fab.decor_margin / sin]);
     let outline = flat.quad(ranges[0], ranges[1]);
     let name = format!("decor {} outer", flat.panel.name());
-    let piece = with_anchor(Piece::labelled(&name, Material::Decorative, outline, flat.label_height()), flat, anchors);
-    mirror(piece)
+    let (piece, notch) = with_anchor(Piece::labelled(&name, Material::Decorative, outline, flat.label_height()), flat, anchors);
+    (mirror(piece), notch)
 }
 
-/// Punches the panel's anchor hole through `piece` when the piece holds it whole.
-fn with_anchor(mut piece: Piece, flat: &FlatPanel, anchors: &AnchorPlan) -> Piece {
+/// Punches the panel's anchor hole through `piece` wherever the hole meets it, since the band
+/// passes through every layer there. A hole that crosses the piece's edge notches it; that comes
+/// back as a warning.
+fn with_anchor(mut piece: Piece, flat: &FlatPanel, anchors: &AnchorPlan) -> (Piece, Option<String>) {
     let hole: Hole = flat.anchor(anchors);
     if inside_convex(&piece.outline, &hole.center, hole.radius) {
         piece.holes.push(hole);
+        return (piece, None);
     }
-    piece
+    if !inside_convex(&piece.outline, &hole.center, -hole.radius) {
+        return (piece, None);
+    }
+    let warning = format!(
+        "the anchor hole of panel {} crosses the edge of {} and notches it; a smaller fabrication.anchor_hole or a larger fabrication.anchor_inset keeps it whole",
+        flat.panel.name(),
+        piece.name
+    );
+    piece.holes.push(hole);
+    (piece, Some(warning))
 }
 
 /// Mirrors a piece across the y axis, keeping its outline counter-clockwise.
