@@ -205,3 +205,83 @@ fn dxf_files_pass_ezdxf_and_carry_the_design_dimensions() {
         }
     }
 }
+
+fn dist(p: [f64; 2], q: [f64; 2]) -> f64 {
+    (q[0] - p[0]).hypot(q[1] - p[1])
+}
+
+fn angle_deg(o: [f64; 2], p: [f64; 2], q: [f64; 2]) -> f64 {
+    let (u, v) = ([p[0] - o[0], p[1] - o[1]], [q[0] - o[0], q[1] - o[1]]);
+    ((u[0] * v[0] + u[1] * v[1]) / (u[0].hypot(u[1]) * v[0].hypot(v[1]))).acos().to_degrees()
+}
+
+/// Distance from `p` to the line through `a` and `b`.
+fn line_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])).abs() / dist(a, b)
+}
+
+fn bbox(points: &[[f64; 2]]) -> [f64; 4] {
+    points.iter().fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |b, p| [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])])
+}
+
+/// What an independent reader measures in the written DXF files of a cell with large panels
+/// (no cover is trimmed): panel shapes, cover scale, anchor positions, and the layout.
+#[test]
+fn an_independent_reader_measures_what_the_design_asks_for() {
+    let dir = scratch("measured");
+    let design = dir.with_extension("toml");
+    std::fs::write(&design, "[pattern]\nalpha = 60\nbeta = 45\na = 60\nc = 50\nrest_psi = 60\n[fabrication]\nsheet = [400, 300]\n").unwrap();
+    let output = morphcut(&["build", design.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--format", "dxf"]);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    let (a, c) = (60.0, 50.0);
+    let b = a * 60f64.to_radians().cos() / 45f64.to_radians().cos();
+    let Some(base) = read_dxf(&dir.join("measured-base-1.dxf")) else { return };
+
+    // Panels from the fan outline O, E0, F0, E1, F1, …: sides and corner angles of the model.
+    let outline = polygons(&base, "CUT").find(|p| p.len() > 4).expect("the base outline");
+    let o = outline[0];
+    let expected = [(c, a, 60.0), (a, c, 60.0), (c, b, 45.0), (b, c, 45.0)]; // A2, A1, B1, B2
+    for (k, (first, second, corner)) in expected.iter().enumerate() {
+        let (e0, far, e1) = (outline[1 + 2 * k], outline[2 + 2 * k], outline[3 + 2 * k]);
+        assert!((dist(o, e0) - first).abs() < 0.01 && (dist(o, e1) - second).abs() < 0.01, "panel {k} sides");
+        assert!((angle_deg(o, e0, e1) - corner).abs() < 0.01, "panel {k} corner angle {}", angle_deg(o, e0, e1));
+        assert!((dist(e0, far) - second).abs() < 0.01 && (dist(e1, far) - first).abs() < 0.01, "panel {k} is a parallelogram");
+        // Its anchor hole: 2.5 mm from both edges at the far corner.
+        let hole = base["entities"].as_array().unwrap().iter().filter(|e| e["type"] == "CIRCLE").find(|h| {
+            let centre = [h["center"][0].as_f64().unwrap(), h["center"][1].as_f64().unwrap()];
+            dist(centre, far) < 10.0
+        });
+        let centre = hole.map(|h| [h["center"][0].as_f64().unwrap(), h["center"][1].as_f64().unwrap()]).expect("a hole near the far corner");
+        assert!((line_distance(centre, e0, far) - 2.5).abs() < 0.01 && (line_distance(centre, e1, far) - 2.5).abs() < 0.01, "panel {k} anchor");
+    }
+
+    // Covers: 92.5 % of their panel's sides, as parallelograms with the panel's angle.
+    let Some(covers) = read_dxf(&dir.join("measured-cover-1.dxf")) else { return };
+    let mut found: Vec<(f64, f64, f64)> = polygons(&covers, "CUT")
+        .filter(|p| p.len() == 4 && (dist(p[0], p[1]) - 100.0).abs() > 0.01)
+        .map(|p| {
+            let (s0, s1) = (dist(p[0], p[1]), dist(p[1], p[2]));
+            (s0.max(s1), s0.min(s1), angle_deg(p[0], p[1], p[3]).min(180.0 - angle_deg(p[0], p[1], p[3])))
+        })
+        .collect();
+    found.sort_by(|x, y| x.0.total_cmp(&y.0));
+    assert_eq!(found.len(), 4);
+    for (long, short, angle) in &found {
+        let (want_long, want_short, want_angle) = if (*long - 0.925 * a).abs() < 0.01 { (a, c, 60.0) } else { (c, b, 45.0) };
+        assert!((long - 0.925 * want_long).abs() < 0.01 && (short - 0.925 * want_short).abs() < 0.01, "cover {long} x {short}");
+        assert!((angle - want_angle).abs() < 0.01, "cover angle {angle}");
+    }
+
+    // Every sheet: pieces inside it and apart from each other.
+    let manifest = manifest(&dir);
+    for file in manifest["files"].as_array().unwrap().iter().filter(|f| f["format"] == "dxf-r2000") {
+        let Some(sheet) = read_dxf(&dir.join(file["file"].as_str().unwrap())) else { return };
+        let boxes: Vec<[f64; 4]> = polygons(&sheet, "CUT").map(|p| bbox(&p)).collect();
+        for (i, bi) in boxes.iter().enumerate() {
+            assert!(bi[0] >= 0.0 && bi[1] >= 0.0 && bi[2] <= 400.0 && bi[3] <= 300.0, "{file}: piece {i} off the sheet");
+            for bj in &boxes[i + 1..] {
+                assert!(bi[2] <= bj[0] || bj[2] <= bi[0] || bi[3] <= bj[1] || bj[3] <= bi[1], "{file}: pieces overlap");
+            }
+        }
+    }
+}
