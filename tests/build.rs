@@ -221,7 +221,9 @@ fn line_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 }
 
 fn bbox(points: &[[f64; 2]]) -> [f64; 4] {
-    points.iter().fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |b, p| [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])])
+    points.iter().fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |b, p| {
+        [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])]
+    })
 }
 
 /// What an independent reader measures in the written DXF files of a cell with large panels
@@ -230,7 +232,11 @@ fn bbox(points: &[[f64; 2]]) -> [f64; 4] {
 fn an_independent_reader_measures_what_the_design_asks_for() {
     let dir = scratch("measured");
     let design = dir.with_extension("toml");
-    std::fs::write(&design, "[pattern]\nalpha = 60\nbeta = 45\na = 60\nc = 50\nrest_psi = 60\n[fabrication]\nsheet = [400, 300]\n").unwrap();
+    std::fs::write(
+        &design,
+        "[pattern]\nalpha = 60\nbeta = 45\na = 60\nc = 50\nrest_psi = 60\n[fabrication]\nsheet = [400, 300]\n",
+    )
+    .unwrap();
     let output = morphcut(&["build", design.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--format", "dxf"]);
     assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
     let (a, c) = (60.0, 50.0);
@@ -245,14 +251,22 @@ fn an_independent_reader_measures_what_the_design_asks_for() {
         let (e0, far, e1) = (outline[1 + 2 * k], outline[2 + 2 * k], outline[3 + 2 * k]);
         assert!((dist(o, e0) - first).abs() < 0.01 && (dist(o, e1) - second).abs() < 0.01, "panel {k} sides");
         assert!((angle_deg(o, e0, e1) - corner).abs() < 0.01, "panel {k} corner angle {}", angle_deg(o, e0, e1));
-        assert!((dist(e0, far) - second).abs() < 0.01 && (dist(e1, far) - first).abs() < 0.01, "panel {k} is a parallelogram");
+        assert!(
+            (dist(e0, far) - second).abs() < 0.01 && (dist(e1, far) - first).abs() < 0.01,
+            "panel {k} is a parallelogram"
+        );
         // Its anchor hole: 2.5 mm from both edges at the far corner.
         let hole = base["entities"].as_array().unwrap().iter().filter(|e| e["type"] == "CIRCLE").find(|h| {
             let centre = [h["center"][0].as_f64().unwrap(), h["center"][1].as_f64().unwrap()];
             dist(centre, far) < 10.0
         });
-        let centre = hole.map(|h| [h["center"][0].as_f64().unwrap(), h["center"][1].as_f64().unwrap()]).expect("a hole near the far corner");
-        assert!((line_distance(centre, e0, far) - 2.5).abs() < 0.01 && (line_distance(centre, e1, far) - 2.5).abs() < 0.01, "panel {k} anchor");
+        let centre = hole
+            .map(|h| [h["center"][0].as_f64().unwrap(), h["center"][1].as_f64().unwrap()])
+            .expect("a hole near the far corner");
+        assert!(
+            (line_distance(centre, e0, far) - 2.5).abs() < 0.01 && (line_distance(centre, e1, far) - 2.5).abs() < 0.01,
+            "panel {k} anchor"
+        );
     }
 
     // Covers: 92.5 % of their panel's sides, as parallelograms with the panel's angle.
@@ -267,8 +281,12 @@ fn an_independent_reader_measures_what_the_design_asks_for() {
     found.sort_by(|x, y| x.0.total_cmp(&y.0));
     assert_eq!(found.len(), 4);
     for (long, short, angle) in &found {
-        let (want_long, want_short, want_angle) = if (*long - 0.925 * a).abs() < 0.01 { (a, c, 60.0) } else { (c, b, 45.0) };
-        assert!((long - 0.925 * want_long).abs() < 0.01 && (short - 0.925 * want_short).abs() < 0.01, "cover {long} x {short}");
+        let (want_long, want_short, want_angle) =
+            if (*long - 0.925 * a).abs() < 0.01 { (a, c, 60.0) } else { (c, b, 45.0) };
+        assert!(
+            (long - 0.925 * want_long).abs() < 0.01 && (short - 0.925 * want_short).abs() < 0.01,
+            "cover {long} x {short}"
+        );
         assert!((angle - want_angle).abs() < 0.01, "cover angle {angle}");
     }
 
@@ -278,7 +296,10 @@ fn an_independent_reader_measures_what_the_design_asks_for() {
         let Some(sheet) = read_dxf(&dir.join(file["file"].as_str().unwrap())) else { return };
         let boxes: Vec<[f64; 4]> = polygons(&sheet, "CUT").map(|p| bbox(&p)).collect();
         for (i, bi) in boxes.iter().enumerate() {
-            assert!(bi[0] >= 0.0 && bi[1] >= 0.0 && bi[2] <= 400.0 && bi[3] <= 300.0, "{file}: piece {i} off the sheet");
+            assert!(
+                bi[0] >= 0.0 && bi[1] >= 0.0 && bi[2] <= 400.0 && bi[3] <= 300.0,
+                "{file}: piece {i} off the sheet"
+            );
             for bj in &boxes[i + 1..] {
                 assert!(bi[2] <= bj[0] || bj[2] <= bi[0] || bi[3] <= bj[1] || bj[3] <= bi[1], "{file}: pieces overlap");
             }

@@ -9,6 +9,9 @@ use crate::mechanics::{AnalysisSettings, analyze};
 use std::io::Write;
 use std::path::PathBuf;
 
+/// Relative difference between the design's and the built string area worth a note.
+const AREA_NOTE_TOL: f64 = 1e-9;
+
 /// A file format `build` can write.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Format {
@@ -82,7 +85,7 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     for warning in &fabrication.warnings {
         summary += &format!("  note: {warning}\n");
     }
-    if bom.area_built != bom.area_design {
+    if (bom.area_built - bom.area_design).abs() > AREA_NOTE_TOL * bom.area_design {
         summary += &format!(
             "  note: A_s = {} mm^2 asks for {:.2} strands of {:.2} mm^2 per string; whole strands give {:.2} mm^2, used in the as-built check\n",
             bom.area_design,

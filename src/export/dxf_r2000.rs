@@ -17,12 +17,15 @@ pub fn write_dxf_r2000(sheet: &Sheet) -> Vec<u8> {
     header.version = AcadVersion::R2000;
     header.default_drawing_units = Units::Millimeters; // $INSUNITS = 4
     header.drawing_units = DrawingUnits::Metric; // $MEASUREMENT = 1
-    // Reproducible bytes: no clock, no random GUIDs.
-    let epoch = chrono::Utc.timestamp_opt(0, 0).single().expect("the epoch exists");
-    header.creation_date = epoch.with_timezone(&chrono::Local);
-    header.update_date = header.creation_date;
-    header.creation_date_universal = epoch;
-    header.update_date_universal = epoch;
+    // Reproducible bytes: no clock, no random GUIDs. The local dates are built from a local
+    // calendar time, which the crate writes as days since its local 1900 epoch, so the written
+    // number does not depend on the machine's time zone.
+    let local = chrono::Local.with_ymd_and_hms(2000, 1, 1, 0, 0, 0).earliest().expect("a valid local time");
+    header.creation_date = local;
+    header.update_date = local;
+    let universal = chrono::Utc.with_ymd_and_hms(2000, 1, 1, 0, 0, 0).single().expect("a valid time");
+    header.creation_date_universal = universal;
+    header.update_date_universal = universal;
     header.fingerprint_guid = uuid::Uuid::nil();
     header.version_guid = uuid::Uuid::nil();
     header.minimum_drawing_extents = Point::new(0.0, 0.0, 0.0);

@@ -46,7 +46,8 @@ pub fn decorative(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan
     let ranges = flat.lengths.map(|length| [start, length - fab.decor_margin / sin]);
     let outline = flat.quad(ranges[0], ranges[1]);
     let name = format!("decor {} outer", flat.panel.name());
-    let (piece, notch) = with_anchor(Piece::labelled(&name, Material::Decorative, outline, flat.label_height()), flat, anchors);
+    let (piece, notch) =
+        with_anchor(Piece::labelled(&name, Material::Decorative, outline, flat.label_height()), flat, anchors);
     (mirror(piece), notch)
 }
 
