@@ -306,3 +306,36 @@ fn an_independent_reader_measures_what_the_design_asks_for() {
         }
     }
 }
+
+/// usvg 0.50 reads every written SVG at its stated size: mm converted at its 96 px per inch.
+#[test]
+fn usvg_reads_every_svg_at_its_size_in_millimetres() {
+    const PX_PER_MM: f64 = 96.0 / 25.4;
+    let dir = scratch("usvg");
+    let design = dir.with_extension("toml");
+    std::fs::write(
+        &design,
+        "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[fabrication]\nsheet = [210, 148]\n",
+    )
+    .unwrap();
+    let output = morphcut(&["build", design.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--format", "svg"]);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    let files = manifest(&dir)["files"].as_array().unwrap().clone();
+    let svgs: Vec<_> = files.iter().filter(|f| f["format"] == "svg").collect();
+    assert_eq!(svgs.len(), 4);
+    for file in svgs {
+        let bytes = std::fs::read(dir.join(file["file"].as_str().unwrap())).unwrap();
+        let tree = usvg::Tree::from_data(&bytes, &usvg::Options::default()).expect("usvg parses it");
+        let size = tree.size();
+        assert!((size.width() as f64 - 210.0 * PX_PER_MM).abs() < 1e-3, "{file}: width {}", size.width());
+        assert!((size.height() as f64 - 148.0 * PX_PER_MM).abs() < 1e-3, "{file}: height {}", size.height());
+        let bounds = tree.root().abs_bounding_box().expect("the sheet has content");
+        assert!(bounds.left() >= 0.0 && bounds.top() >= 0.0, "{file}: drawing starts on the sheet");
+        // The 100 mm reference rectangle spans at least 100 mm of the drawing, in the same px.
+        assert!(bounds.width() as f64 >= 100.0 * PX_PER_MM, "{file}: bounds {bounds:?} are in px");
+        assert!(
+            bounds.right() as f64 <= 210.0 * PX_PER_MM && bounds.bottom() as f64 <= 148.0 * PX_PER_MM,
+            "{file}: drawing ends on the sheet"
+        );
+    }
+}
