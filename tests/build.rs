@@ -339,3 +339,40 @@ fn usvg_reads_every_svg_at_its_size_in_millimetres() {
         );
     }
 }
+
+fn tool_present(program: &str, arg: &str) -> bool {
+    Command::new(program).arg(arg).output().is_ok()
+}
+
+/// LibreCAD, a second, independent DXF reader, opens both dialects and draws the sheet; for R2000
+/// it sizes its paper from the file's limits, which are the sheet in mm.
+#[test]
+fn librecad_draws_both_dxf_versions() {
+    let available =
+        tool_present("librecad", "--version") && tool_present("pdftoppm", "-v") && tool_present("pdfinfo", "-v");
+    if !require_tool(available, "librecad and poppler-utils") {
+        return;
+    }
+    for version in ["r2000", "r12"] {
+        let dir = scratch(&format!("librecad-{version}"));
+        build_default(&dir, &["--format", "dxf", "--dxf-version", version]);
+        let dxf = dir.join("prototype-base-1.dxf");
+        let run = |args: &[&str]| {
+            Command::new("librecad").args(args).env("QT_QPA_PLATFORM", "offscreen").current_dir(&dir).output().unwrap()
+        };
+        let pdf = dir.join("prototype-base-1.pdf");
+        if version == "r2000" {
+            assert!(run(&["dxf2pdf", dxf.to_str().unwrap()]).status.success());
+            let info = String::from_utf8(Command::new("pdfinfo").arg(&pdf).output().unwrap().stdout).unwrap();
+            assert!(info.contains("850 x 567 pts"), "paper is the 300 x 200 mm sheet: {info}");
+        }
+        assert!(run(&["dxf2pdf", "-a", dxf.to_str().unwrap()]).status.success(), "{version}");
+        let raster = Command::new("pdftoppm").args(["-r", "50", "-gray"]).arg(&pdf).output().unwrap();
+        assert!(raster.status.success());
+        // A binary PGM: header "P5\nW H\n255\n", then one byte per pixel.
+        let data = raster.stdout;
+        let header_end = data.windows(4).position(|w| w == b"255\n").expect("a PGM header") + 4;
+        let dark = data[header_end..].iter().filter(|&&v| v < 128).count();
+        assert!(dark > 1000, "{version}: LibreCAD drew only {dark} dark pixels");
+    }
+}

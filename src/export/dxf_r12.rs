@@ -19,6 +19,12 @@ pub fn write_dxf_r12(sheet: &Sheet) -> Vec<u8> {
     out.point(0.0, 0.0);
     out.pair(9, "$EXTMAX");
     out.point(sheet.size[0], sheet.size[1]);
+    out.pair(9, "$LIMMIN");
+    out.number(10, 0.0);
+    out.number(20, 0.0);
+    out.pair(9, "$LIMMAX");
+    out.number(10, sheet.size[0]);
+    out.number(20, sheet.size[1]);
     out.pair(0, "ENDSEC");
 
     out.pair(0, "SECTION");

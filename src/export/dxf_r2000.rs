@@ -28,8 +28,15 @@ pub fn write_dxf_r2000(sheet: &Sheet) -> Vec<u8> {
     header.update_date_universal = universal;
     header.fingerprint_guid = uuid::Uuid::nil();
     header.version_guid = uuid::Uuid::nil();
-    header.minimum_drawing_extents = Point::new(0.0, 0.0, 0.0);
-    header.maximum_drawing_extents = Point::new(round_coord(sheet.size[0]), round_coord(sheet.size[1]), 0.0);
+    // Extents and limits are the sheet: LibreCAD sizes its paper from the limits, which the crate
+    // otherwise leaves at its imperial 12 x 9.
+    let corner = Point::new(round_coord(sheet.size[0]), round_coord(sheet.size[1]), 0.0);
+    header.minimum_drawing_extents = Point::origin();
+    header.maximum_drawing_extents = corner.clone();
+    header.minimum_drawing_limits = Point::origin();
+    header.maximum_drawing_limits = corner.clone();
+    header.paperspace_minimum_drawing_limits = Point::origin();
+    header.paperspace_maximum_drawing_limits = corner;
 
     for op in Operation::ALL {
         drawing.add_layer(Layer {
