@@ -82,8 +82,9 @@ fn settle(piece: &Piece, angle: f64) -> Placed {
     Placed { piece: moved, size: [hi.x - lo.x, hi.y - lo.y] }
 }
 
-/// Packs `pieces` onto sheets of `fab.sheet`, by material, in shelves; each piece is turned to
-/// its tightest box, and a quarter turn more when that fits the shelf better.
+/// Packs `pieces` onto sheets of `fab.sheet`, by material, in shelves from the top edge down to
+/// the reference rectangle along the bottom; each piece is turned to its tightest box, and a
+/// quarter turn more when that lies flatter.
 pub fn layout(pieces: &[Piece], fab: &FabricationTable) -> Result<Vec<Sheet>, FabricationError> {
     let [width, height] = fab.sheet;
     let gap = fab.spacing;
@@ -129,18 +130,19 @@ pub fn layout(pieces: &[Piece], fab: &FabricationTable) -> Result<Vec<Sheet>, Fa
         placed.sort_by(|a, b| b.size[1].total_cmp(&a.size[1]).then(b.size[0].total_cmp(&a.size[0])));
         let mut number = 0;
         let mut current: Option<Sheet> = None;
-        let (mut x, mut y, mut shelf) = (gap, reserved, 0.0);
+        // Shelves hang from the top edge (y up): `top` is the current shelf's upper edge.
+        let (mut x, mut top, mut shelf) = (gap, height - gap, 0.0);
         for item in placed {
             if current.is_some() && x + item.size[0] > width - gap {
-                (x, y, shelf) = (gap, y + shelf + gap, 0.0);
+                (x, top, shelf) = (gap, top - shelf - gap, 0.0);
             }
-            if current.is_none() || y + item.size[1] > height - gap {
+            if current.is_none() || top - item.size[1] < reserved {
                 sheets.extend(current.take());
                 number += 1;
                 current = Some(empty_sheet(material, number, fab));
-                (x, y, shelf) = (gap, reserved, 0.0);
+                (x, top, shelf) = (gap, height - gap, 0.0);
             }
-            let offset = Vector2::new(x, y);
+            let offset = Vector2::new(x, top - item.size[1]);
             current.as_mut().expect("a sheet is open").pieces.push(transform(&item.piece, |p| p + offset));
             x += item.size[0] + gap;
             shelf = f64::max(shelf, item.size[1]);
