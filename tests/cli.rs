@@ -158,3 +158,17 @@ fn a_design_that_cannot_be_fabricated_is_still_analysed() {
     assert_eq!(build.status.code(), Some(2), "build refuses it as a design error");
     assert!(stderr(&build).contains("fabrication.anchor_inset"));
 }
+
+#[test]
+fn check_warns_when_thick_covers_would_collide() {
+    let path = design_file("thick_covers", &format!("{}[fabrication]\ncover_thickness = 2.0\n", valid_pattern()));
+    let output = morphcut(&["check", path.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(text.contains("WARNING: the covers across crease"), "{text}");
+    let json: serde_json::Value =
+        serde_json::from_slice(&morphcut(&["check", "--json", path.to_str().unwrap()]).stdout).unwrap();
+    assert_eq!(json["as_built"]["clearance"]["blocks_folding"], true);
+    let default: serde_json::Value = serde_json::from_slice(&morphcut(&["check", "--json"]).stdout).unwrap();
+    assert_eq!(default["as_built"]["clearance"]["blocks_folding"], false);
+    assert!(default["as_built"]["clearance"]["min"].as_f64().unwrap() > 0.0);
+}

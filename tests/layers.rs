@@ -41,8 +41,10 @@ fn small_panels_get_covers_trimmed_clear_of_the_hinges_with_a_note() {
     assert!(fabrication.warnings.iter().any(|w| w.contains("trimmed") && w.contains("mm")));
     let base = &fabrication.pieces[0];
     for cover in fabrication.pieces.iter().filter(|p| p.material == Material::Cover) {
+        // Covers are cut mirrored, for the outer face; unmirror to lay them on the base.
+        let on_base: Vec<_> = cover.outline.iter().rev().map(|p| nalgebra::Point2::new(-p.x, p.y)).collect();
         for band in &base.engraved {
-            assert!(!convex_overlap(&cover.outline, band, 1e-9), "{} overlaps a hinge band", cover.name);
+            assert!(!convex_overlap(&on_base, band, 1e-9), "{} overlaps a hinge band", cover.name);
         }
     }
 }
@@ -103,7 +105,7 @@ fn kerf_grows_outlines_by_half_of_it_and_shrinks_holes() {
         let sheets = layout(&fabrication.pieces, &d.fabrication).unwrap();
         let pieces: Vec<_> = sheets.iter().flat_map(|s| &s.pieces).cloned().collect();
         (
-            pieces.iter().find(|p| p.name == "cover A1").unwrap().clone(),
+            pieces.iter().find(|p| p.name.starts_with("cover A1")).unwrap().clone(),
             pieces.iter().find(|p| p.name.starts_with("base")).unwrap().clone(),
         )
     };
@@ -135,4 +137,36 @@ fn an_anchor_hole_across_a_cover_edge_notches_it_with_a_note() {
     for cover in fabrication.pieces.iter().filter(|p| p.material == Material::Cover) {
         assert_eq!(cover.holes.len(), 1, "{}: every cover carries its anchor hole", cover.name);
     }
+}
+
+fn tightest_clearance(design: &Design) -> morphcut::layers::HingeClearance {
+    let fabrication = fabricate(design).unwrap();
+    *morphcut::layers::clearance(&design.cell(), &fabrication, &design.fabrication).tightest()
+}
+
+#[test]
+fn the_default_covers_clear_every_hinge_from_rest_to_reverted() {
+    let tightest = tightest_clearance(&Design::default_design());
+    assert!(tightest.clearance > 0.0, "{tightest:?}");
+    // The tightest hinge is Y, turned to a right-angle valley in the reverted state.
+    assert_eq!(tightest.crease, morphcut::pattern::Crease::Y);
+}
+
+#[test]
+fn thick_covers_on_small_panels_are_flagged() {
+    let text =
+        "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[fabrication]\ncover_thickness = 2.0\n";
+    let tightest = tightest_clearance(&Design::from_toml(text, "thick").unwrap());
+    assert!(tightest.clearance < 0.0, "2 mm covers collide: {tightest:?}");
+}
+
+#[test]
+fn clearance_grows_with_the_gap_left_at_the_hinge() {
+    let with_width = |width: f64| {
+        let text = format!(
+            "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[fabrication]\nhinge_width = {width}\n"
+        );
+        tightest_clearance(&Design::from_toml(&text, "w").unwrap()).clearance
+    };
+    assert!(with_width(1.5) < with_width(2.5) && with_width(2.5) < with_width(3.5));
 }

@@ -1,6 +1,6 @@
 //! `morphcut build`: check the cell, then write its layered prototype as laser-cutter files.
 
-use super::as_built::{AsBuilt, as_built};
+use super::as_built::{AsBuilt, as_built, clearance_warning};
 use crate::Error;
 use crate::design::Design;
 use crate::export::{Manifest, ManifestEntry, write_dxf_r12, write_dxf_r2000, write_output_dir, write_svg};
@@ -48,7 +48,7 @@ pub struct BuildOptions {
 pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Result<PathBuf, Error> {
     let settings = AnalysisSettings::default();
     let ideal = design.energy_model();
-    let AsBuilt { fabrication, bom, model: built } = as_built(design, &ideal)?;
+    let AsBuilt { fabrication, bom, model: built, clearance } = as_built(design, &ideal)?;
     let (ideal_check, built_check) = (analyze(&ideal, &settings), analyze(&built, &settings));
 
     let mut summary = String::new();
@@ -82,6 +82,16 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(&design.name));
     write_output_dir(&dir, &files, &Manifest { design: design.name.clone(), files: entries })?;
 
+    let tightest = clearance.tightest();
+    summary += &format!(
+        "  clearance: covers come within {:.3} mm across crease {} at L = {:.3} mm\n",
+        tightest.clearance,
+        tightest.crease.name(),
+        tightest.length
+    );
+    if let Some(warning) = clearance_warning(&clearance) {
+        summary += &format!("  WARNING: {warning}\n");
+    }
     for warning in &fabrication.warnings {
         summary += &format!("  note: {warning}\n");
     }
@@ -101,7 +111,7 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
             line.material.key(),
             line.pieces,
             line.area,
-            line.material.thickness()
+            line.thickness
         );
     }
     summary += &format!("\n  bands (cut length includes {} mm per end for tying)\n", bom.tie_allowance);

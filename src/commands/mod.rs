@@ -6,7 +6,7 @@ mod build;
 mod check;
 mod load;
 
-pub use as_built::{AsBuilt, as_built};
+pub use as_built::{AsBuilt, as_built, clearance_warning};
 pub use build::{BuildOptions, DxfVersion, Format, build};
 pub use check::check;
 pub use load::load_design;

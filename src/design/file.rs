@@ -41,6 +41,8 @@ pub struct FabricationTable {
     pub tab_depth: f64,
     /// Cover size as a fraction of the panel's dimensions (0.925 in the paper).
     pub cover_scale: f64,
+    /// Cover sheet thickness (0.5 mm in the paper).
+    pub cover_thickness: f64,
     /// Margin of the decorative paper inside the panel's free edges.
     pub decor_margin: f64,
     /// Distance of each anchor hole's centre from both edges at the panel's far corner.
@@ -64,6 +66,7 @@ impl Default for FabricationTable {
             hinge_end_clearance: 2.0,
             tab_depth: 6.0,
             cover_scale: 0.925,
+            cover_thickness: 0.5,
             decor_margin: 0.5,
             anchor_inset: 2.5,
             anchor_hole: 1.2,

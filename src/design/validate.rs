@@ -162,6 +162,7 @@ fn check_fabrication(f: &super::FabricationTable, findings: &mut Findings) {
         ("fabrication.spacing", f.spacing),
         ("fabrication.hinge_width", f.hinge_width),
         ("fabrication.tab_depth", f.tab_depth),
+        ("fabrication.cover_thickness", f.cover_thickness),
         ("fabrication.anchor_inset", f.anchor_inset),
         ("fabrication.anchor_hole", f.anchor_hole),
         ("fabrication.band_section[0]", f.band_section[0]),

@@ -12,6 +12,8 @@ pub struct MaterialLine {
     pub pieces: usize,
     /// Area of all pieces (mm²).
     pub area: f64,
+    /// Sheet thickness (mm).
+    pub thickness: f64,
 }
 
 /// One string of the cell, made of strands of the chosen band.
@@ -51,7 +53,12 @@ impl BillOfMaterials {
             .iter()
             .map(|&material| {
                 let pieces: Vec<_> = fabrication.pieces.iter().filter(|p| p.material == material).collect();
-                MaterialLine { material, pieces: pieces.len(), area: pieces.iter().map(|p| p.area()).sum() }
+                MaterialLine {
+                    material,
+                    pieces: pieces.len(),
+                    area: pieces.iter().map(|p| p.area()).sum(),
+                    thickness: material.thickness(&design.fabrication),
+                }
             })
             .collect();
         let fab = &design.fabrication;
@@ -92,7 +99,7 @@ impl BillOfMaterials {
                 "{},{},{:.2},{},{:.1},,,,\n",
                 line.material.key(),
                 line.material.description(),
-                line.material.thickness(),
+                line.thickness,
                 line.pieces,
                 line.area
             );

@@ -1,5 +1,7 @@
 //! The prototype's materials.
 
+use crate::design::FabricationTable;
+
 /// One material of the layered prototype; each goes on its own sheets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Material {
@@ -37,13 +39,13 @@ impl Material {
         }
     }
 
-    /// Nominal thickness (mm). The cover's is the paper's 0.5 mm; the others are the makers'
-    /// usual stock and only feed the bill of materials.
-    pub fn thickness(self) -> f64 {
+    /// Thickness (mm): the design's `cover_thickness` for covers; for the others the makers'
+    /// usual stock (Ice paper 0.25, 3M 8153LE 0.05, construction paper 0.2).
+    pub fn thickness(self, fab: &FabricationTable) -> f64 {
         match self {
             Material::Base => 0.25,
             Material::Adhesive => 0.05,
-            Material::Cover => 0.5,
+            Material::Cover => fab.cover_thickness,
             Material::Decorative => 0.2,
         }
     }

@@ -1,14 +1,16 @@
 //! The layered prototype as flat pieces, one set per material, in mm.
 //!
-//! From the bottom up (paper, "Demonstrative prototypes"): the Ice-paper base with engraved hinge
-//! bands, glue tabs and seam labels; adhesive sheets; 0.5 mm plastic covers at 92.5 % of each
-//! panel, clear of the hinges; decorative paper on the outer faces; and the string anchors,
-//! holes through every layer they cross. The base, covers and adhesive are seen from the inside
-//! of the cell (the face the covers go on); decorative pieces, for the outer face, are mirrored.
+//! From the paper's "Demonstrative prototypes": the Ice-paper base with engraved hinge bands,
+//! glue tabs and seam labels; adhesive sheets; 0.5 mm plastic covers at 92.5 % of each panel,
+//! clear of the hinges; decorative paper; and the string anchors, holes through every layer
+//! they cross. The base is laid out as seen from the cell's inner (concave at rest) face, which
+//! takes the decorative paper. The covers go on the outer face, where no crease folds shut
+//! (see [`clearance`]), so they and their adhesive are mirrored.
 
 mod anchors;
 mod base;
 mod bom;
+mod clearance;
 mod layout;
 mod material;
 mod panel_piece;
@@ -17,6 +19,7 @@ pub mod polygon;
 
 pub use anchors::AnchorPlan;
 pub use bom::{BandLine, BillOfMaterials, MaterialLine};
+pub use clearance::{Clearance, HingeClearance, clearance, section_gap};
 pub use layout::{REFERENCE_SIZE, Sheet, layout};
 pub use material::Material;
 pub use piece::{Hole, Label, Piece};
@@ -33,6 +36,9 @@ pub struct Fabrication {
     pub anchors: AnchorPlan,
     /// Things the maker should know: covers trimmed to clear a hinge, and by how much.
     pub warnings: Vec<String>,
+    /// For each panel (in [`Panel::ALL`] order), the distance of its cover from its first and
+    /// second crease, in the panel plane (mm).
+    pub cover_gaps: [[f64; 2]; 4],
 }
 
 /// Why a design cannot be made as specified.
@@ -57,11 +63,13 @@ pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
     let mut pieces = base.pieces;
     let mut covers = Vec::new();
     let mut decor = Vec::new();
+    let mut cover_gaps = [[0.0; 2]; 4];
     for panel in Panel::ALL {
         let flat = &base.panels[panel.index()];
-        let (cover, trims) = panel_piece::cover(flat, fab, &anchors);
-        warnings.extend(trims);
-        covers.push(cover);
+        let cover = panel_piece::cover(flat, fab, &anchors);
+        warnings.extend(cover.warnings);
+        cover_gaps[panel.index()] = cover.crease_gaps;
+        covers.push(cover.piece);
         let (piece, notch) = panel_piece::decorative(flat, fab, &anchors);
         warnings.extend(notch);
         decor.push(piece);
@@ -75,5 +83,5 @@ pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
     pieces.extend(covers);
     pieces.extend(adhesive);
     pieces.extend(decor);
-    Ok(Fabrication { pieces, anchors, warnings })
+    Ok(Fabrication { pieces, anchors, warnings, cover_gaps })
 }

@@ -5,9 +5,23 @@ use super::polygon::{P2, inside_convex};
 use super::{AnchorPlan, Hole, Material, Piece};
 use crate::design::FabricationTable;
 
+/// A cover and what it means for the panel.
+pub struct Cover {
+    /// The cover piece.
+    pub piece: Piece,
+    /// Distance (mm) of its edges from the panel's first and second crease, in the panel plane.
+    pub crease_gaps: [f64; 2],
+    /// Trims and notches the maker should know about.
+    pub warnings: Vec<String>,
+}
+
 /// The cover of `flat`: the panel scaled by `cover_scale` about its centre, with each edge on a
-/// crease pulled back to clear the hinge band. Returns the warnings for every edge pulled back.
-pub fn cover(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> (Piece, Vec<String>) {
+/// crease pulled back to clear the hinge band, with a warning for every edge pulled back.
+///
+/// Covers go on the cell's outer face: on the inner face the c creases close to a few degrees
+/// in the reverted state and rigid covers there would collide (see [`super::clearance`]). The
+/// piece is therefore mirrored, as it is seen from the other side of the base.
+pub fn cover(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> Cover {
     let name = flat.panel.name();
     let mut warnings = Vec::new();
     let clear = 0.5 * fab.hinge_width;
@@ -31,15 +45,17 @@ pub fn cover(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> 
         *range = [start, length - scaled];
     }
     let outline = flat.quad(ranges[0], ranges[1]);
-    let piece = Piece::labelled(&format!("cover {name}"), Material::Cover, outline, flat.label_height());
+    let piece = Piece::labelled(&format!("cover {name} outer"), Material::Cover, outline, flat.label_height());
     let (piece, notch) = with_anchor(piece, flat, anchors);
     warnings.extend(notch);
-    (piece, warnings)
+    // The edge v = v0 runs along the first crease, u = u0 along the second.
+    let sin = flat.sector.sin();
+    Cover { piece: mirror(piece), crease_gaps: [ranges[1][0] * sin, ranges[0][0] * sin], warnings }
 }
 
-/// The decorative paper of `flat` for the cell's outer face: clear of the hinge bands on the
-/// crease edges, `decor_margin` inside the free edges, and mirrored, since it is seen from the
-/// other side. Returns a warning when the anchor hole notches its edge.
+/// The decorative paper of `flat` for the cell's inner face, the face the base layout shows:
+/// clear of the hinge bands on the crease edges and `decor_margin` inside the free edges.
+/// Returns a warning when the anchor hole notches its edge.
 pub fn decorative(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> (Piece, Option<String>) {
     let sin = flat.sector.sin();
     let start = 0.5 * fab.hinge_width / sin + fab.decor_margin / sin;

@@ -72,6 +72,44 @@ pub fn convex_overlap(first: &[P2], second: &[P2], tolerance: f64) -> bool {
     true
 }
 
+/// Signed distance between two convex polygons (mm): the gap when they are apart, and minus the
+/// smallest separating push (the penetration depth along an edge normal) when they overlap.
+pub fn convex_distance(first: &[P2], second: &[P2]) -> f64 {
+    // The separating-axis bound: positive when some edge normal separates the two.
+    let mut separation = f64::NEG_INFINITY;
+    for (a, b) in [(first, second), (second, first)] {
+        let n = a.len();
+        for i in 0..n {
+            let edge = (a[(i + 1) % n] - a[i]).normalize();
+            let outward = Vector2::new(edge.y, -edge.x);
+            let (a_max, b_min) = (
+                a.iter().map(|p| p.coords.dot(&outward)).fold(f64::NEG_INFINITY, f64::max),
+                b.iter().map(|p| p.coords.dot(&outward)).fold(f64::INFINITY, f64::min),
+            );
+            separation = separation.max(b_min - a_max);
+        }
+    }
+    if separation <= 0.0 {
+        return separation;
+    }
+    // Apart: the exact gap is a vertex-to-edge distance.
+    let point_segment = |p: &P2, a: &P2, b: &P2| {
+        let ab = b - a;
+        let t = ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+        (p - (a + ab * t)).norm()
+    };
+    let mut gap = f64::INFINITY;
+    for (a, b) in [(first, second), (second, first)] {
+        let n = b.len();
+        for p in a {
+            for i in 0..n {
+                gap = gap.min(point_segment(p, &b[i], &b[(i + 1) % n]));
+            }
+        }
+    }
+    gap
+}
+
 /// Whether `point` lies inside the convex counter-clockwise polygon, at least `margin` from
 /// every edge.
 pub fn inside_convex(polygon: &[P2], point: &P2, margin: f64) -> bool {
@@ -97,6 +135,15 @@ mod tests {
         assert!((grown[0] - P2::new(-0.5, -0.5)).norm() < 1e-12);
         let shrunk = offset_polygon(&square(), -0.5);
         assert!((signed_area(&shrunk) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn convex_distance_is_the_gap_or_minus_the_overlap() {
+        let apart: Vec<P2> = square().iter().map(|p| p + Vector2::new(3.0, 4.0)).collect();
+        // Nearest corners (2, 2) and (3, 4).
+        assert!((convex_distance(&square(), &apart) - 5f64.sqrt()).abs() < 1e-12);
+        let overlapping: Vec<P2> = square().iter().map(|p| p + Vector2::new(1.5, 0.0)).collect();
+        assert!((convex_distance(&square(), &overlapping) + 0.5).abs() < 1e-12);
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! The check report: geometry, stable states, barrier, forces, limits and verdict.
 
-use crate::commands::AsBuilt;
+use crate::commands::{AsBuilt, clearance_warning};
 use crate::design::Design;
+use crate::layers::Clearance;
 use crate::mechanics::{EnergyModel, EnergyPoint, ForceExtreme, Limits, Stability};
 use crate::units::rad_to_deg;
 use serde::Serialize;
@@ -31,6 +32,36 @@ pub struct CheckReport {
     pub fabrication_problem: Option<String>,
 }
 
+/// How close the covers come across the hinges between rest and reverted.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct ClearanceReport {
+    /// Smallest gap between covers anywhere (mm); negative where they would interpenetrate.
+    pub min: f64,
+    /// The crease where it occurs.
+    pub crease: String,
+    /// Cell length there (mm).
+    pub L: f64,
+    /// Whether covers touch before the reverted state, so the cell cannot snap.
+    pub blocks_folding: bool,
+    /// The smallest gap across each crease (mm), in X, c1, Y, c2 order.
+    pub per_crease: Vec<CreaseClearance>,
+    /// The warning, when covers touch.
+    pub warning: Option<String>,
+}
+
+/// The smallest gap across one crease.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct CreaseClearance {
+    /// The crease.
+    pub crease: String,
+    /// Smallest gap (mm).
+    pub clearance: f64,
+    /// Cell length there (mm).
+    pub L: f64,
+}
+
 /// The energy landscape of one model.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LandscapeReport {
@@ -53,6 +84,8 @@ pub struct AsBuiltReport {
     pub string_area: f64,
     /// Whether the cell as built snaps.
     pub bistable: bool,
+    /// The covers' closest approach across each hinge, from rest to reverted.
+    pub clearance: ClearanceReport,
     /// Its stable states, barrier and forces.
     #[serde(flatten)]
     pub landscape: LandscapeReport,
@@ -219,6 +252,7 @@ impl CheckReport {
                 span_factors: built.fabrication.anchors.span_factors,
                 string_area: built.bom.area_built,
                 bistable: built_stability.is_bistable(),
+                clearance: clearance_report(&built.clearance),
                 landscape: LandscapeReport::new(built_stability),
             }),
             fabrication_problem: built.err(),
@@ -280,5 +314,21 @@ fn verdict(bistable: bool, rest_length: f64, modulus: f64, limits: &Limits) -> S
         "not bistable: no band length or stiffness within the searched range makes this cell snap; change the pattern or the hinges".to_string()
     } else {
         format!("not bistable: {}; shorten or stiffen the bands", reasons.join(", and "))
+    }
+}
+
+fn clearance_report(clearance: &Clearance) -> ClearanceReport {
+    let tightest = clearance.tightest();
+    ClearanceReport {
+        min: tightest.clearance,
+        crease: tightest.crease.name().into(),
+        L: tightest.length,
+        blocks_folding: clearance.blocks_folding(),
+        per_crease: clearance
+            .hinges
+            .iter()
+            .map(|h| CreaseClearance { crease: h.crease.name().into(), clearance: h.clearance, L: h.length })
+            .collect(),
+        warning: clearance_warning(clearance),
     }
 }

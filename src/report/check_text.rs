@@ -56,6 +56,15 @@ pub fn render_text(report: &CheckReport) -> String {
             b.anchor_inset, b.span_factors[0], b.span_factors[1], b.string_area
         );
         render_landscape(&mut out, &b.landscape);
+        let c = &b.clearance;
+        let _ = writeln!(
+            out,
+            "clearance  covers come within {:.3} mm of each other across crease {} at L = {:.4} mm",
+            c.min, c.crease, c.L
+        );
+        if let Some(warning) = &c.warning {
+            let _ = writeln!(out, "           WARNING: {warning}");
+        }
     }
     if let Some(problem) = &report.fabrication_problem {
         let _ = writeln!(out, "as built   cannot be fabricated as specified: {problem}");

@@ -4,7 +4,7 @@ mod check_report;
 mod check_text;
 
 pub use check_report::{
-    AsBuiltReport, BarrierReport, CheckReport, ForceReport, ForceValue, GeometryReport, LandscapeReport, LimitsReport,
-    StableStateReport, StringsReport,
+    AsBuiltReport, BarrierReport, CheckReport, ClearanceReport, CreaseClearance, ForceReport, ForceValue,
+    GeometryReport, LandscapeReport, LimitsReport, StableStateReport, StringsReport,
 };
 pub use check_text::render_text;

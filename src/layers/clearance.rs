@@ -1,0 +1,140 @@
+//! Whether the covers leave the cell room to fold: their closest approach across every hinge,
+//! along the whole path from the rest state to the reverted state.
+//!
+//! ## Purpose and design
+//!
+//! The covers are flat slabs of real thickness on the cell's outer face. Across a crease they
+//! approach each other as the outer angle `2π − γ` closes: in the Y crease as it turns into a
+//! valley, for example. (On the inner face the c creases of the default cell close to 16° in the
+//! reverted state, which is why the covers go outside.) Their edges near a crease run parallel to
+//! it, so the approach is a plane problem in the cross-section perpendicular to the crease: the
+//! hinge axis at the origin (the middle of the base laminate), each cover a rectangle starting
+//! `gap` from the axis along its panel and standing `offset` to `offset + thickness` off the
+//! panel's mid-plane, the two panels at the dihedral angle γ. This is exact wherever both covers
+//! span the crease, which they do over most of its length.
+
+use super::Fabrication;
+use super::polygon::{P2, convex_distance};
+use crate::design::FabricationTable;
+use crate::layers::Material;
+use crate::numerics::minimize;
+use crate::pattern::{Crease, MorphCell, Panel};
+use nalgebra::Vector2;
+use std::f64::consts::TAU;
+
+/// Samples of the path between the rest and the reverted state before refining the closest
+/// approach.
+const CLEARANCE_SAMPLES: usize = 400;
+/// Absolute tolerance on the path parameter of the closest approach (rad).
+const CLEARANCE_S_TOL: f64 = 1e-10;
+/// How far along its panel a cover's cross-section is taken (mm): beyond any contact.
+const SECTION_REACH: f64 = 1e3;
+
+/// The closest approach of the covers across one crease.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HingeClearance {
+    /// The crease.
+    pub crease: Crease,
+    /// Smallest gap between the two covers (mm); negative when they would interpenetrate.
+    pub clearance: f64,
+    /// Path parameter where it occurs.
+    pub s: f64,
+    /// Cell length there (mm).
+    pub length: f64,
+}
+
+/// Clearance of every hinge along the path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Clearance {
+    /// One entry per crease, in [`Crease::ALL`] order.
+    pub hinges: Vec<HingeClearance>,
+}
+
+impl Clearance {
+    /// The hinge with the smallest clearance.
+    pub fn tightest(&self) -> &HingeClearance {
+        self.hinges.iter().min_by(|a, b| a.clearance.total_cmp(&b.clearance)).expect("four hinges")
+    }
+
+    /// Whether covers touch somewhere between the rest and the reverted state, so that the cell
+    /// cannot reach its reverted state.
+    pub fn blocks_folding(&self) -> bool {
+        self.tightest().clearance <= 0.0
+    }
+}
+
+/// The cross-section gap between two covers meeting at angle `gamma` (rad) on their side of the
+/// hinge: covers at `gaps` from the hinge axis, `offset` off the mid-plane, `thickness` thick.
+pub fn section_gap(gamma: f64, gaps: [f64; 2], offset: f64, thickness: f64) -> f64 {
+    let slab = |gap: f64, along: Vector2<f64>, inward: Vector2<f64>| {
+        let at = |a: f64, b: f64| P2::from(along * a + inward * b);
+        vec![
+            at(gap, offset),
+            at(SECTION_REACH, offset),
+            at(SECTION_REACH, offset + thickness),
+            at(gap, offset + thickness),
+        ]
+    };
+    let first = slab(gaps[0], Vector2::new(1.0, 0.0), Vector2::new(0.0, 1.0));
+    let (sin, cos) = gamma.sin_cos();
+    let second = slab(gaps[1], Vector2::new(cos, sin), Vector2::new(sin, -cos));
+    // Counter-clockwise order for the distance routine.
+    let ccw = |mut poly: Vec<P2>| {
+        if super::polygon::signed_area(&poly) < 0.0 {
+            poly.reverse();
+        }
+        poly
+    };
+    convex_distance(&ccw(first), &ccw(second))
+}
+
+/// The covers' closest approach across every crease of `cell`, from rest (`s0`) to the reverted
+/// state (`−s0`).
+pub fn clearance(cell: &MorphCell, fabrication: &Fabrication, fab: &FabricationTable) -> Clearance {
+    // Covers sit on the base's outer face, on their adhesive; the hinge turns about the film in
+    // the middle of the base, and the covers' side of it opens to 2π − γ.
+    let offset = 0.5 * Material::Base.thickness(fab) + Material::Adhesive.thickness(fab);
+    let thickness = Material::Cover.thickness(fab);
+    let (lo, hi) = (cell.reverted_s(), cell.rest_s());
+    let hinges = Crease::ALL
+        .iter()
+        .map(|&crease| {
+            let i = crease.index();
+            // Crease i is the first crease of panel i and the second of panel i − 1.
+            let gaps = [fabrication.cover_gaps[i][0], fabrication.cover_gaps[Panel::ALL[(i + 3) % 4].index()][1]];
+            let gap_at = |s: f64| section_gap(TAU - cell.at(s).dihedral[i], gaps, offset, thickness);
+            let samples: Vec<f64> =
+                (0..=CLEARANCE_SAMPLES).map(|k| lo + (hi - lo) * k as f64 / CLEARANCE_SAMPLES as f64).collect();
+            let best =
+                (0..samples.len()).min_by(|&a, &b| gap_at(samples[a]).total_cmp(&gap_at(samples[b]))).unwrap_or(0);
+            let (left, right) = (samples[best.saturating_sub(1)], samples[(best + 1).min(samples.len() - 1)]);
+            let (s, value) = minimize(gap_at, left, right, CLEARANCE_S_TOL);
+            let (s, value) =
+                if value <= gap_at(samples[best]) { (s, value) } else { (samples[best], gap_at(samples[best])) };
+            HingeClearance { crease, clearance: value, s, length: cell.at(s).length }
+        })
+        .collect();
+    Clearance { hinges }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn flat_covers_are_apart_by_their_gaps() {
+        // Flat (γ = π): the two covers lie side by side, gaps apart along the sheet.
+        assert!((section_gap(PI, [1.0, 0.5], 0.2, 0.5) - 1.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn closing_the_hinge_brings_the_covers_together() {
+        let gaps = [1.0, 1.0];
+        let open = section_gap(0.8 * PI, gaps, 0.2, 0.5);
+        let closing = section_gap(0.4 * PI, gaps, 0.2, 0.5);
+        let shut = section_gap(0.05 * PI, gaps, 0.2, 0.5);
+        assert!(open > closing && closing > shut, "{open} {closing} {shut}");
+        assert!(shut < 0.0, "nearly folded shut, 0.5 mm covers interpenetrate");
+    }
+}
