@@ -376,3 +376,51 @@ fn librecad_draws_both_dxf_versions() {
         assert!(dark > 1000, "{version}: LibreCAD drew only {dark} dark pixels");
     }
 }
+
+/// Every PDF sheet passes qpdf, has the sheet as its page, and prints the reference rectangle at
+/// 100 mm.
+#[test]
+fn pdf_sheets_are_one_to_one() {
+    let available =
+        tool_present("qpdf", "--version") && tool_present("pdfinfo", "-v") && tool_present("pdftoppm", "-v");
+    if !require_tool(available, "qpdf and poppler-utils") {
+        return;
+    }
+    let dir = scratch("pdf");
+    let output = build_default(&dir, &["--format", "pdf"]);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    let pdfs: Vec<String> = manifest(&dir)["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["format"] == "pdf")
+        .map(|f| f["file"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(pdfs.len(), 4);
+    for pdf in &pdfs {
+        let path = dir.join(pdf);
+        assert!(
+            Command::new("qpdf").arg("--check").arg(&path).output().unwrap().status.success(),
+            "qpdf --check {pdf}"
+        );
+        let info = String::from_utf8(Command::new("pdfinfo").arg(&path).output().unwrap().stdout).unwrap();
+        // 300 x 200 mm at 72/25.4 pt per mm.
+        assert!(info.contains("Page size:       850.394 x 566.929 pts"), "{pdf}: {info}");
+        assert!(info.contains("Pages:           1"), "{pdf}: one page per sheet");
+    }
+    // At 254 dpi, 10 px per mm: the reference rectangle, 3 mm from the left and bottom edges.
+    let raster =
+        Command::new("pdftoppm").args(["-r", "254", "-gray"]).arg(dir.join("prototype-base-1.pdf")).output().unwrap();
+    let data = raster.stdout;
+    let header = String::from_utf8_lossy(&data[..20]).to_string();
+    let mut fields = header.split_whitespace().skip(1);
+    let (width, height): (usize, usize) =
+        (fields.next().unwrap().parse().unwrap(), fields.next().unwrap().parse().unwrap());
+    let start = data.windows(4).position(|w| w == b"255\n").unwrap() + 4;
+    let pixels = &data[start..];
+    let row = height - 80; // 8 mm up from the bottom edge: through the rectangle's sides
+    let dark: Vec<usize> = (0..width).filter(|&x| pixels[row * width + x] < 250).collect();
+    let (left, right) = (*dark.first().unwrap(), *dark.last().unwrap());
+    let measured = (right - left) as f64 / 10.0;
+    assert!((measured - 100.0).abs() <= 0.2, "reference rectangle measures {measured} mm ({left}..{right} px)");
+}

@@ -3,7 +3,9 @@
 use super::as_built::{AsBuilt, as_built, clearance_warning};
 use crate::Error;
 use crate::design::Design;
-use crate::export::{Manifest, ManifestEntry, write_dxf_r12, write_dxf_r2000, write_output_dir, write_svg};
+use crate::export::{
+    Manifest, ManifestEntry, write_dxf_r12, write_dxf_r2000, write_output_dir, write_pdf_sheet, write_svg,
+};
 use crate::layers::{BillOfMaterials, Sheet, layout};
 use crate::mechanics::{AnalysisSettings, analyze};
 use std::io::Write;
@@ -19,6 +21,8 @@ pub enum Format {
     Svg,
     /// DXF sheets (R2000 by default).
     Dxf,
+    /// PDF sheets at 1:1, one page the size of the sheet.
+    Pdf,
 }
 
 /// Which DXF dialect to write.
@@ -146,6 +150,7 @@ fn render(
                 (Format::Svg, _) => ("svg", "svg", write_svg(sheet)),
                 (Format::Dxf, DxfVersion::R2000) => ("dxf", "dxf-r2000", write_dxf_r2000(sheet)),
                 (Format::Dxf, DxfVersion::R12) => ("dxf", "dxf-r12", write_dxf_r12(sheet)),
+                (Format::Pdf, _) => ("pdf", "pdf", write_pdf_sheet(sheet, &stem)),
             };
             let file = format!("{stem}.{extension}");
             entries.push(ManifestEntry {

@@ -10,6 +10,8 @@ mod dxf_r2000;
 mod manifest;
 mod operation;
 mod output_dir;
+pub mod pdf_canvas;
+mod pdf_sheet;
 mod svg_sheet;
 
 pub use dxf_r12::write_dxf_r12;
@@ -17,6 +19,7 @@ pub use dxf_r2000::write_dxf_r2000;
 pub use manifest::{Manifest, ManifestEntry};
 pub use operation::Operation;
 pub use output_dir::write_output_dir;
+pub use pdf_sheet::write_pdf_sheet;
 pub use svg_sheet::write_svg;
 
 /// Decimal places of every written coordinate: 0.1 µm, far below any laser's resolution.
