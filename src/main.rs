@@ -35,7 +35,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Formats to write, comma-separated.
-        #[arg(long, value_delimiter = ',', default_value = "svg,dxf,pdf")]
+        #[arg(long, value_delimiter = ',', default_value = "svg,dxf,pdf,fold")]
         format: Vec<Format>,
         /// DXF dialect.
         #[arg(long, value_enum, default_value_t)]

@@ -4,7 +4,7 @@ use super::as_built::{AsBuilt, as_built, clearance_warning};
 use crate::Error;
 use crate::design::Design;
 use crate::export::{
-    Manifest, ManifestEntry, write_dxf_r12, write_dxf_r2000, write_output_dir, write_pdf_sheet, write_svg,
+    Manifest, ManifestEntry, write_dxf_r12, write_dxf_r2000, write_fold, write_output_dir, write_pdf_sheet, write_svg,
 };
 use crate::layers::{BillOfMaterials, Sheet, layout};
 use crate::mechanics::{AnalysisSettings, analyze};
@@ -23,6 +23,8 @@ pub enum Format {
     Dxf,
     /// PDF sheets at 1:1, one page the size of the sheet.
     Pdf,
+    /// FOLD 1.2 of the assembled cell, for origami tools.
+    Fold,
 }
 
 /// Which DXF dialect to write.
@@ -82,7 +84,19 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     }
 
     let sheets = layout(&fabrication.pieces, &design.fabrication)?;
-    let (files, entries) = render(design, &sheets, &bom, options);
+    let (mut files, mut entries) = render(design, &sheets, &bom, options);
+    if options.formats.contains(&Format::Fold) {
+        let file = format!("{}-cell.fold", design.name);
+        let bytes = write_fold(&design.name, ideal.cell(), &fabrication.fans, &fabrication.anchors);
+        entries.push(ManifestEntry {
+            file: file.clone(),
+            format: "fold".into(),
+            layer: "cell".into(),
+            material: String::new(),
+            sheet: None,
+        });
+        files.push((file, bytes));
+    }
     let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(&design.name));
     write_output_dir(&dir, &files, &Manifest { design: design.name.clone(), files: entries })?;
 
@@ -145,12 +159,13 @@ fn render(
     let mut entries = Vec::new();
     for sheet in sheets {
         let stem = format!("{}-{}-{}", design.name, sheet.material.key(), sheet.number);
-        for format in &options.formats {
+        for format in options.formats.iter().filter(|f| **f != Format::Fold) {
             let (extension, kind, bytes) = match (format, options.dxf_version) {
                 (Format::Svg, _) => ("svg", "svg", write_svg(sheet)),
                 (Format::Dxf, DxfVersion::R2000) => ("dxf", "dxf-r2000", write_dxf_r2000(sheet)),
                 (Format::Dxf, DxfVersion::R12) => ("dxf", "dxf-r12", write_dxf_r12(sheet)),
                 (Format::Pdf, _) => ("pdf", "pdf", write_pdf_sheet(sheet, &stem)),
+                (Format::Fold, _) => unreachable!("FOLD describes the cell, not a sheet"),
             };
             let file = format!("{stem}.{extension}");
             entries.push(ManifestEntry {

@@ -7,6 +7,7 @@
 
 mod dxf_r12;
 mod dxf_r2000;
+mod fold;
 mod manifest;
 mod operation;
 mod output_dir;
@@ -16,6 +17,7 @@ mod svg_sheet;
 
 pub use dxf_r12::write_dxf_r12;
 pub use dxf_r2000::write_dxf_r2000;
+pub use fold::{fold_angle, write_fold};
 pub use manifest::{Manifest, ManifestEntry};
 pub use operation::Operation;
 pub use output_dir::write_output_dir;

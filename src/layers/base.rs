@@ -63,6 +63,8 @@ pub struct BaseLayout {
     pub pieces: Vec<Piece>,
     /// Every panel as laid flat, in [`Panel::ALL`] order.
     pub panels: Vec<FlatPanel>,
+    /// The panels of each base piece, in fan order (the crease pattern).
+    pub fans: Vec<Vec<FlatPanel>>,
     /// The glue tabs, for their adhesive.
     pub tabs: Vec<Piece>,
 }
@@ -168,6 +170,7 @@ fn tab_overlaps(layout: &BaseLayout) -> bool {
 
 fn build_fans(cell: &MorphCell, fab: &FabricationTable, anchors: &AnchorPlan, fans: &[&[Panel]]) -> BaseLayout {
     let mut panels: Vec<Option<FlatPanel>> = vec![None; 4];
+    let mut fan_panels = Vec::new();
     let mut pieces = Vec::new();
     let mut tabs = Vec::new();
     let seam_count = fans.len();
@@ -206,6 +209,7 @@ fn build_fans(cell: &MorphCell, fab: &FabricationTable, anchors: &AnchorPlan, fa
             tab_shape,
             2.0,
         ));
+        fan_panels.push(flats.clone());
         for flat in flats {
             let slot = flat.panel.index();
             panels[slot] = Some(flat);
@@ -220,5 +224,6 @@ fn build_fans(cell: &MorphCell, fab: &FabricationTable, anchors: &AnchorPlan, fa
         let at = opening.point(0.5 * opening.lengths[0], 0.0) + inward * (0.5 * fab.hinge_width + 2.5);
         pieces[index].labels.push(Label { at, height: 2.5, text: seam_label });
     }
-    BaseLayout { pieces, panels: panels.into_iter().map(|p| p.expect("every panel placed")).collect(), tabs }
+    let panels = panels.into_iter().map(|p| p.expect("every panel placed")).collect();
+    BaseLayout { pieces, panels, fans: fan_panels, tabs }
 }

@@ -18,6 +18,7 @@ mod piece;
 pub mod polygon;
 
 pub use anchors::AnchorPlan;
+pub use base::FlatPanel;
 pub use bom::{BandLine, BillOfMaterials, MaterialLine};
 pub use clearance::{Clearance, HingeClearance, clearance, section_gap};
 pub use layout::{REFERENCE_SIZE, Sheet, layout};
@@ -39,6 +40,8 @@ pub struct Fabrication {
     /// For each panel (in [`Panel::ALL`] order), the distance of its cover from its first and
     /// second crease, in the panel plane (mm).
     pub cover_gaps: [[f64; 2]; 4],
+    /// The base pieces' panels as laid flat, in fan order: the crease pattern.
+    pub fans: Vec<Vec<FlatPanel>>,
 }
 
 /// Why a design cannot be made as specified.
@@ -83,5 +86,5 @@ pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
     pieces.extend(covers);
     pieces.extend(adhesive);
     pieces.extend(decor);
-    Ok(Fabrication { pieces, anchors, warnings, cover_gaps })
+    Ok(Fabrication { pieces, anchors, warnings, cover_gaps, fans: base.fans })
 }

@@ -1,0 +1,189 @@
+//! FOLD 1.2 (`cell.fold`): the assembled cell for origami tools such as Origami Simulator.
+//!
+//! The file's own frame is the cell at rest as a `foldedForm` in mm; `file_frames` holds the
+//! base pieces' crease pattern and the cell at ψmax and in the reverted state. Faces are the
+//! four panels, counter-clockwise seen from the cell's inner face (from +z at rest); fold angles
+//! are `180° − γ`, positive for valleys and negative for mountains, as FOLD defines them.
+
+use crate::layers::{AnchorPlan, FlatPanel};
+use crate::pattern::{CellVertices, Crease, MorphCell, Panel, PathPoint};
+use crate::units::rad_to_deg;
+use serde_json::{Value, json};
+
+/// Decimal places of FOLD coordinates and angles (mm, degrees): 1 nm.
+const FOLD_DECIMALS: i32 = 6;
+
+fn round(value: f64) -> f64 {
+    let scale = 10f64.powi(FOLD_DECIMALS);
+    let rounded = (value * scale).round() / scale;
+    if rounded == 0.0 { 0.0 } else { rounded }
+}
+
+/// FOLD's fold angle for an interior dihedral `gamma` (rad): `180° − γ` in degrees.
+pub fn fold_angle(gamma: f64) -> f64 {
+    180.0 - rad_to_deg(gamma)
+}
+
+fn assignment(angle: f64) -> &'static str {
+    if angle > 0.0 {
+        "V"
+    } else if angle < 0.0 {
+        "M"
+    } else {
+        "F"
+    }
+}
+
+/// Vertex indices of the folded cell: 0 is O, 1..=4 the crease ends, 5..=8 the far corners.
+fn crease_end(i: usize) -> usize {
+    1 + i
+}
+
+fn far_corner(i: usize) -> usize {
+    5 + i
+}
+
+/// A folded state of the cell as a FOLD frame.
+fn folded_frame(cell: &MorphCell, point: &PathPoint, title: &str, anchors: &AnchorPlan) -> Value {
+    let vertices = CellVertices::new(cell, point);
+    let mut coords = vec![[0.0, 0.0, 0.0]];
+    coords.extend(vertices.crease_ends.iter().map(|p| [p.x, p.y, p.z]));
+    coords.extend(vertices.far_corners.iter().map(|p| [p.x, p.y, p.z]));
+    let mut edges = Vec::new();
+    let mut assignments = Vec::new();
+    let mut angles = Vec::new();
+    for crease in Crease::ALL {
+        let angle = fold_angle(point.dihedral[crease.index()]);
+        edges.push([0, crease_end(crease.index())]);
+        assignments.push(assignment(angle));
+        angles.push(round(angle));
+    }
+    for panel in Panel::ALL {
+        let i = panel.index();
+        edges.push([crease_end(i), far_corner(i)]);
+        edges.push([far_corner(i), crease_end((i + 1) % 4)]);
+        assignments.extend(["B", "B"]);
+        angles.extend([0.0, 0.0]);
+    }
+    let faces: Vec<[usize; 4]> = Panel::ALL
+        .iter()
+        .map(|p| [0, crease_end(p.index()), far_corner(p.index()), crease_end((p.index() + 1) % 4)])
+        .collect();
+    // The anchor holes, inset from the far corners along both panel edges.
+    let anchor_coords: Vec<[f64; 3]> = Panel::ALL
+        .iter()
+        .map(|&panel| {
+            let [first, second] = panel.creases();
+            let delta = anchors.edge_inset[if matches!(panel, Panel::A1 | Panel::A2) { 0 } else { 1 }];
+            let p = point.creases[first.index()] * (cell.crease_length(first) - delta)
+                + point.creases[second.index()] * (cell.crease_length(second) - delta);
+            [p.x, p.y, p.z]
+        })
+        .collect();
+    json!({
+        "frame_title": title,
+        "frame_classes": ["foldedForm"],
+        "frame_attributes": ["3D", "manifold", "orientable"],
+        "frame_unit": "mm",
+        "vertices_coords": coords.iter().map(|c| c.map(round)).collect::<Vec<_>>(),
+        "edges_vertices": edges,
+        "edges_assignment": assignments,
+        "edges_foldAngle": angles,
+        "faces_vertices": faces,
+        "morphcut:faces_name": Panel::ALL.map(|p| p.name()),
+        "morphcut:edges_crease": Crease::ALL.map(|c| c.name()),
+        "morphcut:anchors_coords": anchor_coords.iter().map(|c| c.map(round)).collect::<Vec<_>>(),
+        "morphcut:anchors_panel": Panel::ALL.map(|p| p.name()),
+        "morphcut:strings_anchors": [[0, 3], [1, 2]],
+        "morphcut:strings_name": ["front", "rear"],
+        "morphcut:path_parameter": round(point.s),
+        "morphcut:length": round(point.length),
+        "morphcut:width": round(point.width),
+    })
+}
+
+/// The base pieces laid flat, with their creases' fold angles at rest.
+fn crease_pattern(fans: &[Vec<FlatPanel>], rest: &PathPoint) -> Value {
+    let mut coords: Vec<[f64; 2]> = Vec::new();
+    let mut edges: Vec<[usize; 2]> = Vec::new();
+    let mut assignments = Vec::new();
+    let mut angles = Vec::new();
+    let mut faces: Vec<[usize; 4]> = Vec::new();
+    let mut names = Vec::new();
+    for fan in fans {
+        let origin = coords.len();
+        coords.push([fan[0].origin.x, fan[0].origin.y]);
+        let mut previous_end = None;
+        for (k, flat) in fan.iter().enumerate() {
+            let first_end = match previous_end {
+                Some(index) => index,
+                None => {
+                    let p = flat.point(flat.lengths[0], 0.0);
+                    coords.push([p.x, p.y]);
+                    edges.push([origin, coords.len() - 1]);
+                    assignments.push("B");
+                    angles.push(0.0);
+                    coords.len() - 1
+                }
+            };
+            let far = flat.point(flat.lengths[0], flat.lengths[1]);
+            coords.push([far.x, far.y]);
+            let far_index = coords.len() - 1;
+            let second = flat.point(0.0, flat.lengths[1]);
+            coords.push([second.x, second.y]);
+            let second_index = coords.len() - 1;
+            edges.push([first_end, far_index]);
+            edges.push([far_index, second_index]);
+            assignments.extend(["B", "B"]);
+            angles.extend([0.0, 0.0]);
+            let closing = k + 1 == fan.len();
+            let crease = flat.panel.creases()[1];
+            let angle = fold_angle(rest.dihedral[crease.index()]);
+            edges.push([origin, second_index]);
+            assignments.push(if closing { "B" } else { assignment(angle) });
+            angles.push(if closing { 0.0 } else { round(angle) });
+            faces.push([origin, first_end, far_index, second_index]);
+            names.push(flat.panel.name());
+            previous_end = Some(second_index);
+        }
+    }
+    json!({
+        "frame_title": "base pieces, flat (the crease pattern; seams are boundary edges)",
+        "frame_classes": ["creasePattern"],
+        "frame_attributes": ["2D"],
+        "frame_unit": "mm",
+        "frame_inherit": false,
+        "vertices_coords": coords.iter().map(|c| c.map(round)).collect::<Vec<_>>(),
+        "edges_vertices": edges,
+        "edges_assignment": assignments,
+        "edges_foldAngle": angles,
+        "faces_vertices": faces,
+        "morphcut:faces_name": names,
+    })
+}
+
+/// The whole FOLD file for `cell`, with its base `fans` and string `anchors`.
+pub fn write_fold(name: &str, cell: &MorphCell, fans: &[Vec<FlatPanel>], anchors: &AnchorPlan) -> Vec<u8> {
+    let rest = cell.at(cell.rest_s());
+    let mut file = folded_frame(cell, &rest, "rest state", anchors);
+    let mut frames = vec![crease_pattern(fans, &rest)];
+    for (s, title) in [(0.0, "psi_max: crease Y flat"), (cell.reverted_s(), "reverted state")] {
+        let mut frame = folded_frame(cell, &cell.at(s), title, anchors);
+        frame["frame_inherit"] = json!(false);
+        frames.push(frame);
+    }
+    let header = json!({
+        "file_spec": 1.2,
+        "file_creator": "morphcut",
+        "file_author": "morphcut",
+        "file_title": format!("{name}: Morph origami-string cell"),
+        "file_classes": ["singleModel"],
+        "file_frames": frames,
+    });
+    for (key, value) in header.as_object().expect("an object") {
+        file[key] = value.clone();
+    }
+    let mut bytes = serde_json::to_vec_pretty(&file).expect("FOLD serialises");
+    bytes.push(b'\n');
+    bytes
+}
