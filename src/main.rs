@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use morphcut::commands::{self, BuildOptions, DxfVersion, Format};
+use morphcut::export::guide::Paper;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -43,6 +44,9 @@ enum Command {
         /// Write the files even if the cell would not snap.
         #[arg(long)]
         force: bool,
+        /// Paper size of the assembly guide.
+        #[arg(long, value_enum, default_value_t)]
+        paper: Paper,
     },
 }
 
@@ -54,9 +58,14 @@ fn main() -> ExitCode {
             .and_then(
                 |report| if report.bistable { Ok(()) } else { Err(morphcut::Error::NotBistable(report.verdict)) },
             ),
-        Command::Build { design, out, format, dxf_version, force } => {
-            let options =
-                BuildOptions { out: out.clone(), formats: format.clone(), dxf_version: *dxf_version, force: *force };
+        Command::Build { design, out, format, dxf_version, force, paper } => {
+            let options = BuildOptions {
+                out: out.clone(),
+                formats: format.clone(),
+                dxf_version: *dxf_version,
+                force: *force,
+                paper: *paper,
+            };
             commands::load_design(design.as_deref())
                 .and_then(|design| commands::build(&design, &options, &mut std::io::stdout().lock()).map(drop))
         }

@@ -393,10 +393,10 @@ fn pdf_sheets_are_one_to_one() {
         .as_array()
         .unwrap()
         .iter()
-        .filter(|f| f["format"] == "pdf")
+        .filter(|f| f["format"] == "pdf" && f["sheet"].is_u64())
         .map(|f| f["file"].as_str().unwrap().to_string())
         .collect();
-    assert_eq!(pdfs.len(), 4);
+    assert_eq!(pdfs.len(), 4, "one PDF per sheet, besides the assembly guide");
     for pdf in &pdfs {
         let path = dir.join(pdf);
         assert!(

@@ -1,13 +1,14 @@
 //! `morphcut build`: check the cell, then write its layered prototype as laser-cutter files.
 
-use super::as_built::{AsBuilt, as_built, clearance_warning};
+use super::as_built::{AsBuilt, clearance_warning};
+use super::assess::{Assessment, assess};
 use crate::Error;
 use crate::design::Design;
+use crate::export::guide::{GuideInput, Paper, write_guide};
 use crate::export::{
     Manifest, ManifestEntry, write_dxf_r12, write_dxf_r2000, write_fold, write_output_dir, write_pdf_sheet, write_svg,
 };
 use crate::layers::{BillOfMaterials, Sheet, layout};
-use crate::mechanics::{AnalysisSettings, analyze};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -48,14 +49,15 @@ pub struct BuildOptions {
     pub dxf_version: DxfVersion,
     /// Write the files even when the cell would not snap.
     pub force: bool,
+    /// Paper size of the assembly guide.
+    pub paper: Paper,
 }
 
 /// Builds `design` into its output folder and writes a summary to `out`.
 pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Result<PathBuf, Error> {
-    let settings = AnalysisSettings::default();
-    let ideal = design.energy_model();
-    let AsBuilt { fabrication, bom, model: built, clearance } = as_built(design, &ideal)?;
-    let (ideal_check, built_check) = (analyze(&ideal, &settings), analyze(&built, &settings));
+    let Assessment { model: ideal, stability: ideal_check, built, report } = assess(design);
+    let (as_built, built_check) = built?;
+    let AsBuilt { fabrication, bom, clearance, .. } = &as_built;
 
     let mut summary = String::new();
     let barrier = |check: &crate::mechanics::Stability| match &check.barrier {
@@ -84,7 +86,21 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     }
 
     let sheets = layout(&fabrication.pieces, &design.fabrication)?;
-    let (mut files, mut entries) = render(design, &sheets, &bom, options);
+    let (mut files, mut entries) = render(design, &sheets, bom, options);
+    if options.formats.contains(&Format::Pdf) {
+        let file = format!("{}-assembly.pdf", design.name);
+        let input =
+            GuideInput { design, report: &report, model: &ideal, built: &as_built, sheets: &sheets, files: &entries };
+        let bytes = write_guide(&input, options.paper);
+        entries.push(ManifestEntry {
+            file: file.clone(),
+            format: "pdf".into(),
+            layer: "guide".into(),
+            material: String::new(),
+            sheet: None,
+        });
+        files.push((file, bytes));
+    }
     if options.formats.contains(&Format::Fold) {
         let file = format!("{}-cell.fold", design.name);
         let bytes = write_fold(&design.name, ideal.cell(), &fabrication.fans, &fabrication.anchors);
@@ -107,7 +123,7 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
         tightest.crease.name(),
         tightest.length
     );
-    if let Some(warning) = clearance_warning(&clearance) {
+    if let Some(warning) = clearance_warning(clearance) {
         summary += &format!("  WARNING: {warning}\n");
     }
     for warning in &fabrication.warnings {

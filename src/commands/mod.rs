@@ -2,11 +2,13 @@
 //! only parses arguments and maps errors to exit codes.
 
 mod as_built;
+mod assess;
 mod build;
 mod check;
 mod load;
 
 pub use as_built::{AsBuilt, as_built, clearance_warning};
+pub use assess::{Assessment, assess};
 pub use build::{BuildOptions, DxfVersion, Format, build};
 pub use check::check;
 pub use load::load_design;

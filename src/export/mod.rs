@@ -8,6 +8,7 @@
 mod dxf_r12;
 mod dxf_r2000;
 mod fold;
+pub mod guide;
 mod manifest;
 mod operation;
 mod output_dir;

@@ -1,0 +1,35 @@
+//! The whole assessment of a design, shared by `check` and `build`: the paper's model, its
+//! limits, and the cell as built.
+
+use super::{AsBuilt, as_built};
+use crate::Error;
+use crate::design::Design;
+use crate::mechanics::{AnalysisSettings, EnergyModel, Stability, analyze, programmability_limits};
+use crate::report::CheckReport;
+
+/// Everything known about a design before anything is written.
+pub struct Assessment {
+    /// The paper's model: strings at the panel corners.
+    pub model: EnergyModel,
+    /// Its stability analysis.
+    pub stability: Stability,
+    /// The cell as built with its analysis, or why it cannot be fabricated as specified.
+    pub built: Result<(AsBuilt, Stability), Error>,
+    /// The report `check` prints.
+    pub report: CheckReport,
+}
+
+/// Assesses `design`.
+pub fn assess(design: &Design) -> Assessment {
+    let settings = AnalysisSettings::default();
+    let model = design.energy_model();
+    let stability = analyze(&model, &settings);
+    let limits = programmability_limits(&model, &settings);
+    let built = as_built(design, &model).map(|built| {
+        let built_stability = analyze(&built.model, &settings);
+        (built, built_stability)
+    });
+    let built_view = built.as_ref().map(|(b, s)| (b, s)).map_err(|err| err.to_string());
+    let report = CheckReport::new(design, &model, &stability, &limits, built_view);
+    Assessment { model, stability, built, report }
+}

@@ -1,0 +1,403 @@
+//! The assembly guide (`NAME-assembly.pdf`): what to expect of the cell, what to buy, and how to
+//! put it together, step by step, with drawings made from the model and the cut files.
+
+mod drawing;
+mod flow;
+mod plot;
+
+use crate::commands::AsBuilt;
+use crate::design::Design;
+use crate::export::ManifestEntry;
+use crate::export::Operation;
+use crate::export::pdf_canvas::pdf_bytes;
+use crate::layers::polygon::P2;
+use crate::layers::{Material, Sheet};
+use crate::mechanics::EnergyModel;
+use crate::report::CheckReport;
+use crate::units::rad_to_deg;
+use drawing::{draw_cell, draw_layer_stack, draw_pieces};
+use flow::{Area, Flow};
+use plot::{Marker, Series, line_plot};
+
+/// Samples of the energy and force curves.
+const CURVE_SAMPLES: usize = 400;
+
+/// The paper size the guide is printed on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Paper {
+    /// ISO A4, 210 x 297 mm.
+    #[default]
+    A4,
+    /// US Letter, 8.5 x 11 in.
+    Letter,
+}
+
+impl Paper {
+    /// Width and height (mm).
+    pub fn size(self) -> [f64; 2] {
+        match self {
+            Paper::A4 => [210.0, 297.0],
+            Paper::Letter => [215.9, 279.4],
+        }
+    }
+}
+
+/// Everything the guide is made from.
+pub struct GuideInput<'a> {
+    /// The design.
+    pub design: &'a Design,
+    /// What `check` says about it.
+    pub report: &'a CheckReport,
+    /// The paper's model, for the energy curves and the 3D views.
+    pub model: &'a EnergyModel,
+    /// The cell as built: pieces, bill of materials, anchors.
+    pub built: &'a AsBuilt,
+    /// The sheets to cut.
+    pub sheets: &'a [Sheet],
+    /// The files written for them.
+    pub files: &'a [ManifestEntry],
+}
+
+fn fmt(value: f64, decimals: usize) -> String {
+    format!("{value:.decimals$}")
+}
+
+/// Renders the guide as a PDF on `paper`.
+pub fn write_guide(input: &GuideInput, paper: Paper) -> Vec<u8> {
+    let mut flow = Flow::new(paper.size());
+    summary(&mut flow, input);
+    landscape(&mut flow, input);
+    materials(&mut flow, input);
+    steps(&mut flow, input);
+    assembled(&mut flow, input);
+    let title = format!("{} assembly guide", input.design.name);
+    pdf_bytes(&title, flow.finish(&title).into_iter().map(|page| page.into_page()).collect())
+}
+
+fn summary(flow: &mut Flow, input: &GuideInput) {
+    let (design, report) = (input.design, input.report);
+    let g = &report.geometry;
+    flow.heading(&format!("Assembly guide: {}", design.name), 40.0);
+    flow.paragraph(
+        "This guide turns the cut files morphcut wrote into a snapping Morph origami-string cell: four parallelogram panels \
+         around one vertex, closed at a glued seam, with elastic bands across the front and rear corners. Read it once \
+         through before cutting.",
+    );
+    flow.heading("The design", 60.0);
+    let s = &report.strings;
+    let rows = vec![
+        vec!["sector angles".into(), format!("alpha = {} deg, beta = {} deg", fmt(g.alpha_deg, 2), fmt(g.beta_deg, 2))],
+        vec![
+            "crease lengths".into(),
+            format!("a = {} mm, b = {} mm, c = {} mm", fmt(g.a, 3), fmt(g.b, 3), fmt(g.c, 3)),
+        ],
+        vec![
+            "rest state".into(),
+            format!("psi = {} deg, W0 = {} mm, L0 = {} mm", fmt(g.rest_psi_deg, 2), fmt(g.W0, 3), fmt(g.L0, 3)),
+        ],
+        vec![
+            "reverted state".into(),
+            format!(
+                "W2 = {} mm, L2 = {} mm (psi_max = {} deg at L1 = {} mm)",
+                fmt(g.W2, 3),
+                fmt(g.L2, 3),
+                fmt(g.psi_max_deg, 1),
+                fmt(g.L1, 3)
+            ),
+        ],
+        vec![
+            "hinges".into(),
+            format!("K_f = {} N*mm/(mm*rad), bands {} mm wide", fmt(g.k_f, 5), design.fabrication.hinge_width),
+        ],
+        vec![
+            "strings".into(),
+            format!(
+                "E_s = {} MPa, Ogden [{}, {}], A_s = {} mm^2, W_s = {} mm",
+                s.modulus,
+                s.ogden[0],
+                s.ogden[1],
+                s.area,
+                fmt(s.rest_length, 3)
+            ),
+        ],
+        vec![
+            "covers".into(),
+            format!(
+                "{} % of each panel, {} mm thick",
+                100.0 * design.fabrication.cover_scale,
+                design.fabrication.cover_thickness
+            ),
+        ],
+    ];
+    flow.table(&["", "value"], &rows, &[40.0, flow.width() - 40.0]);
+
+    flow.heading("Will it snap?", 60.0);
+    flow.paragraph(&format!("Verdict: {}.", report.verdict));
+    let landscape_rows = |landscape: &crate::report::LandscapeReport| -> Vec<String> {
+        let barrier = landscape.barrier.as_ref();
+        vec![
+            barrier.map_or("none".into(), |b| format!("{} / {}", fmt(b.forward, 3), fmt(b.reverse, 3))),
+            format!("{} at L = {}", fmt(-landscape.force.min.value, 3), fmt(landscape.force.min.L, 2)),
+            format!("{} at L = {}", fmt(landscape.force.max.value, 3), fmt(landscape.force.max.L, 2)),
+        ]
+    };
+    let ideal = landscape_rows(&report.landscape);
+    let built = input.report.as_built.as_ref().map(|b| landscape_rows(&b.landscape)).unwrap_or_default();
+    let names = ["barrier forward / reverse (N*mm)", "peak push from rest (N)", "peak pull back (N)"];
+    let rows: Vec<Vec<String>> = names
+        .iter()
+        .enumerate()
+        .map(|(k, name)| vec![name.to_string(), ideal[k].clone(), built.get(k).cloned().unwrap_or_default()])
+        .collect();
+    let third = (flow.width() - 62.0) / 2.0;
+    flow.table(&["", "paper's model", "as built"], &rows, &[62.0, third, third]);
+    let l = &report.limits;
+    let limit = |v: Option<f64>, unit: &str| v.map_or("none found".to_string(), |v| format!("{} {unit}", fmt(v, 3)));
+    flow.paragraph(&format!(
+        "Limits: the longest band that still snaps is W_s = {} (this design {} mm); the softest is E_s = {} (this design {} MPa). \
+         'As built' ties the bands at the anchor holes and uses whole strands; that is the cell you will make.",
+        limit(l.max_string_rest_length, "mm"),
+        fmt(s.rest_length, 3),
+        limit(l.min_string_modulus, "MPa"),
+        s.modulus
+    ));
+    if let Some(b) = &report.as_built {
+        let c = &b.clearance;
+        let mut text = format!(
+            "Clearance: from rest to reverted, the covers come within {} mm of each other, across crease {} at L = {} mm.",
+            fmt(c.min, 3),
+            c.crease,
+            fmt(c.L, 2)
+        );
+        if let Some(warning) = &c.warning {
+            text += &format!(" WARNING: {warning}.");
+        }
+        flow.paragraph(&text);
+    }
+}
+
+fn landscape(flow: &mut Flow, input: &GuideInput) {
+    let model = input.model;
+    let cell = model.cell();
+    let report = input.report;
+    let states: Vec<f64> = report.landscape.stable_states.iter().filter_map(|st| cell.s_at_length(st.L)).collect();
+    let lo = states.iter().copied().fold(cell.reverted_s(), f64::min);
+    let hi = states.iter().copied().fold(cell.rest_s(), f64::max);
+    let (lo, hi) = (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo));
+    let samples: Vec<_> =
+        (0..=CURVE_SAMPLES).map(|k| model.at(lo + (hi - lo) * k as f64 / CURVE_SAMPLES as f64)).collect();
+    let curve = |f: &dyn Fn(&crate::mechanics::EnergyPoint) -> f64| {
+        samples.iter().map(|p| (p.point.length, f(p))).collect::<Vec<_>>()
+    };
+    flow.heading("The energy landscape", 180.0);
+    flow.paragraph(
+        "Energy stored in the cell (top) and the force along its length (bottom) as it is pushed from the rest state \
+         (right, long) through psi_max to the reverted state (left, short); the paper's rigid model. The cell rests in \
+         the wells; pushing it over the barrier makes it snap.",
+    );
+    let g = &report.geometry;
+    let guides = [(g.L0, "L0"), (g.L1, "L1"), (g.L2, "L2")];
+    let mut markers: Vec<Marker> = report
+        .landscape
+        .stable_states
+        .iter()
+        .enumerate()
+        .map(|(k, st)| Marker { at: (st.L, st.energy), label: if k == 0 { "expanded" } else { "reverted" } })
+        .collect();
+    if let Some(b) = &report.landscape.barrier {
+        markers.push(Marker { at: (b.L, b.energy), label: "barrier" });
+    }
+    let energy = [
+        Series { points: curve(&|p| p.energy), color: "#000000", name: "total U_T" },
+        Series { points: curve(&|p| p.hinge_energy), color: "#1f77b4", name: "hinges" },
+        Series { points: curve(&|p| p.string_energy), color: "#d62728", name: "strings" },
+    ];
+    flow.drawing(95.0, |canvas, area| {
+        line_plot(canvas, area, ("cell length L (mm)", "energy (N*mm)"), &energy, &markers, &guides)
+    });
+    let force = [Series { points: curve(&|p| p.force), color: "#000000", name: "dU_T/dL" }];
+    let force_markers = [
+        Marker { at: (report.landscape.force.min.L, report.landscape.force.min.value), label: "peak push" },
+        Marker { at: (report.landscape.force.max.L, report.landscape.force.max.value), label: "peak pull" },
+    ];
+    flow.drawing(75.0, |canvas, area| {
+        line_plot(canvas, area, ("cell length L (mm)", "force (N)"), &force, &force_markers, &guides)
+    });
+}
+
+fn materials(flow: &mut Flow, input: &GuideInput) {
+    let bom = &input.built.bom;
+    flow.heading("Bill of materials", 60.0);
+    let rows: Vec<Vec<String>> = bom
+        .materials
+        .iter()
+        .map(|m| {
+            vec![
+                m.material.key().into(),
+                m.material.description().into(),
+                fmt(m.thickness, 2),
+                m.pieces.to_string(),
+                fmt(m.area, 0),
+            ]
+        })
+        .collect();
+    let w = flow.width();
+    flow.table(
+        &["layer", "material", "mm", "pieces", "area mm^2"],
+        &rows,
+        &[24.0, w - 24.0 - 16.0 - 16.0 - 24.0, 16.0, 16.0, 24.0],
+    );
+    flow.heading("Band cut list", 40.0);
+    let rows: Vec<Vec<String>> = bom
+        .bands
+        .iter()
+        .map(|b| {
+            vec![
+                b.position.into(),
+                b.strands.to_string(),
+                fmt(b.strand_area, 2),
+                fmt(b.rest_length, 2),
+                fmt(b.cut_length, 2),
+            ]
+        })
+        .collect();
+    flow.table(&["string", "strands", "mm^2 each", "rest length mm", "cut length mm"], &rows, &[w / 5.0; 5]);
+    flow.paragraph(&format!(
+        "Each strand is a piece of latex band ({} x {} mm section). The rest length is measured between the anchor holes \
+         with the cell at rest; the cut length adds {} mm at each end for the knot.",
+        input.design.fabrication.band_section[0], input.design.fabrication.band_section[1], bom.tie_allowance
+    ));
+}
+
+fn steps(flow: &mut Flow, input: &GuideInput) {
+    let design = input.design;
+    let fab = &design.fabrication;
+    let w = flow.width();
+
+    flow.heading("Step 1. Cut the sheets", 80.0);
+    flow.paragraph(&format!(
+        "Cut each sheet from its material. Every sheet has a 100 x 10 mm reference rectangle: measure it before cutting \
+         anything else. Kerf compensation in the files: {} mm. Fill in your laser's settings per colour below.",
+        fab.kerf
+    ));
+    let rows: Vec<Vec<String>> = input
+        .files
+        .iter()
+        .filter(|f| f.sheet.is_some() && f.format != "pdf")
+        .map(|f| vec![f.file.clone(), f.material.clone(), f.sheet.map(|n| n.to_string()).unwrap_or_default()])
+        .collect();
+    flow.table(&["file", "material", "sheet"], &rows, &[w * 0.45, w * 0.45, w * 0.1]);
+    let ops: Vec<Vec<String>> = [
+        (Operation::InnerCut, "inner cut (holes), first"),
+        (Operation::OuterCut, "outer cut"),
+        (Operation::Engrave, "engrave (hinge bands; base only)"),
+        (Operation::Annotate, "labels: do not cut"),
+    ]
+    .iter()
+    .map(|(op, what)| {
+        vec![what.to_string(), format!("{} / {}", op.svg_color(), op.dxf_layer()), "______".into(), "______".into()]
+    })
+    .collect();
+    flow.table(&["operation", "colour / DXF layer", "power", "speed"], &ops, &[w * 0.4, w * 0.3, w * 0.15, w * 0.15]);
+
+    flow.heading("Step 2. Peel and stack the layers", 70.0);
+    flow.paragraph(
+        "Each panel is a sandwich. On the outer face: the plastic cover on its adhesive sheet. On the inner face (the face \
+         the base sheet shows, with the labels): the decorative paper on its adhesive sheet. Peel one liner of an adhesive \
+         piece, press it onto its cover or paper, then peel the second liner when you place it on the base. Keep every \
+         layer clear of the engraved hinge bands, or the hinges cannot fold.",
+    );
+    flow.drawing(45.0, draw_layer_stack);
+
+    flow.heading("Step 3. Fold and glue the seam", 110.0);
+    let seams = input.built.fabrication.fans.len();
+    flow.paragraph(&format!(
+        "Fold every engraved hinge gently both ways. The cell is not flat: it closes at {} seam{} marked S1{}. Put the tab \
+         adhesive on each tab, and glue the tab under the edge with the same label, so the panels meet at the seam's crease \
+         with the tab's hinge as the fold.",
+        seams,
+        if seams == 1 { "" } else { "s" },
+        if seams == 1 { "" } else { " and S2" },
+    ));
+    let base: Vec<&crate::layers::Piece> =
+        input.sheets.iter().filter(|s| s.material == Material::Base).flat_map(|s| s.pieces.iter()).collect();
+    flow.drawing(80.0, |canvas, area| draw_pieces(canvas, area, &base, &[], "#000000"));
+
+    flow.heading("Step 4. Attach the covers and the decorative paper", 110.0);
+    flow.paragraph(
+        "Covers go on the outer face, centred on their panel (drawn in blue on the inner-face view below). They are cut \
+         mirrored, as they are seen from the other side. The decorative paper goes on the inner face inside the panel \
+         outline. Each piece is labelled with its panel.",
+    );
+    let fabrication = &input.built.fabrication;
+    let unmirror = |points: &[P2]| points.iter().rev().map(|p| P2::new(-p.x, p.y)).collect::<Vec<_>>();
+    let first_base = fabrication.pieces.iter().find(|p| p.material == Material::Base).expect("a base piece");
+    let covers: Vec<Vec<P2>> = fabrication
+        .pieces
+        .iter()
+        .filter(|p| p.material == Material::Cover)
+        .filter(|p| first_base.name.split(' ').nth(1).is_some_and(|names| names.split('-').any(|n| p.name.contains(n))))
+        .map(|p| unmirror(&p.outline))
+        .collect();
+    flow.drawing(80.0, |canvas, area| {
+        draw_pieces(canvas, area, &[first_base], &covers, Operation::InnerCut.svg_color())
+    });
+
+    flow.heading("Step 5. Fit the bands", 100.0);
+    let bands = &input.built.bom.bands;
+    flow.paragraph(&format!(
+        "With the cell in its rest state (unpressed), tie the front string ({} strands) between the holes of A1 and A2 and \
+         the rear string ({} strands) between B1 and B2, each at its rest length between the holes: front {} mm, rear {} mm \
+         (cut {} mm and {} mm). The strings should be just straight, not stretched.",
+        bands[0].strands,
+        bands[1].strands,
+        fmt(bands[0].rest_length, 1),
+        fmt(bands[1].rest_length, 1),
+        fmt(bands[0].cut_length, 1),
+        fmt(bands[1].cut_length, 1)
+    ));
+    let model = input.model;
+    let cell = model.cell();
+    let anchors = &fabrication.anchors;
+    let rest = cell.at(cell.rest_s());
+    flow.drawing(75.0, |canvas, area| draw_cell(canvas, area, cell, &rest, anchors, "rest state, strings in red"));
+
+    flow.heading("Step 6. Test the snap", 100.0);
+    let report = input.report;
+    let test = match report.as_built.as_ref().and_then(|b| b.landscape.barrier.as_ref().map(|bar| (b, bar))) {
+        Some((b, barrier)) => format!(
+            "Push the cell along its length (shorten L). It resists with up to about {} N, then snaps to the reverted state \
+             and stays there. It takes {} N*mm to snap and {} N*mm to snap back; pull with up to about {} N to bring it back.",
+            fmt(-b.landscape.force.min.value, 1),
+            fmt(barrier.forward, 1),
+            fmt(barrier.reverse, 1),
+            fmt(b.landscape.force.max.value, 1)
+        ),
+        None => "The model says this cell will not stay reverted: it springs back when released. See 'Will it snap?'."
+            .to_string(),
+    };
+    flow.paragraph(&test);
+    let reverted = cell.at(cell.reverted_s());
+    flow.drawing(70.0, |canvas, area| {
+        let half = Area { w: 0.5 * area.w, ..area };
+        draw_cell(canvas, half, cell, &rest, anchors, "before: rest");
+        draw_cell(canvas, Area { x: area.x + 0.5 * area.w, ..half }, cell, &reverted, anchors, "after: reverted");
+    });
+}
+
+fn assembled(flow: &mut Flow, input: &GuideInput) {
+    let cell = input.model.cell();
+    let anchors = &input.built.fabrication.anchors;
+    flow.new_page();
+    flow.heading("The assembled cell", 200.0);
+    let (rest, reverted) = (cell.at(cell.rest_s()), cell.at(cell.reverted_s()));
+    flow.paragraph(&format!(
+        "Drawn from the model: at rest (psi = {} deg, L = {} mm) and reverted (L = {} mm, crease Y turned from mountain to \
+         valley). Blue panels are A1 and A2 (angle alpha), yellow B1 and B2 (angle beta).",
+        fmt(rad_to_deg(rest.psi), 1),
+        fmt(rest.length, 2),
+        fmt(reverted.length, 2)
+    ));
+    flow.drawing(105.0, |canvas, area| draw_cell(canvas, area, cell, &rest, anchors, "rest state"));
+    flow.drawing(105.0, |canvas, area| draw_cell(canvas, area, cell, &reverted, anchors, "reverted state"));
+}
