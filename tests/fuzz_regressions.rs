@@ -1,0 +1,51 @@
+//! Replays the fuzz target's property on every stored regression input and on the templates:
+//! any text gives a design or an error, never a panic, and a valid design assesses to finite
+//! numbers. See `fuzz/regressions/README.md`.
+
+use morphcut::design::Design;
+use std::path::Path;
+
+/// What `fuzz/fuzz_targets/design_parser.rs` checks for one input.
+fn replay(text: &str) {
+    if let Ok(design) = Design::from_toml(text, "fuzz") {
+        let report = morphcut::commands::assess(&design).report;
+        assert!(report.geometry.L0.is_finite() && report.geometry.b.is_finite());
+        for state in &report.landscape.stable_states {
+            assert!(state.energy.is_finite() && state.L.is_finite(), "{state:?}");
+        }
+    }
+}
+
+#[test]
+fn every_regression_input_and_template_replays_cleanly() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut count = 0;
+    for dir in ["fuzz/regressions", "templates"] {
+        for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "md") {
+                continue;
+            }
+            let bytes = std::fs::read(&path).unwrap();
+            replay(&String::from_utf8_lossy(&bytes));
+            count += 1;
+        }
+    }
+    assert!(count >= 2, "the templates at least");
+}
+
+#[test]
+fn hostile_inputs_are_errors_not_panics() {
+    for text in [
+        "",
+        "[pattern]",
+        "pattern = 3",
+        "[pattern]\nalpha = 1e308\nbeta = 1e-308\na = 1\nc = 1\nrest_psi = 1e-308\n",
+        "[pattern]\nalpha = 89.999999999\nbeta = 89.99999999\na = 1e-9\nc = 1e9\nrest_psi = 179.99999998\n",
+        "[pattern]\nalpha = inf\nbeta = -inf\na = nan\nc = 1\nrest_psi = 1\n",
+        "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[strings]\nogden = [1e300, -1e300]\n",
+        "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[fabrication]\nsheet = [1e-300, 1e300]\n",
+    ] {
+        replay(text);
+    }
+}
