@@ -62,7 +62,7 @@ fn check_stable(design: &Design) -> Stability {
 #[test]
 fn alpha_within_half_a_degree_of_beta() {
     let stability = check_stable(&design(45.5, 45.0, 60.0, ""));
-    assert!(stability.stable_states.len() >= 1);
+    assert!(!stability.stable_states.is_empty());
 }
 
 #[test]
