@@ -75,7 +75,7 @@ fn longer_or_softer_bands_flatten_the_reverted_well() {
 fn stable_states_are_refined_roots_not_grid_points() {
     let model = Design::default_design().energy_model();
     for samples in [64, 512, 4096] {
-        let stability = analyze(&model, &AnalysisSettings { samples });
+        let stability = analyze(&model, &AnalysisSettings { samples, ..AnalysisSettings::default() });
         let reverted = &stability.stable_states[1];
         let scale = model.at(0.5 * model.cell().reverted_s()).slope.abs();
         assert!(reverted.slope.abs() < 1e-12 * scale, "dU/ds = {} at the reverted state", reverted.slope);

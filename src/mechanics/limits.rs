@@ -2,8 +2,8 @@
 
 use super::{AnalysisSettings, EnergyModel, is_bistable};
 
-/// Relative precision to which a limit is bracketed.
-const LIMIT_REL_TOL: f64 = 1e-12;
+/// The tightest relative bracket a limit is bisected to, whatever the settings ask: a few ε.
+const LIMIT_REL_FLOOR: f64 = 4.0 * f64::EPSILON;
 
 /// How far below the design's own value the search for a bistable rest length goes, as a
 /// fraction of it; and how far up the search for a bistable modulus goes, as a factor.
@@ -49,7 +49,7 @@ pub fn programmability_limits(model: &EnergyModel, settings: &AnalysisSettings) 
         while good > floor && !bistable_with_rest_length(good) {
             good /= BRACKET_STEP.sqrt();
         }
-        (good > floor).then(|| bisect(good, longest_taut, bistable_with_rest_length))
+        (good > floor).then(|| bisect(good, longest_taut, settings.tolerance, bistable_with_rest_length))
     };
     let min_modulus = {
         let ceiling = MODULUS_SEARCH_CEILING * strings.law.modulus;
@@ -63,16 +63,16 @@ pub fn programmability_limits(model: &EnergyModel, settings: &AnalysisSettings) 
                 good = bad;
                 bad /= BRACKET_STEP;
             }
-            bisect(good, bad, bistable_with_modulus)
+            bisect(good, bad, settings.tolerance, bistable_with_modulus)
         })
     };
     Limits { max_rest_length, min_modulus }
 }
 
-/// The boundary between `good` (predicate true) and `bad` (false), to [`LIMIT_REL_TOL`]; returns
-/// the last value known good.
-fn bisect(mut good: f64, mut bad: f64, predicate: impl Fn(f64) -> bool) -> f64 {
-    while (bad - good).abs() > LIMIT_REL_TOL * good.abs() {
+/// The boundary between `good` (predicate true) and `bad` (false), to `tolerance` relative (at
+/// least [`LIMIT_REL_FLOOR`]); returns the last value known good.
+fn bisect(mut good: f64, mut bad: f64, tolerance: f64, predicate: impl Fn(f64) -> bool) -> f64 {
+    while (bad - good).abs() > tolerance.max(LIMIT_REL_FLOOR) * good.abs() {
         let mid = 0.5 * (good + bad);
         if mid == good || mid == bad {
             break;

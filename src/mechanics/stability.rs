@@ -3,25 +3,38 @@
 use super::{EnergyModel, EnergyPoint, Stationary, StationaryKind, stationary_points};
 use crate::numerics::minimize;
 
-/// How finely the path is sampled before roots and extremes are refined.
+/// How finely the path is sampled, and how tightly roots, extremes and limits are refined.
+///
+/// # Tolerance
+///
+/// `tolerance` is relative: roots and extremes are located to `tolerance · β` on the path
+/// parameter (rad) plus a few ε, limits to `tolerance` of their value. A minimiser locates a
+/// force extreme only to about sqrt(ε) relative whatever the tolerance, while the extreme value
+/// itself is accurate to a few ε. `docs/accuracy.md` measures what each setting buys.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AnalysisSettings {
     /// Number of evenly spaced samples of the open path `(−β, β)`, to which the rest, ψmax,
     /// reverted and slack/taut points are added. Refinement makes the results independent of it
     /// once features of dU/ds are resolved.
     pub samples: usize,
+    /// Relative refinement tolerance (see above).
+    pub tolerance: f64,
+}
+
+impl AnalysisSettings {
+    /// Fewer samples and a looser tolerance: still 1e-9 on the templates, about 4x faster.
+    pub const FAST: AnalysisSettings = AnalysisSettings { samples: 128, tolerance: 1e-9 };
+    /// The default, from `docs/accuracy.md`.
+    pub const DEFAULT: AnalysisSettings = AnalysisSettings { samples: 512, tolerance: 1e-14 };
+    /// Dense sampling and refinement to full double precision, for hard designs.
+    pub const EXACT: AnalysisSettings = AnalysisSettings { samples: 4096, tolerance: 0.0 };
 }
 
 impl Default for AnalysisSettings {
     fn default() -> Self {
-        AnalysisSettings { samples: 512 }
+        AnalysisSettings::DEFAULT
     }
 }
-
-/// Absolute tolerance of the force-extreme search on the path parameter (rad). A minimiser
-/// locates an extremum only to about sqrt(ε) relative; the extreme value itself is accurate to
-/// a few ε.
-const EXTREME_TOL: f64 = 1e-12;
 
 /// Two nodes closer than this are the same node (rad).
 const NODE_MERGE_TOL: f64 = 1e-13;
@@ -89,14 +102,16 @@ fn minima_descending(stationary: &[Stationary]) -> impl Iterator<Item = f64> + '
 
 /// Whether `model` has two stable states, without the rest of the analysis.
 pub fn is_bistable(model: &EnergyModel, settings: &AnalysisSettings) -> bool {
-    let stationary = stationary_points(|s| model.slope(s), &path_nodes(model, settings));
+    let tolerance = settings.tolerance * model.cell().beta();
+    let stationary = stationary_points(|s| model.slope(s), &path_nodes(model, settings), tolerance);
     minima_descending(&stationary).nth(1).is_some()
 }
 
 /// The full stability analysis of `model`.
 pub fn analyze(model: &EnergyModel, settings: &AnalysisSettings) -> Stability {
     let nodes = path_nodes(model, settings);
-    let stationary = stationary_points(|s| model.slope(s), &nodes);
+    let tolerance = settings.tolerance * model.cell().beta();
+    let stationary = stationary_points(|s| model.slope(s), &nodes, tolerance);
     let stable_states: Vec<EnergyPoint> = minima_descending(&stationary).map(|s| model.at(s)).collect();
 
     let barrier = match stable_states.as_slice() {
@@ -124,14 +139,14 @@ pub fn analyze(model: &EnergyModel, settings: &AnalysisSettings) -> Stability {
         (Some(expanded), None) => (cell.reverted_s().min(expanded.point.s), expanded.point.s),
         (None, _) => (cell.reverted_s(), cell.rest_s()),
     };
-    let force_min = force_extreme(model, &nodes, window_lo, window_hi, 1.0);
-    let force_max = force_extreme(model, &nodes, window_lo, window_hi, -1.0);
+    let force_min = force_extreme(model, &nodes, (window_lo, window_hi), 1.0, tolerance);
+    let force_max = force_extreme(model, &nodes, (window_lo, window_hi), -1.0, tolerance);
     Stability { stationary, stable_states, barrier, force_min, force_max }
 }
 
 /// The minimum of `sign·dU/dL` over `[lo, hi]`: the best sample node, refined by Brent's
 /// minimiser between its neighbours.
-fn force_extreme(model: &EnergyModel, nodes: &[f64], lo: f64, hi: f64, sign: f64) -> ForceExtreme {
+fn force_extreme(model: &EnergyModel, nodes: &[f64], (lo, hi): (f64, f64), sign: f64, tolerance: f64) -> ForceExtreme {
     let mut window: Vec<f64> = vec![lo];
     window.extend(nodes.iter().copied().filter(|&s| lo < s && s < hi));
     window.push(hi);
@@ -140,7 +155,7 @@ fn force_extreme(model: &EnergyModel, nodes: &[f64], lo: f64, hi: f64, sign: f64
     let best = (0..window.len()).min_by(|&i, &j| values[i].total_cmp(&values[j])).unwrap_or(0);
     let (left, right) = (window[best.saturating_sub(1)], window[(best + 1).min(window.len() - 1)]);
     let (s, value) = if right > left {
-        let (s, value) = minimize(objective, left, right, EXTREME_TOL);
+        let (s, value) = minimize(objective, left, right, tolerance);
         if value <= values[best] { (s, value) } else { (window[best], values[best]) }
     } else {
         (window[best], values[best])

@@ -2,9 +2,6 @@
 
 use crate::numerics::{find_root, minimize};
 
-/// Absolute tolerance on a root's path parameter (rad). With Brent's relative term of 4ε this
-/// locates roots to full f64 precision, far inside the 1e-10 relative the reports promise.
-pub const ROOT_TOL: f64 = 1e-15;
 
 /// What kind of stationary point of U(s) a root of dU/ds is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,13 +24,14 @@ pub struct Stationary {
     pub kind: StationaryKind,
 }
 
-/// All roots of `slope` over the sample nodes `nodes` (ascending), in ascending order.
+/// All roots of `slope` over the sample nodes `nodes` (ascending), in ascending order, each
+/// located to `tolerance` (absolute, in the units of the nodes) plus Brent's 4ε relative term.
 ///
 /// Each sign change between neighbouring nodes is refined with Brent's method. A root pair that
 /// falls between two nodes, where `|slope|` dips towards zero without a sign change, is caught by
 /// minimising `|slope|` around every such dip, so near-critical designs, whose minimum and
 /// barrier almost merge, still have both found.
-pub fn stationary_points(slope: impl Fn(f64) -> f64, nodes: &[f64]) -> Vec<Stationary> {
+pub fn stationary_points(slope: impl Fn(f64) -> f64, nodes: &[f64], tolerance: f64) -> Vec<Stationary> {
     let values: Vec<f64> = nodes.iter().map(|&s| slope(s)).collect();
     let mut found = Vec::new();
     let kind_between = |left: f64, right: f64| match (left < 0.0, right > 0.0, left > 0.0, right < 0.0) {
@@ -52,25 +50,25 @@ pub fn stationary_points(slope: impl Fn(f64) -> f64, nodes: &[f64]) -> Vec<Stati
         if let Some(&g_next) = values.get(i + 1)
             && g * g_next < 0.0
         {
-            let s = find_root(&slope, nodes[i], nodes[i + 1], g, g_next, ROOT_TOL);
+            let s = find_root(&slope, nodes[i], nodes[i + 1], g, g_next, tolerance);
             found.push(Stationary { s, kind: kind_between(g, g_next) });
         }
         if i > 0 && i + 1 < nodes.len() {
             let (left, right) = (values[i - 1], values[i + 1]);
             let same_sign = left * g > 0.0 && g * right > 0.0;
             if same_sign && g.abs() <= left.abs() && g.abs() <= right.abs() {
-                found.extend(dip_roots(&slope, nodes[i - 1], nodes[i + 1], g.signum()));
+                found.extend(dip_roots(&slope, nodes[i - 1], nodes[i + 1], g.signum(), tolerance));
             }
         }
     }
     found.sort_by(|p, q| p.s.total_cmp(&q.s));
-    found.dedup_by(|p, q| (p.s - q.s).abs() <= ROOT_TOL);
+    found.dedup_by(|p, q| (p.s - q.s).abs() <= tolerance.max(4.0 * f64::EPSILON * p.s.abs()));
     found
 }
 
 /// The roots inside a dip of `sign·slope` towards zero on `[lo, hi]`, where `slope` has the sign
 /// `sign` at both ends: none, a double root, or a pair on either side of the dip's bottom.
-fn dip_roots(slope: &impl Fn(f64) -> f64, lo: f64, hi: f64, sign: f64) -> Vec<Stationary> {
+fn dip_roots(slope: &impl Fn(f64) -> f64, lo: f64, hi: f64, sign: f64, tolerance: f64) -> Vec<Stationary> {
     let (bottom, depth) = minimize(|s| sign * slope(s), lo, hi, 0.0);
     if depth > 0.0 {
         return Vec::new();
@@ -79,8 +77,8 @@ fn dip_roots(slope: &impl Fn(f64) -> f64, lo: f64, hi: f64, sign: f64) -> Vec<St
         return vec![Stationary { s: bottom, kind: StationaryKind::Inflection }];
     }
     let g_bottom = slope(bottom);
-    let first = find_root(slope, lo, bottom, slope(lo), g_bottom, ROOT_TOL);
-    let second = find_root(slope, bottom, hi, g_bottom, slope(hi), ROOT_TOL);
+    let first = find_root(slope, lo, bottom, slope(lo), g_bottom, tolerance);
+    let second = find_root(slope, bottom, hi, g_bottom, slope(hi), tolerance);
     // A positive dip (sign > 0) crossing below zero goes + → − → +: a maximum, then a minimum.
     let (first_kind, second_kind) = if sign > 0.0 {
         (StationaryKind::Maximum, StationaryKind::Minimum)
@@ -101,7 +99,7 @@ mod tests {
     #[test]
     fn finds_and_classifies_simple_roots() {
         // U = (s² − 1)² / 4 has minima at ±1 and a maximum at 0; dU/ds = s³ − s.
-        let points = stationary_points(|s| s * s * s - s, &grid(-2.0, 2.0, 7));
+        let points = stationary_points(|s| s * s * s - s, &grid(-2.0, 2.0, 7), 0.0);
         let kinds: Vec<_> = points.iter().map(|p| p.kind).collect();
         assert_eq!(kinds, [StationaryKind::Minimum, StationaryKind::Maximum, StationaryKind::Minimum]);
         assert!((points[0].s + 1.0).abs() < 1e-14 && points[1].s.abs() < 1e-14);
@@ -111,7 +109,7 @@ mod tests {
     fn finds_a_close_pair_between_two_nodes() {
         // A dip of height −1e-9 between nodes 0.1 apart: two roots 6e-5 apart.
         let slope = |s: f64| (s - 0.53).powi(2) - 1e-9;
-        let points = stationary_points(slope, &grid(0.0, 1.0, 11));
+        let points = stationary_points(slope, &grid(0.0, 1.0, 11), 0.0);
         assert_eq!(points.len(), 2, "{points:?}");
         assert_eq!(points[0].kind, StationaryKind::Maximum);
         assert_eq!(points[1].kind, StationaryKind::Minimum);
@@ -120,13 +118,13 @@ mod tests {
 
     #[test]
     fn a_dip_that_stays_positive_has_no_root() {
-        let points = stationary_points(|s: f64| (s - 0.53).powi(2) + 1e-9, &grid(0.0, 1.0, 11));
+        let points = stationary_points(|s: f64| (s - 0.53).powi(2) + 1e-9, &grid(0.0, 1.0, 11), 0.0);
         assert!(points.is_empty());
     }
 
     #[test]
     fn a_root_exactly_on_a_node_is_classified_by_its_neighbours() {
-        let points = stationary_points(|s| s - 0.5, &grid(0.0, 1.0, 5));
+        let points = stationary_points(|s| s - 0.5, &grid(0.0, 1.0, 5), 0.0);
         assert_eq!(points, [Stationary { s: 0.5, kind: StationaryKind::Minimum }]);
     }
 }
