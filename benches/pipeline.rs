@@ -3,7 +3,7 @@
 //! Run with `cargo bench --bench pipeline`; the README quotes the figures.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use morphcut::commands::{BuildOptions, DxfVersion, Format, assess, build};
+use morphcut::commands::{Accuracy, BuildOptions, DxfVersion, Format, assess, build};
 use morphcut::design::Design;
 use morphcut::export::guide::Paper;
 use morphcut::mechanics::{AnalysisSettings, analyze};
@@ -31,7 +31,7 @@ fn pipeline(c: &mut Criterion) {
             b.iter(|| analyze(black_box(&model), &AnalysisSettings::default()))
         });
         c.bench_function(&format!("check (analysis, limits, as built)/{name}"), |b| {
-            b.iter(|| assess(black_box(&design)))
+            b.iter(|| assess(black_box(&design), &AnalysisSettings::default()))
         });
         let out = std::env::temp_dir().join(format!("morphcut-bench-{name}"));
         let options = BuildOptions {
@@ -40,6 +40,7 @@ fn pipeline(c: &mut Criterion) {
             dxf_version: DxfVersion::R2000,
             force: true,
             paper: Paper::A4,
+            accuracy: Accuracy::Default,
         };
         c.bench_function(&format!("build (all formats, written)/{name}"), |b| {
             b.iter(|| build(black_box(&design), &options, &mut std::io::sink()).unwrap())

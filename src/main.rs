@@ -1,7 +1,7 @@
 //! The `morphcut` command line: parses arguments, calls the library, maps errors to exit codes.
 
 use clap::{Parser, Subcommand};
-use morphcut::commands::{self, BuildOptions, DxfVersion, Format};
+use morphcut::commands::{self, Accuracy, BuildOptions, DxfVersion, Format};
 use morphcut::export::guide::Paper;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -25,6 +25,9 @@ enum Command {
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
+        /// How hard the analysis works (see docs/accuracy.md).
+        #[arg(long, value_enum, default_value_t)]
+        accuracy: Accuracy,
     },
     /// Check the cell, then write its layered prototype as laser-cutter files.
     ///
@@ -47,24 +50,28 @@ enum Command {
         /// Paper size of the assembly guide.
         #[arg(long, value_enum, default_value_t)]
         paper: Paper,
+        /// How hard the analysis works (see docs/accuracy.md).
+        #[arg(long, value_enum, default_value_t)]
+        accuracy: Accuracy,
     },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Check { design, json } => commands::load_design(design.as_deref())
-            .and_then(|design| commands::check(&design, *json, &mut std::io::stdout().lock()))
+        Command::Check { design, json, accuracy } => commands::load_design(design.as_deref())
+            .and_then(|design| commands::check(&design, *json, &accuracy.settings(), &mut std::io::stdout().lock()))
             .and_then(
                 |report| if report.bistable { Ok(()) } else { Err(morphcut::Error::NotBistable(report.verdict)) },
             ),
-        Command::Build { design, out, format, dxf_version, force, paper } => {
+        Command::Build { design, out, format, dxf_version, force, paper, accuracy } => {
             let options = BuildOptions {
                 out: out.clone(),
                 formats: format.clone(),
                 dxf_version: *dxf_version,
                 force: *force,
                 paper: *paper,
+                accuracy: *accuracy,
             };
             commands::load_design(design.as_deref())
                 .and_then(|design| commands::build(&design, &options, &mut std::io::stdout().lock()).map(drop))

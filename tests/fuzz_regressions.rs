@@ -8,7 +8,7 @@ use std::path::Path;
 /// What `fuzz/fuzz_targets/design_parser.rs` checks for one input.
 fn replay(text: &str) {
     if let Ok(design) = Design::from_toml(text, "fuzz") {
-        let report = morphcut::commands::assess(&design).report;
+        let report = morphcut::commands::assess(&design, &Default::default()).report;
         assert!(report.geometry.L0.is_finite() && report.geometry.b.is_finite());
         for state in &report.landscape.stable_states {
             assert!(state.energy.is_finite() && state.L.is_finite(), "{state:?}");

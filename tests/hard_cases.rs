@@ -43,8 +43,10 @@ fn assert_finite(stability: &Stability) {
 /// Analyses `design` at every density; checks finiteness, agreement, and the brute-force verdict.
 fn check_stable(design: &Design) -> Stability {
     let model = design.energy_model();
-    let results: Vec<Stability> =
-        DENSITIES.iter().map(|&samples| analyze(&model, &AnalysisSettings { samples, ..AnalysisSettings::default() })).collect();
+    let results: Vec<Stability> = DENSITIES
+        .iter()
+        .map(|&samples| analyze(&model, &AnalysisSettings { samples, ..AnalysisSettings::default() }))
+        .collect();
     for result in &results {
         assert_finite(result);
         assert_eq!(result.is_bistable(), results[0].is_bistable(), "verdict changes with the sampling density");

@@ -195,7 +195,7 @@ fn assert_agrees(what: &str, ours: f64, reference: f64) {
 
 fn compare(toml: &str, reference: &Reference) {
     let design = Design::from_toml(toml, "case").expect("valid design");
-    let report: CheckReport = check(&design, true, &mut Vec::new()).expect("a report");
+    let report: CheckReport = check(&design, true, &Default::default(), &mut Vec::new()).expect("a report");
     let landscape = &report.landscape;
     let g = &report.geometry;
     assert_agrees("b", g.b, reference.b);

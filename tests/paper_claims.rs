@@ -74,12 +74,18 @@ fn longer_or_softer_bands_flatten_the_reverted_well() {
 #[test]
 fn stable_states_are_refined_roots_not_grid_points() {
     let model = Design::default_design().energy_model();
+    let reference = analyze(&model, &AnalysisSettings::EXACT).stable_states[1].point.s;
+    let scale = model.at(0.5 * model.cell().reverted_s()).slope.abs();
+    // Refined to full precision, the root is a root whatever the sampling density.
     for samples in [64, 512, 4096] {
-        let stability = analyze(&model, &AnalysisSettings { samples, ..AnalysisSettings::default() });
+        let stability = analyze(&model, &AnalysisSettings { samples, tolerance: 0.0 });
         let reverted = &stability.stable_states[1];
-        let scale = model.at(0.5 * model.cell().reverted_s()).slope.abs();
         assert!(reverted.slope.abs() < 1e-12 * scale, "dU/ds = {} at the reverted state", reverted.slope);
-        let reference = analyze(&model, &AnalysisSettings::default()).stable_states[1].point.s;
         assert!((reverted.point.s - reference).abs() < 1e-10 * reference.abs(), "{samples} samples");
+    }
+    // Every preset refines it to at least 1e-10 relative.
+    for settings in [AnalysisSettings::FAST, AnalysisSettings::DEFAULT] {
+        let s = analyze(&model, &settings).stable_states[1].point.s;
+        assert!((s - reference).abs() < 1e-10 * reference.abs(), "{settings:?}");
     }
 }

@@ -8,7 +8,7 @@ use morphcut::design::Design;
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
     if let Ok(design) = Design::from_toml(text, "fuzz") {
-        let report = morphcut::commands::assess(&design).report;
+        let report = morphcut::commands::assess(&design, &Default::default()).report;
         assert!(report.geometry.L0.is_finite() && report.geometry.b.is_finite());
         for state in &report.landscape.stable_states {
             assert!(state.energy.is_finite() && state.L.is_finite(), "{state:?}");

@@ -7,6 +7,29 @@ use crate::design::Design;
 use crate::mechanics::{AnalysisSettings, EnergyModel, Stability, analyze, programmability_limits};
 use crate::report::CheckReport;
 
+/// How hard the analysis works; each preset is a row of `docs/accuracy.md`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Accuracy {
+    /// Fewer samples, looser refinement.
+    Fast,
+    /// The study's recommendation.
+    #[default]
+    Default,
+    /// Dense samples, refinement to full double precision.
+    Exact,
+}
+
+impl Accuracy {
+    /// The analysis settings of this preset.
+    pub fn settings(self) -> AnalysisSettings {
+        match self {
+            Accuracy::Fast => AnalysisSettings::FAST,
+            Accuracy::Default => AnalysisSettings::DEFAULT,
+            Accuracy::Exact => AnalysisSettings::EXACT,
+        }
+    }
+}
+
 /// Everything known about a design before anything is written.
 pub struct Assessment {
     /// The paper's model: strings at the panel corners.
@@ -19,14 +42,13 @@ pub struct Assessment {
     pub report: CheckReport,
 }
 
-/// Assesses `design`.
-pub fn assess(design: &Design) -> Assessment {
-    let settings = AnalysisSettings::default();
+/// Assesses `design` with the analysis `settings`.
+pub fn assess(design: &Design, settings: &AnalysisSettings) -> Assessment {
     let model = design.energy_model();
-    let stability = analyze(&model, &settings);
-    let limits = programmability_limits(&model, &settings);
+    let stability = analyze(&model, settings);
+    let limits = programmability_limits(&model, settings);
     let built = as_built(design, &model).map(|built| {
-        let built_stability = analyze(&built.model, &settings);
+        let built_stability = analyze(&built.model, settings);
         (built, built_stability)
     });
     let built_view = built.as_ref().map(|(b, s)| (b, s)).map_err(|err| err.to_string());

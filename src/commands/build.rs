@@ -1,7 +1,7 @@
 //! `morphcut build`: check the cell, then write its layered prototype as laser-cutter files.
 
 use super::as_built::{AsBuilt, clearance_warning};
-use super::assess::{Assessment, assess};
+use super::assess::{Accuracy, Assessment, assess};
 use crate::Error;
 use crate::design::Design;
 use crate::export::guide::{GuideInput, Paper, write_guide};
@@ -51,11 +51,14 @@ pub struct BuildOptions {
     pub force: bool,
     /// Paper size of the assembly guide.
     pub paper: Paper,
+    /// How hard the analysis works.
+    pub accuracy: Accuracy,
 }
 
 /// Builds `design` into its output folder and writes a summary to `out`.
 pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Result<PathBuf, Error> {
-    let Assessment { model: ideal, stability: ideal_check, built, report } = assess(design);
+    let Assessment { model: ideal, stability: ideal_check, built, report } =
+        assess(design, &options.accuracy.settings());
     let (as_built, built_check) = built?;
     let AsBuilt { fabrication, bom, clearance, .. } = &as_built;
 

@@ -8,7 +8,7 @@ mod check;
 mod load;
 
 pub use as_built::{AsBuilt, as_built, clearance_warning};
-pub use assess::{Assessment, assess};
+pub use assess::{Accuracy, Assessment, assess};
 pub use build::{BuildOptions, DxfVersion, Format, build};
 pub use check::check;
 pub use load::load_design;

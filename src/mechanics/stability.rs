@@ -22,10 +22,11 @@ pub struct AnalysisSettings {
 }
 
 impl AnalysisSettings {
-    /// Fewer samples and a looser tolerance: still 1e-9 on the templates, about 4x faster.
+    /// A looser tolerance: every number within 1e-9 in `docs/accuracy.md`, limits found sooner.
     pub const FAST: AnalysisSettings = AnalysisSettings { samples: 128, tolerance: 1e-9 };
-    /// The default, from `docs/accuracy.md`.
-    pub const DEFAULT: AnalysisSettings = AnalysisSettings { samples: 512, tolerance: 1e-14 };
+    /// The study's recommendation (`docs/accuracy.md`): every number within 4e-11 of the 128-bit
+    /// reference, the stability analysis well under a millisecond.
+    pub const DEFAULT: AnalysisSettings = AnalysisSettings { samples: 128, tolerance: 1e-12 };
     /// Dense sampling and refinement to full double precision, for hard designs.
     pub const EXACT: AnalysisSettings = AnalysisSettings { samples: 4096, tolerance: 0.0 };
 }
@@ -154,11 +155,41 @@ fn force_extreme(model: &EnergyModel, nodes: &[f64], (lo, hi): (f64, f64), sign:
     let values: Vec<f64> = window.iter().map(|&s| objective(s)).collect();
     let best = (0..window.len()).min_by(|&i, &j| values[i].total_cmp(&values[j])).unwrap_or(0);
     let (left, right) = (window[best.saturating_sub(1)], window[(best + 1).min(window.len() - 1)]);
-    let (s, value) = if right > left {
+    let s = if right > left {
         let (s, value) = minimize(objective, left, right, tolerance);
-        if value <= values[best] { (s, value) } else { (window[best], values[best]) }
+        if value <= values[best] { s } else { window[best] }
     } else {
-        (window[best], values[best])
+        window[best]
     };
-    ForceExtreme { s, length: model.cell().length_at(s), value: sign * value }
+    let s = sharpen_extreme(model, s, (lo, hi), tolerance);
+    ForceExtreme { s, length: model.cell().length_at(s), value: model.force(s) }
+}
+
+/// Step of the force-slope stencil (rad): truncation ~h⁴, rounding ~ε/h, both near 1e-13.
+const FORCE_SLOPE_STEP: f64 = 1e-3;
+/// Half-width of the bracket around the minimiser's result where the force's slope is solved
+/// for zero (rad): many times the minimiser's sqrt(ε) location error.
+const SHARPEN_BRACKET: f64 = 1e-6;
+
+/// Locates a smooth interior force extreme beyond the minimiser's sqrt(ε): the root of dF/ds,
+/// with dF/ds from a fourth-order central stencil of the analytic force. Extremes at a window end
+/// or within a stencil of a slack/taut kink keep the minimiser's location.
+fn sharpen_extreme(model: &EnergyModel, s: f64, (lo, hi): (f64, f64), tolerance: f64) -> f64 {
+    let h = FORCE_SLOPE_STEP;
+    let reach = 2.0 * h + SHARPEN_BRACKET;
+    let near_kink = model.taut_switch_points().iter().any(|&k| (k - s).abs() < reach);
+    if near_kink || s - reach <= lo || s + reach >= hi {
+        return s;
+    }
+    let force_slope = |x: f64| {
+        let f = |k: f64| model.force(x + k * h);
+        (8.0 * (f(1.0) - f(-1.0)) - (f(2.0) - f(-2.0))) / (12.0 * h)
+    };
+    let (a, b) = (s - SHARPEN_BRACKET, s + SHARPEN_BRACKET);
+    let (fa, fb) = (force_slope(a), force_slope(b));
+    // No sign change (or a non-finite stencil at the edge of the domain): keep the minimiser's.
+    if fa.is_nan() || fb.is_nan() || fa * fb > 0.0 {
+        return s;
+    }
+    crate::numerics::find_root(force_slope, a, b, fa, fb, tolerance * model.cell().beta())
 }

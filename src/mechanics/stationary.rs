@@ -2,7 +2,6 @@
 
 use crate::numerics::{find_root, minimize};
 
-
 /// What kind of stationary point of U(s) a root of dU/ds is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StationaryKind {
