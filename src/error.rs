@@ -17,6 +17,9 @@ pub enum Error {
     /// The design is valid but the cell would not snap.
     #[error("{0}")]
     NotBistable(String),
+    /// `tune` cannot reach its target; the message gives the closest value.
+    #[error("{0}")]
+    TargetUnreachable(String),
     /// The design cannot be fabricated as specified (a fabrication key to change).
     #[error("{0}")]
     Fabrication(#[from] crate::layers::FabricationError),
@@ -35,11 +38,12 @@ pub enum Error {
 
 impl Error {
     /// The process exit code: 2 for an invalid design, 3 for a valid design that does not snap,
-    /// 1 for anything else (usage errors are 2, from the argument parser).
+    /// or whose `tune` target cannot be reached, 1 for anything else (usage errors are 2, from the
+    /// argument parser).
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Design { .. } | Error::Fabrication(_) => 2,
-            Error::NotBistable(_) => 3,
+            Error::NotBistable(_) | Error::TargetUnreachable(_) => 3,
             Error::Io { .. } | Error::Output(_) => 1,
         }
     }

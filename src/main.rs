@@ -1,7 +1,7 @@
 //! The `morphcut` command line: parses arguments, calls the library, maps errors to exit codes.
 
 use clap::{Parser, Subcommand};
-use morphcut::commands::{self, Accuracy, BuildOptions, DxfVersion, Format};
+use morphcut::commands::{self, Accuracy, Adjust, BuildOptions, DxfVersion, Format, TargetKind};
 use morphcut::export::guide::Paper;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -54,6 +54,25 @@ enum Command {
         #[arg(long, value_enum, default_value_t)]
         accuracy: Accuracy,
     },
+    /// Find the band length, stiffness or cross-section that gives a target barrier or force.
+    ///
+    /// Exit codes: 0 target reached, 3 not reachable (the closest value is reported).
+    Tune {
+        /// Design file (TOML); the embedded default when omitted.
+        design: Option<PathBuf>,
+        /// barrier=N*mm, reverse_barrier=N*mm or snap_force=N.
+        #[arg(long, value_parser = commands::parse_target)]
+        target: (TargetKind, f64),
+        /// The design key to adjust.
+        #[arg(long, value_enum, default_value = "strings.rest_length")]
+        adjust: Adjust,
+        /// Write the tuned design here (comments and key order kept); never over an existing file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// How hard the analysis works (see docs/accuracy.md).
+        #[arg(long, value_enum, default_value_t)]
+        accuracy: Accuracy,
+    },
 }
 
 fn main() -> ExitCode {
@@ -76,6 +95,22 @@ fn main() -> ExitCode {
             commands::load_design(design.as_deref())
                 .and_then(|design| commands::build(&design, &options, &mut std::io::stdout().lock()).map(drop))
         }
+        Command::Tune { design, target, adjust, out, accuracy } => commands::load_design_source(design.as_deref())
+            .and_then(|(design, source)| {
+                let (kind, value) = *target;
+                let mut stdout = std::io::stdout().lock();
+                commands::tune(
+                    &design,
+                    &source,
+                    kind,
+                    value,
+                    *adjust,
+                    out.as_deref(),
+                    &accuracy.settings(),
+                    &mut stdout,
+                )
+                .map(drop)
+            }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -17,3 +17,13 @@ pub fn load_design(path: Option<&Path>) -> Result<Design, Error> {
         }
     }
 }
+
+/// The design and its TOML source text (the embedded default's when `path` is `None`), for
+/// commands that edit the file.
+pub fn load_design_source(path: Option<&Path>) -> Result<(Design, String), Error> {
+    let source = match path {
+        None => DEFAULT_DESIGN.to_string(),
+        Some(path) => std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.into(), source })?,
+    };
+    Ok((load_design(path)?, source))
+}

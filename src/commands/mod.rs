@@ -6,9 +6,11 @@ mod assess;
 mod build;
 mod check;
 mod load;
+mod tune;
 
 pub use as_built::{AsBuilt, as_built, clearance_warning};
 pub use assess::{Accuracy, Assessment, assess};
 pub use build::{BuildOptions, DxfVersion, Format, build};
 pub use check::check;
-pub use load::load_design;
+pub use load::{load_design, load_design_source};
+pub use tune::{Adjust, TargetKind, TuneResult, edited_source, parse_target, solve, tune};

@@ -1,0 +1,79 @@
+//! `morphcut tune` hits its target to 1e-6 relative, keeps the user's comments, or says why not.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// Relative agreement with the target.
+const TARGET_TOL: f64 = 1e-6;
+
+fn morphcut(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_morphcut")).args(args).output().unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tune").join(name);
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    let _ = std::fs::remove_file(&path);
+    path
+}
+
+fn checked(path: &PathBuf) -> serde_json::Value {
+    serde_json::from_slice(&morphcut(&["check", "--json", path.to_str().unwrap()]).stdout).unwrap()
+}
+
+#[test]
+fn a_barrier_target_is_met_by_the_band_length_with_comments_kept() {
+    let out = scratch("barrier.toml");
+    let output = morphcut(&["tune", "--target", "barrier=40", "--out", out.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    let json = checked(&out);
+    let forward = json["barrier"]["forward"].as_f64().unwrap();
+    assert!((forward - 40.0).abs() < TARGET_TOL * 40.0, "barrier {forward}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let template = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/prototype.toml")).unwrap();
+    for line in template.lines().filter(|l| l.trim_start().starts_with('#')) {
+        assert!(text.contains(line), "comment kept: {line}");
+    }
+}
+
+#[test]
+fn snap_force_and_reverse_barrier_targets_through_other_keys() {
+    for (target, adjust, key, value) in
+        [("snap_force=5", "strings.modulus", "min", 5.0), ("reverse_barrier=10", "strings.area", "reverse", 10.0)]
+    {
+        let out = scratch(&format!("{key}.toml"));
+        let output = morphcut(&["tune", "--target", target, "--adjust", adjust, "--out", out.to_str().unwrap()]);
+        assert_eq!(output.status.code(), Some(0), "{target}: {}", String::from_utf8_lossy(&output.stderr));
+        let json = checked(&out);
+        let achieved = if key == "min" {
+            -json["force"]["min"]["value"].as_f64().unwrap()
+        } else {
+            json["barrier"]["reverse"].as_f64().unwrap()
+        };
+        assert!((achieved - value).abs() < TARGET_TOL * value, "{target}: {achieved}");
+    }
+}
+
+#[test]
+fn an_unreachable_target_exits_3_with_the_closest_value() {
+    let out = scratch("unreachable.toml");
+    let output = morphcut(&["tune", "--target", "reverse_barrier=1e6", "--out", out.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(3));
+    assert!(
+        String::from_utf8_lossy(&output.stderr).contains("cannot be reached"),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(!out.exists(), "nothing written");
+}
+
+#[test]
+fn tune_never_replaces_a_file_and_checks_its_target() {
+    let out = scratch("existing.toml");
+    std::fs::write(&out, "mine").unwrap();
+    let output = morphcut(&["tune", "--target", "barrier=40", "--out", out.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(1));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "mine");
+    assert_eq!(morphcut(&["tune", "--target", "barrier=-4"]).status.code(), Some(2));
+    assert_eq!(morphcut(&["tune", "--target", "stiffness=4"]).status.code(), Some(2));
+}
