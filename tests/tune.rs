@@ -17,7 +17,7 @@ fn scratch(name: &str) -> PathBuf {
     path
 }
 
-fn checked(path: &PathBuf) -> serde_json::Value {
+fn checked(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_slice(&morphcut(&["check", "--json", path.to_str().unwrap()]).stdout).unwrap()
 }
 
