@@ -48,9 +48,26 @@ fn pipeline(c: &mut Criterion) {
     }
 }
 
+/// The target: a 200 x 200 sweep of full analyses in under 2 s on two cores.
+fn sweep_grid(c: &mut Criterion) {
+    let axes = [
+        morphcut::commands::parse_axis("strings.modulus=0.1:20:200").unwrap(),
+        morphcut::commands::parse_axis("strings.rest_length=18:30:200").unwrap(),
+    ];
+    let source = morphcut::design::DEFAULT_DESIGN;
+    c.bench_function("sweep 200 x 200/prototype", |b| {
+        b.iter(|| morphcut::commands::sweep_grid(black_box(source), "prototype", &axes, false).unwrap())
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30);
     targets = pipeline
 }
-criterion_main!(benches);
+criterion_group! {
+    name = sweeps;
+    config = Criterion::default().sample_size(10);
+    targets = sweep_grid
+}
+criterion_main!(benches, sweeps);

@@ -54,6 +54,17 @@ enum Command {
         #[arg(long, value_enum, default_value_t)]
         accuracy: Accuracy,
     },
+    /// Sweep one or two design keys over a grid of full stability analyses, in parallel.
+    Sweep {
+        /// Design file (TOML); the embedded default when omitted.
+        design: Option<PathBuf>,
+        /// KEY=FROM:TO:COUNT, e.g. strings.modulus=0.1:20:200; once or twice.
+        #[arg(long = "vary", value_parser = commands::parse_axis, required = true)]
+        vary: Vec<commands::Axis>,
+        /// Output folder [default: morphcut-out/<design name>-sweep].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Find the band length, stiffness or cross-section that gives a target barrier or force.
     ///
     /// Exit codes: 0 target reached, 3 not reachable (the closest value is reported).
@@ -94,6 +105,13 @@ fn main() -> ExitCode {
             };
             commands::load_design(design.as_deref())
                 .and_then(|design| commands::build(&design, &options, &mut std::io::stdout().lock()).map(drop))
+        }
+        Command::Sweep { design, vary, out } => {
+            commands::load_design_source(design.as_deref()).and_then(|(design, source)| {
+                let dir =
+                    out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-sweep", design.name)));
+                commands::sweep(&design, &source, vary, &dir, &mut std::io::stdout().lock())
+            })
         }
         Command::Tune { design, target, adjust, out, accuracy } => commands::load_design_source(design.as_deref())
             .and_then(|(design, source)| {

@@ -6,6 +6,7 @@ mod assess;
 mod build;
 mod check;
 mod load;
+mod sweep;
 mod tune;
 
 pub use as_built::{AsBuilt, as_built, clearance_warning};
@@ -13,4 +14,5 @@ pub use assess::{Accuracy, Assessment, assess};
 pub use build::{BuildOptions, DxfVersion, Format, build};
 pub use check::check;
 pub use load::{load_design, load_design_source};
+pub use sweep::{Axis, PointResult, SWEEP_SETTINGS, parse_axis, sweep, sweep_grid};
 pub use tune::{Adjust, TargetKind, TuneResult, edited_source, parse_target, solve, tune};

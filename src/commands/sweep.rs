@@ -1,0 +1,315 @@
+//! `morphcut sweep`: a grid of full stability analyses over one or two design keys, in parallel,
+//! written as `sweep.csv` and a phase map.
+
+use crate::Error;
+use crate::design::{Design, DesignFile};
+use crate::mechanics::{AnalysisSettings, analyze};
+use indicatif::ProgressBar;
+use rayon::prelude::*;
+use std::io::IsTerminal;
+use std::path::Path;
+
+/// Analysis settings of a sweep point: the default's refinement on fewer samples, which the
+/// accuracy study shows loses nothing on smooth designs (`docs/accuracy.md`, N = 64).
+pub const SWEEP_SETTINGS: AnalysisSettings = AnalysisSettings { samples: 64, tolerance: 1e-12 };
+
+/// One varied key: `KEY=FROM:TO:COUNT`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// Dotted design key, e.g. `strings.modulus`.
+    pub key: String,
+    /// The values, evenly spaced from FROM to TO.
+    pub values: Vec<f64>,
+}
+
+/// Parses `KEY=FROM:TO:COUNT`.
+pub fn parse_axis(text: &str) -> Result<Axis, String> {
+    let (key, range) = text.split_once('=').ok_or_else(|| format!("'{text}' is not KEY=FROM:TO:COUNT"))?;
+    let parts: Vec<&str> = range.split(':').collect();
+    let [from, to, count] = parts.as_slice() else { return Err(format!("'{range}' is not FROM:TO:COUNT")) };
+    let number = |s: &str| s.trim().parse::<f64>().map_err(|_| format!("'{s}' is not a number"));
+    let (from, to) = (number(from)?, number(to)?);
+    let count: usize = count.trim().parse().map_err(|_| format!("'{count}' is not a count"))?;
+    if count < 2 || !from.is_finite() || !to.is_finite() {
+        return Err("a sweep axis needs finite ends and a COUNT of at least 2".into());
+    }
+    let values = (0..count).map(|k| from + (to - from) * k as f64 / (count - 1) as f64).collect();
+    Ok(Axis { key: key.trim().to_string(), values })
+}
+
+/// One grid point's result; `None` where the design is invalid there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointResult {
+    /// Whether the cell snaps.
+    pub bistable: bool,
+    /// Forward and reverse barrier heights (N*mm), 0 when monostable.
+    pub barrier: [f64; 2],
+    /// Force extremes min and max (N).
+    pub force: [f64; 2],
+}
+
+/// Sets the dotted `key` of a parsed design table to `value`.
+fn set_key(table: &mut toml::Table, key: &str, value: f64) -> Result<(), String> {
+    let mut parts = key.split('.').peekable();
+    let mut current = table;
+    while let Some(part) = parts.next() {
+        if parts.peek().is_none() {
+            current.insert(part.to_string(), toml::Value::Float(value));
+            return Ok(());
+        }
+        let entry = current.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        current = entry.as_table_mut().ok_or_else(|| format!("{part} in {key} is not a table"))?;
+    }
+    Err(format!("'{key}' is not a key"))
+}
+
+/// Evaluates the grid over `axes` (one or two) for the design in `source`.
+pub fn sweep_grid(source: &str, name: &str, axes: &[Axis], progress: bool) -> Result<Vec<Option<PointResult>>, Error> {
+    let base: toml::Table = toml::from_str(source).map_err(|err| Error::Design {
+        path: name.into(),
+        source: crate::design::DesignError::Syntax(err.to_string()),
+    })?;
+    // A misspelt key fails on every point: catch it once, up front.
+    for axis in axes {
+        let mut probe = base.clone();
+        set_key(&mut probe, &axis.key, axis.values[0]).map_err(Error::Output)?;
+        let file: Result<DesignFile, _> = toml::Value::Table(probe).try_into();
+        if let Err(err) = file {
+            return Err(Error::Output(format!("--vary {}: {err}", axis.key)));
+        }
+    }
+    let count: usize = axes.iter().map(|a| a.values.len()).product();
+    let bar = if progress && std::io::stderr().is_terminal() {
+        ProgressBar::new(count as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    let results = (0..count)
+        .into_par_iter()
+        .map(|index| {
+            let mut table = base.clone();
+            let mut rest = index;
+            for axis in axes.iter().rev() {
+                let k = rest % axis.values.len();
+                rest /= axis.values.len();
+                set_key(&mut table, &axis.key, axis.values[k]).ok()?;
+            }
+            let result = toml::Value::Table(table)
+                .try_into::<DesignFile>()
+                .ok()
+                .and_then(|file| Design::from_file(file, name).ok())
+                .map(|design| {
+                    let stability = analyze(&design.energy_model(), &SWEEP_SETTINGS);
+                    PointResult {
+                        bistable: stability.is_bistable(),
+                        barrier: stability.barrier.map_or([0.0, 0.0], |b| [b.forward, b.reverse]),
+                        force: [stability.force_min.value, stability.force_max.value],
+                    }
+                });
+            bar.inc(1);
+            result
+        })
+        .collect();
+    bar.finish_and_clear();
+    Ok(results)
+}
+
+/// The grid as CSV: a column per varied key, then the verdict, barriers and force extremes;
+/// invalid points have empty result columns.
+pub fn to_csv(axes: &[Axis], results: &[Option<PointResult>]) -> String {
+    let mut out = axes.iter().map(|a| a.key.clone()).collect::<Vec<_>>().join(",");
+    out += ",bistable,barrier_forward,barrier_reverse,force_min,force_max\n";
+    for (index, result) in results.iter().enumerate() {
+        let mut rest = index;
+        let mut coords = vec![0.0; axes.len()];
+        for (slot, axis) in coords.iter_mut().zip(axes).rev() {
+            *slot = axis.values[rest % axis.values.len()];
+            rest /= axis.values.len();
+        }
+        let keys: Vec<String> = coords.iter().map(|v| format!("{v}")).collect();
+        let tail = match result {
+            Some(r) => {
+                format!("{},{:.9},{:.9},{:.9},{:.9}", r.bistable, r.barrier[0], r.barrier[1], r.force[0], r.force[1])
+            }
+            None => ",,,,".to_string(),
+        };
+        out += &format!("{},{tail}\n", keys.join(","));
+    }
+    out
+}
+
+/// The phase map as SVG: monostable grey, bistable coloured by the forward barrier, invalid
+/// points crossed, the design's own point circled.
+pub fn phase_map(axes: &[Axis], results: &[Option<PointResult>], design_point: &[f64]) -> String {
+    use svg::node::element::{Line, Rectangle, Text};
+    let (nx, ny) = (axes[0].values.len(), axes.get(1).map_or(1, |a| a.values.len()));
+    let (left, top, plot_w, plot_h) = (80.0, 40.0, 600.0, if ny == 1 { 60.0 } else { 600.0 });
+    let (w, h) = (left + plot_w + 140.0, top + plot_h + 70.0);
+    let (cw, ch) = (plot_w / nx as f64, plot_h / ny as f64);
+    let max_barrier = results.iter().flatten().map(|r| r.barrier[0]).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    let colour = |t: f64| {
+        // From dark blue (low barrier) to yellow (high), a perceptually ordered ramp.
+        let t = t.clamp(0.0, 1.0);
+        let (r, g, b) = (68.0 + t * (253.0 - 68.0), 1.0 + t * (231.0 - 1.0), 84.0 + t * (37.0 - 84.0));
+        format!("#{:02x}{:02x}{:02x}", r as u8, g as u8, b as u8)
+    };
+    let mut doc = svg::Document::new()
+        .set("width", w)
+        .set("height", h)
+        .set("viewBox", (0, 0, w, h))
+        .set("font-family", "sans-serif")
+        .set("font-size", 12);
+    for (index, result) in results.iter().enumerate() {
+        let (ix, iy) = (index / ny, index % ny);
+        let (x, y) = (left + ix as f64 * cw, top + plot_h - (iy + 1) as f64 * ch);
+        let fill = match result {
+            Some(r) if r.bistable => colour(r.barrier[0] / max_barrier),
+            Some(_) => "#c8c8c8".to_string(),
+            None => "#ffffff".to_string(),
+        };
+        doc = doc.add(
+            Rectangle::new().set("x", x).set("y", y).set("width", cw + 0.05).set("height", ch + 0.05).set("fill", fill),
+        );
+        if result.is_none() {
+            doc = doc.add(
+                Line::new()
+                    .set("x1", x)
+                    .set("y1", y)
+                    .set("x2", x + cw)
+                    .set("y2", y + ch)
+                    .set("stroke", "#cc0000")
+                    .set("stroke-width", 0.5),
+            );
+        }
+    }
+    let axis_text = |axis: &Axis, k: usize| format!("{:.4}", axis.values[k]);
+    let last_x = nx - 1;
+    doc = doc.add(Text::new(axis_text(&axes[0], 0)).set("x", left).set("y", top + plot_h + 16.0));
+    doc = doc.add(
+        Text::new(axis_text(&axes[0], last_x))
+            .set("x", left + plot_w)
+            .set("y", top + plot_h + 16.0)
+            .set("text-anchor", "end"),
+    );
+    doc = doc.add(
+        Text::new(axes[0].key.clone())
+            .set("x", left + 0.5 * plot_w)
+            .set("y", top + plot_h + 36.0)
+            .set("text-anchor", "middle"),
+    );
+    if let Some(axis) = axes.get(1) {
+        doc = doc
+            .add(Text::new(axis_text(axis, 0)).set("x", left - 6.0).set("y", top + plot_h).set("text-anchor", "end"));
+        doc = doc.add(
+            Text::new(axis_text(axis, ny - 1)).set("x", left - 6.0).set("y", top + 12.0).set("text-anchor", "end"),
+        );
+        doc = doc.add(
+            Text::new(axis.key.clone())
+                .set("x", 16)
+                .set("y", top + 0.5 * plot_h)
+                .set("transform", format!("rotate(-90 16 {})", top + 0.5 * plot_h))
+                .set("text-anchor", "middle"),
+        );
+    }
+    // The design's own point.
+    let position = |axis: &Axis, v: f64| (v - axis.values[0]) / (axis.values[axis.values.len() - 1] - axis.values[0]);
+    let px = left + position(&axes[0], design_point[0]) * plot_w;
+    let py = match axes.get(1) {
+        Some(axis) => top + plot_h - position(axis, design_point[1]) * plot_h,
+        None => top + 0.5 * plot_h,
+    };
+    doc = doc.add(
+        svg::node::element::Circle::new()
+            .set("cx", px)
+            .set("cy", py)
+            .set("r", 6)
+            .set("fill", "none")
+            .set("stroke", "#ff0000")
+            .set("stroke-width", 2),
+    );
+    // Legend.
+    let lx = left + plot_w + 20.0;
+    for k in 0..=10 {
+        let t = k as f64 / 10.0;
+        doc = doc.add(
+            Rectangle::new()
+                .set("x", lx)
+                .set("y", top + 200.0 - t * 200.0)
+                .set("width", 20)
+                .set("height", 21)
+                .set("fill", colour(t)),
+        );
+    }
+    doc = doc.add(Text::new(format!("{max_barrier:.1} N*mm")).set("x", lx + 26.0).set("y", top + 12.0));
+    doc = doc.add(Text::new("0 N*mm").set("x", lx + 26.0).set("y", top + 220.0));
+    doc = doc.add(Text::new("bistable:").set("x", lx).set("y", top - 8.0));
+    doc = doc.add(Text::new("forward barrier").set("x", lx).set("y", top + 240.0).set("font-size", 10));
+    doc = doc.add(
+        Rectangle::new().set("x", lx).set("y", top + 260.0).set("width", 20).set("height", 14).set("fill", "#c8c8c8"),
+    );
+    doc = doc.add(Text::new("monostable").set("x", lx + 26.0).set("y", top + 272.0));
+    doc = doc.add(Text::new("invalid (crossed)").set("x", lx).set("y", top + 292.0).set("font-size", 10));
+    doc = doc.add(Text::new("red circle: this design").set("x", lx).set("y", top + 310.0).set("font-size", 10));
+    doc.to_string()
+}
+
+/// The design's own value of a dotted key, for marking it on the map.
+pub fn design_value(source: &str, key: &str, design: &Design) -> f64 {
+    let table: toml::Table = toml::from_str(source).unwrap_or_default();
+    let mut value = Some(&toml::Value::Table(table));
+    for part in key.split('.') {
+        value = value.and_then(|v| v.get(part));
+    }
+    match value {
+        Some(toml::Value::Float(f)) => *f,
+        Some(toml::Value::Integer(i)) => *i as f64,
+        // Omitted keys: the rest length defaults to W0.
+        _ if key == "strings.rest_length" => design.energy_model().strings().rest_length,
+        _ => f64::NAN,
+    }
+}
+
+/// Runs `sweep`: evaluates, writes `sweep.csv` and `phase-map.svg` into `dir`.
+pub fn sweep(
+    design: &Design,
+    source: &str,
+    axes: &[Axis],
+    dir: &Path,
+    out: &mut dyn std::io::Write,
+) -> Result<(), Error> {
+    if axes.is_empty() || axes.len() > 2 {
+        return Err(Error::Output("give one or two --vary KEY=FROM:TO:COUNT".into()));
+    }
+    let start = std::time::Instant::now();
+    let results = sweep_grid(source, &design.name, axes, true)?;
+    let elapsed = start.elapsed();
+    let point: Vec<f64> = axes.iter().map(|a| design_value(source, &a.key, design)).collect();
+    let files = vec![
+        ("sweep.csv".to_string(), to_csv(axes, &results).into_bytes()),
+        ("phase-map.svg".to_string(), phase_map(axes, &results, &point).into_bytes()),
+    ];
+    let manifest = crate::export::Manifest {
+        design: design.name.clone(),
+        files: files
+            .iter()
+            .map(|(file, _)| crate::export::ManifestEntry {
+                file: file.clone(),
+                format: file.rsplit('.').next().unwrap_or("").into(),
+                layer: "sweep".into(),
+                material: String::new(),
+                sheet: None,
+            })
+            .collect(),
+    };
+    crate::export::write_output_dir(dir, &files, &manifest)?;
+    let bistable = results.iter().flatten().filter(|r| r.bistable).count();
+    let invalid = results.iter().filter(|r| r.is_none()).count();
+    let text = format!(
+        "morphcut sweep: {} points in {:.2} s: {bistable} bistable, {} monostable, {invalid} invalid\nwrote sweep.csv and phase-map.svg to {}\n",
+        results.len(),
+        elapsed.as_secs_f64(),
+        results.len() - bistable - invalid,
+        dir.display()
+    );
+    out.write_all(text.as_bytes()).map_err(|source| Error::Io { path: "<stdout>".into(), source })
+}

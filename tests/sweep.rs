@@ -1,0 +1,85 @@
+//! `morphcut sweep`: its CSV, its gaps, and a bistable boundary that agrees with `check`'s limits.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// Agreement of the swept boundary with the programmability limits (relative).
+const BOUNDARY_TOL: f64 = 1e-3;
+
+fn morphcut(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_morphcut")).args(args).output().unwrap()
+}
+
+fn sweep(name: &str, vary: &[&str]) -> (Output, Vec<Vec<String>>) {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sweep").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut args = vec!["sweep", "--out", dir.to_str().unwrap()];
+    for v in vary {
+        args.extend(["--vary", v]);
+    }
+    let output = morphcut(&args);
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap_or_default();
+    let rows = csv.lines().map(|l| l.split(',').map(String::from).collect()).collect();
+    (output, rows)
+}
+
+fn limits() -> (f64, f64) {
+    let json: serde_json::Value = serde_json::from_slice(&morphcut(&["check", "--json"]).stdout).unwrap();
+    (json["limits"]["max_string_rest_length"].as_f64().unwrap(), json["limits"]["min_string_modulus"].as_f64().unwrap())
+}
+
+/// The first swept value where the verdict flips, as the midpoint of the two grid values.
+fn boundary(rows: &[Vec<String>]) -> f64 {
+    let body = &rows[1..];
+    let k = (1..body.len()).find(|&k| body[k][1] != body[k - 1][1]).expect("the verdict flips");
+    0.5 * (body[k][0].parse::<f64>().unwrap() + body[k - 1][0].parse::<f64>().unwrap())
+}
+
+#[test]
+fn the_swept_boundary_is_checks_limit() {
+    let (max_rest, min_modulus) = limits();
+    let (output, rows) = sweep("rest", &["strings.rest_length=26:28:801"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert_eq!(
+        rows[0],
+        ["strings.rest_length", "bistable", "barrier_forward", "barrier_reverse", "force_min", "force_max"]
+    );
+    assert_eq!(rows.len(), 802);
+    let found = boundary(&rows);
+    assert!((found - max_rest).abs() < BOUNDARY_TOL * max_rest, "sweep {found}, check {max_rest}");
+    let (_, rows) = sweep("modulus", &["strings.modulus=0.3:0.4:801"]);
+    let found = boundary(&rows);
+    assert!((found - min_modulus).abs() < BOUNDARY_TOL * min_modulus, "sweep {found}, check {min_modulus}");
+}
+
+#[test]
+fn two_axes_give_a_grid_and_a_phase_map_and_stay_quiet_when_piped() {
+    let (output, rows) = sweep("grid", &["strings.modulus=1:20:7", "strings.rest_length=18:30:5"]);
+    assert!(output.status.success());
+    assert!(output.stderr.is_empty(), "no progress bar when not on a terminal");
+    assert_eq!(rows[0][..2], ["strings.modulus".to_string(), "strings.rest_length".to_string()]);
+    assert_eq!(rows.len(), 1 + 35);
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sweep").join("grid");
+    let svg = std::fs::read_to_string(dir.join("phase-map.svg")).unwrap();
+    for label in ["strings.modulus", "strings.rest_length", "monostable", "forward barrier", "this design"] {
+        assert!(svg.contains(label), "{label} on the map");
+    }
+}
+
+#[test]
+fn invalid_points_are_gaps_not_crashes() {
+    let (output, rows) = sweep("gaps", &["pattern.rest_psi=80:100:21"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let invalid: Vec<&Vec<String>> = rows[1..].iter().filter(|r| r[1].is_empty()).collect();
+    // rest_psi >= 2 * beta = 90 is invalid: 90, 91, ..., 100.
+    assert_eq!(invalid.len(), 11);
+    assert!(String::from_utf8_lossy(&output.stdout).contains("11 invalid"));
+}
+
+#[test]
+fn a_misspelt_key_is_an_error() {
+    let (output, _) = sweep("typo", &["strings.modulu=1:2:3"]);
+    assert!(!output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("modulu"));
+    assert_eq!(morphcut(&["sweep", "--vary", "strings.modulus=1:2"]).status.code(), Some(2));
+}
