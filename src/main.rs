@@ -54,6 +54,17 @@ enum Command {
         #[arg(long, value_enum, default_value_t)]
         accuracy: Accuracy,
     },
+    /// Draw the energy landscape, force, Poisson's ratio and key frames of the cell.
+    Plot {
+        /// Design file (TOML); the embedded default when omitted.
+        design: Option<PathBuf>,
+        /// Output picture; the format follows the extension (.svg) [default: morphcut-out/<name>-landscape.svg].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// How hard the analysis works (see docs/accuracy.md).
+        #[arg(long, value_enum, default_value_t)]
+        accuracy: Accuracy,
+    },
     /// Sweep one or two design keys over a grid of full stability analyses, in parallel.
     Sweep {
         /// Design file (TOML); the embedded default when omitted.
@@ -106,6 +117,12 @@ fn main() -> ExitCode {
             commands::load_design(design.as_deref())
                 .and_then(|design| commands::build(&design, &options, &mut std::io::stdout().lock()).map(drop))
         }
+        Command::Plot { design, out, accuracy } => commands::load_design(design.as_deref()).and_then(|design| {
+            let path = out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-landscape.svg", design.name)));
+            commands::plot(&design, &path, &accuracy.settings(), &mut std::io::stdout().lock())
+        }),
         Command::Sweep { design, vary, out } => {
             commands::load_design_source(design.as_deref()).and_then(|(design, source)| {
                 let dir =

@@ -6,6 +6,7 @@ mod assess;
 mod build;
 mod check;
 mod load;
+mod plot;
 mod sweep;
 mod tune;
 
@@ -14,5 +15,6 @@ pub use assess::{Accuracy, Assessment, assess};
 pub use build::{BuildOptions, DxfVersion, Format, build};
 pub use check::check;
 pub use load::{load_design, load_design_source};
+pub use plot::plot;
 pub use sweep::{Axis, PointResult, SWEEP_SETTINGS, parse_axis, sweep, sweep_grid};
 pub use tune::{Adjust, TargetKind, TuneResult, edited_source, parse_target, solve, tune};

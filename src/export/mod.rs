@@ -9,6 +9,7 @@ mod dxf_r12;
 mod dxf_r2000;
 mod fold;
 pub mod guide;
+pub mod landscape_plot;
 mod manifest;
 mod operation;
 mod output_dir;

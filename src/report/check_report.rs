@@ -123,6 +123,8 @@ pub struct GeometryReport {
     pub psi_max_deg: f64,
     /// Hinge modulus K_f (N·mm/(mm·rad)).
     pub k_f: f64,
+    /// Poisson's ratio −(dW/W)/(dL/L) of the cell at rest; it changes sign at ψmax.
+    pub poisson_ratio_rest: f64,
 }
 
 /// The strings as analysed.
@@ -230,6 +232,7 @@ impl CheckReport {
             L2: reverted.length,
             psi_max_deg: rad_to_deg(cell.psi_max()),
             k_f: model.hinge_stiffness(),
+            poisson_ratio_rest: -(rest.rate.width / rest.width) / (rest.rate.length / rest.length),
         };
         let limits_report =
             LimitsReport { max_string_rest_length: limits.max_rest_length, min_string_modulus: limits.min_modulus };

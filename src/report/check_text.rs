@@ -22,6 +22,7 @@ pub fn render_text(report: &CheckReport) -> String {
         writeln!(out, "           psi_max   psi = {:7.3}°  W1 = {:8.4} mm  L1 = {:8.4} mm", g.psi_max_deg, g.W1, g.L1);
     let _ =
         writeln!(out, "           reverted  psi = {:7.3}°  W2 = {:8.4} mm  L2 = {:8.4} mm", g.rest_psi_deg, g.W2, g.L2);
+    let _ = writeln!(out, "           Poisson's ratio at rest -(dW/W)/(dL/L) = {:.4}", g.poisson_ratio_rest);
     let _ = writeln!(out, "hinges     K_f = {:.6} N*mm/(mm*rad)", g.k_f);
     let _ = writeln!(
         out,

@@ -56,7 +56,7 @@ pub fn draw_pieces(canvas: &mut Canvas, area: Area, pieces: &[&Piece], overlays:
 }
 
 /// Projects a 3D point for a view from above and in front: yaw about z, then pitch.
-fn project(p: &Point3<f64>) -> (P2, f64) {
+pub(crate) fn project(p: &Point3<f64>) -> (P2, f64) {
     let (yaw, pitch) = (35f64.to_radians(), 55f64.to_radians());
     let (sy, cy) = yaw.sin_cos();
     let (sp, cp) = pitch.sin_cos();

@@ -1,7 +1,7 @@
 //! The assembly guide (`NAME-assembly.pdf`): what to expect of the cell, what to buy, and how to
 //! put it together, step by step, with drawings made from the model and the cut files.
 
-mod drawing;
+pub(crate) mod drawing;
 mod flow;
 mod plot;
 

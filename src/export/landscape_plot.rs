@@ -1,0 +1,210 @@
+//! The energy landscape as a picture (`morphcut plot`, plotters' SVG backend): U_T and its parts,
+//! the force, Poisson's ratio along the path, and key frames of the cell.
+
+use crate::export::guide::drawing::project;
+use crate::mechanics::{EnergyModel, EnergyPoint, Stability};
+use crate::pattern::{CellVertices, Panel};
+use plotters::prelude::*;
+
+/// Samples of every curve.
+const CURVE_SAMPLES: usize = 600;
+
+/// A panel projected for a key frame: its corners on the page and its depth (far is larger).
+type ProjectedPanel = (Panel, Vec<(f64, f64)>, f64);
+
+/// Poisson's ratio ν_WL = −(dW/W)/(dL/L) at a point of the path.
+pub fn poisson_ratio(point: &EnergyPoint) -> f64 {
+    let p = &point.point;
+    -(p.rate.width / p.width) / (p.rate.length / p.length)
+}
+
+fn err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// Renders the landscape of `model` (analysed as `stability`) as an SVG document.
+pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) -> Result<String, String> {
+    let cell = model.cell();
+    let mut lo = cell.reverted_s();
+    let mut hi = cell.rest_s();
+    for state in &stability.stable_states {
+        (lo, hi) = (lo.min(state.point.s), hi.max(state.point.s));
+    }
+    let span = hi - lo;
+    let (lo, hi) = (lo - 0.05 * span, hi + 0.05 * span);
+    let points: Vec<EnergyPoint> =
+        (0..=CURVE_SAMPLES).map(|k| model.at(lo + (hi - lo) * k as f64 / CURVE_SAMPLES as f64)).collect();
+    let (l_min, l_max) = (points[0].point.length, points[CURVE_SAMPLES].point.length);
+    let energy_max = points.iter().map(|p| p.energy).fold(0.0, f64::max) * 1.08;
+    let (f_min, f_max) = points.iter().fold((0.0f64, 0.0f64), |(a, b), p| (a.min(p.force), b.max(p.force)));
+    let poisson: Vec<(f64, f64)> = points
+        .iter()
+        .map(|p| (p.point.length, poisson_ratio(p)))
+        .filter(|(_, v)| v.is_finite() && v.abs() < 20.0)
+        .collect();
+    let (nu_min, nu_max) = poisson.iter().fold((f64::MAX, f64::MIN), |(a, b), &(_, v)| (a.min(v), b.max(v)));
+    let rest = cell.at(cell.rest_s());
+    let guides = [(rest.length, "L0"), (cell.at(0.0).length, "L1"), (cell.at(cell.reverted_s()).length, "L2")];
+    let switches: Vec<f64> = model.taut_switch_points().iter().map(|&s| cell.at(s).length).collect();
+
+    let mut buffer = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buffer, (1000, 1500)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let root = root.titled(title, ("sans-serif", 26)).map_err(err)?;
+        let (charts, frames) = root.split_vertically(1180);
+        let panels = charts.split_evenly((3, 1));
+        let vertical = |chart: &mut ChartContext<
+            '_,
+            SVGBackend<'_>,
+            Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+        >,
+                        y0: f64,
+                        y1: f64|
+         -> Result<(), String> {
+            for (x, label) in guides {
+                chart.draw_series(LineSeries::new([(x, y0), (x, y1)], BLACK.mix(0.3))).map_err(err)?;
+                chart.draw_series(std::iter::once(Text::new(label, (x, y1), ("sans-serif", 14)))).map_err(err)?;
+            }
+            for &x in &switches {
+                chart.draw_series(LineSeries::new([(x, y0), (x, y1)], RED.mix(0.3))).map_err(err)?;
+            }
+            Ok(())
+        };
+
+        let mut energy = ChartBuilder::on(&panels[0])
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .caption("stored energy (red lines: strings turn slack/taut)", ("sans-serif", 18))
+            .build_cartesian_2d(l_min..l_max, 0.0..energy_max)
+            .map_err(err)?;
+        energy.configure_mesh().x_desc("cell length L (mm)").y_desc("energy (N*mm)").draw().map_err(err)?;
+        for (name, color, pick) in [
+            ("total U_T", BLACK, (|p: &EnergyPoint| p.energy) as fn(&EnergyPoint) -> f64),
+            ("hinges", BLUE, |p: &EnergyPoint| p.hinge_energy),
+            ("strings", RED, |p: &EnergyPoint| p.string_energy),
+        ] {
+            energy
+                .draw_series(LineSeries::new(points.iter().map(|p| (p.point.length, pick(p))), color.stroke_width(2)))
+                .map_err(err)?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2)));
+        }
+        let marks: Vec<(f64, f64, String)> = stability
+            .stable_states
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                (s.point.length, s.energy, if k == 0 { "expanded".to_string() } else { "reverted".to_string() })
+            })
+            .chain(stability.barrier.iter().map(|b| (b.top.point.length, b.top.energy, "barrier".to_string())))
+            .collect();
+        energy
+            .draw_series(marks.iter().map(|(x, y, label)| {
+                EmptyElement::at((*x, *y))
+                    + Circle::new((0, 0), 5, BLACK.filled())
+                    + Text::new(label.clone(), (8, -14), ("sans-serif", 14))
+            }))
+            .map_err(err)?;
+        vertical(&mut energy, 0.0, energy_max)?;
+        energy
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+
+        let pad = 0.08 * (f_max - f_min);
+        let mut force = ChartBuilder::on(&panels[1])
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .caption("force along L", ("sans-serif", 18))
+            .build_cartesian_2d(l_min..l_max, (f_min - pad)..(f_max + pad))
+            .map_err(err)?;
+        force.configure_mesh().x_desc("cell length L (mm)").y_desc("dU_T/dL (N)").draw().map_err(err)?;
+        force.draw_series(LineSeries::new([(l_min, 0.0), (l_max, 0.0)], BLACK.mix(0.4))).map_err(err)?;
+        force
+            .draw_series(LineSeries::new(points.iter().map(|p| (p.point.length, p.force)), BLACK.stroke_width(2)))
+            .map_err(err)?;
+        let extremes = [(&stability.force_min, "peak push"), (&stability.force_max, "peak pull")];
+        force
+            .draw_series(extremes.iter().map(|(e, label)| {
+                EmptyElement::at((e.length, e.value))
+                    + Circle::new((0, 0), 5, BLACK.filled())
+                    + Text::new(label.to_string(), (8, -14), ("sans-serif", 14))
+            }))
+            .map_err(err)?;
+        vertical(&mut force, f_min - pad, f_max + pad)?;
+
+        let nu_pad = 0.08 * (nu_max - nu_min).max(1e-6);
+        let mut nu = ChartBuilder::on(&panels[2])
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .caption("Poisson's ratio -(dW/W)/(dL/L) of the Morph cell", ("sans-serif", 18))
+            .build_cartesian_2d(l_min..l_max, (nu_min - nu_pad)..(nu_max + nu_pad))
+            .map_err(err)?;
+        nu.configure_mesh().x_desc("cell length L (mm)").y_desc("Poisson's ratio").draw().map_err(err)?;
+        nu.draw_series(LineSeries::new(poisson, BLUE.stroke_width(2))).map_err(err)?;
+        vertical(&mut nu, nu_min - nu_pad, nu_max + nu_pad)?;
+
+        // Key frames, as in the paper's Fig. 3E.
+        let boxes = frames.split_evenly((1, 3));
+        for (area, (s, label)) in boxes.iter().zip([
+            (cell.rest_s(), "rest (L0)"),
+            (0.0, "psi_max (L1)"),
+            (cell.reverted_s(), "reverted (L2)"),
+        ]) {
+            let point = cell.at(s);
+            let vertices = CellVertices::new(cell, &point);
+            let projected: Vec<ProjectedPanel> = Panel::ALL
+                .iter()
+                .map(|&panel| {
+                    let corners = vertices.panel_corners(panel);
+                    let depth = corners.iter().map(|p| project(p).1).sum::<f64>();
+                    (
+                        panel,
+                        corners
+                            .iter()
+                            .map(|p| {
+                                let q = project(p).0;
+                                (q.x, q.y)
+                            })
+                            .collect(),
+                        depth,
+                    )
+                })
+                .collect();
+            let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+            for (_, corners, _) in &projected {
+                for &(x, y) in corners {
+                    (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+                }
+            }
+            let size = (x1 - x0).max(y1 - y0) * 1.1;
+            let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+            let mut frame = ChartBuilder::on(area)
+                .caption(label, ("sans-serif", 16))
+                .build_cartesian_2d((cx - 0.5 * size)..(cx + 0.5 * size), (cy - 0.5 * size)..(cy + 0.5 * size))
+                .map_err(err)?;
+            let mut order = projected;
+            order.sort_by(|a, b| b.2.total_cmp(&a.2));
+            for (panel, corners, _) in order {
+                let fill = if matches!(panel, Panel::A1 | Panel::A2) {
+                    RGBColor(207, 227, 247)
+                } else {
+                    RGBColor(247, 236, 196)
+                };
+                frame.draw_series(std::iter::once(Polygon::new(corners.clone(), fill.filled()))).map_err(err)?;
+                let mut outline = corners.clone();
+                outline.push(corners[0]);
+                frame.draw_series(LineSeries::new(outline, BLACK.mix(0.8))).map_err(err)?;
+            }
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(buffer)
+}

@@ -1,0 +1,64 @@
+//! `morphcut plot`: a labelled picture, written only over its own files.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn morphcut(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_morphcut")).args(args).output().unwrap()
+}
+
+fn path(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("plot");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    let _ = std::fs::remove_file(&path);
+    path
+}
+
+#[test]
+fn the_landscape_has_labelled_axes_a_legend_and_key_frames() {
+    let out = path("landscape.svg");
+    let output = morphcut(&["plot", "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    for text in [
+        "cell length L (mm)",
+        "energy (N*mm)",
+        "dU_T/dL (N)",
+        "Poisson",
+        "total U_T",
+        "hinges",
+        "strings",
+        "barrier",
+        "expanded",
+        "reverted",
+        "rest (L0)",
+        "psi_max (L1)",
+        "reverted (L2)",
+        "L0",
+        "L1",
+        "L2",
+    ] {
+        assert!(svg.contains(text), "'{text}' in the plot");
+    }
+    // It replaces its own file.
+    assert!(morphcut(&["plot", "--out", out.to_str().unwrap()]).status.success());
+}
+
+#[test]
+fn plot_refuses_foreign_files_and_unknown_formats() {
+    let foreign = path("mine.svg");
+    std::fs::write(&foreign, "<svg/>").unwrap();
+    assert_eq!(morphcut(&["plot", "--out", foreign.to_str().unwrap()]).status.code(), Some(1));
+    assert_eq!(std::fs::read_to_string(&foreign).unwrap(), "<svg/>");
+    let png = morphcut(&["plot", "--out", path("x.png").to_str().unwrap()]);
+    assert_eq!(png.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&png.stderr).contains("rsvg-convert"));
+}
+
+#[test]
+fn check_reports_poissons_ratio() {
+    let json: serde_json::Value = serde_json::from_slice(&morphcut(&["check", "--json"]).stdout).unwrap();
+    let nu = json["geometry"]["poisson_ratio_rest"].as_f64().unwrap();
+    assert!(nu.is_finite() && nu > 0.0, "{nu}");
+}
