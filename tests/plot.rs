@@ -51,9 +51,33 @@ fn plot_refuses_foreign_files_and_unknown_formats() {
     std::fs::write(&foreign, "<svg/>").unwrap();
     assert_eq!(morphcut(&["plot", "--out", foreign.to_str().unwrap()]).status.code(), Some(1));
     assert_eq!(std::fs::read_to_string(&foreign).unwrap(), "<svg/>");
-    let png = morphcut(&["plot", "--out", path("x.png").to_str().unwrap()]);
-    assert_eq!(png.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&png.stderr).contains("rsvg-convert"));
+    let other = morphcut(&["plot", "--out", path("x.gif").to_str().unwrap()]);
+    assert_eq!(other.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&other.stderr).contains(".svg or .png"));
+}
+
+#[test]
+fn a_png_plot_is_rendered_with_text_at_twice_the_svg_size() {
+    let fonts = std::path::Path::new("/usr/share/fonts").is_dir();
+    if !fonts {
+        assert!(std::env::var_os("CI").is_none(), "a system font is required when CI is set; .ci/run installs one");
+        eprintln!("skipping: no system fonts");
+        return;
+    }
+    let out = path("landscape.png");
+    let output = morphcut(&["plot", "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let bytes = std::fs::read(&out).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let (w, h) =
+        (u32::from_be_bytes(bytes[16..20].try_into().unwrap()), u32::from_be_bytes(bytes[20..24].try_into().unwrap()));
+    assert_eq!((w, h), (2000, 3000));
+    // The title is text alone, in the top 60 px: with a font found, that band has ink.
+    let pixmap = resvg::tiny_skia::Pixmap::decode_png(&bytes).expect("a PNG");
+    let inked = (0..60 * w).filter(|&i| pixmap.pixels()[i as usize].red() < 100).count();
+    assert!(inked > 500, "the title is drawn ({inked} dark pixels)");
+    assert!(bytes.windows(13).any(|w| w == b"morphcut plot"), "marked as ours");
+    assert!(morphcut(&["plot", "--out", out.to_str().unwrap()]).status.success(), "replaces its own PNG");
 }
 
 #[test]
