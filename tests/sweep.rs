@@ -61,7 +61,9 @@ fn two_axes_give_a_grid_and_a_phase_map_and_stay_quiet_when_piped() {
     assert_eq!(rows.len(), 1 + 35);
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sweep").join("grid");
     let svg = std::fs::read_to_string(dir.join("phase-map.svg")).unwrap();
-    for label in ["strings.modulus", "strings.rest_length", "monostable", "forward barrier", "this design"] {
+    for label in
+        ["strings.modulus (MPa)", "strings.rest_length (mm)", "monostable", "forward barrier", "N*mm", "this design"]
+    {
         assert!(svg.contains(label), "{label} on the map");
     }
 }

@@ -138,6 +138,26 @@ pub fn to_csv(axes: &[Axis], results: &[Option<PointResult>]) -> String {
     out
 }
 
+/// The unit of a design key, for axis labels (the design file's units).
+fn unit_of(key: &str) -> &'static str {
+    match key.rsplit('.').next().unwrap_or("") {
+        "alpha" | "beta" | "rest_psi" => "deg",
+        "a" | "c" | "rest_length" | "thickness" | "kerf" | "spacing" | "hinge_width" | "hinge_length" | "tab_depth"
+        | "anchor_inset" | "anchor_hole" | "cover_thickness" => "mm",
+        "modulus" | "panel_modulus" => "MPa",
+        "area" => "mm^2",
+        "k_f" => "N*mm/(mm*rad)",
+        _ => "",
+    }
+}
+
+fn axis_label(key: &str) -> String {
+    match unit_of(key) {
+        "" => key.to_string(),
+        unit => format!("{key} ({unit})"),
+    }
+}
+
 /// The phase map as SVG: monostable grey, bistable coloured by the forward barrier, invalid
 /// points crossed, the design's own point circled.
 pub fn phase_map(axes: &[Axis], results: &[Option<PointResult>], design_point: &[f64]) -> String {
