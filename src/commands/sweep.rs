@@ -212,7 +212,7 @@ pub fn phase_map(axes: &[Axis], results: &[Option<PointResult>], design_point: &
             .set("text-anchor", "end"),
     );
     doc = doc.add(
-        Text::new(axes[0].key.clone())
+        Text::new(axis_label(&axes[0].key))
             .set("x", left + 0.5 * plot_w)
             .set("y", top + plot_h + 36.0)
             .set("text-anchor", "middle"),
@@ -224,7 +224,7 @@ pub fn phase_map(axes: &[Axis], results: &[Option<PointResult>], design_point: &
             Text::new(axis_text(axis, ny - 1)).set("x", left - 6.0).set("y", top + 12.0).set("text-anchor", "end"),
         );
         doc = doc.add(
-            Text::new(axis.key.clone())
+            Text::new(axis_label(&axis.key))
                 .set("x", 16)
                 .set("y", top + 0.5 * plot_h)
                 .set("transform", format!("rotate(-90 16 {})", top + 0.5 * plot_h))
