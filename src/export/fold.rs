@@ -73,10 +73,7 @@ fn folded_frame(cell: &MorphCell, point: &PathPoint, title: &str, anchors: &Anch
     let anchor_coords: Vec<[f64; 3]> = Panel::ALL
         .iter()
         .map(|&panel| {
-            let [first, second] = panel.creases();
-            let delta = anchors.edge_inset[if matches!(panel, Panel::A1 | Panel::A2) { 0 } else { 1 }];
-            let p = point.creases[first.index()] * (cell.crease_length(first) - delta)
-                + point.creases[second.index()] * (cell.crease_length(second) - delta);
+            let p = anchors.position(cell, point, panel);
             [p.x, p.y, p.z]
         })
         .collect();

@@ -2,7 +2,8 @@
 
 use super::FabricationError;
 use crate::design::FabricationTable;
-use crate::pattern::MorphCell;
+use crate::pattern::{MorphCell, Panel, PathPoint};
+use nalgebra::Point3;
 
 /// The anchor holes and what they do to the strings' span.
 ///
@@ -39,5 +40,22 @@ impl AnchorPlan {
         }
         let span_factors = edge_inset.map(|delta| 1.0 - delta / cell.c());
         Ok(AnchorPlan { edge_inset, span_factors, radius: 0.5 * fab.anchor_hole })
+    }
+}
+
+impl AnchorPlan {
+    /// How far back along each edge from the far corner the hole of `panel` sits (mm).
+    pub fn edge_inset_of(&self, panel: Panel) -> f64 {
+        self.edge_inset[if matches!(panel, Panel::A1 | Panel::A2) { 0 } else { 1 }]
+    }
+
+    /// The hole of `panel` in 3D, with the cell in the state `point` (mm).
+    pub fn position(&self, cell: &MorphCell, point: &PathPoint, panel: Panel) -> Point3<f64> {
+        let [first, second] = panel.creases();
+        let delta = self.edge_inset_of(panel);
+        Point3::from(
+            point.creases[first.index()] * (cell.crease_length(first) - delta)
+                + point.creases[second.index()] * (cell.crease_length(second) - delta),
+        )
     }
 }

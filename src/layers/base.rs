@@ -47,7 +47,7 @@ impl FlatPanel {
 
     /// Its anchor hole, near the far corner.
     pub fn anchor(&self, anchors: &AnchorPlan) -> Hole {
-        let delta = anchors.edge_inset[if matches!(self.panel, Panel::A1 | Panel::A2) { 0 } else { 1 }];
+        let delta = anchors.edge_inset_of(self.panel);
         Hole { center: self.point(self.lengths[0] - delta, self.lengths[1] - delta), radius: anchors.radius }
     }
 

@@ -91,14 +91,7 @@ pub fn draw_cell(
         let at = map(&project(&Point3::from(centre)).0);
         canvas.text(&P2::new(at.x, at.y - 1.0), 0.8 * BODY, panel.name(), Align::Center, "#333333");
     }
-    let anchor = |panel: Panel| {
-        let [first, second] = panel.creases();
-        let delta = anchors.edge_inset[if matches!(panel, Panel::A1 | Panel::A2) { 0 } else { 1 }];
-        Point3::from(
-            point.creases[first.index()] * (cell.crease_length(first) - delta)
-                + point.creases[second.index()] * (cell.crease_length(second) - delta),
-        )
-    };
+    let anchor = |panel: Panel| anchors.position(cell, point, panel);
     for (p, q) in [(Panel::A1, Panel::A2), (Panel::B1, Panel::B2)] {
         let line = [map(&project(&anchor(p)).0), map(&project(&anchor(q)).0)];
         canvas.stroke(&line, false, "#cc0000", 0.6);
