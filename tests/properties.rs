@@ -66,7 +66,10 @@ proptest! {
         // path are singular: judge against the curvature scale there too.
         let curvature = ((ahead.slope - behind.slope) / (2.0 * FD_STEP)).abs();
         let scale = here.slope.abs().max(curvature * FD_STEP).max(1e-9);
-        prop_assert!((fd - here.slope).abs() <= FD_REL_TOL * scale + 1e-9, "dU/ds {} vs {}", here.slope, fd);
+        // A central difference also carries the rounding of U itself, ~ε·U/h: heavily
+        // pre-stretched strings store 1e6 N*mm, where that exceeds the slope's 1e-6.
+        let rounding = 4.0 * f64::EPSILON * here.energy / FD_STEP;
+        prop_assert!((fd - here.slope).abs() <= FD_REL_TOL * scale + rounding + 1e-9, "dU/ds {} vs {}", here.slope, fd);
     }
 
     #[test]

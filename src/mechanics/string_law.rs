@@ -38,6 +38,16 @@ impl OgdenLaw {
         self.modulus / (self.alpha1 - self.alpha2) * (power(self.alpha1) - power(self.alpha2))
     }
 
+    /// Tangent `d²𝒲/dλ²` (MPa), zero while slack.
+    pub fn tangent_modulus(&self, stretch: f64) -> f64 {
+        if stretch <= 1.0 {
+            return 0.0;
+        }
+        let log = stretch.ln();
+        let term = |alpha: f64| (alpha - 1.0) * ((alpha - 2.0) * log).exp();
+        self.modulus / (self.alpha1 - self.alpha2) * (term(self.alpha1) - term(self.alpha2))
+    }
+
     /// Second Piola–Kirchhoff stress `S = d𝒲/dε = 𝒲'(λ)/λ` (Eq. 17, corrected) (MPa).
     pub fn pk2_stress(&self, stretch: f64) -> f64 {
         self.nominal_stress(stretch) / stretch
@@ -73,6 +83,17 @@ mod tests {
             let analytic = PAPER.nominal_stress(stretch);
             assert!((fd - analytic).abs() < 1e-7 * analytic, "λ = {stretch}: {fd} vs {analytic}");
         }
+    }
+
+    #[test]
+    fn tangent_is_the_derivative_of_the_stress() {
+        for stretch in [1.01, 1.3, 2.2] {
+            let h = 1e-6 * stretch;
+            let fd = (PAPER.nominal_stress(stretch + h) - PAPER.nominal_stress(stretch - h)) / (2.0 * h);
+            let analytic = PAPER.tangent_modulus(stretch);
+            assert!((fd - analytic).abs() < 1e-7 * analytic, "λ = {stretch}: {fd} vs {analytic}");
+        }
+        assert_eq!(PAPER.tangent_modulus(0.9), 0.0);
     }
 
     #[test]
