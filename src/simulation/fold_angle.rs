@@ -1,7 +1,11 @@
-//! The signed fold angle of a hinge between two triangles, in [0, 2π), and its gradient.
+//! The signed fold angle of a hinge between two triangles, in [0, 2π), with its gradient and
+//! Hessian in the four node positions.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, SMatrix, Vector3};
 use std::f64::consts::TAU;
+
+/// The Hessian of a fold angle in the 12 coordinates of nodes i, j, k, l (rad/mm²).
+pub type HingeMatrix = SMatrix<f64, 12, 12>;
 
 /// A fold angle and its gradient in the four node positions.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -12,26 +16,104 @@ pub struct FoldAngle {
     pub gradient: [Vector3<f64>; 4],
 }
 
+/// The vectors every derivative of the fold angle is built from.
+struct HingeFrame {
+    /// r_ij = x_i − x_j.
+    r_ij: Vector3<f64>,
+    /// r_kj = x_k − x_j, the hinge axis.
+    r_kj: Vector3<f64>,
+    /// r_kl = x_k − x_l.
+    r_kl: Vector3<f64>,
+    /// m = r_ij × r_kj, normal of triangle (i, j, k).
+    m: Vector3<f64>,
+    /// n = r_kj × r_kl, normal of triangle (j, k, l).
+    n: Vector3<f64>,
+}
+
+impl HingeFrame {
+    fn new(xi: &Vector3<f64>, xj: &Vector3<f64>, xk: &Vector3<f64>, xl: &Vector3<f64>) -> Self {
+        let (r_ij, r_kj, r_kl) = (xi - xj, xk - xj, xk - xl);
+        HingeFrame { r_ij, r_kj, r_kl, m: r_ij.cross(&r_kj), n: r_kj.cross(&r_kl) }
+    }
+
+    /// The projections A = r_ij·r_kj/|r_kj|² and B = r_kl·r_kj/|r_kj|² of the wing nodes on the axis.
+    fn projections(&self) -> (f64, f64) {
+        let kk = self.r_kj.norm_squared();
+        (self.r_ij.dot(&self.r_kj) / kk, self.r_kl.dot(&self.r_kj) / kk)
+    }
+
+    /// ∂θ/∂x_i and ∂θ/∂x_l; those of j and k follow from them and the projections.
+    fn wing_gradients(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let axis = self.r_kj.norm();
+        (self.m * (axis / self.m.norm_squared()), self.n * (-axis / self.n.norm_squared()))
+    }
+}
+
 /// The fold angle at the hinge j→k between triangle (i, j, k) and triangle (j, k, l), with the
 /// gradient of Liu and Paulino (2017). Writing r_ij = x_i − x_j, r_kj = x_k − x_j,
 /// r_kl = x_k − x_l, m = r_ij × r_kj and n = r_kj × r_kl: θ = atan2((m × n)·r̂_kj, m·n) shifted to
 /// [0, 2π) around π, which has no singularity at the flat state.
 pub fn fold_angle(xi: &Vector3<f64>, xj: &Vector3<f64>, xk: &Vector3<f64>, xl: &Vector3<f64>) -> FoldAngle {
-    let (r_ij, r_kj, r_kl) = (xi - xj, xk - xj, xk - xl);
-    let m = r_ij.cross(&r_kj);
-    let n = r_kj.cross(&r_kl);
-    let axis = r_kj.norm();
-    let y = m.cross(&n).dot(&r_kj) / axis;
-    let x = m.dot(&n);
+    let frame = HingeFrame::new(xi, xj, xk, xl);
+    let y = frame.m.cross(&frame.n).dot(&frame.r_kj) / frame.r_kj.norm();
+    let x = frame.m.dot(&frame.n);
     // The flat state maps to π; the two triangles folding onto each other approach 0 and 2π.
     let angle = (std::f64::consts::PI + y.atan2(x)).rem_euclid(TAU);
-    let dm = m * (axis / m.norm_squared());
-    let dn = n * (-axis / n.norm_squared());
-    let kk = r_kj.norm_squared();
-    let (a, b) = (r_ij.dot(&r_kj) / kk, r_kl.dot(&r_kj) / kk);
+    let (dm, dn) = frame.wing_gradients();
+    let (a, b) = frame.projections();
     let dj = dm * (a - 1.0) - dn * b;
     let dk = dn * (b - 1.0) - dm * a;
     FoldAngle { angle, gradient: [dm, dj, dk, dn] }
+}
+
+/// ∂²θ/∂x², the chain rule applied to the gradient above (node order i, j, k, l).
+///
+/// With a = r_ij, e = r_kj, c = r_kl: the wing gradients are G_i = |e| m/|m|² and
+/// G_l = −|e| n/|n|², functions of (m, e) and (n, e); m = a × e and n = e × c are bilinear in the
+/// node positions; G_j = (A − 1) G_i − B G_l and G_k = (B − 1) G_l − A G_i with the projections
+/// A(a, e) and B(c, e). Each block below is one of those derivatives, nothing more.
+pub fn fold_angle_hessian(xi: &Vector3<f64>, xj: &Vector3<f64>, xk: &Vector3<f64>, xl: &Vector3<f64>) -> HingeMatrix {
+    let frame = HingeFrame::new(xi, xj, xk, xl);
+    let HingeFrame { r_ij: a, r_kj: e, r_kl: c, m, n } = frame;
+    let identity = Matrix3::identity();
+    let (ee, axis) = (e.norm_squared(), e.norm());
+    let (mm, nn) = (m.norm_squared(), n.norm_squared());
+    let (g_i, g_l) = frame.wing_gradients();
+    let (proj_a, proj_b) = frame.projections();
+
+    // Derivatives of the wing gradients in their arguments.
+    let gi_by_m = (identity / mm - m * m.transpose() * (2.0 / (mm * mm))) * axis;
+    let gi_by_e = m * e.transpose() / (axis * mm);
+    let gl_by_n = (identity / nn - n * n.transpose() * (2.0 / (nn * nn))) * (-axis);
+    let gl_by_e = n * e.transpose() * (-1.0 / (axis * nn));
+    // Derivatives of the arguments in each node position (i, j, k, l).
+    let zero = Matrix3::zeros();
+    // Skew matrices [v]× with [v]× w = v × w.
+    let (ex, ax, cx) = (e.cross_matrix(), a.cross_matrix(), c.cross_matrix());
+    let a_by = [identity, -identity, zero, zero];
+    let e_by = [zero, -identity, identity, zero];
+    let c_by = [zero, zero, identity, -identity];
+    let m_by = [-ex, ex - ax, ax, zero];
+    let n_by = [zero, cx, ex - cx, -ex];
+    // Gradients of the projections in a, c and e.
+    let pa_by_a = e / ee;
+    let pa_by_e = a / ee - e * (2.0 * a.dot(&e) / (ee * ee));
+    let pb_by_c = e / ee;
+    let pb_by_e = c / ee - e * (2.0 * c.dot(&e) / (ee * ee));
+
+    let mut hessian = HingeMatrix::zeros();
+    for node in 0..4 {
+        let d_gi = gi_by_m * m_by[node] + gi_by_e * e_by[node];
+        let d_gl = gl_by_n * n_by[node] + gl_by_e * e_by[node];
+        let d_pa = (a_by[node].transpose() * pa_by_a + e_by[node].transpose() * pa_by_e).transpose();
+        let d_pb = (c_by[node].transpose() * pb_by_c + e_by[node].transpose() * pb_by_e).transpose();
+        let d_gj = d_gi * (proj_a - 1.0) + g_i * d_pa - d_gl * proj_b - g_l * d_pb;
+        let d_gk = d_gl * (proj_b - 1.0) + g_l * d_pb - d_gi * proj_a - g_i * d_pa;
+        for (row, block) in [d_gi, d_gj, d_gk, d_gl].iter().enumerate() {
+            hessian.fixed_view_mut::<3, 3>(3 * row, 3 * node).copy_from(block);
+        }
+    }
+    hessian
 }
 
 #[cfg(test)]
@@ -74,6 +156,38 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn the_hessian_matches_central_differences_of_the_gradient() {
+        // A general, non-symmetric hinge: wings off the axis' perpendicular plane.
+        for fold in [0.3, 1.0, 2.5, std::f64::consts::PI, 4.0, 5.9] {
+            let mut x = nodes(fold);
+            x[0] += Vector3::new(0.4, 0.1, 0.3);
+            x[3] += Vector3::new(-0.2, 0.3, 0.1);
+            let hessian = fold_angle_hessian(&x[0], &x[1], &x[2], &x[3]);
+            let scale = hessian.amax();
+            for node in 0..4 {
+                for axis in 0..3 {
+                    let (mut plus, mut minus) = (x, x);
+                    plus[node][axis] += FD_STEP;
+                    minus[node][axis] -= FD_STEP;
+                    let g_plus = fold_angle(&plus[0], &plus[1], &plus[2], &plus[3]).gradient;
+                    let g_minus = fold_angle(&minus[0], &minus[1], &minus[2], &minus[3]).gradient;
+                    for row_node in 0..4 {
+                        for row_axis in 0..3 {
+                            let fd = (g_plus[row_node][row_axis] - g_minus[row_node][row_axis]) / (2.0 * FD_STEP);
+                            let analytic = hessian[(3 * row_node + row_axis, 3 * node + axis)];
+                            assert!(
+                                (fd - analytic).abs() <= FD_TOL * scale.max(1.0),
+                                "fold {fold}: d2/dx{row_node}.{row_axis} dx{node}.{axis}: {analytic} vs {fd}"
+                            );
+                        }
+                    }
+                }
+            }
+            assert!((hessian - hessian.transpose()).amax() <= 1e-12 * scale, "symmetric");
         }
     }
 
