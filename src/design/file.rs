@@ -19,6 +19,8 @@ pub struct DesignFile {
     /// `[fabrication]`: sheets, laser and layer dimensions; the paper's prototype when omitted.
     #[serde(default)]
     pub fabrication: FabricationTable,
+    /// `[simulation]`: a bar-and-hinge scene for `morphcut simulate`; ignored by the other commands.
+    pub simulation: Option<super::SimulationTable>,
 }
 
 /// `[fabrication]`. Every length in mm.

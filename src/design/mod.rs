@@ -6,10 +6,12 @@
 
 mod error;
 mod file;
+mod scene;
 mod validate;
 
 pub use error::{DesignError, FieldError};
 pub use file::{DesignFile, FabricationTable, HingesTable, PatternTable, StringsTable};
+pub use scene::{Effect, LengthEnd, Mesh, SceneFile, SimulationOutput, SimulationSpec, SimulationTable};
 
 use crate::mechanics::{EnergyModel, OgdenLaw, StringSet, hinge_stiffness_eq22};
 use crate::pattern::MorphCell;
@@ -30,6 +32,8 @@ pub struct Design {
     pub strings: StringSpec,
     /// Sheets, laser and layer dimensions (mm), validated.
     pub fabrication: FabricationTable,
+    /// The `[simulation]` scene, when the file has one.
+    pub simulation: Option<SimulationSpec>,
 }
 
 /// The cell geometry of a validated design.

@@ -1,19 +1,19 @@
 //! Every rule a design must satisfy, checked all at once.
 
-use super::{Design, DesignError, DesignFile, FieldError, HingeSpec, PatternSpec, StringSpec};
+use super::{Design, DesignError, DesignFile, FieldError, HingeSpec, PatternSpec, SimulationSpec, StringSpec};
 use crate::units::deg_to_rad;
 
 /// Collects field errors in file order.
 #[derive(Default)]
-struct Findings(Vec<FieldError>);
+pub(super) struct Findings(pub(super) Vec<FieldError>);
 
 impl Findings {
-    fn add(&mut self, field: &str, value: impl Into<String>, reason: impl Into<String>) {
+    pub(super) fn add(&mut self, field: &str, value: impl Into<String>, reason: impl Into<String>) {
         self.0.push(FieldError { field: field.into(), value: value.into(), reason: reason.into() });
     }
 
     /// Checks that `value` is finite and positive; returns whether it is.
-    fn positive(&mut self, field: &str, value: f64, unit: &str) -> bool {
+    pub(super) fn positive(&mut self, field: &str, value: f64, unit: &str) -> bool {
         if !value.is_finite() {
             self.add(field, format!("{value}"), "is not a finite number");
             false
@@ -76,7 +76,7 @@ impl Design {
             return Err(DesignError::Invalid(findings.0));
         }
         let p = &file.pattern;
-        Ok(Design {
+        let mut design = Design {
             name,
             pattern: PatternSpec {
                 alpha: deg_to_rad(p.alpha),
@@ -93,7 +93,13 @@ impl Design {
             },
             strings: StringSpec { modulus: s.modulus, ogden: s.ogden, area: s.area, rest_length: s.rest_length },
             fabrication: file.fabrication,
-        })
+            simulation: None,
+        };
+        // The scene is checked against the cell, so only once the rest is valid.
+        if let Some(table) = &file.simulation {
+            design.simulation = Some(SimulationSpec::from_table(table, &design)?);
+        }
+        Ok(design)
     }
 }
 

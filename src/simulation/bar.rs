@@ -67,13 +67,13 @@ impl Bar {
     }
 
     /// Stored energy `A L 𝒲(λ)` (N·mm).
-    pub fn energy(&self, law: &impl BarLaw, x1: &Vector3<f64>, x2: &Vector3<f64>) -> f64 {
+    pub fn energy(&self, law: &(impl BarLaw + ?Sized), x1: &Vector3<f64>, x2: &Vector3<f64>) -> f64 {
         let (stretch, _, _) = self.stretch(x1, x2);
         self.area * self.length * law.density(stretch)
     }
 
     /// Gradient in (x1, x2) (N): `∓A 𝒲'(λ) e` with `e` the current unit direction.
-    pub fn gradient(&self, law: &impl BarLaw, x1: &Vector3<f64>, x2: &Vector3<f64>) -> Vector6<f64> {
+    pub fn gradient(&self, law: &(impl BarLaw + ?Sized), x1: &Vector3<f64>, x2: &Vector3<f64>) -> Vector6<f64> {
         let (stretch, e, _) = self.stretch(x1, x2);
         let force = e * (self.area * law.density_slope(stretch));
         Vector6::from_iterator((-force).iter().chain(force.iter()).copied())
@@ -81,7 +81,7 @@ impl Bar {
 
     /// Hessian in (x1, x2) (N/mm): blocks `±K` with
     /// `K = A [𝒲''(λ)/L e eᵀ + 𝒲'(λ)/ℓ (I − e eᵀ)]`, ℓ the current length.
-    pub fn hessian(&self, law: &impl BarLaw, x1: &Vector3<f64>, x2: &Vector3<f64>) -> Matrix6<f64> {
+    pub fn hessian(&self, law: &(impl BarLaw + ?Sized), x1: &Vector3<f64>, x2: &Vector3<f64>) -> Matrix6<f64> {
         let (stretch, e, current) = self.stretch(x1, x2);
         let outer = e * e.transpose();
         let k = (outer * (law.density_curvature(stretch) / self.length)
@@ -109,7 +109,7 @@ mod tests {
         (Vector3::new(x[0], x[1], x[2]), Vector3::new(x[3], x[4], x[5]))
     }
 
-    fn check(law: &impl BarLaw, bar: Bar, x: Vector6<f64>) {
+    fn check(law: &(impl BarLaw + ?Sized), bar: Bar, x: Vector6<f64>) {
         let (x1, x2) = split(&x);
         let g = bar.gradient(law, &x1, &x2);
         let h = bar.hessian(law, &x1, &x2);

@@ -51,14 +51,15 @@ impl HingeFrame {
 
 /// The fold angle at the hinge j→k between triangle (i, j, k) and triangle (j, k, l), with the
 /// gradient of Liu and Paulino (2017). Writing r_ij = x_i − x_j, r_kj = x_k − x_j,
-/// r_kl = x_k − x_l, m = r_ij × r_kj and n = r_kj × r_kl: θ = atan2((m × n)·r̂_kj, m·n) shifted to
-/// [0, 2π) around π, which has no singularity at the flat state.
+/// r_kl = x_k − x_l, m = r_ij × r_kj and n = r_kj × r_kl: θ = atan2((m × n)·r̂_kj, m·n) taken in
+/// [0, 2π): π when the triangles are coplanar, with no singularity there.
 pub fn fold_angle(xi: &Vector3<f64>, xj: &Vector3<f64>, xk: &Vector3<f64>, xl: &Vector3<f64>) -> FoldAngle {
     let frame = HingeFrame::new(xi, xj, xk, xl);
     let y = frame.m.cross(&frame.n).dot(&frame.r_kj) / frame.r_kj.norm();
     let x = frame.m.dot(&frame.n);
-    // The flat state maps to π; the two triangles folding onto each other approach 0 and 2π.
-    let angle = (std::f64::consts::PI + y.atan2(x)).rem_euclid(TAU);
+    // m and n are antiparallel in the flat state (θ = π) and parallel when the triangles fold
+    // onto each other, where θ wraps between 0 and 2π.
+    let angle = y.atan2(x).rem_euclid(TAU);
     let (dm, dn) = frame.wing_gradients();
     let (a, b) = frame.projections();
     let dj = dm * (a - 1.0) - dn * b;
@@ -125,9 +126,10 @@ mod tests {
     /// Agreement with central differences (rad/mm).
     const FD_TOL: f64 = 1e-7;
 
-    fn nodes(fold: f64) -> [Vector3<f64>; 4] {
-        // Hinge along x, triangle i in the xy plane, triangle l rotated about x by `fold`.
-        let (s, c) = fold.sin_cos();
+    /// A hinge with fold angle `theta`: along x, triangle i in the xy plane, triangle l rotated
+    /// about x by π − θ from the flat state.
+    fn nodes(theta: f64) -> [Vector3<f64>; 4] {
+        let (s, c) = (std::f64::consts::PI - theta).sin_cos();
         [
             Vector3::new(0.3, 1.0, 0.0),
             Vector3::new(0.0, 0.0, 0.0),
@@ -195,12 +197,13 @@ mod tests {
     fn flat_is_pi_and_the_angle_covers_the_circle() {
         let flat = nodes(std::f64::consts::PI);
         assert!((fold_angle(&flat[0], &flat[1], &flat[2], &flat[3]).angle - std::f64::consts::PI).abs() < 1e-12);
-        // Rotating wing l by `fold` about the hinge from the flat-folded state on the i side is
-        // measured from the other side here: θ = 2π − fold, over the whole circle.
-        for fold in [0.5, 2.0, 4.0, 5.5] {
-            let x = nodes(fold);
+        // Wing l turned about the hinge by π − θ from the flat state, either way, over the whole
+        // circle; near 0 and 2π it lies almost on wing i.
+        for theta in [1e-3, 0.5, 2.0, 4.0, 5.5, TAU - 1e-3] {
+            let x = nodes(theta);
             let angle = fold_angle(&x[0], &x[1], &x[2], &x[3]).angle;
-            assert!((angle - (TAU - fold)).abs() < 1e-12, "fold {fold}: {angle}");
+            assert!((angle - theta).abs() < 1e-12, "theta {theta}: {angle}");
         }
+        assert!((nodes(1e-3)[3] - Vector3::new(1.4, 1.0, 0.0)).norm() < 2e-3);
     }
 }

@@ -1,10 +1,26 @@
-//! Elements of the bar-and-hinge model (issue 6, in progress): each with its energy and its
-//! analytic gradient and Hessian, tested against central finite differences.
+//! The bar-and-hinge simulation of one cell with compliant panels (the paper's Fig. 4), and the
+//! rigid answer when a scene needs no more.
+//!
+//! A scene ([`crate::design::SimulationSpec`]) lists the effects to model. [`simulate`] answers
+//! with the analytical rigid model unless the panels are compliant; otherwise it assembles only
+//! the listed effects' elements ([`BarHingeModel`]) on an N5B8 or N4B5 mesh ([`CellMesh`]) and
+//! follows the path under displacement control on L ([`PathFollower`]). Every element's gradient
+//! and Hessian is tested against central differences of its energy.
 
 mod bar;
 mod fold_angle;
+mod mesh;
+mod model;
+mod path;
+mod rigid;
 mod rotational_spring;
+mod run;
 
 pub use bar::{Bar, BarLaw, LinearGreenLagrange};
 pub use fold_angle::{FoldAngle, HingeMatrix, fold_angle, fold_angle_hessian};
+pub use mesh::{CellMesh, EdgeKind, MeshEdge, MeshHinge};
+pub use model::{Assembled, BarHingeModel, EffectEnergies, positions_of};
+pub use path::{Equilibrium, NoConvergence, PathFollower};
+pub use rigid::rigid_state;
 pub use rotational_spring::{Hinge, HingeState, HingeVector, RotationalSpring};
+pub use run::{Increment, ModelKind, SimulationError, SimulationRun, schedule, simulate};

@@ -1,0 +1,348 @@
+//! The simulation scene: which physical effects `morphcut simulate` models, how it loads the cell
+//! and what it writes. A `[simulation]` table in a design file, or its own file naming a design.
+
+use super::validate::Findings;
+use super::{Design, DesignError};
+use crate::pattern::Crease;
+use crate::units::{deg_to_rad, rad_to_deg};
+use serde::Deserialize;
+use std::f64::consts::PI;
+
+/// One physical effect a scene can ask for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Effect {
+    /// Rotational springs on the four creases, K_f per length, stiffening as a crease folds flat.
+    FoldHinges,
+    /// The tension-only Ogden strings across the front and rear corner pairs.
+    Strings,
+    /// Rotational springs on the edges inside each panel, K_b = `bending_ratio` × K_f per length.
+    PanelBending,
+    /// Axial bars along every panel edge and internal edge, E_p and A_p.
+    PanelStretching,
+}
+
+impl Effect {
+    /// Every effect, in the order of reports and CSV columns.
+    pub const ALL: [Effect; 4] = [Effect::FoldHinges, Effect::Strings, Effect::PanelBending, Effect::PanelStretching];
+
+    /// The name used in scene files, reports and CSV headers.
+    pub fn name(self) -> &'static str {
+        match self {
+            Effect::FoldHinges => "fold_hinges",
+            Effect::Strings => "strings",
+            Effect::PanelBending => "panel_bending",
+            Effect::PanelStretching => "panel_stretching",
+        }
+    }
+
+    /// Whether the effect makes the panels compliant, which the rigid model cannot represent.
+    pub fn is_panel_compliance(self) -> bool {
+        matches!(self, Effect::PanelBending | Effect::PanelStretching)
+    }
+}
+
+/// How each parallelogram panel is split into triangles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+pub enum Mesh {
+    /// A centre node and four triangles (MERLIN2's default, used in the paper's Fig. 4).
+    #[default]
+    N5B8,
+    /// Two triangles along the shorter diagonal.
+    N4B5,
+}
+
+/// An end of the loading: a named state of the path, or a cell length L in mm.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum LengthEnd {
+    /// L in mm.
+    Length(f64),
+    /// `"rest"` (L0) or `"reverted"` (L2).
+    State(String),
+}
+
+/// What `simulate` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SimulationOutput {
+    /// `<name>-simulation.csv`: energy, each effect's share and the force at every increment.
+    Csv,
+    /// `<name>-simulation.svg`: energy and force against L, over the analytical curves.
+    Plot,
+    /// `<name>-simulation.fold`: the deformed cell at the `frames` increments.
+    Fold,
+}
+
+/// `[simulation]` as written. Angles in degrees, lengths in mm, moduli in MPa.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationTable {
+    /// The effects to model; nothing else is assembled.
+    pub effects: Vec<Effect>,
+    /// Panel discretisation.
+    #[serde(default)]
+    pub mesh: Mesh,
+    /// K_b / K_f; required with `panel_bending`.
+    pub bending_ratio: Option<f64>,
+    /// E_p of the panel bars (MPa).
+    #[serde(default = "paper::panel_modulus")]
+    pub panel_modulus: f64,
+    /// A_p of the panel bars (mm²).
+    #[serde(default = "paper::bar_area")]
+    pub bar_area: f64,
+    /// Within this angle of folding flat a hinge stiffens (degrees).
+    #[serde(default = "paper::contact_angle")]
+    pub contact_angle: f64,
+    /// Where the loading starts.
+    #[serde(default = "paper::from")]
+    pub from: LengthEnd,
+    /// Where the loading ends.
+    #[serde(default = "paper::to")]
+    pub to: LengthEnd,
+    /// Equal increments of L.
+    #[serde(default = "paper::increments")]
+    pub increments: i64,
+    /// Newton's iterations stop when the largest displacement correction is below this (mm).
+    #[serde(default = "paper::tolerance")]
+    pub tolerance: f64,
+    /// What to write.
+    #[serde(default = "paper::outputs")]
+    pub outputs: Vec<SimulationOutput>,
+    /// Increments written as FOLD frames; the start, quarters and end when omitted.
+    pub frames: Option<Vec<i64>>,
+}
+
+/// A scene in its own file: a design (path relative to the scene) and its `[simulation]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// The design file, relative to the scene file's folder.
+    pub design: String,
+    /// The scene.
+    pub simulation: SimulationTable,
+}
+
+/// A validated scene. Angles in radians, lengths in mm, moduli in MPa.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationSpec {
+    /// The effects to model, without repeats, in [`Effect::ALL`] order.
+    pub effects: Vec<Effect>,
+    /// Panel discretisation.
+    pub mesh: Mesh,
+    /// K_b / K_f (1 when panel bending is not simulated; then unused).
+    pub bending_ratio: f64,
+    /// E_p of the panel bars (MPa).
+    pub panel_modulus: f64,
+    /// A_p of the panel bars (mm²).
+    pub bar_area: f64,
+    /// Contact angle θ_c (rad).
+    pub contact_angle: f64,
+    /// L where the loading starts and ends (mm).
+    pub lengths: [f64; 2],
+    /// Number of equal increments of L.
+    pub increments: usize,
+    /// Newton tolerance on the displacement correction (mm).
+    pub tolerance: f64,
+    /// What to write.
+    pub outputs: Vec<SimulationOutput>,
+    /// Increments written as FOLD frames, ascending.
+    pub frames: Vec<usize>,
+}
+
+impl SimulationSpec {
+    /// Whether the scene asks for `effect`.
+    pub fn has(&self, effect: Effect) -> bool {
+        self.effects.contains(&effect)
+    }
+
+    /// Whether any listed effect makes the panels compliant (and so needs the bar-and-hinge model).
+    pub fn needs_bar_and_hinge(&self) -> bool {
+        self.effects.iter().any(|effect| effect.is_panel_compliance())
+    }
+
+    /// Whether the scene asks for `output`.
+    pub fn writes(&self, output: SimulationOutput) -> bool {
+        self.outputs.contains(&output)
+    }
+
+    /// Validates `table` for `design`, reporting every problem at once.
+    pub fn from_table(table: &SimulationTable, design: &Design) -> Result<SimulationSpec, DesignError> {
+        let mut findings = Findings::default();
+        let effects: Vec<Effect> = Effect::ALL.into_iter().filter(|effect| table.effects.contains(effect)).collect();
+        let listed = format!("{:?}", table.effects.iter().map(|effect| effect.name()).collect::<Vec<_>>());
+        if effects.is_empty() {
+            findings.add(
+                "simulation.effects",
+                listed.clone(),
+                "lists nothing to simulate; name some of fold_hinges, strings, panel_bending, panel_stretching",
+            );
+        }
+        if effects.len() != table.effects.len() {
+            findings.add("simulation.effects", listed.clone(), "names an effect twice; list each once");
+        }
+        let has = |effect| effects.contains(&effect);
+        if has(Effect::PanelStretching) && !has(Effect::PanelBending) {
+            findings.add(
+                "simulation.effects",
+                listed.clone(),
+                "panel_stretching without panel_bending leaves every panel free to fold along its internal edges; add panel_bending",
+            );
+        }
+        if has(Effect::PanelBending) && !has(Effect::PanelStretching) {
+            findings.add(
+                "simulation.effects",
+                listed,
+                "panel_bending without panel_stretching has no bars to give the panels their shape; add panel_stretching",
+            );
+        }
+        let bending_ratio = match (table.bending_ratio, has(Effect::PanelBending)) {
+            (Some(ratio), _) => {
+                findings.positive("simulation.bending_ratio", ratio, "");
+                ratio
+            }
+            (None, true) => {
+                findings.add(
+                    "simulation.bending_ratio",
+                    "(missing)",
+                    "panel_bending needs K_b/K_f, the panels' bending stiffness as a multiple of the creases' (the paper uses 1 to 1000)",
+                );
+                1.0
+            }
+            (None, false) => 1.0,
+        };
+        findings.positive("simulation.panel_modulus", table.panel_modulus, " MPa");
+        findings.positive("simulation.bar_area", table.bar_area, " mm^2");
+        findings.positive("simulation.tolerance", table.tolerance, " mm");
+
+        let cell = design.cell();
+        let rest = cell.at(cell.rest_s());
+        let contact_angle = deg_to_rad(table.contact_angle);
+        if findings.positive("simulation.contact_angle", table.contact_angle, "°") {
+            let (crease, closest) = Crease::ALL
+                .into_iter()
+                .map(|crease| {
+                    let dihedral = rest.dihedral[crease.index()];
+                    (crease, dihedral.min(2.0 * PI - dihedral))
+                })
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .expect("four creases");
+            if contact_angle >= closest {
+                findings.add(
+                    "simulation.contact_angle",
+                    format!("{}°", table.contact_angle),
+                    format!(
+                        "reaches the rest state, where crease {} is {:.2}° from folding flat; use a smaller angle so the hinges are stress-free at rest",
+                        crease.name(),
+                        rad_to_deg(closest)
+                    ),
+                );
+            }
+        }
+
+        let (low, high) = cell.path_bounds();
+        let (shortest, longest) = (cell.length_at(low), cell.length_at(high));
+        let mut resolve = |field: &str, end: &LengthEnd| -> f64 {
+            match end {
+                LengthEnd::State(name) if name == "rest" => rest.length,
+                LengthEnd::State(name) if name == "reverted" => cell.length_at(cell.reverted_s()),
+                LengthEnd::State(name) => {
+                    findings.add(field, format!("{name:?}"), "must be \"rest\", \"reverted\" or a length L in mm");
+                    f64::NAN
+                }
+                LengthEnd::Length(length) => {
+                    if !(length.is_finite() && *length > shortest && *length < longest) {
+                        findings.add(
+                            field,
+                            format!("{length} mm"),
+                            format!("must lie between {shortest:.3} mm and {longest:.3} mm, where the cell folds flat"),
+                        );
+                    }
+                    *length
+                }
+            }
+        };
+        let lengths = [resolve("simulation.from", &table.from), resolve("simulation.to", &table.to)];
+        if lengths[0] == lengths[1] {
+            findings.add(
+                "simulation.to",
+                format!("{} mm", lengths[1]),
+                "equals simulation.from; the loading needs a range",
+            );
+        }
+
+        const MAX_INCREMENTS: i64 = 100_000;
+        let increments = table.increments;
+        if !(1..=MAX_INCREMENTS).contains(&increments) {
+            findings.add("simulation.increments", increments.to_string(), format!("must lie in 1..={MAX_INCREMENTS}"));
+        }
+        let increments = increments.clamp(1, MAX_INCREMENTS) as usize;
+        let mut frames: Vec<usize> = match &table.frames {
+            None => (0..=4).map(|quarter| quarter * increments / 4).collect(),
+            Some(frames) => {
+                for &frame in frames {
+                    if frame < 0 || frame as usize > increments {
+                        findings.add(
+                            "simulation.frames",
+                            frame.to_string(),
+                            format!("is not an increment of this loading (0 to {increments})"),
+                        );
+                    }
+                }
+                frames.iter().filter(|&&frame| frame >= 0).map(|&frame| frame as usize).collect()
+            }
+        };
+        frames.sort_unstable();
+        frames.dedup();
+        let mut outputs = table.outputs.clone();
+        outputs.sort_by_key(|output| *output as u8);
+        outputs.dedup();
+
+        if !findings.0.is_empty() {
+            return Err(DesignError::Invalid(findings.0));
+        }
+        Ok(SimulationSpec {
+            effects,
+            mesh: table.mesh,
+            bending_ratio,
+            panel_modulus: table.panel_modulus,
+            bar_area: table.bar_area,
+            contact_angle,
+            lengths,
+            increments,
+            tolerance: table.tolerance,
+            outputs,
+            frames,
+        })
+    }
+}
+
+/// The paper's Fig. 4 values and morphcut's defaults, used for omitted keys.
+mod paper {
+    use super::{LengthEnd, SimulationOutput};
+
+    pub fn panel_modulus() -> f64 {
+        1000.0
+    }
+    pub fn bar_area() -> f64 {
+        15.0
+    }
+    pub fn contact_angle() -> f64 {
+        5.0
+    }
+    pub fn from() -> LengthEnd {
+        LengthEnd::State("rest".into())
+    }
+    pub fn to() -> LengthEnd {
+        LengthEnd::State("reverted".into())
+    }
+    pub fn increments() -> i64 {
+        120
+    }
+    pub fn tolerance() -> f64 {
+        1e-9
+    }
+    pub fn outputs() -> Vec<SimulationOutput> {
+        vec![SimulationOutput::Csv, SimulationOutput::Plot, SimulationOutput::Fold]
+    }
+}

@@ -1,0 +1,209 @@
+//! The bar-and-hinge mesh of one cell: nodes, triangles, edges and hinges, with what each
+//! edge and hinge is (a crease, a panel's boundary or a panel's inside).
+
+use crate::design::Mesh;
+use crate::pattern::{CellVertices, Crease, MorphCell, Panel, PathPoint};
+use nalgebra::Vector3;
+use std::collections::BTreeMap;
+
+/// The central vertex O.
+pub const ORIGIN: usize = 0;
+
+/// The node at the far end of `crease`.
+pub fn crease_end(crease: Crease) -> usize {
+    1 + crease.index()
+}
+
+/// The node at the far corner of `panel`; the strings span A1–A2 (front) and B1–B2 (rear).
+pub fn far_corner(panel: Panel) -> usize {
+    5 + panel.index()
+}
+
+/// The centre node of `panel` (N5B8 only).
+fn centre(panel: Panel) -> usize {
+    9 + panel.index()
+}
+
+/// What a mesh edge is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EdgeKind {
+    /// One of the four creases, from O to its far end.
+    Crease(Crease),
+    /// A free edge of a panel.
+    Boundary,
+    /// An edge inside a panel (a spoke of N5B8 or the diagonal of N4B5).
+    Interior,
+}
+
+/// A straight edge between two nodes; every edge carries a panel bar.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshEdge {
+    /// Its end nodes.
+    pub nodes: [usize; 2],
+    /// What it is.
+    pub kind: EdgeKind,
+}
+
+/// An edge shared by two triangles: the hinge j→k between triangles (i, j, k) and (k, j, l).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshHinge {
+    /// Nodes i, j, k, l.
+    pub nodes: [usize; 4],
+    /// A crease (between two panels) or a panel's interior edge.
+    pub kind: EdgeKind,
+}
+
+/// The mesh of one cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellMesh {
+    /// The discretisation.
+    pub scheme: Mesh,
+    /// Node count.
+    pub node_count: usize,
+    /// Triangles, counter-clockwise seen from above, with their panel.
+    pub triangles: Vec<([usize; 3], Panel)>,
+    /// Every triangle edge once.
+    pub edges: Vec<MeshEdge>,
+    /// Every edge shared by two triangles.
+    pub hinges: Vec<MeshHinge>,
+}
+
+impl CellMesh {
+    /// The mesh of the cell's four panels split by `scheme`. The triangle split of N4B5 follows
+    /// the shorter diagonal in the rest state of `cell`.
+    pub fn new(cell: &MorphCell, scheme: Mesh) -> Self {
+        let vertices = CellVertices::new(cell, &cell.at(cell.rest_s()));
+        let mut triangles = Vec::new();
+        for panel in Panel::ALL {
+            let [first, second] = panel.creases();
+            let (o, e1, f, e2) = (ORIGIN, crease_end(first), far_corner(panel), crease_end(second));
+            match scheme {
+                Mesh::N5B8 => {
+                    let c = centre(panel);
+                    triangles.extend([[o, e1, c], [e1, f, c], [f, e2, c], [e2, o, c]].map(|t| (t, panel)));
+                }
+                Mesh::N4B5 => {
+                    let [p0, p1, p2, p3] = vertices.panel_corners(panel);
+                    if (p1 - p3).norm() <= (p0 - p2).norm() {
+                        triangles.extend([[o, e1, e2], [e1, f, e2]].map(|t| (t, panel)));
+                    } else {
+                        triangles.extend([[o, e1, f], [o, f, e2]].map(|t| (t, panel)));
+                    }
+                }
+            }
+        }
+        let node_count = match scheme {
+            Mesh::N5B8 => 13,
+            Mesh::N4B5 => 9,
+        };
+
+        // Each directed edge (a → b) with the triangle's third node; a shared edge appears once in
+        // each direction because the triangles are consistently oriented.
+        let mut directed: BTreeMap<(usize, usize), (usize, Panel)> = BTreeMap::new();
+        for &([p, q, r], panel) in &triangles {
+            for (a, b, opposite) in [(p, q, r), (q, r, p), (r, p, q)] {
+                directed.insert((a, b), (opposite, panel));
+            }
+        }
+        let crease_of = |a: usize, b: usize| {
+            Crease::ALL
+                .into_iter()
+                .find(|&crease| (a, b) == (ORIGIN, crease_end(crease)) || (b, a) == (ORIGIN, crease_end(crease)))
+        };
+        let mut edges = Vec::new();
+        let mut hinges = Vec::new();
+        for (&(j, k), &(i, panel)) in &directed {
+            match directed.get(&(k, j)) {
+                Some(&(l, other_panel)) => {
+                    if j < k {
+                        let kind = match crease_of(j, k) {
+                            Some(crease) => EdgeKind::Crease(crease),
+                            None => {
+                                debug_assert_eq!(panel, other_panel, "only creases join two panels");
+                                EdgeKind::Interior
+                            }
+                        };
+                        edges.push(MeshEdge { nodes: [j, k], kind });
+                        hinges.push(MeshHinge { nodes: [i, j, k, l], kind });
+                    }
+                }
+                None => edges.push(MeshEdge { nodes: [j, k], kind: EdgeKind::Boundary }),
+            }
+        }
+        CellMesh { scheme, node_count, triangles, edges, hinges }
+    }
+
+    /// Node positions (mm) of the rigid cell in the state `point`; centre nodes at the panels'
+    /// centroids.
+    pub fn rigid_positions(&self, cell: &MorphCell, point: &PathPoint) -> Vec<Vector3<f64>> {
+        let vertices = CellVertices::new(cell, point);
+        let mut x = vec![Vector3::zeros(); self.node_count];
+        for crease in Crease::ALL {
+            x[crease_end(crease)] = vertices.crease_ends[crease.index()].coords;
+        }
+        for panel in Panel::ALL {
+            x[far_corner(panel)] = vertices.far_corners[panel.index()].coords;
+            if self.scheme == Mesh::N5B8 {
+                let corners = vertices.panel_corners(panel);
+                x[centre(panel)] = corners.iter().map(|corner| corner.coords).sum::<Vector3<f64>>() / 4.0;
+            }
+        }
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::Design;
+
+    fn count(mesh: &CellMesh, kind: fn(&EdgeKind) -> bool) -> (usize, usize) {
+        (mesh.edges.iter().filter(|e| kind(&e.kind)).count(), mesh.hinges.iter().filter(|h| kind(&h.kind)).count())
+    }
+
+    #[test]
+    fn n5b8_has_five_nodes_and_eight_bars_per_panel() {
+        let cell = Design::default_design().cell();
+        let mesh = CellMesh::new(&cell, Mesh::N5B8);
+        assert_eq!((mesh.node_count, mesh.triangles.len(), mesh.edges.len()), (13, 16, 28));
+        assert_eq!(count(&mesh, |k| matches!(k, EdgeKind::Crease(_))), (4, 4));
+        assert_eq!(count(&mesh, |k| *k == EdgeKind::Interior), (16, 16));
+        assert_eq!(count(&mesh, |k| *k == EdgeKind::Boundary), (8, 0));
+    }
+
+    #[test]
+    fn n4b5_has_four_nodes_and_five_bars_per_panel() {
+        let cell = Design::default_design().cell();
+        let mesh = CellMesh::new(&cell, Mesh::N4B5);
+        assert_eq!((mesh.node_count, mesh.triangles.len(), mesh.edges.len()), (9, 8, 16));
+        assert_eq!(count(&mesh, |k| *k == EdgeKind::Interior), (4, 4));
+    }
+
+    #[test]
+    fn crease_hinges_measure_the_rigid_dihedrals_on_one_side() {
+        let cell = Design::default_design().cell();
+        for scheme in [Mesh::N5B8, Mesh::N4B5] {
+            let mesh = CellMesh::new(&cell, scheme);
+            for s in [cell.rest_s(), 0.1, 0.0, cell.reverted_s()] {
+                let point = cell.at(s);
+                let x = mesh.rigid_positions(&cell, &point);
+                for hinge in &mesh.hinges {
+                    let [i, j, k, l] = hinge.nodes;
+                    let angle = super::super::fold_angle(&x[i], &x[j], &x[k], &x[l]).angle;
+                    match hinge.kind {
+                        // Every crease is measured from the same side: the fold angle is γ.
+                        EdgeKind::Crease(crease) => {
+                            let dihedral = point.dihedral[crease.index()];
+                            assert!(
+                                (angle - dihedral).abs() < 1e-12,
+                                "{scheme:?} crease {} at s = {s}: {angle} vs {dihedral}",
+                                crease.name()
+                            );
+                        }
+                        _ => assert!((angle - std::f64::consts::PI).abs() < 1e-12, "panels stay flat"),
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,162 @@
+//! Displacement control on L: the cell is pinned as in the paper's Fig. 4A and the distance
+//! between the ends of creases X and Y is prescribed, increment by increment. Under displacement
+//! control the equilibrium stays stable through the snap-through, where the force changes sign,
+//! so Newton's method follows the whole path.
+//!
+//! Boundary conditions: the far end of X is fixed; the far end of Y moves along the line through
+//! it (its y and z are fixed, its x is driven); O stays in the symmetry plane y = 0. That removes
+//! the six rigid motions and nothing else.
+
+use super::mesh::{ORIGIN, crease_end};
+use super::model::{Assembled, BarHingeModel, positions_of};
+use crate::pattern::Crease;
+use nalgebra::{DMatrix, DVector, Vector3};
+
+/// Newton iterations allowed in one (sub)increment before it is halved.
+const MAX_NEWTON_ITERATIONS: usize = 25;
+/// Times an increment may be halved before the solver gives up.
+const MAX_HALVINGS: u32 = 12;
+
+/// A converged equilibrium.
+pub struct Equilibrium {
+    /// Node coordinates (mm), flat.
+    pub coordinates: DVector<f64>,
+    /// Energies, gradient and Hessian there.
+    pub assembled: Assembled,
+}
+
+impl Equilibrium {
+    /// Node positions (mm).
+    pub fn positions(&self) -> Vec<Vector3<f64>> {
+        positions_of(&self.coordinates)
+    }
+}
+
+/// Why an increment could not be solved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NoConvergence {
+    /// The cell length L the solver was driving towards (mm).
+    pub length: f64,
+    /// The smallest step it tried (mm).
+    pub smallest_step: f64,
+}
+
+/// The displacement-controlled solver of one model.
+pub struct PathFollower<'a> {
+    model: &'a BarHingeModel,
+    free: Vec<usize>,
+    driven: usize,
+    /// The driven coordinate at L = 0: x of X's end, so that x_Y = origin − L.
+    origin: f64,
+    tolerance: f64,
+    /// Newton iterations since construction (for cost reports).
+    pub newton_iterations: usize,
+}
+
+impl<'a> PathFollower<'a> {
+    /// A solver for `model` converging when the largest correction is below `tolerance` (mm).
+    pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
+        let x_end = 3 * crease_end(Crease::X);
+        let y_end = 3 * crease_end(Crease::Y);
+        let fixed = [x_end, x_end + 1, x_end + 2, y_end + 1, y_end + 2, 3 * ORIGIN + 1];
+        let driven = y_end;
+        let free = (0..3 * model.mesh().node_count).filter(|dof| !fixed.contains(dof) && *dof != driven).collect();
+        let origin = model.rest_positions()[crease_end(Crease::X)].x;
+        PathFollower { model, free, driven, origin, tolerance, newton_iterations: 0 }
+    }
+
+    /// The rest state.
+    pub fn rest(&self) -> Equilibrium {
+        let coordinates = DVector::from_iterator(
+            3 * self.model.mesh().node_count,
+            self.model.rest_positions().iter().flat_map(|p| p.iter().copied()),
+        );
+        let assembled = self.model.assemble(&positions_of(&coordinates));
+        Equilibrium { coordinates, assembled }
+    }
+
+    /// The cell length L of a state (mm).
+    pub fn length(&self, state: &Equilibrium) -> f64 {
+        self.origin - state.coordinates[self.driven]
+    }
+
+    /// The reaction force dU/dL (N) at an equilibrium.
+    pub fn force(&self, state: &Equilibrium) -> f64 {
+        -state.assembled.gradient[self.driven]
+    }
+
+    /// The equilibrium at cell length `length`, from `state`; an increment that fails is halved.
+    pub fn advance(&mut self, state: Equilibrium, length: f64) -> Result<Equilibrium, NoConvergence> {
+        let start = self.length(&state);
+        let mut current = state;
+        let mut pieces = 1u32;
+        let mut done = 0u32;
+        // Advance in `pieces` equal parts, doubling them whenever one fails.
+        while done < pieces {
+            let target = start + (length - start) * f64::from(done + 1) / f64::from(pieces);
+            match self.solve_at(&current, target) {
+                Some(next) => {
+                    current = next;
+                    done += 1;
+                }
+                None if pieces < 1 << MAX_HALVINGS => {
+                    pieces *= 2;
+                    done *= 2;
+                }
+                None => {
+                    return Err(NoConvergence {
+                        length: target,
+                        smallest_step: (length - start).abs() / f64::from(pieces),
+                    });
+                }
+            }
+        }
+        Ok(current)
+    }
+
+    /// One Newton solve at `length` from the equilibrium `from`, with the tangent predictor
+    /// `K_ff δ_f = −K_fd Δd`.
+    fn solve_at(&mut self, from: &Equilibrium, length: f64) -> Option<Equilibrium> {
+        let step = (self.origin - length) - from.coordinates[self.driven];
+        let hessian = &from.assembled.hessian;
+        let coupling =
+            DVector::from_iterator(self.free.len(), self.free.iter().map(|&dof| hessian[(dof, self.driven)]));
+        let predictor = self.solve(hessian, &(-coupling * step))?;
+        let mut coordinates = from.coordinates.clone();
+        coordinates[self.driven] += step;
+        self.add_free(&mut coordinates, &predictor);
+
+        for _ in 0..MAX_NEWTON_ITERATIONS {
+            self.newton_iterations += 1;
+            let assembled = self.model.assemble(&positions_of(&coordinates));
+            let residual =
+                DVector::from_iterator(self.free.len(), self.free.iter().map(|&dof| -assembled.gradient[dof]));
+            let correction = self.solve(&assembled.hessian, &residual)?;
+            self.add_free(&mut coordinates, &correction);
+            if !correction.iter().all(|c| c.is_finite()) {
+                return None;
+            }
+            if correction.amax() < self.tolerance {
+                let assembled = self.model.assemble(&positions_of(&coordinates));
+                return Some(Equilibrium { coordinates, assembled });
+            }
+        }
+        None
+    }
+
+    fn add_free(&self, coordinates: &mut DVector<f64>, delta: &DVector<f64>) {
+        for (&dof, d) in self.free.iter().zip(delta.iter()) {
+            coordinates[dof] += d;
+        }
+    }
+
+    /// Solves `K_ff x = rhs` on the free coordinates: Cholesky where K_ff is positive definite (a
+    /// stable state), LU otherwise.
+    fn solve(&self, hessian: &DMatrix<f64>, rhs: &DVector<f64>) -> Option<DVector<f64>> {
+        let reduced = hessian.select_rows(&self.free).select_columns(&self.free);
+        match reduced.clone().cholesky() {
+            Some(cholesky) => Some(cholesky.solve(rhs)),
+            None => reduced.lu().solve(rhs),
+        }
+    }
+}

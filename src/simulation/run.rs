@@ -1,0 +1,178 @@
+//! One simulation of a scene: the loading schedule, the choice between the rigid and the
+//! bar-and-hinge model, and what each increment records.
+
+use super::mesh::{CellMesh, crease_end};
+use super::model::{BarHingeModel, EffectEnergies};
+use super::path::{Equilibrium, PathFollower};
+use super::rigid::rigid_state;
+use crate::design::{Design, Mesh, SimulationSpec};
+use crate::pattern::Crease;
+use nalgebra::Vector3;
+
+/// Which model answered the scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelKind {
+    /// The analytical rigid-origami model: the scene lists no panel compliance.
+    Rigid,
+    /// The bar-and-hinge model with this panel mesh.
+    BarAndHinge(Mesh),
+}
+
+impl ModelKind {
+    /// A sentence for reports.
+    pub fn describe(self) -> String {
+        match self {
+            ModelKind::Rigid => "the analytical rigid model: the scene lists no panel compliance, and the rigid model \
+                                 contains every effect it asks for"
+                .into(),
+            ModelKind::BarAndHinge(mesh) => format!("the bar-and-hinge model, {mesh:?} panels"),
+        }
+    }
+}
+
+/// The state after one increment of L.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Increment {
+    /// Cell length L (mm).
+    pub length: f64,
+    /// Energy per effect (N·mm), in [`crate::design::Effect::ALL`] order.
+    pub energies: EffectEnergies,
+    /// The reaction force dU/dL (N).
+    pub force: f64,
+}
+
+impl Increment {
+    /// Total energy (N·mm).
+    pub fn energy(&self) -> f64 {
+        self.energies.iter().sum()
+    }
+}
+
+/// A whole loading.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationRun {
+    /// The model used.
+    pub kind: ModelKind,
+    /// The mesh the frames are drawn on (for the rigid model, the panels split as the scene says).
+    pub mesh: CellMesh,
+    /// Increment 0 (the start) to `increments`.
+    pub increments: Vec<Increment>,
+    /// The node positions (mm) at each of the scene's frame increments.
+    pub frames: Vec<(usize, Vec<Vector3<f64>>)>,
+    /// Newton iterations over the whole loading (0 for the rigid model).
+    pub newton_iterations: usize,
+}
+
+/// Why a simulation stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "the bar-and-hinge solver did not converge at L = {length:.4} mm (increment {increment}), even with steps of {smallest_step:.2e} mm; \
+     check that the scene's stiffnesses are positive and not extreme, or loosen simulation.tolerance"
+)]
+pub struct SimulationError {
+    /// Where it stopped (mm).
+    pub length: f64,
+    /// The increment it was solving.
+    pub increment: usize,
+    /// The smallest step tried (mm).
+    pub smallest_step: f64,
+}
+
+/// The cell lengths of the scene's increments, start to end.
+pub fn schedule(scene: &SimulationSpec) -> Vec<f64> {
+    let [from, to] = scene.lengths;
+    (0..=scene.increments).map(|n| from + (to - from) * n as f64 / scene.increments as f64).collect()
+}
+
+/// Runs `scene` on `design`, calling `progress(done, total)` after each increment.
+pub fn simulate(
+    design: &Design,
+    scene: &SimulationSpec,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<SimulationRun, SimulationError> {
+    if scene.needs_bar_and_hinge() {
+        bar_and_hinge(design, scene, progress)
+    } else {
+        Ok(rigid(design, scene, progress))
+    }
+}
+
+fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize, usize)) -> SimulationRun {
+    let cell = design.cell();
+    let mesh = CellMesh::new(&cell, scene.mesh);
+    let lengths = schedule(scene);
+    let mut increments = Vec::with_capacity(lengths.len());
+    for (n, &length) in lengths.iter().enumerate() {
+        let (energies, force) = rigid_state(design, scene, length);
+        increments.push(Increment { length, energies, force });
+        progress(n, scene.increments);
+    }
+    // Frames keep X's far end where it is at rest, as the bar-and-hinge boundary conditions do.
+    let anchor = |positions: &[Vector3<f64>]| positions[crease_end(Crease::X)];
+    let rest_anchor = anchor(&mesh.rigid_positions(&cell, &cell.at(cell.rest_s())));
+    let frames = scene
+        .frames
+        .iter()
+        .map(|&n| {
+            let s = cell.s_at_length(lengths[n]).expect("validated lengths lie on the path");
+            let mut positions = mesh.rigid_positions(&cell, &cell.at(s));
+            let shift = rest_anchor - anchor(&positions);
+            positions.iter_mut().for_each(|p| *p += shift);
+            (n, positions)
+        })
+        .collect();
+    SimulationRun { kind: ModelKind::Rigid, mesh, increments, frames, newton_iterations: 0 }
+}
+
+fn bar_and_hinge(
+    design: &Design,
+    scene: &SimulationSpec,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<SimulationRun, SimulationError> {
+    let model = BarHingeModel::new(design, scene);
+    let mut solver = PathFollower::new(&model, scene.tolerance);
+    let lengths = schedule(scene);
+    let mut state = solver.rest();
+    // A loading that does not start at rest is first driven there from rest, in steps no
+    // larger than its own.
+    let step = (lengths[1] - lengths[0]).abs();
+    let lead_in = ((lengths[0] - solver.length(&state)).abs() / step).ceil() as usize;
+    let rest_length = solver.length(&state);
+    for n in 1..=lead_in {
+        let length = rest_length + (lengths[0] - rest_length) * n as f64 / lead_in as f64;
+        state = advance(&mut solver, state, length, 0)?;
+    }
+    let mut increments = Vec::with_capacity(lengths.len());
+    let mut frames = Vec::new();
+    for (n, &length) in lengths.iter().enumerate() {
+        if n > 0 {
+            state = advance(&mut solver, state, length, n)?;
+        }
+        increments.push(Increment { length, energies: state.assembled.energies, force: solver.force(&state) });
+        if scene.frames.contains(&n) {
+            frames.push((n, state.positions()));
+        }
+        progress(n, scene.increments);
+    }
+    let newton_iterations = solver.newton_iterations;
+    Ok(SimulationRun {
+        kind: ModelKind::BarAndHinge(scene.mesh),
+        mesh: model.mesh().clone(),
+        increments,
+        frames,
+        newton_iterations,
+    })
+}
+
+fn advance(
+    solver: &mut PathFollower,
+    state: Equilibrium,
+    length: f64,
+    increment: usize,
+) -> Result<Equilibrium, SimulationError> {
+    solver.advance(state, length).map_err(|failure| SimulationError {
+        length: failure.length,
+        increment,
+        smallest_step: failure.smallest_step,
+    })
+}
