@@ -23,6 +23,9 @@ pub enum Error {
     /// The design cannot be fabricated as specified (a fabrication key to change).
     #[error("{0}")]
     Fabrication(#[from] crate::layers::FabricationError),
+    /// The bar-and-hinge solver could not follow the loading.
+    #[error("{0}")]
+    Simulation(#[from] crate::simulation::SimulationError),
     /// The output folder cannot take this build.
     #[error("{0}")]
     Output(String),
@@ -44,7 +47,7 @@ impl Error {
         match self {
             Error::Design { .. } | Error::Fabrication(_) => 2,
             Error::NotBistable(_) | Error::TargetUnreachable(_) => 3,
-            Error::Io { .. } | Error::Output(_) => 1,
+            Error::Io { .. } | Error::Output(_) | Error::Simulation(_) => 1,
         }
     }
 }

@@ -76,6 +76,18 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Simulate the cell with compliant panels (bar-and-hinge), only the effects a scene lists.
+    ///
+    /// Writes the energy, each effect's share and the reaction force against L (CSV), a plot
+    /// over the analytical curves (SVG) and FOLD frames of the deformed cell.
+    Simulate {
+        /// Scene: a scene file (design = "...") or a design with a [simulation] table; the
+        /// embedded default (Fig. 4 on the paper's prototype) when omitted.
+        scene: Option<PathBuf>,
+        /// Output folder [default: morphcut-out/<design name>-simulation].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Find the band length, stiffness or cross-section that gives a target barrier or force.
     ///
     /// Exit codes: 0 target reached, 3 not reachable (the closest value is reported).
@@ -130,6 +142,12 @@ fn main() -> ExitCode {
                 commands::sweep(&design, &source, vary, &dir, &mut std::io::stdout().lock())
             })
         }
+        Command::Simulate { scene, out } => commands::load_scene(scene.as_deref()).and_then(|(design, scene)| {
+            let dir = out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-simulation", design.name)));
+            commands::simulate(&design, &scene, &dir, &mut std::io::stdout().lock()).map(drop)
+        }),
         Command::Tune { design, target, adjust, out, accuracy } => commands::load_design_source(design.as_deref())
             .and_then(|(design, source)| {
                 let (kind, value) = *target;

@@ -7,6 +7,7 @@ mod build;
 mod check;
 mod load;
 mod plot;
+mod simulate;
 mod sweep;
 mod tune;
 
@@ -14,7 +15,8 @@ pub use as_built::{AsBuilt, as_built, clearance_warning};
 pub use assess::{Accuracy, Assessment, assess};
 pub use build::{BuildOptions, DxfVersion, Format, build};
 pub use check::check;
-pub use load::{load_design, load_design_source};
+pub use load::{load_design, load_design_source, load_scene};
 pub use plot::plot;
+pub use simulate::{deviation, simulate};
 pub use sweep::{Axis, PointResult, SWEEP_SETTINGS, parse_axis, sweep, sweep_grid};
 pub use tune::{Adjust, TargetKind, TuneResult, edited_source, parse_target, solve, tune};

@@ -19,6 +19,10 @@ use crate::pattern::MorphCell;
 /// The embedded default design: the paper's prototype (`templates/prototype.toml`).
 pub const DEFAULT_DESIGN: &str = include_str!("../../templates/prototype.toml");
 
+/// The embedded default scene: the paper's Fig. 4 on the default design
+/// (`templates/fig4-scene.toml`, whose `design` names `prototype.toml`).
+pub const DEFAULT_SCENE: &str = include_str!("../../templates/fig4-scene.toml");
+
 /// A validated design. Angles in radians, lengths in mm, moduli in MPa.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Design {

@@ -13,7 +13,7 @@ use serde_json::{Value, json};
 /// Decimal places of FOLD coordinates and angles (mm, degrees): 1 nm.
 const FOLD_DECIMALS: i32 = 6;
 
-fn round(value: f64) -> f64 {
+pub(super) fn round(value: f64) -> f64 {
     let scale = 10f64.powi(FOLD_DECIMALS);
     let rounded = (value * scale).round() / scale;
     if rounded == 0.0 { 0.0 } else { rounded }
@@ -24,7 +24,7 @@ pub fn fold_angle(gamma: f64) -> f64 {
     180.0 - rad_to_deg(gamma)
 }
 
-fn assignment(angle: f64) -> &'static str {
+pub(super) fn assignment(angle: f64) -> &'static str {
     if angle > 0.0 {
         "V"
     } else if angle < 0.0 {

@@ -15,6 +15,8 @@ mod operation;
 mod output_dir;
 pub mod pdf_canvas;
 mod pdf_sheet;
+mod simulation_fold;
+pub mod simulation_plot;
 mod svg_sheet;
 
 pub use dxf_r12::write_dxf_r12;
@@ -24,6 +26,7 @@ pub use manifest::{Manifest, ManifestEntry};
 pub use operation::Operation;
 pub use output_dir::write_output_dir;
 pub use pdf_sheet::write_pdf_sheet;
+pub use simulation_fold::write_simulation_fold;
 pub use svg_sheet::write_svg;
 
 /// Decimal places of every written coordinate: 0.1 µm, far below any laser's resolution.

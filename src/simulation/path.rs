@@ -23,6 +23,9 @@ pub struct Equilibrium {
     pub coordinates: DVector<f64>,
     /// Energies, gradient and Hessian there.
     pub assembled: Assembled,
+    /// Whether it is stable under the displacement control: the Hessian in the free
+    /// coordinates is positive definite.
+    pub stable: bool,
 }
 
 impl Equilibrium {
@@ -72,7 +75,8 @@ impl<'a> PathFollower<'a> {
             self.model.rest_positions().iter().flat_map(|p| p.iter().copied()),
         );
         let assembled = self.model.assemble(&positions_of(&coordinates));
-        Equilibrium { coordinates, assembled }
+        let stable = self.is_positive_definite(&assembled.hessian);
+        Equilibrium { coordinates, assembled, stable }
     }
 
     /// The cell length L of a state (mm).
@@ -138,7 +142,8 @@ impl<'a> PathFollower<'a> {
             }
             if correction.amax() < self.tolerance {
                 let assembled = self.model.assemble(&positions_of(&coordinates));
-                return Some(Equilibrium { coordinates, assembled });
+                let stable = self.is_positive_definite(&assembled.hessian);
+                return Some(Equilibrium { coordinates, assembled, stable });
             }
         }
         None
@@ -148,6 +153,10 @@ impl<'a> PathFollower<'a> {
         for (&dof, d) in self.free.iter().zip(delta.iter()) {
             coordinates[dof] += d;
         }
+    }
+
+    fn is_positive_definite(&self, hessian: &DMatrix<f64>) -> bool {
+        hessian.select_rows(&self.free).select_columns(&self.free).cholesky().is_some()
     }
 
     /// Solves `K_ff x = rhs` on the free coordinates: Cholesky where K_ff is positive definite (a

@@ -39,6 +39,8 @@ pub struct Increment {
     pub energies: EffectEnergies,
     /// The reaction force dU/dL (N).
     pub force: f64,
+    /// Whether the state is stable with L held (the rigid model's states always count as such).
+    pub stable: bool,
 }
 
 impl Increment {
@@ -61,6 +63,22 @@ pub struct SimulationRun {
     pub frames: Vec<(usize, Vec<Vector3<f64>>)>,
     /// Newton iterations over the whole loading (0 for the rigid model).
     pub newton_iterations: usize,
+}
+
+impl SimulationRun {
+    /// The increments where the energy has a local minimum along the loading (an end counts
+    /// when its neighbour is higher): the stable states the loading passes, to its resolution.
+    pub fn energy_minima(&self) -> Vec<usize> {
+        let energy: Vec<f64> = self.increments.iter().map(Increment::energy).collect();
+        let last = energy.len() - 1;
+        (0..=last)
+            .filter(|&n| {
+                let below_previous = n == 0 || energy[n] < energy[n - 1];
+                let below_next = n == last || energy[n] < energy[n + 1];
+                below_previous && below_next && last > 0
+            })
+            .collect()
+    }
 }
 
 /// Why a simulation stopped.
@@ -104,7 +122,7 @@ fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize
     let mut increments = Vec::with_capacity(lengths.len());
     for (n, &length) in lengths.iter().enumerate() {
         let (energies, force) = rigid_state(design, scene, length);
-        increments.push(Increment { length, energies, force });
+        increments.push(Increment { length, energies, force, stable: true });
         progress(n, scene.increments);
     }
     // Frames keep X's far end where it is at rest, as the bar-and-hinge boundary conditions do.
@@ -148,7 +166,12 @@ fn bar_and_hinge(
         if n > 0 {
             state = advance(&mut solver, state, length, n)?;
         }
-        increments.push(Increment { length, energies: state.assembled.energies, force: solver.force(&state) });
+        increments.push(Increment {
+            length,
+            energies: state.assembled.energies,
+            force: solver.force(&state),
+            stable: state.stable,
+        });
         if scene.frames.contains(&n) {
             frames.push((n, state.positions()));
         }

@@ -1,0 +1,156 @@
+//! `morphcut simulate`: runs a scene and writes the energy, each effect's share, the reaction
+//! force (CSV), the curves over the analytical ones (SVG) and FOLD frames of the deformed cell.
+
+use crate::Error;
+use crate::design::{Design, Effect, SimulationOutput, SimulationSpec};
+use crate::export::simulation_plot::{LoadCurve, load_curves_svg};
+use crate::export::{Manifest, ManifestEntry, write_output_dir, write_simulation_fold};
+use crate::simulation::{ModelKind, SimulationRun, rigid_state, simulate as run_scene};
+use indicatif::ProgressBar;
+use std::io::IsTerminal;
+use std::path::Path;
+
+/// The analytical (rigid) energy and force at each increment's L, for the same effects.
+fn rigid_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun) -> Vec<(f64, f64)> {
+    run.increments
+        .iter()
+        .map(|step| {
+            let (energies, force) = rigid_state(design, scene, step.length);
+            (energies.iter().sum(), force)
+        })
+        .collect()
+}
+
+/// The largest deviation of the run from `reference`, relative to the reference's largest
+/// magnitude: (energy, force).
+pub fn deviation(run: &SimulationRun, reference: &[(f64, f64)]) -> (f64, f64) {
+    let scale = |pick: fn(&(f64, f64)) -> f64| reference.iter().map(|r| pick(r).abs()).fold(0.0, f64::max);
+    let (u_scale, f_scale) = (scale(|r| r.0), scale(|r| r.1));
+    run.increments.iter().zip(reference).fold((0.0f64, 0.0f64), |(du, df), (step, r)| {
+        (du.max((step.energy() - r.0).abs() / u_scale), df.max((step.force - r.1).abs() / f_scale))
+    })
+}
+
+fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[(f64, f64)]) -> String {
+    let mut out = String::from("increment,L_mm,energy_Nmm");
+    for effect in &scene.effects {
+        out += &format!(",{}_Nmm", effect.name());
+    }
+    out += ",force_N,stable,rigid_energy_Nmm,rigid_force_N\n";
+    for (n, (step, (u, f))) in run.increments.iter().zip(reference).enumerate() {
+        out += &format!("{n},{:.9},{:.9e}", step.length, step.energy());
+        for effect in &scene.effects {
+            let index = Effect::ALL.iter().position(|e| e == effect).expect("every effect is in ALL");
+            out += &format!(",{:.9e}", step.energies[index]);
+        }
+        out += &format!(",{:.9e},{},{u:.9e},{f:.9e}\n", step.force, u8::from(step.stable));
+    }
+    out
+}
+
+/// Runs `scene` on `design`, writes its outputs into `dir` and a summary to `out`.
+pub fn simulate(
+    design: &Design,
+    scene: &SimulationSpec,
+    dir: &Path,
+    out: &mut dyn std::io::Write,
+) -> Result<SimulationRun, Error> {
+    let bar =
+        if std::io::stderr().is_terminal() { ProgressBar::new(scene.increments as u64) } else { ProgressBar::hidden() };
+    let start = std::time::Instant::now();
+    let run = run_scene(design, scene, &mut |done, _| bar.set_position(done as u64))?;
+    let elapsed = start.elapsed();
+    bar.finish_and_clear();
+    let reference = rigid_reference(design, scene, &run);
+
+    let name = &design.name;
+    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    if scene.writes(SimulationOutput::Csv) {
+        files.push((format!("{name}-simulation.csv"), csv(scene, &run, &reference).into_bytes()));
+    }
+    if scene.writes(SimulationOutput::Plot) {
+        let mut curves = vec![LoadCurve {
+            label: "analytical (rigid panels)".into(),
+            points: run.increments.iter().zip(&reference).map(|(s, r)| (s.length, r.0, r.1)).collect(),
+            reference: true,
+        }];
+        if run.kind != ModelKind::Rigid {
+            curves.push(LoadCurve {
+                label: format!("bar-and-hinge, K_b/K_f = {}", scene.bending_ratio),
+                points: run.increments.iter().map(|s| (s.length, s.energy(), s.force)).collect(),
+                reference: false,
+            });
+        }
+        let title = format!("{name}: energy and force along L");
+        files.push((
+            format!("{name}-simulation.svg"),
+            load_curves_svg(&title, &curves).map_err(Error::Output)?.into_bytes(),
+        ));
+    }
+    if scene.writes(SimulationOutput::Fold) {
+        files.push((format!("{name}-simulation.fold"), write_simulation_fold(name, &run)));
+    }
+    let manifest = Manifest {
+        design: name.clone(),
+        files: files
+            .iter()
+            .map(|(file, _)| ManifestEntry {
+                file: file.clone(),
+                format: file.rsplit('.').next().unwrap_or("").into(),
+                layer: "simulation".into(),
+                material: String::new(),
+                sheet: None,
+            })
+            .collect(),
+    };
+    write_output_dir(dir, &files, &manifest)?;
+    out.write_all(summary(scene, &run, &reference, elapsed, dir, &files).as_bytes())
+        .map_err(|source| Error::Io { path: "<stdout>".into(), source })?;
+    Ok(run)
+}
+
+fn summary(
+    scene: &SimulationSpec,
+    run: &SimulationRun,
+    reference: &[(f64, f64)],
+    elapsed: std::time::Duration,
+    dir: &Path,
+    files: &[(String, Vec<u8>)],
+) -> String {
+    let effects: Vec<&str> = scene.effects.iter().map(|e| e.name()).collect();
+    let mut text = format!("morphcut simulate: {}\n  effects: {}\n", run.kind.describe(), effects.join(", "));
+    let [from, to] = scene.lengths;
+    text += &format!(
+        "  loading: L from {from:.3} mm to {to:.3} mm in {} increments, {} Newton iterations, {:.1} ms\n",
+        scene.increments,
+        run.newton_iterations,
+        elapsed.as_secs_f64() * 1e3
+    );
+    let minima = run.energy_minima();
+    let states: Vec<String> = minima.iter().map(|&n| format!("L = {:.3} mm", run.increments[n].length)).collect();
+    text += &format!(
+        "  energy minima along the loading: {} ({})\n",
+        states.join(", "),
+        if minima.len() >= 2 { "bistable" } else { "monostable" }
+    );
+    let unstable = run.increments.iter().filter(|s| !s.stable).count();
+    if unstable > 0 {
+        text += &format!(
+            "  {unstable} increments are unstable with L held (column `stable` = 0): a real cell jumps there\n"
+        );
+    }
+    let peak = run.increments.iter().map(|s| s.energy()).fold(f64::MIN, f64::max);
+    let (f_min, f_max) = run.increments.iter().fold((0.0f64, 0.0f64), |(a, b), s| (a.min(s.force), b.max(s.force)));
+    text += &format!("  peak energy {peak:.4} N*mm; force from {f_min:.4} N to {f_max:.4} N\n");
+    if run.kind != ModelKind::Rigid {
+        let (du, df) = deviation(run, reference);
+        text += &format!(
+            "  against the rigid model: energy within {:.2} %, force within {:.2} % (of their largest magnitudes)\n",
+            du * 100.0,
+            df * 100.0
+        );
+    }
+    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    text += &format!("wrote {} to {}\n", names.join(", "), dir.display());
+    text
+}

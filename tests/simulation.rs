@@ -1,0 +1,275 @@
+//! The bar-and-hinge simulation against the analytical model, the issue's physical claims, and
+//! `morphcut simulate` as a user runs it.
+
+use morphcut::design::{Design, Effect, SimulationSpec, SimulationTable};
+use morphcut::simulation::{ModelKind, SimulationRun, simulate};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// With very stiff panels the simulation must match the rigid model this closely along the whole
+/// path (fraction of the largest energy and of the largest force magnitude): the issue's 1 %.
+const STIFF_PANEL_TOL: f64 = 0.01;
+/// Energy that the compliant cell may exceed the rigid one by, as round-off (N·mm).
+const ENERGY_ROUNDING: f64 = 1e-9;
+
+const ALL_EFFECTS: &str = r#"["fold_hinges", "strings", "panel_bending", "panel_stretching"]"#;
+
+fn scene_for(design: &Design, keys: &str) -> SimulationSpec {
+    let table: SimulationTable = toml::from_str(keys).expect("scene TOML");
+    SimulationSpec::from_table(&table, design).expect("valid scene")
+}
+
+fn run(design: &Design, keys: &str) -> SimulationRun {
+    simulate(design, &scene_for(design, keys), &mut |_, _| {}).expect("the solver follows the path")
+}
+
+/// Largest deviation from the paper's analytical model (hinges and strings), relative to the
+/// model's largest energy and largest force magnitude along the run.
+fn deviation_from_paper_model(design: &Design, run: &SimulationRun) -> (f64, f64) {
+    let model = design.energy_model();
+    let reference: Vec<(f64, f64)> = run
+        .increments
+        .iter()
+        .map(|step| {
+            let point = model.at(model.cell().s_at_length(step.length).unwrap());
+            (point.energy, point.force)
+        })
+        .collect();
+    morphcut::commands::deviation(run, &reference)
+}
+
+fn skewed_design() -> Design {
+    Design::from_toml("[pattern]\nalpha = 70.0\nbeta = 35.0\na = 15.0\nc = 30.0\nrest_psi = 40.0\n", "skewed").unwrap()
+}
+
+#[test]
+fn very_stiff_panels_reproduce_the_analytical_model_within_one_percent() {
+    for design in [Design::default_design(), skewed_design()] {
+        for mesh in ["N5B8", "N4B5"] {
+            let keys = format!(
+                "effects = {ALL_EFFECTS}\nmesh = \"{mesh}\"\nbending_ratio = 1e5\npanel_modulus = 1e6\nincrements = 100"
+            );
+            let run = run(&design, &keys);
+            let (energy, force) = deviation_from_paper_model(&design, &run);
+            assert!(energy < STIFF_PANEL_TOL && force < STIFF_PANEL_TOL, "{} {mesh}: {energy} {force}", design.name);
+            // The snap-through is inside the loading: the force changes sign along it.
+            assert!(run.increments.iter().any(|s| s.force > 0.0) && run.increments.iter().any(|s| s.force < 0.0));
+        }
+    }
+}
+
+#[test]
+fn compliant_panels_lower_energy_and_force_and_converge_from_below_as_they_stiffen() {
+    let design = Design::default_design();
+    let model = design.energy_model();
+    let barrier_top = morphcut::mechanics::analyze(&model, &morphcut::mechanics::AnalysisSettings::DEFAULT)
+        .barrier
+        .expect("the default cell is bistable")
+        .top
+        .point
+        .length;
+    let mut previous = (f64::INFINITY, f64::INFINITY);
+    for ratio in [1.0, 10.0, 100.0, 1000.0] {
+        let run = run(&design, &format!("effects = {ALL_EFFECTS}\nbending_ratio = {ratio}"));
+        // Below the rigid energy from rest over the barrier; stiff enough panels (K_b/K_f >= 100)
+        // all the way to the reverted state. Softer panels stay on a bent branch near the end
+        // (see the README), above the rigid reverted state.
+        for step in run.increments.iter().filter(|s| ratio >= 100.0 || s.length >= barrier_top) {
+            let rigid = model.at(model.cell().s_at_length(step.length).unwrap()).energy;
+            assert!(step.energy() <= rigid + ENERGY_ROUNDING, "K_b/K_f = {ratio}, L = {}", step.length);
+        }
+        let peak = |pick: fn(f64) -> f64| run.increments.iter().map(|s| pick(s.force)).fold(0.0, f64::max);
+        let rigid_peak = |pick: fn(f64) -> f64| {
+            run.increments
+                .iter()
+                .map(|s| pick(model.at(model.cell().s_at_length(s.length).unwrap()).force))
+                .fold(0.0, f64::max)
+        };
+        assert!(peak(|f| f) < rigid_peak(|f| f) && peak(|f| -f) < rigid_peak(|f| -f), "snap forces are lower");
+        // The energy's deviation shrinks with every ratio; the force's from K_b/K_f = 10 on (at 1
+        // and 10 the bent branch's force near the end dominates it).
+        let deviation = deviation_from_paper_model(&design, &run);
+        assert!(deviation.0 < previous.0, "K_b/K_f = {ratio}: energy {deviation:?} after {previous:?}");
+        assert!(ratio <= 10.0 || deviation.1 < previous.1, "K_b/K_f = {ratio}: force {deviation:?} after {previous:?}");
+        previous = deviation;
+    }
+}
+
+#[test]
+fn without_strings_the_cell_is_monostable_and_with_them_bistable() {
+    let design = Design::default_design();
+    let with = run(&design, &format!("effects = {ALL_EFFECTS}\nbending_ratio = 100"));
+    assert_eq!(with.energy_minima().len(), 2);
+    let without = run(
+        &design,
+        r#"effects = ["fold_hinges", "panel_bending", "panel_stretching"]
+bending_ratio = 100"#,
+    );
+    assert_eq!(without.energy_minima(), vec![0], "only the rest state");
+    assert!(without.increments.iter().all(|s| s.energies[1] == 0.0), "no string energy");
+}
+
+#[test]
+fn without_panel_effects_the_answer_is_the_rigid_model_itself() {
+    let design = Design::default_design();
+    let model = design.energy_model();
+    let run = run(&design, r#"effects = ["fold_hinges", "strings"]"#);
+    assert_eq!(run.kind, ModelKind::Rigid);
+    assert_eq!(run.newton_iterations, 0, "no bar-and-hinge model is solved");
+    for step in &run.increments {
+        let point = model.at(model.cell().s_at_length(step.length).unwrap());
+        assert!((step.energies[0] - point.hinge_energy).abs() <= 1e-9 * point.energy.abs().max(1.0));
+        assert!((step.energies[1] - point.string_energy).abs() <= 1e-9 * point.energy.abs().max(1.0));
+        assert!((step.force - point.force).abs() <= 1e-9 * point.force.abs().max(1.0));
+    }
+    // Strings alone: hinge energy is neither stored nor counted.
+    let strings_only = run_strings_only(&design);
+    assert!(strings_only.increments.iter().all(|s| s.energies[0] == 0.0));
+}
+
+fn run_strings_only(design: &Design) -> SimulationRun {
+    run(design, r#"effects = ["strings"]"#)
+}
+
+#[test]
+fn the_scene_validation_names_the_field_and_what_to_change() {
+    let design = Design::default_design();
+    let invalid = |keys: &str| {
+        let table: SimulationTable = toml::from_str(keys).expect("scene TOML");
+        SimulationSpec::from_table(&table, &design).unwrap_err().to_string()
+    };
+    let message = invalid(r#"effects = ["panel_bending"]"#);
+    assert!(message.contains("simulation.effects") && message.contains("add panel_stretching"), "{message}");
+    assert!(message.contains("simulation.bending_ratio") && message.contains("(missing)"), "{message}");
+    let message = invalid("effects = []\nincrements = 0\ncontact_angle = 80\nfrom = 100.0");
+    for expected in [
+        "lists nothing",
+        "simulation.increments = 0",
+        "simulation.contact_angle = 80°",
+        "crease X is 70.53°",
+        "simulation.from = 100 mm",
+    ] {
+        assert!(message.contains(expected), "{expected}: {message}");
+    }
+    let message = invalid(r#"effects = ["strings", "strings"]"#);
+    assert!(message.contains("twice"), "{message}");
+    let unknown: Result<SimulationTable, _> = toml::from_str(r#"effects = ["gravity"]"#);
+    assert!(unknown.unwrap_err().to_string().contains("gravity"));
+    assert!(scene_for(&design, r#"effects = ["strings"]"#).has(Effect::Strings));
+}
+
+// ---- the command line ----
+
+fn morphcut(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_morphcut")).args(args).output().expect("morphcut runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("simulate").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn template(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("templates").join(name).display().to_string()
+}
+
+#[test]
+fn simulate_on_the_template_scene_writes_csv_plot_and_fold_frames() {
+    let out = temp_dir("template").join("out");
+    let output = morphcut(&["simulate", &template("fig4-scene.toml"), "--out", out.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+    assert!(stdout.contains("bar-and-hinge model, N5B8") && stdout.contains("(bistable)"), "{stdout}");
+
+    let csv = std::fs::read_to_string(out.join("prototype-simulation.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[..3], ["increment", "L_mm", "energy_Nmm"]);
+    for column in ["panel_bending_Nmm", "force_N", "stable", "rigid_force_N"] {
+        assert!(header.contains(&column), "{column}");
+    }
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 121, "increments 0 to 120");
+    for row in &rows {
+        let parts: f64 = row[3..7].iter().sum();
+        assert!((parts - row[2]).abs() <= 1e-8 * row[2].abs().max(1.0), "the effects' shares add up to the energy");
+    }
+
+    let svg = std::fs::read_to_string(out.join("prototype-simulation.svg")).unwrap();
+    assert!(svg.contains("analytical (rigid panels)") && svg.contains("K_b/K_f = 100"));
+    let fold: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("prototype-simulation.fold")).unwrap()).unwrap();
+    assert_eq!(fold["file_spec"], 1.2);
+    assert_eq!(fold["file_frames"].as_array().unwrap().len(), 4, "five frames in all");
+    assert_eq!(fold["vertices_coords"].as_array().unwrap().len(), 13);
+    assert_eq!(fold["faces_vertices"].as_array().unwrap().len(), 16);
+    check_fold_with_npm(&out.join("prototype-simulation.fold"));
+}
+
+fn check_fold_with_npm(path: &Path) {
+    let node_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/npm/node_modules");
+    let available = node_path.join("fold").is_dir() && Command::new("node").arg("--version").output().is_ok();
+    if !available {
+        assert!(std::env::var_os("CI").is_none(), "node and npm `fold` in target/npm are required when CI is set");
+        eprintln!("skipping the npm fold check: run `npm install --prefix target/npm fold` to enable");
+        return;
+    }
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/checkers/check_fold.js");
+    let output = Command::new("node").arg(script).arg(path).env("NODE_PATH", &node_path).output().unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stdout));
+}
+
+#[test]
+fn a_design_with_its_own_simulation_table_is_a_scene_and_rigid_scenes_say_so() {
+    let dir = temp_dir("inline");
+    let design = dir.join("cell.toml");
+    std::fs::write(
+        &design,
+        "[pattern]\nalpha = 60.0\nbeta = 45.0\na = 25.0\nc = 20.0\nrest_psi = 60.0\n\n[simulation]\neffects = [\"fold_hinges\", \"strings\"]\noutputs = [\"csv\"]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let output = morphcut(&["simulate", design.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+    assert!(stdout.contains("analytical rigid model: the scene lists no panel compliance"), "{stdout}");
+    assert!(out.join("cell-simulation.csv").is_file() && !out.join("cell-simulation.svg").exists());
+}
+
+#[test]
+fn bad_scenes_exit_2_naming_the_field_and_write_nothing() {
+    let dir = temp_dir("bad");
+    let cases = [
+        (
+            "missing-design.toml",
+            "design = \"nowhere.toml\"\n[simulation]\neffects = [\"strings\"]\n",
+            "design = \"nowhere.toml\"",
+        ),
+        (
+            "bending-alone.toml",
+            format!(
+                "design = \"{}\"\n[simulation]\neffects = [\"panel_bending\"]\nbending_ratio = 10\n",
+                template("prototype.toml").replace('\\', "/")
+            )
+            .leak(),
+            "add panel_stretching",
+        ),
+        (
+            "no-table.toml",
+            "[pattern]\nalpha = 60.0\nbeta = 45.0\na = 25.0\nc = 20.0\nrest_psi = 60.0\n",
+            "simulation = (missing)",
+        ),
+    ];
+    for (file, text, expected) in cases {
+        let path = dir.join(file);
+        std::fs::write(&path, text).unwrap();
+        let out = dir.join(format!("{file}-out"));
+        let output = morphcut(&["simulate", path.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{file}: {stderr}");
+        assert!(stderr.contains(expected), "{file}: {stderr}");
+        assert!(!out.exists(), "{file}: nothing written");
+    }
+}
