@@ -1,4 +1,4 @@
-//! What `check` and `build` cost on the templates.
+//! What `check`, `build`, `sweep` and `simulate` cost on the templates.
 //!
 //! Run with `cargo bench --bench pipeline`; the README quotes the figures.
 
@@ -12,7 +12,11 @@ use std::path::PathBuf;
 
 fn templates() -> Vec<(String, Design)> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("templates");
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&root).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&root)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
     paths.sort();
     paths
         .into_iter()
@@ -60,10 +64,26 @@ fn sweep_grid(c: &mut Criterion) {
     });
 }
 
+/// The target: the default cell's whole path (the template scene, 120 increments) in
+/// under 0.2 s; also the rigid answer to a scene without panel effects.
+fn simulation(c: &mut Criterion) {
+    let (design, scene) = morphcut::commands::load_scene(None).unwrap();
+    c.bench_function("simulate bar-and-hinge N5B8, 120 increments/prototype", |b| {
+        b.iter(|| morphcut::simulation::simulate(black_box(&design), &scene, &mut |_, _| {}).unwrap())
+    });
+    let rigid = morphcut::design::SimulationSpec {
+        effects: vec![morphcut::design::Effect::FoldHinges, morphcut::design::Effect::Strings],
+        ..scene.clone()
+    };
+    c.bench_function("simulate rigid (no panel effects), 120 increments/prototype", |b| {
+        b.iter(|| morphcut::simulation::simulate(black_box(&design), &rigid, &mut |_, _| {}).unwrap())
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30);
-    targets = pipeline
+    targets = pipeline, simulation
 }
 criterion_group! {
     name = sweeps;

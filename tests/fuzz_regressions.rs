@@ -23,7 +23,8 @@ fn every_regression_input_and_template_replays_cleanly() {
     for dir in ["fuzz/regressions", "templates"] {
         for entry in std::fs::read_dir(root.join(dir)).unwrap() {
             let path = entry.unwrap().path();
-            if path.extension().is_some_and(|e| e == "md") {
+            // Scenes live in a folder of their own; only files are design inputs.
+            if path.is_dir() || path.extension().is_some_and(|e| e == "md") {
                 continue;
             }
             let bytes = std::fs::read(&path).unwrap();

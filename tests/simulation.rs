@@ -178,7 +178,7 @@ fn template(name: &str) -> String {
 #[test]
 fn simulate_on_the_template_scene_writes_csv_plot_and_fold_frames() {
     let out = temp_dir("template").join("out");
-    let output = morphcut(&["simulate", &template("fig4-scene.toml"), "--out", out.to_str().unwrap()]);
+    let output = morphcut(&["simulate", &template("scenes/fig4.toml"), "--out", out.to_str().unwrap()]);
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
     assert!(stdout.contains("bar-and-hinge model, N5B8") && stdout.contains("(bistable)"), "{stdout}");

@@ -365,6 +365,11 @@ fn write_report(rows: &[Row], designs: &[&str]) {
          in the table; `default` keeps every reported number within 1e-9 (here 4e-11) with the stability analysis well \
          under a millisecond, and the two limits, which repeat it some fifty times each, take a few milliseconds more."
     );
+    let _ = writeln!(
+        md,
+        "\nThe bar-and-hinge simulation's study (mesh, increments, Newton tolerance) is in \
+         [simulation-accuracy.md](simulation-accuracy.md), written by `cargo run --release --example fig4`."
+    );
     std::fs::create_dir_all("docs").unwrap();
     std::fs::write("docs/accuracy.md", md).unwrap();
     std::fs::write("docs/accuracy.svg", plot(rows)).unwrap();

@@ -44,7 +44,7 @@ pub fn load_scene(path: Option<&Path>) -> Result<(Design, SimulationSpec), Error
             invalid(DesignError::Invalid(vec![FieldError {
                 field: "simulation".into(),
                 value: "(missing)".into(),
-                reason: "this design has no [simulation] table; add one (see templates/fig4-scene.toml), or pass a scene file with design = \"...\"".into(),
+                reason: "this design has no [simulation] table; add one (see templates/scenes/fig4.toml), or pass a scene file with design = \"...\"".into(),
             }]))
         })?;
         return Ok((design, scene));

@@ -20,8 +20,8 @@ use crate::pattern::MorphCell;
 pub const DEFAULT_DESIGN: &str = include_str!("../../templates/prototype.toml");
 
 /// The embedded default scene: the paper's Fig. 4 on the default design
-/// (`templates/fig4-scene.toml`, whose `design` names `prototype.toml`).
-pub const DEFAULT_SCENE: &str = include_str!("../../templates/fig4-scene.toml");
+/// (`templates/scenes/fig4.toml`, whose `design` names `../prototype.toml`).
+pub const DEFAULT_SCENE: &str = include_str!("../../templates/scenes/fig4.toml");
 
 /// A validated design. Angles in radians, lengths in mm, moduli in MPa.
 #[derive(Debug, Clone, PartialEq)]
