@@ -158,6 +158,63 @@ fn the_scene_validation_names_the_field_and_what_to_change() {
     assert!(scene_for(&design, r#"effects = ["strings"]"#).has(Effect::Strings));
 }
 
+fn hard_design(alpha: f64, beta: f64, rest_psi: f64, strings: &str) -> Design {
+    let text = format!(
+        "[pattern]\nalpha = {alpha}\nbeta = {beta}\na = 25\nc = 20\nrest_psi = {rest_psi}\n[strings]\n{strings}\n"
+    );
+    Design::from_toml(&text, "hard").unwrap()
+}
+
+/// The hard cases of `tests/hard_cases.rs` that the bar-and-hinge model meets: α − β = 0.5°,
+/// α + β = 178° (a nearly developable vertex), rest 0.05° from ψmax, strings 1e4 MPa, slack
+/// strings, soft strings.
+fn hard_designs() -> Vec<(&'static str, Design)> {
+    vec![
+        ("alpha - beta = 0.5", hard_design(45.5, 45.0, 60.0, "")),
+        ("alpha + beta = 178", hard_design(89.5, 88.5, 120.0, "")),
+        ("rest by psi_max", hard_design(60.0, 45.0, 89.95, "")),
+        ("stiff strings", hard_design(60.0, 45.0, 60.0, "modulus = 1e4")),
+        ("slack strings", hard_design(60.0, 45.0, 60.0, "rest_length = 24.0")),
+        ("soft strings", hard_design(60.0, 45.0, 60.0, "modulus = 0.01")),
+    ]
+}
+
+#[test]
+fn hard_designs_run_to_the_end_with_finite_results_and_jumps_that_release_energy() {
+    for (name, design) in hard_designs() {
+        for ratio in [1.0, 100.0] {
+            let run = run(&design, &format!("effects = {ALL_EFFECTS}\nbending_ratio = {ratio}\ncontact_angle = 0.5"));
+            for (n, step) in run.increments.iter().enumerate() {
+                assert!(step.energy().is_finite() && step.force.is_finite(), "{name}, {ratio}: increment {n}");
+                if let Some(from) = step.jumped_from {
+                    assert!(step.energy() < from, "{name}, {ratio}: a jump must release energy");
+                    assert!(step.stable, "{name}, {ratio}: a jump lands on a stable state");
+                }
+            }
+        }
+    }
+    // The nearly developable vertex: its soft panels leave the first branch with a jump.
+    let (_, flat_vertex) = &hard_designs()[1];
+    let run = run(flat_vertex, &format!("effects = {ALL_EFFECTS}\nbending_ratio = 1\ncontact_angle = 0.5"));
+    assert!(run.increments.iter().any(|s| s.jumped()));
+}
+
+#[test]
+fn very_stiff_panels_match_the_analytical_model_on_hard_designs_with_moderate_loads() {
+    // Stiff strings (1e4 MPa) bend even K_b = 1e5 K_f panels, and the nearly developable vertex
+    // takes another branch: both are physics, not numerics, and are left out here.
+    for (name, design) in
+        hard_designs().into_iter().filter(|(name, _)| !matches!(*name, "stiff strings" | "alpha + beta = 178"))
+    {
+        let run = run(
+            &design,
+            &format!("effects = {ALL_EFFECTS}\nbending_ratio = 1e5\npanel_modulus = 1e6\ncontact_angle = 0.5"),
+        );
+        let (energy, force) = deviation_from_paper_model(&design, &run);
+        assert!(energy < STIFF_PANEL_TOL && force < STIFF_PANEL_TOL, "{name}: {energy} {force}");
+    }
+}
+
 // ---- the command line ----
 
 fn morphcut(args: &[&str]) -> std::process::Output {

@@ -36,14 +36,14 @@ fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[(f64, f64)]) ->
     for effect in &scene.effects {
         out += &format!(",{}_Nmm", effect.name());
     }
-    out += ",force_N,stable,rigid_energy_Nmm,rigid_force_N\n";
+    out += ",force_N,stable,jump,rigid_energy_Nmm,rigid_force_N\n";
     for (n, (step, (u, f))) in run.increments.iter().zip(reference).enumerate() {
         out += &format!("{n},{:.9},{:.9e}", step.length, step.energy());
         for effect in &scene.effects {
             let index = Effect::ALL.iter().position(|e| e == effect).expect("every effect is in ALL");
             out += &format!(",{:.9e}", step.energies[index]);
         }
-        out += &format!(",{:.9e},{},{u:.9e},{f:.9e}\n", step.force, u8::from(step.stable));
+        out += &format!(",{:.9e},{},{},{u:.9e},{f:.9e}\n", step.force, u8::from(step.stable), u8::from(step.jumped()));
     }
     out
 }
@@ -138,6 +138,15 @@ fn summary(
         text += &format!(
             "  {unstable} increments are unstable with L held (column `stable` = 0): a real cell jumps there\n"
         );
+    }
+    for (n, step) in run.increments.iter().enumerate() {
+        if let Some(from) = step.jumped_from {
+            text += &format!(
+                "  the cell jumps at increment {n} (L = {:.3} mm): its branch ends or turns unstable; energy {from:.4} -> {:.4} N*mm\n",
+                step.length,
+                step.energy()
+            );
+        }
     }
     let peak = run.increments.iter().map(|s| s.energy()).fold(f64::MIN, f64::max);
     let (f_min, f_max) = run.increments.iter().fold((0.0f64, 0.0f64), |(a, b), s| (a.min(s.force), b.max(s.force)));

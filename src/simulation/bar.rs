@@ -99,6 +99,7 @@ impl Bar {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simulation::finite_difference::assert_hessian_matches_energy;
 
     /// Central-difference step on node coordinates (mm).
     const FD_STEP: f64 = 1e-6;
@@ -134,6 +135,12 @@ mod tests {
                 );
             }
         }
+        let energy = |y: &[f64]| {
+            let y = Vector6::from_column_slice(y);
+            let (a, b) = split(&y);
+            bar.energy(law, &a, &b)
+        };
+        assert_hessian_matches_energy(energy, |i, j| h[(i, j)], x.as_slice(), "bar");
     }
 
     #[test]

@@ -120,6 +120,7 @@ pub fn fold_angle_hessian(xi: &Vector3<f64>, xj: &Vector3<f64>, xk: &Vector3<f64
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simulation::finite_difference::assert_hessian_matches_energy;
 
     /// Central-difference step on node coordinates (mm).
     const FD_STEP: f64 = 1e-6;
@@ -190,6 +191,12 @@ mod tests {
                 }
             }
             assert!((hessian - hessian.transpose()).amax() <= 1e-12 * scale, "symmetric");
+            let flat: Vec<f64> = x.iter().flat_map(|p| p.iter().copied()).collect();
+            let angle = |y: &[f64]| {
+                let p: Vec<Vector3<f64>> = y.chunks_exact(3).map(Vector3::from_column_slice).collect();
+                fold_angle(&p[0], &p[1], &p[2], &p[3]).angle
+            };
+            assert_hessian_matches_energy(angle, |i, j| hessian[(i, j)], &flat, "fold angle");
         }
     }
 

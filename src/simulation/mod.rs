@@ -8,6 +8,8 @@
 //! and Hessian is tested against central differences of its energy.
 
 mod bar;
+#[cfg(test)]
+mod finite_difference;
 mod fold_angle;
 mod mesh;
 mod model;

@@ -199,6 +199,7 @@ pub fn positions_of(u: &DVector<f64>) -> Vec<Vector3<f64>> {
 mod tests {
     use super::*;
     use crate::design::{Mesh, SimulationTable};
+    use crate::simulation::finite_difference::assert_hessian_matches_energy;
 
     /// Central-difference step on node coordinates (mm).
     const FD_STEP: f64 = 1e-6;
@@ -249,6 +250,9 @@ mod tests {
                     );
                 }
             }
+            let flat: Vec<f64> = x.iter().flat_map(|p| p.iter().copied()).collect();
+            let energy_of = |y: &[f64]| energy(&y.chunks_exact(3).map(Vector3::from_column_slice).collect::<Vec<_>>());
+            assert_hessian_matches_energy(energy_of, |i, j| assembled.hessian[(i, j)], &flat, "assembled model");
         }
     }
 

@@ -3,6 +3,11 @@
 //! control the equilibrium stays stable through the snap-through, where the force changes sign,
 //! so Newton's method follows the whole path.
 //!
+//! Soft panels can give the path limit points in L (the branch ends) or bifurcations (it turns
+//! unstable). A real cell jumps there, at a fixed L, to a stable state of less energy;
+//! [`PathFollower::settle`] finds where it lands by descending the energy, and
+//! [`PathFollower::leave_unstable`] pushes an unstable state along its most unstable mode first.
+//!
 //! Boundary conditions: the far end of X is fixed; the far end of Y moves along the line through
 //! it (its y and z are fixed, its x is driven); O stays in the symmetry plane y = 0. That removes
 //! the six rigid motions and nothing else.
@@ -16,6 +21,17 @@ use nalgebra::{DMatrix, DVector, Vector3};
 const MAX_NEWTON_ITERATIONS: usize = 25;
 /// Times an increment may be halved before the solver gives up.
 const MAX_HALVINGS: u32 = 12;
+/// Descent steps allowed when the cell settles after a jump.
+const MAX_SETTLE_ITERATIONS: usize = 500;
+/// First diagonal shift of an indefinite Hessian, relative to its largest diagonal entry.
+const SHIFT_START: f64 = 1e-8;
+/// Sufficient-decrease constant of the line search.
+const ARMIJO: f64 = 1e-4;
+/// Smallest line-search step, as a fraction of the Newton step, before the descent gives up.
+const MIN_STEP_FRACTION: f64 = 1e-12;
+/// How far (mm, over the free coordinates' unit mode) an unstable state is pushed along its most
+/// unstable mode before it settles.
+const UNSTABLE_MODE_KICK: f64 = 1e-2;
 
 /// A converged equilibrium.
 pub struct Equilibrium {
@@ -29,6 +45,11 @@ pub struct Equilibrium {
 }
 
 impl Equilibrium {
+    /// Total energy (N·mm).
+    pub fn energy(&self) -> f64 {
+        self.assembled.energies.iter().sum()
+    }
+
     /// Node positions (mm).
     pub fn positions(&self) -> Vec<Vector3<f64>> {
         positions_of(&self.coordinates)
@@ -129,7 +150,74 @@ impl<'a> PathFollower<'a> {
         let mut coordinates = from.coordinates.clone();
         coordinates[self.driven] += step;
         self.add_free(&mut coordinates, &predictor);
+        self.newton(coordinates)
+    }
 
+    /// Where the cell lands when it jumps with L held at `length`, starting from `coordinates`: a
+    /// stable equilibrium reached by descending the energy (Newton steps on a Hessian shifted
+    /// until positive definite, with a backtracking line search), as a damped jump would.
+    pub fn settle(&mut self, mut coordinates: DVector<f64>, length: f64) -> Option<Equilibrium> {
+        coordinates[self.driven] = self.origin - length;
+        let energy = |x: &DVector<f64>| self.model.energies(&positions_of(x)).iter().sum::<f64>();
+        for _ in 0..MAX_SETTLE_ITERATIONS {
+            self.newton_iterations += 1;
+            let assembled = self.model.assemble(&positions_of(&coordinates));
+            let gradient =
+                DVector::from_iterator(self.free.len(), self.free.iter().map(|&dof| assembled.gradient[dof]));
+            let mut reduced = assembled.hessian.select_rows(&self.free).select_columns(&self.free);
+            let scale = reduced.diagonal().amax().max(f64::MIN_POSITIVE);
+            let mut shift = 0.0;
+            let step = loop {
+                if let Some(cholesky) = reduced.clone().cholesky() {
+                    break -cholesky.solve(&gradient);
+                }
+                let next = if shift == 0.0 { SHIFT_START * scale } else { 10.0 * shift };
+                for k in 0..self.free.len() {
+                    reduced[(k, k)] += next - shift;
+                }
+                shift = next;
+            };
+            if shift == 0.0 && step.amax() < self.tolerance {
+                return self.newton(coordinates).filter(|state| state.stable);
+            }
+            let (start, slope) = (energy(&coordinates), gradient.dot(&step));
+            let mut fraction = 1.0;
+            loop {
+                let mut trial = coordinates.clone();
+                self.add_free(&mut trial, &(&step * fraction));
+                if energy(&trial) <= start + ARMIJO * fraction * slope {
+                    coordinates = trial;
+                    break;
+                }
+                fraction *= 0.5;
+                if fraction < MIN_STEP_FRACTION {
+                    return None;
+                }
+            }
+        }
+        None
+    }
+
+    /// A stable state near the unstable equilibrium `state`: the cell leaves it along its most
+    /// unstable mode, either way, and settles; the landing with less energy wins.
+    pub fn leave_unstable(&mut self, state: &Equilibrium) -> Option<Equilibrium> {
+        let reduced = state.assembled.hessian.select_rows(&self.free).select_columns(&self.free);
+        let eigen = reduced.symmetric_eigen();
+        let (mode, _) = eigen.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;
+        let direction = eigen.eigenvectors.column(mode).into_owned() * UNSTABLE_MODE_KICK;
+        let length = self.length(state);
+        [1.0, -1.0]
+            .into_iter()
+            .filter_map(|sign| {
+                let mut start = state.coordinates.clone();
+                self.add_free(&mut start, &(&direction * sign));
+                self.settle(start, length)
+            })
+            .min_by(|a, b| a.energy().total_cmp(&b.energy()))
+    }
+
+    /// Newton's method on the free coordinates from `coordinates`.
+    fn newton(&mut self, mut coordinates: DVector<f64>) -> Option<Equilibrium> {
         for _ in 0..MAX_NEWTON_ITERATIONS {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));

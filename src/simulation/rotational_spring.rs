@@ -105,6 +105,7 @@ impl Hinge {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simulation::finite_difference::assert_hessian_matches_energy;
 
     /// Central-difference step on the angle (rad) and on node coordinates (mm).
     const FD_STEP: f64 = 1e-6;
@@ -169,6 +170,12 @@ mod tests {
                     );
                 }
             }
+            let flat: Vec<f64> = x.iter().flat_map(|p| p.iter().copied()).collect();
+            let energy = |y: &[f64]| {
+                let nodes: Vec<Vector3<f64>> = y.chunks_exact(3).map(Vector3::from_column_slice).collect();
+                hinge.energy(&nodes)
+            };
+            assert_hessian_matches_energy(energy, |i, j| state.hessian[(i, j)], &flat, "hinge");
         }
     }
 }

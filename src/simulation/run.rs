@@ -6,8 +6,8 @@ use super::model::{BarHingeModel, EffectEnergies};
 use super::path::{Equilibrium, PathFollower};
 use super::rigid::rigid_state;
 use crate::design::{Design, Mesh, SimulationSpec};
-use crate::pattern::Crease;
-use nalgebra::Vector3;
+use crate::pattern::{Crease, MorphCell};
+use nalgebra::{DVector, Vector3};
 
 /// Which model answered the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -41,6 +41,17 @@ pub struct Increment {
     pub force: f64,
     /// Whether the state is stable with L held (the rigid model's states always count as such).
     pub stable: bool,
+    /// When the cell reached this state by a jump, the energy of the state it left (N·mm): an
+    /// unstable state at this L, or the end of a branch within the increment (bounded by the
+    /// previous state's energy plus the work of the increment at its force).
+    pub jumped_from: Option<f64>,
+}
+
+impl Increment {
+    /// Whether the cell reached this state by a jump.
+    pub fn jumped(&self) -> bool {
+        self.jumped_from.is_some()
+    }
 }
 
 impl Increment {
@@ -84,8 +95,9 @@ impl SimulationRun {
 /// Why a simulation stopped.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "the bar-and-hinge solver did not converge at L = {length:.4} mm (increment {increment}), even with steps of {smallest_step:.2e} mm; \
-     check that the scene's stiffnesses are positive and not extreme, or loosen simulation.tolerance"
+    "the bar-and-hinge solver lost the equilibrium path at L = {length:.4} mm (increment {increment}), even with steps of \
+     {smallest_step:.2e} mm, and found no stable state of lower energy to jump to near the rigid cell's; the panels may be \
+     too soft for this cell: raise simulation.bending_ratio or simulation.panel_modulus, or simulate up to this L"
 )]
 pub struct SimulationError {
     /// Where it stopped (mm).
@@ -122,24 +134,23 @@ fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize
     let mut increments = Vec::with_capacity(lengths.len());
     for (n, &length) in lengths.iter().enumerate() {
         let (energies, force) = rigid_state(design, scene, length);
-        increments.push(Increment { length, energies, force, stable: true });
+        increments.push(Increment { length, energies, force, stable: true, jumped_from: None });
         progress(n, scene.increments);
     }
-    // Frames keep X's far end where it is at rest, as the bar-and-hinge boundary conditions do.
-    let anchor = |positions: &[Vector3<f64>]| positions[crease_end(Crease::X)];
-    let rest_anchor = anchor(&mesh.rigid_positions(&cell, &cell.at(cell.rest_s())));
-    let frames = scene
-        .frames
-        .iter()
-        .map(|&n| {
-            let s = cell.s_at_length(lengths[n]).expect("validated lengths lie on the path");
-            let mut positions = mesh.rigid_positions(&cell, &cell.at(s));
-            let shift = rest_anchor - anchor(&positions);
-            positions.iter_mut().for_each(|p| *p += shift);
-            (n, positions)
-        })
-        .collect();
+    let frames = scene.frames.iter().map(|&n| (n, rigid_positions(&mesh, &cell, lengths[n]))).collect();
     SimulationRun { kind: ModelKind::Rigid, mesh, increments, frames, newton_iterations: 0 }
+}
+
+/// The rigid cell's node positions at cell length `length` (mm), with X's far end where it is at
+/// rest, as the bar-and-hinge supports hold it.
+fn rigid_positions(mesh: &CellMesh, cell: &MorphCell, length: f64) -> Vec<Vector3<f64>> {
+    let anchor = |positions: &[Vector3<f64>]| positions[crease_end(Crease::X)];
+    let rest_anchor = anchor(&mesh.rigid_positions(cell, &cell.at(cell.rest_s())));
+    let s = cell.s_at_length(length).expect("validated lengths lie on the path");
+    let mut positions = mesh.rigid_positions(cell, &cell.at(s));
+    let shift = rest_anchor - anchor(&positions);
+    positions.iter_mut().for_each(|p| *p += shift);
+    positions
 }
 
 fn bar_and_hinge(
@@ -162,15 +173,18 @@ fn bar_and_hinge(
     }
     let mut increments = Vec::with_capacity(lengths.len());
     let mut frames = Vec::new();
+    let cell = design.cell();
     for (n, &length) in lengths.iter().enumerate() {
+        let mut jumped_from = None;
         if n > 0 {
-            state = advance(&mut solver, state, length, n)?;
+            (state, jumped_from) = next_state(&mut solver, &model, &cell, state, [lengths[n - 1], length], n)?;
         }
         increments.push(Increment {
             length,
             energies: state.assembled.energies,
             force: solver.force(&state),
             stable: state.stable,
+            jumped_from,
         });
         if scene.frames.contains(&n) {
             frames.push((n, state.positions()));
@@ -185,6 +199,45 @@ fn bar_and_hinge(
         frames,
         newton_iterations,
     })
+}
+
+/// The state after the increment from `lengths[0]` to `lengths[1]`, and the energy of the state
+/// the cell jumped from to reach it, if it jumped.
+fn next_state(
+    solver: &mut PathFollower,
+    model: &BarHingeModel,
+    cell: &MorphCell,
+    state: Equilibrium,
+    [previous, length]: [f64; 2],
+    increment: usize,
+) -> Result<(Equilibrium, Option<f64>), SimulationError> {
+    let before = state.coordinates.clone();
+    // The most energy the branch can reach within the increment: the state's energy plus the
+    // work of the increment at its force (N·mm).
+    let allowance = state.energy() + (solver.force(&state) * (length - previous)).abs();
+    let (state, jumped_from) = match solver.advance(state, length) {
+        Ok(next) => (next, None),
+        // The branch ends within the increment: the cell jumps, at this L, to a stable state of
+        // less energy, settling from where it was or from the rigid cell.
+        Err(failure) => {
+            let rigid = rigid_positions(model.mesh(), cell, length);
+            let rigid = DVector::from_iterator(3 * rigid.len(), rigid.iter().flat_map(|p| p.iter().copied()));
+            let landing = [before, rigid]
+                .into_iter()
+                .filter_map(|start| solver.settle(start, length))
+                .filter(|landing| landing.energy() < allowance)
+                .min_by(|a, b| a.energy().total_cmp(&b.energy()))
+                .ok_or(SimulationError { length: failure.length, increment, smallest_step: failure.smallest_step })?;
+            (landing, Some(allowance))
+        }
+    };
+    // Past a bifurcation the path goes on unstable; a real cell leaves it.
+    if !state.stable
+        && let Some(landing) = solver.leave_unstable(&state)
+    {
+        return Ok((landing, Some(state.energy())));
+    }
+    Ok((state, jumped_from))
 }
 
 fn advance(
