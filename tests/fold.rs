@@ -1,5 +1,7 @@
 //! The FOLD file: valid by the npm `fold` library's reading of the spec, and true to the model.
 
+mod common;
+
 use morphcut::design::Design;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -36,19 +38,9 @@ fn length(frame: &Value, edge: usize) -> f64 {
 
 #[test]
 fn the_npm_fold_library_finds_no_rule_broken() {
-    let node_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/npm/node_modules");
-    let available = node_path.join("fold").is_dir() && Command::new("node").arg("--version").output().is_ok();
-    if !available {
-        assert!(std::env::var_os("CI").is_none(), "node and npm `fold` in target/npm are required when CI is set");
-        eprintln!("skipping: run `npm install --prefix target/npm fold` to enable");
-        return;
+    if let Some(report) = common::npm_fold_report(&built_fold("npm")) {
+        assert!(report.contains(r#""frames":4"#), "{report}");
     }
-    let fold = built_fold("npm");
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/checkers/check_fold.js");
-    let output = Command::new("node").arg(script).arg(&fold).env("NODE_PATH", &node_path).output().unwrap();
-    let report = String::from_utf8_lossy(&output.stdout);
-    assert!(output.status.success(), "{report}{}", String::from_utf8_lossy(&output.stderr));
-    assert!(report.contains(r#""frames":4"#), "{report}");
 }
 
 #[test]

@@ -1,6 +1,8 @@
 //! The bar-and-hinge simulation against the analytical model, the issue's physical claims, and
 //! `morphcut simulate` as a user runs it.
 
+mod common;
+
 use morphcut::design::{Design, Effect, SimulationSpec, SimulationTable};
 use morphcut::simulation::{ModelKind, SimulationRun, simulate};
 use std::path::{Path, PathBuf};
@@ -262,20 +264,9 @@ fn simulate_on_the_template_scene_writes_csv_plot_and_fold_frames() {
     assert_eq!(fold["file_frames"].as_array().unwrap().len(), 4, "five frames in all");
     assert_eq!(fold["vertices_coords"].as_array().unwrap().len(), 13);
     assert_eq!(fold["faces_vertices"].as_array().unwrap().len(), 16);
-    check_fold_with_npm(&out.join("prototype-simulation.fold"));
-}
-
-fn check_fold_with_npm(path: &Path) {
-    let node_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/npm/node_modules");
-    let available = node_path.join("fold").is_dir() && Command::new("node").arg("--version").output().is_ok();
-    if !available {
-        assert!(std::env::var_os("CI").is_none(), "node and npm `fold` in target/npm are required when CI is set");
-        eprintln!("skipping the npm fold check: run `npm install --prefix target/npm fold` to enable");
-        return;
+    if let Some(report) = common::npm_fold_report(&out.join("prototype-simulation.fold")) {
+        assert!(report.contains(r#""frames":5"#), "{report}");
     }
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/checkers/check_fold.js");
-    let output = Command::new("node").arg(script).arg(path).env("NODE_PATH", &node_path).output().unwrap();
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stdout));
 }
 
 #[test]

@@ -162,19 +162,24 @@ fn crease_pattern(fans: &[Vec<FlatPanel>], rest: &PathPoint) -> Value {
 /// The whole FOLD file for `cell`, with its base `fans` and string `anchors`.
 pub fn write_fold(name: &str, cell: &MorphCell, fans: &[Vec<FlatPanel>], anchors: &AnchorPlan) -> Vec<u8> {
     let rest = cell.at(cell.rest_s());
-    let mut file = folded_frame(cell, &rest, "rest state", anchors);
+    let file = folded_frame(cell, &rest, "rest state", anchors);
     let mut frames = vec![crease_pattern(fans, &rest)];
     for (s, title) in [(0.0, "psi_max: crease Y flat"), (cell.reverted_s(), "reverted state")] {
         let mut frame = folded_frame(cell, &cell.at(s), title, anchors);
         frame["frame_inherit"] = json!(false);
         frames.push(frame);
     }
+    fold_file(file, &format!("{name}: Morph origami-string cell"), "singleModel", frames)
+}
+
+/// A FOLD 1.2 file's bytes: its own frame `file` with the file metadata and the further `frames`.
+pub(super) fn fold_file(mut file: Value, title: &str, class: &str, frames: Vec<Value>) -> Vec<u8> {
     let header = json!({
         "file_spec": 1.2,
         "file_creator": "morphcut",
         "file_author": "morphcut",
-        "file_title": format!("{name}: Morph origami-string cell"),
-        "file_classes": ["singleModel"],
+        "file_title": title,
+        "file_classes": [class],
         "file_frames": frames,
     });
     for (key, value) in header.as_object().expect("an object") {

@@ -8,7 +8,7 @@
 //! angle of 0, so a bent panel's angles go in `morphcut:edges_bendingAngle` (degrees, same sign
 //! convention) and `vertices_coords` carries the deformed shape itself. Free edges are "B".
 
-use super::fold::{assignment, round};
+use super::fold::{assignment, fold_file, round};
 use crate::simulation::{EdgeKind, SimulationRun, fold_angle};
 use crate::units::rad_to_deg;
 use nalgebra::Vector3;
@@ -60,25 +60,12 @@ fn frame(run: &SimulationRun, increment: usize, positions: &[Vector3<f64>]) -> V
 /// The FOLD file of `run`: its first frame is the file's own, the others follow in `file_frames`.
 pub fn write_simulation_fold(name: &str, run: &SimulationRun) -> Vec<u8> {
     let mut frames = run.frames.iter().map(|(n, positions)| frame(run, *n, positions));
-    let mut file = frames.next().unwrap_or_else(|| json!({}));
+    let file = frames.next().unwrap_or_else(|| json!({}));
     let rest: Vec<Value> = frames
         .map(|mut f| {
             f["frame_inherit"] = json!(false);
             f
         })
         .collect();
-    let header = json!({
-        "file_spec": 1.2,
-        "file_creator": "morphcut",
-        "file_author": "morphcut",
-        "file_title": format!("{name}: bar-and-hinge simulation ({})", run.kind.describe()),
-        "file_classes": ["animation"],
-        "file_frames": rest,
-    });
-    for (key, value) in header.as_object().expect("an object") {
-        file[key] = value.clone();
-    }
-    let mut bytes = serde_json::to_vec_pretty(&file).expect("FOLD serialises");
-    bytes.push(b'\n');
-    bytes
+    fold_file(file, &format!("{name}: bar-and-hinge simulation ({})", run.kind.describe()), "animation", rest)
 }
