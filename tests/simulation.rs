@@ -257,7 +257,9 @@ fn simulate_on_the_template_scene_writes_csv_plot_and_fold_frames() {
     }
 
     let svg = std::fs::read_to_string(out.join("prototype-simulation.svg")).unwrap();
-    assert!(svg.contains("analytical (rigid panels)") && svg.contains("K_b/K_f = 100"));
+    for text in ["analytical (rigid panels)", "K_b/K_f = 100", "share of the simulated energy", "panel_stretching"] {
+        assert!(svg.contains(text), "{text}");
+    }
     let fold: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("prototype-simulation.fold")).unwrap()).unwrap();
     assert_eq!(fold["file_spec"], 1.2);

@@ -3,7 +3,7 @@
 
 use crate::Error;
 use crate::design::{Design, Effect, SimulationOutput, SimulationSpec};
-use crate::export::simulation_plot::{LoadCurve, load_curves_svg};
+use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{Manifest, ManifestEntry, write_output_dir, write_simulation_fold};
 use crate::simulation::{ModelKind, SimulationRun, rigid_state, simulate as run_scene};
 use indicatif::ProgressBar;
@@ -81,11 +81,20 @@ pub fn simulate(
                 reference: false,
             });
         }
+        let shares: Vec<ShareCurve> = scene
+            .effects
+            .iter()
+            .map(|effect| {
+                let index = Effect::ALL.iter().position(|e| e == effect).expect("every effect is in ALL");
+                ShareCurve {
+                    label: effect.name().into(),
+                    points: run.increments.iter().map(|s| (s.length, s.energies[index])).collect(),
+                }
+            })
+            .collect();
         let title = format!("{name}: energy and force along L");
-        files.push((
-            format!("{name}-simulation.svg"),
-            load_curves_svg(&title, &curves).map_err(Error::Output)?.into_bytes(),
-        ));
+        let svg = load_curves_svg(&title, &curves, &shares).map_err(Error::Output)?;
+        files.push((format!("{name}-simulation.svg"), svg.into_bytes()));
     }
     if scene.writes(SimulationOutput::Fold) {
         files.push((format!("{name}-simulation.fold"), write_simulation_fold(name, &run)));

@@ -14,6 +14,15 @@ pub struct LoadCurve {
     pub reference: bool,
 }
 
+/// One effect's energy (N·mm) against L (mm): its share of the total.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShareCurve {
+    /// Legend text: the effect's name.
+    pub label: String,
+    /// (L, energy) at each increment.
+    pub points: Vec<(f64, f64)>,
+}
+
 /// Colours of the simulated curves, in order.
 const PALETTE: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
@@ -28,8 +37,9 @@ fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
-/// The two charts (energy above, force below) as an SVG document.
-pub fn load_curves_svg(title: &str, curves: &[LoadCurve]) -> Result<String, String> {
+/// The charts as an SVG document: energy, then force, then (when `shares` is not empty) each
+/// effect's share of the energy.
+pub fn load_curves_svg(title: &str, curves: &[LoadCurve], shares: &[ShareCurve]) -> Result<String, String> {
     let all = curves.iter().flat_map(|c| c.points.iter());
     let (l_min, l_max, u_min, u_max, f_min, f_max) = all
         .fold((f64::MAX, f64::MIN, 0.0f64, 0.0f64, 0.0f64, 0.0f64), |(l0, l1, u0, u1, f0, f1), &(l, u, f)| {
@@ -38,10 +48,11 @@ pub fn load_curves_svg(title: &str, curves: &[LoadCurve]) -> Result<String, Stri
     let (u_pad, f_pad) = (0.06 * (u_max - u_min).max(1e-9), 0.06 * (f_max - f_min).max(1e-9));
     let mut buffer = String::new();
     {
-        let root = SVGBackend::with_string(&mut buffer, (1000, 1100)).into_drawing_area();
+        let rows = if shares.is_empty() { 2 } else { 3 };
+        let root = SVGBackend::with_string(&mut buffer, (1000, 550 * rows as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let root = root.titled(title, ("sans-serif", 24)).map_err(err)?;
-        let panels = root.split_evenly((2, 1));
+        let panels = root.split_evenly((rows, 1));
         for (panel, (caption, y_desc, range, pick)) in panels.iter().zip([
             ("stored energy", "U (N*mm)", (u_min - u_pad)..(u_max + u_pad), 1usize),
             ("reaction force along L", "F = dU/dL (N)", (f_min - f_pad)..(f_max + f_pad), 2usize),
@@ -71,6 +82,32 @@ pub fn load_curves_svg(title: &str, curves: &[LoadCurve]) -> Result<String, Stri
                 };
                 series
                     .label(curve.label.clone())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK)
+                .draw()
+                .map_err(err)?;
+        }
+        if let Some(panel) = panels.get(2) {
+            let top = shares.iter().flat_map(|c| c.points.iter().map(|p| p.1)).fold(0.0, f64::max).max(1e-9) * 1.06;
+            let mut chart = ChartBuilder::on(panel)
+                .margin(14)
+                .x_label_area_size(44)
+                .y_label_area_size(72)
+                .caption("each effect's share of the simulated energy", ("sans-serif", 18))
+                .build_cartesian_2d(l_min..l_max, 0.0..top)
+                .map_err(err)?;
+            chart.configure_mesh().x_desc("cell length L (mm)").y_desc("energy (N*mm)").draw().map_err(err)?;
+            for (k, share) in shares.iter().enumerate() {
+                let style = PALETTE[k % PALETTE.len()].stroke_width(2);
+                chart
+                    .draw_series(LineSeries::new(share.points.iter().copied(), style))
+                    .map_err(err)?
+                    .label(share.label.clone())
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
             }
             chart
