@@ -112,6 +112,16 @@ bending_ratio = 100"#,
 }
 
 #[test]
+fn the_ends_of_a_partial_loading_are_not_stable_states() {
+    let design = Design::default_design();
+    // From L = 25 mm (loaded, F < 0) over the barrier to L = 12 mm (F > 0): the energy is lower at
+    // both ends than next to them, but neither end is at rest, and the loading holds no minimum.
+    let run = run(&design, "effects = [\"fold_hinges\", \"strings\"]\nfrom = 25.0\nto = 12.0\nincrements = 40");
+    assert!(run.increments[0].force.abs() > 1.0 && run.increments[40].force.abs() > 1.0);
+    assert!(run.energy_minima().is_empty(), "{:?}", run.energy_minima());
+}
+
+#[test]
 fn without_panel_effects_the_answer_is_the_rigid_model_itself() {
     let design = Design::default_design();
     let model = design.energy_model();

@@ -139,8 +139,8 @@ fn summary(
     let states: Vec<String> = minima.iter().map(|&n| format!("L = {:.3} mm", run.increments[n].length)).collect();
     text += &format!(
         "  energy minima along the loading: {} ({})\n",
-        states.join(", "),
-        if minima.len() >= 2 { "bistable" } else { "monostable" }
+        if states.is_empty() { "none".to_string() } else { states.join(", ") },
+        if minima.len() >= 2 { "bistable" } else { "not bistable along this loading" }
     );
     let unstable = run.increments.iter().filter(|s| !s.stable).count();
     if unstable > 0 {

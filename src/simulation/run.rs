@@ -9,6 +9,10 @@ use crate::design::{Design, Mesh, SimulationSpec};
 use crate::pattern::{Crease, MorphCell};
 use nalgebra::{DVector, Vector3};
 
+/// Force at an end of the loading, as a fraction of the largest along it, below which the cell
+/// counts as at rest there.
+const STATIONARY_FORCE_FRACTION: f64 = 1e-9;
+
 /// Which model answered the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModelKind {
@@ -77,15 +81,18 @@ pub struct SimulationRun {
 }
 
 impl SimulationRun {
-    /// The increments where the energy has a local minimum along the loading (an end counts
-    /// when its neighbour is higher): the stable states the loading passes, to its resolution.
+    /// The increments where the energy has a local minimum along the loading: the stable states
+    /// it passes, to its resolution. An end of the loading counts only where the cell is at rest
+    /// there (F = 0, as in the rest state); elsewhere the minimum lies beyond the loading.
     pub fn energy_minima(&self) -> Vec<usize> {
         let energy: Vec<f64> = self.increments.iter().map(Increment::energy).collect();
         let last = energy.len() - 1;
+        let largest_force = self.increments.iter().map(|s| s.force.abs()).fold(0.0, f64::max);
+        let at_rest = |n: usize| self.increments[n].force.abs() <= STATIONARY_FORCE_FRACTION * largest_force;
         (0..=last)
             .filter(|&n| {
-                let below_previous = n == 0 || energy[n] < energy[n - 1];
-                let below_next = n == last || energy[n] < energy[n + 1];
+                let below_previous = if n == 0 { at_rest(0) } else { energy[n] < energy[n - 1] };
+                let below_next = if n == last { at_rest(last) } else { energy[n] < energy[n + 1] };
                 below_previous && below_next && last > 0
             })
             .collect()
