@@ -165,6 +165,8 @@ fn the_scene_validation_names_the_field_and_what_to_change() {
     }
     let message = invalid(r#"effects = ["strings", "strings"]"#);
     assert!(message.contains("twice"), "{message}");
+    let message = invalid("effects = [\"strings\"]\noutputs = []");
+    assert!(message.contains("simulation.outputs = []: lists nothing to write"), "{message}");
     let unknown: Result<SimulationTable, _> = toml::from_str(r#"effects = ["gravity"]"#);
     assert!(unknown.unwrap_err().to_string().contains("gravity"));
     assert!(scene_for(&design, r#"effects = ["strings"]"#).has(Effect::Strings));
@@ -332,4 +334,21 @@ fn bad_scenes_exit_2_naming_the_field_and_write_nothing() {
         assert!(stderr.contains(expected), "{file}: {stderr}");
         assert!(!out.exists(), "{file}: nothing written");
     }
+}
+
+#[test]
+fn simulate_never_replaces_a_build_in_the_same_folder() {
+    let dir = temp_dir("over-a-build").join("out");
+    let build = morphcut(&["build", "--format", "svg", "--out", dir.to_str().unwrap()]);
+    assert!(build.status.success(), "{}", String::from_utf8_lossy(&build.stderr));
+    let before: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let output = morphcut(&["simulate", "--out", dir.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("holds the output of morphcut build") && stderr.contains("choose another --out folder"),
+        "{stderr}"
+    );
+    let after: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(before, after, "the build is untouched");
 }

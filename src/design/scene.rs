@@ -294,6 +294,9 @@ impl SimulationSpec {
         };
         frames.sort_unstable();
         frames.dedup();
+        if table.outputs.is_empty() {
+            findings.add("simulation.outputs", "[]", "lists nothing to write; name some of csv, plot, fold");
+        }
         let mut outputs = table.outputs.clone();
         outputs.sort_by_key(|output| *output as u8);
         outputs.dedup();

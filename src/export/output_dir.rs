@@ -1,8 +1,18 @@
 //! Writing a build into its folder: all or nothing, and never over a file morphcut did not write.
 
-use super::manifest::{MANIFEST_FILE, Manifest};
+use super::manifest::{MANIFEST_FILE, Manifest, ManifestEntry};
 use crate::Error;
 use std::path::{Path, PathBuf};
+
+/// The command whose output a manifest lists: `sweep` and `simulate` mark every entry with their
+/// name as its layer; a build's entries carry the prototype's layers.
+fn output_kind(entries: &[ManifestEntry]) -> &'static str {
+    match entries.first().map(|entry| entry.layer.as_str()) {
+        Some("sweep") => "sweep",
+        Some("simulation") => "simulate",
+        _ => "build",
+    }
+}
 
 /// Writes `files` (name, bytes) and `manifest` into `dir`.
 ///
@@ -18,18 +28,27 @@ pub fn write_output_dir(dir: &Path, files: &[(String, Vec<u8>)], manifest: &Mani
     };
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let manifest_path = dir.join(MANIFEST_FILE);
-    let previous: Vec<String> = match std::fs::read_to_string(&manifest_path) {
-        Ok(text) => serde_json::from_str::<Manifest>(&text)
-            .map(|m| m.files.into_iter().map(|f| f.file).collect())
-            .map_err(|err| {
-                Error::Output(format!(
-                    "{} exists but is not a morphcut manifest ({err}); choose another --out folder",
-                    manifest_path.display()
-                ))
-            })?,
+    let previous: Vec<ManifestEntry> = match std::fs::read_to_string(&manifest_path) {
+        Ok(text) => serde_json::from_str::<Manifest>(&text).map(|m| m.files).map_err(|err| {
+            Error::Output(format!(
+                "{} exists but is not a morphcut manifest ({err}); choose another --out folder",
+                manifest_path.display()
+            ))
+        })?,
         Err(_) if !manifest_path.exists() => Vec::new(),
         Err(source) => return Err(Error::Io { path: manifest_path, source }),
     };
+    // One folder holds one kind of output: a build's cut files are not swept away by a
+    // simulation written over them, nor the other way round.
+    if !previous.is_empty() && output_kind(&previous) != output_kind(&manifest.files) {
+        return Err(Error::Output(format!(
+            "{} holds the output of morphcut {}; writing {} there would remove it: choose another --out folder",
+            dir.display(),
+            output_kind(&previous),
+            output_kind(&manifest.files)
+        )));
+    }
+    let previous: Vec<String> = previous.into_iter().map(|entry| entry.file).collect();
     for (name, _) in files {
         let target = dir.join(name);
         if target.exists() && !previous.contains(name) {
