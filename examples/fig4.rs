@@ -98,6 +98,13 @@ fn at_shared_lengths(run: &SimulationRun) -> Vec<(f64, f64)> {
     run.increments.iter().step_by(stride).map(|s| (s.energy(), s.force)).collect()
 }
 
+/// The largest energy and the two force extremes among a run's increments.
+fn sampled_peaks(run: &SimulationRun) -> [f64; 3] {
+    let energy = run.increments.iter().map(|s| s.energy()).fold(f64::MIN, f64::max);
+    let (push, pull) = run.increments.iter().fold((0.0f64, 0.0f64), |(a, b), s| (a.min(s.force), b.max(s.force)));
+    [energy, push, pull]
+}
+
 /// The study: each setting against a reference run (N5B8, 1920 increments, tolerance 1e-12 mm),
 /// compared at the lengths all runs share, so the error is the path following's, not sampling's.
 fn accuracy_study(design: &Design) -> String {
@@ -107,6 +114,7 @@ fn accuracy_study(design: &Design) -> String {
     let reference_points = at_shared_lengths(&reference);
     let scale = |pick: fn(&(f64, f64)) -> f64| reference_points.iter().map(|p| pick(p).abs()).fold(0.0, f64::max);
     let (energy_scale, force_scale) = (scale(|p| p.0), scale(|p| p.1));
+    let reference_peaks = sampled_peaks(&reference);
     let mut md = String::from("# What the simulation's accuracy costs in time\n\n");
     let _ = writeln!(
         md,
@@ -114,10 +122,11 @@ fn accuracy_study(design: &Design) -> String {
          K_b/K_f = 100, driven from L0 to L2. Each row changes one setting of the template scene (N5B8, 120 increments, \
          tolerance 1e-9 mm) and is compared with a reference run of N5B8, 1920 increments and tolerance 1e-12 mm \
          ({reference_ms:.1} ms). Errors are the largest differences from the reference at the {} lengths every run \
-         shares (L0 to L2 in {SHARED_POINTS} steps), relative to the reference's largest energy and force magnitude.\n",
+         shares (L0 to L2 in {SHARED_POINTS} steps), relative to the reference's largest energy and force magnitude. The sampled peaks are the \
+         largest energy and the force extremes among a run's increments, relative to the reference's.\n",
         SHARED_POINTS + 1
     );
-    md += "| setting | energy error | force error | Newton iterations | time (ms) | per increment (µs) | per Newton iteration (µs) |\n|---|---|---|---|---|---|---|\n";
+    md += "| setting | energy error | force error | sampled peak energy | sampled push | sampled pull | Newton iterations | time (ms) | per increment (µs) | per Newton iteration (µs) |\n|---|---|---|---|---|---|---|---|---|---|\n";
     let rows: Vec<(String, String)> = [
         ("N5B8, 30 increments", "increments = 30"),
         ("N5B8, 60 increments", "increments = 60"),
@@ -140,11 +149,16 @@ fn accuracy_study(design: &Design) -> String {
         let error = |pick: fn(&(f64, f64)) -> f64, scale: f64| {
             points.iter().zip(&reference_points).map(|(p, r)| (pick(p) - pick(r)).abs()).fold(0.0, f64::max) / scale
         };
+        let peaks = sampled_peaks(&run);
+        let peak_error = |k: usize| ((peaks[k] - reference_peaks[k]) / reference_peaks[k]).abs();
         let _ = writeln!(
             md,
-            "| {label} | {:.1e} | {:.1e} | {} | {ms:.2} | {:.0} | {:.1} |",
+            "| {label} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {} | {ms:.2} | {:.0} | {:.1} |",
             error(|p| p.0, energy_scale),
             error(|p| p.1, force_scale),
+            peak_error(0),
+            peak_error(1),
+            peak_error(2),
             run.newton_iterations,
             ms * 1e3 / spec.increments as f64,
             ms * 1e3 / run.newton_iterations as f64
