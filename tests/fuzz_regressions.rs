@@ -1,17 +1,28 @@
-//! Replays the fuzz target's property on every stored regression input and on the templates:
-//! any text gives a design or an error, never a panic, and a valid design assesses to finite
-//! numbers. See `fuzz/regressions/README.md`.
+//! Replays the fuzz targets' properties on every stored regression input and on the templates:
+//! any text gives a design or an error, never a panic, a valid design assesses to finite
+//! numbers, and a valid scene simulates to finite numbers or an error. See
+//! `fuzz/regressions/README.md`.
 
 use morphcut::design::Design;
 use std::path::Path;
 
-/// What `fuzz/fuzz_targets/design_parser.rs` checks for one input.
+/// Increments the scene target simulates at most (as in `fuzz/fuzz_targets/scene.rs`).
+const FUZZ_INCREMENTS: usize = 12;
+
+/// What `fuzz/fuzz_targets/design_parser.rs` and `scene.rs` check for one input.
 fn replay(text: &str) {
     if let Ok(design) = Design::from_toml(text, "fuzz") {
         let report = morphcut::commands::assess(&design, &Default::default()).report;
         assert!(report.geometry.L0.is_finite() && report.geometry.b.is_finite());
         for state in &report.landscape.stable_states {
             assert!(state.energy.is_finite() && state.L.is_finite(), "{state:?}");
+        }
+        if let Some(mut scene) = design.simulation.clone() {
+            scene.increments = scene.increments.min(FUZZ_INCREMENTS);
+            scene.frames.retain(|&frame| frame <= scene.increments);
+            if let Ok(run) = morphcut::simulation::simulate(&design, &scene, &mut |_, _| {}) {
+                assert!(run.increments.iter().all(|s| s.energy().is_finite() && s.force.is_finite()));
+            }
         }
     }
 }
