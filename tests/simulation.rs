@@ -101,14 +101,31 @@ fn compliant_panels_lower_energy_and_force_and_converge_from_below_as_they_stiff
 fn without_strings_the_cell_is_monostable_and_with_them_bistable() {
     let design = Design::default_design();
     let with = run(&design, &format!("effects = {ALL_EFFECTS}\nbending_ratio = 100"));
-    assert_eq!(with.energy_minima().len(), 2);
+    assert_eq!(with.energy_minima().len(), 2, "{:?}", with.energy_minima());
     let without = run(
         &design,
         r#"effects = ["fold_hinges", "panel_bending", "panel_stretching"]
 bending_ratio = 100"#,
     );
-    assert_eq!(without.energy_minima(), vec![0], "only the rest state");
+    assert_eq!(without.energy_minima(), vec![without.increments[0].length], "only the rest state");
     assert!(without.increments.iter().all(|s| s.energies[1] == 0.0), "no string energy");
+}
+
+#[test]
+fn the_rigid_scene_finds_the_stable_states_check_reports() {
+    let design = Design::default_design();
+    let run = run(&design, r#"effects = ["fold_hinges", "strings"]"#);
+    let stability =
+        morphcut::mechanics::analyze(&design.energy_model(), &morphcut::mechanics::AnalysisSettings::DEFAULT);
+    let expected: Vec<f64> = stability.stable_states.iter().map(|state| state.point.length).collect();
+    let minima = run.energy_minima();
+    assert_eq!(minima.len(), expected.len(), "{minima:?} vs {expected:?}");
+    // The reverted state lies between the last two increments, just before L2; the crossing of
+    // the force is interpolated to within a tenth of an increment.
+    let step = (run.increments[1].length - run.increments[0].length).abs();
+    for (found, wanted) in minima.iter().zip(&expected) {
+        assert!((found - wanted).abs() < 0.1 * step, "{found} vs {wanted}");
+    }
 }
 
 #[test]

@@ -136,7 +136,7 @@ fn summary(
         elapsed.as_secs_f64() * 1e3
     );
     let minima = run.energy_minima();
-    let states: Vec<String> = minima.iter().map(|&n| format!("L = {:.3} mm", run.increments[n].length)).collect();
+    let states: Vec<String> = minima.iter().map(|length| format!("L = {length:.3} mm")).collect();
     text += &format!(
         "  energy minima along the loading: {} ({})\n",
         if states.is_empty() { "none".to_string() } else { states.join(", ") },

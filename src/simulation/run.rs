@@ -9,8 +9,8 @@ use crate::design::{Design, Mesh, SimulationSpec};
 use crate::pattern::{Crease, MorphCell};
 use nalgebra::{DVector, Vector3};
 
-/// Force at an end of the loading, as a fraction of the largest along it, below which the cell
-/// counts as at rest there.
+/// Force, as a fraction of the largest along the loading, below which the cell counts as at
+/// rest.
 const STATIONARY_FORCE_FRACTION: f64 = 1e-9;
 
 /// Which model answered the scene.
@@ -81,21 +81,42 @@ pub struct SimulationRun {
 }
 
 impl SimulationRun {
-    /// The increments where the energy has a local minimum along the loading: the stable states
-    /// it passes, to its resolution. An end of the loading counts only where the cell is at rest
-    /// there (F = 0, as in the rest state); elsewhere the minimum lies beyond the loading.
-    pub fn energy_minima(&self) -> Vec<usize> {
-        let energy: Vec<f64> = self.increments.iter().map(Increment::energy).collect();
-        let last = energy.len() - 1;
-        let largest_force = self.increments.iter().map(|s| s.force.abs()).fold(0.0, f64::max);
-        let at_rest = |n: usize| self.increments[n].force.abs() <= STATIONARY_FORCE_FRACTION * largest_force;
-        (0..=last)
-            .filter(|&n| {
-                let below_previous = if n == 0 { at_rest(0) } else { energy[n] < energy[n - 1] };
-                let below_next = if n == last { at_rest(last) } else { energy[n] < energy[n + 1] };
-                below_previous && below_next && last > 0
+    /// The cell lengths (mm) where the energy has a local minimum along the loading: the stable
+    /// states it passes. They are where the slope of the energy along the loading, F·dL, turns
+    /// from negative to positive, interpolated linearly between increments; an increment where
+    /// the force vanishes (as at rest) is one itself. A minimum beyond the loading's ends is not
+    /// counted.
+    pub fn energy_minima(&self) -> Vec<f64> {
+        let steps = &self.increments;
+        let last = steps.len() - 1;
+        if last == 0 {
+            return Vec::new();
+        }
+        let direction = (steps[last].length - steps[0].length).signum();
+        let largest_force = steps.iter().map(|s| s.force.abs()).fold(0.0, f64::max);
+        let tolerance = STATIONARY_FORCE_FRACTION * largest_force;
+        // The sign of dU along the loading at each increment, 0 where the force vanishes.
+        let sign: Vec<i8> = steps
+            .iter()
+            .map(|s| {
+                let slope = s.force * direction;
+                if slope.abs() <= tolerance { 0 } else { slope.signum() as i8 }
             })
-            .collect()
+            .collect();
+        let mut minima = Vec::new();
+        for n in 0..=last {
+            let falls_before = n == 0 || sign[n - 1] < 0;
+            let rises_after = n == last || sign[n + 1] > 0;
+            if sign[n] == 0 && falls_before && rises_after && (n > 0 || sign[1] > 0) && (n < last || sign[last - 1] < 0)
+            {
+                minima.push(steps[n].length);
+            }
+            if n < last && sign[n] < 0 && sign[n + 1] > 0 {
+                let (a, b) = (steps[n].force * direction, steps[n + 1].force * direction);
+                minima.push(steps[n].length + (steps[n + 1].length - steps[n].length) * a / (a - b));
+            }
+        }
+        minima
     }
 }
 
