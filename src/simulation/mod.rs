@@ -4,8 +4,9 @@
 //! A scene ([`crate::design::SimulationSpec`]) lists the effects to model. [`simulate`] answers
 //! with the analytical rigid model unless the panels are compliant; otherwise it assembles only
 //! the listed effects' elements ([`BarHingeModel`]) on an N5B8 or N4B5 mesh ([`CellMesh`]) and
-//! follows the path under displacement control on L ([`PathFollower`]). Every element's gradient
-//! and Hessian is tested against central differences of its energy.
+//! follows the path under displacement control on L ([`PathFollower`]), jumping where a branch
+//! ends or turns unstable, as a real cell does. Every element's gradient and Hessian is tested
+//! against central differences of its energy.
 
 mod bar;
 #[cfg(test)]

@@ -1,5 +1,6 @@
 //! One simulation of a scene: the loading schedule, the choice between the rigid and the
-//! bar-and-hinge model, and what each increment records.
+//! bar-and-hinge model, what each increment records (jumps included), and the stable states
+//! the loading passes.
 
 use super::mesh::{CellMesh, crease_end};
 use super::model::{BarHingeModel, EffectEnergies};
