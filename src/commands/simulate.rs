@@ -5,17 +5,22 @@ use crate::Error;
 use crate::design::{Design, Effect, SimulationOutput, SimulationSpec};
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{Manifest, ManifestEntry, write_output_dir, write_simulation_fold};
-use crate::simulation::{ModelKind, SimulationRun, rigid_state, simulate as run_scene};
+use crate::simulation::{ModelKind, RigidModel, SimulationRun, simulate as run_scene};
 use indicatif::ProgressBar;
 use std::io::IsTerminal;
 use std::path::Path;
 
-/// The analytical (rigid) energy and force at each increment's L, for the same effects.
+/// The analytical (rigid) energy and force at each increment's L, for the same effects: the run
+/// itself when the rigid model answered it.
 fn rigid_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun) -> Vec<(f64, f64)> {
+    if run.kind == ModelKind::Rigid {
+        return run.increments.iter().map(|step| (step.energy(), step.force)).collect();
+    }
+    let rigid = RigidModel::new(design, scene);
     run.increments
         .iter()
         .map(|step| {
-            let (energies, force) = rigid_state(design, scene, step.length);
+            let (energies, force) = rigid.state(step.length);
             (energies.iter().sum(), force)
         })
         .collect()

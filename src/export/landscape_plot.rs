@@ -1,6 +1,7 @@
 //! The energy landscape as a picture (`morphcut plot`, plotters' SVG backend): U_T and its parts,
 //! the force, Poisson's ratio along the path, and key frames of the cell.
 
+use super::chart::{LineChart, draw_legend, plot_error};
 use crate::export::guide::drawing::project;
 use crate::mechanics::{EnergyModel, EnergyPoint, Stability};
 use crate::pattern::{CellVertices, Panel};
@@ -16,10 +17,6 @@ type ProjectedPanel = (Panel, Vec<(f64, f64)>, f64);
 pub fn poisson_ratio(point: &EnergyPoint) -> f64 {
     let p = &point.point;
     -(p.rate.width / p.width) / (p.rate.length / p.length)
-}
-
-fn err(e: impl std::fmt::Display) -> String {
-    e.to_string()
 }
 
 /// Renders the landscape of `model` (analysed as `stability`) as an SVG document.
@@ -50,24 +47,19 @@ pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) ->
     let mut buffer = String::new();
     {
         let root = SVGBackend::with_string(&mut buffer, (1000, 1500)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
-        let root = root.titled(title, ("sans-serif", 26)).map_err(err)?;
+        root.fill(&WHITE).map_err(plot_error)?;
+        let root = root.titled(title, ("sans-serif", 26)).map_err(plot_error)?;
         let (charts, frames) = root.split_vertically(1180);
         let panels = charts.split_evenly((3, 1));
-        let vertical = |chart: &mut ChartContext<
-            '_,
-            SVGBackend<'_>,
-            Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-        >,
-                        y0: f64,
-                        y1: f64|
-         -> Result<(), String> {
+        let vertical = |chart: &mut LineChart<'_, '_>, y0: f64, y1: f64| -> Result<(), String> {
             for (x, label) in guides {
-                chart.draw_series(LineSeries::new([(x, y0), (x, y1)], BLACK.mix(0.3))).map_err(err)?;
-                chart.draw_series(std::iter::once(Text::new(label, (x, y1), ("sans-serif", 14)))).map_err(err)?;
+                chart.draw_series(LineSeries::new([(x, y0), (x, y1)], BLACK.mix(0.3))).map_err(plot_error)?;
+                chart
+                    .draw_series(std::iter::once(Text::new(label, (x, y1), ("sans-serif", 14))))
+                    .map_err(plot_error)?;
             }
             for &x in &switches {
-                chart.draw_series(LineSeries::new([(x, y0), (x, y1)], RED.mix(0.3))).map_err(err)?;
+                chart.draw_series(LineSeries::new([(x, y0), (x, y1)], RED.mix(0.3))).map_err(plot_error)?;
             }
             Ok(())
         };
@@ -78,8 +70,8 @@ pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) ->
             .y_label_area_size(70)
             .caption("stored energy (red lines: strings turn slack/taut)", ("sans-serif", 18))
             .build_cartesian_2d(l_min..l_max, 0.0..energy_max)
-            .map_err(err)?;
-        energy.configure_mesh().x_desc("cell length L (mm)").y_desc("energy (N*mm)").draw().map_err(err)?;
+            .map_err(plot_error)?;
+        energy.configure_mesh().x_desc("cell length L (mm)").y_desc("energy (N*mm)").draw().map_err(plot_error)?;
         for (name, color, pick) in [
             ("total U_T", BLACK, (|p: &EnergyPoint| p.energy) as fn(&EnergyPoint) -> f64),
             ("hinges", BLUE, |p: &EnergyPoint| p.hinge_energy),
@@ -87,7 +79,7 @@ pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) ->
         ] {
             energy
                 .draw_series(LineSeries::new(points.iter().map(|p| (p.point.length, pick(p))), color.stroke_width(2)))
-                .map_err(err)?
+                .map_err(plot_error)?
                 .label(name)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2)));
         }
@@ -106,15 +98,9 @@ pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) ->
                     + Circle::new((0, 0), 5, BLACK.filled())
                     + Text::new(label.clone(), (8, -14), ("sans-serif", 14))
             }))
-            .map_err(err)?;
+            .map_err(plot_error)?;
         vertical(&mut energy, 0.0, energy_max)?;
-        energy
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
+        draw_legend(&mut energy)?;
 
         let pad = 0.08 * (f_max - f_min);
         let mut force = ChartBuilder::on(&panels[1])
@@ -123,12 +109,12 @@ pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) ->
             .y_label_area_size(70)
             .caption("force along L", ("sans-serif", 18))
             .build_cartesian_2d(l_min..l_max, (f_min - pad)..(f_max + pad))
-            .map_err(err)?;
-        force.configure_mesh().x_desc("cell length L (mm)").y_desc("dU_T/dL (N)").draw().map_err(err)?;
-        force.draw_series(LineSeries::new([(l_min, 0.0), (l_max, 0.0)], BLACK.mix(0.4))).map_err(err)?;
+            .map_err(plot_error)?;
+        force.configure_mesh().x_desc("cell length L (mm)").y_desc("dU_T/dL (N)").draw().map_err(plot_error)?;
+        force.draw_series(LineSeries::new([(l_min, 0.0), (l_max, 0.0)], BLACK.mix(0.4))).map_err(plot_error)?;
         force
             .draw_series(LineSeries::new(points.iter().map(|p| (p.point.length, p.force)), BLACK.stroke_width(2)))
-            .map_err(err)?;
+            .map_err(plot_error)?;
         let extremes = [(&stability.force_min, "peak push"), (&stability.force_max, "peak pull")];
         force
             .draw_series(extremes.iter().map(|(e, label)| {
@@ -136,7 +122,7 @@ pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) ->
                     + Circle::new((0, 0), 5, BLACK.filled())
                     + Text::new(label.to_string(), (8, -14), ("sans-serif", 14))
             }))
-            .map_err(err)?;
+            .map_err(plot_error)?;
         vertical(&mut force, f_min - pad, f_max + pad)?;
 
         let nu_pad = 0.08 * (nu_max - nu_min).max(1e-6);
@@ -146,9 +132,9 @@ pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) ->
             .y_label_area_size(70)
             .caption("Poisson's ratio -(dW/W)/(dL/L) of the Morph cell", ("sans-serif", 18))
             .build_cartesian_2d(l_min..l_max, (nu_min - nu_pad)..(nu_max + nu_pad))
-            .map_err(err)?;
-        nu.configure_mesh().x_desc("cell length L (mm)").y_desc("Poisson's ratio").draw().map_err(err)?;
-        nu.draw_series(LineSeries::new(poisson, BLUE.stroke_width(2))).map_err(err)?;
+            .map_err(plot_error)?;
+        nu.configure_mesh().x_desc("cell length L (mm)").y_desc("Poisson's ratio").draw().map_err(plot_error)?;
+        nu.draw_series(LineSeries::new(poisson, BLUE.stroke_width(2))).map_err(plot_error)?;
         vertical(&mut nu, nu_min - nu_pad, nu_max + nu_pad)?;
 
         // Key frames, as in the paper's Fig. 3E.
@@ -189,7 +175,7 @@ pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) ->
             let mut frame = ChartBuilder::on(area)
                 .caption(label, ("sans-serif", 16))
                 .build_cartesian_2d((cx - 0.5 * size)..(cx + 0.5 * size), (cy - 0.5 * size)..(cy + 0.5 * size))
-                .map_err(err)?;
+                .map_err(plot_error)?;
             let mut order = projected;
             order.sort_by(|a, b| b.2.total_cmp(&a.2));
             for (panel, corners, _) in order {
@@ -198,13 +184,13 @@ pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) ->
                 } else {
                     RGBColor(247, 236, 196)
                 };
-                frame.draw_series(std::iter::once(Polygon::new(corners.clone(), fill.filled()))).map_err(err)?;
+                frame.draw_series(std::iter::once(Polygon::new(corners.clone(), fill.filled()))).map_err(plot_error)?;
                 let mut outline = corners.clone();
                 outline.push(corners[0]);
-                frame.draw_series(LineSeries::new(outline, BLACK.mix(0.8))).map_err(err)?;
+                frame.draw_series(LineSeries::new(outline, BLACK.mix(0.8))).map_err(plot_error)?;
             }
         }
-        root.present().map_err(err)?;
+        root.present().map_err(plot_error)?;
     }
     Ok(buffer)
 }

@@ -1,6 +1,7 @@
 //! Energy and reaction force against the cell length L, simulated curves over the analytical
 //! ones, as in the paper's Fig. 4B–C (plotters' SVG backend).
 
+use super::chart::{draw_legend, plot_error};
 use plotters::prelude::*;
 
 /// One curve of energy U (N·mm) and force F (N) against L (mm).
@@ -33,10 +34,6 @@ const PALETTE: [RGBColor; 6] = [
     RGBColor(140, 86, 75),
 ];
 
-fn err(e: impl std::fmt::Display) -> String {
-    e.to_string()
-}
-
 /// The charts as an SVG document: energy, then force, then (when `shares` is not empty) each
 /// effect's share of the energy.
 pub fn load_curves_svg(title: &str, curves: &[LoadCurve], shares: &[ShareCurve]) -> Result<String, String> {
@@ -50,8 +47,8 @@ pub fn load_curves_svg(title: &str, curves: &[LoadCurve], shares: &[ShareCurve])
     {
         let rows = if shares.is_empty() { 2 } else { 3 };
         let root = SVGBackend::with_string(&mut buffer, (1000, 550 * rows as u32)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
-        let root = root.titled(title, ("sans-serif", 24)).map_err(err)?;
+        root.fill(&WHITE).map_err(plot_error)?;
+        let root = root.titled(title, ("sans-serif", 24)).map_err(plot_error)?;
         let panels = root.split_evenly((rows, 1));
         for (panel, (caption, y_desc, range, pick)) in panels.iter().zip([
             ("stored energy", "U (N*mm)", (u_min - u_pad)..(u_max + u_pad), 1usize),
@@ -63,9 +60,9 @@ pub fn load_curves_svg(title: &str, curves: &[LoadCurve], shares: &[ShareCurve])
                 .y_label_area_size(72)
                 .caption(caption, ("sans-serif", 18))
                 .build_cartesian_2d(l_min..l_max, range)
-                .map_err(err)?;
-            chart.configure_mesh().x_desc("cell length L (mm)").y_desc(y_desc).draw().map_err(err)?;
-            chart.draw_series(LineSeries::new([(l_min, 0.0), (l_max, 0.0)], BLACK.mix(0.3))).map_err(err)?;
+                .map_err(plot_error)?;
+            chart.configure_mesh().x_desc("cell length L (mm)").y_desc(y_desc).draw().map_err(plot_error)?;
+            chart.draw_series(LineSeries::new([(l_min, 0.0), (l_max, 0.0)], BLACK.mix(0.3))).map_err(plot_error)?;
             let mut colour = 0;
             for curve in curves {
                 let points = curve.points.iter().map(|&(l, u, f)| (l, if pick == 1 { u } else { f }));
@@ -76,21 +73,15 @@ pub fn load_curves_svg(title: &str, curves: &[LoadCurve], shares: &[ShareCurve])
                     PALETTE[(colour - 1) % PALETTE.len()].stroke_width(2)
                 };
                 let series = if curve.reference {
-                    chart.draw_series(DashedLineSeries::new(points, 10, 6, style)).map_err(err)?
+                    chart.draw_series(DashedLineSeries::new(points, 10, 6, style)).map_err(plot_error)?
                 } else {
-                    chart.draw_series(LineSeries::new(points, style)).map_err(err)?
+                    chart.draw_series(LineSeries::new(points, style)).map_err(plot_error)?
                 };
                 series
                     .label(curve.label.clone())
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.9))
-                .border_style(BLACK)
-                .draw()
-                .map_err(err)?;
+            draw_legend(&mut chart)?;
         }
         if let Some(panel) = panels.get(2) {
             let top = shares.iter().flat_map(|c| c.points.iter().map(|p| p.1)).fold(0.0, f64::max).max(1e-9) * 1.06;
@@ -100,25 +91,19 @@ pub fn load_curves_svg(title: &str, curves: &[LoadCurve], shares: &[ShareCurve])
                 .y_label_area_size(72)
                 .caption("each effect's share of the simulated energy", ("sans-serif", 18))
                 .build_cartesian_2d(l_min..l_max, 0.0..top)
-                .map_err(err)?;
-            chart.configure_mesh().x_desc("cell length L (mm)").y_desc("energy (N*mm)").draw().map_err(err)?;
+                .map_err(plot_error)?;
+            chart.configure_mesh().x_desc("cell length L (mm)").y_desc("energy (N*mm)").draw().map_err(plot_error)?;
             for (k, share) in shares.iter().enumerate() {
                 let style = PALETTE[k % PALETTE.len()].stroke_width(2);
                 chart
                     .draw_series(LineSeries::new(share.points.iter().copied(), style))
-                    .map_err(err)?
+                    .map_err(plot_error)?
                     .label(share.label.clone())
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.9))
-                .border_style(BLACK)
-                .draw()
-                .map_err(err)?;
+            draw_legend(&mut chart)?;
         }
-        root.present().map_err(err)?;
+        root.present().map_err(plot_error)?;
     }
     Ok(buffer)
 }

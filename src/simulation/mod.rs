@@ -24,6 +24,6 @@ pub use fold_angle::{FoldAngle, HingeMatrix, fold_angle, fold_angle_hessian};
 pub use mesh::{CellMesh, EdgeKind, MeshEdge, MeshHinge};
 pub use model::{Assembled, BarHingeModel, EffectEnergies, positions_of};
 pub use path::{Equilibrium, NoConvergence, PathFollower};
-pub use rigid::rigid_state;
+pub use rigid::RigidModel;
 pub use rotational_spring::{Hinge, HingeState, HingeVector, RotationalSpring};
 pub use run::{Increment, ModelKind, SimulationError, SimulationRun, schedule, simulate};

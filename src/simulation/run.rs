@@ -2,10 +2,10 @@
 //! bar-and-hinge model, what each increment records (jumps included), and the stable states
 //! the loading passes.
 
-use super::mesh::{CellMesh, crease_end};
+use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies};
 use super::path::{Equilibrium, PathFollower};
-use super::rigid::rigid_state;
+use super::rigid::RigidModel;
 use crate::design::{Design, Mesh, SimulationSpec};
 use crate::pattern::{Crease, MorphCell};
 use nalgebra::{DVector, Vector3};
@@ -160,9 +160,10 @@ fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize
     let cell = design.cell();
     let mesh = CellMesh::new(&cell, scene.mesh);
     let lengths = schedule(scene);
+    let model = RigidModel::new(design, scene);
     let mut increments = Vec::with_capacity(lengths.len());
     for (n, &length) in lengths.iter().enumerate() {
-        let (energies, force) = rigid_state(design, scene, length);
+        let (energies, force) = model.state(length);
         increments.push(Increment { length, energies, force, stable: true, jumped_from: None });
         progress(n, scene.increments);
     }
@@ -173,11 +174,10 @@ fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize
 /// The rigid cell's node positions at cell length `length` (mm), with X's far end where it is at
 /// rest, as the bar-and-hinge supports hold it.
 fn rigid_positions(mesh: &CellMesh, cell: &MorphCell, length: f64) -> Vec<Vector3<f64>> {
-    let anchor = |positions: &[Vector3<f64>]| positions[crease_end(Crease::X)];
-    let rest_anchor = anchor(&mesh.rigid_positions(cell, &cell.at(cell.rest_s())));
+    let x_end = |s: f64| cell.at(s).creases[Crease::X.index()] * cell.a();
     let s = cell.s_at_length(length).expect("validated lengths lie on the path");
+    let shift = x_end(cell.rest_s()) - x_end(s);
     let mut positions = mesh.rigid_positions(cell, &cell.at(s));
-    let shift = rest_anchor - anchor(&positions);
     positions.iter_mut().for_each(|p| *p += shift);
     positions
 }
