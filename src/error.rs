@@ -14,6 +14,17 @@ pub enum Error {
         /// What is wrong with it.
         source: DesignError,
     },
+    /// The analysis gave a number that is not finite: the design lies outside what morphcut
+    /// models, and nothing is reported as if it were an answer.
+    #[error(
+        "{path}: the analysis gives a non-finite {what}; this design lies outside the range morphcut can model (see the README's design table)"
+    )]
+    NonFinite {
+        /// Where the design came from.
+        path: String,
+        /// The dotted path of the number in the report.
+        what: String,
+    },
     /// The design is valid but the cell would not snap.
     #[error("{0}")]
     NotBistable(String),
@@ -26,7 +37,10 @@ pub enum Error {
     /// The bar-and-hinge solver could not follow the loading.
     #[error("{0}")]
     Simulation(#[from] crate::simulation::SimulationError),
-    /// The output folder cannot take this build.
+    /// The command line asks for something morphcut cannot do (the message names the option).
+    #[error("{0}")]
+    Usage(String),
+    /// The output folder cannot take this output.
     #[error("{0}")]
     Output(String),
     /// A file could not be read or written.
@@ -40,12 +54,11 @@ pub enum Error {
 }
 
 impl Error {
-    /// The process exit code: 2 for an invalid design, 3 for a valid design that does not snap,
-    /// or whose `tune` target cannot be reached, 1 for anything else (usage errors are 2, from the
-    /// argument parser).
+    /// The process exit code: 2 for an invalid design or usage, 3 for a valid design that does
+    /// not snap, or whose `tune` target cannot be reached, 1 for anything else.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Error::Design { .. } | Error::Fabrication(_) => 2,
+            Error::Design { .. } | Error::Fabrication(_) | Error::Usage(_) | Error::NonFinite { .. } => 2,
             Error::NotBistable(_) | Error::TargetUnreachable(_) => 3,
             Error::Io { .. } | Error::Output(_) | Error::Simulation(_) => 1,
         }

@@ -25,6 +25,7 @@ pub mod mechanics;
 pub mod numerics;
 pub mod pattern;
 pub mod report;
+pub mod safe_fs;
 pub mod simulation;
 pub mod units;
 

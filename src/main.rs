@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use morphcut::commands::{self, Accuracy, Adjust, BuildOptions, DxfVersion, Format, TargetKind};
 use morphcut::export::guide::Paper;
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -109,14 +110,75 @@ enum Command {
     },
 }
 
+/// Standard output for the commands. A write that fails (a closed pipe, a full disk) does not
+/// change what the command does or its exit code: the first failure is kept, and reported on
+/// standard error when the command ends, unless it was a closed pipe (`morphcut check | head -1`).
+struct Console {
+    stdout: std::io::Stdout,
+    failure: Option<std::io::Error>,
+}
+
+impl Write for Console {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
+        if self.failure.is_none()
+            && let Err(err) = self.stdout.write_all(bytes)
+        {
+            self.failure = Some(err);
+        }
+        Ok(bytes.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        if self.failure.is_none()
+            && let Err(err) = self.stdout.flush()
+        {
+            self.failure = Some(err);
+        }
+        Ok(())
+    }
+}
+
+/// Writes to standard error, ignoring a stream that cannot take it.
+fn report(message: std::fmt::Arguments) {
+    let _ = writeln!(std::io::stderr(), "{message}");
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let result = match &cli.command {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => {
+            let _ = err.print();
+            return ExitCode::from(u8::try_from(err.exit_code()).unwrap_or(2));
+        }
+    };
+    let mut console = Console { stdout: std::io::stdout(), failure: None };
+    let result = run(&cli, &mut console);
+    let _ = console.flush();
+    if let Some(err) = console.failure.filter(|err| err.kind() != std::io::ErrorKind::BrokenPipe) {
+        report(format_args!("morphcut: standard output: {err}"));
+    }
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            report(format_args!("morphcut: {err}"));
+            ExitCode::from(err.exit_code())
+        }
+    }
+}
+
+fn run(cli: &Cli, console: &mut Console) -> Result<(), morphcut::Error> {
+    match &cli.command {
         Command::Check { design, json, accuracy } => commands::load_design(design.as_deref())
-            .and_then(|design| commands::check(&design, *json, &accuracy.settings(), &mut std::io::stdout().lock()))
-            .and_then(
-                |report| if report.bistable { Ok(()) } else { Err(morphcut::Error::NotBistable(report.verdict)) },
-            ),
+            .and_then(|design| commands::check(&design, *json, &accuracy.settings(), console))
+            .and_then(|report| {
+                if report.snaps() {
+                    Ok(())
+                } else if report.bistable {
+                    Err(morphcut::Error::NotBistable("as built, the cell does not snap (see the report)".into()))
+                } else {
+                    Err(morphcut::Error::NotBistable(report.verdict))
+                }
+            }),
         Command::Build { design, out, format, dxf_version, force, paper, accuracy } => {
             let options = BuildOptions {
                 out: out.clone(),
@@ -127,49 +189,32 @@ fn main() -> ExitCode {
                 accuracy: *accuracy,
             };
             commands::load_design(design.as_deref())
-                .and_then(|design| commands::build(&design, &options, &mut std::io::stdout().lock()).map(drop))
+                .and_then(|design| commands::build(&design, &options, console).map(drop))
         }
         Command::Plot { design, out, accuracy } => commands::load_design(design.as_deref()).and_then(|design| {
             let path = out
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-landscape.svg", design.name)));
-            commands::plot(&design, &path, &accuracy.settings(), &mut std::io::stdout().lock())
+            commands::plot(&design, &path, &accuracy.settings(), console)
         }),
         Command::Sweep { design, vary, out } => {
             commands::load_design_source(design.as_deref()).and_then(|(design, source)| {
                 let dir =
                     out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-sweep", design.name)));
-                commands::sweep(&design, &source, vary, &dir, &mut std::io::stdout().lock())
+                commands::sweep(&design, &source, vary, &dir, console)
             })
         }
         Command::Simulate { scene, out } => commands::load_scene(scene.as_deref()).and_then(|(design, scene)| {
             let dir = out
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-simulation", design.name)));
-            commands::simulate(&design, &scene, &dir, &mut std::io::stdout().lock()).map(drop)
+            commands::simulate(&design, &scene, &dir, console).map(drop)
         }),
         Command::Tune { design, target, adjust, out, accuracy } => commands::load_design_source(design.as_deref())
             .and_then(|(design, source)| {
                 let (kind, value) = *target;
-                let mut stdout = std::io::stdout().lock();
-                commands::tune(
-                    &design,
-                    &source,
-                    kind,
-                    value,
-                    *adjust,
-                    out.as_deref(),
-                    &accuracy.settings(),
-                    &mut stdout,
-                )
-                .map(drop)
+                commands::tune(&design, &source, kind, value, *adjust, out.as_deref(), &accuracy.settings(), console)
+                    .map(drop)
             }),
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(err) => {
-            eprintln!("morphcut: {err}");
-            ExitCode::from(err.exit_code())
-        }
     }
 }

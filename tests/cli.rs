@@ -89,8 +89,12 @@ fn invalid_designs_exit_2_naming_the_field_and_reason() {
         ("rest_beyond_psi_max", pattern("60", "45", "95"), &["pattern.rest_psi = 95°", "psi_max = 2*beta = 90°"]),
         ("rest_at_psi_max", pattern("60", "45", "90"), &["pattern.rest_psi = 90°"]),
         ("no_orthorhombic_cell", pattern("100", "30", "30"), &["pattern.alpha = 100°", "cos(alpha)*cos(beta)"]),
-        ("negative_length", valid_pattern().replace("a = 25.0", "a = -3.0"), &["pattern.a = -3 mm", "positive"]),
-        ("zero_c", valid_pattern().replace("c = 20.0", "c = 0.0"), &["pattern.c = 0 mm", "positive"]),
+        (
+            "negative_length",
+            valid_pattern().replace("a = 25.0", "a = -3.0"),
+            &["pattern.a = -3 mm", "must lie in [0.1, 10000] mm"],
+        ),
+        ("zero_c", valid_pattern().replace("c = 20.0", "c = 0.0"), &["pattern.c = 0 mm", "must lie in"]),
         ("nan_angle", pattern("nan", "45", "30"), &["pattern.alpha = NaN", "not a finite number"]),
         ("zero_modulus", format!("{}[strings]\nmodulus = 0.0\n", valid_pattern()), &["strings.modulus = 0 MPa"]),
         (

@@ -52,7 +52,7 @@ fn plot_refuses_foreign_files_and_unknown_formats() {
     assert_eq!(morphcut(&["plot", "--out", foreign.to_str().unwrap()]).status.code(), Some(1));
     assert_eq!(std::fs::read_to_string(&foreign).unwrap(), "<svg/>");
     let other = morphcut(&["plot", "--out", path("x.gif").to_str().unwrap()]);
-    assert_eq!(other.status.code(), Some(1));
+    assert_eq!(other.status.code(), Some(2), "a usage error");
     assert!(String::from_utf8_lossy(&other.stderr).contains(".svg or .png"));
 }
 
@@ -76,7 +76,8 @@ fn a_png_plot_is_rendered_with_text_at_twice_the_svg_size() {
     let pixmap = resvg::tiny_skia::Pixmap::decode_png(&bytes).expect("a PNG");
     let inked = (0..60 * w).filter(|&i| pixmap.pixels()[i as usize].red() < 100).count();
     assert!(inked > 500, "the title is drawn ({inked} dark pixels)");
-    assert!(bytes.windows(13).any(|w| w == b"morphcut plot"), "marked as ours");
+    let manifest = std::fs::read_to_string(out.parent().unwrap().join("manifest.json")).unwrap();
+    assert!(manifest.contains("\"landscape.png\""), "recorded as ours in the folder's manifest");
     assert!(morphcut(&["plot", "--out", out.to_str().unwrap()]).status.success(), "replaces its own PNG");
 }
 

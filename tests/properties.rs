@@ -52,7 +52,9 @@ proptest! {
     ) {
         let cell = MorphCell::new(alpha.to_radians(), beta.to_radians(), a, c, psi.to_radians());
         let w0 = cell.at(cell.rest_s()).width;
-        let strings = format!("rest_length = {}\nmodulus = {modulus}", w_frac * w0);
+        // The bands stretch at most MAX_STRETCH times, to the widest W1, in a valid design.
+        let shortest = cell.at(0.0).width / morphcut::design::range::MAX_STRETCH;
+        let strings = format!("rest_length = {}\nmodulus = {modulus}", (w_frac * w0).max(1.001 * shortest));
         let design = Design::from_toml(&toml(alpha, beta, psi, a, c, &strings), "p").expect("valid");
         let model = design.energy_model();
         // Stay a step inside the path, where the central difference is defined.

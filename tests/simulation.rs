@@ -354,18 +354,29 @@ fn bad_scenes_exit_2_naming_the_field_and_write_nothing() {
 }
 
 #[test]
-fn simulate_never_replaces_a_build_in_the_same_folder() {
+fn simulate_into_a_build_folder_keeps_every_file_of_the_build() {
     let dir = temp_dir("over-a-build").join("out");
     let build = morphcut(&["build", "--format", "svg", "--out", dir.to_str().unwrap()]);
     assert!(build.status.success(), "{}", String::from_utf8_lossy(&build.stderr));
-    let before: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let contents = |dir: &Path| -> Vec<(std::ffi::OsString, Vec<u8>)> {
+        let mut files: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap())
+            .filter(|e| e.file_name() != "manifest.json")
+            .map(|e| (e.file_name(), std::fs::read(e.path()).unwrap()))
+            .collect();
+        files.sort();
+        files
+    };
+    let before = contents(&dir);
     let output = morphcut(&["simulate", "--out", dir.to_str().unwrap()]);
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(1), "{stderr}");
-    assert!(
-        stderr.contains("holds the output of morphcut build") && stderr.contains("choose another --out folder"),
-        "{stderr}"
-    );
-    let after: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
-    assert_eq!(before, after, "the build is untouched");
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let after = contents(&dir);
+    for file in &before {
+        assert!(after.contains(file), "{:?} is untouched", file.0);
+    }
+    assert_eq!(after.len(), before.len() + 3, "the simulation's CSV, plot and FOLD beside the build");
+    // Building again replaces the build's files and leaves the simulation's alone.
+    assert!(morphcut(&["build", "--format", "svg", "--out", dir.to_str().unwrap()]).status.success());
+    assert_eq!(contents(&dir), after);
 }

@@ -6,7 +6,7 @@ use crate::Error;
 use crate::design::Design;
 use crate::export::guide::{GuideInput, Paper, write_guide};
 use crate::export::{
-    Manifest, ManifestEntry, write_dxf_r12, write_dxf_r2000, write_fold, write_output_dir, write_pdf_sheet, write_svg,
+    OutputFile, OutputKind, write_dxf_r12, write_dxf_r2000, write_fold, write_output, write_pdf_sheet, write_svg,
 };
 use crate::layers::{BillOfMaterials, Sheet, layout};
 use std::io::Write;
@@ -59,6 +59,7 @@ pub struct BuildOptions {
 pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Result<PathBuf, Error> {
     let Assessment { model: ideal, stability: ideal_check, built, report } =
         assess(design, &options.accuracy.settings());
+    let report = report.finite()?;
     let (as_built, built_check) = built?;
     let AsBuilt { fabrication, bom, clearance, .. } = &as_built;
 
@@ -80,7 +81,10 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
         bom.area_built,
         barrier(&built_check)
     );
-    let snaps = ideal_check.is_bistable() && built_check.is_bistable();
+    if clearance.blocks_folding() {
+        summary += &format!("  as built: NOT bistable: {}\n", clearance_warning(clearance).unwrap_or_default());
+    }
+    let snaps = report.snaps();
     if !snaps && !options.force {
         out.write_all(summary.as_bytes()).map_err(stdout_error)?;
         return Err(Error::NotBistable(
@@ -89,35 +93,19 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     }
 
     let sheets = layout(&fabrication.pieces, &design.fabrication)?;
-    let (mut files, mut entries) = render(design, &sheets, bom, options);
+    let mut files = render(design, &sheets, bom, options);
     if options.formats.contains(&Format::Pdf) {
-        let file = format!("{}-assembly.pdf", design.name);
         let input =
-            GuideInput { design, report: &report, model: &ideal, built: &as_built, sheets: &sheets, files: &entries };
+            GuideInput { design, report: &report, model: &ideal, built: &as_built, sheets: &sheets, files: &files };
         let bytes = write_guide(&input, options.paper);
-        entries.push(ManifestEntry {
-            file: file.clone(),
-            format: "pdf".into(),
-            layer: "guide".into(),
-            material: String::new(),
-            sheet: None,
-        });
-        files.push((file, bytes));
+        files.push(OutputFile::new(format!("{}-assembly.pdf", design.name), "pdf", "guide", bytes));
     }
     if options.formats.contains(&Format::Fold) {
-        let file = format!("{}-cell.fold", design.name);
         let bytes = write_fold(&design.name, ideal.cell(), &fabrication.fans, &fabrication.anchors);
-        entries.push(ManifestEntry {
-            file: file.clone(),
-            format: "fold".into(),
-            layer: "cell".into(),
-            material: String::new(),
-            sheet: None,
-        });
-        files.push((file, bytes));
+        files.push(OutputFile::new(format!("{}-cell.fold", design.name), "fold", "cell", bytes));
     }
     let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(&design.name));
-    write_output_dir(&dir, &files, &Manifest { design: design.name.clone(), files: entries })?;
+    write_output(&dir, OutputKind::Build, &design.name, &files)?;
 
     let tightest = clearance.tightest();
     summary += &format!(
@@ -167,15 +155,9 @@ fn stdout_error(source: std::io::Error) -> Error {
     Error::Io { path: "<stdout>".into(), source }
 }
 
-/// Every output file's name and bytes, and its manifest entry.
-fn render(
-    design: &Design,
-    sheets: &[Sheet],
-    bom: &BillOfMaterials,
-    options: &BuildOptions,
-) -> (Vec<(String, Vec<u8>)>, Vec<ManifestEntry>) {
+/// Every cut sheet in every format, and the bill of materials.
+fn render(design: &Design, sheets: &[Sheet], bom: &BillOfMaterials, options: &BuildOptions) -> Vec<OutputFile> {
     let mut files = Vec::new();
-    let mut entries = Vec::new();
     for sheet in sheets {
         let stem = format!("{}-{}-{}", design.name, sheet.material.key(), sheet.number);
         for format in options.formats.iter().filter(|f| **f != Format::Fold) {
@@ -186,25 +168,12 @@ fn render(
                 (Format::Pdf, _) => ("pdf", "pdf", write_pdf_sheet(sheet, &stem)),
                 (Format::Fold, _) => unreachable!("FOLD describes the cell, not a sheet"),
             };
-            let file = format!("{stem}.{extension}");
-            entries.push(ManifestEntry {
-                file: file.clone(),
-                format: kind.into(),
-                layer: sheet.material.key().into(),
-                material: sheet.material.description().into(),
-                sheet: Some(sheet.number),
-            });
-            files.push((file, bytes));
+            files.push(
+                OutputFile::new(format!("{stem}.{extension}"), kind, sheet.material.key(), bytes)
+                    .sheet(sheet.material.description(), sheet.number),
+            );
         }
     }
-    let bom_file = format!("{}-bom.csv", design.name);
-    entries.push(ManifestEntry {
-        file: bom_file.clone(),
-        format: "csv".into(),
-        layer: "bom".into(),
-        material: String::new(),
-        sheet: None,
-    });
-    files.push((bom_file, bom.to_csv().into_bytes()));
-    (files, entries)
+    files.push(OutputFile::new(format!("{}-bom.csv", design.name), "csv", "bom", bom.to_csv().into_bytes()));
+    files
 }

@@ -16,7 +16,7 @@ pub fn check(
     settings: &AnalysisSettings,
     out: &mut dyn Write,
 ) -> Result<CheckReport, Error> {
-    let report = assess(design, settings).report;
+    let report = assess(design, settings).report.finite()?;
     let text = if json {
         serde_json::to_string_pretty(&report).expect("the report serialises") + "\n"
     } else {

@@ -2,7 +2,14 @@
 
 use crate::Error;
 use crate::design::{DEFAULT_DESIGN, DEFAULT_SCENE, Design, DesignError, FieldError, SceneFile, SimulationSpec};
+use crate::safe_fs::{DESIGN_SIZE_LIMIT, Links, read_text};
 use std::path::Path;
+
+/// The text of a design or scene file: only a regular file, and at most
+/// [`DESIGN_SIZE_LIMIT`] bytes of UTF-8.
+fn read_input(path: &Path) -> Result<String, Error> {
+    read_text(path, Links::Follow, DESIGN_SIZE_LIMIT).map_err(|source| Error::Io { path: path.into(), source })
+}
 
 /// Reads and validates the design at `path`, or the embedded default (the paper's prototype)
 /// when `path` is `None`.
@@ -16,7 +23,7 @@ pub fn load_design_source(path: Option<&Path>) -> Result<(Design, String), Error
     let (source, origin, stem) = match path {
         None => (DEFAULT_DESIGN.to_string(), "<embedded default>".to_string(), "prototype"),
         Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.into(), source })?;
+            let text = read_input(path)?;
             let stem = path.file_stem().and_then(|stem| stem.to_str()).unwrap_or("design");
             (text, path.display().to_string(), stem)
         }
@@ -31,10 +38,7 @@ pub fn load_design_source(path: Option<&Path>) -> Result<(Design, String), Error
 pub fn load_scene(path: Option<&Path>) -> Result<(Design, SimulationSpec), Error> {
     let (source, origin) = match path {
         None => (DEFAULT_SCENE.to_string(), "<embedded default scene>".to_string()),
-        Some(path) => (
-            std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.into(), source })?,
-            path.display().to_string(),
-        ),
+        Some(path) => (read_input(path)?, path.display().to_string()),
     };
     let invalid = |source: DesignError| Error::Design { path: origin.clone(), source };
     let table: toml::Table = toml::from_str(&source).map_err(|err| invalid(DesignError::Syntax(err.to_string())))?;

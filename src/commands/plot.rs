@@ -3,19 +3,17 @@
 use crate::Error;
 use crate::design::Design;
 use crate::export::landscape_plot::landscape_svg;
+use crate::export::{OutputFile, OutputKind, write_output};
 use crate::mechanics::{AnalysisSettings, analyze};
+use crate::safe_fs::is_plain_file_name;
 use std::path::Path;
-
-/// First line of every plot morphcut writes, so it can recognise (and replace) its own files.
-const MARKER: &str = "<!-- written by morphcut plot -->";
 
 /// PNG pixels per SVG pixel: 2000 x 3000 for the landscape, legible when printed.
 const PNG_SCALE: f32 = 2.0;
-/// The PNG text chunk that marks a morphcut plot.
-const PNG_MARKER: &[u8] = b"morphcut plot";
 
-/// Plots `design` into `path`, as SVG or PNG by its extension; replaces only a plot morphcut
-/// wrote.
+/// Plots `design` into `path`, as SVG or PNG by its extension. The picture is written like any
+/// morphcut output: recorded in its folder's manifest, and replacing only a picture morphcut
+/// wrote there.
 pub fn plot(
     design: &Design,
     path: &Path,
@@ -26,33 +24,22 @@ pub fn plot(
         Some("svg") => false,
         Some("png") => true,
         _ => {
-            return Err(Error::Output(format!(
-                "{}: the plot's format follows its extension: .svg or .png",
+            return Err(Error::Usage(format!(
+                "--out {}: the plot's format follows its extension: .svg or .png",
                 path.display()
             )));
         }
     };
-    if let Ok(existing) = std::fs::read(path) {
-        let ours =
-            existing.starts_with(MARKER.as_bytes()) || existing.windows(PNG_MARKER.len()).any(|w| w == PNG_MARKER);
-        if !ours {
-            return Err(Error::Output(format!(
-                "{} exists and was not written by morphcut plot; refusing to replace it",
-                path.display()
-            )));
-        }
-    }
+    let Some(name) = path.file_name().and_then(|name| name.to_str()).filter(|name| is_plain_file_name(name)) else {
+        return Err(Error::Usage(format!("--out {}: not a plain file name morphcut can write", path.display())));
+    };
     let model = design.energy_model();
     let stability = analyze(&model, settings);
     let title = format!("{}: energy landscape of the Morph origami-string cell", design.name);
     let svg = landscape_svg(&model, &stability, &title).map_err(Error::Output)?;
-    let bytes = if png { rasterise(&svg, path)? } else { format!("{MARKER}\n{svg}\n").into_bytes() };
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(|source| Error::Io { path: parent.into(), source })?;
-    }
-    let temporary = path.with_extension("morphcut-tmp");
-    std::fs::write(&temporary, bytes).map_err(|source| Error::Io { path: temporary.clone(), source })?;
-    std::fs::rename(&temporary, path).map_err(|source| Error::Io { path: path.into(), source })?;
+    let (format, bytes) = if png { ("png", rasterise(&svg, path)?) } else { ("svg", format!("{svg}\n").into_bytes()) };
+    let dir = path.parent().unwrap_or(Path::new(""));
+    write_output(dir, OutputKind::Plot, &design.name, &[OutputFile::new(name, format, "plot", bytes)])?;
     writeln!(out, "wrote {}", path.display()).map_err(|source| Error::Io { path: "<stdout>".into(), source })
 }
 
@@ -84,34 +71,5 @@ fn rasterise(svg: &str, path: &Path) -> Result<Vec<u8>, Error> {
     pixmap.fill(resvg::tiny_skia::Color::WHITE);
     resvg::render(&tree, resvg::tiny_skia::Transform::from_scale(PNG_SCALE, PNG_SCALE), &mut pixmap.as_mut());
     let png = pixmap.encode_png().map_err(|e| Error::Output(format!("encoding the PNG: {e}")))?;
-    Ok(with_png_marker(png))
-}
-
-/// Inserts a tEXt chunk `Software: morphcut plot` after the PNG header chunk.
-fn with_png_marker(png: Vec<u8>) -> Vec<u8> {
-    // Signature (8 bytes), then IHDR: length (4), type (4), 13 bytes of data, CRC (4).
-    let split = 8 + 4 + 4 + 13 + 4;
-    let mut data = b"Software\0".to_vec();
-    data.extend_from_slice(PNG_MARKER);
-    let mut chunk = (data.len() as u32).to_be_bytes().to_vec();
-    let mut typed = b"tEXt".to_vec();
-    typed.extend_from_slice(&data);
-    chunk.extend_from_slice(&typed);
-    chunk.extend_from_slice(&crc32(&typed).to_be_bytes());
-    let mut out = png[..split].to_vec();
-    out.extend_from_slice(&chunk);
-    out.extend_from_slice(&png[split..]);
-    out
-}
-
-/// CRC-32 (ISO 3309), as PNG chunks use it.
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut crc = 0xffff_ffffu32;
-    for &byte in bytes {
-        crc ^= u32::from(byte);
-        for _ in 0..8 {
-            crc = if crc & 1 != 0 { (crc >> 1) ^ 0xedb8_8320 } else { crc >> 1 };
-        }
-    }
-    !crc
+    Ok(png)
 }

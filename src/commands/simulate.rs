@@ -4,7 +4,7 @@
 use crate::Error;
 use crate::design::{Design, Effect, SimulationOutput, SimulationSpec};
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
-use crate::export::{Manifest, ManifestEntry, write_output_dir, write_simulation_fold};
+use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold};
 use crate::simulation::{ModelKind, RigidModel, SimulationRun, simulate as run_scene};
 use indicatif::ProgressBar;
 use std::io::IsTerminal;
@@ -69,9 +69,14 @@ pub fn simulate(
     let reference = rigid_reference(design, scene, &run);
 
     let name = &design.name;
-    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut files: Vec<OutputFile> = Vec::new();
     if scene.writes(SimulationOutput::Csv) {
-        files.push((format!("{name}-simulation.csv"), csv(scene, &run, &reference).into_bytes()));
+        files.push(OutputFile::new(
+            format!("{name}-simulation.csv"),
+            "csv",
+            "simulation",
+            csv(scene, &run, &reference).into_bytes(),
+        ));
     }
     if scene.writes(SimulationOutput::Plot) {
         let mut curves = vec![LoadCurve {
@@ -99,25 +104,17 @@ pub fn simulate(
             .collect();
         let title = format!("{name}: energy and force along L");
         let svg = load_curves_svg(&title, &curves, &shares).map_err(Error::Output)?;
-        files.push((format!("{name}-simulation.svg"), svg.into_bytes()));
+        files.push(OutputFile::new(format!("{name}-simulation.svg"), "svg", "simulation", svg.into_bytes()));
     }
     if scene.writes(SimulationOutput::Fold) {
-        files.push((format!("{name}-simulation.fold"), write_simulation_fold(name, &run)));
+        files.push(OutputFile::new(
+            format!("{name}-simulation.fold"),
+            "fold",
+            "simulation",
+            write_simulation_fold(name, &run),
+        ));
     }
-    let manifest = Manifest {
-        design: name.clone(),
-        files: files
-            .iter()
-            .map(|(file, _)| ManifestEntry {
-                file: file.clone(),
-                format: file.rsplit('.').next().unwrap_or("").into(),
-                layer: "simulation".into(),
-                material: String::new(),
-                sheet: None,
-            })
-            .collect(),
-    };
-    write_output_dir(dir, &files, &manifest)?;
+    write_output(dir, OutputKind::Simulate, name, &files)?;
     out.write_all(summary(scene, &run, &reference, elapsed, dir, &files).as_bytes())
         .map_err(|source| Error::Io { path: "<stdout>".into(), source })?;
     Ok(run)
@@ -129,7 +126,7 @@ fn summary(
     reference: &[(f64, f64)],
     elapsed: std::time::Duration,
     dir: &Path,
-    files: &[(String, Vec<u8>)],
+    files: &[OutputFile],
 ) -> String {
     let effects: Vec<&str> = scene.effects.iter().map(|e| e.name()).collect();
     let mut text = format!("morphcut simulate: {}\n  effects: {}\n", run.kind.describe(), effects.join(", "));
@@ -173,7 +170,7 @@ fn summary(
             df * 100.0
         );
     }
-    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    let names: Vec<&str> = files.iter().map(|file| file.name.as_str()).collect();
     text += &format!("wrote {} to {}\n", names.join(", "), dir.display());
     text
 }

@@ -3,6 +3,7 @@
 
 use crate::Error;
 use crate::design::{Design, DesignFile};
+use crate::export::{OutputFile, OutputKind, write_output};
 use crate::mechanics::{AnalysisSettings, analyze};
 use indicatif::ProgressBar;
 use rayon::prelude::*;
@@ -22,6 +23,12 @@ pub struct Axis {
     pub values: Vec<f64>,
 }
 
+/// Most values on one axis.
+pub const MAX_AXIS_POINTS: usize = 10_000;
+/// Most points in a whole grid: at about 250 bytes of output each, the CSV and the phase map stay
+/// under 100 MB.
+pub const MAX_GRID_POINTS: usize = 250_000;
+
 /// Parses `KEY=FROM:TO:COUNT`.
 pub fn parse_axis(text: &str) -> Result<Axis, String> {
     let (key, range) = text.split_once('=').ok_or_else(|| format!("'{text}' is not KEY=FROM:TO:COUNT"))?;
@@ -29,10 +36,16 @@ pub fn parse_axis(text: &str) -> Result<Axis, String> {
     let [from, to, count] = parts.as_slice() else { return Err(format!("'{range}' is not FROM:TO:COUNT")) };
     let number = |s: &str| s.trim().parse::<f64>().map_err(|_| format!("'{s}' is not a number"));
     let (from, to) = (number(from)?, number(to)?);
-    let count: usize = count.trim().parse().map_err(|_| format!("'{count}' is not a count"))?;
-    if count < 2 || !from.is_finite() || !to.is_finite() {
-        return Err("a sweep axis needs finite ends and a COUNT of at least 2".into());
+    if !(from.is_finite() && to.is_finite()) {
+        return Err(format!("'{range}': FROM and TO must be finite numbers"));
     }
+    if from == to {
+        return Err(format!("'{range}': FROM and TO are equal; a sweep axis needs a range"));
+    }
+    let count: usize = match count.trim().parse::<u64>() {
+        Ok(count) if (2..=MAX_AXIS_POINTS as u64).contains(&count) => count as usize,
+        _ => return Err(format!("'{count}': COUNT must be a whole number from 2 to {MAX_AXIS_POINTS}")),
+    };
     let values = (0..count).map(|k| from + (to - from) * k as f64 / (count - 1) as f64).collect();
     Ok(Axis { key: key.trim().to_string(), values })
 }
@@ -72,10 +85,10 @@ pub fn sweep_grid(source: &str, name: &str, axes: &[Axis], progress: bool) -> Re
     // A misspelt key fails on every point: catch it once, up front.
     for axis in axes {
         let mut probe = base.clone();
-        set_key(&mut probe, &axis.key, axis.values[0]).map_err(Error::Output)?;
+        set_key(&mut probe, &axis.key, axis.values[0]).map_err(|err| Error::Usage(format!("--vary {err}")))?;
         let file: Result<DesignFile, _> = toml::Value::Table(probe).try_into();
         if let Err(err) = file {
-            return Err(Error::Output(format!("--vary {}: {err}", axis.key)));
+            return Err(Error::Usage(format!("--vary {}: not a numeric design key: {}", axis.key, err.message())));
         }
     }
     let count: usize = axes.iter().map(|a| a.values.len()).product();
@@ -105,7 +118,9 @@ pub fn sweep_grid(source: &str, name: &str, axes: &[Axis], progress: bool) -> Re
                         barrier: stability.barrier.map_or([0.0, 0.0], |b| [b.forward, b.reverse]),
                         force: [stability.force_min.value, stability.force_max.value],
                     }
-                });
+                })
+                // A point whose analysis is not finite lies outside the model: an empty row.
+                .filter(|r| r.barrier.iter().chain(&r.force).all(|v| v.is_finite()));
             bar.inc(1);
             result
         })
@@ -160,7 +175,7 @@ fn axis_label(key: &str) -> String {
 
 /// The phase map as SVG: monostable grey, bistable coloured by the forward barrier, invalid
 /// points crossed, the design's own point circled.
-pub fn phase_map(axes: &[Axis], results: &[Option<PointResult>], design_point: &[f64]) -> String {
+pub fn phase_map(axes: &[Axis], results: &[Option<PointResult>], design_point: Option<&[f64]>) -> String {
     use svg::node::element::{Line, Rectangle, Text};
     let (nx, ny) = (axes[0].values.len(), axes.get(1).map_or(1, |a| a.values.len()));
     let (left, top, plot_w, plot_h) = (80.0, 40.0, 600.0, if ny == 1 { 60.0 } else { 600.0 });
@@ -231,22 +246,24 @@ pub fn phase_map(axes: &[Axis], results: &[Option<PointResult>], design_point: &
                 .set("text-anchor", "middle"),
         );
     }
-    // The design's own point.
+    // The design's own point, where it lies on the map.
     let position = |axis: &Axis, v: f64| (v - axis.values[0]) / (axis.values[axis.values.len() - 1] - axis.values[0]);
-    let px = left + position(&axes[0], design_point[0]) * plot_w;
-    let py = match axes.get(1) {
-        Some(axis) => top + plot_h - position(axis, design_point[1]) * plot_h,
-        None => top + 0.5 * plot_h,
-    };
-    doc = doc.add(
-        svg::node::element::Circle::new()
-            .set("cx", px)
-            .set("cy", py)
-            .set("r", 6)
-            .set("fill", "none")
-            .set("stroke", "#ff0000")
-            .set("stroke-width", 2),
-    );
+    let on_map = |t: f64| (0.0..=1.0).contains(&t);
+    if let Some(point) = design_point {
+        let tx = position(&axes[0], point[0]);
+        let ty = axes.get(1).map_or(0.5, |axis| position(axis, point[1]));
+        if on_map(tx) && on_map(ty) {
+            doc = doc.add(
+                svg::node::element::Circle::new()
+                    .set("cx", left + tx * plot_w)
+                    .set("cy", top + plot_h - ty * plot_h)
+                    .set("r", 6)
+                    .set("fill", "none")
+                    .set("stroke", "#ff0000")
+                    .set("stroke-width", 2),
+            );
+        }
+    }
     // Legend.
     let lx = left + plot_w + 20.0;
     for k in 0..=10 {
@@ -273,19 +290,22 @@ pub fn phase_map(axes: &[Axis], results: &[Option<PointResult>], design_point: &
     doc.to_string()
 }
 
-/// The design's own value of a dotted key, for marking it on the map.
-pub fn design_value(source: &str, key: &str, design: &Design) -> f64 {
-    let table: toml::Table = toml::from_str(source).unwrap_or_default();
-    let mut value = Some(&toml::Value::Table(table));
+/// The design's own value of a dotted key, for marking it on the map: as written, or the default
+/// the design takes when the file omits it; `None` for a key with no single value.
+pub fn design_value(source: &str, key: &str, design: &Design) -> Option<f64> {
+    let file: DesignFile = toml::from_str(source).ok()?;
+    let filled = toml::Value::try_from(&file).ok()?;
+    let mut value = Some(&filled);
     for part in key.split('.') {
         value = value.and_then(|v| v.get(part));
     }
-    match value {
-        Some(toml::Value::Float(f)) => *f,
-        Some(toml::Value::Integer(i)) => *i as f64,
-        // Omitted keys: the rest length defaults to W0.
-        _ if key == "strings.rest_length" => design.energy_model().strings().rest_length,
-        _ => f64::NAN,
+    match (value, key) {
+        (Some(toml::Value::Float(f)), _) => Some(*f),
+        (Some(toml::Value::Integer(i)), _) => Some(*i as f64),
+        // Omitted keys with derived defaults: W_s = W0, K_f from Eq. 22.
+        (None, "strings.rest_length") => Some(design.energy_model().strings().rest_length),
+        (None, "hinges.k_f") => Some(design.hinge_stiffness()),
+        _ => None,
     }
 }
 
@@ -298,30 +318,26 @@ pub fn sweep(
     out: &mut dyn std::io::Write,
 ) -> Result<(), Error> {
     if axes.is_empty() || axes.len() > 2 {
-        return Err(Error::Output("give one or two --vary KEY=FROM:TO:COUNT".into()));
+        return Err(Error::Usage("give one or two --vary KEY=FROM:TO:COUNT".into()));
+    }
+    if axes.len() == 2 && axes[0].key == axes[1].key {
+        return Err(Error::Usage(format!("--vary {} is given twice; vary two different keys", axes[0].key)));
+    }
+    let points = axes.iter().map(|axis| axis.values.len()).product::<usize>();
+    if points > MAX_GRID_POINTS {
+        return Err(Error::Usage(format!(
+            "the grid has {points} points; morphcut sweeps at most {MAX_GRID_POINTS} (for example 500 x 500)"
+        )));
     }
     let start = std::time::Instant::now();
     let results = sweep_grid(source, &design.name, axes, true)?;
     let elapsed = start.elapsed();
-    let point: Vec<f64> = axes.iter().map(|a| design_value(source, &a.key, design)).collect();
-    let files = vec![
-        ("sweep.csv".to_string(), to_csv(axes, &results).into_bytes()),
-        ("phase-map.svg".to_string(), phase_map(axes, &results, &point).into_bytes()),
+    let point: Option<Vec<f64>> = axes.iter().map(|a| design_value(source, &a.key, design)).collect();
+    let files = [
+        OutputFile::new("sweep.csv", "csv", "sweep", to_csv(axes, &results).into_bytes()),
+        OutputFile::new("phase-map.svg", "svg", "sweep", phase_map(axes, &results, point.as_deref()).into_bytes()),
     ];
-    let manifest = crate::export::Manifest {
-        design: design.name.clone(),
-        files: files
-            .iter()
-            .map(|(file, _)| crate::export::ManifestEntry {
-                file: file.clone(),
-                format: file.rsplit('.').next().unwrap_or("").into(),
-                layer: "sweep".into(),
-                material: String::new(),
-                sheet: None,
-            })
-            .collect(),
-    };
-    crate::export::write_output_dir(dir, &files, &manifest)?;
+    write_output(dir, OutputKind::Sweep, &design.name, &files)?;
     let bistable = results.iter().flatten().filter(|r| r.bistable).count();
     let invalid = results.iter().filter(|r| r.is_none()).count();
     let text = format!(

@@ -2,7 +2,7 @@
 //! snap force, solved by bracketing, and written back into the design file with its comments.
 
 use crate::Error;
-use crate::design::{Design, DesignError, FieldError};
+use crate::design::{Design, DesignError, DesignFile, FieldError};
 use crate::mechanics::{AnalysisSettings, analyze};
 use crate::numerics::{find_root, minimize};
 use std::io::Write;
@@ -59,37 +59,52 @@ pub struct TuneResult {
     pub reached: bool,
 }
 
-fn with_value(design: &Design, adjust: Adjust, value: f64) -> Design {
-    let mut variant = design.clone();
+/// Relative agreement with the target that counts as reaching it, checked by a full analysis.
+pub const TARGET_REL_TOL: f64 = 1e-6;
+
+/// The design of `file` with the adjusted key at `value`, validated like any design: `None`
+/// where the value leaves the design's valid range.
+fn with_value(file: &DesignFile, name: &str, adjust: Adjust, value: f64) -> Option<Design> {
+    let mut file = file.clone();
     match adjust {
-        Adjust::RestLength => variant.strings.rest_length = Some(value),
-        Adjust::Modulus => variant.strings.modulus = value,
-        Adjust::Area => variant.strings.area = value,
+        Adjust::RestLength => file.strings.rest_length = Some(value),
+        Adjust::Modulus => file.strings.modulus = value,
+        Adjust::Area => file.strings.area = value,
     }
-    variant
+    Design::from_file(file, name).ok()
 }
 
-fn metric(design: &Design, kind: TargetKind, settings: &AnalysisSettings) -> f64 {
+/// The target's metric for `design`, from the full stability analysis; `None` when the cell is not
+/// bistable, where no barrier or snap exists to tune (the barrier drops to nothing at the
+/// bistability limit, which is never a solution).
+fn metric(design: &Design, kind: TargetKind, settings: &AnalysisSettings) -> Option<f64> {
     let stability = analyze(&design.energy_model(), settings);
-    match kind {
-        TargetKind::Barrier => stability.barrier.map_or(0.0, |b| b.forward),
-        TargetKind::ReverseBarrier => stability.barrier.map_or(0.0, |b| b.reverse),
+    let barrier = stability.barrier.as_ref()?;
+    let value = match kind {
+        TargetKind::Barrier => barrier.forward,
+        TargetKind::ReverseBarrier => barrier.reverse,
         TargetKind::SnapForce => -stability.force_min.value,
-    }
+    };
+    value.is_finite().then_some(value)
 }
 
 /// Solves `metric(adjusted design) = target` over the physical range of the adjusted key.
 ///
-/// The range is scanned, every sign change of `metric − target` is refined with Brent's method,
-/// and the root nearest the design's current value wins. When no sample pair brackets the
-/// target, the closest value the range reaches is returned, with `reached = false`.
+/// The range is scanned; every pair of neighbouring bistable samples between which the metric
+/// crosses the target is refined with Brent's method, and each root is kept only if a full
+/// analysis there is bistable and meets the target to [`TARGET_REL_TOL`]. The verified root
+/// nearest the design's current value wins. Otherwise the closest bistable value is returned
+/// with `reached = false`, or `None` when no value in the range makes the cell bistable.
 pub fn solve(
     design: &Design,
+    source: &str,
     kind: TargetKind,
     target: f64,
     adjust: Adjust,
     settings: &AnalysisSettings,
-) -> TuneResult {
+) -> Result<Option<TuneResult>, Error> {
+    let file: DesignFile = toml::from_str(source)
+        .map_err(|err| Error::Design { path: design.name.clone(), source: DesignError::Syntax(err.to_string()) })?;
     let model = design.energy_model();
     let cell = model.cell();
     let current = match adjust {
@@ -104,28 +119,36 @@ pub fn solve(
         Adjust::Modulus | Adjust::Area => (current * 1e-3, current * 1e3, true),
     };
     let to_value = |t: f64| if log { (lo.ln() + t * (hi.ln() - lo.ln())).exp() } else { lo + t * (hi - lo) };
-    let gap = |t: f64| metric(&with_value(design, adjust, to_value(t)), kind, settings) - target;
+    let achieved_at =
+        |t: f64| with_value(&file, &design.name, adjust, to_value(t)).and_then(|d| metric(&d, kind, settings));
+    let gap = |t: f64| achieved_at(t).map_or(f64::NAN, |value| value - target);
     let ts: Vec<f64> = (0..=SCAN_SAMPLES).map(|k| k as f64 / SCAN_SAMPLES as f64).collect();
     let gaps: Vec<f64> = ts.iter().map(|&t| gap(t)).collect();
+    let meets = |achieved: f64| (achieved - target).abs() <= TARGET_REL_TOL * target;
     let mut roots = Vec::new();
     for k in 0..SCAN_SAMPLES {
-        if gaps[k] == 0.0 {
-            roots.push(ts[k]);
-        } else if gaps[k] * gaps[k + 1] < 0.0 {
-            roots.push(find_root(&gap, ts[k], ts[k + 1], gaps[k], gaps[k + 1], PARAMETER_REL_TOL));
+        let (g0, g1) = (gaps[k], gaps[k + 1]);
+        if !(g0.is_finite() && g1.is_finite()) || g0 * g1 > 0.0 {
+            continue;
+        }
+        let t = if g0 == 0.0 { ts[k] } else { find_root(gap, ts[k], ts[k + 1], g0, g1, PARAMETER_REL_TOL) };
+        if let Some(achieved) = achieved_at(t).filter(|&achieved| meets(achieved)) {
+            roots.push(TuneResult { value: to_value(t), achieved, reached: true });
         }
     }
-    let nearest = roots.into_iter().map(to_value).min_by(|a, b| (a - current).abs().total_cmp(&(b - current).abs()));
-    let value = match nearest {
-        Some(value) => value,
-        None => {
-            let best = (0..ts.len()).min_by(|&i, &j| gaps[i].abs().total_cmp(&gaps[j].abs())).unwrap_or(0);
-            let (a, b) = (ts[best.saturating_sub(1)], ts[(best + 1).min(SCAN_SAMPLES)]);
-            to_value(minimize(|t| gap(t).abs(), a, b, PARAMETER_REL_TOL).0)
-        }
+    let nearest = roots.into_iter().min_by(|a, b| (a.value - current).abs().total_cmp(&(b.value - current).abs()));
+    if nearest.is_some() {
+        return Ok(nearest);
+    }
+    let Some(best) =
+        (0..ts.len()).filter(|&k| gaps[k].is_finite()).min_by(|&i, &j| gaps[i].abs().total_cmp(&gaps[j].abs()))
+    else {
+        return Ok(None);
     };
-    let achieved = metric(&with_value(design, adjust, value), kind, settings);
-    TuneResult { value, achieved, reached: nearest.is_some() }
+    let (a, b) = (ts[best.saturating_sub(1)], ts[(best + 1).min(SCAN_SAMPLES)]);
+    let (t, distance) = minimize(|t| gap(t).abs(), a, b, PARAMETER_REL_TOL);
+    let t = if distance <= gaps[best].abs() { t } else { ts[best] };
+    Ok(achieved_at(t).map(|achieved| TuneResult { value: to_value(t), achieved, reached: meets(achieved) }))
 }
 
 /// `design`'s TOML `source` with `strings.<key>` set to `value`, comments and key order kept.
@@ -179,12 +202,17 @@ pub fn tune(
             }]),
         });
     }
-    let result = solve(design, kind, target, adjust, settings);
     let unit = if kind == TargetKind::SnapForce { "N" } else { "N*mm" };
     let key_unit = match adjust {
         Adjust::RestLength => "mm",
         Adjust::Modulus => "MPa",
         Adjust::Area => "mm^2",
+    };
+    let Some(result) = solve(design, source, kind, target, adjust, settings)? else {
+        return Err(Error::TargetUnreachable(format!(
+            "no value of strings.{} in the range tuned makes the cell bistable, so no {kind:?} can be set; see `morphcut check` for the limits",
+            adjust.key()
+        )));
     };
     let mut text = format!(
         "morphcut tune: {}\n  target   {:?} = {target} {unit}\n  strings.{} = {:.6} {key_unit} gives {:.6} {unit}\n",
@@ -195,15 +223,24 @@ pub fn tune(
         result.achieved
     );
     if let Some(path) = new_file.filter(|_| result.reached) {
-        if path.exists() {
-            return Err(Error::Output(format!(
-                "{} exists; refusing to replace it: choose another --out",
-                path.display()
-            )));
-        }
         let edited = edited_source(source, adjust, result.value)
             .map_err(|source| Error::Design { path: "<design>".into(), source })?;
-        std::fs::write(path, edited).map_err(|source| Error::Io { path: path.into(), source })?;
+        // The file written must give the target itself, read back as `check` will read it.
+        let written = Design::from_toml(&edited, &design.name)
+            .map_err(|source| Error::Design { path: path.display().to_string(), source })?;
+        let achieved = metric(&written, kind, settings);
+        if !achieved.is_some_and(|value| (value - target).abs() <= TARGET_REL_TOL * target) {
+            return Err(Error::TargetUnreachable(format!(
+                "the tuned design, written out, gives {achieved:?} {unit} instead of {target} {unit}; nothing written"
+            )));
+        }
+        crate::safe_fs::write_new_file(path, edited.as_bytes()).map_err(|source| {
+            if source.kind() == std::io::ErrorKind::AlreadyExists {
+                Error::Output(format!("{} exists; refusing to replace it: choose another --out", path.display()))
+            } else {
+                Error::Io { path: path.into(), source }
+            }
+        })?;
         text += &format!("  wrote {}\n", path.display());
     }
     out.write_all(text.as_bytes()).map_err(|source| Error::Io { path: "<stdout>".into(), source })?;
@@ -211,7 +248,7 @@ pub fn tune(
         Ok(result)
     } else {
         Err(Error::TargetUnreachable(format!(
-            "the target {target} {unit} cannot be reached by adjusting strings.{}; the closest is {:.6} {unit} at strings.{} = {:.6} {key_unit}",
+            "the target {target} {unit} cannot be reached by adjusting strings.{} while the cell stays bistable; the closest is {:.6} {unit} at strings.{} = {:.6} {key_unit}",
             adjust.key(),
             result.achieved,
             adjust.key(),

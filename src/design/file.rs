@@ -1,9 +1,9 @@
 //! The design file as written: TOML tables in the units people use (mm, MPa, degrees).
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// The whole design file. Unknown keys are errors.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DesignFile {
     /// Design name; defaults to the file's stem.
@@ -24,7 +24,7 @@ pub struct DesignFile {
 }
 
 /// `[fabrication]`. Every length in mm.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FabricationTable {
     /// Sheet size [width, height] the laser cuts from.
@@ -79,7 +79,7 @@ impl Default for FabricationTable {
 }
 
 /// `[pattern]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PatternTable {
     /// Sector angle of the a–c panels (degrees).
@@ -95,7 +95,7 @@ pub struct PatternTable {
 }
 
 /// `[hinges]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct HingesTable {
     /// Panel Young's modulus E_p (MPa).
@@ -112,7 +112,7 @@ pub struct HingesTable {
 }
 
 /// `[strings]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct StringsTable {
     /// E_s (MPa).

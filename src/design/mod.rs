@@ -12,6 +12,7 @@ mod validate;
 pub use error::{DesignError, FieldError};
 pub use file::{DesignFile, FabricationTable, HingesTable, PatternTable, StringsTable};
 pub use scene::{Effect, LengthEnd, Mesh, SceneFile, SimulationOutput, SimulationSpec, SimulationTable};
+pub use validate::{MAX_NAME_LEN, range};
 
 use crate::mechanics::{EnergyModel, OgdenLaw, StringSet, hinge_stiffness_eq22};
 use crate::pattern::MorphCell;

@@ -5,11 +5,11 @@ use super::validate::Findings;
 use super::{Design, DesignError};
 use crate::pattern::Crease;
 use crate::units::{deg_to_rad, rad_to_deg};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// One physical effect a scene can ask for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Effect {
     /// Rotational springs on the four creases, K_f per length, stiffening as a crease folds flat.
@@ -43,7 +43,7 @@ impl Effect {
 }
 
 /// How each parallelogram panel is split into triangles.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 pub enum Mesh {
     /// A centre node and four triangles (MERLIN2's default, used in the paper's Fig. 4).
     #[default]
@@ -53,7 +53,7 @@ pub enum Mesh {
 }
 
 /// An end of the loading: a named state of the path, or a cell length L in mm.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(untagged)]
 pub enum LengthEnd {
     /// L in mm.
@@ -63,7 +63,7 @@ pub enum LengthEnd {
 }
 
 /// What `simulate` writes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SimulationOutput {
     /// `<name>-simulation.csv`: energy, each effect's share and the force at every increment.
@@ -75,7 +75,7 @@ pub enum SimulationOutput {
 }
 
 /// `[simulation]` as written. Angles in degrees, lengths in mm, moduli in MPa.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationTable {
     /// The effects to model; nothing else is assembled.
@@ -114,7 +114,7 @@ pub struct SimulationTable {
 }
 
 /// A scene in its own file: a design (path relative to the scene) and its `[simulation]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
     /// The design file, relative to the scene file's folder.
@@ -271,7 +271,10 @@ impl SimulationSpec {
             );
         }
 
-        const MAX_INCREMENTS: i64 = 100_000;
+        // Each increment costs a Newton solve and a CSV row, each frame a copy of the mesh in the
+        // FOLD file: bounds that keep a scene to minutes and its files to megabytes.
+        const MAX_INCREMENTS: i64 = 10_000;
+        const MAX_FRAMES: usize = 1_000;
         let increments = table.increments;
         if !(1..=MAX_INCREMENTS).contains(&increments) {
             findings.add("simulation.increments", increments.to_string(), format!("must lie in 1..={MAX_INCREMENTS}"));
@@ -280,7 +283,14 @@ impl SimulationSpec {
         let mut frames: Vec<usize> = match &table.frames {
             None => (0..=4).map(|quarter| quarter * increments / 4).collect(),
             Some(frames) => {
-                for &frame in frames {
+                if frames.len() > MAX_FRAMES {
+                    findings.add(
+                        "simulation.frames",
+                        format!("({} increments)", frames.len()),
+                        format!("lists more than {MAX_FRAMES} frames; write fewer"),
+                    );
+                }
+                for &frame in frames.iter().take(MAX_FRAMES + 1) {
                     if frame < 0 || frame as usize > increments {
                         findings.add(
                             "simulation.frames",
@@ -289,7 +299,7 @@ impl SimulationSpec {
                         );
                     }
                 }
-                frames.iter().filter(|&&frame| frame >= 0).map(|&frame| frame as usize).collect()
+                frames.iter().take(MAX_FRAMES).filter(|&&frame| frame >= 0).map(|&frame| frame as usize).collect()
             }
         };
         frames.sort_unstable();

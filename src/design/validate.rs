@@ -12,6 +12,24 @@ impl Findings {
         self.0.push(FieldError { field: field.into(), value: value.into(), reason: reason.into() });
     }
 
+    /// Checks that `value` lies in `[lo, hi]`, the range morphcut models (`unit` for the message);
+    /// returns whether it does.
+    pub(super) fn within(&mut self, field: &str, value: f64, [lo, hi]: [f64; 2], unit: &str) -> bool {
+        if !value.is_finite() {
+            self.add(field, format!("{value}"), "is not a finite number");
+            false
+        } else if !(lo..=hi).contains(&value) {
+            self.add(
+                field,
+                format!("{value}{unit}"),
+                format!("must lie in [{lo}, {hi}]{unit}, the range morphcut models"),
+            );
+            false
+        } else {
+            true
+        }
+    }
+
     /// Checks that `value` is finite and positive; returns whether it is.
     pub(super) fn positive(&mut self, field: &str, value: f64, unit: &str) -> bool {
         if !value.is_finite() {
@@ -30,19 +48,14 @@ impl Design {
     /// Validates the raw file into a design; `default_name` is used when the file has no `name`.
     pub fn from_file(file: DesignFile, default_name: &str) -> Result<Design, DesignError> {
         let mut findings = Findings::default();
+        let from_file_name = file.name.is_none();
         let name = file.name.unwrap_or_else(|| default_name.to_string());
-        if name.trim().is_empty() || name.chars().any(|ch| ch.is_control() || matches!(ch, '/' | '\\')) {
-            findings.add(
-                "name",
-                format!("{name:?}"),
-                "must be a non-empty name without slashes or control characters, as it names output files",
-            );
-        }
+        check_name(&name, from_file_name, &mut findings);
         check_pattern(&file.pattern, &mut findings);
 
         let h = &file.hinges;
-        findings.positive("hinges.panel_modulus", h.panel_modulus, " MPa");
-        findings.positive("hinges.thickness", h.thickness, " mm");
+        findings.within("hinges.panel_modulus", h.panel_modulus, range::PANEL_MODULUS, " MPa");
+        findings.within("hinges.thickness", h.thickness, range::HINGE_THICKNESS, " mm");
         if !(h.poisson > -1.0 && h.poisson <= 0.5) {
             findings.add(
                 "hinges.poisson",
@@ -51,31 +64,15 @@ impl Design {
             );
         }
         if let Some(k_f) = h.k_f {
-            findings.positive("hinges.k_f", k_f, " N*mm/(mm*rad)");
+            findings.within("hinges.k_f", k_f, range::HINGE_MODULUS, " N*mm/(mm*rad)");
         }
-
-        let s = &file.strings;
-        findings.positive("strings.modulus", s.modulus, " MPa");
-        findings.positive("strings.area", s.area, " mm^2");
-        if let Some(rest_length) = s.rest_length {
-            findings.positive("strings.rest_length", rest_length, " mm");
-        }
-        let [alpha1, alpha2] = s.ogden;
-        let ogden = format!("[{alpha1}, {alpha2}]");
-        if !(alpha1.is_finite() && alpha2.is_finite()) {
-            findings.add("strings.ogden", ogden, "exponents must be finite numbers");
-        } else if alpha1 == 0.0 || alpha2 == 0.0 {
-            findings.add("strings.ogden", ogden, "exponents must be non-zero (Eq. 16 divides by each of them)");
-        } else if alpha1 == alpha2 {
-            findings.add("strings.ogden", ogden, "the two exponents must differ (Eq. 16 divides by alpha1 - alpha2)");
-        }
-
+        check_strings(&file.strings, &file.pattern, &mut findings);
         check_fabrication(&file.fabrication, &mut findings);
 
         if !findings.0.is_empty() {
             return Err(DesignError::Invalid(findings.0));
         }
-        let p = &file.pattern;
+        let (p, s) = (&file.pattern, &file.strings);
         let mut design = Design {
             name,
             pattern: PatternSpec {
@@ -103,11 +100,145 @@ impl Design {
     }
 }
 
+/// The physical range of every numeric key (the design file's units), documented in the README's
+/// table. Within them every quantity morphcut computes stays finite.
+pub mod range {
+    /// `pattern.a`, `pattern.c` (mm).
+    pub const CREASE_LENGTH: [f64; 2] = [0.1, 10_000.0];
+    /// Shortest crease Y, `b = a·cos α / cos β` (mm).
+    pub const MIN_B: f64 = 0.1;
+    /// Smallest `pattern.alpha − pattern.beta` (degrees).
+    pub const MIN_ALPHA_MINUS_BETA: f64 = 0.01;
+    /// Smallest `pattern.rest_psi` (degrees).
+    pub const MIN_REST_PSI: f64 = 0.01;
+    /// `hinges.panel_modulus` (MPa): from soft foam board to steel.
+    pub const PANEL_MODULUS: [f64; 2] = [0.1, 1e6];
+    /// `hinges.thickness` (mm).
+    pub const HINGE_THICKNESS: [f64; 2] = [0.01, 10.0];
+    /// `hinges.k_f` (N·mm/(mm·rad)).
+    pub const HINGE_MODULUS: [f64; 2] = [1e-6, 1e4];
+    /// `strings.modulus` (MPa): from the softest elastomer to steel wire.
+    pub const STRING_MODULUS: [f64; 2] = [1e-3, 1e6];
+    /// `strings.area` (mm²).
+    pub const STRING_AREA: [f64; 2] = [1e-3, 1e3];
+    /// Largest |Ogden exponent|.
+    pub const MAX_OGDEN: f64 = 30.0;
+    /// Smallest |α1 − α2|.
+    pub const MIN_OGDEN_GAP: f64 = 0.01;
+    /// The most a string is stretched anywhere on the path, W1 / W_s: latex breaks at about 8.
+    pub const MAX_STRETCH: f64 = 10.0;
+    /// Longest `strings.rest_length` over W1 (beyond 1 the strings are never taut).
+    pub const MAX_REST_OVER_W1: f64 = 10.0;
+    /// `fabrication.sheet` sides (mm).
+    pub const SHEET: [f64; 2] = [1.0, 10_000.0];
+    /// `fabrication.spacing` (mm).
+    pub const SPACING: [f64; 2] = [0.1, 100.0];
+    /// `fabrication.kerf` (mm).
+    pub const KERF: [f64; 2] = [0.0, 1.0];
+    /// `fabrication.hinge_width` (mm).
+    pub const HINGE_WIDTH: [f64; 2] = [0.05, 50.0];
+    /// `fabrication.tab_depth` (mm).
+    pub const TAB_DEPTH: [f64; 2] = [1.0, 100.0];
+    /// `fabrication.cover_scale`.
+    pub const COVER_SCALE: [f64; 2] = [0.5, 1.0];
+    /// `fabrication.cover_thickness` (mm).
+    pub const COVER_THICKNESS: [f64; 2] = [0.01, 10.0];
+    /// `fabrication.anchor_hole` (mm).
+    pub const ANCHOR_HOLE: [f64; 2] = [0.1, 20.0];
+    /// `fabrication.anchor_inset` (mm).
+    pub const ANCHOR_INSET: [f64; 2] = [0.05, 100.0];
+    /// `fabrication.band_section` sides (mm).
+    pub const BAND_SECTION: [f64; 2] = [0.01, 20.0];
+    /// `fabrication.hinge_end_clearance`, `fabrication.decor_margin` (mm).
+    pub const MARGIN: [f64; 2] = [0.0, 100.0];
+    /// `fabrication.tie_allowance` (mm).
+    pub const TIE_ALLOWANCE: [f64; 2] = [0.0, 1000.0];
+    /// `fabrication.hinge_length` (mm).
+    pub const HINGE_LENGTH: [f64; 2] = [0.1, 10_000.0];
+}
+
+/// The strings' material and rest length: exponents that keep Eq. 16 finite, and a rest length
+/// the bands can stretch from to the cell's widest point, W1 = 2c·sin β.
+fn check_strings(s: &super::StringsTable, p: &super::PatternTable, findings: &mut Findings) {
+    findings.within("strings.modulus", s.modulus, range::STRING_MODULUS, " MPa");
+    findings.within("strings.area", s.area, range::STRING_AREA, " mm^2");
+    let [alpha1, alpha2] = s.ogden;
+    let ogden = format!("[{alpha1}, {alpha2}]");
+    if !(alpha1.is_finite() && alpha2.is_finite()) {
+        findings.add("strings.ogden", ogden, "exponents must be finite numbers");
+    } else if alpha1 == 0.0 || alpha2 == 0.0 {
+        findings.add("strings.ogden", ogden, "exponents must be non-zero (Eq. 16 divides by each of them)");
+    } else if alpha1.abs().max(alpha2.abs()) > range::MAX_OGDEN {
+        findings.add(
+            "strings.ogden",
+            ogden,
+            format!("exponents must lie in [-{0}, {0}], the range morphcut models", range::MAX_OGDEN),
+        );
+    } else if (alpha1 - alpha2).abs() < range::MIN_OGDEN_GAP {
+        findings.add(
+            "strings.ogden",
+            ogden,
+            format!(
+                "the two exponents must differ by at least {} (Eq. 16 divides by alpha1 - alpha2)",
+                range::MIN_OGDEN_GAP
+            ),
+        );
+    }
+    let Some(rest_length) = s.rest_length else { return };
+    let widest = 2.0 * p.c * deg_to_rad(p.beta).sin();
+    if !widest.is_finite() || widest <= 0.0 {
+        findings.positive("strings.rest_length", rest_length, " mm");
+        return;
+    }
+    let bounds = [widest / range::MAX_STRETCH, widest * range::MAX_REST_OVER_W1];
+    if !rest_length.is_finite() {
+        findings.add("strings.rest_length", format!("{rest_length}"), "is not a finite number");
+    } else if !(bounds[0]..=bounds[1]).contains(&rest_length) {
+        findings.add(
+            "strings.rest_length",
+            format!("{rest_length} mm"),
+            format!(
+                "must lie in [{:.4}, {:.4}] mm: the bands stretch at most {}x, to the cell's widest W1 = {widest:.4} mm",
+                bounds[0],
+                bounds[1],
+                range::MAX_STRETCH
+            ),
+        );
+    }
+}
+
+/// The longest design name: every output file name (`NAME-decorative-12.pdf`, the longest
+/// suffix) stays far below the 255 bytes file systems allow.
+pub const MAX_NAME_LEN: usize = 100;
+
+/// A name is one plain file-name component, as it names the output folder and files: no
+/// separators, no control or reserved characters, not hidden, not `.` or `..`, not too long.
+fn check_name(name: &str, from_file_name: bool, findings: &mut Findings) {
+    let origin = if from_file_name { " (taken from the design file's name; set `name` in the file)" } else { "" };
+    let reserved = |ch: char| ch.is_control() || matches!(ch, '/' | '\\' | ':' | '*' | '?' | '"' | '<' | '>' | '|');
+    let reason = if name.trim().is_empty() {
+        Some("must not be empty".to_string())
+    } else if name.len() > MAX_NAME_LEN {
+        Some(format!("is {} bytes long; names output files, so keep it to {MAX_NAME_LEN}", name.len()))
+    } else if name.starts_with('.') || name.starts_with('-') {
+        Some("must not start with '.' or '-': it names output files and folders".to_string())
+    } else if name.trim() != name {
+        Some("must not start or end with spaces".to_string())
+    } else {
+        name.chars()
+            .find(|&ch| reserved(ch))
+            .map(|ch| format!("must not contain {ch:?}: it names output files and folders"))
+    };
+    if let Some(reason) = reason {
+        findings.add("name", format!("{name:?}"), format!("{reason}{origin}"));
+    }
+}
+
 /// The domain of the Morph cell parametrisation: `0 < β < α < 90°`, `0 < ψ0 < 2β`, positive
 /// lengths (see `MODEL-NOTES.md`).
 fn check_pattern(p: &super::PatternTable, findings: &mut Findings) {
-    findings.positive("pattern.a", p.a, " mm");
-    findings.positive("pattern.c", p.c, " mm");
+    let lengths_ok = findings.within("pattern.a", p.a, range::CREASE_LENGTH, " mm")
+        & findings.within("pattern.c", p.c, range::CREASE_LENGTH, " mm");
     let alpha_ok = findings.positive("pattern.alpha", p.alpha, "°");
     let beta_ok = findings.positive("pattern.beta", p.beta, "°");
     let psi_ok = findings.positive("pattern.rest_psi", p.rest_psi, "°");
@@ -148,6 +279,36 @@ fn check_pattern(p: &super::PatternTable, findings: &mut Findings) {
         );
         return;
     }
+    if alpha - beta < range::MIN_ALPHA_MINUS_BETA {
+        findings.add(
+            "pattern.alpha",
+            format!("{alpha}°"),
+            format!(
+                "is within {}° of pattern.beta = {beta}°: the reverted branch all but collapses there; widen the gap",
+                range::MIN_ALPHA_MINUS_BETA
+            ),
+        );
+        return;
+    }
+    let b = p.a * deg_to_rad(alpha).cos() / deg_to_rad(beta).cos();
+    if lengths_ok && b < range::MIN_B {
+        findings.add(
+            "pattern.alpha",
+            format!("{alpha}°"),
+            format!(
+                "with pattern.beta = {beta}° and pattern.a = {} mm gives crease Y a length b = a*cos(alpha)/cos(beta) = {b:.3e} mm, below {} mm; use a smaller alpha or a longer a",
+                p.a,
+                range::MIN_B
+            ),
+        );
+    }
+    if psi_ok && p.rest_psi < range::MIN_REST_PSI {
+        findings.add(
+            "pattern.rest_psi",
+            format!("{}°", p.rest_psi),
+            format!("must be at least {}°: the cell is folded flat at 0", range::MIN_REST_PSI),
+        );
+    }
     if psi_ok && p.rest_psi >= 2.0 * beta {
         findings.add(
             "pattern.rest_psi",
@@ -160,41 +321,30 @@ fn check_pattern(p: &super::PatternTable, findings: &mut Findings) {
     }
 }
 
-/// Sizes must be positive (the kerf may be zero); fractions must lie in (0, 1].
+/// Every fabrication key within its range; the checks against the panels' own sizes come when
+/// the pieces are laid out ([`crate::layers`]), which knows them.
 fn check_fabrication(f: &super::FabricationTable, findings: &mut Findings) {
-    findings.positive("fabrication.sheet[0]", f.sheet[0], " mm");
-    findings.positive("fabrication.sheet[1]", f.sheet[1], " mm");
-    for (field, value) in [
-        ("fabrication.spacing", f.spacing),
-        ("fabrication.hinge_width", f.hinge_width),
-        ("fabrication.tab_depth", f.tab_depth),
-        ("fabrication.cover_thickness", f.cover_thickness),
-        ("fabrication.anchor_inset", f.anchor_inset),
-        ("fabrication.anchor_hole", f.anchor_hole),
-        ("fabrication.band_section[0]", f.band_section[0]),
-        ("fabrication.band_section[1]", f.band_section[1]),
+    for (field, value, bounds) in [
+        ("fabrication.sheet[0]", f.sheet[0], range::SHEET),
+        ("fabrication.sheet[1]", f.sheet[1], range::SHEET),
+        ("fabrication.spacing", f.spacing, range::SPACING),
+        ("fabrication.kerf", f.kerf, range::KERF),
+        ("fabrication.hinge_width", f.hinge_width, range::HINGE_WIDTH),
+        ("fabrication.hinge_end_clearance", f.hinge_end_clearance, range::MARGIN),
+        ("fabrication.tab_depth", f.tab_depth, range::TAB_DEPTH),
+        ("fabrication.cover_thickness", f.cover_thickness, range::COVER_THICKNESS),
+        ("fabrication.decor_margin", f.decor_margin, range::MARGIN),
+        ("fabrication.anchor_inset", f.anchor_inset, range::ANCHOR_INSET),
+        ("fabrication.anchor_hole", f.anchor_hole, range::ANCHOR_HOLE),
+        ("fabrication.band_section[0]", f.band_section[0], range::BAND_SECTION),
+        ("fabrication.band_section[1]", f.band_section[1], range::BAND_SECTION),
+        ("fabrication.tie_allowance", f.tie_allowance, range::TIE_ALLOWANCE),
     ] {
-        findings.positive(field, value, " mm");
+        findings.within(field, value, bounds, " mm");
     }
+    findings.within("fabrication.cover_scale", f.cover_scale, range::COVER_SCALE, "");
     if let Some(length) = f.hinge_length {
-        findings.positive("fabrication.hinge_length", length, " mm");
-    }
-    for (field, value) in [
-        ("fabrication.kerf", f.kerf),
-        ("fabrication.hinge_end_clearance", f.hinge_end_clearance),
-        ("fabrication.decor_margin", f.decor_margin),
-        ("fabrication.tie_allowance", f.tie_allowance),
-    ] {
-        if !(value.is_finite() && value >= 0.0) {
-            findings.add(field, format!("{value} mm"), "must be zero or positive");
-        }
-    }
-    if !(f.cover_scale > 0.0 && f.cover_scale <= 1.0) {
-        findings.add(
-            "fabrication.cover_scale",
-            format!("{}", f.cover_scale),
-            "must lie in (0, 1]: the cover is a fraction of its panel",
-        );
+        findings.within("fabrication.hinge_length", length, range::HINGE_LENGTH, " mm");
     }
     if f.anchor_hole.is_finite() && f.anchor_inset.is_finite() && f.anchor_inset < 0.5 * f.anchor_hole {
         findings.add(
@@ -202,6 +352,16 @@ fn check_fabrication(f: &super::FabricationTable, findings: &mut Findings) {
             format!("{} mm", f.anchor_inset),
             format!(
                 "must be at least half of fabrication.anchor_hole ({} mm), or the hole breaks through the panel edge",
+                f.anchor_hole
+            ),
+        );
+    }
+    if f.kerf.is_finite() && f.anchor_hole.is_finite() && f.kerf >= 0.5 * f.anchor_hole {
+        findings.add(
+            "fabrication.kerf",
+            format!("{} mm", f.kerf),
+            format!(
+                "must be less than half of fabrication.anchor_hole ({} mm): the holes are drawn a kerf smaller, so the laser cuts them to size",
                 f.anchor_hole
             ),
         );

@@ -10,6 +10,9 @@ use dxf::enums::{AcadVersion, DrawingUnits, HorizontalTextJustification, Units};
 use dxf::tables::Layer;
 use dxf::{Color, Drawing, LwPolylineVertex, Point};
 
+/// Days from 1900-01-01 to 2000-01-01, the date every file carries.
+const DAYS_1900_TO_2000: i64 = 36_524;
+
 /// Renders `sheet` as a DXF R2000 file.
 pub fn write_dxf_r2000(sheet: &Sheet) -> Vec<u8> {
     let mut drawing = Drawing::new();
@@ -17,10 +20,12 @@ pub fn write_dxf_r2000(sheet: &Sheet) -> Vec<u8> {
     header.version = AcadVersion::R2000;
     header.default_drawing_units = Units::Millimeters; // $INSUNITS = 4
     header.drawing_units = DrawingUnits::Metric; // $MEASUREMENT = 1
-    // Reproducible bytes: no clock, no random GUIDs. The local dates are built from a local
-    // calendar time, which the crate writes as days since its local 1900 epoch, so the written
-    // number does not depend on the machine's time zone.
-    let local = chrono::Local.with_ymd_and_hms(2000, 1, 1, 0, 0, 0).earliest().expect("a valid local time");
+    // Reproducible bytes: no clock, no random GUIDs. The crate writes a local date as days since
+    // its local 1900 epoch (its `as_double_local`), and that epoch's offset from UTC differs from
+    // 2000's in many zones (Sydney: LMT +10:04:52 against +11:00). Built as that epoch plus whole
+    // days, the date is written as exactly 2451545.0 (2000-01-01) in every time zone.
+    let epoch = chrono::Local.with_ymd_and_hms(1900, 1, 1, 0, 0, 0).earliest().expect("1900-01-01 exists locally");
+    let local = epoch + chrono::Duration::days(DAYS_1900_TO_2000);
     header.creation_date = local;
     header.update_date = local;
     let universal = chrono::Utc.with_ymd_and_hms(2000, 1, 1, 0, 0, 0).single().expect("a valid time");

@@ -1,6 +1,6 @@
 //! Packing the pieces onto sheets: one material per sheet, as many sheets as it takes.
 
-use super::polygon::{P2, bounds, offset_polygon, rotate};
+use super::polygon::{P2, bounds, is_simple, offset_polygon, rotate};
 use super::{FabricationError, Label, Material, Piece};
 use crate::design::FabricationTable;
 use nalgebra::Vector2;
@@ -149,7 +149,45 @@ pub fn layout(pieces: &[Piece], fab: &FabricationTable) -> Result<Vec<Sheet>, Fa
         }
         sheets.extend(current);
     }
+    for sheet in &sheets {
+        check_drawable(sheet)?;
+    }
     Ok(sheets)
+}
+
+/// Every number on the sheet finite and inside it, every outline and engraved area a simple
+/// polygon, every hole a circle: what every writer is allowed to assume.
+fn check_drawable(sheet: &Sheet) -> Result<(), FabricationError> {
+    let inside = |p: &P2| {
+        p.x.is_finite()
+            && p.y.is_finite()
+            && (0.0..=sheet.size[0]).contains(&p.x)
+            && (0.0..=sheet.size[1]).contains(&p.y)
+    };
+    for piece in &sheet.pieces {
+        let problem = if !piece.outline.iter().all(inside) || !piece.engraved.iter().flatten().all(inside) {
+            Some("reaches outside its sheet")
+        } else if !is_simple(&piece.outline) || !piece.engraved.iter().all(|area| is_simple(area)) {
+            Some("has an outline or a hinge band that crosses itself")
+        } else if !piece.holes.iter().all(|hole| inside(&hole.center) && hole.radius.is_finite() && hole.radius > 0.0) {
+            Some("has a hole of no size")
+        } else if !piece.labels.iter().all(|label| inside(&label.at) && label.height.is_finite() && label.height > 0.0)
+        {
+            Some("has a label that cannot be drawn")
+        } else {
+            None
+        };
+        if let Some(problem) = problem {
+            return Err(FabricationError {
+                field: "fabrication".into(),
+                value: format!("(piece '{}')", piece.name),
+                reason: format!(
+                    "{problem} once laid out with this kerf, hinge width and tab depth; use smaller values"
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 fn empty_sheet(material: Material, number: usize, fab: &FabricationTable) -> Sheet {

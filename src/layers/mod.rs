@@ -25,8 +25,8 @@ pub use layout::{REFERENCE_SIZE, Sheet, layout};
 pub use material::Material;
 pub use piece::{Hole, Label, Piece};
 
-use crate::design::Design;
-use crate::pattern::Panel;
+use crate::design::{Design, FabricationTable};
+use crate::pattern::{MorphCell, Panel};
 
 /// Every piece of one cell, with what the maker must know about them.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,11 +56,52 @@ pub struct FabricationError {
     pub reason: String,
 }
 
+/// The largest hinge band width, as a fraction of the narrowest panel (the distance between its
+/// two crease edges' opposite sides): a band takes half its width from each panel it joins.
+const MAX_HINGE_WIDTH_FRACTION: f64 = 0.5;
+/// The thickest cover, as a fraction of the narrowest panel.
+const MAX_COVER_THICKNESS_FRACTION: f64 = 0.5;
+
+/// The fabrication keys whose sense depends on the panels' size, checked against them.
+fn check_against_panels(cell: &MorphCell, fab: &FabricationTable) -> Result<(), FabricationError> {
+    let (sin_a, sin_b) = (cell.alpha().sin(), cell.beta().sin());
+    let narrowest = [cell.a() * sin_a, cell.c() * sin_a, cell.b() * sin_b, cell.c() * sin_b]
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+    for (field, value, fraction, what) in [
+        (
+            "fabrication.hinge_width",
+            fab.hinge_width,
+            MAX_HINGE_WIDTH_FRACTION,
+            "a hinge band takes half its width from each panel",
+        ),
+        (
+            "fabrication.cover_thickness",
+            fab.cover_thickness,
+            MAX_COVER_THICKNESS_FRACTION,
+            "a cover this thick is no longer a sheet on its panel",
+        ),
+    ] {
+        if value > fraction * narrowest {
+            return Err(FabricationError {
+                field: field.into(),
+                value: format!("{value} mm"),
+                reason: format!(
+                    "is more than {fraction} of the narrowest panel ({narrowest:.3} mm across): {what}; use at most {:.3} mm",
+                    fraction * narrowest
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Lays out every piece of `design`'s cell.
 pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
     let cell = design.cell();
     let fab = &design.fabrication;
     let anchors = AnchorPlan::new(&cell, fab)?;
+    check_against_panels(&cell, fab)?;
     let base = base::base_pieces(&cell, fab, &anchors)?;
     let mut warnings = Vec::new();
     let mut pieces = base.pieces;
@@ -83,6 +124,24 @@ pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
         .chain(decor.iter().map(|piece| piece.as_adhesive(&format!("adhesive, {}", piece.name))))
         .chain(base.tabs.iter().map(|tab| tab.as_adhesive(&tab.name)))
         .collect();
+    for piece in covers.iter().chain(&decor) {
+        if !(polygon::is_simple(&piece.outline) && polygon::signed_area(&piece.outline) > 0.0) {
+            let field =
+                if piece.material == Material::Cover { "fabrication.cover_scale" } else { "fabrication.decor_margin" };
+            return Err(FabricationError {
+                field: field.into(),
+                value: format!(
+                    "{} (with hinge_width {} mm)",
+                    if piece.material == Material::Cover { fab.cover_scale } else { fab.decor_margin },
+                    fab.hinge_width
+                ),
+                reason: format!(
+                    "leaves nothing of {} once it clears the hinge bands; use a smaller margin or narrower hinges",
+                    piece.name
+                ),
+            });
+        }
+    }
     pieces.extend(covers);
     pieces.extend(adhesive);
     pieces.extend(decor);

@@ -120,6 +120,38 @@ pub fn inside_convex(polygon: &[P2], point: &P2, margin: f64) -> bool {
     })
 }
 
+/// Whether segments `p0 p1` and `q0 q1` cross or touch.
+fn segments_meet(p0: &P2, p1: &P2, q0: &P2, q1: &P2) -> bool {
+    let side = |a: &P2, b: &P2, c: &P2| (b - a).perp(&(c - a));
+    let (d1, d2) = (side(q0, q1, p0), side(q0, q1, p1));
+    let (d3, d4) = (side(p0, p1, q0), side(p0, p1, q1));
+    if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+        return true;
+    }
+    let on = |a: &P2, b: &P2, c: &P2, d: f64| {
+        d == 0.0 && c.x >= a.x.min(b.x) && c.x <= a.x.max(b.x) && c.y >= a.y.min(b.y) && c.y <= a.y.max(b.y)
+    };
+    on(q0, q1, p0, d1) || on(q0, q1, p1, d2) || on(p0, p1, q0, d3) || on(p0, p1, q1, d4)
+}
+
+/// Whether the closed polygon is simple: at least three finite corners, a non-zero area, and no
+/// two edges meeting except neighbours at their shared corner.
+pub fn is_simple(points: &[P2]) -> bool {
+    let n = points.len();
+    if n < 3 || !points.iter().all(|p| p.x.is_finite() && p.y.is_finite()) || signed_area(points) == 0.0 {
+        return false;
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            let neighbours = j == i + 1 || (i == 0 && j == n - 1);
+            if !neighbours && segments_meet(&points[i], &points[(i + 1) % n], &points[j], &points[(j + 1) % n]) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -144,6 +176,15 @@ mod tests {
         assert!((convex_distance(&square(), &apart) - 5f64.sqrt()).abs() < 1e-12);
         let overlapping: Vec<P2> = square().iter().map(|p| p + Vector2::new(1.5, 0.0)).collect();
         assert!((convex_distance(&square(), &overlapping) + 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_bow_tie_is_not_simple() {
+        assert!(is_simple(&square()));
+        let bow_tie = [P2::new(0.0, 0.0), P2::new(2.0, 2.0), P2::new(2.0, 0.0), P2::new(0.0, 2.0)];
+        assert!(!is_simple(&bow_tie));
+        assert!(!is_simple(&[P2::new(0.0, 0.0), P2::new(1.0, 1.0), P2::new(2.0, 2.0)]), "no area");
+        assert!(!is_simple(&[P2::new(0.0, 0.0), P2::new(1.0, f64::NAN), P2::new(2.0, 0.0)]));
     }
 
     #[test]

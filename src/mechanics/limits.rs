@@ -11,6 +11,8 @@ const REST_LENGTH_SEARCH_FLOOR: f64 = 0.25;
 const MODULUS_SEARCH_CEILING: f64 = 1e6;
 /// Expansion factor of the bracket searches.
 const BRACKET_STEP: f64 = 2.0;
+/// Most expansion steps downwards: 2^-1100 is below the smallest double.
+const MAX_BRACKET_STEPS: usize = 1100;
 
 /// The largest W_s and smallest E_s (all else fixed) for which the cell is still bistable.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,7 +61,11 @@ pub fn programmability_limits(model: &EnergyModel, settings: &AnalysisSettings) 
         }
         (good < ceiling).then(|| {
             let mut bad = good / BRACKET_STEP;
-            while bistable_with_modulus(bad) {
+            // A string of no stiffness cannot snap the cell, so this ends; the cap is for safety.
+            for _ in 0..MAX_BRACKET_STEPS {
+                if !bistable_with_modulus(bad) {
+                    break;
+                }
                 good = bad;
                 bad /= BRACKET_STEP;
             }

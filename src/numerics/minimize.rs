@@ -1,12 +1,17 @@
 //! Brent's one-dimensional minimiser on a bracket.
 
+/// Most steps of one minimisation: golden sections alone shrink any bracket of finite numbers
+/// to ε in under 1600.
+pub const MAX_MINIMIZE_ITERATIONS: usize = 2000;
+
 /// Finds a local minimum of `f` in `[a, b]` and returns `(x, f(x))`.
 ///
 /// Golden-section search accelerated by parabolic interpolation (Brent, *Algorithms for
 /// Minimization without Derivatives*, ch. 5). It needs no derivatives, so it also handles the
 /// kinks that tension-only strings put into the force curve. The location is found to about
 /// `sqrt(ε)·|x| + abs_tol`, the limit for any minimiser, while the minimum value itself is accurate
-/// to a few ε.
+/// to a few ε. It stops after [`MAX_MINIMIZE_ITERATIONS`] steps whatever `f` does (a NaN
+/// compares false and would otherwise keep it going), returning the best point found.
 pub fn minimize(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, abs_tol: f64) -> (f64, f64) {
     const GOLDEN: f64 = 0.381_966_011_250_105_1; // (3 - sqrt 5) / 2
     let sqrt_eps = f64::EPSILON.sqrt();
@@ -16,7 +21,7 @@ pub fn minimize(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, abs_tol: f64) -> 
     let mut fx = f(x);
     let (mut fw, mut fv) = (fx, fx);
     let (mut d, mut e): (f64, f64) = (0.0, 0.0);
-    loop {
+    for _ in 0..MAX_MINIMIZE_ITERATIONS {
         let mid = 0.5 * (a + b);
         let tol1 = sqrt_eps * x.abs() + abs_tol / 3.0;
         let tol2 = 2.0 * tol1;
@@ -71,6 +76,7 @@ pub fn minimize(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, abs_tol: f64) -> 
             }
         }
     }
+    (x, fx)
 }
 
 #[cfg(test)]
@@ -88,6 +94,12 @@ mod tests {
     fn finds_the_minimum_at_a_kink() {
         let (x, _) = minimize(|x: f64| (x - 0.25).abs(), 0.0, 1.0, 0.0);
         assert!((x - 0.25).abs() < 1e-7, "x = {x}");
+    }
+
+    #[test]
+    fn ends_on_a_function_that_is_nan() {
+        let (x, _) = minimize(|_| f64::NAN, 0.0, 1.0, 0.0);
+        assert!((0.0..=1.0).contains(&x));
     }
 
     #[test]

@@ -1,11 +1,16 @@
 //! Brent's root finder on a sign-changing bracket.
 
+/// Most steps of one root search.
+pub const MAX_ROOT_ITERATIONS: usize = 2000;
+
 /// Finds a root of `f` in `[a, b]`, where `fa = f(a)` and `fb = f(b)` have opposite signs (or one
 /// of them is zero).
 ///
 /// Brent–Dekker: inverse quadratic interpolation and secant steps, falling back to bisection, so
 /// it always converges and never leaves the bracket. It stops when the bracket is narrower than
-/// `4·ε·|x| + abs_tol`.
+/// `4·ε·|x| + abs_tol`, or after [`MAX_ROOT_ITERATIONS`] steps (far more than any bracket of
+/// finite numbers needs: bisection alone halves it to ε in about 1100), returning the best
+/// estimate so far. A non-finite `f` ends the search at once.
 pub fn find_root(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, fa: f64, fb: f64, abs_tol: f64) -> f64 {
     debug_assert!(fa * fb <= 0.0, "find_root needs a sign change: f({a}) = {fa}, f({b}) = {fb}");
     let (mut a, mut b, mut fa, mut fb) = (a, b, fa, fb);
@@ -15,8 +20,8 @@ pub fn find_root(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, fa: f64, fb: f64
     let (mut c, mut fc) = (a, fa);
     let mut d = b - a;
     let mut e = d;
-    loop {
-        if fb == 0.0 {
+    for _ in 0..MAX_ROOT_ITERATIONS {
+        if fb == 0.0 || !fb.is_finite() {
             return b;
         }
         if (fb > 0.0) == (fc > 0.0) {
@@ -71,6 +76,7 @@ pub fn find_root(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, fa: f64, fb: f64
         b += if d.abs() > tol { d } else { tol.copysign(half) };
         fb = f(b);
     }
+    b
 }
 
 #[cfg(test)]
@@ -88,6 +94,12 @@ mod tests {
         let f = |x: f64| if x < 0.3 { x - 0.3 } else { 5.0 * (x - 0.3) };
         let root = find_root(f, -1.0, 1.0, f(-1.0), f(1.0), 1e-15);
         assert!((root - 0.3).abs() < 1e-14);
+    }
+
+    #[test]
+    fn ends_on_a_function_that_turns_non_finite() {
+        let root = find_root(|x| if x > 0.5 { f64::NAN } else { x - 0.75 }, 0.0, 1.0, -0.75, 0.25, 0.0);
+        assert!(root.is_finite());
     }
 
     #[test]

@@ -82,7 +82,8 @@ pub struct AsBuiltReport {
     pub span_factors: [f64; 2],
     /// Cross-section of the whole strands (mm²).
     pub string_area: f64,
-    /// Whether the cell as built snaps.
+    /// Whether the cell as built snaps: its strings make it bistable and its covers let it reach
+    /// the reverted state.
     pub bistable: bool,
     /// The covers' closest approach across each hinge, from rest to reverted.
     pub clearance: ClearanceReport,
@@ -254,12 +255,28 @@ impl CheckReport {
                 anchor_inset: design.fabrication.anchor_inset,
                 span_factors: built.fabrication.anchors.span_factors,
                 string_area: built.bom.area_built,
-                bistable: built_stability.is_bistable(),
+                bistable: built_stability.is_bistable() && !built.clearance.blocks_folding(),
                 clearance: clearance_report(&built.clearance),
                 landscape: LandscapeReport::new(built_stability),
             }),
             fabrication_problem: built.err(),
         }
+    }
+}
+
+impl CheckReport {
+    /// The report, unless a number in it is not finite.
+    pub fn finite(self) -> Result<CheckReport, crate::Error> {
+        match super::first_non_finite(&self) {
+            None => Ok(self),
+            Some(what) => Err(crate::Error::NonFinite { path: self.name, what }),
+        }
+    }
+
+    /// Whether the cell snaps as designed and, where it can be fabricated, as built: what the
+    /// exit code of `check` and the refusal of `build` follow.
+    pub fn snaps(&self) -> bool {
+        self.bistable && self.as_built.as_ref().is_none_or(|built| built.bistable)
     }
 }
 

@@ -73,7 +73,7 @@ pub fn render_text(report: &CheckReport) -> String {
     let _ = writeln!(out);
     let _ = writeln!(out, "verdict    {}", report.verdict);
     if report.as_built.as_ref().is_some_and(|b| !b.bistable) {
-        let _ = writeln!(out, "           but as built the cell does NOT snap: `build` will refuse it");
+        let _ = writeln!(out, "           but as built the cell does NOT snap (see above): `build` will refuse it");
     }
     out
 }

@@ -2,9 +2,11 @@
 
 mod check_report;
 mod check_text;
+mod finite;
 
 pub use check_report::{
     AsBuiltReport, BarrierReport, CheckReport, ClearanceReport, CreaseClearance, ForceReport, ForceValue,
     GeometryReport, LandscapeReport, LimitsReport, StableStateReport, StringsReport,
 };
 pub use check_text::render_text;
+pub use finite::first_non_finite;

@@ -25,6 +25,8 @@ const MAX_HALVINGS: u32 = 12;
 const MAX_SETTLE_ITERATIONS: usize = 500;
 /// First diagonal shift of an indefinite Hessian, relative to its largest diagonal entry.
 const SHIFT_START: f64 = 1e-8;
+/// Most tenfold shifts tried: from 1e-8 of the diagonal to 1e22 of it, past any finite Hessian.
+const MAX_SHIFTS: usize = 30;
 /// Sufficient-decrease constant of the line search.
 const ARMIJO: f64 = 1e-4;
 /// Smallest line-search step, as a fraction of the Newton step, before the descent gives up.
@@ -167,16 +169,20 @@ impl<'a> PathFollower<'a> {
             let mut reduced = assembled.hessian.select_rows(&self.free).select_columns(&self.free);
             let scale = reduced.diagonal().amax().max(f64::MIN_POSITIVE);
             let mut shift = 0.0;
-            let step = loop {
+            let mut step = None;
+            for _ in 0..MAX_SHIFTS {
                 if let Some(cholesky) = reduced.clone().cholesky() {
-                    break -cholesky.solve(&gradient);
+                    step = Some(-cholesky.solve(&gradient));
+                    break;
                 }
                 let next = if shift == 0.0 { SHIFT_START * scale } else { 10.0 * shift };
                 for k in 0..self.free.len() {
                     reduced[(k, k)] += next - shift;
                 }
                 shift = next;
-            };
+            }
+            // A Hessian no shift makes positive definite holds a non-finite entry.
+            let step = step?;
             if shift == 0.0 && step.amax() < self.tolerance {
                 return self.newton(coordinates).filter(|state| state.stable);
             }

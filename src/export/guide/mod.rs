@@ -7,8 +7,8 @@ mod plot;
 
 use crate::commands::AsBuilt;
 use crate::design::Design;
-use crate::export::ManifestEntry;
 use crate::export::Operation;
+use crate::export::OutputFile;
 use crate::export::pdf_canvas::pdf_bytes;
 use crate::layers::polygon::P2;
 use crate::layers::{Material, Sheet};
@@ -55,7 +55,7 @@ pub struct GuideInput<'a> {
     /// The sheets to cut.
     pub sheets: &'a [Sheet],
     /// The files written for them.
-    pub files: &'a [ManifestEntry],
+    pub files: &'a [OutputFile],
 }
 
 fn fmt(value: f64, decimals: usize) -> String {
@@ -284,7 +284,7 @@ fn steps(flow: &mut Flow, input: &GuideInput) {
         .files
         .iter()
         .filter(|f| f.sheet.is_some() && f.format != "pdf")
-        .map(|f| vec![f.file.clone(), f.material.clone(), f.sheet.map(|n| n.to_string()).unwrap_or_default()])
+        .map(|f| vec![f.name.clone(), f.material.clone(), f.sheet.map(|n| n.to_string()).unwrap_or_default()])
         .collect();
     flow.table(&["file", "material", "sheet"], &rows, &[w * 0.45, w * 0.45, w * 0.1]);
     let ops: Vec<Vec<String>> = [

@@ -9,6 +9,8 @@ const LEFT: f64 = 16.0;
 const BOTTOM: f64 = 11.0;
 /// Tick label size (mm).
 const TICK: f64 = 0.8 * BODY;
+/// Most ticks on an axis (a nice step gives 4 to 10).
+const MAX_TICKS: usize = 50;
 
 /// One curve: points (x, y) in data units, its colour and legend name.
 pub struct Series<'a> {
@@ -84,14 +86,20 @@ pub fn line_plot(
     canvas.stroke(&corners, true, INK, 0.25);
     let (x_step, y_step) = (tick_step(x1 - x0, 6.0), tick_step(y1 - y0, 5.0));
     let mut x = (x0 / x_step).ceil() * x_step;
-    while x <= x1 + 1e-9 * x_step {
+    for _ in 0..MAX_TICKS {
+        if x.partial_cmp(&(x1 + 1e-9 * x_step)).is_none_or(|order| order.is_gt()) {
+            break;
+        }
         let p = map((x, y0));
         canvas.stroke(&[p, P2::new(p.x, p.y + 1.2)], false, INK, 0.2);
         canvas.text(&P2::new(p.x, p.y - 1.2 - TICK), TICK, &format_tick(x, x_step), Align::Center, INK);
         x += x_step;
     }
     let mut y = (y0 / y_step).ceil() * y_step;
-    while y <= y1 + 1e-9 * y_step {
+    for _ in 0..MAX_TICKS {
+        if y.partial_cmp(&(y1 + 1e-9 * y_step)).is_none_or(|order| order.is_gt()) {
+            break;
+        }
         let p = map((x0, y));
         canvas.stroke(&[p, P2::new(p.x + 1.2, p.y)], false, INK, 0.2);
         let label = format_tick(y, y_step);
