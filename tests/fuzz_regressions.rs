@@ -1,6 +1,6 @@
 //! Replays the fuzz targets' properties on every stored regression input and on the templates:
-//! any text gives a design or an error, never a panic, a valid design assesses to finite
-//! numbers, and a valid scene simulates to finite numbers or an error. See
+//! any text gives a design or an error, never a panic, a valid design assesses to a report whose
+//! every number is finite, and a valid scene simulates to finite numbers or an error. See
 //! `fuzz/regressions/README.md`.
 
 use morphcut::design::Design;
@@ -13,10 +13,7 @@ const FUZZ_INCREMENTS: usize = 12;
 fn replay(text: &str) {
     if let Ok(design) = Design::from_toml(text, "fuzz") {
         let report = morphcut::commands::assess(&design, &Default::default()).report;
-        assert!(report.geometry.L0.is_finite() && report.geometry.b.is_finite());
-        for state in &report.landscape.stable_states {
-            assert!(state.energy.is_finite() && state.L.is_finite(), "{state:?}");
-        }
+        assert_eq!(morphcut::report::first_non_finite(&report), None, "a valid design reports only finite numbers");
         if let Some(mut scene) = design.simulation.clone() {
             scene.increments = scene.increments.min(FUZZ_INCREMENTS);
             scene.frames.retain(|&frame| frame <= scene.increments);
