@@ -82,7 +82,7 @@ fn builds_every_layer_as_svg_and_dxf_listed_in_the_manifest() {
     assert!(summary.contains("as built"), "{summary}");
     assert!(summary.contains("strands"), "{summary}");
     let bom = std::fs::read_to_string(dir.join("prototype-bom.csv")).unwrap();
-    assert!(bom.lines().count() == 7, "4 materials and 2 strings: {bom}");
+    assert!(bom.lines().count() == 8, "4 materials, 2 strings and the bands to buy: {bom}");
 }
 
 #[test]
@@ -194,14 +194,14 @@ fn dxf_files_pass_ezdxf_and_carry_the_design_dimensions() {
         for expected in [25.0, 17.677_67, 20.0] {
             assert!(sides.iter().any(|s| (s - expected).abs() < 0.01), "{version}: edge {expected} in {sides:?}");
         }
-        // Anchor holes: one per panel, 1.2 mm across.
+        // Anchor holes: one per panel, 2.4 mm across, sized for three 2 x 0.3 mm strands.
         let holes: Vec<_> = base["entities"].as_array().unwrap().iter().filter(|e| e["type"] == "CIRCLE").collect();
         assert_eq!(holes.len(), 4);
-        assert!(holes.iter().all(|h| (h["radius"].as_f64().unwrap() - 0.6).abs() < 1e-9));
+        assert!(holes.iter().all(|h| (h["radius"].as_f64().unwrap() - 1.2).abs() < 1e-9));
         let texts: Vec<&str> = base["entities"].as_array().unwrap().iter().filter_map(|e| e["text"].as_str()).collect();
         assert_eq!(texts.iter().filter(|t| **t == "S1").count(), 2, "seam labels pair up: {texts:?}");
-        for panel in ["A1", "A2", "B1", "B2"] {
-            assert!(texts.contains(&panel), "panel {panel} named");
+        for panel in ["A1 inner", "A2 inner", "B1 inner", "B2 inner"] {
+            assert!(texts.contains(&panel), "panel {panel} named with the face the base shows");
         }
     }
 }
@@ -234,7 +234,7 @@ fn an_independent_reader_measures_what_the_design_asks_for() {
     let design = dir.with_extension("toml");
     std::fs::write(
         &design,
-        "[pattern]\nalpha = 60\nbeta = 45\na = 60\nc = 50\nrest_psi = 60\n[fabrication]\nsheet = [400, 300]\n",
+        "[pattern]\nalpha = 60\nbeta = 45\na = 60\nc = 50\nrest_psi = 60\n[fabrication]\nsheet = [400, 300]\nanchor_inset = 5\n",
     )
     .unwrap();
     let output = morphcut(&["build", design.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--format", "dxf"]);
@@ -255,16 +255,17 @@ fn an_independent_reader_measures_what_the_design_asks_for() {
             (dist(e0, far) - second).abs() < 0.01 && (dist(e1, far) - first).abs() < 0.01,
             "panel {k} is a parallelogram"
         );
-        // Its anchor hole: 2.5 mm from both edges at the far corner.
+        // Its anchor hole: 5 mm from both edges at the far corner, as asked (far enough in that
+        // every layer keeps its web around the hole, so it is not moved).
         let hole = base["entities"].as_array().unwrap().iter().filter(|e| e["type"] == "CIRCLE").find(|h| {
             let centre = [h["center"][0].as_f64().unwrap(), h["center"][1].as_f64().unwrap()];
-            dist(centre, far) < 10.0
+            dist(centre, far) < 20.0
         });
         let centre = hole
             .map(|h| [h["center"][0].as_f64().unwrap(), h["center"][1].as_f64().unwrap()])
             .expect("a hole near the far corner");
         assert!(
-            (line_distance(centre, e0, far) - 2.5).abs() < 0.01 && (line_distance(centre, e1, far) - 2.5).abs() < 0.01,
+            (line_distance(centre, e0, far) - 5.0).abs() < 0.01 && (line_distance(centre, e1, far) - 5.0).abs() < 0.01,
             "panel {k} anchor"
         );
     }

@@ -128,14 +128,25 @@ fn a_piece_larger_than_the_sheet_is_a_clear_error() {
 }
 
 #[test]
-fn an_anchor_hole_across_a_cover_edge_notches_it_with_a_note() {
-    // a = 60: the 92.5 % cover's edge lies 1.95 mm in from the panel edge, the hole reaches 1.9 mm.
+fn an_anchor_hole_near_a_cover_edge_is_moved_in_with_a_note() {
+    // a = 60: the 92.5 % cover's edge lies 1.95 mm in from the panel edge; a 2.4 mm hole 2.5 mm
+    // in would cut through it, so it moves to 1.95 + 1.2 + 1.0 (min_web) = 4.15 mm.
     let design = design("");
     let fabrication = fabricate(&design).unwrap();
-    let noted: Vec<_> = fabrication.warnings.iter().filter(|w| w.contains("notches")).collect();
-    assert!(!noted.is_empty(), "{:?}", fabrication.warnings);
-    for cover in fabrication.pieces.iter().filter(|p| p.material == Material::Cover) {
-        assert_eq!(cover.holes.len(), 1, "{}: every cover carries its anchor hole", cover.name);
+    let noted: Vec<_> = fabrication.warnings.iter().filter(|w| w.contains("sit 4.15 mm from the edges")).collect();
+    assert_eq!(noted.len(), 1, "{:?}", fabrication.warnings);
+    let web = design.fabrication.min_web;
+    for piece in fabrication.pieces.iter().filter(|p| !p.name.starts_with("tab")) {
+        assert!(!piece.holes.is_empty(), "{}: every layer carries its anchor hole", piece.name);
+        for hole in &piece.holes {
+            let gap = (0..piece.outline.len())
+                .map(|i| {
+                    let (a, b) = (piece.outline[i], piece.outline[(i + 1) % piece.outline.len()]);
+                    morphcut::layers::polygon::point_segment(&hole.center, &a, &b)
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(gap - hole.radius >= web - 1e-9, "{}: web {} around its hole", piece.name, gap - hole.radius);
+        }
     }
 }
 

@@ -6,19 +6,6 @@ use crate::design::Design;
 use crate::layers::{BillOfMaterials, Clearance, Fabrication, clearance, fabricate};
 use crate::mechanics::{EnergyModel, StringSet};
 
-/// The warning for covers that touch before the reverted state, if they do.
-pub fn clearance_warning(clearance: &Clearance) -> Option<String> {
-    let tightest = clearance.tightest();
-    clearance.blocks_folding().then(|| {
-        format!(
-            "the covers across crease {} touch (clearance {:.3} mm) at L = {:.3} mm, before the reverted state: the cell cannot snap; use thinner covers (fabrication.cover_thickness), a smaller fabrication.cover_scale or a wider fabrication.hinge_width",
-            tightest.crease.name(),
-            tightest.clearance,
-            tightest.length
-        )
-    })
-}
-
 /// The fabricated cell and its mechanics.
 pub struct AsBuilt {
     /// Every piece, and the anchor plan.
@@ -39,7 +26,7 @@ pub struct AsBuilt {
 pub fn as_built(design: &Design, ideal: &EnergyModel) -> Result<AsBuilt, Error> {
     let fabrication = fabricate(design)?;
     let strings = ideal.strings();
-    let bom = BillOfMaterials::new(design, &fabrication, strings.rest_length);
+    let bom = BillOfMaterials::new(design, &fabrication, strings.rest_length)?;
     let built = StringSet::anchored(strings.law, bom.area_built, strings.rest_length, fabrication.anchors.span_factors);
     let model = ideal.with_strings(built);
     let clearance = clearance(ideal.cell(), &fabrication, &design.fabrication);

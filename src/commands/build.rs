@@ -1,12 +1,13 @@
 //! `morphcut build`: check the cell, then write its layered prototype as laser-cutter files.
 
-use super::as_built::{AsBuilt, clearance_warning};
+use super::as_built::AsBuilt;
 use super::assess::{Accuracy, Assessment, assess};
 use crate::Error;
 use crate::design::Design;
 use crate::export::guide::{GuideInput, Paper, write_guide};
 use crate::export::{
-    OutputFile, OutputKind, write_dxf_r12, write_dxf_r2000, write_fold, write_output, write_pdf_sheet, write_svg,
+    OutputFile, OutputKind, write_dxf_r12, write_dxf_r2000, write_fold, write_output, write_pdf_sheet, write_pdf_tiles,
+    write_svg,
 };
 use crate::layers::{BillOfMaterials, Sheet, layout};
 use std::io::Write;
@@ -77,15 +78,27 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     summary += &format!("morphcut build: {}\n", design.name);
     summary += &format!("  corner-anchored model: {}\n", barrier(&ideal_check));
     summary += &format!(
-        "  as built (holes {:.2} mm in, spans {:.4} W front / {:.4} W rear, A_s {:.2} mm^2): {}\n",
-        design.fabrication.anchor_inset,
+        "  as built (holes {:.1} mm across, {:.2} / {:.2} mm in, spans {:.4} W front / {:.4} W rear, A_s {:.2} mm^2): {}\n",
+        2.0 * fabrication.anchors.radius,
+        fabrication.anchors.insets[0],
+        fabrication.anchors.insets[1],
         fabrication.anchors.span_factors[0],
         fabrication.anchors.span_factors[1],
         bom.area_built,
         barrier(&built_check)
     );
+    let tightest = clearance.tightest();
+    summary += &format!(
+        "  clearance: covers come within {:.3} mm across crease {} at L = {:.3} mm\n",
+        tightest.clearance,
+        tightest.crease.name(),
+        tightest.length
+    );
+    if let Some(warning) = clearance.warning() {
+        summary += &format!("  WARNING: {warning}\n");
+    }
     if clearance.blocks_folding() {
-        summary += &format!("  as built: NOT bistable: {}\n", clearance_warning(clearance).unwrap_or_default());
+        summary += "  as built: NOT bistable: the covers collide before the reverted state\n";
     }
     let snaps = report.snaps();
     if !snaps && !options.force {
@@ -110,16 +123,6 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(&design.name));
     write_output(&dir, OutputKind::Build, &design.name, &files)?;
 
-    let tightest = clearance.tightest();
-    summary += &format!(
-        "  clearance: covers come within {:.3} mm across crease {} at L = {:.3} mm\n",
-        tightest.clearance,
-        tightest.crease.name(),
-        tightest.length
-    );
-    if let Some(warning) = clearance_warning(clearance) {
-        summary += &format!("  WARNING: {warning}\n");
-    }
     for warning in &fabrication.warnings {
         summary += &format!("  note: {warning}\n");
     }
@@ -149,6 +152,11 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
             band.position, band.strands, band.strand_area, band.rest_length, band.cut_length
         );
     }
+    let buy = &bom.purchase;
+    summary += &format!(
+        "  buy {} Mobilon Band {:.0} latex bands ({:.0} mm flat; cut open, each gives {} strands)\n",
+        buy.bands, buy.flat_length, buy.flat_length, buy.strands_per_band
+    );
     summary += &format!("\nwrote {} files to {}\n", files.len() + 1, dir.display());
     out.write_all(summary.as_bytes()).map_err(stdout_error)?;
     Ok(dir)
@@ -175,6 +183,14 @@ fn render(design: &Design, sheets: &[Sheet], bom: &BillOfMaterials, options: &Bu
                 OutputFile::new(format!("{stem}.{extension}"), kind, sheet.material.key(), bytes)
                     .sheet(sheet.material.description(), sheet.number),
             );
+            if *format == Format::Pdf {
+                let paper = options.paper.key();
+                let bytes = write_pdf_tiles(sheet, &stem, options.paper);
+                files.push(
+                    OutputFile::new(format!("{stem}-tiles-{paper}.pdf"), "pdf-tiles", sheet.material.key(), bytes)
+                        .sheet(sheet.material.description(), sheet.number),
+                );
+            }
         }
     }
     files.push(OutputFile::new(format!("{}-bom.csv", design.name), "csv", "bom", bom.to_csv().into_bytes()));

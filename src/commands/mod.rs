@@ -11,7 +11,7 @@ mod simulate;
 mod sweep;
 mod tune;
 
-pub use as_built::{AsBuilt, as_built, clearance_warning};
+pub use as_built::{AsBuilt, as_built};
 pub use assess::{Accuracy, Assessment, assess};
 pub use build::{BuildOptions, DxfVersion, Format, build};
 pub use check::check;

@@ -49,12 +49,21 @@ pub struct FabricationTable {
     pub decor_margin: f64,
     /// Distance of each anchor hole's centre from both edges at the panel's far corner.
     pub anchor_inset: f64,
-    /// Diameter of the anchor holes.
-    pub anchor_hole: f64,
+    /// Diameter of the anchor holes; sized to pass the strands when omitted.
+    pub anchor_hole: Option<f64>,
     /// Cross-section of one band strand [width, thickness] (Mobilon 55x2x0.3: [2.0, 0.3]).
     pub band_section: [f64; 2],
     /// Band length added at each end for tying it off at the anchor.
     pub tie_allowance: f64,
+    /// Flat length of one band as sold (Mobilon Band 55: 55 mm); cut open, it gives a strip
+    /// twice as long, from which the strands are cut.
+    pub band_flat_length: f64,
+    /// The narrowest strip of material the laser must leave between two cuts, engravings or a
+    /// cut and an engraving (a web).
+    pub min_web: f64,
+    /// The clearance between covers across a hinge below which the build warns: what a
+    /// laser-cut sheet and a hand-glued stack can be trusted to hold.
+    pub min_clearance: f64,
 }
 
 impl Default for FabricationTable {
@@ -71,9 +80,12 @@ impl Default for FabricationTable {
             cover_thickness: 0.5,
             decor_margin: 0.5,
             anchor_inset: 2.5,
-            anchor_hole: 1.2,
+            anchor_hole: None,
             band_section: [2.0, 0.3],
             tie_allowance: 10.0,
+            band_flat_length: 55.0,
+            min_web: 1.0,
+            min_clearance: 0.5,
         }
     }
 }

@@ -153,6 +153,12 @@ pub mod range {
     pub const MARGIN: [f64; 2] = [0.0, 100.0];
     /// `fabrication.tie_allowance` (mm).
     pub const TIE_ALLOWANCE: [f64; 2] = [0.0, 1000.0];
+    /// `fabrication.band_flat_length` (mm).
+    pub const BAND_FLAT_LENGTH: [f64; 2] = [5.0, 1000.0];
+    /// `fabrication.min_web` (mm).
+    pub const MIN_WEB: [f64; 2] = [0.0, 10.0];
+    /// `fabrication.min_clearance` (mm).
+    pub const MIN_CLEARANCE: [f64; 2] = [0.0, 10.0];
     /// `fabrication.hinge_length` (mm).
     pub const HINGE_LENGTH: [f64; 2] = [0.1, 10_000.0];
 }
@@ -335,10 +341,12 @@ fn check_fabrication(f: &super::FabricationTable, findings: &mut Findings) {
         ("fabrication.cover_thickness", f.cover_thickness, range::COVER_THICKNESS),
         ("fabrication.decor_margin", f.decor_margin, range::MARGIN),
         ("fabrication.anchor_inset", f.anchor_inset, range::ANCHOR_INSET),
-        ("fabrication.anchor_hole", f.anchor_hole, range::ANCHOR_HOLE),
         ("fabrication.band_section[0]", f.band_section[0], range::BAND_SECTION),
         ("fabrication.band_section[1]", f.band_section[1], range::BAND_SECTION),
         ("fabrication.tie_allowance", f.tie_allowance, range::TIE_ALLOWANCE),
+        ("fabrication.band_flat_length", f.band_flat_length, range::BAND_FLAT_LENGTH),
+        ("fabrication.min_web", f.min_web, range::MIN_WEB),
+        ("fabrication.min_clearance", f.min_clearance, range::MIN_CLEARANCE),
     ] {
         findings.within(field, value, bounds, " mm");
     }
@@ -346,23 +354,16 @@ fn check_fabrication(f: &super::FabricationTable, findings: &mut Findings) {
     if let Some(length) = f.hinge_length {
         findings.within("fabrication.hinge_length", length, range::HINGE_LENGTH, " mm");
     }
-    if f.anchor_hole.is_finite() && f.anchor_inset.is_finite() && f.anchor_inset < 0.5 * f.anchor_hole {
-        findings.add(
-            "fabrication.anchor_inset",
-            format!("{} mm", f.anchor_inset),
-            format!(
-                "must be at least half of fabrication.anchor_hole ({} mm), or the hole breaks through the panel edge",
-                f.anchor_hole
-            ),
-        );
-    }
-    if f.kerf.is_finite() && f.anchor_hole.is_finite() && f.kerf >= 0.5 * f.anchor_hole {
+    if let Some(hole) = f.anchor_hole
+        && findings.within("fabrication.anchor_hole", hole, range::ANCHOR_HOLE, " mm")
+        && f.kerf.is_finite()
+        && f.kerf >= 0.5 * hole
+    {
         findings.add(
             "fabrication.kerf",
             format!("{} mm", f.kerf),
             format!(
-                "must be less than half of fabrication.anchor_hole ({} mm): the holes are drawn a kerf smaller, so the laser cuts them to size",
-                f.anchor_hole
+                "must be less than half of fabrication.anchor_hole ({hole} mm): the holes are drawn a kerf smaller, so the laser cuts them to size"
             ),
         );
     }

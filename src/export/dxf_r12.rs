@@ -11,6 +11,8 @@ use std::fmt::Write;
 /// Renders `sheet` as a DXF R12 (AC1009) file.
 pub fn write_dxf_r12(sheet: &Sheet) -> Vec<u8> {
     let mut out = Dxf(String::new());
+    // R12 has no $INSUNITS: say it in a comment, which every reader skips.
+    out.pair(999, "morphcut: every coordinate is in millimetres (R12 has no units header; import at 1 unit = 1 mm)");
     out.pair(0, "SECTION");
     out.pair(2, "HEADER");
     out.pair(9, "$ACADVER");

@@ -16,6 +16,7 @@ mod operation;
 mod output_dir;
 pub mod pdf_canvas;
 mod pdf_sheet;
+mod pdf_tiles;
 mod simulation_fold;
 pub mod simulation_plot;
 mod svg_sheet;
@@ -27,6 +28,7 @@ pub use manifest::{MANIFEST_FILE, Manifest, ManifestEntry, OutputFile, OutputKin
 pub use operation::Operation;
 pub use output_dir::{LOCK_FILE, LOCK_WAIT, write_output};
 pub use pdf_sheet::write_pdf_sheet;
+pub use pdf_tiles::{MARGIN as TILE_MARGIN, OVERLAP as TILE_OVERLAP, SCALE_BAR, Tiling, write_pdf_tiles};
 pub use simulation_fold::write_simulation_fold;
 pub use svg_sheet::write_svg;
 

@@ -14,7 +14,9 @@ pub enum Operation {
 }
 
 impl Operation {
-    /// All operations, in the order they are written (inner cuts before outer cuts).
+    /// All operations, in the order they are written and a laser that cuts in file order runs
+    /// them: engrave while the sheet is whole and flat, holes before the outlines (a piece that
+    /// drops out first leaves its holes uncut), labels last (never cut).
     pub const ALL: [Operation; 4] = [Operation::Engrave, Operation::InnerCut, Operation::OuterCut, Operation::Annotate];
 
     /// SVG colour (the boxes.py convention: black outer cut, blue inner cut, green engrave,
@@ -25,6 +27,16 @@ impl Operation {
             Operation::InnerCut => "#0000ff",
             Operation::Engrave => "#00aa00",
             Operation::Annotate => "#ff0000",
+        }
+    }
+
+    /// What a person calls the layer, in SVG layer names and the guide.
+    pub fn layer_label(self) -> &'static str {
+        match self {
+            Operation::OuterCut => "outer cut",
+            Operation::InnerCut => "inner cut (holes)",
+            Operation::Engrave => "engrave (hinge bands)",
+            Operation::Annotate => "annotation (do not cut)",
         }
     }
 

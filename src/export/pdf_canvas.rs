@@ -124,6 +124,22 @@ impl Canvas {
         self.ops.push(Op::DrawPolygon { polygon });
     }
 
+    /// Restricts everything drawn until [`Canvas::end_clip`] to the polygon `points`.
+    pub fn begin_clip(&mut self, points: &[P2]) {
+        self.ops.push(Op::SaveGraphicsState);
+        let polygon = Polygon {
+            rings: vec![PolygonRing { points: line_points(points) }],
+            mode: PaintMode::Clip,
+            winding_order: WindingOrder::NonZero,
+        };
+        self.ops.push(Op::DrawPolygon { polygon });
+    }
+
+    /// Ends the clip of the last [`Canvas::begin_clip`].
+    pub fn end_clip(&mut self) {
+        self.ops.push(Op::RestoreGraphicsState);
+    }
+
     /// Strokes a circle.
     pub fn circle(&mut self, center: &P2, radius: f64, color: &str, width_mm: f64) {
         let points: Vec<P2> = (0..CIRCLE_SEGMENTS)

@@ -6,6 +6,9 @@ use crate::layers::polygon::P2;
 use svg::Document;
 use svg::node::element::{Circle, Group, Path, Text, path::Data};
 
+/// The namespace of Inkscape's layer attributes.
+const INKSCAPE_NAMESPACE: &str = "http://www.inkscape.org/namespaces/inkscape";
+
 /// Cut stroke width (mm): a hairline, which print-driver lasers treat as a vector cut.
 const HAIRLINE: f64 = 0.01;
 
@@ -25,11 +28,17 @@ pub fn write_svg(sheet: &Sheet) -> Vec<u8> {
         path.set("fill", "none").set("stroke", op.svg_color()).set("stroke-width", HAIRLINE)
     };
     let mut document = Document::new()
+        .set("xmlns:inkscape", INKSCAPE_NAMESPACE)
         .set("width", format!("{}mm", round_coord(width)))
         .set("height", format!("{}mm", round_coord(height)))
         .set("viewBox", (0, 0, round_coord(width), round_coord(height)));
     for op in Operation::ALL {
-        let mut group = Group::new().set("id", op.dxf_layer());
+        // Each operation is an Inkscape layer (its Layers panel lists them; LightBurn still sorts
+        // by colour), in the order the laser should run them.
+        let mut group = Group::new()
+            .set("id", op.dxf_layer())
+            .set("inkscape:groupmode", "layer")
+            .set("inkscape:label", op.layer_label());
         match op {
             Operation::Engrave => {
                 for piece in &sheet.pieces {

@@ -1,18 +1,44 @@
-//! Where the strings are anchored: a hole near each panel's far corner.
+//! Where the strings are anchored: a hole near each panel's far corner, big enough for the
+//! strands and far enough in that every layer keeps a web around it.
 
 use super::FabricationError;
 use crate::design::FabricationTable;
 use crate::pattern::{MorphCell, Panel, PathPoint};
 use nalgebra::Point3;
 
+/// Room left around the stacked strands in a hole (mm), to thread them without tearing.
+pub const HOLE_CLEARANCE: f64 = 0.2;
+/// Default hole diameters are rounded up to this step (mm), a size a maker can check.
+const HOLE_STEP: f64 = 0.1;
+
+/// The strands of one band making each of the two strings: A_s / 2 over one strand's section,
+/// rounded, at least one.
+pub fn strands_per_string(total_area: f64, band_section: [f64; 2]) -> usize {
+    let strands = (0.5 * total_area / (band_section[0] * band_section[1])).round();
+    // The design ranges bound this far below usize::MAX; the cast saturates regardless.
+    (strands as usize).max(1)
+}
+
+/// The smallest hole that passes `strands` strands of `section` (width × thickness, mm) flat and
+/// stacked, unsqueezed: the diagonal of their stacked section, plus [`HOLE_CLEARANCE`].
+pub fn hole_for_strands(strands: usize, section: [f64; 2]) -> f64 {
+    section[0].hypot(strands as f64 * section[1]) + HOLE_CLEARANCE
+}
+
 /// The anchor holes and what they do to the strings' span.
 ///
-/// Each hole's centre is `anchor_inset` from both edges at the panel's far corner. In a panel
-/// with corner angle θ, that is `δ = inset / sin θ` back along each edge, so the front pair
+/// Each hole's centre is the same distance from both far edges of its panel (its inset). In a
+/// panel with corner angle θ, that is `δ = inset / sin θ` back along each edge, so the front pair
 /// (A1–A2) spans `2(c − δ_α)·sin(ψ/2)` and the rear pair (B1–B2) `2(c − δ_β)·sin(ψ/2)`: W scaled
 /// by `κ = 1 − δ/c`, different for the two pairs.
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// The inset is `anchor_inset`, moved further in where a cover, its adhesive or the decorative
+/// paper (which stop short of the panel's far edges) would keep less than `min_web` of material
+/// between the hole and its edge.
+#[derive(Debug, Clone, PartialEq)]
 pub struct AnchorPlan {
+    /// Distance of a hole's centre from both far edges, for the α panels and the β panels (mm).
+    pub insets: [f64; 2],
     /// Distance of a hole's centre from the far corner along each edge, for the α panels and
     /// the β panels (mm).
     pub edge_inset: [f64; 2],
@@ -20,30 +46,74 @@ pub struct AnchorPlan {
     pub span_factors: [f64; 2],
     /// Hole radius (mm).
     pub radius: f64,
+    /// Holes moved in from `anchor_inset`, or sized from the strands, for the maker to know.
+    pub notes: Vec<String>,
 }
 
 impl AnchorPlan {
-    /// The plan for `cell`, refused when a hole would not fit inside its panel.
-    pub fn new(cell: &MorphCell, fab: &FabricationTable) -> Result<AnchorPlan, FabricationError> {
-        let inset = fab.anchor_inset;
-        let edge_inset = [inset / cell.alpha().sin(), inset / cell.beta().sin()];
+    /// The plan for `cell` with `strands` strands per string, refused when the hole cannot pass
+    /// them or would not fit inside its panel.
+    pub fn new(cell: &MorphCell, fab: &FabricationTable, strands: usize) -> Result<AnchorPlan, FabricationError> {
+        let needed = hole_for_strands(strands, fab.band_section);
+        let [width, thickness] = fab.band_section;
+        let diameter = match fab.anchor_hole {
+            Some(hole) if hole < needed => {
+                return Err(FabricationError {
+                    field: "fabrication.anchor_hole".into(),
+                    value: format!("{hole} mm"),
+                    reason: format!(
+                        "cannot pass its {strands} strands of {width} x {thickness} mm: stacked, they need a hole of {needed:.2} mm ({HOLE_CLEARANCE} mm of it to thread them); leave the key out to size the hole from the strands"
+                    ),
+                });
+            }
+            Some(hole) => hole,
+            None => (needed / HOLE_STEP).ceil() * HOLE_STEP,
+        };
+        let radius = 0.5 * diameter;
+        let mut notes = Vec::new();
+        if fab.anchor_hole.is_none() {
+            notes.push(format!(
+                "anchor holes are {diameter:.1} mm across, sized for {strands} strands of {width} x {thickness} mm per string"
+            ));
+        }
+        // The far edges of the cover (cover_scale about the panel centre) and of the decorative
+        // paper (decor_margin) stop short of the panel's; each layer keeps min_web around the hole.
+        let margin = |lengths: [f64; 2], sector: f64| {
+            let cover = 0.5 * (1.0 - fab.cover_scale) * lengths[0].max(lengths[1]) * sector.sin();
+            radius + fab.min_web + cover.max(fab.decor_margin)
+        };
+        let kinds = [
+            ([cell.a(), cell.c()], cell.alpha(), "alpha panels A1, A2"),
+            ([cell.b(), cell.c()], cell.beta(), "beta panels B1, B2"),
+        ];
+        let mut insets = [0.0; 2];
+        let mut edge_inset = [0.0; 2];
+        for (k, (lengths, sector, which)) in kinds.into_iter().enumerate() {
+            let needed_inset = margin(lengths, sector);
+            insets[k] = fab.anchor_inset.max(needed_inset);
+            if insets[k] > fab.anchor_inset {
+                notes.push(format!(
+                    "the anchor holes of the {which} sit {:.2} mm from the edges, not fabrication.anchor_inset = {} mm, so that min_web = {} mm of every layer remains around them",
+                    insets[k], fab.anchor_inset, fab.min_web
+                ));
+            }
+            edge_inset[k] = insets[k] / sector.sin();
+        }
         let shortest = cell.a().min(cell.b()).min(cell.c());
         if edge_inset.iter().any(|&delta| delta >= 0.5 * shortest) {
             return Err(FabricationError {
                 field: "fabrication.anchor_inset".into(),
-                value: format!("{inset} mm"),
+                value: format!("{} mm", fab.anchor_inset),
                 reason: format!(
-                    "puts the anchor holes {:.2} mm back along the panel edges, past the middle of the shortest edge ({shortest:.2} mm); use a smaller inset",
+                    "puts the anchor holes ({diameter:.2} mm across) {:.2} mm back along the panel edges, past the middle of the shortest edge ({shortest:.2} mm); use a smaller inset, a smaller hole or fewer strands",
                     edge_inset[0].max(edge_inset[1])
                 ),
             });
         }
         let span_factors = edge_inset.map(|delta| 1.0 - delta / cell.c());
-        Ok(AnchorPlan { edge_inset, span_factors, radius: 0.5 * fab.anchor_hole })
+        Ok(AnchorPlan { insets, edge_inset, span_factors, radius, notes })
     }
-}
 
-impl AnchorPlan {
     /// How far back along each edge from the far corner the hole of `panel` sits (mm).
     pub fn edge_inset_of(&self, panel: Panel) -> f64 {
         self.edge_inset[if matches!(panel, Panel::A1 | Panel::A2) { 0 } else { 1 }]
@@ -57,5 +127,19 @@ impl AnchorPlan {
             point.creases[first.index()] * (cell.crease_length(first) - delta)
                 + point.creases[second.index()] * (cell.crease_length(second) - delta),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_strands_need_more_than_the_old_hole() {
+        // Three 2 x 0.3 mm strands stacked are 2 x 0.9 mm: 2.19 mm across, 2.39 with room.
+        let needed = hole_for_strands(strands_per_string(3.6, [2.0, 0.3]), [2.0, 0.3]);
+        assert!((needed - (4.81f64.sqrt() + 0.2)).abs() < 1e-12);
+        assert!(needed > 1.2);
+        assert_eq!(strands_per_string(3.0, [2.0, 0.3]), 3, "1.5 mm^2 per string of 0.6 mm^2 strands, rounded");
     }
 }

@@ -1,7 +1,8 @@
 //! The base layer: the panels laid flat around O, closed at a seam with a glue tab.
 
+use super::band::{Band, fit_bands};
 use super::polygon::{P2, convex_overlap};
-use super::{AnchorPlan, FabricationError, Hole, Label, Material, Piece};
+use super::{AnchorPlan, FabricationError, Face, Hole, Label, Material, Piece};
 use crate::design::FabricationTable;
 use crate::pattern::{Crease, MorphCell, Panel};
 use nalgebra::Vector2;
@@ -10,6 +11,8 @@ use nalgebra::Vector2;
 const TAB_SIDE_COT: f64 = 0.577_350_269_189_625_8; // 1 / tan 60°
 /// Shortest top edge a tab keeps (mm); deeper tabs on short seams are made shallower.
 const TAB_MIN_TOP: f64 = 1.0;
+/// Where along its edge a seam's partner label sits, as a fraction of the edge from O.
+const SEAM_LABEL_ALONG: f64 = 0.75;
 /// Overlap below this is touching, not overlap (mm).
 const OVERLAP_TOL: f64 = 1e-6;
 
@@ -53,7 +56,7 @@ impl FlatPanel {
 
     /// Label height that fits the panel (mm).
     pub fn label_height(&self) -> f64 {
-        (0.12 * self.lengths[0].min(self.lengths[1]) * self.sector.sin()).clamp(1.5, 4.0)
+        (0.12 * self.lengths[0].min(self.lengths[1]) * self.sector.sin()).clamp(super::MIN_LABEL_HEIGHT, 4.0)
     }
 }
 
@@ -67,6 +70,8 @@ pub struct BaseLayout {
     pub fans: Vec<Vec<FlatPanel>>,
     /// The glue tabs, for their adhesive.
     pub tabs: Vec<Piece>,
+    /// Hinge bands shortened to keep `min_web`, for the maker to know.
+    pub notes: Vec<String>,
 }
 
 fn direction(angle: f64) -> Vector2<f64> {
@@ -94,17 +99,11 @@ fn fan(cell: &MorphCell, order: &[Panel]) -> Vec<FlatPanel> {
         .collect()
 }
 
-/// The engraved band centred on the segment from `start` along unit `dir` for `length`.
-fn band(start: P2, dir: Vector2<f64>, length: f64, width: f64) -> Vec<P2> {
-    let normal = Vector2::new(-dir.y, dir.x) * (0.5 * width);
-    let end = start + dir * length;
-    vec![start - normal, end - normal, end + normal, start + normal]
-}
-
-/// The hinge band on a crease of length `crease_length` along `dir` from the origin.
-fn hinge_band(fab: &FabricationTable, dir: Vector2<f64>, crease_length: f64) -> Vec<P2> {
+/// The hinge band on crease `crease`, of length `crease_length` along `dir` from the origin.
+fn hinge_band(fab: &FabricationTable, crease: Crease, dir: Vector2<f64>, crease_length: f64) -> Band {
     let length = fab.hinge_length.unwrap_or(crease_length - 2.0 * fab.hinge_end_clearance);
-    band(P2::origin() + dir * (0.5 * (crease_length - length)), dir, length, fab.hinge_width)
+    let from = 0.5 * (crease_length - length);
+    Band { name: format!("crease {}", crease.name()), dir, from, to: from + length, width: fab.hinge_width }
 }
 
 fn check_hinge_lengths(cell: &MorphCell, fab: &FabricationTable) -> Result<(), FabricationError> {
@@ -125,9 +124,9 @@ fn check_hinge_lengths(cell: &MorphCell, fab: &FabricationTable) -> Result<(), F
     Ok(())
 }
 
-/// The glue tab on the seam edge from the origin along `dir` (length `length`), on its
+/// The glue tab of seam `seam` on the edge from the origin along `dir` (length `length`), on its
 /// counter-clockwise side, and its root's hinge band.
-fn tab(fab: &FabricationTable, dir: Vector2<f64>, length: f64) -> (Vec<P2>, Vec<P2>) {
+fn tab(fab: &FabricationTable, seam: &str, dir: Vector2<f64>, length: f64) -> (Vec<P2>, Band) {
     let normal = Vector2::new(-dir.y, dir.x);
     let margin = fab.hinge_end_clearance;
     let root = length - 2.0 * margin;
@@ -139,7 +138,8 @@ fn tab(fab: &FabricationTable, dir: Vector2<f64>, length: f64) -> (Vec<P2>, Vec<
         at(margin + depth * TAB_SIDE_COT, depth),
         at(margin, 0.0),
     ];
-    (shape, band(at(margin, 0.0), dir, root, fab.hinge_width))
+    let band = Band { name: format!("tab {seam}"), dir, from: margin, to: margin + root, width: fab.hinge_width };
+    (shape, band)
 }
 
 /// Builds the base: a single fan closed at c2 when its tab fits, else two fans closed at c1
@@ -151,11 +151,13 @@ pub fn base_pieces(
 ) -> Result<BaseLayout, FabricationError> {
     check_hinge_lengths(cell, fab)?;
     let single = [Panel::A2, Panel::A1, Panel::B1, Panel::B2];
-    let layout = build_fans(cell, fab, anchors, &[&single[..]]);
-    if !tab_overlaps(&layout) {
+    // One piece when its tab fits beside the fan (and its bands keep their webs), else two.
+    if let Ok(layout) = build_fans(cell, fab, anchors, &[&single[..]])
+        && !tab_overlaps(&layout)
+    {
         return Ok(layout);
     }
-    Ok(build_fans(cell, fab, anchors, &[&[Panel::A2, Panel::A1], &[Panel::B1, Panel::B2]]))
+    build_fans(cell, fab, anchors, &[&[Panel::A2, Panel::A1], &[Panel::B1, Panel::B2]])
 }
 
 fn tab_overlaps(layout: &BaseLayout) -> bool {
@@ -163,12 +165,18 @@ fn tab_overlaps(layout: &BaseLayout) -> bool {
         layout
             .panels
             .iter()
-            .filter(|flat| piece.name.contains(flat.panel.name()))
+            .filter(|flat| piece.panels.contains(&flat.panel))
             .any(|flat| convex_overlap(&flat.outline(), &tab.outline, OVERLAP_TOL))
     })
 }
 
-fn build_fans(cell: &MorphCell, fab: &FabricationTable, anchors: &AnchorPlan, fans: &[&[Panel]]) -> BaseLayout {
+fn build_fans(
+    cell: &MorphCell,
+    fab: &FabricationTable,
+    anchors: &AnchorPlan,
+    fans: &[&[Panel]],
+) -> Result<BaseLayout, FabricationError> {
+    let mut notes = Vec::new();
     let mut panels: Vec<Option<FlatPanel>> = vec![None; 4];
     let mut fan_panels = Vec::new();
     let mut pieces = Vec::new();
@@ -177,35 +185,42 @@ fn build_fans(cell: &MorphCell, fab: &FabricationTable, anchors: &AnchorPlan, fa
     for (index, order) in fans.iter().enumerate() {
         let flats = fan(cell, order);
         let names: Vec<&str> = order.iter().map(|p| p.name()).collect();
-        let name = format!("base {}", names.join("-"));
+        let name = format!("base {} inner", names.join("-"));
         let mut outline = vec![P2::origin()];
-        let mut engraved = Vec::new();
+        let mut bands = Vec::new();
         let mut labels = Vec::new();
         let mut holes = Vec::new();
         for (k, flat) in flats.iter().enumerate() {
             outline.push(flat.point(flat.lengths[0], 0.0));
             outline.push(flat.point(flat.lengths[0], flat.lengths[1]));
             if k > 0 {
-                engraved.push(hinge_band(fab, flat.dirs[0], flat.lengths[0]));
+                bands.push(hinge_band(fab, flat.panel.creases()[0], flat.dirs[0], flat.lengths[0]));
             }
             let centre = flat.point(0.45 * flat.lengths[0], 0.45 * flat.lengths[1]);
-            labels.push(Label { at: centre, height: flat.label_height(), text: flat.panel.name().to_string() });
+            labels.push(Label {
+                at: centre,
+                height: flat.label_height(),
+                text: format!("{} {}", flat.panel.name(), Face::Inner.name()),
+            });
             holes.push(flat.anchor(anchors));
         }
         let last = flats.last().expect("a fan has panels");
         let seam_length = last.lengths[1];
         outline.push(last.point(0.0, seam_length));
         // The fan's closing seam carries the tab; its partner edge opens the next fan.
-        let (tab_shape, tab_hinge) = tab(fab, last.dirs[1], seam_length);
+        let seam_label = format!("S{}", index + 1);
+        let (tab_shape, tab_hinge) = tab(fab, &seam_label, last.dirs[1], seam_length);
         outline.extend(tab_shape.iter().copied());
         outline.dedup();
-        engraved.push(tab_hinge);
-        let seam_label = format!("S{}", index + 1);
+        bands.push(tab_hinge);
+        notes.extend(fit_bands(&outline, &mut bands, fab.min_web)?);
+        let engraved = bands.iter().map(Band::polygon).collect();
         let tab_centre = super::piece::centroid(&tab_shape);
         labels.push(Label { at: tab_centre, height: 0.3 * fab.tab_depth.clamp(3.0, 10.0), text: seam_label.clone() });
         tabs.push(Piece::labelled(
-            &format!("tab {seam_label} ({})", last.panel.name()),
+            &format!("tab {seam_label} inner"),
             Material::Base,
+            (vec![last.panel], Face::Inner),
             tab_shape,
             2.0,
         ));
@@ -214,16 +229,27 @@ fn build_fans(cell: &MorphCell, fab: &FabricationTable, anchors: &AnchorPlan, fa
             let slot = flat.panel.index();
             panels[slot] = Some(flat);
         }
-        pieces.push(Piece { name, material: Material::Base, outline, holes, engraved, labels });
+        let panels = order.to_vec();
+        pieces.push(Piece {
+            name,
+            material: Material::Base,
+            panels,
+            face: Face::Inner,
+            outline,
+            holes,
+            engraved,
+            labels,
+        });
     }
     // Seam labels on the partner edges: fan k opens with the partner of the seam closing fan k−1.
     for (index, order) in fans.iter().enumerate() {
         let opening = panels[order[0].index()].as_ref().expect("every panel placed");
         let seam_label = format!("S{}", (index + seam_count - 1) % seam_count + 1);
         let inward = Vector2::new(-opening.dirs[0].y, opening.dirs[0].x);
-        let at = opening.point(0.5 * opening.lengths[0], 0.0) + inward * (0.5 * fab.hinge_width + 2.5);
+        // Towards the edge's far end, away from the panel's own label in the middle.
+        let at = opening.point(SEAM_LABEL_ALONG * opening.lengths[0], 0.0) + inward * (0.5 * fab.hinge_width + 2.5);
         pieces[index].labels.push(Label { at, height: 2.5, text: seam_label });
     }
     let panels = panels.into_iter().map(|p| p.expect("every panel placed")).collect();
-    BaseLayout { pieces, panels, fans: fan_panels, tabs }
+    Ok(BaseLayout { pieces, panels, fans: fan_panels, tabs, notes })
 }

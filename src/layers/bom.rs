@@ -1,6 +1,6 @@
 //! The bill of materials and the band cut list.
 
-use super::{Fabrication, Material};
+use super::{Fabrication, FabricationError, Material};
 use crate::design::Design;
 
 /// One material: how much, in how many pieces.
@@ -31,6 +31,18 @@ pub struct BandLine {
     pub cut_length: f64,
 }
 
+/// How many bands to buy: each, cut open, is a strip twice its flat length, from which whole
+/// strands are cut.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BandPurchase {
+    /// Flat length of one band as sold (mm).
+    pub flat_length: f64,
+    /// Strands one band gives.
+    pub strands_per_band: usize,
+    /// Bands to buy for every strand of the cell.
+    pub bands: usize,
+}
+
 /// Everything to buy and cut for one cell.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BillOfMaterials {
@@ -44,11 +56,18 @@ pub struct BillOfMaterials {
     pub area_design: f64,
     /// The cross-section of the strands as cut (mm²).
     pub area_built: f64,
+    /// The bands to buy.
+    pub purchase: BandPurchase,
 }
 
 impl BillOfMaterials {
-    /// The bill for `fabrication` of `design`, with string rest length `rest_length` (W_s, mm).
-    pub fn new(design: &Design, fabrication: &Fabrication, rest_length: f64) -> BillOfMaterials {
+    /// The bill for `fabrication` of `design`, with string rest length `rest_length` (W_s, mm);
+    /// refused when a strand is longer than a band cut open.
+    pub fn new(
+        design: &Design,
+        fabrication: &Fabrication,
+        rest_length: f64,
+    ) -> Result<BillOfMaterials, FabricationError> {
         let materials = Material::ALL
             .iter()
             .map(|&material| {
@@ -63,8 +82,7 @@ impl BillOfMaterials {
             .collect();
         let fab = &design.fabrication;
         let strand_area = fab.band_section[0] * fab.band_section[1];
-        let per_string = 0.5 * design.strings.area;
-        let strands = ((per_string / strand_area).round() as usize).max(1);
+        let strands = super::strands_per_string(design.strings.area, fab.band_section);
         let bands: Vec<BandLine> = ["front", "rear"]
             .iter()
             .zip(fabrication.anchors.span_factors)
@@ -80,13 +98,32 @@ impl BillOfMaterials {
             })
             .collect();
         let area_built = bands.iter().map(|b| b.strands as f64 * b.strand_area).sum();
-        BillOfMaterials {
+        let strip = 2.0 * fab.band_flat_length;
+        let longest = bands.iter().map(|b| b.cut_length).fold(0.0, f64::max);
+        let strands_per_band = (strip / longest).floor() as usize;
+        if strands_per_band == 0 {
+            return Err(FabricationError {
+                field: "fabrication.band_flat_length".into(),
+                value: format!("{} mm", fab.band_flat_length),
+                reason: format!(
+                    "cut open, a band is a {strip} mm strip, shorter than one strand ({longest:.1} mm with the tying allowance); use longer bands or a smaller fabrication.tie_allowance"
+                ),
+            });
+        }
+        let total: usize = bands.iter().map(|b| b.strands).sum();
+        let purchase = BandPurchase {
+            flat_length: fab.band_flat_length,
+            strands_per_band,
+            bands: total.div_ceil(strands_per_band),
+        };
+        Ok(BillOfMaterials {
             materials,
             bands,
             tie_allowance: fab.tie_allowance,
             area_design: design.strings.area,
             area_built,
-        }
+            purchase,
+        })
     }
 
     /// The bill as CSV: one row per material, then one per string.
@@ -110,6 +147,11 @@ impl BillOfMaterials {
                 band.position, self.tie_allowance, band.strands, band.strand_area, band.rest_length, band.cut_length
             );
         }
+        let buy = &self.purchase;
+        out += &format!(
+            "bands to buy,Mobilon Band {0:.0} latex bands ({0:.0} mm flat; cut open each gives {1} strands),,{2},,,,,\n",
+            buy.flat_length, buy.strands_per_band, buy.bands
+        );
         out
     }
 }

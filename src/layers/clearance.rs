@@ -48,6 +48,8 @@ pub struct HingeClearance {
 pub struct Clearance {
     /// One entry per crease, in [`Crease::ALL`] order.
     pub hinges: Vec<HingeClearance>,
+    /// The design's `min_clearance`: below it the build warns (mm).
+    pub min_clearance: f64,
 }
 
 impl Clearance {
@@ -60,6 +62,26 @@ impl Clearance {
     /// cannot reach its reverted state.
     pub fn blocks_folding(&self) -> bool {
         self.tightest().clearance <= 0.0
+    }
+
+    /// The warning for covers that touch before the reverted state, or come closer than
+    /// `min_clearance`, if they do.
+    pub fn warning(&self) -> Option<String> {
+        let tightest = self.tightest();
+        let (crease, gap, length) = (tightest.crease.name(), tightest.clearance, tightest.length);
+        let remedy = "use thinner covers (fabrication.cover_thickness), a smaller fabrication.cover_scale or a wider fabrication.hinge_width";
+        if self.blocks_folding() {
+            Some(format!(
+                "the covers across crease {crease} touch (clearance {gap:.3} mm) at L = {length:.3} mm, before the reverted state: the cell cannot snap; {remedy}"
+            ))
+        } else if gap < self.min_clearance {
+            Some(format!(
+                "the covers across crease {crease} come within {gap:.3} mm at L = {length:.3} mm, below fabrication.min_clearance = {} mm: a laser-cut cover and a hand-glued stack may not keep that gap, and the cell may jam; {remedy}",
+                self.min_clearance
+            ))
+        } else {
+            None
+        }
     }
 }
 
@@ -114,7 +136,7 @@ pub fn clearance(cell: &MorphCell, fabrication: &Fabrication, fab: &FabricationT
             HingeClearance { crease, clearance: value, s, length: cell.at(s).length }
         })
         .collect();
-    Clearance { hinges }
+    Clearance { hinges, min_clearance: fab.min_clearance }
 }
 
 #[cfg(test)]

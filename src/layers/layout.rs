@@ -1,5 +1,6 @@
 //! Packing the pieces onto sheets: one material per sheet, as many sheets as it takes.
 
+use super::label_fit::fit_label;
 use super::polygon::{P2, bounds, is_simple, offset_polygon, rotate};
 use super::{FabricationError, Label, Material, Piece};
 use crate::design::FabricationTable;
@@ -76,7 +77,10 @@ fn orient(piece: &Piece) -> Placed {
 
 fn settle(piece: &Piece, angle: f64) -> Placed {
     let rotation = nalgebra::Rotation2::new(angle);
-    let turned = transform(piece, |p| rotation * p);
+    let mut turned = transform(piece, |p| rotation * p);
+    // Labels stay horizontal on the sheet: fit them to the piece as it now lies.
+    let outline = turned.outline.clone();
+    turned.labels = turned.labels.iter().flat_map(|label| fit_label(label, &outline)).collect();
     let (lo, hi) = bounds(turned.outline.iter().copied());
     let moved = transform(&turned, |p| p - lo.coords);
     Placed { piece: moved, size: [hi.x - lo.x, hi.y - lo.y] }

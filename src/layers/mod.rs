@@ -8,22 +8,25 @@
 //! (see [`clearance`]), so they and their adhesive are mirrored.
 
 mod anchors;
+mod band;
 mod base;
 mod bom;
 mod clearance;
+mod label_fit;
 mod layout;
 mod material;
 mod panel_piece;
 mod piece;
 pub mod polygon;
 
-pub use anchors::AnchorPlan;
+pub use anchors::{AnchorPlan, HOLE_CLEARANCE, hole_for_strands, strands_per_string};
 pub use base::FlatPanel;
-pub use bom::{BandLine, BillOfMaterials, MaterialLine};
+pub use bom::{BandLine, BandPurchase, BillOfMaterials, MaterialLine};
 pub use clearance::{Clearance, HingeClearance, clearance, section_gap};
+pub use label_fit::MIN_LABEL_HEIGHT;
 pub use layout::{REFERENCE_SIZE, Sheet, layout};
 pub use material::Material;
-pub use piece::{Hole, Label, Piece};
+pub use piece::{Face, Hole, Label, Piece};
 
 use crate::design::{Design, FabricationTable};
 use crate::pattern::{MorphCell, Panel};
@@ -100,10 +103,11 @@ fn check_against_panels(cell: &MorphCell, fab: &FabricationTable) -> Result<(), 
 pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
     let cell = design.cell();
     let fab = &design.fabrication;
-    let anchors = AnchorPlan::new(&cell, fab)?;
+    let anchors = AnchorPlan::new(&cell, fab, strands_per_string(design.strings.area, fab.band_section))?;
     check_against_panels(&cell, fab)?;
     let base = base::base_pieces(&cell, fab, &anchors)?;
-    let mut warnings = Vec::new();
+    let mut warnings = anchors.notes.clone();
+    warnings.extend(base.notes);
     let mut pieces = base.pieces;
     let mut covers = Vec::new();
     let mut decor = Vec::new();
@@ -114,14 +118,12 @@ pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
         warnings.extend(cover.warnings);
         cover_gaps[panel.index()] = cover.crease_gaps;
         covers.push(cover.piece);
-        let (piece, notch) = panel_piece::decorative(flat, fab, &anchors);
-        warnings.extend(notch);
-        decor.push(piece);
+        decor.push(panel_piece::decorative(flat, fab, &anchors));
     }
     let adhesive: Vec<Piece> = covers
         .iter()
-        .map(|cover| cover.as_adhesive(&format!("adhesive, {}", cover.name)))
-        .chain(decor.iter().map(|piece| piece.as_adhesive(&format!("adhesive, {}", piece.name))))
+        .map(|cover| cover.as_adhesive(&cover.name))
+        .chain(decor.iter().map(|piece| piece.as_adhesive(&piece.name)))
         .chain(base.tabs.iter().map(|tab| tab.as_adhesive(&tab.name)))
         .collect();
     for piece in covers.iter().chain(&decor) {

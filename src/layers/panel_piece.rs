@@ -2,7 +2,7 @@
 
 use super::base::FlatPanel;
 use super::polygon::{P2, inside_convex};
-use super::{AnchorPlan, Hole, Material, Piece};
+use super::{AnchorPlan, Face, Hole, Material, Piece};
 use crate::design::FabricationTable;
 
 /// A cover and what it means for the panel.
@@ -11,7 +11,7 @@ pub struct Cover {
     pub piece: Piece,
     /// Distance (mm) of its edges from the panel's first and second crease, in the panel plane.
     pub crease_gaps: [f64; 2],
-    /// Trims and notches the maker should know about.
+    /// Trims the maker should know about.
     pub warnings: Vec<String>,
 }
 
@@ -45,47 +45,35 @@ pub fn cover(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> 
         *range = [start, length - scaled];
     }
     let outline = flat.quad(ranges[0], ranges[1]);
-    let piece = Piece::labelled(&format!("cover {name} outer"), Material::Cover, outline, flat.label_height());
-    let (piece, notch) = with_anchor(piece, flat, anchors);
-    warnings.extend(notch);
+    let identity = (vec![flat.panel], Face::Outer);
+    let piece =
+        Piece::labelled(&format!("cover {name} outer"), Material::Cover, identity, outline, flat.label_height());
+    let piece = with_anchor(piece, flat, anchors);
     // The edge v = v0 runs along the first crease, u = u0 along the second.
     let sin = flat.sector.sin();
     Cover { piece: mirror(piece), crease_gaps: [ranges[1][0] * sin, ranges[0][0] * sin], warnings }
 }
 
-/// The decorative paper of `flat` for the cell's inner face, the face the base layout shows:
-/// clear of the hinge bands on the crease edges and `decor_margin` inside the free edges.
-/// Returns a warning when the anchor hole notches its edge.
-pub fn decorative(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> (Piece, Option<String>) {
+/// The decorative paper of `flat` for the cell's inner face, the face the base layout shows, so it
+/// is cut as laid out (not mirrored), printed side up: clear of the hinge bands on the crease
+/// edges and `decor_margin` inside the free edges.
+pub fn decorative(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> Piece {
     let sin = flat.sector.sin();
     let start = 0.5 * fab.hinge_width / sin + fab.decor_margin / sin;
     let ranges = flat.lengths.map(|length| [start, length - fab.decor_margin / sin]);
     let outline = flat.quad(ranges[0], ranges[1]);
-    let name = format!("decor {} outer", flat.panel.name());
-    let (piece, notch) =
-        with_anchor(Piece::labelled(&name, Material::Decorative, outline, flat.label_height()), flat, anchors);
-    (mirror(piece), notch)
+    let name = format!("decor {} inner", flat.panel.name());
+    let identity = (vec![flat.panel], Face::Inner);
+    with_anchor(Piece::labelled(&name, Material::Decorative, identity, outline, flat.label_height()), flat, anchors)
 }
 
-/// Punches the panel's anchor hole through `piece` wherever the hole meets it, since the band
-/// passes through every layer there. A hole that crosses the piece's edge notches it; that comes
-/// back as a warning.
-fn with_anchor(mut piece: Piece, flat: &FlatPanel, anchors: &AnchorPlan) -> (Piece, Option<String>) {
+/// Punches the panel's anchor hole through `piece`, since the band passes through every layer
+/// there. The anchor plan puts the hole `min_web` inside every layer's edge.
+fn with_anchor(mut piece: Piece, flat: &FlatPanel, anchors: &AnchorPlan) -> Piece {
     let hole: Hole = flat.anchor(anchors);
-    if inside_convex(&piece.outline, &hole.center, hole.radius) {
-        piece.holes.push(hole);
-        return (piece, None);
-    }
-    if !inside_convex(&piece.outline, &hole.center, -hole.radius) {
-        return (piece, None);
-    }
-    let warning = format!(
-        "the anchor hole of panel {} crosses the edge of {} and notches it; a smaller fabrication.anchor_hole or a larger fabrication.anchor_inset keeps it whole",
-        flat.panel.name(),
-        piece.name
-    );
+    debug_assert!(inside_convex(&piece.outline, &hole.center, hole.radius), "{} holds its anchor hole", piece.name);
     piece.holes.push(hole);
-    (piece, Some(warning))
+    piece
 }
 
 /// Mirrors a piece across the y axis, keeping its outline counter-clockwise.

@@ -2,11 +2,7 @@
 
 use super::Material;
 use super::polygon::{P2, signed_area};
-
-/// Fraction of a piece's smaller extent a label may span.
-const LABEL_FILL: f64 = 0.7;
-/// Width of one character over the label height, for sans-serif text drawn at 1.4 × height.
-const LABEL_ASPECT: f64 = 0.8;
+use crate::pattern::Panel;
 
 /// A circular hole, cut from the inside.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,13 +24,39 @@ pub struct Label {
     pub text: String,
 }
 
+/// A face of the cell: the one the base layout shows, or the other.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Face {
+    /// The cell's inner face, concave at rest: the face the base layout shows, where the strings
+    /// run and the decorative paper goes.
+    Inner,
+    /// The cell's outer face, where the covers go (cut mirrored, since it is the other side).
+    Outer,
+}
+
+impl Face {
+    /// Name used in labels and the guide.
+    pub fn name(self) -> &'static str {
+        match self {
+            Face::Inner => "inner",
+            Face::Outer => "outer",
+        }
+    }
+}
+
 /// A flat piece of one material.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Piece {
-    /// What it is: "base", "cover A1", …
+    /// What it is, for people: "cover A1 outer", "base A2-A1-B1-B2", …
     pub name: String,
     /// What it is cut from.
     pub material: Material,
+    /// The panels it belongs to: one for a cover or a decorative piece, those of its fan for a
+    /// base piece, the panel it hangs from for a tab.
+    pub panels: Vec<Panel>,
+    /// The face of the cell it goes on, and which is up as it is cut: its outline is that face
+    /// seen from outside the cell's material.
+    pub face: Face,
     /// The outer cut, counter-clockwise.
     pub outline: Vec<P2>,
     /// Holes through it.
@@ -46,23 +68,35 @@ pub struct Piece {
 }
 
 impl Piece {
-    /// A plain piece with an outline and a centred name label, no taller than `label_height` and
-    /// small enough to fit inside the piece whichever way the layout turns it.
-    pub fn labelled(name: &str, material: Material, outline: Vec<P2>, label_height: f64) -> Piece {
-        let at = centroid(&outline);
-        let (lo, hi) = super::polygon::bounds(outline.iter().copied());
-        let room = (hi.x - lo.x).min(hi.y - lo.y);
-        let height = label_height.min(LABEL_FILL * room / (LABEL_ASPECT * name.chars().count() as f64));
-        let labels = vec![Label { at, height, text: name.to_string() }];
-        Piece { name: name.to_string(), material, outline, holes: Vec::new(), engraved: Vec::new(), labels }
+    /// A plain piece of `panels` on `face`, with an outline and a centred name label of cap
+    /// height `label_height` (fitted to the piece once it is laid on a sheet).
+    pub fn labelled(
+        name: &str,
+        material: Material,
+        (panels, face): (Vec<Panel>, Face),
+        outline: Vec<P2>,
+        label_height: f64,
+    ) -> Piece {
+        let labels = vec![Label { at: centroid(&outline), height: label_height, text: name.to_string() }];
+        Piece {
+            name: name.to_string(),
+            material,
+            panels,
+            face,
+            outline,
+            holes: Vec::new(),
+            engraved: Vec::new(),
+            labels,
+        }
     }
 
     /// The adhesive sheet that bonds this piece: the same outline and holes.
     pub fn as_adhesive(&self, name: &str) -> Piece {
         let height = self.labels.first().map_or(2.0, |label| label.height);
+        let identity = (self.panels.clone(), self.face);
         Piece {
             holes: self.holes.clone(),
-            ..Piece::labelled(name, super::Material::Adhesive, self.outline.clone(), height)
+            ..Piece::labelled(name, Material::Adhesive, identity, self.outline.clone(), height)
         }
     }
 

@@ -93,11 +93,6 @@ pub fn convex_distance(first: &[P2], second: &[P2]) -> f64 {
         return separation;
     }
     // Apart: the exact gap is a vertex-to-edge distance.
-    let point_segment = |p: &P2, a: &P2, b: &P2| {
-        let ab = b - a;
-        let t = ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
-        (p - (a + ab * t)).norm()
-    };
     let mut gap = f64::INFINITY;
     for (a, b) in [(first, second), (second, first)] {
         let n = b.len();
@@ -118,6 +113,53 @@ pub fn inside_convex(polygon: &[P2], point: &P2, margin: f64) -> bool {
         let edge = (polygon[(i + 1) % n] - polygon[i]).normalize();
         edge.perp(&(point - polygon[i])) >= margin
     })
+}
+
+/// Distance from `p` to the segment `a b` (mm).
+pub fn point_segment(p: &P2, a: &P2, b: &P2) -> f64 {
+    let ab = b - a;
+    let length_squared = ab.norm_squared();
+    if length_squared == 0.0 {
+        return (p - a).norm();
+    }
+    let t = ((p - a).dot(&ab) / length_squared).clamp(0.0, 1.0);
+    (p - (a + ab * t)).norm()
+}
+
+/// Distance between the boundaries of two closed polygons (mm): 0 where they cross or touch.
+/// Of a polygon inside the other, it is the web of material between them.
+pub fn boundary_distance(first: &[P2], second: &[P2]) -> f64 {
+    fn edges(poly: &[P2]) -> impl Iterator<Item = (P2, P2)> + '_ {
+        let n = poly.len();
+        (0..n).map(move |i| (poly[i], poly[(i + 1) % n]))
+    }
+    let mut gap = f64::INFINITY;
+    for (p0, p1) in edges(first) {
+        for (q0, q1) in edges(second) {
+            if segments_meet(&p0, &p1, &q0, &q1) {
+                return 0.0;
+            }
+            gap = gap
+                .min(point_segment(&p0, &q0, &q1))
+                .min(point_segment(&p1, &q0, &q1))
+                .min(point_segment(&q0, &p0, &p1))
+                .min(point_segment(&q1, &p0, &p1));
+        }
+    }
+    gap
+}
+
+/// Whether `point` lies inside the simple polygon (even-odd rule).
+pub fn contains(polygon: &[P2], point: &P2) -> bool {
+    let n = polygon.len();
+    let mut inside = false;
+    for i in 0..n {
+        let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+        if (a.y > point.y) != (b.y > point.y) && point.x < a.x + (point.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+            inside = !inside;
+        }
+    }
+    inside
 }
 
 /// Whether segments `p0 p1` and `q0 q1` cross or touch.
@@ -176,6 +218,15 @@ mod tests {
         assert!((convex_distance(&square(), &apart) - 5f64.sqrt()).abs() < 1e-12);
         let overlapping: Vec<P2> = square().iter().map(|p| p + Vector2::new(1.5, 0.0)).collect();
         assert!((convex_distance(&square(), &overlapping) + 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn boundary_distance_is_the_web_between_nested_polygons() {
+        let inner: Vec<P2> = square().iter().map(|p| P2::new(0.5 + 0.5 * p.x, 0.25 + 0.5 * p.y)).collect();
+        assert!((boundary_distance(&square(), &inner) - 0.25).abs() < 1e-12);
+        let crossing: Vec<P2> = square().iter().map(|p| p + Vector2::new(1.0, 0.5)).collect();
+        assert_eq!(boundary_distance(&square(), &crossing), 0.0);
+        assert!(contains(&square(), &P2::new(1.0, 1.0)) && !contains(&square(), &P2::new(3.0, 1.0)));
     }
 
     #[test]

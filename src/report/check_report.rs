@@ -1,6 +1,6 @@
 //! The check report: geometry, stable states, barrier, forces, limits and verdict.
 
-use crate::commands::{AsBuilt, clearance_warning};
+use crate::commands::AsBuilt;
 use crate::design::Design;
 use crate::layers::Clearance;
 use crate::mechanics::{EnergyModel, EnergyPoint, ForceExtreme, Limits, Stability};
@@ -46,7 +46,7 @@ pub struct ClearanceReport {
     pub blocks_folding: bool,
     /// The smallest gap across each crease (mm), in X, c1, Y, c2 order.
     pub per_crease: Vec<CreaseClearance>,
-    /// The warning, when covers touch.
+    /// The warning, when covers touch or come closer than `min_clearance`.
     pub warning: Option<String>,
 }
 
@@ -76,8 +76,14 @@ pub struct LandscapeReport {
 /// The cell as built: where the strings are anchored and what that does.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AsBuiltReport {
-    /// Anchor hole centre's distance from both edges at the corner (mm).
+    /// The design's `anchor_inset`: the least distance of a hole's centre from both edges at the
+    /// corner (mm).
     pub anchor_inset: f64,
+    /// Where the holes are, for the α and the β panels: `anchor_inset`, or further in to keep
+    /// `min_web` around the hole in every layer (mm).
+    pub anchor_insets: [f64; 2],
+    /// Diameter of the anchor holes (mm).
+    pub anchor_hole: f64,
     /// Anchor span over W, front and rear.
     pub span_factors: [f64; 2],
     /// Cross-section of the whole strands (mm²).
@@ -253,6 +259,8 @@ impl CheckReport {
             limits: limits_report,
             as_built: built.as_ref().ok().map(|(built, built_stability)| AsBuiltReport {
                 anchor_inset: design.fabrication.anchor_inset,
+                anchor_insets: built.fabrication.anchors.insets,
+                anchor_hole: 2.0 * built.fabrication.anchors.radius,
                 span_factors: built.fabrication.anchors.span_factors,
                 string_area: built.bom.area_built,
                 bistable: built_stability.is_bistable() && !built.clearance.blocks_folding(),
@@ -349,6 +357,6 @@ fn clearance_report(clearance: &Clearance) -> ClearanceReport {
             .iter()
             .map(|h| CreaseClearance { crease: h.crease.name().into(), clearance: h.clearance, L: h.length })
             .collect(),
-        warning: clearance_warning(clearance),
+        warning: clearance.warning(),
     }
 }

@@ -53,8 +53,8 @@ pub fn render_text(report: &CheckReport) -> String {
     if let Some(b) = &report.as_built {
         let _ = writeln!(
             out,
-            "as built   strings at holes {} mm in (spans {:.4} W front, {:.4} W rear), whole strands A_s = {:.2} mm^2",
-            b.anchor_inset, b.span_factors[0], b.span_factors[1], b.string_area
+            "as built   strings at {:.1} mm holes {:.2} / {:.2} mm in (spans {:.4} W front, {:.4} W rear), whole strands A_s = {:.2} mm^2",
+            b.anchor_hole, b.anchor_insets[0], b.anchor_insets[1], b.span_factors[0], b.span_factors[1], b.string_area
         );
         render_landscape(&mut out, &b.landscape);
         let c = &b.clearance;

@@ -3,7 +3,7 @@
 use super::flow::{Area, BODY, INK};
 use crate::export::Operation;
 use crate::export::pdf_canvas::{Align, Canvas, text_width};
-use crate::layers::polygon::{P2, bounds};
+use crate::layers::polygon::{P2, bounds, contains};
 use crate::layers::{AnchorPlan, Piece};
 use crate::pattern::{CellVertices, MorphCell, Panel, PathPoint};
 use nalgebra::Point3;
@@ -82,14 +82,45 @@ pub fn draw_cell(
     let mut order: Vec<&(Panel, Vec<Point3<f64>>)> = panels.iter().collect();
     let depth = |corners: &[Point3<f64>]| corners.iter().map(|p| project(p).1).sum::<f64>();
     order.sort_by(|a, b| depth(&b.1).total_cmp(&depth(&a.1)));
-    for (panel, corners) in order {
-        let points: Vec<P2> = corners.iter().map(|p| map(&project(p).0)).collect();
+    let outlines: Vec<Vec<P2>> =
+        order.iter().map(|(_, corners)| corners.iter().map(|p| map(&project(p).0)).collect()).collect();
+    for ((panel, _), points) in order.iter().zip(&outlines) {
         let fill = if matches!(panel, Panel::A1 | Panel::A2) { "#cfe3f7" } else { "#f7ecc4" };
-        canvas.fill(&points, fill);
-        canvas.stroke(&points, true, "#333333", 0.3);
+        canvas.fill(points, fill);
+        canvas.stroke(points, true, "#333333", 0.3);
+    }
+    // Labels go on top of every panel, on a white ground so no edge crosses them. A panel whose
+    // centre a nearer panel hides is labelled beside the cell, with a leader to its centre.
+    let size = 0.8 * BODY;
+    let all: Vec<P2> = outlines.iter().flatten().copied().collect();
+    let (lo, hi) = bounds(all.iter().copied());
+    let middle = P2::new(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
+    for (k, ((panel, corners), _)) in order.iter().zip(&outlines).enumerate() {
         let centre = corners.iter().fold(nalgebra::Vector3::zeros(), |sum, p| sum + p.coords) / 4.0;
         let at = map(&project(&Point3::from(centre)).0);
-        canvas.text(&P2::new(at.x, at.y - 1.0), 0.8 * BODY, panel.name(), Align::Center, "#333333");
+        let hidden = outlines[k + 1..].iter().any(|nearer| contains(nearer, &at));
+        let label_at = if hidden {
+            let outward = (at - middle).try_normalize(1e-9).unwrap_or(nalgebra::Vector2::new(1.0, 0.0));
+            let reach = 0.5 * (hi.x - lo.x).max(hi.y - lo.y) + 2.0 * size;
+            let beside = middle + outward * reach;
+            let beside = P2::new(
+                beside.x.clamp(drawing.x + 3.0 * size, drawing.x + drawing.w - 3.0 * size),
+                beside.y.clamp(drawing.y + size, drawing.y + drawing.h - size),
+            );
+            canvas.stroke(&[beside, at], false, "#333333", 0.2);
+            beside
+        } else {
+            at
+        };
+        let half = 0.5 * text_width(panel.name(), size) + 0.4;
+        let ground = [
+            P2::new(label_at.x - half, label_at.y - 0.5 * size),
+            P2::new(label_at.x + half, label_at.y - 0.5 * size),
+            P2::new(label_at.x + half, label_at.y + 0.6 * size),
+            P2::new(label_at.x - half, label_at.y + 0.6 * size),
+        ];
+        canvas.fill(&ground, "#ffffff");
+        canvas.text(&P2::new(label_at.x, label_at.y - 0.35 * size), size, panel.name(), Align::Center, "#333333");
     }
     let anchor = |panel: Panel| anchors.position(cell, point, panel);
     for (p, q) in [(Panel::A1, Panel::A2), (Panel::B1, Panel::B2)] {

@@ -33,6 +33,14 @@ pub enum Paper {
 }
 
 impl Paper {
+    /// Short name, for file names.
+    pub fn key(self) -> &'static str {
+        match self {
+            Paper::A4 => "a4",
+            Paper::Letter => "letter",
+        }
+    }
+
     /// Width and height (mm).
     pub fn size(self) -> [f64; 2] {
         match self {
@@ -262,10 +270,20 @@ fn materials(flow: &mut Flow, input: &GuideInput) {
         })
         .collect();
     flow.table(&["string", "strands", "mm^2 each", "rest length mm", "cut length mm"], &rows, &[w / 5.0; 5]);
+    let buy = &bom.purchase;
     flow.paragraph(&format!(
         "Each strand is a piece of latex band ({} x {} mm section). The rest length is measured between the anchor holes \
-         with the cell at rest; the cut length adds {} mm at each end for the knot.",
-        input.design.fabrication.band_section[0], input.design.fabrication.band_section[1], bom.tie_allowance
+         with the cell at rest; the cut length adds {} mm at each end for the knot. Buy {} Mobilon Band {} bands ({} mm \
+         flat): cut open, each gives {} strands. The anchor holes are {} mm across, wide enough for a string's strands \
+         stacked flat.",
+        input.design.fabrication.band_section[0],
+        input.design.fabrication.band_section[1],
+        bom.tie_allowance,
+        buy.bands,
+        fmt(buy.flat_length, 0),
+        fmt(buy.flat_length, 0),
+        buy.strands_per_band,
+        fmt(2.0 * input.built.fabrication.anchors.radius, 1)
     ));
 }
 
@@ -287,17 +305,23 @@ fn steps(flow: &mut Flow, input: &GuideInput) {
         .map(|f| vec![f.name.clone(), f.material.clone(), f.sheet.map(|n| n.to_string()).unwrap_or_default()])
         .collect();
     flow.table(&["file", "material", "sheet"], &rows, &[w * 0.45, w * 0.45, w * 0.1]);
-    let ops: Vec<Vec<String>> = [
-        (Operation::InnerCut, "inner cut (holes), first"),
-        (Operation::OuterCut, "outer cut"),
-        (Operation::Engrave, "engrave (hinge bands; base only)"),
-        (Operation::Annotate, "labels: do not cut"),
-    ]
-    .iter()
-    .map(|(op, what)| {
-        vec![what.to_string(), format!("{} / {}", op.svg_color(), op.dxf_layer()), "______".into(), "______".into()]
-    })
-    .collect();
+    flow.paragraph(
+        "The files list the operations in the order to run them, and a laser that cuts in file order runs them so: \
+         engrave the hinge bands first, while the sheet is whole and lies flat; then cut the holes, before the outlines, \
+         because a piece that drops out of the sheet first leaves its holes uncut; then the outlines. Never cut the labels.",
+    );
+    let ops: Vec<Vec<String>> = Operation::ALL
+        .iter()
+        .enumerate()
+        .map(|(k, op)| {
+            vec![
+                format!("{}. {}", k + 1, op.layer_label()),
+                format!("{} / {}", op.svg_color(), op.dxf_layer()),
+                "______".into(),
+                "______".into(),
+            ]
+        })
+        .collect();
     flow.table(&["operation", "colour / DXF layer", "power", "speed"], &ops, &[w * 0.4, w * 0.3, w * 0.15, w * 0.15]);
 
     flow.heading("Step 2. Peel and stack the layers", 70.0);
@@ -313,8 +337,9 @@ fn steps(flow: &mut Flow, input: &GuideInput) {
     let seams = input.built.fabrication.fans.len();
     flow.paragraph(&format!(
         "Fold every engraved hinge gently both ways. The cell is not flat: it closes at {} seam{} marked S1{}. Put the tab \
-         adhesive on each tab, and glue the tab under the edge with the same label, so the panels meet at the seam's crease \
-         with the tab's hinge as the fold.",
+         adhesive on each tab's inner face (the face the base sheet shows, with the labels), fold the tab under, and press \
+         it to the outer face of the edge with the same label, so the panels meet at the seam's crease with the tab's \
+         hinge as the fold.",
         seams,
         if seams == 1 { "" } else { "s" },
         if seams == 1 { "" } else { " and S2" },
@@ -326,8 +351,9 @@ fn steps(flow: &mut Flow, input: &GuideInput) {
     flow.heading("Step 4. Attach the covers and the decorative paper", 110.0);
     flow.paragraph(
         "Covers go on the outer face, centred on their panel (drawn in blue on the inner-face view below). They are cut \
-         mirrored, as they are seen from the other side. The decorative paper goes on the inner face inside the panel \
-         outline. Each piece is labelled with its panel.",
+         mirrored, as they are seen from the other side: lay each with its label up on the outer face. The decorative \
+         paper goes on the inner face inside the panel outline; it is cut as the base sheet shows it, so a printed paper \
+         goes printed side up. Each piece is labelled with its panel and the face it goes on.",
     );
     let fabrication = &input.built.fabrication;
     let unmirror = |points: &[P2]| points.iter().rev().map(|p| P2::new(-p.x, p.y)).collect::<Vec<_>>();
@@ -336,7 +362,7 @@ fn steps(flow: &mut Flow, input: &GuideInput) {
         .pieces
         .iter()
         .filter(|p| p.material == Material::Cover)
-        .filter(|p| first_base.name.split(' ').nth(1).is_some_and(|names| names.split('-').any(|n| p.name.contains(n))))
+        .filter(|p| p.panels.iter().all(|panel| first_base.panels.contains(panel)))
         .map(|p| unmirror(&p.outline))
         .collect();
     flow.drawing(80.0, |canvas, area| {

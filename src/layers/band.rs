@@ -1,0 +1,183 @@
+//! Engraved hinge bands, fitted so the laser leaves a web it can keep: every band at least
+//! `min_web` from every other band and from the piece's outline.
+//!
+//! ## Purpose and design
+//!
+//! The bands lie on creases, and all creases of a base piece start at the central vertex O, so
+//! neighbouring bands converge there (two 1.5 mm bands at 45° come within 0.15 mm of each other)
+//! and every band's ends come close to the outline (the crease ends on it, a tab's sides slope in
+//! over its root band). A band is therefore only ever shortened: first at each end until that end
+//! clears the outline, then at O, pairwise, until neighbours clear each other. Each distance grows
+//! monotonically as a band is shortened, so every length is found by bisection.
+
+use super::FabricationError;
+use super::polygon::{P2, boundary_distance, contains};
+use nalgebra::Vector2;
+
+/// Bisection steps for a trim: 2^-60 of a band's length, far below a laser's resolution.
+const TRIM_BISECTIONS: usize = 60;
+/// The most a band may lose at each end, as a fraction of its length, before the piece is
+/// refused: what is left still folds as a hinge.
+const MAX_TRIM_FRACTION: f64 = 0.4;
+
+/// An engraved band centred on a crease from O: the part `[from, to]` (mm from O) of the ray
+/// along unit `dir`, `width` wide.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    /// What it is, for notes: "crease X", "tab S1".
+    pub name: String,
+    /// Unit direction of its crease from O.
+    pub dir: Vector2<f64>,
+    /// Where it starts, from O (mm).
+    pub from: f64,
+    /// Where it ends, from O (mm).
+    pub to: f64,
+    /// Its width (mm).
+    pub width: f64,
+}
+
+impl Band {
+    /// The band's rectangle, counter-clockwise.
+    pub fn polygon(&self) -> Vec<P2> {
+        self.part(self.from, self.to)
+    }
+
+    fn part(&self, from: f64, to: f64) -> Vec<P2> {
+        let normal = Vector2::new(-self.dir.y, self.dir.x) * (0.5 * self.width);
+        let (start, end) = (P2::origin() + self.dir * from, P2::origin() + self.dir * to);
+        vec![start - normal, end - normal, end + normal, start + normal]
+    }
+
+    /// The web between the band's end (its last `probe` mm towards O or away from it, never past
+    /// `middle`) and the outline; zero where that end leaves the piece.
+    fn end_web(&self, outline: &[P2], at_o: bool, probe: f64, middle: f64) -> f64 {
+        let part = if at_o {
+            self.part(self.from, (self.from + probe).min(middle))
+        } else {
+            self.part((self.to - probe).max(middle), self.to)
+        };
+        if part.iter().all(|corner| contains(outline, corner)) { boundary_distance(outline, &part) } else { 0.0 }
+    }
+}
+
+/// The smallest `t` in `[0, max]` with `clear(t)`, which holds from some `t` on; `None` when it
+/// does not hold even at `max`.
+fn smallest(max: f64, clear: impl Fn(f64) -> bool) -> Option<f64> {
+    if clear(0.0) {
+        return Some(0.0);
+    }
+    if !clear(max) {
+        return None;
+    }
+    let (mut lo, mut hi) = (0.0, max);
+    for _ in 0..TRIM_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if clear(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(hi)
+}
+
+/// Shortens the bands of one piece with `outline` so that each keeps `min_web` from the outline
+/// and from every other band; returns a note per shortened band, or an error when a band would
+/// lose too much to remain a hinge.
+pub fn fit_bands(outline: &[P2], bands: &mut [Band], min_web: f64) -> Result<Vec<String>, FabricationError> {
+    let original: Vec<Band> = bands.to_vec();
+    let refuse = |band: &Band| FabricationError {
+        field: "fabrication.min_web".into(),
+        value: format!("{min_web} mm"),
+        reason: format!(
+            "leaves too little of the {} hinge band ({:.2} mm long, {} mm wide) once it keeps that web to the piece's edge and its neighbours; use a smaller min_web, narrower hinges or a larger hinge_end_clearance",
+            band.name,
+            band.to - band.from,
+            band.width
+        ),
+    };
+    for band in bands.iter_mut() {
+        let length = band.to - band.from;
+        let max = MAX_TRIM_FRACTION * length;
+        // The end probe reaches past where the outline can come near: a few band widths, but
+        // never into the other end's half, so each end's web grows as that end is shortened.
+        let probe = 2.0 * band.width + 2.0 * min_web;
+        let middle = 0.5 * (band.from + band.to);
+        let trim_far = smallest(max, |t| {
+            let trimmed = Band { to: band.to - t, ..band.clone() };
+            trimmed.end_web(outline, false, probe, middle) >= min_web
+        })
+        .ok_or_else(|| refuse(band))?;
+        band.to -= trim_far;
+        let trim_o = smallest(max, |t| {
+            let trimmed = Band { from: band.from + t, ..band.clone() };
+            trimmed.end_web(outline, true, probe, middle) >= min_web
+        })
+        .ok_or_else(|| refuse(band))?;
+        band.from += trim_o;
+    }
+    for i in 0..bands.len() {
+        for j in i + 1..bands.len() {
+            let (first, second) = (bands[i].clone(), bands[j].clone());
+            let start = first.from.min(second.from);
+            let reach = MAX_TRIM_FRACTION * (first.to - first.from).min(second.to - second.from);
+            let apart = |s: f64| {
+                let a = Band { from: first.from.max(start + s), ..first.clone() };
+                let b = Band { from: second.from.max(start + s), ..second.clone() };
+                boundary_distance(&a.polygon(), &b.polygon()) >= min_web
+            };
+            let s = smallest(reach, apart).ok_or_else(|| refuse(&first))?;
+            bands[i].from = first.from.max(start + s);
+            bands[j].from = second.from.max(start + s);
+        }
+    }
+    Ok(bands
+        .iter()
+        .zip(&original)
+        .filter_map(|(fitted, before)| {
+            let (at_o, at_end) = (fitted.from - before.from, before.to - fitted.to);
+            (at_o > 0.0 || at_end > 0.0).then(|| {
+                format!(
+                    "the {} hinge band is shortened by {at_o:.2} mm at its end nearer the central vertex and {at_end:.2} mm at its other end, to keep min_web = {min_web} mm of material",
+                    fitted.name
+                )
+            })
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ray(angle_deg: f64) -> Vector2<f64> {
+        let angle = angle_deg.to_radians();
+        Vector2::new(angle.cos(), angle.sin())
+    }
+
+    #[test]
+    fn bands_converging_at_the_vertex_are_pulled_apart() {
+        // A 90° fan from O with bands on its two inner creases, 45° apart.
+        let outline = vec![P2::origin(), P2::new(30.0, 0.0), P2::new(30.0, 30.0), P2::new(0.0, 30.0)];
+        let mut bands: Vec<Band> = [30.0, 60.0]
+            .iter()
+            .map(|&a| Band { name: format!("at {a}"), dir: ray(a), from: 2.0, to: 20.0, width: 1.5 })
+            .collect();
+        let before = boundary_distance(&bands[0].polygon(), &bands[1].polygon());
+        assert!(before < 1.0, "{before}");
+        let notes = fit_bands(&outline, &mut bands, 1.0).unwrap();
+        assert_eq!(notes.len(), 2);
+        let after = boundary_distance(&bands[0].polygon(), &bands[1].polygon());
+        assert!((after - 1.0).abs() < 1e-9, "{after}");
+        for band in &bands {
+            assert!(boundary_distance(&outline, &band.polygon()) >= 1.0 - 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_band_too_close_to_an_edge_is_refused_rather_than_cut_away() {
+        let outline = vec![P2::origin(), P2::new(30.0, 0.0), P2::new(30.0, 1.0), P2::new(0.0, 1.0)];
+        let mut bands = vec![Band { name: "thin".into(), dir: ray(0.0), from: 2.0, to: 20.0, width: 1.5 }];
+        assert!(fit_bands(&outline, &mut bands, 1.0).is_err());
+    }
+}
