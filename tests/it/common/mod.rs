@@ -1,4 +1,6 @@
-//! Helpers shared by the integration tests that call external checkers.
+//! Helpers shared by the integration tests: the npm `fold` check, and a reader for the SVG sheets.
+
+pub mod svg;
 
 use std::path::Path;
 use std::process::Command;

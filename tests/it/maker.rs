@@ -3,12 +3,10 @@
 //! the laser must leave, holes that pass the bands, Inkscape layers, home printing, readable
 //! labels, the clearance warning and the units of R12.
 
-#[path = "common/svg.rs"]
-mod svg;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use svg::Point;
+use crate::common::svg::{self, Point};
 
 /// The templates every check runs on.
 const TEMPLATES: [&str; 2] = ["prototype", "large-panels"];

@@ -1,7 +1,7 @@
 //! The bar-and-hinge simulation against the analytical model, the physical claims, and
 //! `morphcut simulate` as a user runs it.
 
-mod common;
+use crate::common;
 
 use morphcut::design::{Design, Effect, SimulationSpec, SimulationTable};
 use morphcut::simulation::{ModelKind, SimulationRun, simulate};

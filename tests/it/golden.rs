@@ -2,7 +2,7 @@
 //!
 //! A change to the output shows up here as a diff to review. After checking the new output
 //! (render it, read it back with ezdxf), regenerate the references with
-//! `MORPHCUT_BLESS=1 cargo test --test golden` and commit them with the change.
+//! `MORPHCUT_BLESS=1 cargo test golden` and commit them with the change.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -52,7 +52,7 @@ fn every_template_builds_to_its_golden_files() {
                 let (new, old) = (std::fs::read(out.join(&name)).unwrap(), std::fs::read(golden.join(&name)).unwrap());
                 assert!(
                     new == old,
-                    "{stem}{variant}/{name} differs from its golden file; see tests/golden.rs to regenerate"
+                    "{stem}{variant}/{name} differs from its golden file; see tests/it/golden.rs to regenerate"
                 );
             }
         }

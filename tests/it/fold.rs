@@ -1,6 +1,6 @@
 //! The FOLD file: valid by the npm `fold` library's reading of the spec, and true to the model.
 
-mod common;
+use crate::common;
 
 use morphcut::design::Design;
 use serde_json::Value;

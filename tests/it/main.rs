@@ -1,0 +1,23 @@
+//! The integration tests, as one binary so the suite links once. Each module is one area; see
+//! tests/README.md.
+
+mod common;
+
+mod build;
+mod cli;
+mod fold;
+mod fuzz_regressions;
+mod golden;
+mod guide;
+mod hard_cases;
+mod hostile;
+mod independent_model;
+mod layers;
+mod maker;
+mod paper_claims;
+mod paper_equations;
+mod plot;
+mod properties;
+mod simulation;
+mod sweep;
+mod tune;
