@@ -6,7 +6,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use morphcut::commands::{Accuracy, BuildOptions, DxfVersion, Format, assess, build};
 use morphcut::design::Design;
 use morphcut::export::guide::Paper;
-use morphcut::mechanics::{AnalysisSettings, analyze};
+use morphcut::mechanics::{AnalysisSettings, EnergyModel, analyze};
 use std::hint::black_box;
 use std::path::PathBuf;
 
@@ -30,7 +30,7 @@ fn templates() -> Vec<(String, Design)> {
 
 fn pipeline(c: &mut Criterion) {
     for (name, design) in templates() {
-        let model = design.energy_model();
+        let model = EnergyModel::of(&design);
         c.bench_function(&format!("stability analysis/{name}"), |b| {
             b.iter(|| analyze(black_box(&model), &AnalysisSettings::default()))
         });
@@ -71,7 +71,7 @@ fn simulation(c: &mut Criterion) {
     c.bench_function("simulate bar-and-hinge N5B8, 120 increments/prototype", |b| {
         b.iter(|| morphcut::simulation::simulate(black_box(&design), &scene, &mut |_, _| {}).unwrap())
     });
-    let rigid = morphcut::design::SimulationSpec {
+    let rigid = morphcut::simulation::SimulationSpec {
         effects: vec![morphcut::design::Effect::FoldHinges, morphcut::design::Effect::Strings],
         ..scene.clone()
     };

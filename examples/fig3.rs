@@ -22,7 +22,7 @@ fn curve(model: &EnergyModel) -> Vec<(f64, f64)> {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let design = Design::default_design();
-    let model = design.energy_model();
+    let model = EnergyModel::of(&design);
     let strings = model.strings().clone();
     let w0 = strings.rest_length;
     let with = |modulus: f64, rest_length: f64| {

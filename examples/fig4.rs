@@ -6,9 +6,10 @@
 //! and prints both tables.
 
 use morphcut::commands::deviation;
-use morphcut::design::{Design, SimulationSpec, SimulationTable};
+use morphcut::design::{Design, SimulationTable};
 use morphcut::export::simulation_plot::{LoadCurve, load_curves_svg};
-use morphcut::simulation::{SimulationRun, simulate};
+use morphcut::mechanics::EnergyModel;
+use morphcut::simulation::{SimulationRun, SimulationSpec, simulate};
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -35,7 +36,7 @@ fn timed(design: &Design, scene: &SimulationSpec) -> (SimulationRun, f64) {
 }
 
 fn rigid(design: &Design, run: &SimulationRun) -> Vec<(f64, f64)> {
-    let model = design.energy_model();
+    let model = EnergyModel::of(design);
     run.increments
         .iter()
         .map(|s| {

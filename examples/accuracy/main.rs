@@ -145,7 +145,7 @@ fn grid_only(model: &EnergyModel, n: usize) -> Numbers {
 
 /// The 128-bit reference numbers of `design`, from brackets given by the f64 exact analysis.
 fn reference_numbers(design: &Design) -> Numbers {
-    let model = design.energy_model();
+    let model = EnergyModel::of(design);
     let exact = AnalysisSettings::EXACT;
     let stability = analyze(&model, &exact);
     let strings = model.strings();
@@ -215,8 +215,9 @@ fn designs() -> Vec<(&'static str, Design)> {
         .unwrap()
     };
     let prototype = Design::default_design();
-    let w0 = prototype.energy_model().strings().rest_length;
-    let critical = programmability_limits(&prototype.energy_model(), &AnalysisSettings::EXACT).max_rest_length.unwrap();
+    let w0 = EnergyModel::of(&prototype).strings().rest_length;
+    let critical =
+        programmability_limits(&EnergyModel::of(&prototype), &AnalysisSettings::EXACT).max_rest_length.unwrap();
     vec![
         ("prototype", prototype),
         (
@@ -260,7 +261,7 @@ fn main() {
             let mut worst = [0.0f64; 4];
             let (mut analysis, mut check) = (Duration::ZERO, Duration::ZERO);
             for (_, design, want) in &cases {
-                let model = design.energy_model();
+                let model = EnergyModel::of(design);
                 let got = run(&model);
                 for (w, e) in worst.iter_mut().zip(errors(&got, want)) {
                     *w = w.max(e);

@@ -4,6 +4,7 @@
 
 use super::hp::Hp;
 use morphcut::design::Design;
+use morphcut::mechanics::hinge_stiffness;
 
 /// Central-difference step on the path parameter (rad): truncation ~1e-28, rounding ~1e-24.
 const H: f64 = 1e-14;
@@ -67,7 +68,7 @@ impl Reference {
             a,
             b,
             c: Hp::new(p.c),
-            k_f: Hp::new(design.hinge_stiffness()),
+            k_f: Hp::new(hinge_stiffness(design)),
             rest_dihedral: [zero(), zero(), zero(), zero()],
             modulus: Hp::new(modulus),
             ogden: [Hp::new(design.strings.ogden[0]), Hp::new(design.strings.ogden[1])],

@@ -1,9 +1,9 @@
 //! The whole assessment of a design, shared by `check` and `build`: the paper's model, its
 //! limits, and the cell as built.
 
-use super::{AsBuilt, as_built};
 use crate::Error;
 use crate::design::Design;
+use crate::layers::{AsBuilt, as_built};
 use crate::mechanics::{AnalysisSettings, EnergyModel, Stability, analyze, programmability_limits};
 use crate::report::CheckReport;
 
@@ -44,10 +44,10 @@ pub struct Assessment {
 
 /// Assesses `design` with the analysis `settings`.
 pub fn assess(design: &Design, settings: &AnalysisSettings) -> Assessment {
-    let model = design.energy_model();
+    let model = EnergyModel::of(design);
     let stability = analyze(&model, settings);
     let limits = programmability_limits(&model, settings);
-    let built = as_built(design, &model).map(|built| {
+    let built = as_built(design, &model).map_err(Error::from).map(|built| {
         let built_stability = analyze(&built.model, settings);
         (built, built_stability)
     });

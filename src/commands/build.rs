@@ -1,6 +1,5 @@
 //! `morphcut build`: check the cell, then write its layered prototype as laser-cutter files.
 
-use super::as_built::AsBuilt;
 use super::assess::{Accuracy, Assessment, assess};
 use crate::Error;
 use crate::design::Design;
@@ -9,7 +8,7 @@ use crate::export::{
     OutputFile, OutputKind, write_dxf_r12, write_dxf_r2000, write_fold, write_output, write_pdf_sheet, write_pdf_tiles,
     write_svg,
 };
-use crate::layers::{BillOfMaterials, Sheet, layout};
+use crate::layers::{AsBuilt, BillOfMaterials, Sheet, layout};
 use std::io::Write;
 use std::path::PathBuf;
 

@@ -1,8 +1,9 @@
 //! Loading a design: from a file, or the embedded default.
 
 use crate::Error;
-use crate::design::{DEFAULT_DESIGN, DEFAULT_SCENE, Design, DesignError, FieldError, SceneFile, SimulationSpec};
+use crate::design::{DEFAULT_DESIGN, DEFAULT_SCENE, Design, DesignError, FieldError, SceneFile};
 use crate::safe_fs::{DESIGN_SIZE_LIMIT, Links, read_text};
+use crate::simulation::SimulationSpec;
 use std::path::Path;
 
 /// The text of a design or scene file: only a regular file, and at most
@@ -44,14 +45,15 @@ pub fn load_scene(path: Option<&Path>) -> Result<(Design, SimulationSpec), Error
     let table: toml::Table = toml::from_str(&source).map_err(|err| invalid(DesignError::Syntax(err.to_string())))?;
     if !table.contains_key("design") {
         let (design, _) = load_design_source(path)?;
-        let scene = design.simulation.clone().ok_or_else(|| {
+        let table = design.simulation.clone().ok_or_else(|| {
             invalid(DesignError::Invalid(vec![FieldError {
                 field: "simulation".into(),
                 value: "(missing)".into(),
                 reason: "this design has no [simulation] table; add one (see templates/scenes/fig4.toml), or pass a scene file with design = \"...\"".into(),
             }]))
         })?;
-        return Ok((design, scene));
+        let spec = SimulationSpec::from_table(&table, &design).map_err(invalid)?;
+        return Ok((design, spec));
     }
     let scene: SceneFile = toml::Value::Table(table)
         .try_into()

@@ -1,7 +1,6 @@
 //! The CLI's commands as library functions: each takes validated inputs and a writer, so `main`
 //! only parses arguments and maps errors to exit codes.
 
-mod as_built;
 mod assess;
 mod build;
 mod check;
@@ -11,7 +10,6 @@ mod simulate;
 mod sweep;
 mod tune;
 
-pub use as_built::{AsBuilt, as_built};
 pub use assess::{Accuracy, Assessment, assess};
 pub use build::{BuildOptions, DxfVersion, Format, build};
 pub use check::check;

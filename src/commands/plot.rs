@@ -4,6 +4,7 @@ use crate::Error;
 use crate::design::Design;
 use crate::export::landscape_plot::landscape_svg;
 use crate::export::{OutputFile, OutputKind, write_output};
+use crate::mechanics::EnergyModel;
 use crate::mechanics::{AnalysisSettings, analyze};
 use crate::safe_fs::is_plain_file_name;
 use std::path::Path;
@@ -33,7 +34,7 @@ pub fn plot(
     let Some(name) = path.file_name().and_then(|name| name.to_str()).filter(|name| is_plain_file_name(name)) else {
         return Err(Error::Usage(format!("--out {}: not a plain file name morphcut can write", path.display())));
     };
-    let model = design.energy_model();
+    let model = EnergyModel::of(design);
     let stability = analyze(&model, settings);
     let title = format!("{}: energy landscape of the Morph origami-string cell", design.name);
     let svg = landscape_svg(&model, &stability, &title).map_err(Error::Output)?;

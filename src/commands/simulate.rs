@@ -2,9 +2,10 @@
 //! force (CSV), the curves over the analytical ones (SVG) and FOLD frames of the deformed cell.
 
 use crate::Error;
-use crate::design::{Design, Effect, SimulationOutput, SimulationSpec};
+use crate::design::{Design, Effect, SimulationOutput};
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold};
+use crate::simulation::SimulationSpec;
 use crate::simulation::{ModelKind, RigidModel, SimulationRun, simulate as run_scene};
 use indicatif::ProgressBar;
 use std::io::IsTerminal;

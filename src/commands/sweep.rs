@@ -5,6 +5,7 @@ use crate::Error;
 use crate::design::{Design, DesignFile};
 use crate::export::{OutputFile, OutputKind, write_output};
 use crate::mechanics::{AnalysisSettings, analyze};
+use crate::mechanics::{EnergyModel, hinge_stiffness};
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 use std::io::IsTerminal;
@@ -112,7 +113,7 @@ pub fn sweep_grid(source: &str, name: &str, axes: &[Axis], progress: bool) -> Re
                 .ok()
                 .and_then(|file| Design::from_file(file, name).ok())
                 .map(|design| {
-                    let stability = analyze(&design.energy_model(), &SWEEP_SETTINGS);
+                    let stability = analyze(&EnergyModel::of(&design), &SWEEP_SETTINGS);
                     PointResult {
                         bistable: stability.is_bistable(),
                         barrier: stability.barrier.map_or([0.0, 0.0], |b| [b.forward, b.reverse]),
@@ -303,8 +304,8 @@ pub fn design_value(source: &str, key: &str, design: &Design) -> Option<f64> {
         (Some(toml::Value::Float(f)), _) => Some(*f),
         (Some(toml::Value::Integer(i)), _) => Some(*i as f64),
         // Omitted keys with derived defaults: W_s = W0, K_f from Eq. 22.
-        (None, "strings.rest_length") => Some(design.energy_model().strings().rest_length),
-        (None, "hinges.k_f") => Some(design.hinge_stiffness()),
+        (None, "strings.rest_length") => Some(EnergyModel::of(design).strings().rest_length),
+        (None, "hinges.k_f") => Some(hinge_stiffness(design)),
         _ => None,
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::Error;
 use crate::design::{Design, DesignError, DesignFile, FieldError};
+use crate::mechanics::EnergyModel;
 use crate::mechanics::{AnalysisSettings, analyze};
 use crate::numerics::{find_root, minimize};
 use std::io::Write;
@@ -78,7 +79,7 @@ fn with_value(file: &DesignFile, name: &str, adjust: Adjust, value: f64) -> Opti
 /// bistable, where no barrier or snap exists to tune (the barrier drops to nothing at the
 /// bistability limit, which is never a solution).
 fn metric(design: &Design, kind: TargetKind, settings: &AnalysisSettings) -> Option<f64> {
-    let stability = analyze(&design.energy_model(), settings);
+    let stability = analyze(&EnergyModel::of(design), settings);
     let barrier = stability.barrier.as_ref()?;
     let value = match kind {
         TargetKind::Barrier => barrier.forward,
@@ -105,7 +106,7 @@ pub fn solve(
 ) -> Result<Option<TuneResult>, Error> {
     let file: DesignFile = toml::from_str(source)
         .map_err(|err| Error::Design { path: design.name.clone(), source: DesignError::Syntax(err.to_string()) })?;
-    let model = design.energy_model();
+    let model = EnergyModel::of(design);
     let cell = model.cell();
     let current = match adjust {
         Adjust::RestLength => model.strings().rest_length,

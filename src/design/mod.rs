@@ -11,11 +11,9 @@ mod validate;
 
 pub use error::{DesignError, FieldError};
 pub use file::{DesignFile, FabricationTable, HingesTable, PatternTable, StringsTable};
-pub use scene::{Effect, LengthEnd, Mesh, SceneFile, SimulationOutput, SimulationSpec, SimulationTable};
+pub use scene::{Effect, LengthEnd, Mesh, SceneFile, SimulationOutput, SimulationTable};
+pub use validate::Findings;
 pub use validate::{MAX_NAME_LEN, range};
-
-use crate::mechanics::{EnergyModel, OgdenLaw, StringSet, hinge_stiffness_eq22};
-use crate::pattern::MorphCell;
 
 /// The embedded default design: the paper's prototype (`templates/prototype.toml`).
 pub const DEFAULT_DESIGN: &str = include_str!("../../templates/prototype.toml");
@@ -37,8 +35,9 @@ pub struct Design {
     pub strings: StringSpec,
     /// Sheets, laser and layer dimensions (mm), validated.
     pub fabrication: FabricationTable,
-    /// The `[simulation]` scene, when the file has one.
-    pub simulation: Option<SimulationSpec>,
+    /// The `[simulation]` table as written, when the file has one; `morphcut simulate` validates
+    /// it against the cell ([`crate::simulation::SimulationSpec`]).
+    pub simulation: Option<SimulationTable>,
 }
 
 /// The cell geometry of a validated design.
@@ -92,32 +91,5 @@ impl Design {
     /// The embedded default design, the paper's prototype.
     pub fn default_design() -> Design {
         Design::from_toml(DEFAULT_DESIGN, "prototype").expect("the embedded default design is valid")
-    }
-
-    /// The Morph cell of this design.
-    pub fn cell(&self) -> MorphCell {
-        let p = &self.pattern;
-        MorphCell::new(p.alpha, p.beta, p.a, p.c, p.rest_psi)
-    }
-
-    /// K_f (N): the override, or Eq. 22.
-    pub fn hinge_stiffness(&self) -> f64 {
-        let h = &self.hinges;
-        h.k_f_override.unwrap_or_else(|| hinge_stiffness_eq22(self.pattern.a, h.panel_modulus, h.poisson, h.thickness))
-    }
-
-    /// The string material.
-    pub fn string_law(&self) -> OgdenLaw {
-        let [alpha1, alpha2] = self.strings.ogden;
-        OgdenLaw { modulus: self.strings.modulus, alpha1, alpha2 }
-    }
-
-    /// The paper's rigid energy model, with the strings anchored at the panel corners.
-    pub fn energy_model(&self) -> EnergyModel {
-        let cell = self.cell();
-        let rest_width = cell.at(cell.rest_s()).width;
-        let rest_length = self.strings.rest_length.unwrap_or(rest_width);
-        let strings = StringSet::corner_anchored(self.string_law(), self.strings.area, rest_length);
-        EnergyModel::new(cell, self.hinge_stiffness(), strings)
     }
 }

@@ -1,20 +1,20 @@
 //! Every rule a design must satisfy, checked all at once.
 
-use super::{Design, DesignError, DesignFile, FieldError, HingeSpec, PatternSpec, SimulationSpec, StringSpec};
+use super::{Design, DesignError, DesignFile, FieldError, HingeSpec, PatternSpec, StringSpec};
 use crate::units::deg_to_rad;
 
-/// Collects field errors in file order.
+/// Collects field errors in file order, so every problem is reported at once.
 #[derive(Default)]
-pub(super) struct Findings(pub(super) Vec<FieldError>);
+pub struct Findings(pub Vec<FieldError>);
 
 impl Findings {
-    pub(super) fn add(&mut self, field: &str, value: impl Into<String>, reason: impl Into<String>) {
+    pub fn add(&mut self, field: &str, value: impl Into<String>, reason: impl Into<String>) {
         self.0.push(FieldError { field: field.into(), value: value.into(), reason: reason.into() });
     }
 
     /// Checks that `value` lies in `[lo, hi]`, the range morphcut models (`unit` for the message);
     /// returns whether it does.
-    pub(super) fn within(&mut self, field: &str, value: f64, [lo, hi]: [f64; 2], unit: &str) -> bool {
+    pub fn within(&mut self, field: &str, value: f64, [lo, hi]: [f64; 2], unit: &str) -> bool {
         if !value.is_finite() {
             self.add(field, format!("{value}"), "is not a finite number");
             false
@@ -31,7 +31,7 @@ impl Findings {
     }
 
     /// Checks that `value` is finite and positive; returns whether it is.
-    pub(super) fn positive(&mut self, field: &str, value: f64, unit: &str) -> bool {
+    pub fn positive(&mut self, field: &str, value: f64, unit: &str) -> bool {
         if !value.is_finite() {
             self.add(field, format!("{value}"), "is not a finite number");
             false
@@ -73,7 +73,7 @@ impl Design {
             return Err(DesignError::Invalid(findings.0));
         }
         let (p, s) = (&file.pattern, &file.strings);
-        let mut design = Design {
+        let design = Design {
             name,
             pattern: PatternSpec {
                 alpha: deg_to_rad(p.alpha),
@@ -90,12 +90,8 @@ impl Design {
             },
             strings: StringSpec { modulus: s.modulus, ogden: s.ogden, area: s.area, rest_length: s.rest_length },
             fabrication: file.fabrication,
-            simulation: None,
+            simulation: file.simulation,
         };
-        // The scene is checked against the cell, so only once the rest is valid.
-        if let Some(table) = &file.simulation {
-            design.simulation = Some(SimulationSpec::from_table(table, &design)?);
-        }
         Ok(design)
     }
 }

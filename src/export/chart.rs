@@ -11,6 +11,12 @@ pub(super) fn plot_error(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
+/// A `#rrggbb` colour for plotters.
+pub(super) fn rgb(hex: &str) -> RGBColor {
+    let channel = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).unwrap_or(0);
+    RGBColor(channel(1), channel(3), channel(5))
+}
+
 /// The legend of the labelled series, boxed in the upper right corner.
 pub(super) fn draw_legend<'a, 'b: 'a>(chart: &mut LineChart<'a, 'b>) -> Result<(), String> {
     chart

@@ -1,17 +1,14 @@
 //! The energy landscape as a picture (`morphcut plot`, plotters' SVG backend): U_T and its parts,
 //! the force, Poisson's ratio along the path, and key frames of the cell.
 
-use super::chart::{LineChart, draw_legend, plot_error};
-use crate::export::guide::drawing::project;
+use super::chart::{LineChart, draw_legend, plot_error, rgb};
+use crate::export::cell_view::{CellView, STRING_COLOR};
+use crate::layers::polygon::bounds;
 use crate::mechanics::{EnergyModel, EnergyPoint, Stability};
-use crate::pattern::{CellVertices, Panel};
 use plotters::prelude::*;
 
 /// Samples of every curve.
 const CURVE_SAMPLES: usize = 600;
-
-/// A panel projected for a key frame: its corners on the page and its depth (far is larger).
-type ProjectedPanel = (Panel, Vec<(f64, f64)>, f64);
 
 /// Poisson's ratio ν_WL = −(dW/W)/(dL/L) at a point of the path.
 pub fn poisson_ratio(point: &EnergyPoint) -> f64 {
@@ -144,50 +141,25 @@ pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) ->
             (0.0, "psi_max (L1)"),
             (cell.reverted_s(), "reverted (L2)"),
         ]) {
-            let point = cell.at(s);
-            let vertices = CellVertices::new(cell, &point);
-            let projected: Vec<ProjectedPanel> = Panel::ALL
-                .iter()
-                .map(|&panel| {
-                    let corners = vertices.panel_corners(panel);
-                    let depth = corners.iter().map(|p| project(p).1).sum::<f64>();
-                    (
-                        panel,
-                        corners
-                            .iter()
-                            .map(|p| {
-                                let q = project(p).0;
-                                (q.x, q.y)
-                            })
-                            .collect(),
-                        depth,
-                    )
-                })
-                .collect();
-            let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-            for (_, corners, _) in &projected {
-                for &(x, y) in corners {
-                    (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
-                }
-            }
-            let size = (x1 - x0).max(y1 - y0) * 1.1;
-            let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+            let view = CellView::new(cell, &cell.at(s), None);
+            let (lo, hi) = bounds(view.points());
+            let size = (hi.x - lo.x).max(hi.y - lo.y) * 1.1;
+            let (cx, cy) = (0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
             let mut frame = ChartBuilder::on(area)
                 .caption(label, ("sans-serif", 16))
                 .build_cartesian_2d((cx - 0.5 * size)..(cx + 0.5 * size), (cy - 0.5 * size)..(cy + 0.5 * size))
                 .map_err(plot_error)?;
-            let mut order = projected;
-            order.sort_by(|a, b| b.2.total_cmp(&a.2));
-            for (panel, corners, _) in order {
-                let fill = if matches!(panel, Panel::A1 | Panel::A2) {
-                    RGBColor(207, 227, 247)
-                } else {
-                    RGBColor(247, 236, 196)
-                };
+            for panel in &view.panels {
+                let corners: Vec<(f64, f64)> = panel.corners.iter().map(|p| (p.x, p.y)).collect();
+                let fill = rgb(panel.fill);
                 frame.draw_series(std::iter::once(Polygon::new(corners.clone(), fill.filled()))).map_err(plot_error)?;
                 let mut outline = corners.clone();
                 outline.push(corners[0]);
                 frame.draw_series(LineSeries::new(outline, BLACK.mix(0.8))).map_err(plot_error)?;
+            }
+            for string in &view.strings {
+                let line = string.iter().map(|p| (p.x, p.y));
+                frame.draw_series(LineSeries::new(line, rgb(STRING_COLOR).stroke_width(2))).map_err(plot_error)?;
             }
         }
         root.present().map_err(plot_error)?;

@@ -5,6 +5,7 @@
 //! Coordinates are written at a fixed precision ([`COORD_DECIMALS`]) and nothing time-dependent
 //! is written, so two builds of one design give identical bytes.
 
+pub mod cell_view;
 mod chart;
 mod dxf_r12;
 mod dxf_r2000;

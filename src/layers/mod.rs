@@ -8,6 +8,7 @@
 //! (see [`clearance`]), so they and their adhesive are mirrored.
 
 mod anchors;
+mod as_built;
 mod band;
 mod base;
 mod bom;
@@ -20,6 +21,7 @@ mod piece;
 pub mod polygon;
 
 pub use anchors::{AnchorPlan, HOLE_CLEARANCE, hole_for_strands, strands_per_string};
+pub use as_built::{AsBuilt, as_built};
 pub use base::FlatPanel;
 pub use bom::{BandLine, BandPurchase, BillOfMaterials, MaterialLine};
 pub use clearance::{Clearance, HingeClearance, clearance, section_gap};
@@ -101,7 +103,7 @@ fn check_against_panels(cell: &MorphCell, fab: &FabricationTable) -> Result<(), 
 
 /// Lays out every piece of `design`'s cell.
 pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
-    let cell = design.cell();
+    let cell = MorphCell::of(&design.pattern);
     let fab = &design.fabrication;
     let anchors = AnchorPlan::new(&cell, fab, strands_per_string(design.strings.area, fab.band_section))?;
     check_against_panels(&cell, fab)?;

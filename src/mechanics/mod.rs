@@ -5,6 +5,7 @@
 //! [`analyze`] finds the stable states, the barrier and the force extremes, and
 //! [`programmability_limits`] finds the longest and the softest band that still snaps.
 
+mod design_model;
 mod energy;
 mod hinge_stiffness;
 mod limits;
@@ -13,6 +14,7 @@ mod stationary;
 mod string_law;
 mod strings;
 
+pub use design_model::{hinge_stiffness, string_law};
 pub use energy::{EnergyModel, EnergyPoint};
 pub use hinge_stiffness::{KF_SCALE, hinge_stiffness_eq22};
 pub use limits::{Limits, programmability_limits};

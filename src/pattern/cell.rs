@@ -1,6 +1,7 @@
 //! The fixed shape of one Morph cell and the map from path parameter to folded state.
 
 use super::{Crease, PathPoint, PathRate, dihedral_angle};
+use crate::design::PatternSpec;
 use crate::numerics::find_root;
 use nalgebra::Vector3;
 
@@ -31,6 +32,11 @@ impl MorphCell {
         let mut cell = MorphCell { alpha, beta, a, b, c, rest_s: 0.0 };
         cell.rest_s = cell.s_at_psi(rest_psi);
         cell
+    }
+
+    /// The cell of a validated design's pattern.
+    pub fn of(pattern: &PatternSpec) -> Self {
+        MorphCell::new(pattern.alpha, pattern.beta, pattern.a, pattern.c, pattern.rest_psi)
     }
 
     /// Sector angle of the a–c panels A1 and A2 (rad).

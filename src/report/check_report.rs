@@ -1,7 +1,7 @@
 //! The check report: geometry, stable states, barrier, forces, limits and verdict.
 
-use crate::commands::AsBuilt;
 use crate::design::Design;
+use crate::layers::AsBuilt;
 use crate::layers::Clearance;
 use crate::mechanics::{EnergyModel, EnergyPoint, ForceExtreme, Limits, Stability};
 use crate::units::rad_to_deg;

@@ -1,7 +1,7 @@
 //! The bar-and-hinge simulation of one cell with compliant panels (the paper's Fig. 4), and the
 //! rigid answer when a scene needs no more.
 //!
-//! A scene ([`crate::design::SimulationSpec`]) lists the effects to model. [`simulate`] answers
+//! A scene ([`SimulationSpec`], validated from a design's `[simulation]` table) lists the effects to model. [`simulate`] answers
 //! with the analytical rigid model unless the panels are compliant; otherwise it assembles only
 //! the listed effects' elements ([`BarHingeModel`]) on an N5B8 or N4B5 mesh ([`CellMesh`]) and
 //! follows the path under displacement control on L ([`PathFollower`]), jumping where a branch
@@ -18,6 +18,7 @@ mod path;
 mod rigid;
 mod rotational_spring;
 mod run;
+mod scene;
 
 pub use bar::{Bar, BarLaw, LinearGreenLagrange};
 pub use fold_angle::{FoldAngle, HingeMatrix, fold_angle, fold_angle_hessian};
@@ -27,3 +28,4 @@ pub use path::{Equilibrium, NoConvergence, PathFollower};
 pub use rigid::RigidModel;
 pub use rotational_spring::{Hinge, HingeState, HingeVector, RotationalSpring};
 pub use run::{Increment, ModelKind, SimulationError, SimulationRun, schedule, simulate};
+pub use scene::SimulationSpec;

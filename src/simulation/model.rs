@@ -1,10 +1,13 @@
 //! The assembled bar-and-hinge model of one cell: only the elements of the scene's effects, with
 //! the total energy, gradient and Hessian in every node coordinate.
 
+use super::SimulationSpec;
 use super::mesh::{CellMesh, EdgeKind, far_corner};
 use super::{Bar, Hinge, LinearGreenLagrange, RotationalSpring};
-use crate::design::{Design, Effect, SimulationSpec};
+use crate::design::{Design, Effect};
 use crate::mechanics::OgdenLaw;
+use crate::mechanics::{EnergyModel, hinge_stiffness, string_law};
+use crate::pattern::MorphCell;
 use crate::pattern::Panel;
 use nalgebra::{DMatrix, DVector, Vector3};
 
@@ -45,7 +48,7 @@ impl BarHingeModel {
     /// Assembles the elements of `scene`'s effects for `design`, stress-free in the rest state
     /// except for the strings, which follow the design's W_s.
     pub fn new(design: &Design, scene: &SimulationSpec) -> Self {
-        let cell = design.cell();
+        let cell = MorphCell::of(&design.pattern);
         let mesh = CellMesh::new(&cell, scene.mesh);
         let rest_positions = mesh.rigid_positions(&cell, &cell.at(cell.rest_s()));
         let x = &rest_positions;
@@ -62,7 +65,7 @@ impl BarHingeModel {
         };
         let strings = if scene.has(Effect::Strings) {
             // The paper's model: strings at the panel corners, A_s shared by the two pairs.
-            let model = design.energy_model();
+            let model = EnergyModel::of(design);
             let set = model.strings();
             [(Panel::A1, Panel::A2), (Panel::B1, Panel::B2)]
                 .into_iter()
@@ -75,7 +78,7 @@ impl BarHingeModel {
         } else {
             Vec::new()
         };
-        let k_f = design.hinge_stiffness();
+        let k_f = hinge_stiffness(design);
         let hinges_of = |crease_hinges: bool, modulus: f64| -> Vec<Hinge> {
             mesh.hinges
                 .iter()
@@ -99,7 +102,7 @@ impl BarHingeModel {
             mesh,
             rest_positions,
             panel_law: LinearGreenLagrange { modulus: scene.panel_modulus },
-            string_law: design.string_law(),
+            string_law: string_law(design),
             panel_bars,
             strings,
             fold_hinges,
@@ -217,7 +220,7 @@ mod tests {
 
     /// A deformed state: the rigid cell part-way along the path with every node nudged.
     fn deformed(model: &BarHingeModel, design: &Design) -> Vec<Vector3<f64>> {
-        let cell = design.cell();
+        let cell = MorphCell::of(&design.pattern);
         let mut x = model.mesh().rigid_positions(&cell, &cell.at(0.2));
         for (n, p) in x.iter_mut().enumerate() {
             let t = n as f64;

@@ -3,8 +3,9 @@
 //! cheapest model that contains every effect it asks for.
 
 use super::RotationalSpring;
+use super::SimulationSpec;
 use super::model::EffectEnergies;
-use crate::design::{Design, Effect, SimulationSpec};
+use crate::design::{Design, Effect};
 use crate::mechanics::EnergyModel;
 use crate::pattern::Crease;
 
@@ -19,7 +20,7 @@ pub struct RigidModel {
 impl RigidModel {
     /// The rigid model of `design` with the effects of `scene`.
     pub fn new(design: &Design, scene: &SimulationSpec) -> Self {
-        let model = design.energy_model();
+        let model = EnergyModel::of(design);
         let cell = model.cell();
         let rest = cell.at(cell.rest_s());
         let springs = if scene.has(Effect::FoldHinges) {

@@ -2,11 +2,12 @@
 //! bar-and-hinge model, what each increment records (jumps included), and the stable states
 //! the loading passes.
 
+use super::SimulationSpec;
 use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies};
 use super::path::{Equilibrium, PathFollower};
 use super::rigid::RigidModel;
-use crate::design::{Design, Mesh, SimulationSpec};
+use crate::design::{Design, Mesh};
 use crate::pattern::{Crease, MorphCell};
 use nalgebra::{DVector, Vector3};
 
@@ -157,7 +158,7 @@ pub fn simulate(
 }
 
 fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize, usize)) -> SimulationRun {
-    let cell = design.cell();
+    let cell = MorphCell::of(&design.pattern);
     let mesh = CellMesh::new(&cell, scene.mesh);
     let lengths = schedule(scene);
     let model = RigidModel::new(design, scene);
@@ -202,7 +203,7 @@ fn bar_and_hinge(
     }
     let mut increments = Vec::with_capacity(lengths.len());
     let mut frames = Vec::new();
-    let cell = design.cell();
+    let cell = MorphCell::of(&design.pattern);
     for (n, &length) in lengths.iter().enumerate() {
         let mut jumped_from = None;
         if n > 0 {

@@ -4,6 +4,7 @@
 //! `fuzz/regressions/README.md`.
 
 use morphcut::design::Design;
+use morphcut::simulation::SimulationSpec;
 use std::path::Path;
 
 /// Increments the scene target simulates at most (as in `fuzz/fuzz_targets/scene.rs`).
@@ -14,7 +15,8 @@ fn replay(text: &str) {
     if let Ok(design) = Design::from_toml(text, "fuzz") {
         let report = morphcut::commands::assess(&design, &Default::default()).report;
         assert_eq!(morphcut::report::first_non_finite(&report), None, "a valid design reports only finite numbers");
-        if let Some(mut scene) = design.simulation.clone() {
+        if let Some(Ok(mut scene)) = design.simulation.as_ref().map(|table| SimulationSpec::from_table(table, &design))
+        {
             scene.increments = scene.increments.min(FUZZ_INCREMENTS);
             scene.frames.retain(|&frame| frame <= scene.increments);
             if let Ok(run) = morphcut::simulation::simulate(&design, &scene, &mut |_, _| {}) {

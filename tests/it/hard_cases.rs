@@ -3,7 +3,7 @@
 //! every sampling density.
 
 use morphcut::design::Design;
-use morphcut::mechanics::{AnalysisSettings, Stability, analyze, programmability_limits};
+use morphcut::mechanics::{AnalysisSettings, EnergyModel, Stability, analyze, programmability_limits};
 
 /// Sampling densities the verdict must not depend on.
 const DENSITIES: [usize; 4] = [64, 256, 512, 4096];
@@ -21,7 +21,7 @@ fn design(alpha: f64, beta: f64, rest_psi: f64, strings: &str) -> Design {
 
 /// Local minima of U on a fine grid of the path, a count independent of the root finder.
 fn brute_force_minima(design: &Design) -> usize {
-    let model = design.energy_model();
+    let model = EnergyModel::of(design);
     let (lo, hi) = model.cell().path_bounds();
     let energies: Vec<f64> = (1..BRUTE_FORCE_SAMPLES)
         .map(|k| model.at(lo + (hi - lo) * k as f64 / BRUTE_FORCE_SAMPLES as f64).energy)
@@ -42,7 +42,7 @@ fn assert_finite(stability: &Stability) {
 
 /// Analyses `design` at every density; checks finiteness, agreement, and the brute-force verdict.
 fn check_stable(design: &Design) -> Stability {
-    let model = design.energy_model();
+    let model = EnergyModel::of(design);
     let results: Vec<Stability> = DENSITIES
         .iter()
         .map(|&samples| analyze(&model, &AnalysisSettings { samples, ..AnalysisSettings::default() }))
@@ -80,7 +80,7 @@ fn rest_state_within_0_05_degrees_of_psi_max() {
 #[test]
 fn string_modulus_from_just_above_critical_to_1e4_mpa() {
     let base = design(60.0, 45.0, 60.0, "");
-    let model = base.energy_model();
+    let model = EnergyModel::of(&base);
     let critical = programmability_limits(&model, &AnalysisSettings::default()).min_modulus.expect("a softest band");
     for modulus in [critical * (1.0 + 1e-6), 1.0, 100.0, 1e4] {
         let stability = check_stable(&design(60.0, 45.0, 60.0, &format!("modulus = {modulus}")));
@@ -91,8 +91,9 @@ fn string_modulus_from_just_above_critical_to_1e4_mpa() {
 #[test]
 fn rest_length_from_pre_tensioned_to_just_below_critical() {
     let base = design(60.0, 45.0, 60.0, "");
-    let w0 = base.energy_model().strings().rest_length;
-    let critical = programmability_limits(&base.energy_model(), &AnalysisSettings::default()).max_rest_length.unwrap();
+    let w0 = EnergyModel::of(&base).strings().rest_length;
+    let critical =
+        programmability_limits(&EnergyModel::of(&base), &AnalysisSettings::default()).max_rest_length.unwrap();
     for rest_length in [0.9 * w0, w0, 1.1 * w0, critical * (1.0 - 1e-6)] {
         let stability = check_stable(&design(60.0, 45.0, 60.0, &format!("rest_length = {rest_length}")));
         assert!(stability.is_bistable(), "W_s = {rest_length}");
@@ -102,7 +103,8 @@ fn rest_length_from_pre_tensioned_to_just_below_critical() {
 #[test]
 fn a_reverse_barrier_below_1e_minus_3_n_mm() {
     let base = design(60.0, 45.0, 60.0, "");
-    let critical = programmability_limits(&base.energy_model(), &AnalysisSettings::default()).max_rest_length.unwrap();
+    let critical =
+        programmability_limits(&EnergyModel::of(&base), &AnalysisSettings::default()).max_rest_length.unwrap();
     // Close to the fold, the reverse barrier vanishes like (W_s* − W_s)^(3/2).
     let stability = check_stable(&design(60.0, 45.0, 60.0, &format!("rest_length = {}", critical * (1.0 - 1e-5))));
     let reverse = stability.barrier.expect("still bistable").reverse;
@@ -112,9 +114,9 @@ fn a_reverse_barrier_below_1e_minus_3_n_mm() {
 #[test]
 fn strings_slack_at_rest_and_taut_inside_the_path() {
     let base = design(60.0, 45.0, 60.0, "");
-    let w0 = base.energy_model().strings().rest_length;
+    let w0 = EnergyModel::of(&base).strings().rest_length;
     let slack = design(60.0, 45.0, 60.0, &format!("rest_length = {}", 1.2 * w0));
-    let model = slack.energy_model();
+    let model = EnergyModel::of(&slack);
     let switches = model.taut_switch_points();
     assert_eq!(switches.len(), 2, "slack at rest, taut around psi_max: {switches:?}");
     let stability = check_stable(&slack);
@@ -124,7 +126,7 @@ fn strings_slack_at_rest_and_taut_inside_the_path() {
 #[test]
 fn the_state_exactly_at_psi_max_is_finite_and_smooth() {
     // The printed Eqs. 19-21 divide zero by zero here (sin γ3 = 0 and dW/dL = 0).
-    let model = design(60.0, 45.0, 60.0, "").energy_model();
+    let model = EnergyModel::of(&design(60.0, 45.0, 60.0, ""));
     let at = model.at(0.0);
     assert!(at.slope.is_finite() && at.force.is_finite() && at.point.rate.length > 0.0);
     assert_eq!(at.point.rate.width, 0.0, "W has its maximum at psi_max");

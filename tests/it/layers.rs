@@ -3,6 +3,7 @@
 use morphcut::design::Design;
 use morphcut::layers::polygon::{bounds, convex_overlap, inside_convex, signed_area};
 use morphcut::layers::{Material, fabricate, layout};
+use morphcut::pattern::MorphCell;
 
 /// Agreement of measured lengths (mm).
 const LENGTH_TOL: f64 = 1e-9;
@@ -20,7 +21,7 @@ fn covers_are_the_scaled_panels_inside_them_when_the_panels_are_large() {
     assert!(fabrication.warnings.iter().all(|w| !w.contains("trimmed")), "{:?}", fabrication.warnings);
     let covers: Vec<_> = fabrication.pieces.iter().filter(|p| p.material == Material::Cover).collect();
     assert_eq!(covers.len(), 4);
-    let cell = design.cell();
+    let cell = MorphCell::of(&design.pattern);
     for cover in covers {
         let sides: Vec<f64> = (0..4).map(|i| (cover.outline[(i + 1) % 4] - cover.outline[i]).norm()).collect();
         let (long, short) = if cover.name.contains('A') { (cell.a(), cell.c()) } else { (cell.c(), cell.b()) };
@@ -152,7 +153,7 @@ fn an_anchor_hole_near_a_cover_edge_is_moved_in_with_a_note() {
 
 fn tightest_clearance(design: &Design) -> morphcut::layers::HingeClearance {
     let fabrication = fabricate(design).unwrap();
-    *morphcut::layers::clearance(&design.cell(), &fabrication, &design.fabrication).tightest()
+    *morphcut::layers::clearance(&MorphCell::of(&design.pattern), &fabrication, &design.fabrication).tightest()
 }
 
 #[test]

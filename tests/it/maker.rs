@@ -3,10 +3,9 @@
 //! the laser must leave, holes that pass the bands, Inkscape layers, home printing, readable
 //! labels, the clearance warning and the units of R12.
 
-
+use crate::common::svg::{self, Point};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use crate::common::svg::{self, Point};
 
 /// The templates every check runs on.
 const TEMPLATES: [&str; 2] = ["prototype", "large-panels"];

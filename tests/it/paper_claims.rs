@@ -1,7 +1,7 @@
 //! The paper's claims about its prototype, and the programmability limits, on the rigid model.
 
 use morphcut::design::Design;
-use morphcut::mechanics::{AnalysisSettings, StringSet, analyze, is_bistable, programmability_limits};
+use morphcut::mechanics::{AnalysisSettings, EnergyModel, StringSet, analyze, is_bistable, programmability_limits};
 
 /// Relative distance from a limit at which the verdict must already have flipped.
 const LIMIT_PROBE: f64 = 1e-9;
@@ -9,7 +9,7 @@ const LIMIT_PROBE: f64 = 1e-9;
 #[test]
 fn the_prototype_is_bistable_with_its_reverted_minimum_just_before_w2() {
     let design = Design::default_design();
-    let model = design.energy_model();
+    let model = EnergyModel::of(&design);
     let stability = analyze(&model, &AnalysisSettings::default());
     assert!(stability.is_bistable());
     let [expanded, reverted] = stability.stable_states.as_slice() else { panic!("two stable states") };
@@ -32,7 +32,7 @@ fn the_prototype_is_bistable_with_its_reverted_minimum_just_before_w2() {
 #[test]
 fn the_limits_are_where_the_verdict_flips() {
     let design = Design::default_design();
-    let model = design.energy_model();
+    let model = EnergyModel::of(&design);
     let settings = AnalysisSettings::default();
     let limits = programmability_limits(&model, &settings);
     let strings = model.strings();
@@ -56,7 +56,7 @@ fn the_limits_are_where_the_verdict_flips() {
 fn longer_or_softer_bands_flatten_the_reverted_well() {
     // The paper's Fig. 3 trend: a larger W_s or a smaller E_s makes the cell less bistable.
     let design = Design::default_design();
-    let model = design.energy_model();
+    let model = EnergyModel::of(&design);
     let settings = AnalysisSettings::default();
     let strings = model.strings();
     let reverse_barrier = |modulus: f64, rest_length: f64| {
@@ -73,7 +73,7 @@ fn longer_or_softer_bands_flatten_the_reverted_well() {
 
 #[test]
 fn stable_states_are_refined_roots_not_grid_points() {
-    let model = Design::default_design().energy_model();
+    let model = EnergyModel::of(&Design::default_design());
     let reference = analyze(&model, &AnalysisSettings::EXACT).stable_states[1].point.s;
     let scale = model.at(0.5 * model.cell().reverted_s()).slope.abs();
     // Refined to full precision, the root is a root whatever the sampling density.

@@ -2,6 +2,7 @@
 
 use morphcut::design::Design;
 use morphcut::layers::fabricate;
+use morphcut::mechanics::EnergyModel;
 use morphcut::pattern::MorphCell;
 use proptest::prelude::*;
 
@@ -56,7 +57,7 @@ proptest! {
         let shortest = cell.at(0.0).width / morphcut::design::range::MAX_STRETCH;
         let strings = format!("rest_length = {}\nmodulus = {modulus}", (w_frac * w0).max(1.001 * shortest));
         let design = Design::from_toml(&toml(alpha, beta, psi, a, c, &strings), "p").expect("valid");
-        let model = design.energy_model();
+        let model = EnergyModel::of(&design);
         // Stay a step inside the path, where the central difference is defined.
         let s = t * (cell.beta() - 10.0 * FD_STEP);
         let here = model.at(s);
@@ -79,7 +80,7 @@ proptest! {
         let design = Design::from_toml(&toml(alpha, beta, psi, a, c, ""), "p").expect("valid");
         // Tiny panels cannot hold the default anchor holes: a fabrication error, not a shape.
         let Ok(fabrication) = fabricate(&design) else { return Ok(()) };
-        let cell = design.cell();
+        let cell = MorphCell::of(&design.pattern);
         for fan in &fabrication.fans {
             for flat in fan {
                 let [first, second] = flat.panel.creases();

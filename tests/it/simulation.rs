@@ -3,7 +3,9 @@
 
 use crate::common;
 
-use morphcut::design::{Design, Effect, SimulationSpec, SimulationTable};
+use morphcut::design::{Design, Effect, SimulationTable};
+use morphcut::mechanics::EnergyModel;
+use morphcut::simulation::SimulationSpec;
 use morphcut::simulation::{ModelKind, SimulationRun, simulate};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -28,7 +30,7 @@ fn run(design: &Design, keys: &str) -> SimulationRun {
 /// Largest deviation from the paper's analytical model (hinges and strings), relative to the
 /// model's largest energy and largest force magnitude along the run.
 fn deviation_from_paper_model(design: &Design, run: &SimulationRun) -> (f64, f64) {
-    let model = design.energy_model();
+    let model = EnergyModel::of(design);
     let reference: Vec<(f64, f64)> = run
         .increments
         .iter()
@@ -63,7 +65,7 @@ fn very_stiff_panels_reproduce_the_analytical_model_within_one_percent() {
 #[test]
 fn compliant_panels_lower_energy_and_force_and_converge_from_below_as_they_stiffen() {
     let design = Design::default_design();
-    let model = design.energy_model();
+    let model = EnergyModel::of(&design);
     let barrier_top = morphcut::mechanics::analyze(&model, &morphcut::mechanics::AnalysisSettings::DEFAULT)
         .barrier
         .expect("the default cell is bistable")
@@ -116,7 +118,7 @@ fn the_rigid_scene_finds_the_stable_states_check_reports() {
     let design = Design::default_design();
     let run = run(&design, r#"effects = ["fold_hinges", "strings"]"#);
     let stability =
-        morphcut::mechanics::analyze(&design.energy_model(), &morphcut::mechanics::AnalysisSettings::DEFAULT);
+        morphcut::mechanics::analyze(&EnergyModel::of(&design), &morphcut::mechanics::AnalysisSettings::DEFAULT);
     let expected: Vec<f64> = stability.stable_states.iter().map(|state| state.point.length).collect();
     let minima = run.energy_minima();
     assert_eq!(minima.len(), expected.len(), "{minima:?} vs {expected:?}");
@@ -141,7 +143,7 @@ fn the_ends_of_a_partial_loading_are_not_stable_states() {
 #[test]
 fn without_panel_effects_the_answer_is_the_rigid_model_itself() {
     let design = Design::default_design();
-    let model = design.energy_model();
+    let model = EnergyModel::of(&design);
     let run = run(&design, r#"effects = ["fold_hinges", "strings"]"#);
     assert_eq!(run.kind, ModelKind::Rigid);
     assert_eq!(run.newton_iterations, 0, "no bar-and-hinge model is solved");

@@ -2,11 +2,11 @@
 
 use super::flow::{Area, BODY, INK};
 use crate::export::Operation;
+use crate::export::cell_view::{CellView, STRING_COLOR};
 use crate::export::pdf_canvas::{Align, Canvas, text_width};
 use crate::layers::polygon::{P2, bounds, contains};
 use crate::layers::{AnchorPlan, Piece};
-use crate::pattern::{CellVertices, MorphCell, Panel, PathPoint};
-use nalgebra::Point3;
+use crate::pattern::{MorphCell, PathPoint};
 
 /// Smallest label size in a drawing (mm), legible when printed.
 const MIN_LABEL: f64 = 2.0;
@@ -55,16 +55,6 @@ pub fn draw_pieces(canvas: &mut Canvas, area: Area, pieces: &[&Piece], overlays:
     }
 }
 
-/// Projects a 3D point for a view from above and in front: yaw about z, then pitch.
-pub(crate) fn project(p: &Point3<f64>) -> (P2, f64) {
-    let (yaw, pitch) = (35f64.to_radians(), 55f64.to_radians());
-    let (sy, cy) = yaw.sin_cos();
-    let (sp, cp) = pitch.sin_cos();
-    let across = p.x * cy - p.y * sy;
-    let deep = p.x * sy + p.y * cy;
-    (P2::new(across, deep * cp + p.z * sp), deep * sp - p.z * cp)
-}
-
 /// Draws the cell at `point` in 3D, fitted into `area`, with its strings between the anchors.
 pub fn draw_cell(
     canvas: &mut Canvas,
@@ -74,30 +64,24 @@ pub fn draw_cell(
     anchors: &AnchorPlan,
     caption: &str,
 ) {
-    let vertices = CellVertices::new(cell, point);
-    let panels: Vec<(Panel, Vec<Point3<f64>>)> =
-        Panel::ALL.iter().map(|&p| (p, vertices.panel_corners(p).to_vec())).collect();
+    let view = CellView::new(cell, point, Some(anchors));
     let drawing = Area { h: area.h - 2.0 * BODY, y: area.y + 2.0 * BODY, ..area };
-    let map = fit(panels.iter().flat_map(|(_, c)| c.iter().map(|p| project(p).0)), drawing);
-    let mut order: Vec<&(Panel, Vec<Point3<f64>>)> = panels.iter().collect();
-    let depth = |corners: &[Point3<f64>]| corners.iter().map(|p| project(p).1).sum::<f64>();
-    order.sort_by(|a, b| depth(&b.1).total_cmp(&depth(&a.1)));
-    let outlines: Vec<Vec<P2>> =
-        order.iter().map(|(_, corners)| corners.iter().map(|p| map(&project(p).0)).collect()).collect();
-    for ((panel, _), points) in order.iter().zip(&outlines) {
-        let fill = if matches!(panel, Panel::A1 | Panel::A2) { "#cfe3f7" } else { "#f7ecc4" };
-        canvas.fill(points, fill);
+    let map = fit(view.points(), drawing);
+    let outlines: Vec<Vec<P2>> = view.panels.iter().map(|panel| panel.corners.iter().map(&map).collect()).collect();
+    for (panel, points) in view.panels.iter().zip(&outlines) {
+        canvas.fill(points, panel.fill);
         canvas.stroke(points, true, "#333333", 0.3);
+    }
+    for string in &view.strings {
+        canvas.stroke(&[map(&string[0]), map(&string[1])], false, STRING_COLOR, 0.6);
     }
     // Labels go on top of every panel, on a white ground so no edge crosses them. A panel whose
     // centre a nearer panel hides is labelled beside the cell, with a leader to its centre.
     let size = 0.8 * BODY;
-    let all: Vec<P2> = outlines.iter().flatten().copied().collect();
-    let (lo, hi) = bounds(all.iter().copied());
+    let (lo, hi) = bounds(outlines.iter().flatten().copied());
     let middle = P2::new(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
-    for (k, ((panel, corners), _)) in order.iter().zip(&outlines).enumerate() {
-        let centre = corners.iter().fold(nalgebra::Vector3::zeros(), |sum, p| sum + p.coords) / 4.0;
-        let at = map(&project(&Point3::from(centre)).0);
+    for (k, panel) in view.panels.iter().enumerate() {
+        let at = map(&panel.centre);
         let hidden = outlines[k + 1..].iter().any(|nearer| contains(nearer, &at));
         let label_at = if hidden {
             let outward = (at - middle).try_normalize(1e-9).unwrap_or(nalgebra::Vector2::new(1.0, 0.0));
@@ -112,7 +96,8 @@ pub fn draw_cell(
         } else {
             at
         };
-        let half = 0.5 * text_width(panel.name(), size) + 0.4;
+        let name = panel.panel.name();
+        let half = 0.5 * text_width(name, size) + 0.4;
         let ground = [
             P2::new(label_at.x - half, label_at.y - 0.5 * size),
             P2::new(label_at.x + half, label_at.y - 0.5 * size),
@@ -120,12 +105,7 @@ pub fn draw_cell(
             P2::new(label_at.x - half, label_at.y + 0.6 * size),
         ];
         canvas.fill(&ground, "#ffffff");
-        canvas.text(&P2::new(label_at.x, label_at.y - 0.35 * size), size, panel.name(), Align::Center, "#333333");
-    }
-    let anchor = |panel: Panel| anchors.position(cell, point, panel);
-    for (p, q) in [(Panel::A1, Panel::A2), (Panel::B1, Panel::B2)] {
-        let line = [map(&project(&anchor(p)).0), map(&project(&anchor(q)).0)];
-        canvas.stroke(&line, false, "#cc0000", 0.6);
+        canvas.text(&P2::new(label_at.x, label_at.y - 0.35 * size), size, name, Align::Center, "#333333");
     }
     canvas.text(&P2::new(area.x + 0.5 * area.w, area.y + 0.5), BODY, caption, Align::Center, INK);
 }

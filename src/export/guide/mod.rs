@@ -5,11 +5,11 @@ pub(crate) mod drawing;
 mod flow;
 mod plot;
 
-use crate::commands::AsBuilt;
 use crate::design::Design;
 use crate::export::Operation;
 use crate::export::OutputFile;
 use crate::export::pdf_canvas::pdf_bytes;
+use crate::layers::AsBuilt;
 use crate::layers::polygon::P2;
 use crate::layers::{Material, Sheet};
 use crate::mechanics::EnergyModel;

@@ -1,9 +1,8 @@
 //! The cell as it will be built: the fabricated pieces, the bill of materials, and the energy
 //! model with the strings at the anchor holes and made of whole band strands.
 
-use crate::Error;
+use super::{BillOfMaterials, Clearance, Fabrication, FabricationError, clearance, fabricate};
 use crate::design::Design;
-use crate::layers::{BillOfMaterials, Clearance, Fabrication, clearance, fabricate};
 use crate::mechanics::{EnergyModel, StringSet};
 
 /// The fabricated cell and its mechanics.
@@ -20,10 +19,10 @@ pub struct AsBuilt {
 
 /// Fabricates `design` and builds its as-built model from the paper's model `ideal`.
 ///
-/// The anchor holes shorten the strings' spans (see [`crate::layers::AnchorPlan`]) and the
+/// The anchor holes shorten the strings' spans (see [`super::AnchorPlan`]) and the
 /// strings are whole strands of the chosen band, so both their span and their area can differ
 /// from the design's.
-pub fn as_built(design: &Design, ideal: &EnergyModel) -> Result<AsBuilt, Error> {
+pub fn as_built(design: &Design, ideal: &EnergyModel) -> Result<AsBuilt, FabricationError> {
     let fabrication = fabricate(design)?;
     let strings = ideal.strings();
     let bom = BillOfMaterials::new(design, &fabrication, strings.rest_length)?;
