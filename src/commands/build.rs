@@ -148,7 +148,11 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     for band in &bom.bands {
         summary += &format!(
             "  {:<5} {} strands of {:.2} mm^2, rest length {:.2} mm between anchors, cut {:.2} mm\n",
-            band.position, band.strands, band.strand_area, band.rest_length, band.cut_length
+            band.position.name(),
+            band.strands,
+            band.strand_area,
+            band.rest_length,
+            band.cut_length
         );
     }
     let buy = &bom.purchase;

@@ -2,7 +2,7 @@
 //! force (CSV), the curves over the analytical ones (SVG) and FOLD frames of the deformed cell.
 
 use crate::Error;
-use crate::design::{Design, Effect, SimulationOutput};
+use crate::design::{Design, SimulationOutput};
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold};
 use crate::simulation::SimulationSpec;
@@ -22,7 +22,7 @@ fn rigid_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun)
         .iter()
         .map(|step| {
             let (energies, force) = rigid.state(step.length);
-            (energies.iter().sum(), force)
+            (energies.total(), force)
         })
         .collect()
 }
@@ -45,9 +45,8 @@ fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[(f64, f64)]) ->
     out += ",force_N,stable,jump,rigid_energy_Nmm,rigid_force_N\n";
     for (n, (step, (u, f))) in run.increments.iter().zip(reference).enumerate() {
         out += &format!("{n},{:.9},{:.9e}", step.length, step.energy());
-        for effect in &scene.effects {
-            let index = Effect::ALL.iter().position(|e| e == effect).expect("every effect is in ALL");
-            out += &format!(",{:.9e}", step.energies[index]);
+        for &effect in &scene.effects {
+            out += &format!(",{:.9e}", step.energies[effect]);
         }
         out += &format!(",{:.9e},{},{},{u:.9e},{f:.9e}\n", step.force, u8::from(step.stable), u8::from(step.jumped()));
     }
@@ -95,12 +94,9 @@ pub fn simulate(
         let shares: Vec<ShareCurve> = scene
             .effects
             .iter()
-            .map(|effect| {
-                let index = Effect::ALL.iter().position(|e| e == effect).expect("every effect is in ALL");
-                ShareCurve {
-                    label: effect.name().into(),
-                    points: run.increments.iter().map(|s| (s.length, s.energies[index])).collect(),
-                }
+            .map(|&effect| ShareCurve {
+                label: effect.name().into(),
+                points: run.increments.iter().map(|s| (s.length, s.energies[effect])).collect(),
             })
             .collect();
         let title = format!("{name}: energy and force along L");

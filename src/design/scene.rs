@@ -22,6 +22,11 @@ impl Effect {
     /// Every effect, in the order of reports and CSV columns.
     pub const ALL: [Effect; 4] = [Effect::FoldHinges, Effect::Strings, Effect::PanelBending, Effect::PanelStretching];
 
+    /// Position in [`Effect::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
     /// The name used in scene files, reports and CSV headers.
     pub fn name(self) -> &'static str {
         match self {

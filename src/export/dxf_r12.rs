@@ -3,9 +3,10 @@
 //!
 //! Closed POLYLINE / VERTEX / SEQEND, CIRCLE and TEXT entities on one layer per operation.
 
+use super::sheet_walk::{SheetSurface, walk_sheet};
 use super::{COORD_DECIMALS, Operation};
-use crate::layers::Sheet;
 use crate::layers::polygon::P2;
+use crate::layers::{Label, Sheet};
 use std::fmt::Write;
 
 /// Renders `sheet` as a DXF R12 (AC1009) file.
@@ -57,34 +58,35 @@ pub fn write_dxf_r12(sheet: &Sheet) -> Vec<u8> {
 
     out.pair(0, "SECTION");
     out.pair(2, "ENTITIES");
-    for piece in &sheet.pieces {
-        for area in &piece.engraved {
-            out.polyline(Operation::Engrave, area);
-        }
-    }
-    for hole in sheet.pieces.iter().flat_map(|p| &p.holes) {
-        out.entity("CIRCLE", Operation::InnerCut);
-        out.point(hole.center.x, hole.center.y);
-        out.number(40, hole.radius);
-    }
-    out.polyline(Operation::OuterCut, &sheet.reference);
-    for piece in &sheet.pieces {
-        out.polyline(Operation::OuterCut, &piece.outline);
-    }
-    for label in sheet.pieces.iter().flat_map(|p| &p.labels).chain(std::iter::once(&sheet.reference_label)) {
-        let (x, y) = (label.at.x, label.at.y - 0.5 * label.height);
-        out.entity("TEXT", Operation::Annotate);
-        out.point(x, y);
-        out.number(40, label.height);
-        out.pair(1, &label.text);
-        out.pair(72, "1"); // centred on the alignment point
-        out.number(11, x);
-        out.number(21, y);
-        out.number(31, 0.0);
-    }
+    walk_sheet(sheet, &mut out);
     out.pair(0, "ENDSEC");
     out.pair(0, "EOF");
     out.0.into_bytes()
+}
+
+impl SheetSurface for Dxf {
+    fn polygon(&mut self, op: Operation, points: &[P2]) {
+        self.polyline(op, points);
+    }
+
+    fn circle(&mut self, op: Operation, centre: &P2, radius: f64) {
+        self.entity("CIRCLE", op);
+        self.point(centre.x, centre.y);
+        self.number(40, radius);
+    }
+
+    /// Centred on the alignment point, which DXF puts half a cap height above the baseline.
+    fn label(&mut self, op: Operation, label: &Label) {
+        let (x, y) = (label.at.x, label.at.y - 0.5 * label.height);
+        self.entity("TEXT", op);
+        self.point(x, y);
+        self.number(40, label.height);
+        self.pair(1, &label.text);
+        self.pair(72, "1"); // centred on the alignment point
+        self.number(11, x);
+        self.number(21, y);
+        self.number(31, 0.0);
+    }
 }
 
 /// A DXF text being written, one group code and value per pair of lines.

@@ -1,6 +1,7 @@
 //! DXF R2000 sheets through the `dxf` crate: closed LWPOLYLINEs, circles and text on one layer
 //! per operation, in millimetres.
 
+use super::sheet_walk::{SheetSurface, walk_sheet};
 use super::{Operation, round_coord};
 use crate::layers::polygon::P2;
 use crate::layers::{Label, Sheet};
@@ -50,13 +51,28 @@ pub fn write_dxf_r2000(sheet: &Sheet) -> Vec<u8> {
             ..Default::default()
         });
     }
-    let on_layer = |op: Operation, specific: EntityType| {
+    walk_sheet(sheet, &mut DxfSurface { drawing: &mut drawing });
+    let mut out = Vec::new();
+    drawing.save(&mut out).expect("writing a DXF to memory cannot fail");
+    out
+}
+
+/// The drawing being filled, entity by entity, each on its operation's layer.
+struct DxfSurface<'a> {
+    drawing: &'a mut Drawing,
+}
+
+impl DxfSurface<'_> {
+    fn add(&mut self, op: Operation, specific: EntityType) {
         let mut entity = Entity::new(specific);
         entity.common.layer = op.dxf_layer().to_string();
         entity.common.color = Color::by_layer();
-        entity
-    };
-    let polyline = |points: &[P2]| {
+        self.drawing.add_entity(entity);
+    }
+}
+
+impl SheetSurface for DxfSurface<'_> {
+    fn polygon(&mut self, op: Operation, points: &[P2]) {
         let mut line = LwPolyline {
             vertices: points
                 .iter()
@@ -65,33 +81,21 @@ pub fn write_dxf_r2000(sheet: &Sheet) -> Vec<u8> {
             ..Default::default()
         };
         line.set_is_closed(true);
-        EntityType::LwPolyline(line)
-    };
-    for piece in &sheet.pieces {
-        for area in &piece.engraved {
-            drawing.add_entity(on_layer(Operation::Engrave, polyline(area)));
-        }
+        self.add(op, EntityType::LwPolyline(line));
     }
-    for hole in sheet.pieces.iter().flat_map(|p| &p.holes) {
-        let centre = Point::new(round_coord(hole.center.x), round_coord(hole.center.y), 0.0);
-        drawing.add_entity(on_layer(
-            Operation::InnerCut,
-            EntityType::Circle(Circle::new(centre, round_coord(hole.radius))),
-        ));
+
+    fn circle(&mut self, op: Operation, centre: &P2, radius: f64) {
+        let centre = Point::new(round_coord(centre.x), round_coord(centre.y), 0.0);
+        self.add(op, EntityType::Circle(Circle::new(centre, round_coord(radius))));
     }
-    drawing.add_entity(on_layer(Operation::OuterCut, polyline(&sheet.reference)));
-    for piece in &sheet.pieces {
-        drawing.add_entity(on_layer(Operation::OuterCut, polyline(&piece.outline)));
+
+    fn label(&mut self, op: Operation, label: &Label) {
+        self.add(op, EntityType::Text(text(label)));
     }
-    for label in sheet.pieces.iter().flat_map(|p| &p.labels).chain(std::iter::once(&sheet.reference_label)) {
-        drawing.add_entity(on_layer(Operation::Annotate, EntityType::Text(text(label))));
-    }
-    let mut out = Vec::new();
-    drawing.save(&mut out).expect("writing a DXF to memory cannot fail");
-    out
 }
 
-/// A centred TEXT entity: DXF places centred text at its second alignment point.
+/// A centred TEXT entity: DXF places centred text at its second alignment point, and measures
+/// text by its cap height, so the baseline is half a cap height below the label's centre.
 fn text(label: &Label) -> Text {
     let at = Point::new(round_coord(label.at.x), round_coord(label.at.y - 0.5 * label.height), 0.0);
     Text {

@@ -6,6 +6,7 @@
 //! are `180° − γ`, positive for valleys and negative for mountains, as FOLD defines them.
 
 use crate::layers::{AnchorPlan, FlatPanel};
+use crate::mechanics::StringPair;
 use crate::pattern::{CellVertices, Crease, MorphCell, Panel, PathPoint};
 use crate::units::rad_to_deg;
 use serde_json::{Value, json};
@@ -91,8 +92,8 @@ fn folded_frame(cell: &MorphCell, point: &PathPoint, title: &str, anchors: &Anch
         "morphcut:edges_crease": Crease::ALL.map(|c| c.name()),
         "morphcut:anchors_coords": anchor_coords.iter().map(|c| c.map(round)).collect::<Vec<_>>(),
         "morphcut:anchors_panel": Panel::ALL.map(|p| p.name()),
-        "morphcut:strings_anchors": [[0, 3], [1, 2]],
-        "morphcut:strings_name": ["front", "rear"],
+        "morphcut:strings_anchors": StringPair::ALL.map(|pair| pair.panels().map(Panel::index)),
+        "morphcut:strings_name": StringPair::ALL.map(StringPair::name),
         "morphcut:path_parameter": round(point.s),
         "morphcut:length": round(point.length),
         "morphcut:width": round(point.width),

@@ -18,6 +18,7 @@ mod output_dir;
 pub mod pdf_canvas;
 mod pdf_sheet;
 mod pdf_tiles;
+mod sheet_walk;
 mod simulation_fold;
 pub mod simulation_plot;
 mod svg_sheet;

@@ -2,11 +2,9 @@
 
 use super::Operation;
 use super::pdf_canvas::{Align, Canvas, pdf_bytes};
-use crate::layers::Sheet;
+use super::sheet_walk::{BASELINE_BELOW_CENTRE, FONT_PER_CAP, HAIRLINE, SheetSurface, walk_sheet};
 use crate::layers::polygon::P2;
-
-/// Stroke width of cuts (mm), the SVG's hairline.
-const HAIRLINE: f64 = 0.01;
+use crate::layers::{Label, Sheet};
 
 /// Renders `sheet` as a one-page PDF whose page is the sheet.
 pub fn write_pdf_sheet(sheet: &Sheet, title: &str) -> Vec<u8> {
@@ -15,37 +13,33 @@ pub fn write_pdf_sheet(sheet: &Sheet, title: &str) -> Vec<u8> {
     pdf_bytes(title, vec![canvas.into_page()])
 }
 
-/// Draws `sheet` onto `canvas` at 1:1, each sheet point placed by `place` (a translation), in
-/// the operations' order and colours.
+/// Draws `sheet` onto `canvas` at 1:1, each sheet point placed by `place` (a translation).
 pub fn draw_sheet(canvas: &mut Canvas, sheet: &Sheet, place: impl Fn(&P2) -> P2) {
-    let moved = |points: &[P2]| points.iter().map(&place).collect::<Vec<_>>();
-    for op in Operation::ALL {
-        let color = op.svg_color();
-        match op {
-            Operation::Engrave => {
-                for area in sheet.pieces.iter().flat_map(|p| &p.engraved) {
-                    canvas.fill(&moved(area), color);
-                }
-            }
-            Operation::InnerCut => {
-                for hole in sheet.pieces.iter().flat_map(|p| &p.holes) {
-                    canvas.circle(&place(&hole.center), hole.radius, color, HAIRLINE);
-                }
-            }
-            Operation::OuterCut => {
-                canvas.stroke(&moved(&sheet.reference), true, color, HAIRLINE);
-                for piece in &sheet.pieces {
-                    canvas.stroke(&moved(&piece.outline), true, color, HAIRLINE);
-                }
-            }
-            Operation::Annotate => {
-                for label in sheet.pieces.iter().flat_map(|p| &p.labels).chain(std::iter::once(&sheet.reference_label))
-                {
-                    // The SVG's text is 1.4 × the label height with its baseline 0.35 × below the centre.
-                    let baseline = place(&P2::new(label.at.x, label.at.y - 0.35 * label.height));
-                    canvas.text(&baseline, 1.4 * label.height, &label.text, Align::Center, color);
-                }
-            }
+    walk_sheet(sheet, &mut PdfSurface { canvas, place });
+}
+
+/// A canvas being drawn, with where each sheet point goes on it.
+struct PdfSurface<'a, F: Fn(&P2) -> P2> {
+    canvas: &'a mut Canvas,
+    place: F,
+}
+
+impl<F: Fn(&P2) -> P2> SheetSurface for PdfSurface<'_, F> {
+    fn polygon(&mut self, op: Operation, points: &[P2]) {
+        let points: Vec<P2> = points.iter().map(&self.place).collect();
+        if op == Operation::Engrave {
+            self.canvas.fill(&points, op.svg_color());
+        } else {
+            self.canvas.stroke(&points, true, op.svg_color(), HAIRLINE);
         }
+    }
+
+    fn circle(&mut self, op: Operation, centre: &P2, radius: f64) {
+        self.canvas.circle(&(self.place)(centre), radius, op.svg_color(), HAIRLINE);
+    }
+
+    fn label(&mut self, op: Operation, label: &Label) {
+        let baseline = (self.place)(&P2::new(label.at.x, label.at.y - BASELINE_BELOW_CENTRE * label.height));
+        self.canvas.text(&baseline, FONT_PER_CAP * label.height, &label.text, Align::Center, op.svg_color());
     }
 }

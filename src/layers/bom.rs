@@ -2,6 +2,7 @@
 
 use super::{Fabrication, FabricationError, Material};
 use crate::design::Design;
+use crate::mechanics::StringPair;
 
 /// One material: how much, in how many pieces.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,8 +20,8 @@ pub struct MaterialLine {
 /// One string of the cell, made of strands of the chosen band.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandLine {
-    /// "front" or "rear".
-    pub position: &'static str,
+    /// Which string.
+    pub position: StringPair,
     /// Strands (cut bands) in this string.
     pub strands: usize,
     /// Cross-section of one strand (mm²).
@@ -83,10 +84,10 @@ impl BillOfMaterials {
         let fab = &design.fabrication;
         let strand_area = fab.band_section[0] * fab.band_section[1];
         let strands = super::strands_per_string(design.strings.area, fab.band_section);
-        let bands: Vec<BandLine> = ["front", "rear"]
-            .iter()
+        let bands: Vec<BandLine> = StringPair::ALL
+            .into_iter()
             .zip(fabrication.anchors.span_factors)
-            .map(|(&position, kappa)| {
+            .map(|(position, kappa)| {
                 let rest = kappa * rest_length;
                 BandLine {
                     position,
@@ -144,7 +145,12 @@ impl BillOfMaterials {
         for band in &self.bands {
             out += &format!(
                 "band {},latex band strands (cut length includes {:.1} mm per end for tying),,,,{},{:.3},{:.3},{:.3}\n",
-                band.position, self.tie_allowance, band.strands, band.strand_area, band.rest_length, band.cut_length
+                band.position.name(),
+                self.tie_allowance,
+                band.strands,
+                band.strand_area,
+                band.rest_length,
+                band.cut_length
             );
         }
         let buy = &self.purchase;

@@ -1,12 +1,43 @@
 //! The elastic strings of one cell: their material, rest length and where they are anchored.
 
 use super::OgdenLaw;
+use crate::pattern::Panel;
+
+/// The two strings of a cell, each across a pair of far corners W apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StringPair {
+    /// Across the far corners of A1 and A2.
+    Front,
+    /// Across the far corners of B1 and B2.
+    Rear,
+}
+
+impl StringPair {
+    /// Both, front first.
+    pub const ALL: [StringPair; 2] = [StringPair::Front, StringPair::Rear];
+
+    /// Name used in reports and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            StringPair::Front => "front",
+            StringPair::Rear => "rear",
+        }
+    }
+
+    /// The panels whose far corners it spans.
+    pub fn panels(self) -> [Panel; 2] {
+        match self {
+            StringPair::Front => [Panel::A1, Panel::A2],
+            StringPair::Rear => [Panel::B1, Panel::B2],
+        }
+    }
+}
 
 /// One string (band, or bundle of bands) across the cell's width.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Strand {
-    /// Which vertex pair it spans, for reports: "front" (A1–A2) or "rear" (B1–B2).
-    pub name: &'static str,
+    /// Which pair of far corners it spans.
+    pub pair: StringPair,
     /// Cross-sectional area (mm²).
     pub area: f64,
     /// Span between its anchors as a fraction κ of the cell width W. Anchors at the panel corners
@@ -40,10 +71,11 @@ impl StringSet {
     /// its mirror on A2: the span is W scaled by `1 − δc/c`, whatever the inset along X. Shorter
     /// spans carry shorter strands, so they store less energy at the same stretch.
     pub fn anchored(law: OgdenLaw, total_area: f64, rest_length: f64, span_factors: [f64; 2]) -> Self {
-        let strands = vec![
-            Strand { name: "front", area: 0.5 * total_area, span_factor: span_factors[0] },
-            Strand { name: "rear", area: 0.5 * total_area, span_factor: span_factors[1] },
-        ];
+        let strands = StringPair::ALL
+            .into_iter()
+            .zip(span_factors)
+            .map(|(pair, span_factor)| Strand { pair, area: 0.5 * total_area, span_factor })
+            .collect();
         StringSet { law, rest_length, strands }
     }
 

@@ -9,6 +9,7 @@
 //! against central differences of its energy.
 
 mod bar;
+mod effects;
 #[cfg(test)]
 mod finite_difference;
 mod fold_angle;

@@ -1,25 +1,37 @@
-//! The assembled bar-and-hinge model of one cell: only the elements of the scene's effects, with
-//! the total energy, gradient and Hessian in every node coordinate.
+//! The assembled bar-and-hinge model of one cell: only the elements of the scene's effects
+//! ([`super::effects`]), with the energy per effect, and the total gradient and Hessian in every
+//! node coordinate.
 
 use super::SimulationSpec;
-use super::mesh::{CellMesh, EdgeKind, far_corner};
-use super::{Bar, Hinge, LinearGreenLagrange, RotationalSpring};
+use super::effects::{self, Accumulator, EffectElements, ModelContext};
+use super::mesh::CellMesh;
 use crate::design::{Design, Effect};
-use crate::mechanics::OgdenLaw;
-use crate::mechanics::{EnergyModel, hinge_stiffness, string_law};
 use crate::pattern::MorphCell;
-use crate::pattern::Panel;
 use nalgebra::{DMatrix, DVector, Vector3};
 
-/// A bar between two nodes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct BarElement {
-    nodes: [usize; 2],
-    bar: Bar,
+/// Energy per effect (N·mm), indexed by [`Effect`]; unlisted effects hold 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EffectEnergies([f64; Effect::ALL.len()]);
+
+impl EffectEnergies {
+    /// The total energy (N·mm).
+    pub fn total(&self) -> f64 {
+        self.0.iter().sum()
+    }
 }
 
-/// Energy per effect, in [`Effect::ALL`] order (N·mm); unlisted effects hold 0.
-pub type EffectEnergies = [f64; 4];
+impl std::ops::Index<Effect> for EffectEnergies {
+    type Output = f64;
+    fn index(&self, effect: Effect) -> &f64 {
+        &self.0[effect.index()]
+    }
+}
+
+impl std::ops::IndexMut<Effect> for EffectEnergies {
+    fn index_mut(&mut self, effect: Effect) -> &mut f64 {
+        &mut self.0[effect.index()]
+    }
+}
 
 /// The energy with its gradient (N) and Hessian (N/mm) in the 3 × node-count coordinates.
 pub struct Assembled {
@@ -32,16 +44,11 @@ pub struct Assembled {
 }
 
 /// The elements of the listed effects, and nothing else.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug)]
 pub struct BarHingeModel {
     mesh: CellMesh,
     rest_positions: Vec<Vector3<f64>>,
-    panel_law: LinearGreenLagrange,
-    string_law: OgdenLaw,
-    panel_bars: Vec<BarElement>,
-    strings: Vec<BarElement>,
-    fold_hinges: Vec<Hinge>,
-    bending_hinges: Vec<Hinge>,
+    effects: Vec<Box<dyn EffectElements>>,
 }
 
 impl BarHingeModel {
@@ -51,63 +58,9 @@ impl BarHingeModel {
         let cell = MorphCell::of(&design.pattern);
         let mesh = CellMesh::new(&cell, scene.mesh);
         let rest_positions = mesh.rigid_positions(&cell, &cell.at(cell.rest_s()));
-        let x = &rest_positions;
-        let length = |[a, b]: [usize; 2]| (x[b] - x[a]).norm();
-
-        let panel_bars = if scene.has(Effect::PanelStretching) {
-            let area = scene.bar_area;
-            mesh.edges
-                .iter()
-                .map(|edge| BarElement { nodes: edge.nodes, bar: Bar { length: length(edge.nodes), area } })
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let strings = if scene.has(Effect::Strings) {
-            // The paper's model: strings at the panel corners, A_s shared by the two pairs.
-            let model = EnergyModel::of(design);
-            let set = model.strings();
-            [(Panel::A1, Panel::A2), (Panel::B1, Panel::B2)]
-                .into_iter()
-                .zip(&set.strands)
-                .map(|((from, to), strand)| BarElement {
-                    nodes: [far_corner(from), far_corner(to)],
-                    bar: Bar { length: strand.span_factor * set.rest_length, area: strand.area },
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let k_f = hinge_stiffness(design);
-        let hinges_of = |crease_hinges: bool, modulus: f64| -> Vec<Hinge> {
-            mesh.hinges
-                .iter()
-                .filter(|hinge| matches!(hinge.kind, EdgeKind::Crease(_)) == crease_hinges)
-                .map(|hinge| {
-                    let [i, j, k, l] = hinge.nodes;
-                    let rest_angle = super::fold_angle(&x[i], &x[j], &x[k], &x[l]).angle;
-                    let spring = RotationalSpring {
-                        stiffness: modulus * length([j, k]),
-                        rest_angle,
-                        contact_angle: scene.contact_angle,
-                    };
-                    Hinge { nodes: hinge.nodes, spring }
-                })
-                .collect()
-        };
-        let fold_hinges = if scene.has(Effect::FoldHinges) { hinges_of(true, k_f) } else { Vec::new() };
-        let bending_hinges =
-            if scene.has(Effect::PanelBending) { hinges_of(false, scene.bending_ratio * k_f) } else { Vec::new() };
-        BarHingeModel {
-            mesh,
-            rest_positions,
-            panel_law: LinearGreenLagrange { modulus: scene.panel_modulus },
-            string_law: string_law(design),
-            panel_bars,
-            strings,
-            fold_hinges,
-            bending_hinges,
-        }
+        let context = ModelContext { design, scene, mesh: &mesh, rest: &rest_positions };
+        let effects = scene.effects.iter().map(|&effect| effects::build(effect, &context)).collect();
+        BarHingeModel { mesh, rest_positions, effects }
     }
 
     /// The mesh.
@@ -122,74 +75,26 @@ impl BarHingeModel {
 
     /// How many elements model `effect`: zero for every effect the scene does not list.
     pub fn element_count(&self, effect: Effect) -> usize {
-        match effect {
-            Effect::FoldHinges => self.fold_hinges.len(),
-            Effect::Strings => self.strings.len(),
-            Effect::PanelBending => self.bending_hinges.len(),
-            Effect::PanelStretching => self.panel_bars.len(),
-        }
+        self.effects.iter().filter(|e| e.effect() == effect).map(|e| e.element_count()).sum()
     }
 
     /// Energy per effect at positions `x` (N·mm).
     pub fn energies(&self, x: &[Vector3<f64>]) -> EffectEnergies {
-        let bars = |elements: &[BarElement], law: &dyn super::BarLaw| -> f64 {
-            elements.iter().map(|e| e.bar.energy(law, &x[e.nodes[0]], &x[e.nodes[1]])).sum()
-        };
-        let hinges = |elements: &[Hinge]| -> f64 { elements.iter().map(|hinge| hinge.energy(x)).sum() };
-        [
-            hinges(&self.fold_hinges),
-            bars(&self.strings, &self.string_law),
-            hinges(&self.bending_hinges),
-            bars(&self.panel_bars, &self.panel_law),
-        ]
+        let mut energies = EffectEnergies::default();
+        for elements in &self.effects {
+            energies[elements.effect()] += elements.energy(x);
+        }
+        energies
     }
 
     /// Energy per effect, gradient and Hessian at positions `x`.
     pub fn assemble(&self, x: &[Vector3<f64>]) -> Assembled {
-        let dofs = 3 * self.mesh.node_count;
-        let mut gradient = DVector::zeros(dofs);
-        let mut hessian = DMatrix::zeros(dofs, dofs);
-        let mut energies = [0.0; 4];
-
-        let mut add_bars = |elements: &[BarElement], law: &dyn super::BarLaw, energy: &mut f64| {
-            for element in elements {
-                let [a, b] = element.nodes;
-                *energy += element.bar.energy(law, &x[a], &x[b]);
-                let g = element.bar.gradient(law, &x[a], &x[b]);
-                let h = element.bar.hessian(law, &x[a], &x[b]);
-                scatter(&mut gradient, &mut hessian, &element.nodes, g.as_slice(), |r, c| h[(r, c)]);
-            }
-        };
-        let [fold_energy, string_energy, bending_energy, stretching_energy] = &mut energies;
-        add_bars(&self.strings, &self.string_law, string_energy);
-        add_bars(&self.panel_bars, &self.panel_law, stretching_energy);
-        for (elements, energy) in [(&self.fold_hinges, fold_energy), (&self.bending_hinges, bending_energy)] {
-            for hinge in elements {
-                let state = hinge.state(x);
-                *energy += state.energy;
-                scatter(&mut gradient, &mut hessian, &hinge.nodes, state.gradient.as_slice(), |r, c| {
-                    state.hessian[(r, c)]
-                });
-            }
+        let mut sum = Accumulator::new(3 * self.mesh.node_count);
+        let mut energies = EffectEnergies::default();
+        for elements in &self.effects {
+            energies[elements.effect()] += elements.assemble(x, &mut sum);
         }
-        Assembled { energies, gradient, hessian }
-    }
-}
-
-/// Adds an element's gradient and Hessian (in its nodes' coordinates) into the global ones.
-fn scatter(
-    gradient: &mut DVector<f64>,
-    hessian: &mut DMatrix<f64>,
-    nodes: &[usize],
-    element_gradient: &[f64],
-    element_hessian: impl Fn(usize, usize) -> f64,
-) {
-    let dof = |local: usize| 3 * nodes[local / 3] + local % 3;
-    for row in 0..3 * nodes.len() {
-        gradient[dof(row)] += element_gradient[row];
-        for column in 0..3 * nodes.len() {
-            hessian[(dof(row), dof(column))] += element_hessian(row, column);
-        }
+        Assembled { energies, gradient: sum.gradient, hessian: sum.hessian }
     }
 }
 
@@ -236,8 +141,8 @@ mod tests {
             let model = BarHingeModel::new(&design, &spec);
             let x = deformed(&model, &design);
             let assembled = model.assemble(&x);
-            let energy = |x: &[Vector3<f64>]| model.energies(x).iter().sum::<f64>();
-            assert!((assembled.energies.iter().sum::<f64>() - energy(&x)).abs() < 1e-9);
+            let energy = |x: &[Vector3<f64>]| model.energies(x).total();
+            assert!((assembled.energies.total() - energy(&x)).abs() < 1e-9);
             let (scale_g, scale_h) = (assembled.gradient.amax(), assembled.hessian.amax());
             for dof in 0..3 * x.len() {
                 let (mut plus, mut minus) = (x.clone(), x.clone());
@@ -267,8 +172,9 @@ mod tests {
         assert_eq!((model.element_count(Effect::FoldHinges), model.element_count(Effect::PanelBending)), (4, 16));
         assert_eq!(model.element_count(Effect::PanelStretching), 28);
         let x = deformed(&model, &design);
-        assert_eq!(model.energies(&x)[1], 0.0);
-        assert!(model.energies(&x).iter().enumerate().all(|(i, &e)| i == 1 || e > 0.0));
+        let energies = model.energies(&x);
+        assert_eq!(energies[Effect::Strings], 0.0);
+        assert!([Effect::FoldHinges, Effect::PanelBending, Effect::PanelStretching].iter().all(|&e| energies[e] > 0.0));
     }
 
     #[test]
@@ -276,7 +182,7 @@ mod tests {
         let (design, spec) = scene(r#"["fold_hinges", "strings", "panel_bending", "panel_stretching"]"#, Mesh::N5B8);
         let model = BarHingeModel::new(&design, &spec);
         let assembled = model.assemble(model.rest_positions());
-        assert!(assembled.energies.iter().all(|&e| e.abs() < 1e-20), "{:?}", assembled.energies);
+        assert!(Effect::ALL.iter().all(|&e| assembled.energies[e].abs() < 1e-20), "{:?}", assembled.energies);
         assert!(assembled.gradient.amax() < 1e-12);
     }
 }

@@ -49,7 +49,7 @@ pub struct Equilibrium {
 impl Equilibrium {
     /// Total energy (N·mm).
     pub fn energy(&self) -> f64 {
-        self.assembled.energies.iter().sum()
+        self.assembled.energies.total()
     }
 
     /// Node positions (mm).
@@ -160,7 +160,7 @@ impl<'a> PathFollower<'a> {
     /// until positive definite, with a backtracking line search), as a damped jump would.
     pub fn settle(&mut self, mut coordinates: DVector<f64>, length: f64) -> Option<Equilibrium> {
         coordinates[self.driven] = self.origin - length;
-        let energy = |x: &DVector<f64>| self.model.energies(&positions_of(x)).iter().sum::<f64>();
+        let energy = |x: &DVector<f64>| self.model.energies(&positions_of(x)).total();
         for _ in 0..MAX_SETTLE_ITERATIONS {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));

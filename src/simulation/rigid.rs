@@ -42,14 +42,14 @@ impl RigidModel {
         let cell = self.model.cell();
         let s = cell.s_at_length(length).expect("the scene's lengths are validated to lie on the path");
         let point = cell.at(s);
-        let mut energies = [0.0; 4];
+        let mut energies = EffectEnergies::default();
         let mut slope = 0.0;
         for (spring, (angle, rate)) in self.springs.iter().zip(point.dihedral.iter().zip(&point.rate.dihedral)) {
-            energies[0] += spring.energy(*angle);
+            energies[Effect::FoldHinges] += spring.energy(*angle);
             slope += spring.moment(*angle) * rate;
         }
         if self.strings {
-            energies[1] = self.model.strings().energy(point.width);
+            energies[Effect::Strings] = self.model.strings().energy(point.width);
             slope += self.model.strings().energy_slope(point.width) * point.rate.width;
         }
         (energies, slope / point.rate.length)

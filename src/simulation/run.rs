@@ -63,7 +63,7 @@ impl Increment {
 impl Increment {
     /// Total energy (N·mm).
     pub fn energy(&self) -> f64 {
-        self.energies.iter().sum()
+        self.energies.total()
     }
 }
 

@@ -110,7 +110,7 @@ fn without_strings_the_cell_is_monostable_and_with_them_bistable() {
 bending_ratio = 100"#,
     );
     assert_eq!(without.energy_minima(), vec![without.increments[0].length], "only the rest state");
-    assert!(without.increments.iter().all(|s| s.energies[1] == 0.0), "no string energy");
+    assert!(without.increments.iter().all(|s| s.energies[Effect::Strings] == 0.0), "no string energy");
 }
 
 #[test]
@@ -149,13 +149,13 @@ fn without_panel_effects_the_answer_is_the_rigid_model_itself() {
     assert_eq!(run.newton_iterations, 0, "no bar-and-hinge model is solved");
     for step in &run.increments {
         let point = model.at(model.cell().s_at_length(step.length).unwrap());
-        assert!((step.energies[0] - point.hinge_energy).abs() <= 1e-9 * point.energy.abs().max(1.0));
-        assert!((step.energies[1] - point.string_energy).abs() <= 1e-9 * point.energy.abs().max(1.0));
+        assert!((step.energies[Effect::FoldHinges] - point.hinge_energy).abs() <= 1e-9 * point.energy.abs().max(1.0));
+        assert!((step.energies[Effect::Strings] - point.string_energy).abs() <= 1e-9 * point.energy.abs().max(1.0));
         assert!((step.force - point.force).abs() <= 1e-9 * point.force.abs().max(1.0));
     }
     // Strings alone: hinge energy is neither stored nor counted.
     let strings_only = run_strings_only(&design);
-    assert!(strings_only.increments.iter().all(|s| s.energies[0] == 0.0));
+    assert!(strings_only.increments.iter().all(|s| s.energies[Effect::FoldHinges] == 0.0));
 }
 
 fn run_strings_only(design: &Design) -> SimulationRun {

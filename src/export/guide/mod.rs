@@ -261,7 +261,7 @@ fn materials(flow: &mut Flow, input: &GuideInput) {
         .iter()
         .map(|b| {
             vec![
-                b.position.into(),
+                b.position.name().into(),
                 b.strands.to_string(),
                 fmt(b.strand_area, 2),
                 fmt(b.rest_length, 2),

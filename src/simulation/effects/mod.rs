@@ -1,0 +1,77 @@
+//! The simulation's physical effects, one file each: the elements an effect adds to the model,
+//! and their energy, gradient and Hessian. A scene's effects are built here, and nothing else.
+//!
+//! A new effect is a new file with a type implementing [`EffectElements`], its variant in
+//! [`Effect`](crate::design::Effect), and its line in [`build`].
+
+mod bars;
+mod fold_hinges;
+mod panel_bending;
+mod panel_stretching;
+mod springs;
+mod strings;
+
+use super::SimulationSpec;
+use super::mesh::CellMesh;
+use crate::design::{Design, Effect};
+use nalgebra::{DMatrix, DVector, Vector3};
+
+/// What an effect's elements are built from: the design, the scene, the mesh and its rest state.
+pub struct ModelContext<'a> {
+    /// The design.
+    pub design: &'a Design,
+    /// The scene.
+    pub scene: &'a SimulationSpec,
+    /// The mesh.
+    pub mesh: &'a CellMesh,
+    /// Node positions in the rest state (mm).
+    pub rest: &'a [Vector3<f64>],
+}
+
+/// The energy's gradient (N) and Hessian (N/mm) in every node coordinate, summed over elements.
+pub struct Accumulator {
+    /// ∂U/∂x.
+    pub gradient: DVector<f64>,
+    /// ∂²U/∂x².
+    pub hessian: DMatrix<f64>,
+}
+
+impl Accumulator {
+    /// Zeros for `dofs` coordinates.
+    pub fn new(dofs: usize) -> Accumulator {
+        Accumulator { gradient: DVector::zeros(dofs), hessian: DMatrix::zeros(dofs, dofs) }
+    }
+
+    /// Adds an element's gradient and Hessian, given in its nodes' coordinates.
+    pub fn add(&mut self, nodes: &[usize], gradient: &[f64], hessian: impl Fn(usize, usize) -> f64) {
+        let dof = |local: usize| 3 * nodes[local / 3] + local % 3;
+        for (row, &g) in gradient.iter().enumerate().take(3 * nodes.len()) {
+            self.gradient[dof(row)] += g;
+            for column in 0..3 * nodes.len() {
+                self.hessian[(dof(row), dof(column))] += hessian(row, column);
+            }
+        }
+    }
+}
+
+/// The elements of one effect.
+pub trait EffectElements: std::fmt::Debug + Send + Sync {
+    /// Which effect they model.
+    fn effect(&self) -> Effect;
+    /// How many elements.
+    fn element_count(&self) -> usize;
+    /// Their energy at node positions `x` (N·mm).
+    fn energy(&self, x: &[Vector3<f64>]) -> f64;
+    /// Adds their gradient and Hessian at `x` into `sum`, and returns their energy (N·mm).
+    fn assemble(&self, x: &[Vector3<f64>], sum: &mut Accumulator) -> f64;
+}
+
+/// The elements of `effect` for the model described by `context`.
+pub fn build(effect: Effect, context: &ModelContext) -> Box<dyn EffectElements> {
+    match effect {
+        Effect::FoldHinges => Box::new(fold_hinges::FoldHinges::new(context)),
+        Effect::Strings => Box::new(strings::Strings::new(context)),
+        Effect::PanelBending => Box::new(panel_bending::PanelBending::new(context)),
+        Effect::PanelStretching => Box::new(panel_stretching::PanelStretching::new(context)),
+    }
+}
