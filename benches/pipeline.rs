@@ -3,7 +3,7 @@
 //! Run with `cargo bench --bench pipeline`; the README quotes the figures.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use morphcut::commands::{Accuracy, BuildOptions, DxfVersion, Format, assess, build};
+use morphcut::commands::{BuildOptions, DxfVersion, Format, assess, build};
 use morphcut::design::Design;
 use morphcut::export::guide::Paper;
 use morphcut::mechanics::{AnalysisSettings, EnergyModel, analyze};
@@ -44,7 +44,7 @@ fn pipeline(c: &mut Criterion) {
             dxf_version: DxfVersion::R2000,
             force: true,
             paper: Paper::A4,
-            accuracy: Accuracy::Default,
+            settings: AnalysisSettings::DEFAULT,
         };
         c.bench_function(&format!("build (all formats, written)/{name}"), |b| {
             b.iter(|| build(black_box(&design), &options, &mut std::io::sink()).unwrap())
@@ -60,7 +60,10 @@ fn sweep_grid(c: &mut Criterion) {
     ];
     let source = morphcut::design::DEFAULT_DESIGN;
     c.bench_function("sweep 200 x 200/prototype", |b| {
-        b.iter(|| morphcut::commands::sweep_grid(black_box(source), "prototype", &axes, false).unwrap())
+        b.iter(|| {
+            morphcut::commands::sweep_grid(black_box(source), "prototype", &axes, &morphcut::commands::no_progress)
+                .unwrap()
+        })
     });
 }
 

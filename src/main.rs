@@ -1,11 +1,120 @@
 //! The `morphcut` command line: parses arguments, calls the library, maps errors to exit codes.
 
-use clap::{Parser, Subcommand};
-use morphcut::commands::{self, Accuracy, Adjust, BuildOptions, DxfVersion, Format, TargetKind};
-use morphcut::export::guide::Paper;
-use std::io::Write;
+use clap::{Parser, Subcommand, ValueEnum};
+use indicatif::ProgressBar;
+use morphcut::commands::{self, BuildOptions, TargetKind};
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+/// A file format `build` can write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Format {
+    /// SVG sheets in mm.
+    Svg,
+    /// DXF sheets (R2000 by default).
+    Dxf,
+    /// PDF sheets at 1:1, tiled on home paper, and the assembly guide.
+    Pdf,
+    /// FOLD 1.2 of the assembled cell, for origami tools.
+    Fold,
+}
+
+/// Which DXF dialect to write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+enum DxfVersion {
+    /// LWPOLYLINE, $INSUNITS = 4 (mm), $MEASUREMENT = 1.
+    #[default]
+    R2000,
+    /// POLYLINE/VERTEX/SEQEND, for shops that ask for R12.
+    R12,
+}
+
+/// The paper the guide and the tiled sheets are printed on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+enum Paper {
+    /// ISO A4, 210 x 297 mm.
+    #[default]
+    A4,
+    /// US Letter, 8.5 x 11 in.
+    Letter,
+}
+
+/// How hard the analysis works (see docs/accuracy.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+enum Accuracy {
+    /// Fewer samples, looser refinement.
+    Fast,
+    /// The study's recommendation.
+    #[default]
+    Default,
+    /// Dense samples, refinement to full double precision.
+    Exact,
+}
+
+/// The design key `tune` adjusts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Adjust {
+    /// strings.rest_length (mm).
+    #[value(name = "strings.rest_length")]
+    RestLength,
+    /// strings.modulus (MPa).
+    #[value(name = "strings.modulus")]
+    Modulus,
+    /// strings.area (mm^2).
+    #[value(name = "strings.area")]
+    Area,
+}
+
+impl From<Format> for commands::Format {
+    fn from(format: Format) -> Self {
+        match format {
+            Format::Svg => commands::Format::Svg,
+            Format::Dxf => commands::Format::Dxf,
+            Format::Pdf => commands::Format::Pdf,
+            Format::Fold => commands::Format::Fold,
+        }
+    }
+}
+
+impl From<DxfVersion> for commands::DxfVersion {
+    fn from(version: DxfVersion) -> Self {
+        match version {
+            DxfVersion::R2000 => commands::DxfVersion::R2000,
+            DxfVersion::R12 => commands::DxfVersion::R12,
+        }
+    }
+}
+
+impl From<Paper> for morphcut::export::guide::Paper {
+    fn from(paper: Paper) -> Self {
+        match paper {
+            Paper::A4 => morphcut::export::guide::Paper::A4,
+            Paper::Letter => morphcut::export::guide::Paper::Letter,
+        }
+    }
+}
+
+impl Accuracy {
+    fn settings(self) -> morphcut::mechanics::AnalysisSettings {
+        match self {
+            Accuracy::Fast => commands::Accuracy::Fast,
+            Accuracy::Default => commands::Accuracy::Default,
+            Accuracy::Exact => commands::Accuracy::Exact,
+        }
+        .settings()
+    }
+}
+
+impl From<Adjust> for commands::Adjust {
+    fn from(adjust: Adjust) -> Self {
+        match adjust {
+            Adjust::RestLength => commands::Adjust::RestLength,
+            Adjust::Modulus => commands::Adjust::Modulus,
+            Adjust::Area => commands::Adjust::Area,
+        }
+    }
+}
 
 /// From a Morph origami-string design to a checked, snapping prototype.
 #[derive(Parser)]
@@ -138,6 +247,17 @@ impl Write for Console {
     }
 }
 
+/// Runs `command` with a progress bar on standard error when it is a terminal; quiet when piped.
+fn with_progress<T>(command: impl FnOnce(commands::Progress) -> T) -> T {
+    let bar = if std::io::stderr().is_terminal() { ProgressBar::new(0) } else { ProgressBar::hidden() };
+    let result = command(&|done, total| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    });
+    bar.finish_and_clear();
+    result
+}
+
 /// Writes to standard error, ignoring a stream that cannot take it.
 fn report(message: std::fmt::Arguments) {
     let _ = writeln!(std::io::stderr(), "{message}");
@@ -182,11 +302,11 @@ fn run(cli: &Cli, console: &mut Console) -> Result<(), morphcut::Error> {
         Command::Build { design, out, format, dxf_version, force, paper, accuracy } => {
             let options = BuildOptions {
                 out: out.clone(),
-                formats: format.clone(),
-                dxf_version: *dxf_version,
+                formats: format.iter().map(|&f| f.into()).collect(),
+                dxf_version: (*dxf_version).into(),
                 force: *force,
-                paper: *paper,
-                accuracy: *accuracy,
+                paper: (*paper).into(),
+                settings: accuracy.settings(),
             };
             commands::load_design(design.as_deref())
                 .and_then(|design| commands::build(&design, &options, console).map(drop))
@@ -201,20 +321,29 @@ fn run(cli: &Cli, console: &mut Console) -> Result<(), morphcut::Error> {
             commands::load_design_source(design.as_deref()).and_then(|(design, source)| {
                 let dir =
                     out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-sweep", design.name)));
-                commands::sweep(&design, &source, vary, &dir, console)
+                with_progress(|progress| commands::sweep(&design, &source, vary, &dir, progress, console))
             })
         }
         Command::Simulate { scene, out } => commands::load_scene(scene.as_deref()).and_then(|(design, scene)| {
             let dir = out
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-simulation", design.name)));
-            commands::simulate(&design, &scene, &dir, console).map(drop)
+            with_progress(|progress| commands::simulate(&design, &scene, &dir, progress, console)).map(drop)
         }),
         Command::Tune { design, target, adjust, out, accuracy } => commands::load_design_source(design.as_deref())
             .and_then(|(design, source)| {
                 let (kind, value) = *target;
-                commands::tune(&design, &source, kind, value, *adjust, out.as_deref(), &accuracy.settings(), console)
-                    .map(drop)
+                commands::tune(
+                    &design,
+                    &source,
+                    kind,
+                    value,
+                    (*adjust).into(),
+                    out.as_deref(),
+                    &accuracy.settings(),
+                    console,
+                )
+                .map(drop)
             }),
     }
 }

@@ -8,7 +8,7 @@ use crate::mechanics::{AnalysisSettings, EnergyModel, Stability, analyze, progra
 use crate::report::CheckReport;
 
 /// How hard the analysis works; each preset is a row of `docs/accuracy.md`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Accuracy {
     /// Fewer samples, looser refinement.
     Fast,

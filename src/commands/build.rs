@@ -1,6 +1,6 @@
 //! `morphcut build`: check the cell, then write its layered prototype as laser-cutter files.
 
-use super::assess::{Accuracy, Assessment, assess};
+use super::assess::{Assessment, assess};
 use crate::Error;
 use crate::design::Design;
 use crate::export::guide::{GuideInput, Paper, write_guide};
@@ -9,6 +9,7 @@ use crate::export::{
     write_svg,
 };
 use crate::layers::{AsBuilt, BillOfMaterials, Sheet, layout};
+use crate::mechanics::AnalysisSettings;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -16,7 +17,7 @@ use std::path::PathBuf;
 const AREA_NOTE_TOL: f64 = 1e-9;
 
 /// A file format `build` can write.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
     /// SVG sheets in mm.
     Svg,
@@ -29,7 +30,7 @@ pub enum Format {
 }
 
 /// Which DXF dialect to write.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DxfVersion {
     /// LWPOLYLINE, $INSUNITS = 4 (mm), $MEASUREMENT = 1.
     #[default]
@@ -52,7 +53,7 @@ pub struct BuildOptions {
     /// Paper size of the assembly guide.
     pub paper: Paper,
     /// How hard the analysis works.
-    pub accuracy: Accuracy,
+    pub settings: AnalysisSettings,
 }
 
 /// Builds `design` into its output folder and writes a summary to `out`.
@@ -60,8 +61,7 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     if let Some(twice) = options.formats.iter().enumerate().find(|(k, f)| options.formats[..*k].contains(f)) {
         return Err(Error::Usage(format!("--format lists {:?} twice; give each format once", twice.1)));
     }
-    let Assessment { model: ideal, stability: ideal_check, built, report } =
-        assess(design, &options.accuracy.settings());
+    let Assessment { model: ideal, stability: ideal_check, built, report } = assess(design, &options.settings);
     let report = report.finite()?;
     let (as_built, built_check) = built?;
     let AsBuilt { fabrication, bom, clearance, .. } = &as_built;

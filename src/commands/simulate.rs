@@ -1,14 +1,13 @@
 //! `morphcut simulate`: runs a scene and writes the energy, each effect's share, the reaction
 //! force (CSV), the curves over the analytical ones (SVG) and FOLD frames of the deformed cell.
 
+use super::Progress;
 use crate::Error;
 use crate::design::{Design, SimulationOutput};
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold};
 use crate::simulation::SimulationSpec;
 use crate::simulation::{ModelKind, RigidModel, SimulationRun, simulate as run_scene};
-use indicatif::ProgressBar;
-use std::io::IsTerminal;
 use std::path::Path;
 
 /// The analytical (rigid) energy and force at each increment's L, for the same effects: the run
@@ -58,14 +57,12 @@ pub fn simulate(
     design: &Design,
     scene: &SimulationSpec,
     dir: &Path,
+    progress: Progress,
     out: &mut dyn std::io::Write,
 ) -> Result<SimulationRun, Error> {
-    let bar =
-        if std::io::stderr().is_terminal() { ProgressBar::new(scene.increments as u64) } else { ProgressBar::hidden() };
     let start = std::time::Instant::now();
-    let run = run_scene(design, scene, &mut |done, _| bar.set_position(done as u64))?;
+    let run = run_scene(design, scene, &mut |done, _| progress(done, scene.increments))?;
     let elapsed = start.elapsed();
-    bar.finish_and_clear();
     let reference = rigid_reference(design, scene, &run);
 
     let name = &design.name;

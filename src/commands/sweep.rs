@@ -1,14 +1,13 @@
 //! `morphcut sweep`: a grid of full stability analyses over one or two design keys, in parallel,
 //! written as `sweep.csv` and a phase map.
 
+use super::Progress;
 use crate::Error;
 use crate::design::{Design, DesignFile};
 use crate::export::{OutputFile, OutputKind, write_output};
 use crate::mechanics::{AnalysisSettings, analyze};
 use crate::mechanics::{EnergyModel, hinge_stiffness};
-use indicatif::ProgressBar;
 use rayon::prelude::*;
-use std::io::IsTerminal;
 use std::path::Path;
 
 /// Analysis settings of a sweep point: the default's refinement on fewer samples, which the
@@ -78,7 +77,12 @@ fn set_key(table: &mut toml::Table, key: &str, value: f64) -> Result<(), String>
 }
 
 /// Evaluates the grid over `axes` (one or two) for the design in `source`.
-pub fn sweep_grid(source: &str, name: &str, axes: &[Axis], progress: bool) -> Result<Vec<Option<PointResult>>, Error> {
+pub fn sweep_grid(
+    source: &str,
+    name: &str,
+    axes: &[Axis],
+    progress: Progress,
+) -> Result<Vec<Option<PointResult>>, Error> {
     let base: toml::Table = toml::from_str(source).map_err(|err| Error::Design {
         path: name.into(),
         source: crate::design::DesignError::Syntax(err.to_string()),
@@ -93,11 +97,7 @@ pub fn sweep_grid(source: &str, name: &str, axes: &[Axis], progress: bool) -> Re
         }
     }
     let count: usize = axes.iter().map(|a| a.values.len()).product();
-    let bar = if progress && std::io::stderr().is_terminal() {
-        ProgressBar::new(count as u64)
-    } else {
-        ProgressBar::hidden()
-    };
+    let done = std::sync::atomic::AtomicUsize::new(0);
     let results = (0..count)
         .into_par_iter()
         .map(|index| {
@@ -122,11 +122,10 @@ pub fn sweep_grid(source: &str, name: &str, axes: &[Axis], progress: bool) -> Re
                 })
                 // A point whose analysis is not finite lies outside the model: an empty row.
                 .filter(|r| r.barrier.iter().chain(&r.force).all(|v| v.is_finite()));
-            bar.inc(1);
+            progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, count);
             result
         })
         .collect();
-    bar.finish_and_clear();
     Ok(results)
 }
 
@@ -316,6 +315,7 @@ pub fn sweep(
     source: &str,
     axes: &[Axis],
     dir: &Path,
+    progress: Progress,
     out: &mut dyn std::io::Write,
 ) -> Result<(), Error> {
     if axes.is_empty() || axes.len() > 2 {
@@ -331,7 +331,7 @@ pub fn sweep(
         )));
     }
     let start = std::time::Instant::now();
-    let results = sweep_grid(source, &design.name, axes, true)?;
+    let results = sweep_grid(source, &design.name, axes, progress)?;
     let elapsed = start.elapsed();
     let point: Option<Vec<f64>> = axes.iter().map(|a| design_value(source, &a.key, design)).collect();
     let files = [

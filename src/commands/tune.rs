@@ -15,7 +15,7 @@ const SCAN_SAMPLES: usize = 80;
 const PARAMETER_REL_TOL: f64 = 1e-13;
 
 /// What to aim at.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TargetKind {
     /// Forward barrier height (N*mm): the energy to snap from rest.
     Barrier,
@@ -26,16 +26,13 @@ pub enum TargetKind {
 }
 
 /// The design key to adjust.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Adjust {
     /// strings.rest_length (mm).
-    #[value(name = "strings.rest_length")]
     RestLength,
     /// strings.modulus (MPa).
-    #[value(name = "strings.modulus")]
     Modulus,
     /// strings.area (mm^2).
-    #[value(name = "strings.area")]
     Area,
 }
 

@@ -23,7 +23,7 @@ use plot::{Marker, Series, line_plot};
 const CURVE_SAMPLES: usize = 400;
 
 /// The paper size the guide is printed on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Paper {
     /// ISO A4, 210 x 297 mm.
     #[default]
