@@ -6,8 +6,7 @@
 //! are `180° − γ`, positive for valleys and negative for mountains, as FOLD defines them.
 
 use crate::layers::{AnchorPlan, FlatPanel};
-use crate::mechanics::StringPair;
-use crate::pattern::{CellVertices, Crease, MorphCell, Panel, PathPoint};
+use crate::pattern::{MorphCell, Panel, PathPoint, StringPair, Tessellation};
 use crate::units::rad_to_deg;
 use serde_json::{Value, json};
 
@@ -35,41 +34,25 @@ pub(super) fn assignment(angle: f64) -> &'static str {
     }
 }
 
-/// Vertex indices of the folded cell: 0 is O, 1..=4 the crease ends, 5..=8 the far corners.
-fn crease_end(i: usize) -> usize {
-    1 + i
-}
-
-fn far_corner(i: usize) -> usize {
-    5 + i
-}
-
 /// A folded state of the cell as a FOLD frame.
 fn folded_frame(cell: &MorphCell, point: &PathPoint, title: &str, anchors: &AnchorPlan) -> Value {
-    let vertices = CellVertices::new(cell, point);
-    let mut coords = vec![[0.0, 0.0, 0.0]];
-    coords.extend(vertices.crease_ends.iter().map(|p| [p.x, p.y, p.z]));
-    coords.extend(vertices.far_corners.iter().map(|p| [p.x, p.y, p.z]));
+    let pattern = Tessellation::cell();
+    let coords: Vec<[f64; 3]> = Tessellation::cell_positions(cell, point).iter().map(|p| [p.x, p.y, p.z]).collect();
     let mut edges = Vec::new();
     let mut assignments = Vec::new();
     let mut angles = Vec::new();
-    for crease in Crease::ALL {
-        let angle = fold_angle(point.dihedral[crease.index()]);
-        edges.push([0, crease_end(crease.index())]);
+    for crease in &pattern.creases {
+        let angle = fold_angle(point.dihedral[crease.crease.index()]);
+        edges.push(crease.vertices);
         assignments.push(assignment(angle));
         angles.push(round(angle));
     }
-    for panel in Panel::ALL {
-        let i = panel.index();
-        edges.push([crease_end(i), far_corner(i)]);
-        edges.push([far_corner(i), crease_end((i + 1) % 4)]);
-        assignments.extend(["B", "B"]);
-        angles.extend([0.0, 0.0]);
+    for &edge in &pattern.boundary {
+        edges.push(edge);
+        assignments.push("B");
+        angles.push(0.0);
     }
-    let faces: Vec<[usize; 4]> = Panel::ALL
-        .iter()
-        .map(|p| [0, crease_end(p.index()), far_corner(p.index()), crease_end((p.index() + 1) % 4)])
-        .collect();
+    let faces: Vec<[usize; 4]> = pattern.panels.iter().map(|face| face.vertices).collect();
     // The anchor holes, inset from the far corners along both panel edges.
     let anchor_coords: Vec<[f64; 3]> = Panel::ALL
         .iter()
@@ -88,8 +71,8 @@ fn folded_frame(cell: &MorphCell, point: &PathPoint, title: &str, anchors: &Anch
         "edges_assignment": assignments,
         "edges_foldAngle": angles,
         "faces_vertices": faces,
-        "morphcut:faces_name": Panel::ALL.map(|p| p.name()),
-        "morphcut:edges_crease": Crease::ALL.map(|c| c.name()),
+        "morphcut:faces_name": pattern.panels.iter().map(|face| face.panel.name()).collect::<Vec<_>>(),
+        "morphcut:edges_crease": pattern.creases.iter().map(|edge| edge.crease.name()).collect::<Vec<_>>(),
         "morphcut:anchors_coords": anchor_coords.iter().map(|c| c.map(round)).collect::<Vec<_>>(),
         "morphcut:anchors_panel": Panel::ALL.map(|p| p.name()),
         "morphcut:strings_anchors": StringPair::ALL.map(|pair| pair.panels().map(Panel::index)),

@@ -2,7 +2,7 @@
 
 use super::{Fabrication, FabricationError, Material};
 use crate::design::Design;
-use crate::mechanics::StringPair;
+use crate::pattern::StringPair;
 
 /// One material: how much, in how many pieces.
 #[derive(Debug, Clone, PartialEq)]

@@ -21,4 +21,4 @@ pub use limits::{Limits, programmability_limits};
 pub use stability::{AnalysisSettings, Barrier, ForceExtreme, Stability, analyze, is_bistable};
 pub use stationary::{Stationary, StationaryKind, stationary_points};
 pub use string_law::OgdenLaw;
-pub use strings::{Strand, StringPair, StringSet};
+pub use strings::{Strand, StringSet};

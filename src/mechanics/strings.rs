@@ -1,37 +1,7 @@
 //! The elastic strings of one cell: their material, rest length and where they are anchored.
 
 use super::OgdenLaw;
-use crate::pattern::Panel;
-
-/// The two strings of a cell, each across a pair of far corners W apart.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StringPair {
-    /// Across the far corners of A1 and A2.
-    Front,
-    /// Across the far corners of B1 and B2.
-    Rear,
-}
-
-impl StringPair {
-    /// Both, front first.
-    pub const ALL: [StringPair; 2] = [StringPair::Front, StringPair::Rear];
-
-    /// Name used in reports and files.
-    pub fn name(self) -> &'static str {
-        match self {
-            StringPair::Front => "front",
-            StringPair::Rear => "rear",
-        }
-    }
-
-    /// The panels whose far corners it spans.
-    pub fn panels(self) -> [Panel; 2] {
-        match self {
-            StringPair::Front => [Panel::A1, Panel::A2],
-            StringPair::Rear => [Panel::B1, Panel::B2],
-        }
-    }
-}
+use crate::pattern::StringPair;
 
 /// One string (band, or bundle of bands) across the cell's width.
 #[derive(Debug, Clone, PartialEq)]

@@ -17,11 +17,13 @@
 //! Dihedral angles come from the crease directions, in (0, 2π), never from `acos`.
 
 mod cell;
+mod description;
 mod dihedral;
 mod path_point;
 mod vertices;
 
 pub use cell::MorphCell;
+pub use description::{CreaseEdge, PanelFace, StringSegment, Tessellation};
 pub use dihedral::{DihedralRate, dihedral_angle};
 pub use path_point::{PathPoint, PathRate};
 pub use vertices::{CellVertices, Panel};
@@ -55,6 +57,36 @@ impl Crease {
             Crease::C1 => "c1",
             Crease::Y => "Y",
             Crease::C2 => "c2",
+        }
+    }
+}
+
+/// The two strings of a cell, each across a pair of far corners W apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StringPair {
+    /// Across the far corners of A1 and A2.
+    Front,
+    /// Across the far corners of B1 and B2.
+    Rear,
+}
+
+impl StringPair {
+    /// Both, front first.
+    pub const ALL: [StringPair; 2] = [StringPair::Front, StringPair::Rear];
+
+    /// Name used in reports and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            StringPair::Front => "front",
+            StringPair::Rear => "rear",
+        }
+    }
+
+    /// The panels whose far corners it spans.
+    pub fn panels(self) -> [Panel; 2] {
+        match self {
+            StringPair::Front => [Panel::A1, Panel::A2],
+            StringPair::Rear => [Panel::B1, Panel::B2],
         }
     }
 }

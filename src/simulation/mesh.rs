@@ -1,28 +1,11 @@
 //! The bar-and-hinge mesh of one cell: nodes, triangles, edges and hinges, with what each
-//! edge and hinge is (a crease, a panel's boundary or a panel's inside).
+//! edge and hinge is (a crease, a panel's boundary or a panel's inside). The nodes are the
+//! pattern description's vertices ([`Tessellation`]), then, for N5B8, one centre per panel.
 
 use crate::design::Mesh;
-use crate::pattern::{CellVertices, Crease, MorphCell, Panel, PathPoint};
+use crate::pattern::{Crease, MorphCell, Panel, PathPoint, Tessellation};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
-
-/// The central vertex O.
-pub const ORIGIN: usize = 0;
-
-/// The node at the far end of `crease`.
-pub fn crease_end(crease: Crease) -> usize {
-    1 + crease.index()
-}
-
-/// The node at the far corner of `panel`; the strings span A1–A2 (front) and B1–B2 (rear).
-pub fn far_corner(panel: Panel) -> usize {
-    5 + panel.index()
-}
-
-/// The centre node of `panel` (N5B8 only).
-fn centre(panel: Panel) -> usize {
-    9 + panel.index()
-}
 
 /// What a mesh edge is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -58,6 +41,8 @@ pub struct MeshHinge {
 pub struct CellMesh {
     /// The discretisation.
     pub scheme: Mesh,
+    /// The pattern it meshes: its vertices are the first nodes.
+    pub pattern: Tessellation,
     /// Node count.
     pub node_count: usize,
     /// Triangles, counter-clockwise seen from above, with their panel.
@@ -72,19 +57,19 @@ impl CellMesh {
     /// The mesh of the cell's four panels split by `scheme`. The triangle split of N4B5 follows
     /// the shorter diagonal in the rest state of `cell`.
     pub fn new(cell: &MorphCell, scheme: Mesh) -> Self {
-        let vertices = CellVertices::new(cell, &cell.at(cell.rest_s()));
+        let pattern = Tessellation::cell();
+        let rest = Tessellation::cell_positions(cell, &cell.at(cell.rest_s()));
         let mut triangles = Vec::new();
-        for panel in Panel::ALL {
-            let [first, second] = panel.creases();
-            let (o, e1, f, e2) = (ORIGIN, crease_end(first), far_corner(panel), crease_end(second));
+        for (k, face) in pattern.panels.iter().enumerate() {
+            let [o, e1, f, e2] = face.vertices;
+            let panel = face.panel;
             match scheme {
                 Mesh::N5B8 => {
-                    let c = centre(panel);
+                    let c = pattern.vertex_count + k;
                     triangles.extend([[o, e1, c], [e1, f, c], [f, e2, c], [e2, o, c]].map(|t| (t, panel)));
                 }
                 Mesh::N4B5 => {
-                    let [p0, p1, p2, p3] = vertices.panel_corners(panel);
-                    if (p1 - p3).norm() <= (p0 - p2).norm() {
+                    if (rest[e1] - rest[e2]).norm() <= (rest[o] - rest[f]).norm() {
                         triangles.extend([[o, e1, e2], [e1, f, e2]].map(|t| (t, panel)));
                     } else {
                         triangles.extend([[o, e1, f], [o, f, e2]].map(|t| (t, panel)));
@@ -93,8 +78,8 @@ impl CellMesh {
             }
         }
         let node_count = match scheme {
-            Mesh::N5B8 => 13,
-            Mesh::N4B5 => 9,
+            Mesh::N5B8 => pattern.vertex_count + pattern.panels.len(),
+            Mesh::N4B5 => pattern.vertex_count,
         };
 
         // Each directed edge (a → b) with the triangle's third node; a shared edge appears once in
@@ -105,19 +90,14 @@ impl CellMesh {
                 directed.insert((a, b), (opposite, panel));
             }
         }
-        let crease_of = |a: usize, b: usize| {
-            Crease::ALL
-                .into_iter()
-                .find(|&crease| (a, b) == (ORIGIN, crease_end(crease)) || (b, a) == (ORIGIN, crease_end(crease)))
-        };
         let mut edges = Vec::new();
         let mut hinges = Vec::new();
         for (&(j, k), &(i, panel)) in &directed {
             match directed.get(&(k, j)) {
                 Some(&(l, other_panel)) => {
                     if j < k {
-                        let kind = match crease_of(j, k) {
-                            Some(crease) => EdgeKind::Crease(crease),
+                        let kind = match pattern.crease_between(j, k) {
+                            Some(edge) => EdgeKind::Crease(edge.crease),
                             None => {
                                 debug_assert_eq!(panel, other_panel, "only creases join two panels");
                                 EdgeKind::Interior
@@ -130,23 +110,22 @@ impl CellMesh {
                 None => edges.push(MeshEdge { nodes: [j, k], kind: EdgeKind::Boundary }),
             }
         }
-        CellMesh { scheme, node_count, triangles, edges, hinges }
+        CellMesh { scheme, pattern, node_count, triangles, edges, hinges }
     }
 
     /// Node positions (mm) of the rigid cell in the state `point`; centre nodes at the panels'
     /// centroids.
     pub fn rigid_positions(&self, cell: &MorphCell, point: &PathPoint) -> Vec<Vector3<f64>> {
-        let vertices = CellVertices::new(cell, point);
-        let mut x = vec![Vector3::zeros(); self.node_count];
-        for crease in Crease::ALL {
-            x[crease_end(crease)] = vertices.crease_ends[crease.index()].coords;
-        }
-        for panel in Panel::ALL {
-            x[far_corner(panel)] = vertices.far_corners[panel.index()].coords;
-            if self.scheme == Mesh::N5B8 {
-                let corners = vertices.panel_corners(panel);
-                x[centre(panel)] = corners.iter().map(|corner| corner.coords).sum::<Vector3<f64>>() / 4.0;
-            }
+        let vertices = Tessellation::cell_positions(cell, point);
+        let mut x: Vec<Vector3<f64>> = vertices.iter().map(|p| p.coords).collect();
+        if self.scheme == Mesh::N5B8 {
+            let centres: Vec<Vector3<f64>> = self
+                .pattern
+                .panels
+                .iter()
+                .map(|face| face.vertices.iter().map(|&v| x[v]).sum::<Vector3<f64>>() / 4.0)
+                .collect();
+            x.extend(centres);
         }
         x
     }

@@ -12,7 +12,6 @@
 //! it (its y and z are fixed, its x is driven); O stays in the symmetry plane y = 0. That removes
 //! the six rigid motions and nothing else.
 
-use super::mesh::{ORIGIN, crease_end};
 use super::model::{Assembled, BarHingeModel, positions_of};
 use crate::pattern::Crease;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -82,12 +81,14 @@ pub struct PathFollower<'a> {
 impl<'a> PathFollower<'a> {
     /// A solver for `model` converging when the largest correction is below `tolerance` (mm).
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
-        let x_end = 3 * crease_end(Crease::X);
-        let y_end = 3 * crease_end(Crease::Y);
-        let fixed = [x_end, x_end + 1, x_end + 2, y_end + 1, y_end + 2, 3 * ORIGIN + 1];
+        let pattern = &model.mesh().pattern;
+        let [origin_node, x_node] = pattern.crease(Crease::X).vertices;
+        let y_node = pattern.crease(Crease::Y).vertices[1];
+        let (x_end, y_end) = (3 * x_node, 3 * y_node);
+        let fixed = [x_end, x_end + 1, x_end + 2, y_end + 1, y_end + 2, 3 * origin_node + 1];
         let driven = y_end;
         let free = (0..3 * model.mesh().node_count).filter(|dof| !fixed.contains(dof) && *dof != driven).collect();
-        let origin = model.rest_positions()[crease_end(Crease::X)].x;
+        let origin = model.rest_positions()[x_node].x;
         PathFollower { model, free, driven, origin, tolerance, newton_iterations: 0 }
     }
 

@@ -6,7 +6,6 @@ use super::{Accumulator, EffectElements, ModelContext};
 use crate::design::Effect;
 use crate::mechanics::{EnergyModel, OgdenLaw, string_law};
 use crate::simulation::Bar;
-use crate::simulation::mesh::far_corner;
 use nalgebra::Vector3;
 
 /// The strings, as bars.
@@ -21,13 +20,16 @@ impl Strings {
     pub fn new(context: &ModelContext) -> Strings {
         let model = EnergyModel::of(context.design);
         let set = model.strings();
-        let bars = set
-            .strands
+        let bars = context
+            .mesh
+            .pattern
+            .strings
             .iter()
-            .map(|strand| {
-                let [from, to] = strand.pair.panels();
+            .zip(&set.strands)
+            .map(|(segment, strand)| {
+                debug_assert_eq!(segment.pair, strand.pair);
                 BarElement {
-                    nodes: [far_corner(from), far_corner(to)],
+                    nodes: segment.anchors,
                     bar: Bar { length: strand.span_factor * set.rest_length, area: strand.area },
                 }
             })
