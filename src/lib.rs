@@ -20,6 +20,7 @@ pub mod commands;
 pub mod design;
 pub mod error;
 pub mod export;
+pub mod geometry;
 pub mod layers;
 pub mod mechanics;
 pub mod numerics;

@@ -5,7 +5,7 @@ use crate::Error;
 use crate::design::{Design, DesignError, DesignFile, FieldError};
 use crate::mechanics::EnergyModel;
 use crate::mechanics::{AnalysisSettings, analyze};
-use crate::numerics::{find_root, minimize};
+use crate::numerics::{find_root, minimize_sampled};
 use std::io::Write;
 use std::path::Path;
 
@@ -113,7 +113,7 @@ pub fn solve(
     // Rest lengths from a quarter of W0 up to W1 (never taut beyond), in plain steps; stiffness
     // and area over six decades, in logarithmic steps.
     let (lo, hi, log) = match adjust {
-        Adjust::RestLength => (0.25 * cell.at(cell.rest_s()).width, 2.0 * cell.c() * cell.beta().sin(), false),
+        Adjust::RestLength => (0.25 * cell.at(cell.rest_s()).width, cell.max_width(), false),
         Adjust::Modulus | Adjust::Area => (current * 1e-3, current * 1e3, true),
     };
     let to_value = |t: f64| if log { (lo.ln() + t * (hi.ln() - lo.ln())).exp() } else { lo + t * (hi - lo) };
@@ -138,14 +138,10 @@ pub fn solve(
     if nearest.is_some() {
         return Ok(nearest);
     }
-    let Some(best) =
-        (0..ts.len()).filter(|&k| gaps[k].is_finite()).min_by(|&i, &j| gaps[i].abs().total_cmp(&gaps[j].abs()))
-    else {
+    let distances: Vec<f64> = gaps.iter().map(|g| g.abs()).collect();
+    let Some((t, _)) = minimize_sampled(|t| gap(t).abs(), &ts, &distances, PARAMETER_REL_TOL) else {
         return Ok(None);
     };
-    let (a, b) = (ts[best.saturating_sub(1)], ts[(best + 1).min(SCAN_SAMPLES)]);
-    let (t, distance) = minimize(|t| gap(t).abs(), a, b, PARAMETER_REL_TOL);
-    let t = if distance <= gaps[best].abs() { t } else { ts[best] };
     Ok(achieved_at(t).map(|achieved| TuneResult { value: to_value(t), achieved, reached: meets(achieved) }))
 }
 

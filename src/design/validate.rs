@@ -187,7 +187,7 @@ fn check_strings(s: &super::StringsTable, p: &super::PatternTable, findings: &mu
         );
     }
     let Some(rest_length) = s.rest_length else { return };
-    let widest = 2.0 * p.c * deg_to_rad(p.beta).sin();
+    let widest = crate::geometry::max_width(p.c, deg_to_rad(p.beta));
     if !widest.is_finite() || widest <= 0.0 {
         findings.positive("strings.rest_length", rest_length, " mm");
         return;

@@ -14,9 +14,7 @@ use serde_json::{Value, json};
 const FOLD_DECIMALS: i32 = 6;
 
 pub(super) fn round(value: f64) -> f64 {
-    let scale = 10f64.powi(FOLD_DECIMALS);
-    let rounded = (value * scale).round() / scale;
-    if rounded == 0.0 { 0.0 } else { rounded }
+    super::round_to(value, FOLD_DECIMALS)
 }
 
 /// FOLD's fold angle for an interior dihedral `gamma` (rad): `180° − γ` in degrees.

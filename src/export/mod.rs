@@ -39,7 +39,12 @@ pub const COORD_DECIMALS: usize = 4;
 
 /// Rounds a coordinate (mm) to the written precision.
 pub fn round_coord(value: f64) -> f64 {
-    let scale = 10f64.powi(COORD_DECIMALS as i32);
+    round_to(value, COORD_DECIMALS as i32)
+}
+
+/// Rounds `value` to `decimals` places, without a negative zero (which would write `-0`).
+pub fn round_to(value: f64, decimals: i32) -> f64 {
+    let scale = 10f64.powi(decimals);
     let rounded = (value * scale).round() / scale;
     if rounded == 0.0 { 0.0 } else { rounded }
 }

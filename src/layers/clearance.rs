@@ -17,7 +17,7 @@ use super::Fabrication;
 use super::polygon::{P2, convex_distance};
 use crate::design::FabricationTable;
 use crate::layers::Material;
-use crate::numerics::minimize;
+use crate::numerics::minimize_sampled;
 use crate::pattern::{Crease, MorphCell, Panel};
 use nalgebra::Vector2;
 use std::f64::consts::TAU;
@@ -127,12 +127,8 @@ pub fn clearance(cell: &MorphCell, fabrication: &Fabrication, fab: &FabricationT
             let gap_at = |s: f64| section_gap(TAU - cell.at(s).dihedral[i], gaps, offset, thickness);
             let samples: Vec<f64> =
                 (0..=CLEARANCE_SAMPLES).map(|k| lo + (hi - lo) * k as f64 / CLEARANCE_SAMPLES as f64).collect();
-            let best =
-                (0..samples.len()).min_by(|&a, &b| gap_at(samples[a]).total_cmp(&gap_at(samples[b]))).unwrap_or(0);
-            let (left, right) = (samples[best.saturating_sub(1)], samples[(best + 1).min(samples.len() - 1)]);
-            let (s, value) = minimize(gap_at, left, right, CLEARANCE_S_TOL);
-            let (s, value) =
-                if value <= gap_at(samples[best]) { (s, value) } else { (samples[best], gap_at(samples[best])) };
+            let gaps_at: Vec<f64> = samples.iter().map(|&s| gap_at(s)).collect();
+            let (s, value) = minimize_sampled(gap_at, &samples, &gaps_at, CLEARANCE_S_TOL).unwrap_or((lo, f64::NAN));
             HingeClearance { crease, clearance: value, s, length: cell.at(s).length }
         })
         .collect();

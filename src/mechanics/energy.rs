@@ -95,7 +95,7 @@ impl EnergyModel {
     /// The path parameters where the strings turn slack or taut (`W(s) = W_s`), where the
     /// energy's second derivative jumps. Each lies on both sides of ψmax, `±s`.
     pub fn taut_switch_points(&self) -> Vec<f64> {
-        let max_width = 2.0 * self.cell.c() * self.cell.beta().sin();
+        let max_width = self.cell.max_width();
         let mut points = Vec::new();
         let width = self.strings.taut_width();
         if width < max_width {

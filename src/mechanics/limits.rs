@@ -44,7 +44,7 @@ pub fn programmability_limits(model: &EnergyModel, settings: &AnalysisSettings) 
     };
 
     let cell = model.cell();
-    let longest_taut = 2.0 * cell.c() * cell.beta().sin();
+    let longest_taut = cell.max_width();
     let max_rest_length = {
         let floor = REST_LENGTH_SEARCH_FLOOR * strings.rest_length;
         let mut good = strings.rest_length.min(longest_taut);

@@ -1,7 +1,7 @@
 //! Stable states, the energy barrier and the force extremes of a cell along its path.
 
 use super::{EnergyModel, EnergyPoint, Stationary, StationaryKind, stationary_points};
-use crate::numerics::minimize;
+use crate::numerics::minimize_sampled;
 
 /// How finely the path is sampled, and how tightly roots, extremes and limits are refined.
 ///
@@ -153,14 +153,7 @@ fn force_extreme(model: &EnergyModel, nodes: &[f64], (lo, hi): (f64, f64), sign:
     window.push(hi);
     let objective = |s: f64| sign * model.force(s);
     let values: Vec<f64> = window.iter().map(|&s| objective(s)).collect();
-    let best = (0..window.len()).min_by(|&i, &j| values[i].total_cmp(&values[j])).unwrap_or(0);
-    let (left, right) = (window[best.saturating_sub(1)], window[(best + 1).min(window.len() - 1)]);
-    let s = if right > left {
-        let (s, value) = minimize(objective, left, right, tolerance);
-        if value <= values[best] { s } else { window[best] }
-    } else {
-        window[best]
-    };
+    let s = minimize_sampled(objective, &window, &values, tolerance).map_or(lo, |(s, _)| s);
     let s = sharpen_extreme(model, s, (lo, hi), tolerance);
     ForceExtreme { s, length: model.cell().length_at(s), value: model.force(s) }
 }

@@ -10,6 +10,8 @@
 
 mod minimize;
 mod root;
+mod sampled;
 
 pub use minimize::minimize;
 pub use root::find_root;
+pub use sampled::minimize_sampled;

@@ -88,6 +88,11 @@ impl MorphCell {
         (-self.beta, self.beta)
     }
 
+    /// The greatest width W1 (mm), at ψmax: strings longer than it are never taut.
+    pub fn max_width(&self) -> f64 {
+        crate::geometry::max_width(self.c, self.beta)
+    }
+
     /// ψmax = 2β, reached at `s = 0` where crease Y is flat.
     pub fn psi_max(&self) -> f64 {
         2.0 * self.beta
