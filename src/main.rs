@@ -314,20 +314,21 @@ fn run(cli: &Cli, console: &mut Console) -> Result<(), morphcut::Error> {
         Command::Plot { design, out, accuracy } => commands::load_design(design.as_deref()).and_then(|design| {
             let path = out
                 .clone()
-                .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-landscape.svg", design.name)));
+                .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-landscape.svg", design.name())));
             commands::plot(&design, &path, &accuracy.settings(), console)
         }),
         Command::Sweep { design, vary, out } => {
             commands::load_design_source(design.as_deref()).and_then(|(design, source)| {
-                let dir =
-                    out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-sweep", design.name)));
+                let dir = out
+                    .clone()
+                    .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-sweep", design.name())));
                 with_progress(|progress| commands::sweep(&design, &source, vary, &dir, progress, console))
             })
         }
         Command::Simulate { scene, out } => commands::load_scene(scene.as_deref()).and_then(|(design, scene)| {
             let dir = out
                 .clone()
-                .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-simulation", design.name)));
+                .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-simulation", design.name())));
             with_progress(|progress| commands::simulate(&design, &scene, &dir, progress, console)).map(drop)
         }),
         Command::Tune { design, target, adjust, out, accuracy } => commands::load_design_source(design.as_deref())

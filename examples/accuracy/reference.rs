@@ -55,7 +55,7 @@ impl Reference {
     /// The reference of `design` with strings of rest length `rest_length` and modulus `modulus`
     /// (f64 inputs are exact binary values; everything derived is computed in 128 bits).
     pub fn new(design: &Design, rest_length: f64, modulus: f64) -> Reference {
-        let p = &design.pattern;
+        let p = design.pattern();
         let (alpha, beta) = (Hp::new(p.alpha), Hp::new(p.beta));
         let a = Hp::new(p.a);
         let b = &(&a * &alpha.cos()) / &beta.cos();
@@ -71,8 +71,8 @@ impl Reference {
             k_f: Hp::new(hinge_stiffness(design)),
             rest_dihedral: [zero(), zero(), zero(), zero()],
             modulus: Hp::new(modulus),
-            ogden: [Hp::new(design.strings.ogden[0]), Hp::new(design.strings.ogden[1])],
-            area: Hp::new(design.strings.area),
+            ogden: [Hp::new(design.strings().ogden[0]), Hp::new(design.strings().ogden[1])],
+            area: Hp::new(design.strings().area),
             rest_length: Hp::new(rest_length),
             rest_s: zero(),
         };

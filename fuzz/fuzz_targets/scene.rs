@@ -12,7 +12,7 @@ const FUZZ_INCREMENTS: usize = 12;
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
     let Ok(design) = Design::from_toml(text, "fuzz") else { return };
-    let Some(table) = design.simulation.as_ref() else { return };
+    let Some(table) = design.simulation() else { return };
     let Ok(mut scene) = morphcut::simulation::SimulationSpec::from_table(table, &design) else { return };
     scene.increments = scene.increments.min(FUZZ_INCREMENTS);
     scene.frames.retain(|&frame| frame <= scene.increments);

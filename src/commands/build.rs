@@ -74,7 +74,7 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
         ),
         None => "NOT bistable".to_string(),
     };
-    summary += &format!("morphcut build: {}\n", design.name);
+    summary += &format!("morphcut build: {}\n", design.name());
     summary += &format!("  corner-anchored model: {}\n", barrier(&ideal_check));
     summary += &format!(
         "  as built (holes {:.1} mm across, {:.2} / {:.2} mm in, spans {:.4} W front / {:.4} W rear, A_s {:.2} mm^2): {}\n",
@@ -107,20 +107,20 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
         ));
     }
 
-    let sheets = layout(&fabrication.pieces, &design.fabrication)?;
+    let sheets = layout(&fabrication.pieces, design.fabrication())?;
     let mut files = render(design, &sheets, bom, options);
     if options.formats.contains(&Format::Pdf) {
         let input =
             GuideInput { design, report: &report, model: &ideal, built: &as_built, sheets: &sheets, files: &files };
         let bytes = write_guide(&input, options.paper);
-        files.push(OutputFile::new(format!("{}-assembly.pdf", design.name), "pdf", "guide", bytes));
+        files.push(OutputFile::new(format!("{}-assembly.pdf", design.name()), "pdf", "guide", bytes));
     }
     if options.formats.contains(&Format::Fold) {
-        let bytes = write_fold(&design.name, ideal.cell(), &fabrication.fans, &fabrication.anchors);
-        files.push(OutputFile::new(format!("{}-cell.fold", design.name), "fold", "cell", bytes));
+        let bytes = write_fold(design.name(), ideal.cell(), &fabrication.fans, &fabrication.anchors);
+        files.push(OutputFile::new(format!("{}-cell.fold", design.name()), "fold", "cell", bytes));
     }
-    let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(&design.name));
-    write_output(&dir, OutputKind::Build, &design.name, &files)?;
+    let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(design.name()));
+    write_output(&dir, OutputKind::Build, design.name(), &files)?;
 
     for warning in &fabrication.warnings {
         summary += &format!("  note: {warning}\n");
@@ -173,7 +173,7 @@ fn stdout_error(source: std::io::Error) -> Error {
 fn render(design: &Design, sheets: &[Sheet], bom: &BillOfMaterials, options: &BuildOptions) -> Vec<OutputFile> {
     let mut files = Vec::new();
     for sheet in sheets {
-        let stem = format!("{}-{}-{}", design.name, sheet.material.key(), sheet.number);
+        let stem = format!("{}-{}-{}", design.name(), sheet.material.key(), sheet.number);
         for format in options.formats.iter().filter(|f| **f != Format::Fold) {
             let (extension, kind, bytes) = match (format, options.dxf_version) {
                 (Format::Svg, _) => ("svg", "svg", write_svg(sheet)),
@@ -196,6 +196,6 @@ fn render(design: &Design, sheets: &[Sheet], bom: &BillOfMaterials, options: &Bu
             }
         }
     }
-    files.push(OutputFile::new(format!("{}-bom.csv", design.name), "csv", "bom", bom.to_csv().into_bytes()));
+    files.push(OutputFile::new(format!("{}-bom.csv", design.name()), "csv", "bom", bom.to_csv().into_bytes()));
     files
 }

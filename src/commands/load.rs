@@ -45,7 +45,7 @@ pub fn load_scene(path: Option<&Path>) -> Result<(Design, SimulationSpec), Error
     let table: toml::Table = toml::from_str(&source).map_err(|err| invalid(DesignError::Syntax(err.to_string())))?;
     if !table.contains_key("design") {
         let (design, _) = load_design_source(path)?;
-        let table = design.simulation.clone().ok_or_else(|| {
+        let table = design.simulation().cloned().ok_or_else(|| {
             invalid(DesignError::Invalid(vec![FieldError {
                 field: "simulation".into(),
                 value: "(missing)".into(),

@@ -36,11 +36,11 @@ pub fn plot(
     };
     let model = EnergyModel::of(design);
     let stability = analyze(&model, settings);
-    let title = format!("{}: energy landscape of the Morph origami-string cell", design.name);
+    let title = format!("{}: energy landscape of the Morph origami-string cell", design.name());
     let svg = landscape_svg(&model, &stability, &title).map_err(Error::Output)?;
     let (format, bytes) = if png { ("png", rasterise(&svg, path)?) } else { ("svg", format!("{svg}\n").into_bytes()) };
     let dir = path.parent().unwrap_or(Path::new(""));
-    write_output(dir, OutputKind::Plot, &design.name, &[OutputFile::new(name, format, "plot", bytes)])?;
+    write_output(dir, OutputKind::Plot, design.name(), &[OutputFile::new(name, format, "plot", bytes)])?;
     writeln!(out, "wrote {}", path.display()).map_err(|source| Error::Io { path: "<stdout>".into(), source })
 }
 

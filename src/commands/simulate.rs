@@ -65,7 +65,7 @@ pub fn simulate(
     let elapsed = start.elapsed();
     let reference = rigid_reference(design, scene, &run);
 
-    let name = &design.name;
+    let name = design.name();
     let mut files: Vec<OutputFile> = Vec::new();
     if scene.writes(SimulationOutput::Csv) {
         files.push(OutputFile::new(

@@ -331,14 +331,14 @@ pub fn sweep(
         )));
     }
     let start = std::time::Instant::now();
-    let results = sweep_grid(source, &design.name, axes, progress)?;
+    let results = sweep_grid(source, design.name(), axes, progress)?;
     let elapsed = start.elapsed();
     let point: Option<Vec<f64>> = axes.iter().map(|a| design_value(source, &a.key, design)).collect();
     let files = [
         OutputFile::new("sweep.csv", "csv", "sweep", to_csv(axes, &results).into_bytes()),
         OutputFile::new("phase-map.svg", "svg", "sweep", phase_map(axes, &results, point.as_deref()).into_bytes()),
     ];
-    write_output(dir, OutputKind::Sweep, &design.name, &files)?;
+    write_output(dir, OutputKind::Sweep, design.name(), &files)?;
     let bistable = results.iter().flatten().filter(|r| r.bistable).count();
     let invalid = results.iter().filter(|r| r.is_none()).count();
     let text = format!(

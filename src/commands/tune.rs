@@ -101,14 +101,16 @@ pub fn solve(
     adjust: Adjust,
     settings: &AnalysisSettings,
 ) -> Result<Option<TuneResult>, Error> {
-    let file: DesignFile = toml::from_str(source)
-        .map_err(|err| Error::Design { path: design.name.clone(), source: DesignError::Syntax(err.to_string()) })?;
+    let file: DesignFile = toml::from_str(source).map_err(|err| Error::Design {
+        path: design.name().to_string(),
+        source: DesignError::Syntax(err.to_string()),
+    })?;
     let model = EnergyModel::of(design);
     let cell = model.cell();
     let current = match adjust {
         Adjust::RestLength => model.strings().rest_length,
-        Adjust::Modulus => design.strings.modulus,
-        Adjust::Area => design.strings.area,
+        Adjust::Modulus => design.strings().modulus,
+        Adjust::Area => design.strings().area,
     };
     // Rest lengths from a quarter of W0 up to W1 (never taut beyond), in plain steps; stiffness
     // and area over six decades, in logarithmic steps.
@@ -118,7 +120,7 @@ pub fn solve(
     };
     let to_value = |t: f64| if log { (lo.ln() + t * (hi.ln() - lo.ln())).exp() } else { lo + t * (hi - lo) };
     let achieved_at =
-        |t: f64| with_value(&file, &design.name, adjust, to_value(t)).and_then(|d| metric(&d, kind, settings));
+        |t: f64| with_value(&file, design.name(), adjust, to_value(t)).and_then(|d| metric(&d, kind, settings));
     let gap = |t: f64| achieved_at(t).map_or(f64::NAN, |value| value - target);
     let ts: Vec<f64> = (0..=SCAN_SAMPLES).map(|k| k as f64 / SCAN_SAMPLES as f64).collect();
     let gaps: Vec<f64> = ts.iter().map(|&t| gap(t)).collect();
@@ -210,7 +212,7 @@ pub fn tune(
     };
     let mut text = format!(
         "morphcut tune: {}\n  target   {:?} = {target} {unit}\n  strings.{} = {:.6} {key_unit} gives {:.6} {unit}\n",
-        design.name,
+        design.name(),
         kind,
         adjust.key(),
         result.value,
@@ -220,7 +222,7 @@ pub fn tune(
         let edited = edited_source(source, adjust, result.value)
             .map_err(|source| Error::Design { path: "<design>".into(), source })?;
         // The file written must give the target itself, read back as `check` will read it.
-        let written = Design::from_toml(&edited, &design.name)
+        let written = Design::from_toml(&edited, design.name())
             .map_err(|source| Error::Design { path: path.display().to_string(), source })?;
         let achieved = metric(&written, kind, settings);
         if !achieved.is_some_and(|value| (value - target).abs() <= TARGET_REL_TOL * target) {

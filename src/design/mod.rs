@@ -23,21 +23,31 @@ pub const DEFAULT_DESIGN: &str = include_str!("../../templates/prototype.toml");
 pub const DEFAULT_SCENE: &str = include_str!("../../templates/scenes/fig4.toml");
 
 /// A validated design. Angles in radians, lengths in mm, moduli in MPa.
+///
+/// Its parts can be read but not changed: a design only comes out of [`Design::from_file`] (or
+/// [`Design::from_toml`]), so every design in the program has passed every rule. To vary one,
+/// change its [`DesignFile`] and validate that again (as `sweep` and `tune` do).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Design {
-    /// Name used in reports and file names.
-    pub name: String,
-    /// The cell geometry.
-    pub pattern: PatternSpec,
-    /// The fold hinges.
-    pub hinges: HingeSpec,
-    /// The elastic strings.
-    pub strings: StringSpec,
-    /// Sheets, laser and layer dimensions (mm), validated.
-    pub fabrication: FabricationTable,
-    /// The `[simulation]` table as written, when the file has one; `morphcut simulate` validates
-    /// it against the cell ([`crate::simulation::SimulationSpec`]).
-    pub simulation: Option<SimulationTable>,
+    name: String,
+    pattern: PatternSpec,
+    hinges: HingeSpec,
+    strings: StringSpec,
+    fabrication: FabricationSpec,
+    simulation: Option<SimulationTable>,
+}
+
+/// The sheets, laser and layer dimensions of a validated design (mm): a `[fabrication]` table
+/// whose every key has passed its range. Only [`Design::from_file`] makes one; its fields are
+/// read through [`FabricationTable`]'s.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FabricationSpec(FabricationTable);
+
+impl std::ops::Deref for FabricationSpec {
+    type Target = FabricationTable;
+    fn deref(&self) -> &FabricationTable {
+        &self.0
+    }
 }
 
 /// The cell geometry of a validated design.
@@ -82,6 +92,37 @@ pub struct StringSpec {
 }
 
 impl Design {
+    /// Name used in reports and file names.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The cell geometry.
+    pub fn pattern(&self) -> &PatternSpec {
+        &self.pattern
+    }
+
+    /// The fold hinges.
+    pub fn hinges(&self) -> &HingeSpec {
+        &self.hinges
+    }
+
+    /// The elastic strings.
+    pub fn strings(&self) -> &StringSpec {
+        &self.strings
+    }
+
+    /// Sheets, laser and layer dimensions (mm), validated.
+    pub fn fabrication(&self) -> &FabricationSpec {
+        &self.fabrication
+    }
+
+    /// The `[simulation]` table as written, when the file has one; `morphcut simulate` validates
+    /// it against the cell ([`crate::simulation::SimulationSpec`]).
+    pub fn simulation(&self) -> Option<&SimulationTable> {
+        self.simulation.as_ref()
+    }
+
     /// Parses and validates a design from TOML text. `default_name` names a design without `name`.
     pub fn from_toml(text: &str, default_name: &str) -> Result<Design, DesignError> {
         let file: DesignFile = toml::from_str(text).map_err(|err| DesignError::Syntax(err.to_string()))?;

@@ -89,7 +89,7 @@ impl Design {
                 k_f_override: h.k_f,
             },
             strings: StringSpec { modulus: s.modulus, ogden: s.ogden, area: s.area, rest_length: s.rest_length },
-            fabrication: file.fabrication,
+            fabrication: super::FabricationSpec(file.fabrication),
             simulation: file.simulation,
         };
         Ok(design)

@@ -2,7 +2,7 @@
 //! strands and far enough in that every layer keeps a web around it.
 
 use super::FabricationError;
-use crate::design::FabricationTable;
+use crate::design::FabricationSpec;
 use crate::pattern::{MorphCell, Panel, PathPoint};
 use nalgebra::Point3;
 
@@ -53,7 +53,7 @@ pub struct AnchorPlan {
 impl AnchorPlan {
     /// The plan for `cell` with `strands` strands per string, refused when the hole cannot pass
     /// them or would not fit inside its panel.
-    pub fn new(cell: &MorphCell, fab: &FabricationTable, strands: usize) -> Result<AnchorPlan, FabricationError> {
+    pub fn new(cell: &MorphCell, fab: &FabricationSpec, strands: usize) -> Result<AnchorPlan, FabricationError> {
         let needed = hole_for_strands(strands, fab.band_section);
         let [width, thickness] = fab.band_section;
         let diameter = match fab.anchor_hole {

@@ -28,6 +28,6 @@ pub fn as_built(design: &Design, ideal: &EnergyModel) -> Result<AsBuilt, Fabrica
     let bom = BillOfMaterials::new(design, &fabrication, strings.rest_length)?;
     let built = StringSet::anchored(strings.law, bom.area_built, strings.rest_length, fabrication.anchors.span_factors);
     let model = ideal.with_strings(built);
-    let clearance = clearance(ideal.cell(), &fabrication, &design.fabrication);
+    let clearance = clearance(ideal.cell(), &fabrication, design.fabrication());
     Ok(AsBuilt { fabrication, bom, model, clearance })
 }

@@ -3,7 +3,7 @@
 use super::band::{Band, fit_bands};
 use super::polygon::{P2, convex_overlap};
 use super::{AnchorPlan, FabricationError, Face, Hole, Label, Material, Piece};
-use crate::design::FabricationTable;
+use crate::design::FabricationSpec;
 use crate::pattern::{Crease, MorphCell, Panel};
 use nalgebra::Vector2;
 
@@ -100,13 +100,13 @@ fn fan(cell: &MorphCell, order: &[Panel]) -> Vec<FlatPanel> {
 }
 
 /// The hinge band on crease `crease`, of length `crease_length` along `dir` from the origin.
-fn hinge_band(fab: &FabricationTable, crease: Crease, dir: Vector2<f64>, crease_length: f64) -> Band {
+fn hinge_band(fab: &FabricationSpec, crease: Crease, dir: Vector2<f64>, crease_length: f64) -> Band {
     let length = fab.hinge_length.unwrap_or(crease_length - 2.0 * fab.hinge_end_clearance);
     let from = 0.5 * (crease_length - length);
     Band { name: format!("crease {}", crease.name()), dir, from, to: from + length, width: fab.hinge_width }
 }
 
-fn check_hinge_lengths(cell: &MorphCell, fab: &FabricationTable) -> Result<(), FabricationError> {
+fn check_hinge_lengths(cell: &MorphCell, fab: &FabricationSpec) -> Result<(), FabricationError> {
     let shortest = Crease::ALL.iter().map(|&c| cell.crease_length(c)).fold(f64::INFINITY, f64::min);
     let (field, value, length) = match fab.hinge_length {
         Some(length) => ("fabrication.hinge_length", length, length),
@@ -126,7 +126,7 @@ fn check_hinge_lengths(cell: &MorphCell, fab: &FabricationTable) -> Result<(), F
 
 /// The glue tab of seam `seam` on the edge from the origin along `dir` (length `length`), on its
 /// counter-clockwise side, and its root's hinge band.
-fn tab(fab: &FabricationTable, seam: &str, dir: Vector2<f64>, length: f64) -> (Vec<P2>, Band) {
+fn tab(fab: &FabricationSpec, seam: &str, dir: Vector2<f64>, length: f64) -> (Vec<P2>, Band) {
     let normal = Vector2::new(-dir.y, dir.x);
     let margin = fab.hinge_end_clearance;
     let root = length - 2.0 * margin;
@@ -146,7 +146,7 @@ fn tab(fab: &FabricationTable, seam: &str, dir: Vector2<f64>, length: f64) -> (V
 /// and c2.
 pub fn base_pieces(
     cell: &MorphCell,
-    fab: &FabricationTable,
+    fab: &FabricationSpec,
     anchors: &AnchorPlan,
 ) -> Result<BaseLayout, FabricationError> {
     check_hinge_lengths(cell, fab)?;
@@ -172,7 +172,7 @@ fn tab_overlaps(layout: &BaseLayout) -> bool {
 
 fn build_fans(
     cell: &MorphCell,
-    fab: &FabricationTable,
+    fab: &FabricationSpec,
     anchors: &AnchorPlan,
     fans: &[&[Panel]],
 ) -> Result<BaseLayout, FabricationError> {

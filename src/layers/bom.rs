@@ -77,13 +77,13 @@ impl BillOfMaterials {
                     material,
                     pieces: pieces.len(),
                     area: pieces.iter().map(|p| p.area()).sum(),
-                    thickness: material.thickness(&design.fabrication),
+                    thickness: material.thickness(design.fabrication()),
                 }
             })
             .collect();
-        let fab = &design.fabrication;
+        let fab = design.fabrication();
         let strand_area = fab.band_section[0] * fab.band_section[1];
-        let strands = super::strands_per_string(design.strings.area, fab.band_section);
+        let strands = super::strands_per_string(design.strings().area, fab.band_section);
         let bands: Vec<BandLine> = StringPair::ALL
             .into_iter()
             .zip(fabrication.anchors.span_factors)
@@ -121,7 +121,7 @@ impl BillOfMaterials {
             materials,
             bands,
             tie_allowance: fab.tie_allowance,
-            area_design: design.strings.area,
+            area_design: design.strings().area,
             area_built,
             purchase,
         })

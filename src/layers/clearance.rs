@@ -15,7 +15,7 @@
 
 use super::Fabrication;
 use super::polygon::{P2, convex_distance};
-use crate::design::FabricationTable;
+use crate::design::FabricationSpec;
 use crate::layers::Material;
 use crate::numerics::minimize_sampled;
 use crate::pattern::{Crease, MorphCell, Panel};
@@ -112,7 +112,7 @@ pub fn section_gap(gamma: f64, gaps: [f64; 2], offset: f64, thickness: f64) -> f
 
 /// The covers' closest approach across every crease of `cell`, from rest (`s0`) to the reverted
 /// state (`−s0`).
-pub fn clearance(cell: &MorphCell, fabrication: &Fabrication, fab: &FabricationTable) -> Clearance {
+pub fn clearance(cell: &MorphCell, fabrication: &Fabrication, fab: &FabricationSpec) -> Clearance {
     // Covers sit on the base's outer face, on their adhesive; the hinge turns about the film in
     // the middle of the base, and the covers' side of it opens to 2π − γ.
     let offset = 0.5 * Material::Base.thickness(fab) + Material::Adhesive.thickness(fab);

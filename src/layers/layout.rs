@@ -3,7 +3,7 @@
 use super::label_fit::fit_label;
 use super::polygon::{P2, bounds, is_simple, offset_polygon, rotate};
 use super::{FabricationError, Label, Material, Piece};
-use crate::design::FabricationTable;
+use crate::design::FabricationSpec;
 use nalgebra::Vector2;
 
 /// The scale-check rectangle every sheet carries (mm), as boxes.py draws it.
@@ -89,7 +89,7 @@ fn settle(piece: &Piece, angle: f64) -> Placed {
 /// Packs `pieces` onto sheets of `fab.sheet`, by material, in shelves from the top edge down to
 /// the reference rectangle along the bottom; each piece is turned to its tightest box, and a
 /// quarter turn more when that lies flatter.
-pub fn layout(pieces: &[Piece], fab: &FabricationTable) -> Result<Vec<Sheet>, FabricationError> {
+pub fn layout(pieces: &[Piece], fab: &FabricationSpec) -> Result<Vec<Sheet>, FabricationError> {
     let [width, height] = fab.sheet;
     let gap = fab.spacing;
     let reserved = REFERENCE_SIZE[1] + REFERENCE_LABEL_HEIGHT + 2.0 * gap;
@@ -194,7 +194,7 @@ fn check_drawable(sheet: &Sheet) -> Result<(), FabricationError> {
     Ok(())
 }
 
-fn empty_sheet(material: Material, number: usize, fab: &FabricationTable) -> Sheet {
+fn empty_sheet(material: Material, number: usize, fab: &FabricationSpec) -> Sheet {
     let gap = fab.spacing;
     let [w, h] = REFERENCE_SIZE;
     let reference = vec![P2::new(gap, gap), P2::new(gap + w, gap), P2::new(gap + w, gap + h), P2::new(gap, gap + h)];

@@ -1,6 +1,6 @@
 //! The prototype's materials.
 
-use crate::design::FabricationTable;
+use crate::design::FabricationSpec;
 
 /// One material of the layered prototype; each goes on its own sheets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -41,7 +41,7 @@ impl Material {
 
     /// Thickness (mm): the design's `cover_thickness` for covers; for the others the makers'
     /// usual stock (Ice paper 0.25, 3M 8153LE 0.05, construction paper 0.2).
-    pub fn thickness(self, fab: &FabricationTable) -> f64 {
+    pub fn thickness(self, fab: &FabricationSpec) -> f64 {
         match self {
             Material::Base => 0.25,
             Material::Adhesive => 0.05,

@@ -30,7 +30,7 @@ pub use layout::{REFERENCE_SIZE, Sheet, layout};
 pub use material::Material;
 pub use piece::{Face, Hole, Label, Piece};
 
-use crate::design::{Design, FabricationTable};
+use crate::design::{Design, FabricationSpec};
 use crate::pattern::{MorphCell, Panel};
 
 /// Every piece of one cell, with what the maker must know about them.
@@ -68,7 +68,7 @@ const MAX_HINGE_WIDTH_FRACTION: f64 = 0.5;
 const MAX_COVER_THICKNESS_FRACTION: f64 = 0.5;
 
 /// The fabrication keys whose sense depends on the panels' size, checked against them.
-fn check_against_panels(cell: &MorphCell, fab: &FabricationTable) -> Result<(), FabricationError> {
+fn check_against_panels(cell: &MorphCell, fab: &FabricationSpec) -> Result<(), FabricationError> {
     let (sin_a, sin_b) = (cell.alpha().sin(), cell.beta().sin());
     let narrowest = [cell.a() * sin_a, cell.c() * sin_a, cell.b() * sin_b, cell.c() * sin_b]
         .into_iter()
@@ -103,9 +103,9 @@ fn check_against_panels(cell: &MorphCell, fab: &FabricationTable) -> Result<(), 
 
 /// Lays out every piece of `design`'s cell.
 pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
-    let cell = MorphCell::of(&design.pattern);
-    let fab = &design.fabrication;
-    let anchors = AnchorPlan::new(&cell, fab, strands_per_string(design.strings.area, fab.band_section))?;
+    let cell = MorphCell::of(design.pattern());
+    let fab = design.fabrication();
+    let anchors = AnchorPlan::new(&cell, fab, strands_per_string(design.strings().area, fab.band_section))?;
     check_against_panels(&cell, fab)?;
     let base = base::base_pieces(&cell, fab, &anchors)?;
     let mut warnings = anchors.notes.clone();

@@ -3,7 +3,7 @@
 use super::base::FlatPanel;
 use super::polygon::{P2, inside_convex};
 use super::{AnchorPlan, Face, Hole, Material, Piece};
-use crate::design::FabricationTable;
+use crate::design::FabricationSpec;
 
 /// A cover and what it means for the panel.
 pub struct Cover {
@@ -21,7 +21,7 @@ pub struct Cover {
 /// Covers go on the cell's outer face: on the inner face the c creases close to a few degrees
 /// in the reverted state and rigid covers there would collide (see [`super::clearance`]). The
 /// piece is therefore mirrored, as it is seen from the other side of the base.
-pub fn cover(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> Cover {
+pub fn cover(flat: &FlatPanel, fab: &FabricationSpec, anchors: &AnchorPlan) -> Cover {
     let name = flat.panel.name();
     let mut warnings = Vec::new();
     let clear = 0.5 * fab.hinge_width;
@@ -57,7 +57,7 @@ pub fn cover(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> 
 /// The decorative paper of `flat` for the cell's inner face, the face the base layout shows, so it
 /// is cut as laid out (not mirrored), printed side up: clear of the hinge bands on the crease
 /// edges and `decor_margin` inside the free edges.
-pub fn decorative(flat: &FlatPanel, fab: &FabricationTable, anchors: &AnchorPlan) -> Piece {
+pub fn decorative(flat: &FlatPanel, fab: &FabricationSpec, anchors: &AnchorPlan) -> Piece {
     let sin = flat.sector.sin();
     let start = 0.5 * fab.hinge_width / sin + fab.decor_margin / sin;
     let ranges = flat.lengths.map(|length| [start, length - fab.decor_margin / sin]);

@@ -245,7 +245,7 @@ impl CheckReport {
             LimitsReport { max_string_rest_length: limits.max_rest_length, min_string_modulus: limits.min_modulus };
         let bistable = stability.is_bistable();
         CheckReport {
-            name: design.name.clone(),
+            name: design.name().to_string(),
             bistable,
             verdict: verdict(bistable, strings.rest_length, strings.law.modulus, limits),
             geometry,
@@ -258,7 +258,7 @@ impl CheckReport {
             landscape: LandscapeReport::new(stability),
             limits: limits_report,
             as_built: built.as_ref().ok().map(|(built, built_stability)| AsBuiltReport {
-                anchor_inset: design.fabrication.anchor_inset,
+                anchor_inset: design.fabrication().anchor_inset,
                 anchor_insets: built.fabrication.anchors.insets,
                 anchor_hole: 2.0 * built.fabrication.anchors.radius,
                 span_factors: built.fabrication.anchors.span_factors,

@@ -142,7 +142,7 @@ mod tests {
 
     #[test]
     fn n5b8_has_five_nodes_and_eight_bars_per_panel() {
-        let cell = MorphCell::of(&Design::default_design().pattern);
+        let cell = MorphCell::of(Design::default_design().pattern());
         let mesh = CellMesh::new(&cell, Mesh::N5B8);
         assert_eq!((mesh.node_count, mesh.triangles.len(), mesh.edges.len()), (13, 16, 28));
         assert_eq!(count(&mesh, |k| matches!(k, EdgeKind::Crease(_))), (4, 4));
@@ -152,7 +152,7 @@ mod tests {
 
     #[test]
     fn n4b5_has_four_nodes_and_five_bars_per_panel() {
-        let cell = MorphCell::of(&Design::default_design().pattern);
+        let cell = MorphCell::of(Design::default_design().pattern());
         let mesh = CellMesh::new(&cell, Mesh::N4B5);
         assert_eq!((mesh.node_count, mesh.triangles.len(), mesh.edges.len()), (9, 8, 16));
         assert_eq!(count(&mesh, |k| *k == EdgeKind::Interior), (4, 4));
@@ -160,7 +160,7 @@ mod tests {
 
     #[test]
     fn crease_hinges_measure_the_rigid_dihedrals_on_one_side() {
-        let cell = MorphCell::of(&Design::default_design().pattern);
+        let cell = MorphCell::of(Design::default_design().pattern());
         for scheme in [Mesh::N5B8, Mesh::N4B5] {
             let mesh = CellMesh::new(&cell, scheme);
             for s in [cell.rest_s(), 0.1, 0.0, cell.reverted_s()] {

@@ -55,7 +55,7 @@ impl BarHingeModel {
     /// Assembles the elements of `scene`'s effects for `design`, stress-free in the rest state
     /// except for the strings, which follow the design's W_s.
     pub fn new(design: &Design, scene: &SimulationSpec) -> Self {
-        let cell = MorphCell::of(&design.pattern);
+        let cell = MorphCell::of(design.pattern());
         let mesh = CellMesh::new(&cell, scene.mesh);
         let rest_positions = mesh.rigid_positions(&cell, &cell.at(cell.rest_s()));
         let context = ModelContext { design, scene, mesh: &mesh, rest: &rest_positions };
@@ -125,7 +125,7 @@ mod tests {
 
     /// A deformed state: the rigid cell part-way along the path with every node nudged.
     fn deformed(model: &BarHingeModel, design: &Design) -> Vec<Vector3<f64>> {
-        let cell = MorphCell::of(&design.pattern);
+        let cell = MorphCell::of(design.pattern());
         let mut x = model.mesh().rigid_positions(&cell, &cell.at(0.2));
         for (n, p) in x.iter_mut().enumerate() {
             let t = n as f64;

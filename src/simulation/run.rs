@@ -158,7 +158,7 @@ pub fn simulate(
 }
 
 fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize, usize)) -> SimulationRun {
-    let cell = MorphCell::of(&design.pattern);
+    let cell = MorphCell::of(design.pattern());
     let mesh = CellMesh::new(&cell, scene.mesh);
     let lengths = schedule(scene);
     let model = RigidModel::new(design, scene);
@@ -203,7 +203,7 @@ fn bar_and_hinge(
     }
     let mut increments = Vec::with_capacity(lengths.len());
     let mut frames = Vec::new();
-    let cell = MorphCell::of(&design.pattern);
+    let cell = MorphCell::of(design.pattern());
     for (n, &length) in lengths.iter().enumerate() {
         let mut jumped_from = None;
         if n > 0 {

@@ -98,7 +98,7 @@ impl SimulationSpec {
         findings.positive("simulation.bar_area", table.bar_area, " mm^2");
         findings.positive("simulation.tolerance", table.tolerance, " mm");
 
-        let cell = MorphCell::of(&design.pattern);
+        let cell = MorphCell::of(design.pattern());
         let rest = cell.at(cell.rest_s());
         let contact_angle = deg_to_rad(table.contact_angle);
         if findings.positive("simulation.contact_angle", table.contact_angle, "°") {

@@ -47,7 +47,7 @@ fn the_npm_fold_library_finds_no_rule_broken() {
 #[test]
 fn rest_fold_angles_are_180_minus_the_dihedrals_and_lengths_are_the_models() {
     let file = read(&built_fold("model"));
-    let cell = MorphCell::of(&Design::default_design().pattern);
+    let cell = MorphCell::of(Design::default_design().pattern());
     let rest = cell.at(cell.rest_s());
     assert_eq!(file["frame_classes"][0], "foldedForm");
     assert_eq!(file["frame_unit"], "mm");

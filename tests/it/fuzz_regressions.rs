@@ -15,8 +15,7 @@ fn replay(text: &str) {
     if let Ok(design) = Design::from_toml(text, "fuzz") {
         let report = morphcut::commands::assess(&design, &Default::default()).report;
         assert_eq!(morphcut::report::first_non_finite(&report), None, "a valid design reports only finite numbers");
-        if let Some(Ok(mut scene)) = design.simulation.as_ref().map(|table| SimulationSpec::from_table(table, &design))
-        {
+        if let Some(Ok(mut scene)) = design.simulation().map(|table| SimulationSpec::from_table(table, &design)) {
             scene.increments = scene.increments.min(FUZZ_INCREMENTS);
             scene.frames.retain(|&frame| frame <= scene.increments);
             if let Ok(run) = morphcut::simulation::simulate(&design, &scene, &mut |_, _| {}) {

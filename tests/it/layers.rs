@@ -21,7 +21,7 @@ fn covers_are_the_scaled_panels_inside_them_when_the_panels_are_large() {
     assert!(fabrication.warnings.iter().all(|w| !w.contains("trimmed")), "{:?}", fabrication.warnings);
     let covers: Vec<_> = fabrication.pieces.iter().filter(|p| p.material == Material::Cover).collect();
     assert_eq!(covers.len(), 4);
-    let cell = MorphCell::of(&design.pattern);
+    let cell = MorphCell::of(design.pattern());
     for cover in covers {
         let sides: Vec<f64> = (0..4).map(|i| (cover.outline[(i + 1) % 4] - cover.outline[i]).norm()).collect();
         let (long, short) = if cover.name.contains('A') { (cell.a(), cell.c()) } else { (cell.c(), cell.b()) };
@@ -68,7 +68,7 @@ fn sheets_hold_every_piece_without_overlap() {
     for fab in ["sheet = [160, 160]", "sheet = [300, 200]\nkerf = 0.2"] {
         let design = design(fab);
         let fabrication = fabricate(&design).unwrap();
-        let sheets = layout(&fabrication.pieces, &design.fabrication).unwrap();
+        let sheets = layout(&fabrication.pieces, design.fabrication()).unwrap();
         let placed: usize = sheets.iter().map(|s| s.pieces.len()).sum();
         assert_eq!(placed, fabrication.pieces.len());
         for sheet in &sheets {
@@ -103,7 +103,7 @@ fn kerf_grows_outlines_by_half_of_it_and_shrinks_holes() {
     let kerfed = design("kerf = 0.2");
     let cut = |d: &Design| {
         let fabrication = fabricate(d).unwrap();
-        let sheets = layout(&fabrication.pieces, &d.fabrication).unwrap();
+        let sheets = layout(&fabrication.pieces, d.fabrication()).unwrap();
         let pieces: Vec<_> = sheets.iter().flat_map(|s| &s.pieces).cloned().collect();
         (
             pieces.iter().find(|p| p.name.starts_with("cover A1")).unwrap().clone(),
@@ -123,7 +123,7 @@ fn kerf_grows_outlines_by_half_of_it_and_shrinks_holes() {
 fn a_piece_larger_than_the_sheet_is_a_clear_error() {
     let design = design("sheet = [110, 40]");
     let fabrication = fabricate(&design).unwrap();
-    let err = layout(&fabrication.pieces, &design.fabrication).unwrap_err();
+    let err = layout(&fabrication.pieces, design.fabrication()).unwrap_err();
     assert_eq!(err.field, "fabrication.sheet");
     assert!(err.reason.contains("cannot hold piece"), "{err}");
 }
@@ -136,7 +136,7 @@ fn an_anchor_hole_near_a_cover_edge_is_moved_in_with_a_note() {
     let fabrication = fabricate(&design).unwrap();
     let noted: Vec<_> = fabrication.warnings.iter().filter(|w| w.contains("sit 4.15 mm from the edges")).collect();
     assert_eq!(noted.len(), 1, "{:?}", fabrication.warnings);
-    let web = design.fabrication.min_web;
+    let web = design.fabrication().min_web;
     for piece in fabrication.pieces.iter().filter(|p| !p.name.starts_with("tab")) {
         assert!(!piece.holes.is_empty(), "{}: every layer carries its anchor hole", piece.name);
         for hole in &piece.holes {
@@ -153,7 +153,7 @@ fn an_anchor_hole_near_a_cover_edge_is_moved_in_with_a_note() {
 
 fn tightest_clearance(design: &Design) -> morphcut::layers::HingeClearance {
     let fabrication = fabricate(design).unwrap();
-    *morphcut::layers::clearance(&MorphCell::of(&design.pattern), &fabrication, &design.fabrication).tightest()
+    *morphcut::layers::clearance(&MorphCell::of(design.pattern()), &fabrication, design.fabrication()).tightest()
 }
 
 #[test]

@@ -80,7 +80,7 @@ proptest! {
         let design = Design::from_toml(&toml(alpha, beta, psi, a, c, ""), "p").expect("valid");
         // Tiny panels cannot hold the default anchor holes: a fabrication error, not a shape.
         let Ok(fabrication) = fabricate(&design) else { return Ok(()) };
-        let cell = MorphCell::of(&design.pattern);
+        let cell = MorphCell::of(design.pattern());
         for fan in &fabrication.fans {
             for flat in fan {
                 let [first, second] = flat.panel.creases();

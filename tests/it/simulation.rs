@@ -55,7 +55,7 @@ fn very_stiff_panels_reproduce_the_analytical_model_within_one_percent() {
             );
             let run = run(&design, &keys);
             let (energy, force) = deviation_from_paper_model(&design, &run);
-            assert!(energy < STIFF_PANEL_TOL && force < STIFF_PANEL_TOL, "{} {mesh}: {energy} {force}", design.name);
+            assert!(energy < STIFF_PANEL_TOL && force < STIFF_PANEL_TOL, "{} {mesh}: {energy} {force}", design.name());
             // The snap-through is inside the loading: the force changes sign along it.
             assert!(run.increments.iter().any(|s| s.force > 0.0) && run.increments.iter().any(|s| s.force < 0.0));
         }

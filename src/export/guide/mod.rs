@@ -78,14 +78,14 @@ pub fn write_guide(input: &GuideInput, paper: Paper) -> Vec<u8> {
     materials(&mut flow, input);
     steps(&mut flow, input);
     assembled(&mut flow, input);
-    let title = format!("{} assembly guide", input.design.name);
+    let title = format!("{} assembly guide", input.design.name());
     pdf_bytes(&title, flow.finish(&title).into_iter().map(|page| page.into_page()).collect())
 }
 
 fn summary(flow: &mut Flow, input: &GuideInput) {
     let (design, report) = (input.design, input.report);
     let g = &report.geometry;
-    flow.heading(&format!("Assembly guide: {}", design.name), 40.0);
+    flow.heading(&format!("Assembly guide: {}", design.name()), 40.0);
     flow.paragraph(
         "This guide turns the cut files morphcut wrote into a snapping Morph origami-string cell: four parallelogram panels \
          around one vertex, closed at a glued seam, with elastic bands across the front and rear corners. Read it once \
@@ -115,7 +115,7 @@ fn summary(flow: &mut Flow, input: &GuideInput) {
         ],
         vec![
             "hinges".into(),
-            format!("K_f = {} N*mm/(mm*rad), bands {} mm wide", fmt(g.k_f, 5), design.fabrication.hinge_width),
+            format!("K_f = {} N*mm/(mm*rad), bands {} mm wide", fmt(g.k_f, 5), design.fabrication().hinge_width),
         ],
         vec![
             "strings".into(),
@@ -132,8 +132,8 @@ fn summary(flow: &mut Flow, input: &GuideInput) {
             "covers".into(),
             format!(
                 "{} % of each panel, {} mm thick",
-                100.0 * design.fabrication.cover_scale,
-                design.fabrication.cover_thickness
+                100.0 * design.fabrication().cover_scale,
+                design.fabrication().cover_thickness
             ),
         ],
     ];
@@ -276,8 +276,8 @@ fn materials(flow: &mut Flow, input: &GuideInput) {
          with the cell at rest; the cut length adds {} mm at each end for the knot. Buy {} Mobilon Band {} bands ({} mm \
          flat): cut open, each gives {} strands. The anchor holes are {} mm across, wide enough for a string's strands \
          stacked flat.",
-        input.design.fabrication.band_section[0],
-        input.design.fabrication.band_section[1],
+        input.design.fabrication().band_section[0],
+        input.design.fabrication().band_section[1],
         bom.tie_allowance,
         buy.bands,
         fmt(buy.flat_length, 0),
@@ -289,7 +289,7 @@ fn materials(flow: &mut Flow, input: &GuideInput) {
 
 fn steps(flow: &mut Flow, input: &GuideInput) {
     let design = input.design;
-    let fab = &design.fabrication;
+    let fab = design.fabrication();
     let w = flow.width();
 
     flow.heading("Step 1. Cut the sheets", 80.0);
