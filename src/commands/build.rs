@@ -110,8 +110,15 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     let sheets = layout(&fabrication.pieces, design.fabrication())?;
     let mut files = render(design, &sheets, bom, options);
     if options.formats.contains(&Format::Pdf) {
-        let input =
-            GuideInput { design, report: &report, model: &ideal, built: &as_built, sheets: &sheets, files: &files };
+        let input = GuideInput {
+            design,
+            report: &report,
+            model: &ideal,
+            stability: &ideal_check,
+            built: &as_built,
+            sheets: &sheets,
+            files: &files,
+        };
         let bytes = write_guide(&input, options.paper);
         files.push(OutputFile::new(format!("{}-assembly.pdf", design.name()), "pdf", "guide", bytes));
     }

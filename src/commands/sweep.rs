@@ -4,6 +4,7 @@
 use super::Progress;
 use crate::Error;
 use crate::design::{Design, DesignFile};
+use crate::export::phase_map::{MapAxis, MapCell, PhaseMap, phase_map_svg};
 use crate::export::{OutputFile, OutputKind, write_output};
 use crate::mechanics::{AnalysisSettings, analyze};
 use crate::mechanics::{EnergyModel, hinge_stiffness};
@@ -173,121 +174,28 @@ fn axis_label(key: &str) -> String {
     }
 }
 
-/// The phase map as SVG: monostable grey, bistable coloured by the forward barrier, invalid
-/// points crossed, the design's own point circled.
-pub fn phase_map(axes: &[Axis], results: &[Option<PointResult>], design_point: Option<&[f64]>) -> String {
-    use svg::node::element::{Line, Rectangle, Text};
-    let (nx, ny) = (axes[0].values.len(), axes.get(1).map_or(1, |a| a.values.len()));
-    let (left, top, plot_w, plot_h) = (80.0, 40.0, 600.0, if ny == 1 { 60.0 } else { 600.0 });
-    let (w, h) = (left + plot_w + 140.0, top + plot_h + 70.0);
-    let (cw, ch) = (plot_w / nx as f64, plot_h / ny as f64);
-    let max_barrier = results.iter().flatten().map(|r| r.barrier[0]).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
-    let colour = |t: f64| {
-        // From dark blue (low barrier) to yellow (high), a perceptually ordered ramp.
-        let t = t.clamp(0.0, 1.0);
-        let (r, g, b) = (68.0 + t * (253.0 - 68.0), 1.0 + t * (231.0 - 1.0), 84.0 + t * (37.0 - 84.0));
-        format!("#{:02x}{:02x}{:02x}", r as u8, g as u8, b as u8)
+/// The phase map of the grid: its axes with their units, a cell per point.
+pub fn phase_map(
+    axes: &[Axis],
+    results: &[Option<PointResult>],
+    design_point: Option<&[f64]>,
+) -> Result<String, Error> {
+    let axis = |axis: &Axis| MapAxis { label: axis_label(&axis.key), values: axis.values.clone() };
+    let cells = results
+        .iter()
+        .map(|result| match result {
+            None => MapCell::Invalid,
+            Some(r) if r.bistable => MapCell::Bistable(r.barrier[0]),
+            Some(_) => MapCell::Monostable,
+        })
+        .collect();
+    let map = PhaseMap {
+        x: axis(&axes[0]),
+        y: axes.get(1).map(axis),
+        cells,
+        design_point: design_point.map(<[f64]>::to_vec),
     };
-    let mut doc = svg::Document::new()
-        .set("width", w)
-        .set("height", h)
-        .set("viewBox", (0, 0, w, h))
-        .set("font-family", "sans-serif")
-        .set("font-size", 12);
-    for (index, result) in results.iter().enumerate() {
-        let (ix, iy) = (index / ny, index % ny);
-        let (x, y) = (left + ix as f64 * cw, top + plot_h - (iy + 1) as f64 * ch);
-        let fill = match result {
-            Some(r) if r.bistable => colour(r.barrier[0] / max_barrier),
-            Some(_) => "#c8c8c8".to_string(),
-            None => "#ffffff".to_string(),
-        };
-        doc = doc.add(
-            Rectangle::new().set("x", x).set("y", y).set("width", cw + 0.05).set("height", ch + 0.05).set("fill", fill),
-        );
-        if result.is_none() {
-            doc = doc.add(
-                Line::new()
-                    .set("x1", x)
-                    .set("y1", y)
-                    .set("x2", x + cw)
-                    .set("y2", y + ch)
-                    .set("stroke", "#cc0000")
-                    .set("stroke-width", 0.5),
-            );
-        }
-    }
-    let axis_text = |axis: &Axis, k: usize| format!("{:.4}", axis.values[k]);
-    let last_x = nx - 1;
-    doc = doc.add(Text::new(axis_text(&axes[0], 0)).set("x", left).set("y", top + plot_h + 16.0));
-    doc = doc.add(
-        Text::new(axis_text(&axes[0], last_x))
-            .set("x", left + plot_w)
-            .set("y", top + plot_h + 16.0)
-            .set("text-anchor", "end"),
-    );
-    doc = doc.add(
-        Text::new(axis_label(&axes[0].key))
-            .set("x", left + 0.5 * plot_w)
-            .set("y", top + plot_h + 36.0)
-            .set("text-anchor", "middle"),
-    );
-    if let Some(axis) = axes.get(1) {
-        doc = doc
-            .add(Text::new(axis_text(axis, 0)).set("x", left - 6.0).set("y", top + plot_h).set("text-anchor", "end"));
-        doc = doc.add(
-            Text::new(axis_text(axis, ny - 1)).set("x", left - 6.0).set("y", top + 12.0).set("text-anchor", "end"),
-        );
-        doc = doc.add(
-            Text::new(axis_label(&axis.key))
-                .set("x", 16)
-                .set("y", top + 0.5 * plot_h)
-                .set("transform", format!("rotate(-90 16 {})", top + 0.5 * plot_h))
-                .set("text-anchor", "middle"),
-        );
-    }
-    // The design's own point, where it lies on the map.
-    let position = |axis: &Axis, v: f64| (v - axis.values[0]) / (axis.values[axis.values.len() - 1] - axis.values[0]);
-    let on_map = |t: f64| (0.0..=1.0).contains(&t);
-    if let Some(point) = design_point {
-        let tx = position(&axes[0], point[0]);
-        let ty = axes.get(1).map_or(0.5, |axis| position(axis, point[1]));
-        if on_map(tx) && on_map(ty) {
-            doc = doc.add(
-                svg::node::element::Circle::new()
-                    .set("cx", left + tx * plot_w)
-                    .set("cy", top + plot_h - ty * plot_h)
-                    .set("r", 6)
-                    .set("fill", "none")
-                    .set("stroke", "#ff0000")
-                    .set("stroke-width", 2),
-            );
-        }
-    }
-    // Legend.
-    let lx = left + plot_w + 20.0;
-    for k in 0..=10 {
-        let t = k as f64 / 10.0;
-        doc = doc.add(
-            Rectangle::new()
-                .set("x", lx)
-                .set("y", top + 200.0 - t * 200.0)
-                .set("width", 20)
-                .set("height", 21)
-                .set("fill", colour(t)),
-        );
-    }
-    doc = doc.add(Text::new(format!("{max_barrier:.1} N*mm")).set("x", lx + 26.0).set("y", top + 12.0));
-    doc = doc.add(Text::new("0 N*mm").set("x", lx + 26.0).set("y", top + 220.0));
-    doc = doc.add(Text::new("bistable:").set("x", lx).set("y", top - 8.0));
-    doc = doc.add(Text::new("forward barrier").set("x", lx).set("y", top + 240.0).set("font-size", 10));
-    doc = doc.add(
-        Rectangle::new().set("x", lx).set("y", top + 260.0).set("width", 20).set("height", 14).set("fill", "#c8c8c8"),
-    );
-    doc = doc.add(Text::new("monostable").set("x", lx + 26.0).set("y", top + 272.0));
-    doc = doc.add(Text::new("invalid (crossed)").set("x", lx).set("y", top + 292.0).set("font-size", 10));
-    doc = doc.add(Text::new("red circle: this design").set("x", lx).set("y", top + 310.0).set("font-size", 10));
-    doc.to_string()
+    phase_map_svg(&map).map_err(Error::Output)
 }
 
 /// The design's own value of a dotted key, for marking it on the map: as written, or the default
@@ -336,7 +244,7 @@ pub fn sweep(
     let point: Option<Vec<f64>> = axes.iter().map(|a| design_value(source, &a.key, design)).collect();
     let files = [
         OutputFile::new("sweep.csv", "csv", "sweep", to_csv(axes, &results).into_bytes()),
-        OutputFile::new("phase-map.svg", "svg", "sweep", phase_map(axes, &results, point.as_deref()).into_bytes()),
+        OutputFile::new("phase-map.svg", "svg", "sweep", phase_map(axes, &results, point.as_deref())?.into_bytes()),
     ];
     write_output(dir, OutputKind::Sweep, design.name(), &files)?;
     let bistable = results.iter().flatten().filter(|r| r.bistable).count();

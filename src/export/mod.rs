@@ -6,7 +6,7 @@
 //! is written, so two builds of one design give identical bytes.
 
 pub mod cell_view;
-mod chart;
+pub mod chart;
 mod dxf_r12;
 mod dxf_r2000;
 mod fold;
@@ -15,9 +15,11 @@ pub mod landscape_plot;
 mod manifest;
 mod operation;
 mod output_dir;
+pub mod pdf_backend;
 pub mod pdf_canvas;
 mod pdf_sheet;
 mod pdf_tiles;
+pub mod phase_map;
 mod sheet_walk;
 mod simulation_fold;
 pub mod simulation_plot;

@@ -4,7 +4,7 @@
 use crate::layers::polygon::P2;
 use printpdf::{
     BuiltinFont, Color, Line, LinePoint, Mm, Op, PaintMode, PdfDocument, PdfFontHandle, PdfPage, PdfSaveOptions, Point,
-    Polygon, PolygonRing, Pt, Rgb, TextItem, WindingOrder,
+    Polygon, PolygonRing, Pt, Rgb, TextItem, TextMatrix, WindingOrder,
 };
 
 /// Segments of the polygon that draws a circle: 0.002 mm chord error on a 1 mm hole.
@@ -165,6 +165,22 @@ impl Canvas {
                 size: Pt((size_mm * PT_PER_MM) as f32),
             },
             Op::SetTextCursor { pos: point(&P2::new(x, at.y)) },
+            Op::ShowText { items: vec![TextItem::Text(text.to_string())] },
+            Op::EndTextSection,
+        ]);
+    }
+
+    /// Writes `text` with its baseline starting at `at`, turned `degrees` counter-clockwise.
+    pub fn text_rotated(&mut self, at: &P2, size_mm: f64, text: &str, degrees: f64, color: &str) {
+        let p = point(at);
+        self.ops.extend([
+            Op::StartTextSection,
+            Op::SetFillColor { col: hex_color(color) },
+            Op::SetFont {
+                font: PdfFontHandle::Builtin(BuiltinFont::Helvetica),
+                size: Pt((size_mm * PT_PER_MM) as f32),
+            },
+            Op::SetTextMatrix { matrix: TextMatrix::TranslateRotate(p.x, p.y, degrees as f32) },
             Op::ShowText { items: vec![TextItem::Text(text.to_string())] },
             Op::EndTextSection,
         ]);

@@ -3,24 +3,22 @@
 
 pub(crate) mod drawing;
 mod flow;
-mod plot;
 
 use crate::design::Design;
 use crate::export::Operation;
 use crate::export::OutputFile;
+use crate::export::chart::{ChartStyle, draw_line_chart};
+use crate::export::landscape_plot::landscape_charts;
+use crate::export::pdf_backend::draw_on_page;
 use crate::export::pdf_canvas::pdf_bytes;
 use crate::layers::AsBuilt;
 use crate::layers::polygon::P2;
 use crate::layers::{Material, Sheet};
-use crate::mechanics::EnergyModel;
+use crate::mechanics::{EnergyModel, Stability};
 use crate::report::CheckReport;
 use crate::units::rad_to_deg;
 use drawing::{draw_cell, draw_layer_stack, draw_pieces};
 use flow::{Area, Flow};
-use plot::{Marker, Series, line_plot};
-
-/// Samples of the energy and force curves.
-const CURVE_SAMPLES: usize = 400;
 
 /// The paper size the guide is printed on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -58,6 +56,8 @@ pub struct GuideInput<'a> {
     pub report: &'a CheckReport,
     /// The paper's model, for the energy curves and the 3D views.
     pub model: &'a EnergyModel,
+    /// Its stability analysis.
+    pub stability: &'a Stability,
     /// The cell as built: pieces, bill of materials, anchors.
     pub built: &'a AsBuilt,
     /// The sheets to cut.
@@ -185,52 +185,22 @@ fn summary(flow: &mut Flow, input: &GuideInput) {
 }
 
 fn landscape(flow: &mut Flow, input: &GuideInput) {
-    let model = input.model;
-    let cell = model.cell();
-    let report = input.report;
-    let states: Vec<f64> = report.landscape.stable_states.iter().filter_map(|st| cell.s_at_length(st.L)).collect();
-    let lo = states.iter().copied().fold(cell.reverted_s(), f64::min);
-    let hi = states.iter().copied().fold(cell.rest_s(), f64::max);
-    let (lo, hi) = (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo));
-    let samples: Vec<_> =
-        (0..=CURVE_SAMPLES).map(|k| model.at(lo + (hi - lo) * k as f64 / CURVE_SAMPLES as f64)).collect();
-    let curve = |f: &dyn Fn(&crate::mechanics::EnergyPoint) -> f64| {
-        samples.iter().map(|p| (p.point.length, f(p))).collect::<Vec<_>>()
-    };
     flow.heading("The energy landscape", 180.0);
     flow.paragraph(
         "Energy stored in the cell (top) and the force along its length (bottom) as it is pushed from the rest state \
          (right, long) through psi_max to the reverted state (left, short); the paper's rigid model. The cell rests in \
          the wells; pushing it over the barrier makes it snap.",
     );
-    let g = &report.geometry;
-    let guides = [(g.L0, "L0"), (g.L1, "L1"), (g.L2, "L2")];
-    let mut markers: Vec<Marker> = report
-        .landscape
-        .stable_states
-        .iter()
-        .enumerate()
-        .map(|(k, st)| Marker { at: (st.L, st.energy), label: if k == 0 { "expanded" } else { "reverted" } })
-        .collect();
-    if let Some(b) = &report.landscape.barrier {
-        markers.push(Marker { at: (b.L, b.energy), label: "barrier" });
+    // The same charts as `morphcut plot` draws, on the page.
+    let [energy, force, _] = landscape_charts(input.model, input.stability);
+    for (chart, height) in [(energy, 95.0), (force, 75.0)] {
+        flow.drawing(height, |canvas, area| {
+            // A chart the drawing code cannot lay out is left blank rather than failing the guide.
+            let _ = draw_on_page(canvas, P2::new(area.x, area.y), (area.w, area.h), |root| {
+                draw_line_chart(root, &chart, &ChartStyle::PAGE)
+            });
+        });
     }
-    let energy = [
-        Series { points: curve(&|p| p.energy), color: "#000000", name: "total U_T" },
-        Series { points: curve(&|p| p.hinge_energy), color: "#1f77b4", name: "hinges" },
-        Series { points: curve(&|p| p.string_energy), color: "#d62728", name: "strings" },
-    ];
-    flow.drawing(95.0, |canvas, area| {
-        line_plot(canvas, area, ("cell length L (mm)", "energy (N*mm)"), &energy, &markers, &guides)
-    });
-    let force = [Series { points: curve(&|p| p.force), color: "#000000", name: "dU_T/dL" }];
-    let force_markers = [
-        Marker { at: (report.landscape.force.min.L, report.landscape.force.min.value), label: "peak push" },
-        Marker { at: (report.landscape.force.max.L, report.landscape.force.max.value), label: "peak pull" },
-    ];
-    flow.drawing(75.0, |canvas, area| {
-        line_plot(canvas, area, ("cell length L (mm)", "force (N)"), &force, &force_markers, &guides)
-    });
 }
 
 fn materials(flow: &mut Flow, input: &GuideInput) {
