@@ -20,14 +20,14 @@ pub mod commands;
 pub mod design;
 pub mod error;
 pub mod export;
-pub mod geometry;
+pub(crate) mod geometry;
 pub mod layers;
 pub mod mechanics;
-pub mod numerics;
+pub(crate) mod numerics;
 pub mod pattern;
 pub mod report;
-pub mod safe_fs;
+pub(crate) mod safe_fs;
 pub mod simulation;
-pub mod units;
+pub(crate) mod units;
 
 pub use error::Error;

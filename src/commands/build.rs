@@ -8,8 +8,8 @@ use crate::export::{
     OutputFile, OutputKind, write_dxf_r12, write_dxf_r2000, write_fold, write_output, write_pdf_sheet, write_pdf_tiles,
     write_svg,
 };
-use crate::layers::{AsBuilt, BillOfMaterials, Sheet, layout};
-use crate::mechanics::AnalysisSettings;
+use crate::layers::{AsBuilt, BillOfMaterials, Fabrication, Sheet, layout};
+use crate::mechanics::{AnalysisSettings, Stability};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -64,41 +64,9 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     let Assessment { model: ideal, stability: ideal_check, built, report } = assess(design, &options.settings);
     let report = report.finite()?;
     let (as_built, built_check) = built?;
-    let AsBuilt { fabrication, bom, clearance, .. } = &as_built;
+    let AsBuilt { fabrication, bom, .. } = &as_built;
 
-    let mut summary = String::new();
-    let barrier = |check: &crate::mechanics::Stability| match &check.barrier {
-        Some(b) => format!(
-            "bistable, barrier {:.3} N*mm forward / {:.3} N*mm reverse, peak push {:.3} N",
-            b.forward, b.reverse, -check.force_min.value
-        ),
-        None => "NOT bistable".to_string(),
-    };
-    summary += &format!("morphcut build: {}\n", design.name());
-    summary += &format!("  corner-anchored model: {}\n", barrier(&ideal_check));
-    summary += &format!(
-        "  as built (holes {:.1} mm across, {:.2} / {:.2} mm in, spans {:.4} W front / {:.4} W rear, A_s {:.2} mm^2): {}\n",
-        2.0 * fabrication.anchors.radius,
-        fabrication.anchors.insets[0],
-        fabrication.anchors.insets[1],
-        fabrication.anchors.span_factors[0],
-        fabrication.anchors.span_factors[1],
-        bom.area_built,
-        barrier(&built_check)
-    );
-    let tightest = clearance.tightest();
-    summary += &format!(
-        "  clearance: covers come within {:.3} mm across crease {} at L = {:.3} mm\n",
-        tightest.clearance,
-        tightest.crease.name(),
-        tightest.length
-    );
-    if let Some(warning) = clearance.warning() {
-        summary += &format!("  WARNING: {warning}\n");
-    }
-    if clearance.blocks_folding() {
-        summary += "  as built: NOT bistable: the covers collide before the reverted state\n";
-    }
+    let mut summary = verdicts(design, &ideal_check, &built_check, &as_built);
     let snaps = report.snaps();
     if !snaps && !options.force {
         out.write_all(summary.as_bytes()).map_err(stdout_error)?;
@@ -129,6 +97,55 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(design.name()));
     write_output(&dir, OutputKind::Build, design.name(), &files)?;
 
+    summary += &materials_and_bands(fabrication, bom);
+    summary += &format!("\nwrote {} files to {}\n", files.len() + 1, dir.display());
+    out.write_all(summary.as_bytes()).map_err(stdout_error)?;
+    Ok(dir)
+}
+
+/// What the analysis says, before anything is written: the two models' verdicts, the holes,
+/// the clearance and its warning.
+fn verdicts(design: &Design, ideal: &Stability, built: &Stability, as_built: &AsBuilt) -> String {
+    let AsBuilt { fabrication, bom, clearance, .. } = as_built;
+    let barrier = |check: &Stability| match &check.barrier {
+        Some(b) => format!(
+            "bistable, barrier {:.3} N*mm forward / {:.3} N*mm reverse, peak push {:.3} N",
+            b.forward, b.reverse, -check.force_min.value
+        ),
+        None => "NOT bistable".to_string(),
+    };
+    let anchors = &fabrication.anchors;
+    let mut summary = format!("morphcut build: {}\n", design.name());
+    summary += &format!("  corner-anchored model: {}\n", barrier(ideal));
+    summary += &format!(
+        "  as built (holes {:.1} mm across, {:.2} / {:.2} mm in, spans {:.4} W front / {:.4} W rear, A_s {:.2} mm^2): {}\n",
+        2.0 * anchors.radius,
+        anchors.insets[0],
+        anchors.insets[1],
+        anchors.span_factors[0],
+        anchors.span_factors[1],
+        bom.area_built,
+        barrier(built)
+    );
+    let tightest = clearance.tightest();
+    summary += &format!(
+        "  clearance: covers come within {:.3} mm across crease {} at L = {:.3} mm\n",
+        tightest.clearance,
+        tightest.crease.name(),
+        tightest.length
+    );
+    if let Some(warning) = clearance.warning() {
+        summary += &format!("  WARNING: {warning}\n");
+    }
+    if clearance.blocks_folding() {
+        summary += "  as built: NOT bistable: the covers collide before the reverted state\n";
+    }
+    summary
+}
+
+/// The maker's notes, the materials and the bands to cut and buy.
+fn materials_and_bands(fabrication: &Fabrication, bom: &BillOfMaterials) -> String {
+    let mut summary = String::new();
     for warning in &fabrication.warnings {
         summary += &format!("  note: {warning}\n");
     }
@@ -167,9 +184,7 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
         "  buy {} Mobilon Band {:.0} latex bands ({:.0} mm flat; cut open, each gives {} strands)\n",
         buy.bands, buy.flat_length, buy.flat_length, buy.strands_per_band
     );
-    summary += &format!("\nwrote {} files to {}\n", files.len() + 1, dir.display());
-    out.write_all(summary.as_bytes()).map_err(stdout_error)?;
-    Ok(dir)
+    summary
 }
 
 fn stdout_error(source: std::io::Error) -> Error {

@@ -5,21 +5,21 @@
 //! Coordinates are written at a fixed precision ([`COORD_DECIMALS`]) and nothing time-dependent
 //! is written, so two builds of one design give identical bytes.
 
-pub mod cell_view;
-pub mod chart;
+pub(crate) mod cell_view;
+pub(crate) mod chart;
 mod dxf_r12;
 mod dxf_r2000;
 mod fold;
 pub mod guide;
-pub mod landscape_plot;
+pub(crate) mod landscape_plot;
 mod manifest;
 mod operation;
 mod output_dir;
-pub mod pdf_backend;
-pub mod pdf_canvas;
+pub(crate) mod pdf_backend;
+pub(crate) mod pdf_canvas;
 mod pdf_sheet;
 mod pdf_tiles;
-pub mod phase_map;
+pub(crate) mod phase_map;
 mod sheet_walk;
 mod simulation_fold;
 pub mod simulation_plot;

@@ -97,11 +97,6 @@ impl Canvas {
         self.width
     }
 
-    /// Page height (mm).
-    pub fn height(&self) -> f64 {
-        self.height
-    }
-
     fn stroke_style(&mut self, color: &str, width_mm: f64) {
         self.ops.push(Op::SetOutlineColor { col: hex_color(color) });
         self.ops.push(Op::SetOutlineThickness { pt: Pt((width_mm * PT_PER_MM) as f32) });

@@ -52,141 +52,15 @@ impl SimulationSpec {
     /// Validates `table` for `design`, reporting every problem at once.
     pub fn from_table(table: &SimulationTable, design: &Design) -> Result<SimulationSpec, DesignError> {
         let mut findings = Findings::default();
-        let effects: Vec<Effect> = Effect::ALL.into_iter().filter(|effect| table.effects.contains(effect)).collect();
-        let listed = format!("{:?}", table.effects.iter().map(|effect| effect.name()).collect::<Vec<_>>());
-        if effects.is_empty() {
-            findings.add(
-                "simulation.effects",
-                listed.clone(),
-                "lists nothing to simulate; name some of fold_hinges, strings, panel_bending, panel_stretching",
-            );
-        }
-        if effects.len() != table.effects.len() {
-            findings.add("simulation.effects", listed.clone(), "names an effect twice; list each once");
-        }
-        let has = |effect| effects.contains(&effect);
-        if has(Effect::PanelStretching) && !has(Effect::PanelBending) {
-            findings.add(
-                "simulation.effects",
-                listed.clone(),
-                "panel_stretching without panel_bending leaves every panel free to fold along its internal edges; add panel_bending",
-            );
-        }
-        if has(Effect::PanelBending) && !has(Effect::PanelStretching) {
-            findings.add(
-                "simulation.effects",
-                listed,
-                "panel_bending without panel_stretching has no bars to give the panels their shape; add panel_stretching",
-            );
-        }
-        let bending_ratio = match (table.bending_ratio, has(Effect::PanelBending)) {
-            (Some(ratio), _) => {
-                findings.positive("simulation.bending_ratio", ratio, "");
-                ratio
-            }
-            (None, true) => {
-                findings.add(
-                    "simulation.bending_ratio",
-                    "(missing)",
-                    "panel_bending needs K_b/K_f, the panels' bending stiffness as a multiple of the creases' (the paper uses 1 to 1000)",
-                );
-                1.0
-            }
-            (None, false) => 1.0,
-        };
+        let effects = check_effects(table, &mut findings);
+        let bending_ratio = check_bending_ratio(table, effects.contains(&Effect::PanelBending), &mut findings);
         findings.positive("simulation.panel_modulus", table.panel_modulus, " MPa");
         findings.positive("simulation.bar_area", table.bar_area, " mm^2");
         findings.positive("simulation.tolerance", table.tolerance, " mm");
-
         let cell = MorphCell::of(design.pattern());
-        let rest = cell.at(cell.rest_s());
-        let contact_angle = deg_to_rad(table.contact_angle);
-        if findings.positive("simulation.contact_angle", table.contact_angle, "°") {
-            let (crease, closest) = Crease::ALL
-                .into_iter()
-                .map(|crease| {
-                    let dihedral = rest.dihedral[crease.index()];
-                    (crease, dihedral.min(2.0 * PI - dihedral))
-                })
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .expect("four creases");
-            if contact_angle >= closest {
-                findings.add(
-                    "simulation.contact_angle",
-                    format!("{}°", table.contact_angle),
-                    format!(
-                        "reaches the rest state, where crease {} is {:.2}° from folding flat; use a smaller angle so the hinges are stress-free at rest",
-                        crease.name(),
-                        rad_to_deg(closest)
-                    ),
-                );
-            }
-        }
-
-        let (low, high) = cell.path_bounds();
-        let (shortest, longest) = (cell.length_at(low), cell.length_at(high));
-        let mut resolve = |field: &str, end: &LengthEnd| -> f64 {
-            match end {
-                LengthEnd::State(name) if name == "rest" => rest.length,
-                LengthEnd::State(name) if name == "reverted" => cell.length_at(cell.reverted_s()),
-                LengthEnd::State(name) => {
-                    findings.add(field, format!("{name:?}"), "must be \"rest\", \"reverted\" or a length L in mm");
-                    f64::NAN
-                }
-                LengthEnd::Length(length) => {
-                    if !(length.is_finite() && *length > shortest && *length < longest) {
-                        findings.add(
-                            field,
-                            format!("{length} mm"),
-                            format!("must lie between {shortest:.3} mm and {longest:.3} mm, where the cell folds flat"),
-                        );
-                    }
-                    *length
-                }
-            }
-        };
-        let lengths = [resolve("simulation.from", &table.from), resolve("simulation.to", &table.to)];
-        if lengths[0] == lengths[1] {
-            findings.add(
-                "simulation.to",
-                format!("{} mm", lengths[1]),
-                "equals simulation.from; the loading needs a range",
-            );
-        }
-
-        // Each increment costs a Newton solve and a CSV row, each frame a copy of the mesh in the
-        // FOLD file: bounds that keep a scene to minutes and its files to megabytes.
-        const MAX_INCREMENTS: i64 = 10_000;
-        const MAX_FRAMES: usize = 1_000;
-        let increments = table.increments;
-        if !(1..=MAX_INCREMENTS).contains(&increments) {
-            findings.add("simulation.increments", increments.to_string(), format!("must lie in 1..={MAX_INCREMENTS}"));
-        }
-        let increments = increments.clamp(1, MAX_INCREMENTS) as usize;
-        let mut frames: Vec<usize> = match &table.frames {
-            None => (0..=4).map(|quarter| quarter * increments / 4).collect(),
-            Some(frames) => {
-                if frames.len() > MAX_FRAMES {
-                    findings.add(
-                        "simulation.frames",
-                        format!("({} increments)", frames.len()),
-                        format!("lists more than {MAX_FRAMES} frames; write fewer"),
-                    );
-                }
-                for &frame in frames.iter().take(MAX_FRAMES + 1) {
-                    if frame < 0 || frame as usize > increments {
-                        findings.add(
-                            "simulation.frames",
-                            frame.to_string(),
-                            format!("is not an increment of this loading (0 to {increments})"),
-                        );
-                    }
-                }
-                frames.iter().take(MAX_FRAMES).filter(|&&frame| frame >= 0).map(|&frame| frame as usize).collect()
-            }
-        };
-        frames.sort_unstable();
-        frames.dedup();
+        let contact_angle = check_contact_angle(table, &cell, &mut findings);
+        let lengths = check_loading(table, &cell, &mut findings);
+        let (increments, frames) = check_increments_and_frames(table, &mut findings);
         if table.outputs.is_empty() {
             findings.add("simulation.outputs", "[]", "lists nothing to write; name some of csv, plot, fold");
         }
@@ -211,4 +85,159 @@ impl SimulationSpec {
             frames,
         })
     }
+}
+
+/// The listed effects, each once, in [`Effect::ALL`] order; bending and stretching together.
+fn check_effects(table: &SimulationTable, findings: &mut Findings) -> Vec<Effect> {
+    let effects: Vec<Effect> = Effect::ALL.into_iter().filter(|effect| table.effects.contains(effect)).collect();
+    let listed = format!("{:?}", table.effects.iter().map(|effect| effect.name()).collect::<Vec<_>>());
+    if effects.is_empty() {
+        findings.add(
+            "simulation.effects",
+            listed.clone(),
+            "lists nothing to simulate; name some of fold_hinges, strings, panel_bending, panel_stretching",
+        );
+    }
+    if effects.len() != table.effects.len() {
+        findings.add("simulation.effects", listed.clone(), "names an effect twice; list each once");
+    }
+    let has = |effect| effects.contains(&effect);
+    if has(Effect::PanelStretching) && !has(Effect::PanelBending) {
+        findings.add(
+            "simulation.effects",
+            listed.clone(),
+            "panel_stretching without panel_bending leaves every panel free to fold along its internal edges; add panel_bending",
+        );
+    }
+    if has(Effect::PanelBending) && !has(Effect::PanelStretching) {
+        findings.add(
+            "simulation.effects",
+            listed,
+            "panel_bending without panel_stretching has no bars to give the panels their shape; add panel_stretching",
+        );
+    }
+    effects
+}
+
+/// K_b / K_f: required with panel bending, 1 (unused) without.
+fn check_bending_ratio(table: &SimulationTable, bending: bool, findings: &mut Findings) -> f64 {
+    match (table.bending_ratio, bending) {
+        (Some(ratio), _) => {
+            findings.positive("simulation.bending_ratio", ratio, "");
+            ratio
+        }
+        (None, true) => {
+            findings.add(
+                "simulation.bending_ratio",
+                "(missing)",
+                "panel_bending needs K_b/K_f, the panels' bending stiffness as a multiple of the creases' (the paper uses 1 to 1000)",
+            );
+            1.0
+        }
+        (None, false) => 1.0,
+    }
+}
+
+/// The contact angle (rad): positive, and short of every crease at rest, so the hinges are
+/// stress-free there.
+fn check_contact_angle(table: &SimulationTable, cell: &MorphCell, findings: &mut Findings) -> f64 {
+    let rest = cell.at(cell.rest_s());
+    let contact_angle = deg_to_rad(table.contact_angle);
+    if findings.positive("simulation.contact_angle", table.contact_angle, "°") {
+        let (crease, closest) = Crease::ALL
+            .into_iter()
+            .map(|crease| {
+                let dihedral = rest.dihedral[crease.index()];
+                (crease, dihedral.min(2.0 * PI - dihedral))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("four creases");
+        if contact_angle >= closest {
+            findings.add(
+                "simulation.contact_angle",
+                format!("{}°", table.contact_angle),
+                format!(
+                    "reaches the rest state, where crease {} is {:.2}° from folding flat; use a smaller angle so the hinges are stress-free at rest",
+                    crease.name(),
+                    rad_to_deg(closest)
+                ),
+            );
+        }
+    }
+    contact_angle
+}
+
+/// The loading's ends as lengths L (mm): named states or lengths on the path, not equal.
+fn check_loading(table: &SimulationTable, cell: &MorphCell, findings: &mut Findings) -> [f64; 2] {
+    let (low, high) = cell.path_bounds();
+    let (shortest, longest) = (cell.length_at(low), cell.length_at(high));
+    let mut resolve = |field: &str, end: &LengthEnd| -> f64 {
+        match end {
+            LengthEnd::State(name) if name == "rest" => cell.length_at(cell.rest_s()),
+            LengthEnd::State(name) if name == "reverted" => cell.length_at(cell.reverted_s()),
+            LengthEnd::State(name) => {
+                findings.add(field, format!("{name:?}"), "must be \"rest\", \"reverted\" or a length L in mm");
+                f64::NAN
+            }
+            LengthEnd::Length(length) => {
+                if !(length.is_finite() && *length > shortest && *length < longest) {
+                    findings.add(
+                        field,
+                        format!("{length} mm"),
+                        format!("must lie between {shortest:.3} mm and {longest:.3} mm, where the cell folds flat"),
+                    );
+                }
+                *length
+            }
+        }
+    };
+    let lengths = [resolve("simulation.from", &table.from), resolve("simulation.to", &table.to)];
+    if lengths[0] == lengths[1] {
+        findings.add(
+            "simulation.to",
+            format!("{} mm", lengths[1]),
+            "equals simulation.from; the loading needs a range",
+        );
+    }
+    lengths
+}
+
+/// Each increment costs a Newton solve and a CSV row, each frame a copy of the mesh in the
+/// FOLD file: bounds that keep a scene to minutes and its files to megabytes.
+const MAX_INCREMENTS: i64 = 10_000;
+/// See [`MAX_INCREMENTS`].
+const MAX_FRAMES: usize = 1_000;
+
+/// The increments, and the frames to write (ascending, each once, each an increment).
+fn check_increments_and_frames(table: &SimulationTable, findings: &mut Findings) -> (usize, Vec<usize>) {
+    let increments = table.increments;
+    if !(1..=MAX_INCREMENTS).contains(&increments) {
+        findings.add("simulation.increments", increments.to_string(), format!("must lie in 1..={MAX_INCREMENTS}"));
+    }
+    let increments = increments.clamp(1, MAX_INCREMENTS) as usize;
+    let mut frames: Vec<usize> = match &table.frames {
+        None => (0..=4).map(|quarter| quarter * increments / 4).collect(),
+        Some(frames) => {
+            if frames.len() > MAX_FRAMES {
+                findings.add(
+                    "simulation.frames",
+                    format!("({} increments)", frames.len()),
+                    format!("lists more than {MAX_FRAMES} frames; write fewer"),
+                );
+            }
+            for &frame in frames.iter().take(MAX_FRAMES + 1) {
+                if frame < 0 || frame as usize > increments {
+                    findings.add(
+                        "simulation.frames",
+                        frame.to_string(),
+                        format!("is not an increment of this loading (0 to {increments})"),
+                    );
+                }
+            }
+            frames.iter().take(MAX_FRAMES).filter(|&&frame| frame >= 0).map(|&frame| frame as usize).collect()
+        }
+    };
+    frames.sort_unstable();
+    frames.dedup();
+    (increments, frames)
 }

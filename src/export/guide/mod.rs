@@ -76,7 +76,9 @@ pub fn write_guide(input: &GuideInput, paper: Paper) -> Vec<u8> {
     summary(&mut flow, input);
     landscape(&mut flow, input);
     materials(&mut flow, input);
-    steps(&mut flow, input);
+    steps_cut_and_stack(&mut flow, input);
+    steps_seam_and_layers(&mut flow, input);
+    steps_bands_and_test(&mut flow, input);
     assembled(&mut flow, input);
     let title = format!("{} assembly guide", input.design.name());
     pdf_bytes(&title, flow.finish(&title).into_iter().map(|page| page.into_page()).collect())
@@ -257,7 +259,8 @@ fn materials(flow: &mut Flow, input: &GuideInput) {
     ));
 }
 
-fn steps(flow: &mut Flow, input: &GuideInput) {
+/// Steps 1 and 2: cut the sheets in the files' order, then stack the layers.
+fn steps_cut_and_stack(flow: &mut Flow, input: &GuideInput) {
     let design = input.design;
     let fab = design.fabrication();
     let w = flow.width();
@@ -302,7 +305,10 @@ fn steps(flow: &mut Flow, input: &GuideInput) {
          layer clear of the engraved hinge bands, or the hinges cannot fold.",
     );
     flow.drawing(45.0, draw_layer_stack);
+}
 
+/// Steps 3 and 4: close the seam, then put each layer on its face.
+fn steps_seam_and_layers(flow: &mut Flow, input: &GuideInput) {
     flow.heading("Step 3. Fold and glue the seam", 110.0);
     let seams = input.built.fabrication.fans.len();
     flow.paragraph(&format!(
@@ -338,7 +344,11 @@ fn steps(flow: &mut Flow, input: &GuideInput) {
     flow.drawing(80.0, |canvas, area| {
         draw_pieces(canvas, area, &[first_base], &covers, Operation::InnerCut.svg_color())
     });
+}
 
+/// Steps 5 and 6: tie the bands, then test the snap.
+fn steps_bands_and_test(flow: &mut Flow, input: &GuideInput) {
+    let fabrication = &input.built.fabrication;
     flow.heading("Step 5. Fit the bands", 100.0);
     let bands = &input.built.bom.bands;
     flow.paragraph(&format!(
