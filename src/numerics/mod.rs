@@ -8,6 +8,8 @@
 //! Every routine takes an absolute tolerance in the units of its argument and adds a relative
 //! part of a few machine epsilons, so a tolerance of 0 asks for full precision.
 
+#[cfg(test)]
+pub(crate) mod finite_difference;
 mod minimize;
 mod root;
 mod sampled;

@@ -19,13 +19,17 @@
 mod cell;
 mod description;
 mod dihedral;
+mod fold_angle;
 mod path_point;
+mod sheet;
 mod vertices;
 
 pub use cell::MorphCell;
-pub use description::{CreaseEdge, PanelFace, StringSegment, Tessellation};
+pub use description::{CellVertex, CreaseEdge, CreasePlace, PanelFace, StringSegment, Tessellation};
 pub use dihedral::{DihedralRate, dihedral_angle};
+pub use fold_angle::{FoldAngle, HingeMatrix, fold_angle, fold_angle_hessian};
 pub use path_point::{PathPoint, PathRate};
+pub use sheet::{cell_vertices, sheet_positions};
 pub use vertices::{CellVertices, Panel};
 
 /// The four creases around the central vertex, in cyclic (counter-clockwise from above) order.

@@ -99,7 +99,7 @@ impl Bar {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simulation::finite_difference::assert_hessian_matches_energy;
+    use crate::numerics::finite_difference::assert_hessian_matches_energy;
 
     /// Central-difference step on node coordinates (mm).
     const FD_STEP: f64 = 1e-6;

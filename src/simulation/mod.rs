@@ -10,9 +10,6 @@
 
 mod bar;
 mod effects;
-#[cfg(test)]
-mod finite_difference;
-mod fold_angle;
 mod mesh;
 mod model;
 mod path;
@@ -21,8 +18,8 @@ mod rotational_spring;
 mod run;
 mod scene;
 
+pub use crate::pattern::{FoldAngle, HingeMatrix, fold_angle, fold_angle_hessian};
 pub use bar::{Bar, BarLaw, LinearGreenLagrange};
-pub use fold_angle::{FoldAngle, HingeMatrix, fold_angle, fold_angle_hessian};
 pub use mesh::{CellMesh, EdgeKind, MeshEdge, MeshHinge};
 pub use model::{Assembled, BarHingeModel, EffectEnergies, positions_of};
 pub use path::{Equilibrium, NoConvergence, PathFollower};

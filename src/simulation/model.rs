@@ -107,7 +107,7 @@ pub fn positions_of(u: &DVector<f64>) -> Vec<Vector3<f64>> {
 mod tests {
     use super::*;
     use crate::design::{Mesh, SimulationTable};
-    use crate::simulation::finite_difference::assert_hessian_matches_energy;
+    use crate::numerics::finite_difference::assert_hessian_matches_energy;
 
     /// Central-difference step on node coordinates (mm).
     const FD_STEP: f64 = 1e-6;

@@ -1,7 +1,7 @@
 //! The rotational spring of a hinge: linear about its rest angle, stiffening without bound as
 //! the hinge folds flat (θ → 0 or 2π), so panels never pass through each other.
 
-use super::fold_angle::{HingeMatrix, fold_angle, fold_angle_hessian};
+use crate::pattern::{HingeMatrix, fold_angle, fold_angle_hessian};
 use nalgebra::{SVector, Vector3};
 use std::f64::consts::{PI, TAU};
 
@@ -105,7 +105,7 @@ impl Hinge {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simulation::finite_difference::assert_hessian_matches_energy;
+    use crate::numerics::finite_difference::assert_hessian_matches_energy;
 
     /// Central-difference step on the angle (rad) and on node coordinates (mm).
     const FD_STEP: f64 = 1e-6;

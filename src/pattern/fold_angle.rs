@@ -120,7 +120,7 @@ pub fn fold_angle_hessian(xi: &Vector3<f64>, xj: &Vector3<f64>, xk: &Vector3<f64
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simulation::finite_difference::assert_hessian_matches_energy;
+    use crate::numerics::finite_difference::assert_hessian_matches_energy;
 
     /// Central-difference step on node coordinates (mm).
     const FD_STEP: f64 = 1e-6;
