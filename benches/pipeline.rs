@@ -34,6 +34,12 @@ fn pipeline(c: &mut Criterion) {
         c.bench_function(&format!("stability analysis/{name}"), |b| {
             b.iter(|| analyze(black_box(&model), &AnalysisSettings::default()))
         });
+        c.bench_function(&format!("limits/{name}"), |b| {
+            b.iter(|| morphcut::mechanics::programmability_limits(black_box(&model), &AnalysisSettings::default()))
+        });
+        c.bench_function(&format!("as built (layers, clearance)/{name}"), |b| {
+            b.iter(|| morphcut::layers::as_built(black_box(&design), &model))
+        });
         c.bench_function(&format!("check (analysis, limits, as built)/{name}"), |b| {
             b.iter(|| assess(black_box(&design), &AnalysisSettings::default()))
         });
@@ -83,10 +89,31 @@ fn simulation(c: &mut Criterion) {
     });
 }
 
+/// The sheet issue's targets: `check` of a 10 x 10 sheet of identical rows under 10 ms, of an
+/// 8-row sheet with per-row bands (256 branch patterns) under 100 ms.
+fn sheets(c: &mut Criterion) {
+    let pattern = "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n";
+    let uniform = format!("{pattern}[tessellation]\nrows = 10\ncolumns = 10\n");
+    let programmed = format!(
+        "{pattern}[tessellation]\nrows = 8\ncolumns = 3\n[tessellation.strings]\n\
+         rest_length = [19.0, 19.5, 20.0, 20.5, 21.0, 21.5, 22.0, 22.5]\n\
+         modulus = [16.0, 14.0, 12.0, 10.0, 9.0, 8.0, 7.0, 6.0]\n"
+    );
+    for (name, text) in [("10 x 10 identical rows", uniform), ("8 x 3 programmed rows", programmed)] {
+        let design = Design::from_toml(&text, "sheet").unwrap();
+        c.bench_function(&format!("check sheet (cell and sheet)/{name}"), |b| {
+            b.iter(|| assess(black_box(&design), &AnalysisSettings::default()))
+        });
+        c.bench_function(&format!("sheet analysis alone/{name}"), |b| {
+            b.iter(|| morphcut::mechanics::SheetModel::of(black_box(&design)).analyze())
+        });
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30);
-    targets = pipeline, simulation
+    targets = pipeline, simulation, sheets
 }
 criterion_group! {
     name = sweeps;

@@ -4,7 +4,7 @@
 use crate::Error;
 use crate::design::Design;
 use crate::layers::{AsBuilt, as_built};
-use crate::mechanics::{AnalysisSettings, EnergyModel, Stability, analyze, programmability_limits};
+use crate::mechanics::{AnalysisSettings, EnergyModel, SheetModel, Stability, analyze, programmability_limits};
 use crate::report::CheckReport;
 
 /// How hard the analysis works; each preset is a row of `docs/accuracy.md`.
@@ -52,6 +52,7 @@ pub fn assess(design: &Design, settings: &AnalysisSettings) -> Assessment {
         (built, built_stability)
     });
     let built_view = built.as_ref().map(|(b, s)| (b, s)).map_err(|err| err.to_string());
-    let report = CheckReport::new(design, &model, &stability, &limits, built_view);
+    let sheet = design.tessellation().is_sheet().then(|| SheetModel::of(design).analyze());
+    let report = CheckReport::new(design, &model, &stability, &limits, built_view, sheet.as_ref());
     Assessment { model, stability, built, report }
 }

@@ -58,6 +58,7 @@ pub struct BuildOptions {
 
 /// Builds `design` into its output folder and writes a summary to `out`.
 pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Result<PathBuf, Error> {
+    super::one_cell_only(design, "build")?;
     if let Some(twice) = options.formats.iter().enumerate().find(|(k, f)| options.formats[..*k].contains(f)) {
         return Err(Error::Usage(format!("--format lists {:?} twice; give each format once", twice.1)));
     }

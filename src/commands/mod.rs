@@ -17,6 +17,19 @@ pub use build::{BuildOptions, DxfVersion, Format, build};
 /// binary draws a progress bar with it.
 pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
 
+/// Refuses a sheet design in a command that so far handles one cell only, rather than answer for
+/// one cell as if it were the sheet.
+fn one_cell_only(design: &crate::design::Design, command: &str) -> Result<(), crate::Error> {
+    let sheet = design.tessellation();
+    if sheet.is_sheet() {
+        return Err(crate::Error::Usage(format!(
+            "tessellation = {} x {}: `morphcut {command}` handles one cell so far; `morphcut check` analyses the sheet (its cut files, plots and simulation are not implemented yet)",
+            sheet.rows, sheet.columns
+        )));
+    }
+    Ok(())
+}
+
 /// A [`Progress`] that shows nothing.
 pub fn no_progress(_done: usize, _total: usize) {}
 pub use check::check;

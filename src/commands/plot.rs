@@ -21,6 +21,7 @@ pub fn plot(
     settings: &AnalysisSettings,
     out: &mut dyn std::io::Write,
 ) -> Result<(), Error> {
+    super::one_cell_only(design, "plot")?;
     let png = match path.extension().and_then(|e| e.to_str()) {
         Some("svg") => false,
         Some("png") => true,

@@ -60,6 +60,7 @@ pub fn simulate(
     progress: Progress,
     out: &mut dyn std::io::Write,
 ) -> Result<SimulationRun, Error> {
+    super::one_cell_only(design, "simulate")?;
     let start = std::time::Instant::now();
     let run = run_scene(design, scene, &mut |done, _| progress(done, scene.increments))?;
     let elapsed = start.elapsed();

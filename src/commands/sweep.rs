@@ -226,6 +226,7 @@ pub fn sweep(
     progress: Progress,
     out: &mut dyn std::io::Write,
 ) -> Result<(), Error> {
+    super::one_cell_only(design, "sweep")?;
     if axes.is_empty() || axes.len() > 2 {
         return Err(Error::Usage("give one or two --vary KEY=FROM:TO:COUNT".into()));
     }

@@ -188,6 +188,7 @@ pub fn tune(
     settings: &AnalysisSettings,
     out: &mut dyn Write,
 ) -> Result<TuneResult, Error> {
+    super::one_cell_only(design, "tune")?;
     if !(target.is_finite() && target > 0.0) {
         return Err(Error::Design {
             path: "--target".into(),

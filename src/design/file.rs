@@ -19,8 +19,48 @@ pub struct DesignFile {
     /// `[fabrication]`: sheets, laser and layer dimensions; the paper's prototype when omitted.
     #[serde(default)]
     pub fabrication: FabricationTable,
+    /// `[tessellation]`: a sheet of rows × columns cells; one cell when omitted.
+    #[serde(default)]
+    pub tessellation: TessellationTable,
     /// `[simulation]`: a bar-and-hinge scene for `morphcut simulate`; ignored by the other commands.
     pub simulation: Option<super::SimulationTable>,
+}
+
+/// `[tessellation]`: how many cells, and the strings of each row where they differ.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TessellationTable {
+    /// Rows, along crease X (the period X − Y); row 0 first.
+    #[serde(default = "one")]
+    pub rows: i64,
+    /// Columns, across the width (the period c1 − c2).
+    #[serde(default = "one")]
+    pub columns: i64,
+    /// `[tessellation.strings]`: per-row values, each an array with one entry per row.
+    #[serde(default)]
+    pub strings: RowStringsTable,
+}
+
+fn one() -> i64 {
+    1
+}
+
+impl Default for TessellationTable {
+    fn default() -> Self {
+        TessellationTable { rows: 1, columns: 1, strings: RowStringsTable::default() }
+    }
+}
+
+/// `[tessellation.strings]`: the strings of each row, where they differ from `[strings]`.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RowStringsTable {
+    /// W_s of each row (mm).
+    pub rest_length: Option<Vec<f64>>,
+    /// E_s of each row (MPa).
+    pub modulus: Option<Vec<f64>>,
+    /// A_s of each row's cells (mm², per cell).
+    pub area: Option<Vec<f64>>,
 }
 
 /// `[fabrication]`. Every length in mm.

@@ -10,7 +10,9 @@ mod scene;
 mod validate;
 
 pub use error::{DesignError, FieldError};
-pub use file::{DesignFile, FabricationTable, HingesTable, PatternTable, StringsTable};
+pub use file::{
+    DesignFile, FabricationTable, HingesTable, PatternTable, RowStringsTable, StringsTable, TessellationTable,
+};
 pub use scene::{Effect, LengthEnd, Mesh, SceneFile, SimulationOutput, SimulationTable};
 pub use validate::Findings;
 pub use validate::{MAX_NAME_LEN, range};
@@ -34,7 +36,27 @@ pub struct Design {
     hinges: HingeSpec,
     strings: StringSpec,
     fabrication: FabricationSpec,
+    tessellation: TessellationSpec,
     simulation: Option<SimulationTable>,
+}
+
+/// The sheet of a validated design: rows × columns cells (1 × 1 for a single cell), and the
+/// strings of each row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TessellationSpec {
+    /// Rows, along crease X.
+    pub rows: usize,
+    /// Columns, across the width.
+    pub columns: usize,
+    /// The strings of each row, row 0 first: the design's `[strings]` where not overridden.
+    pub row_strings: Vec<StringSpec>,
+}
+
+impl TessellationSpec {
+    /// Whether the design is more than one cell.
+    pub fn is_sheet(&self) -> bool {
+        self.rows * self.columns > 1
+    }
 }
 
 /// The sheets, laser and layer dimensions of a validated design (mm): a `[fabrication]` table
@@ -115,6 +137,11 @@ impl Design {
     /// Sheets, laser and layer dimensions (mm), validated.
     pub fn fabrication(&self) -> &FabricationSpec {
         &self.fabrication
+    }
+
+    /// The sheet: rows, columns and each row's strings.
+    pub fn tessellation(&self) -> &TessellationSpec {
+        &self.tessellation
     }
 
     /// The `[simulation]` table as written, when the file has one; `morphcut simulate` validates

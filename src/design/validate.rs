@@ -68,6 +68,7 @@ impl Design {
         }
         check_strings(&file.strings, &file.pattern, &mut findings);
         check_fabrication(&file.fabrication, &mut findings);
+        let tessellation = check_tessellation(&file.tessellation, &file.strings, &file.pattern, &mut findings);
 
         if !findings.0.is_empty() {
             return Err(DesignError::Invalid(findings.0));
@@ -90,6 +91,7 @@ impl Design {
             },
             strings: StringSpec { modulus: s.modulus, ogden: s.ogden, area: s.area, rest_length: s.rest_length },
             fabrication: super::FabricationSpec(file.fabrication),
+            tessellation,
             simulation: file.simulation,
         };
         Ok(design)
@@ -186,18 +188,24 @@ fn check_strings(s: &super::StringsTable, p: &super::PatternTable, findings: &mu
             ),
         );
     }
-    let Some(rest_length) = s.rest_length else { return };
+    if let Some(rest_length) = s.rest_length {
+        check_rest_length("strings.rest_length", rest_length, p, findings);
+    }
+}
+
+/// A band rest length `field` the bands can stretch from to the cell's widest point W1.
+fn check_rest_length(field: &str, rest_length: f64, p: &super::PatternTable, findings: &mut Findings) {
     let widest = crate::geometry::max_width(p.c, deg_to_rad(p.beta));
     if !widest.is_finite() || widest <= 0.0 {
-        findings.positive("strings.rest_length", rest_length, " mm");
+        findings.positive(field, rest_length, " mm");
         return;
     }
     let bounds = [widest / range::MAX_STRETCH, widest * range::MAX_REST_OVER_W1];
     if !rest_length.is_finite() {
-        findings.add("strings.rest_length", format!("{rest_length}"), "is not a finite number");
+        findings.add(field, format!("{rest_length}"), "is not a finite number");
     } else if !(bounds[0]..=bounds[1]).contains(&rest_length) {
         findings.add(
-            "strings.rest_length",
+            field,
             format!("{rest_length} mm"),
             format!(
                 "must lie in [{:.4}, {:.4}] mm: the bands stretch at most {}x, to the cell's widest W1 = {widest:.4} mm",
@@ -207,6 +215,73 @@ fn check_strings(s: &super::StringsTable, p: &super::PatternTable, findings: &mu
             ),
         );
     }
+}
+
+/// The most rows and columns of a sheet. `check` solves each of the 2^rows branch patterns and
+/// reports every stable state: 2^12 = 4096 patterns take a quarter of a second and a report of
+/// about a megabyte; 2^16 take seconds and tens of megabytes.
+pub const MAX_ROWS: i64 = 12;
+/// See [`MAX_ROWS`].
+pub const MAX_COLUMNS: i64 = 64;
+
+/// `[tessellation]`: its size, and per-row strings of one entry per row, each in the range of the
+/// `[strings]` key it overrides.
+fn check_tessellation(
+    t: &super::TessellationTable,
+    strings: &super::StringsTable,
+    p: &super::PatternTable,
+    findings: &mut Findings,
+) -> super::TessellationSpec {
+    for (field, value, max) in
+        [("tessellation.rows", t.rows, MAX_ROWS), ("tessellation.columns", t.columns, MAX_COLUMNS)]
+    {
+        if !(1..=max).contains(&value) {
+            findings.add(field, value.to_string(), format!("must lie in 1..={max}, the largest sheet morphcut checks"));
+        }
+    }
+    let rows = t.rows.clamp(1, MAX_ROWS) as usize;
+    let columns = t.columns.clamp(1, MAX_COLUMNS) as usize;
+    let mut row_strings = vec![
+        StringSpec {
+            modulus: strings.modulus,
+            ogden: strings.ogden,
+            area: strings.area,
+            rest_length: strings.rest_length
+        };
+        rows
+    ];
+    let per_row = [
+        ("rest_length", &t.strings.rest_length, None, " mm"),
+        ("modulus", &t.strings.modulus, Some(range::STRING_MODULUS), " MPa"),
+        ("area", &t.strings.area, Some(range::STRING_AREA), " mm^2"),
+    ];
+    for (key, values, bounds, unit) in per_row {
+        let Some(values) = values else { continue };
+        let field = format!("tessellation.strings.{key}");
+        if values.len() != rows {
+            findings.add(&field, format!("({} values)", values.len()), format!("must give one value per row: {rows}"));
+            continue;
+        }
+        for (row, &value) in values.iter().enumerate() {
+            let field = format!("{field}[{row}]");
+            let ok = match bounds {
+                Some(bounds) => findings.within(&field, value, bounds, unit),
+                None => {
+                    let before = findings.0.len();
+                    check_rest_length(&field, value, p, findings);
+                    findings.0.len() == before
+                }
+            };
+            if ok {
+                match key {
+                    "rest_length" => row_strings[row].rest_length = Some(value),
+                    "modulus" => row_strings[row].modulus = value,
+                    _ => row_strings[row].area = value,
+                }
+            }
+        }
+    }
+    super::TessellationSpec { rows, columns, row_strings }
 }
 
 /// The longest design name: every output file name (`NAME-decorative-12.pdf`, the longest

@@ -25,6 +25,8 @@ pub struct EnergyPoint {
     pub point: PathPoint,
     /// Energy in the fold hinges (N·mm).
     pub hinge_energy: f64,
+    /// Its rate d/ds (N·mm/rad).
+    pub hinge_slope: f64,
     /// Energy in the strings (N·mm).
     pub string_energy: f64,
     /// U_T (N·mm).
@@ -79,7 +81,15 @@ impl EnergyModel {
         let string_slope = self.strings.energy_slope(point.width) * point.rate.width;
         let slope = hinge_slope + string_slope;
         let force = slope / point.rate.length;
-        EnergyPoint { hinge_energy, string_energy, energy: hinge_energy + string_energy, slope, force, point }
+        EnergyPoint {
+            hinge_energy,
+            hinge_slope,
+            string_energy,
+            energy: hinge_energy + string_energy,
+            slope,
+            force,
+            point,
+        }
     }
 
     /// dU_T/ds at `s`.

@@ -3,7 +3,7 @@
 use crate::design::Design;
 use crate::layers::AsBuilt;
 use crate::layers::Clearance;
-use crate::mechanics::{EnergyModel, EnergyPoint, ForceExtreme, Limits, Stability};
+use crate::mechanics::{EnergyModel, EnergyPoint, ForceExtreme, Limits, SheetAnalysis, Stability};
 use crate::units::rad_to_deg;
 use serde::Serialize;
 
@@ -30,6 +30,9 @@ pub struct CheckReport {
     pub as_built: Option<AsBuiltReport>,
     /// Why the design cannot be fabricated as specified, if it cannot.
     pub fabrication_problem: Option<String>,
+    /// The sheet, for a design of more than one cell; absent for a single cell.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tessellation: Option<super::TessellationReport>,
 }
 
 /// How close the covers come across the hinges between rest and reverted.
@@ -218,6 +221,7 @@ impl CheckReport {
         stability: &Stability,
         limits: &Limits,
         built: Result<(&AsBuilt, &Stability), String>,
+        sheet: Option<&SheetAnalysis>,
     ) -> Self {
         let cell = model.cell();
         let rest = cell.at(cell.rest_s());
@@ -268,6 +272,7 @@ impl CheckReport {
                 landscape: LandscapeReport::new(built_stability),
             }),
             fabrication_problem: built.err(),
+            tessellation: sheet.map(super::TessellationReport::new),
         }
     }
 }

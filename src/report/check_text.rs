@@ -70,12 +70,141 @@ pub fn render_text(report: &CheckReport) -> String {
     if let Some(problem) = &report.fabrication_problem {
         let _ = writeln!(out, "as built   cannot be fabricated as specified: {problem}");
     }
+    if let Some(sheet) = &report.tessellation {
+        render_sheet(&mut out, sheet);
+    }
     let _ = writeln!(out);
     let _ = writeln!(out, "verdict    {}", report.verdict);
     if report.as_built.as_ref().is_some_and(|b| !b.bistable) {
         let _ = writeln!(out, "           but as built the cell does NOT snap (see above): `build` will refuse it");
     }
     out
+}
+
+/// The sheet's stable states by energy, the barriers from the expanded sheet, and its loading.
+fn render_sheet(out: &mut String, sheet: &super::TessellationReport) {
+    let states = &sheet.stable_states;
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "sheet      {} rows x {} columns: {} stable state{} over {} branch patterns (the cell's figures above are one cell's)",
+        sheet.rows,
+        sheet.columns,
+        states.len(),
+        if states.len() == 1 { "" } else { "s" },
+        1usize << sheet.rows
+    );
+    let groups = if states.len() <= LISTED_SHEET_STATES { listed_one_by_one(states) } else { energy_levels(states) };
+    if groups.len() < states.len() {
+        let _ = writeln!(
+            out,
+            "           {} states, in {} levels of equal energy (--json lists each)",
+            states.len(),
+            groups.len()
+        );
+    }
+    for group in groups {
+        let first = &states[group.start];
+        let barrier = sheet.barriers.iter().find(|b| b.to == group.start);
+        let note = match (sheet.expanded == Some(group.start), barrier) {
+            (true, _) => " (expanded, at rest)".to_string(),
+            (false, Some(b)) => format!(": barrier {:.4} N*mm from expanded, {:.4} N*mm back", b.forward, b.reverse),
+            (false, None) => String::new(),
+        };
+        let (number, who) = if group.len() == 1 {
+            (format!("{}", group.start + 1), reverted_rows(&first.reverted_rows))
+        } else {
+            (
+                format!("{}-{}", group.start + 1, group.end),
+                format!("{} like {}", group.len(), reverted_rows(&first.reverted_rows)),
+            )
+        };
+        let _ = writeln!(
+            out,
+            "  {number:>9}  W = {:8.4} mm  length = {:9.4} mm  U = {:11.6} N*mm  {who}{note}",
+            first.W, first.length, first.energy
+        );
+    }
+    if let Some(first) = sheet.first_reached {
+        let _ = writeln!(out, "           over the lowest barrier the expanded sheet reaches state {}", first + 1);
+    }
+    render_sheet_loading(out, &sheet.loading);
+    let _ = writeln!(
+        out,
+        "sheet      {}",
+        if sheet.multistable {
+            format!("multistable: {} stable states in the rigid model", states.len())
+        } else {
+            "not multistable: the sheet has a single stable state in the rigid model".to_string()
+        }
+    );
+}
+
+/// The most sheet states `check` lists one by one; more are shown a line per energy level.
+const LISTED_SHEET_STATES: usize = 32;
+
+/// Each state a group of its own.
+fn listed_one_by_one(states: &[super::SheetStateReport]) -> Vec<std::ops::Range<usize>> {
+    (0..states.len()).map(|k| k..k + 1).collect()
+}
+
+/// Runs of states alike in energy, width and length (the report orders them so): a line each.
+fn energy_levels(states: &[super::SheetStateReport]) -> Vec<std::ops::Range<usize>> {
+    /// Relative difference below which two states are one level.
+    const SAME_LEVEL_REL_TOL: f64 = 1e-9;
+    let same = |a: f64, b: f64| (a - b).abs() <= SAME_LEVEL_REL_TOL * a.abs().max(b.abs()).max(1.0);
+    let mut groups: Vec<std::ops::Range<usize>> = Vec::new();
+    for (k, state) in states.iter().enumerate() {
+        match groups.last_mut() {
+            Some(group)
+                if same(states[group.start].energy, state.energy)
+                    && same(states[group.start].W, state.W)
+                    && same(states[group.start].length, state.length) =>
+            {
+                group.end = k + 1
+            }
+            _ => groups.push(k..k + 1),
+        }
+    }
+    groups
+}
+
+/// "none reverted", "row 2 reverted", "rows 0, 3 reverted".
+fn reverted_rows(rows: &[usize]) -> String {
+    match rows {
+        [] => "none reverted".to_string(),
+        [row] => format!("row {row} reverted"),
+        _ => {
+            let list: Vec<String> = rows.iter().map(|r| r.to_string()).collect();
+            format!("rows {} reverted", list.join(", "))
+        }
+    }
+}
+
+/// Where a squeezed sheet's rows choose their branches, and the branch of least energy.
+fn render_sheet_loading(out: &mut String, loading: &super::LoadingReport) {
+    let patterns: usize = loading.branches.iter().map(|b| b.patterns.len()).sum();
+    let _ = writeln!(
+        out,
+        "loading    squeezed, every row reaches psi_max together at length {:.4} mm (W1): the rows are mode-locked, so in the rigid model they snap together; then {patterns} branch pattern{} in {} energy curve{} go on with the length decreasing",
+        loading.branch_length,
+        if patterns == 1 { "" } else { "s" },
+        loading.branches.len(),
+        if loading.branches.len() == 1 { "" } else { "s" },
+    );
+    if let Some(least) = loading.least_energy.and_then(|k| loading.branches.get(k)) {
+        let like = least.patterns.first().map_or_else(String::new, |rows| reverted_rows(rows));
+        let others = least.patterns.len() - 1;
+        let _ = writeln!(
+            out,
+            "           the cheapest to squeeze on: {like}{}",
+            if others > 0 {
+                format!(" (and {others} pattern{} alike)", if others == 1 { "" } else { "s" })
+            } else {
+                String::new()
+            }
+        );
+    }
 }
 
 /// Stable states, barrier and forces, one per line.

@@ -3,6 +3,7 @@
 mod check_report;
 mod check_text;
 mod finite;
+mod sheet_report;
 
 pub use check_report::{
     AsBuiltReport, BarrierReport, CheckReport, ClearanceReport, CreaseClearance, ForceReport, ForceValue,
@@ -10,3 +11,4 @@ pub use check_report::{
 };
 pub use check_text::render_text;
 pub use finite::first_non_finite;
+pub use sheet_report::{LoadingBranchReport, LoadingReport, SheetBarrierReport, SheetStateReport, TessellationReport};

@@ -19,6 +19,7 @@ mod paper_claims;
 mod paper_equations;
 mod plot;
 mod properties;
+mod sheets;
 mod simulation;
 mod sweep;
 mod tune;

@@ -1,0 +1,694 @@
+//! The energy of a sheet of rows × columns cells and its stable states, barriers and loading,
+//! in the paper's rigid model.
+//!
+//! ## Purpose and design
+//!
+//! Rows share W, so the sheet's state is one `t = |s|` and a branch per row (expanded, s > 0,
+//! or reverted, s < 0): a pattern σ, with row i at s_i = σ_i t ([`crate::pattern::sheet`]).
+//! Its energy is every crease, counted once, plus every string segment:
+//!
+//! - each cell's own four creases and two strings: the cell's model, with the row's strings;
+//! - between the cells of a row, the creases parallel to X and Y: their dihedral depends on the
+//!   row's state only;
+//! - between two rows, the creases parallel to c1 and c2: their dihedral depends on the upper
+//!   row's branch only (X is even in s, so a lower row meets the row above alike on either
+//!   branch; proved in the tests).
+//!
+//! So a pattern's energy depends only on how many rows are reverted and whether row 0 (whose
+//! lower edge is free) is one of them: its class. The analysis solves each class once.
+//!
+//! Every crease springs back to its angle in the rest state, all rows expanded at s0. The
+//! between-cell dihedrals are measured on a 1 × 2 and a 2 × 1 sheet with the fold angle, and their
+//! rates come from its gradient and the vertices' rates, so the whole sheet costs a few cell
+//! evaluations at any t, however many cells it has.
+
+use super::{EnergyModel, StationaryKind, StringSet, hinge_stiffness, stationary_points, string_law};
+use crate::design::Design;
+use crate::numerics::minimize_sampled;
+use crate::pattern::{CreasePlace, MorphCell, PathPoint, Tessellation, fold_angle, sheet_positions};
+
+/// Samples of t over the open path (0, β) before refinement.
+const SHEET_SAMPLES: usize = 256;
+/// Absolute tolerance on t of stationary points and barrier tops (rad).
+const SHEET_T_TOL: f64 = 1e-13;
+/// Two states closer than this in t on one pattern are one (rad).
+const SAME_STATE_TOL: f64 = 1e-9;
+/// Energies this close, relative, are one level: the order of such states is their rows'.
+const SAME_ENERGY_REL_TOL: f64 = 1e-9;
+/// The path ends a little inside (0, β), where the cell folds flat (fraction of β).
+const PATH_END_MARGIN: f64 = 1e-6;
+
+/// The energy of a between-cell crease type and its rate along t.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Term {
+    energy: f64,
+    slope: f64,
+}
+
+impl std::ops::AddAssign<Term> for Term {
+    fn add_assign(&mut self, other: Term) {
+        self.energy += other.energy;
+        self.slope += other.slope;
+    }
+}
+
+impl std::ops::Mul<Term> for f64 {
+    type Output = Term;
+    fn mul(self, term: Term) -> Term {
+        Term { energy: self * term.energy, slope: self * term.slope }
+    }
+}
+
+/// The terms of every pattern at one t, each indexed by a row's branch: a cell's hinges, the
+/// creases between the cells of a row, and those between a row and the one below it; and every
+/// row's strings, which are the same on either branch.
+struct Terms {
+    width: f64,
+    lengths: [(f64, f64); 2],
+    cell_hinges: [Term; 2],
+    between_columns: [Term; 2],
+    below: [Term; 2],
+    /// One cell of each row's strings, summed over the rows.
+    strings: Term,
+}
+
+/// What fixes a pattern's energy and length: how many rows are reverted, and whether row 0 is.
+fn class_of(signs: &[f64]) -> (usize, bool) {
+    (signs.iter().filter(|s| **s < 0.0).count(), signs.first().is_some_and(|s| *s < 0.0))
+}
+
+/// Index of a branch: 0 expanded (σ = +1), 1 reverted (σ = −1).
+fn branch(sign: f64) -> usize {
+    usize::from(sign < 0.0)
+}
+
+/// The sheet's rigid model.
+#[derive(Debug, Clone)]
+pub struct SheetModel {
+    cell: MorphCell,
+    rows: usize,
+    columns: usize,
+    /// Each row's cell model (hinges and that row's strings).
+    row_models: Vec<EnergyModel>,
+    k_f: f64,
+    /// Rest angles of the between-column creases (X-, Y-parallel) and the between-row ones
+    /// (c1-, c2-parallel), at rest.
+    rest_between_columns: Vec<f64>,
+    rest_between_rows: Vec<f64>,
+    pair_columns: Tessellation,
+    pair_rows: Tessellation,
+}
+
+/// A local minimum of the sheet's energy.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SheetState {
+    /// Which rows are reverted.
+    pub reverted_rows: Vec<usize>,
+    /// |s| of every row (rad).
+    pub t: f64,
+    /// Width W (mm).
+    pub width: f64,
+    /// The sheet's length along X − Y, the sum of its rows' (mm).
+    pub length: f64,
+    /// Energy of the whole sheet (N·mm).
+    pub energy: f64,
+}
+
+/// The barrier from the expanded sheet to a state, through W1 where every row is at ψmax.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SheetBarrier {
+    /// The state it leads to (its index in [`SheetAnalysis::states`]).
+    pub to: usize,
+    /// Energy of the top (N·mm).
+    pub top: f64,
+    /// Height above the expanded sheet (N·mm).
+    pub forward: f64,
+    /// Height above the state it leads to (N·mm).
+    pub reverse: f64,
+}
+
+/// One pattern under a prescribed length, past W1: the force-length curve while the length
+/// keeps decreasing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadingBranch {
+    /// The patterns that follow this curve, each by its reverted rows: patterns of one class
+    /// store the same energy at every length.
+    pub patterns: Vec<Vec<usize>>,
+    /// (length, force dU/dΛ, energy) along the branch from W1, while the length decreases (mm,
+    /// N, N·mm).
+    pub curve: Vec<(f64, f64, f64)>,
+}
+
+/// What the rigid model says about a sheet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SheetAnalysis {
+    /// Rows and columns.
+    pub shape: [usize; 2],
+    /// Every local minimum over every branch pattern, by energy.
+    pub states: Vec<SheetState>,
+    /// The expanded sheet (all rows expanded, at rest), an index into `states`.
+    pub expanded: Option<usize>,
+    /// The barrier from the expanded sheet to every other state.
+    pub barriers: Vec<SheetBarrier>,
+    /// The state the expanded sheet reaches over the lowest barrier, an index into `states`.
+    pub first_reached: Option<usize>,
+    /// The sheet's length when every row is at ψmax, where the rows choose their branches (mm).
+    pub branch_length: f64,
+    /// The patterns a squeezed sheet can follow from W1 with its length still decreasing.
+    pub loading: Vec<LoadingBranch>,
+    /// The loading branch of least energy, an index into `loading`.
+    pub least_energy: Option<usize>,
+}
+
+impl SheetModel {
+    /// The model of `design`'s sheet: its cell, hinges and each row's strings at the corners.
+    pub fn of(design: &Design) -> SheetModel {
+        let cell = MorphCell::of(design.pattern());
+        let spec = design.tessellation();
+        let base = EnergyModel::of(design);
+        let rest_width = cell.at(cell.rest_s()).width;
+        let row_models = spec
+            .row_strings
+            .iter()
+            .map(|strings| {
+                let law = super::OgdenLaw { modulus: strings.modulus, ..string_law(design) };
+                let rest_length = strings.rest_length.unwrap_or(rest_width);
+                base.with_strings(StringSet::corner_anchored(law, strings.area, rest_length))
+            })
+            .collect();
+        let mut model = SheetModel {
+            cell,
+            rows: spec.rows,
+            columns: spec.columns,
+            row_models,
+            k_f: hinge_stiffness(design),
+            rest_between_columns: Vec::new(),
+            rest_between_rows: Vec::new(),
+            pair_columns: Tessellation::sheet(1, 2),
+            pair_rows: Tessellation::sheet(2, 1),
+        };
+        let rest = model.cell.at(model.cell.rest_s());
+        model.rest_between_columns = model
+            .between_angles(&model.pair_columns, std::slice::from_ref(&rest), &[1.0])
+            .iter()
+            .map(|a| a.0)
+            .collect();
+        model.rest_between_rows =
+            model.between_angles(&model.pair_rows, &[rest.clone(), rest], &[1.0, 1.0]).iter().map(|a| a.0).collect();
+        model
+    }
+
+    /// Rows and columns.
+    pub fn shape(&self) -> [usize; 2] {
+        [self.rows, self.columns]
+    }
+
+    /// The cell.
+    pub fn cell(&self) -> &MorphCell {
+        &self.cell
+    }
+
+    /// The between-cell creases of `pattern` (a 1 × 2 or 2 × 1 sheet) in `rows`: (dihedral, its
+    /// rate d/dt, crease length) each.
+    fn between_angles(&self, pattern: &Tessellation, rows: &[PathPoint], signs: &[f64]) -> Vec<(f64, f64, f64)> {
+        let (x, v) = sheet_positions(&self.cell, pattern, rows, signs);
+        pattern
+            .creases
+            .iter()
+            .filter(|crease| crease.place != CreasePlace::Within)
+            .map(|crease| {
+                let nodes = pattern.hinge(crease);
+                let [i, j, k, l] = nodes.map(|n| x[n].coords);
+                let angle = fold_angle(&i, &j, &k, &l);
+                let rate = nodes.iter().zip(&angle.gradient).map(|(&n, g)| g.dot(&v[n])).sum();
+                (angle.angle, rate, self.cell.crease_length(crease.crease))
+            })
+            .collect()
+    }
+
+    /// The springs' energy and its rate for between-cell creases at `angles` with `rest` angles.
+    fn springs(&self, angles: &[(f64, f64, f64)], rest: &[f64]) -> Term {
+        angles.iter().zip(rest).fold(Term::default(), |sum, (&(angle, rate, length), &rest)| {
+            let weight = self.k_f * length;
+            Term {
+                energy: sum.energy + 0.5 * weight * (angle - rest).powi(2),
+                slope: sum.slope + weight * (angle - rest) * rate,
+            }
+        })
+    }
+
+    fn terms(&self, t: f64) -> Terms {
+        let points = [self.cell.at(t), self.cell.at(-t)];
+        let hinges = |k: usize| {
+            let sign = if k == 0 { 1.0 } else { -1.0 };
+            let at = self.row_models[0].at(sign * t);
+            Term { energy: at.hinge_energy, slope: sign * at.hinge_slope }
+        };
+        let columns = |k: usize| {
+            let sign = if k == 0 { 1.0 } else { -1.0 };
+            let angles = self.between_angles(&self.pair_columns, std::slice::from_ref(&points[k]), &[sign]);
+            self.springs(&angles, &self.rest_between_columns)
+        };
+        let below = |k: usize| {
+            let signs = [1.0, if k == 0 { 1.0 } else { -1.0 }];
+            let angles = self.between_angles(&self.pair_rows, &[points[0].clone(), points[k].clone()], &signs);
+            self.springs(&angles, &self.rest_between_rows)
+        };
+        let (width, width_rate) = (points[0].width, points[0].rate.width);
+        let strings = self.row_models.iter().fold(Term::default(), |mut sum, model| {
+            let strings = model.strings();
+            sum += Term { energy: strings.energy(width), slope: strings.energy_slope(width) * width_rate };
+            sum
+        });
+        Terms {
+            width,
+            lengths: [(points[0].length, points[0].rate.length), (points[1].length, -points[1].rate.length)],
+            cell_hinges: [hinges(0), hinges(1)],
+            between_columns: [columns(0), columns(1)],
+            below: [below(0), below(1)],
+            strings,
+        }
+    }
+
+    /// The energy of the sheet in pattern `signs` at `t`, with its rate dU/dt.
+    fn pattern_energy(&self, terms: &Terms, signs: &[f64]) -> Term {
+        let columns = self.columns as f64;
+        let mut total = columns * terms.strings;
+        for (i, &sign) in signs.iter().enumerate() {
+            let k = branch(sign);
+            total += columns * terms.cell_hinges[k];
+            total += (columns - 1.0) * terms.between_columns[k];
+            if i > 0 {
+                total += columns * terms.below[k];
+            }
+        }
+        total
+    }
+
+    /// The sheet's length Λ = Σ L(s_i) in pattern `signs`, with dΛ/dt.
+    fn pattern_length(terms: &Terms, signs: &[f64]) -> (f64, f64) {
+        signs.iter().fold((0.0, 0.0), |(l, dl), &sign| {
+            let (length, rate) = terms.lengths[branch(sign)];
+            (l + length, dl + rate)
+        })
+    }
+
+    /// The energy of the sheet (N·mm) with row i at s = `signs[i]`·t, and its rate dU/dt.
+    pub fn energy(&self, signs: &[f64], t: f64) -> (f64, f64) {
+        let term = self.pattern_energy(&self.terms(t), signs);
+        (term.energy, term.slope)
+    }
+
+    /// The sheet's length (mm) with row i at `signs[i]`·t, and its rate.
+    pub fn length(&self, signs: &[f64], t: f64) -> (f64, f64) {
+        SheetModel::pattern_length(&self.terms(t), signs)
+    }
+
+    /// Every branch pattern: `signs` for rows 0..R, in binary order (all expanded first).
+    fn patterns(&self) -> Vec<Vec<f64>> {
+        (0..1usize << self.rows)
+            .map(|bits| (0..self.rows).map(|i| if bits >> i & 1 == 1 { -1.0 } else { 1.0 }).collect())
+            .collect()
+    }
+
+    /// The samples of t the analysis starts from: a grid over the open path, the rest state and
+    /// every row's string switch points.
+    fn sample_nodes(&self) -> Vec<f64> {
+        let end = self.cell.beta() * (1.0 - PATH_END_MARGIN);
+        let mut nodes: Vec<f64> = (1..SHEET_SAMPLES).map(|k| end * k as f64 / SHEET_SAMPLES as f64).collect();
+        nodes.push(self.cell.rest_s());
+        for model in &self.row_models {
+            nodes.extend(model.taut_switch_points().into_iter().filter(|&s| s > 0.0));
+        }
+        nodes.sort_by(f64::total_cmp);
+        nodes.dedup_by(|p, q| (*p - *q).abs() < SAME_STATE_TOL);
+        nodes
+    }
+
+    /// The stable states, barriers and loading of the sheet.
+    ///
+    /// Patterns of one class ([`class_of`]) have the same energy and length at every t: each
+    /// class is solved once and its solution placed on every member pattern.
+    pub fn analyze(&self) -> SheetAnalysis {
+        let nodes = self.sample_nodes();
+        let samples = Samples { terms: nodes.iter().map(|&t| self.terms(t)).collect(), nodes };
+        let patterns = self.patterns();
+        let mut classes: Vec<Class> = Vec::new();
+        let mut class_index: std::collections::HashMap<(usize, bool), usize> = std::collections::HashMap::new();
+        for (p, signs) in patterns.iter().enumerate() {
+            let k = *class_index.entry(class_of(signs)).or_insert_with(|| {
+                classes.push(self.solve_class(&samples, signs));
+                classes.len() - 1
+            });
+            classes[k].members.push(p);
+        }
+        let reverted = |signs: &[f64]| (0..self.rows).filter(|&i| signs[i] < 0.0).collect::<Vec<_>>();
+        // Every member's minima: (state, its class, its minimum in the class).
+        let mut placed: Vec<(SheetState, usize, usize)> = Vec::new();
+        for (c, class) in classes.iter().enumerate() {
+            for &p in &class.members {
+                for (m, minimum) in class.minima.iter().enumerate() {
+                    let state = SheetState {
+                        reverted_rows: reverted(&patterns[p]),
+                        t: minimum.t,
+                        width: minimum.width,
+                        length: minimum.length,
+                        energy: minimum.energy,
+                    };
+                    placed.push((state, c, m));
+                }
+            }
+        }
+        // By energy; states of equal energy (alike rows reverted) in the order of their rows.
+        placed.sort_by(|(a, ..), (b, ..)| {
+            if (a.energy - b.energy).abs() <= SAME_ENERGY_REL_TOL * a.energy.abs().max(b.energy.abs()).max(1.0) {
+                a.reverted_rows.cmp(&b.reverted_rows)
+            } else {
+                a.energy.total_cmp(&b.energy)
+            }
+        });
+        let rest = self.cell.rest_s();
+        let expanded = (0..placed.len())
+            .filter(|&k| placed[k].0.reverted_rows.is_empty())
+            .min_by(|&a, &b| (placed[a].0.t - rest).abs().total_cmp(&(placed[b].0.t - rest).abs()));
+        let mut barriers = Vec::new();
+        if let Some(e) = expanded {
+            let (ref home, c, m) = placed[e];
+            let leave = classes[c].minima[m].highest_before;
+            for (k, (state, c, m)) in placed.iter().enumerate().filter(|(k, _)| *k != e) {
+                let top = leave.max(classes[*c].minima[*m].highest_before);
+                barriers.push(SheetBarrier { to: k, top, forward: top - home.energy, reverse: top - state.energy });
+            }
+        }
+        let states: Vec<SheetState> = placed.into_iter().map(|(state, ..)| state).collect();
+        let first_reached = barriers
+            .iter()
+            .min_by(|a, b| a.forward.total_cmp(&b.forward).then(states[a.to].energy.total_cmp(&states[b.to].energy)))
+            .map(|b| b.to);
+        let loading: Vec<LoadingBranch> = classes
+            .into_iter()
+            // Pattern 0, every row expanded, is a class of its own: the sheet it is loaded from.
+            .filter(|class| !class.curve.is_empty() && class.members != [0])
+            .map(|class| LoadingBranch {
+                patterns: class.members.iter().map(|&p| reverted(&patterns[p])).collect(),
+                curve: class.curve,
+            })
+            .collect();
+        let least_energy = least_energy_branch(&loading);
+        SheetAnalysis {
+            shape: self.shape(),
+            states,
+            expanded,
+            barriers,
+            first_reached,
+            branch_length: self.rows as f64 * self.cell.at(0.0).length,
+            loading,
+            least_energy,
+        }
+    }
+
+    /// One class's minima, each with the highest energy between it and W1, and its loading
+    /// curve, from a member pattern `signs`.
+    fn solve_class(&self, samples: &Samples, signs: &[f64]) -> Class {
+        let nodes = &samples.nodes;
+        let sampled: Vec<Term> = samples.terms.iter().map(|terms| self.pattern_energy(terms, signs)).collect();
+        let at = |t: f64| match nodes.binary_search_by(|n| n.total_cmp(&t)) {
+            Ok(k) => sampled[k],
+            Err(_) => self.pattern_energy(&self.terms(t), signs),
+        };
+        let minima = stationary_points(|t| at(t).slope, nodes, SHEET_T_TOL)
+            .into_iter()
+            .filter(|p| p.kind == StationaryKind::Minimum)
+            .map(|point| {
+                let terms = self.terms(point.s);
+                ClassMinimum {
+                    t: point.s,
+                    width: terms.width,
+                    length: SheetModel::pattern_length(&terms, signs).0,
+                    energy: self.pattern_energy(&terms, signs).energy,
+                    highest_before: self.highest(&at, nodes, point.s),
+                }
+            })
+            .collect();
+        let curve = samples
+            .terms
+            .iter()
+            .zip(&sampled)
+            .map(|(terms, energy)| (SheetModel::pattern_length(terms, signs), energy))
+            .take_while(|((_, rate), _)| *rate < 0.0)
+            .map(|((length, rate), energy)| (length, energy.slope / rate, energy.energy))
+            .collect();
+        Class { members: Vec::new(), minima, curve }
+    }
+
+    /// The highest energy for t in [0, `to`] (N·mm) of the pattern whose energy is `at`:
+    /// sampled on `nodes`, refined.
+    fn highest(&self, at: &impl Fn(f64) -> Term, nodes: &[f64], to: f64) -> f64 {
+        let mut window: Vec<f64> = vec![0.0];
+        window.extend(nodes.iter().copied().filter(|&t| t > 0.0 && t < to));
+        window.push(to);
+        let minus = |t: f64| -at(t).energy;
+        let values: Vec<f64> = window.iter().map(|&t| minus(t)).collect();
+        minimize_sampled(minus, &window, &values, SHEET_T_TOL).map_or(f64::NAN, |(_, value)| -value)
+    }
+}
+
+/// The terms of every pattern on the analysis' samples of t.
+struct Samples {
+    nodes: Vec<f64>,
+    terms: Vec<Terms>,
+}
+
+/// What one class of patterns shares.
+struct Class {
+    /// Its patterns, by index in binary order.
+    members: Vec<usize>,
+    minima: Vec<ClassMinimum>,
+    /// (length, force, energy) from W1 while the length decreases (mm, N, N·mm).
+    curve: Vec<(f64, f64, f64)>,
+}
+
+/// A minimum of a class, and the highest energy between it and W1.
+struct ClassMinimum {
+    t: f64,
+    width: f64,
+    length: f64,
+    energy: f64,
+    highest_before: f64,
+}
+
+/// The loading branch of least energy at the shortest length every branch reaches: where a
+/// squeezed sheet that went on, not knowing, would be cheapest.
+fn least_energy_branch(branches: &[LoadingBranch]) -> Option<usize> {
+    let common =
+        branches.iter().map(|b| b.curve.last().map_or(f64::INFINITY, |p| p.0)).fold(f64::NEG_INFINITY, f64::max);
+    let energy_at = |branch: &LoadingBranch| {
+        // The curve's length decreases: find the segment holding `common` and interpolate.
+        let curve = &branch.curve;
+        let k = curve.iter().position(|p| p.0 <= common)?;
+        if k == 0 {
+            return Some(curve[0].2);
+        }
+        let (a, b) = (curve[k - 1], curve[k]);
+        let span = a.0 - b.0;
+        let f = if span > 0.0 { (a.0 - common) / span } else { 1.0 };
+        Some(a.2 + f * (b.2 - a.2))
+    };
+    branches
+        .iter()
+        .enumerate()
+        .filter_map(|(k, b)| energy_at(b).map(|e| (k, e)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(k, _)| k)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tests_support::*;
+
+    #[test]
+    fn the_fast_terms_count_every_crease_and_string_of_the_sheet() {
+        let model = sheet(3, 2, "[tessellation.strings]\nrest_length = [20.0, 21.0, 22.5]\n");
+        for signs in model.patterns() {
+            for t in [0.1, 0.35, 0.6] {
+                let (fast, _) = model.energy(&signs, t);
+                let slow = brute_force(&model, &signs, t);
+                assert!((fast - slow).abs() <= 1e-9 * slow.abs().max(1.0), "{signs:?} at {t}: {fast} vs {slow}");
+            }
+        }
+    }
+
+    /// The hand count of a uniform R × C sheet in the state s, every row alike: R·C cells, each
+    /// with its four creases and two strings; R·(C − 1) pairs of cells side by side, each sharing
+    /// an X-parallel and a Y-parallel crease; C·(R − 1) pairs of rows' cells, each sharing a
+    /// c1-parallel and a c2-parallel crease. In a uniform sheet each shared crease is a translate
+    /// of the cell's parallel crease with the opposite mountain/valley: it turns by as much, so it
+    /// stores what that crease stores in the cell's model.
+    #[test]
+    fn a_uniform_sheet_stores_its_hand_count_of_cell_creases_and_strings() {
+        let (rows, columns) = (4, 3);
+        let model = sheet(rows, columns, "");
+        let cell_model = EnergyModel::of(&design(""));
+        let rest = cell_model.cell().at(cell_model.cell().rest_s()).dihedral;
+        for s in [0.5, 0.2, -0.2, -0.5] {
+            let point = cell_model.at(s);
+            let crease = |k: usize| {
+                let weight = model.k_f * model.cell.crease_length(crate::pattern::Crease::ALL[k]);
+                0.5 * weight * (point.point.dihedral[k] - rest[k]).powi(2)
+            };
+            let (x, c1, y, c2) = (crease(0), crease(1), crease(2), crease(3));
+            let (r, c) = (rows as f64, columns as f64);
+            let hand = r * c * point.energy + r * (c - 1.0) * (x + y) + c * (r - 1.0) * (c1 + c2);
+            let signs = vec![s.signum(); rows];
+            let (sheet_energy, _) = model.energy(&signs, s.abs());
+            assert!((sheet_energy - hand).abs() <= 1e-9 * hand.max(1.0), "s = {s}: {sheet_energy} vs {hand}");
+        }
+    }
+
+    #[test]
+    fn the_rate_along_t_matches_central_differences() {
+        let model = sheet(3, 2, "[tessellation.strings]\nrest_length = [20.0, 21.0, 22.5]\n");
+        let h = 1e-6;
+        for signs in model.patterns() {
+            for t in [0.1, 0.4, 0.7] {
+                let (_, slope) = model.energy(&signs, t);
+                let fd = (model.energy(&signs, t + h).0 - model.energy(&signs, t - h).0) / (2.0 * h);
+                assert!((slope - fd).abs() <= 1e-6 * slope.abs().max(1.0), "{signs:?} at {t}: {slope} vs {fd}");
+                let (_, rate) = model.length(&signs, t);
+                let fd = (model.length(&signs, t + h).0 - model.length(&signs, t - h).0) / (2.0 * h);
+                assert!((rate - fd).abs() <= 1e-6 * rate.abs().max(1.0));
+            }
+        }
+    }
+
+    #[test]
+    fn a_one_by_one_sheet_has_the_cells_stable_states() {
+        let design = design("");
+        let cell = super::super::analyze(&EnergyModel::of(&design), &super::super::AnalysisSettings::DEFAULT);
+        let sheet = SheetModel::of(&design).analyze();
+        assert_eq!(sheet.states.len(), cell.stable_states.len());
+        for state in &cell.stable_states {
+            let found =
+                sheet.states.iter().find(|s| (s.length - state.point.length).abs() < 1e-9).expect("the same state");
+            assert!((found.energy - state.energy).abs() < 1e-9, "{found:?} vs {}", state.energy);
+        }
+    }
+}
+
+#[cfg(test)]
+mod programming {
+    use super::tests_support::*;
+
+    /// The strings of a cell span its far corners, W apart whatever its branch: so a row's
+    /// strings store the same energy whether the row is expanded or reverted, and swapping the
+    /// rows' strings changes no pattern's energy. In the rigid, mode-locked sheet per-row bands
+    /// shift every pattern alike; they cannot reorder the hybrid states.
+    #[test]
+    fn per_row_strings_cannot_tell_which_rows_are_reverted() {
+        let rising = sheet(
+            4,
+            2,
+            "[tessellation.strings]\nrest_length = [19.0, 20.0, 20.5, 21.0]\nmodulus = [6.0, 12.0, 18.0, 24.0]\n",
+        );
+        let falling = sheet(
+            4,
+            2,
+            "[tessellation.strings]\nrest_length = [21.0, 20.5, 20.0, 19.0]\nmodulus = [24.0, 18.0, 12.0, 6.0]\n",
+        );
+        for signs in rising.patterns() {
+            for t in [0.05, 0.3, 0.6] {
+                let (a, b) = (brute_force(&rising, &signs, t), brute_force(&falling, &signs, t));
+                assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{signs:?} at {t}: {a} vs {b}");
+            }
+        }
+    }
+
+    /// The fact the fast terms rest on: the creases between two rows fold alike whichever branch
+    /// the lower row is on, all along the path.
+    #[test]
+    fn the_creases_between_rows_depend_on_the_upper_rows_branch_only() {
+        let model = sheet(2, 1, "");
+        for k in 1..40 {
+            let t = model.cell.beta() * k as f64 / 40.0;
+            let point = |sign: f64| model.cell.at(sign * t);
+            for upper in [1.0, -1.0] {
+                let angles =
+                    |lower: f64| model.between_angles(&model.pair_rows, &[point(lower), point(upper)], &[lower, upper]);
+                for (a, b) in angles(1.0).iter().zip(&angles(-1.0)) {
+                    assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-9, "t = {t}: {a:?} vs {b:?}");
+                }
+            }
+        }
+    }
+
+    /// Between two rows, the crease angle depends on the upper row's branch only: X is even in
+    /// s, so a reverted row below an expanded one meets it as an expanded row does. Hybrids with
+    /// as many reverted rows store the same energy unless row 0, whose lower edge is free, is
+    /// among them.
+    #[test]
+    fn hybrids_differ_only_by_their_count_and_whether_row_zero_reverts() {
+        let model = sheet(4, 3, "");
+        let t = 0.4;
+        let class = |signs: &[f64]| (signs.iter().filter(|s| **s < 0.0).count(), signs[0] < 0.0);
+        let patterns = model.patterns();
+        for a in &patterns {
+            for b in &patterns {
+                if class(a) == class(b) {
+                    let (ea, eb) = (brute_force(&model, a, t), brute_force(&model, b, t));
+                    assert!((ea - eb).abs() <= 1e-9 * ea.abs().max(1.0), "{a:?} and {b:?}");
+                }
+            }
+        }
+        let (one_at_zero, one_above) =
+            (brute_force(&model, &[-1.0, 1.0, 1.0, 1.0], t), brute_force(&model, &[1.0, -1.0, 1.0, 1.0], t));
+        assert!(one_above > one_at_zero + 1e-3, "row 0's free edge makes its reverting cheaper");
+    }
+}
+
+#[cfg(test)]
+mod tests_support {
+    pub use super::*;
+
+    /// The energy of every crease and string of the whole sheet, from the vertex positions alone:
+    /// the slow, general count the fast terms must agree with.
+    pub fn brute_force(model: &SheetModel, signs: &[f64], t: f64) -> f64 {
+        let pattern = Tessellation::sheet(model.rows, model.columns);
+        let rest_rows = vec![model.cell.at(model.cell.rest_s()); model.rows];
+        let rows: Vec<PathPoint> = signs.iter().map(|&sign| model.cell.at(sign * t)).collect();
+        let ones = vec![1.0; model.rows];
+        let (x, _) = sheet_positions(&model.cell, &pattern, &rows, signs);
+        let (x0, _) = sheet_positions(&model.cell, &pattern, &rest_rows, &ones);
+        let angle = |x: &[nalgebra::Point3<f64>], crease| {
+            let [i, j, k, l] = pattern.hinge(crease).map(|n| x[n].coords);
+            fold_angle(&i, &j, &k, &l).angle
+        };
+        let creases: f64 = pattern
+            .creases
+            .iter()
+            .map(|crease| {
+                let turn = angle(&x, crease) - angle(&x0, crease);
+                0.5 * model.k_f * model.cell.crease_length(crease.crease) * turn * turn
+            })
+            .sum();
+        let strings: f64 = pattern
+            .strings
+            .iter()
+            .map(|segment| {
+                let [a, b] = segment.anchors.map(|n| x[n]);
+                let set = model.row_models[segment.cell[0]].strings();
+                let half = StringSet { strands: vec![set.strands[segment.pair as usize].clone()], ..set.clone() };
+                half.energy((b - a).norm())
+            })
+            .sum();
+        creases + strings
+    }
+
+    pub fn design(extra: &str) -> Design {
+        let text = format!("[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n{extra}");
+        Design::from_toml(&text, "sheet").unwrap()
+    }
+
+    pub fn sheet(rows: usize, columns: usize, extra: &str) -> SheetModel {
+        SheetModel::of(&design(&format!("[tessellation]\nrows = {rows}\ncolumns = {columns}\n{extra}")))
+    }
+}

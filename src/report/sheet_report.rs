@@ -1,0 +1,131 @@
+//! What `check` says about a sheet: its stable states over every branch pattern, the barriers
+//! from the expanded sheet, and what a squeezed sheet can follow past W1.
+
+use crate::mechanics::SheetAnalysis;
+use serde::Serialize;
+
+/// The `tessellation` object of `check --json`. Lengths mm, energies N·mm for the whole sheet,
+/// forces N.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TessellationReport {
+    /// Rows, along crease X.
+    pub rows: usize,
+    /// Columns, across the width.
+    pub columns: usize,
+    /// Whether the sheet has more than one stable state.
+    pub multistable: bool,
+    /// Every local minimum over every branch pattern, by energy.
+    pub stable_states: Vec<SheetStateReport>,
+    /// Index (in `stable_states`) of the expanded sheet, every row at rest.
+    pub expanded: Option<usize>,
+    /// The barrier from the expanded sheet to each other state, through W1.
+    pub barriers: Vec<SheetBarrierReport>,
+    /// Index of the state the expanded sheet reaches over the lowest barrier.
+    pub first_reached: Option<usize>,
+    /// Squeezing the sheet: where its rows choose their branches, and the branches that go on
+    /// with the length decreasing.
+    pub loading: LoadingReport,
+}
+
+/// A stable state of the sheet.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct SheetStateReport {
+    /// The rows on the reverted branch, from 0.
+    pub reverted_rows: Vec<usize>,
+    /// The sheet's width (mm).
+    pub W: f64,
+    /// Its length along X − Y, the sum of its rows' (mm).
+    pub length: f64,
+    /// The whole sheet's energy (N·mm).
+    pub energy: f64,
+}
+
+/// A barrier from the expanded sheet.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SheetBarrierReport {
+    /// The state it leads to, an index into `stable_states`.
+    pub to: usize,
+    /// Height above the expanded sheet: the energy to snap to that state (N·mm).
+    pub forward: f64,
+    /// Height above that state: the energy to snap back (N·mm).
+    pub reverse: f64,
+}
+
+/// A squeezed sheet: every row reaches ψmax together, at `branch_length`, where the rigid model
+/// lets the rows choose their branches.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LoadingReport {
+    /// The sheet's length with every row at ψmax (mm).
+    pub branch_length: f64,
+    /// Whether the rows must snap together: in the rigid model no row changes branch but at W1,
+    /// all at once.
+    pub rows_snap_together: bool,
+    /// The branches a sheet can follow from W1 with its length still decreasing.
+    pub branches: Vec<LoadingBranchReport>,
+    /// The branch of least energy at the shortest length every branch reaches, an index into
+    /// `branches`.
+    pub least_energy: Option<usize>,
+}
+
+/// One branch a squeezed sheet can follow.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LoadingBranchReport {
+    /// The patterns on it, each by its reverted rows: they store the same energy at every
+    /// length.
+    pub patterns: Vec<Vec<usize>>,
+    /// The sheet's length along the branch (mm), decreasing.
+    pub length: Vec<f64>,
+    /// The force dU/dΛ there (N).
+    pub force: Vec<f64>,
+    /// The energy there (N·mm).
+    pub energy: Vec<f64>,
+}
+
+impl TessellationReport {
+    /// The report of `analysis`.
+    pub fn new(analysis: &SheetAnalysis) -> TessellationReport {
+        let [rows, columns] = analysis.shape;
+        TessellationReport {
+            rows,
+            columns,
+            multistable: analysis.states.len() > 1,
+            stable_states: analysis
+                .states
+                .iter()
+                .map(|state| SheetStateReport {
+                    reverted_rows: state.reverted_rows.clone(),
+                    W: state.width,
+                    length: state.length,
+                    energy: state.energy,
+                })
+                .collect(),
+            expanded: analysis.expanded,
+            barriers: analysis
+                .barriers
+                .iter()
+                .map(|barrier| SheetBarrierReport {
+                    to: barrier.to,
+                    forward: barrier.forward,
+                    reverse: barrier.reverse,
+                })
+                .collect(),
+            first_reached: analysis.first_reached,
+            loading: LoadingReport {
+                branch_length: analysis.branch_length,
+                rows_snap_together: true,
+                branches: analysis
+                    .loading
+                    .iter()
+                    .map(|branch| LoadingBranchReport {
+                        patterns: branch.patterns.clone(),
+                        length: branch.curve.iter().map(|p| p.0).collect(),
+                        force: branch.curve.iter().map(|p| p.1).collect(),
+                        energy: branch.curve.iter().map(|p| p.2).collect(),
+                    })
+                    .collect(),
+                least_energy: analysis.least_energy,
+            },
+        }
+    }
+}

@@ -1,0 +1,127 @@
+//! `check` on sheets of cells (issue 14): the `tessellation` object, validation naming the field
+//! and the row, a 1 x 1 sheet that is the cell bit for bit, and commands that do not yet handle
+//! sheets refusing rather than answering for one cell.
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn morphcut(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_morphcut")).args(args).output().unwrap()
+}
+
+fn template(name: &str) -> String {
+    format!("{}/templates/sheets/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn file(name: &str, text: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const PATTERN: &str = "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n";
+
+#[test]
+fn check_reports_every_branch_pattern_of_a_sheet() {
+    for name in ["uniform-4x3", "programmed-4x3"] {
+        let output = morphcut(&["check", "--json", &template(name)]);
+        assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+        let json: Value = serde_json::from_slice(&output.stdout).unwrap();
+        let sheet = &json["tessellation"];
+        assert_eq!((sheet["rows"].as_u64(), sheet["columns"].as_u64()), (Some(4), Some(3)));
+        let states = sheet["stable_states"].as_array().unwrap();
+        assert_eq!(states.len(), 16, "{name}: a stable state on every pattern of this sheet");
+        let expanded = sheet["expanded"].as_u64().unwrap() as usize;
+        assert!(states[expanded]["reverted_rows"].as_array().unwrap().is_empty());
+        assert_eq!(sheet["barriers"].as_array().unwrap().len(), 15, "a barrier to every other state");
+        let energies: Vec<f64> = states.iter().map(|s| s["energy"].as_f64().unwrap()).collect();
+        assert!(energies.windows(2).all(|w| w[0] <= w[1] + 1e-9), "by energy");
+        // The sheet's length is the sum of its rows': at rest, 4 L0 of the cell, at W0.
+        let rest = &states[expanded];
+        let (l0, w0) = (json["geometry"]["L0"].as_f64().unwrap(), json["geometry"]["W0"].as_f64().unwrap());
+        assert!((rest["length"].as_f64().unwrap() - 4.0 * l0).abs() < 1e-9, "{name}: 4 L0");
+        assert!((rest["W"].as_f64().unwrap() - w0).abs() < 1e-9);
+        assert!(rest["energy"].as_f64().unwrap().abs() < 1e-20, "stress-free at rest");
+        assert!(sheet["loading"]["rows_snap_together"].as_bool().unwrap());
+        let branch = sheet["loading"]["branch_length"].as_f64().unwrap();
+        assert!((branch - 4.0 * json["geometry"]["L1"].as_f64().unwrap()).abs() < 1e-9, "4 L1");
+    }
+}
+
+#[test]
+fn a_one_by_one_sheet_is_the_cell_bit_for_bit() {
+    let cell = morphcut(&["check", "--json"]);
+    let prototype = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/prototype.toml")).unwrap();
+    let one = file("prototype.toml", &format!("{prototype}\n[tessellation]\nrows = 1\ncolumns = 1\n"));
+    let sheet = morphcut(&["check", "--json", one.to_str().unwrap()]);
+    assert_eq!(sheet.status.code(), Some(0));
+    assert_eq!(String::from_utf8_lossy(&sheet.stdout), String::from_utf8_lossy(&cell.stdout));
+}
+
+#[test]
+fn invalid_sheets_name_the_field_and_the_row() {
+    for (text, needles) in [
+        (format!("{PATTERN}[tessellation]\nrows = 0\n"), vec!["tessellation.rows = 0", "1..=12"]),
+        (format!("{PATTERN}[tessellation]\ncolumns = 100\n"), vec!["tessellation.columns = 100"]),
+        (
+            format!("{PATTERN}[tessellation]\nrows = 3\n[tessellation.strings]\nrest_length = [20.0, 21.0]\n"),
+            vec!["tessellation.strings.rest_length", "one value per row: 3"],
+        ),
+        (
+            format!("{PATTERN}[tessellation]\nrows = 2\n[tessellation.strings]\nmodulus = [12.0, -1.0]\n"),
+            vec!["tessellation.strings.modulus[1] = -1 MPa"],
+        ),
+    ] {
+        let path = file("invalid.toml", &text);
+        let output = morphcut(&["check", path.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{stderr}");
+        for needle in needles {
+            assert!(stderr.contains(needle), "{needle:?} in {stderr}");
+        }
+    }
+}
+
+#[test]
+fn commands_that_handle_one_cell_refuse_a_sheet() {
+    let sheet = template("uniform-4x3");
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets").join("refused");
+    for args in [
+        vec!["build", &sheet, "--out", out.to_str().unwrap()],
+        vec!["plot", &sheet, "--out", "refused.svg"],
+        vec!["sweep", &sheet, "--vary", "strings.modulus=5:15:3", "--out", out.to_str().unwrap()],
+        vec!["tune", &sheet, "--target", "barrier=40"],
+    ] {
+        let output = morphcut(&args);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&output.stderr));
+        assert!(String::from_utf8_lossy(&output.stderr).contains("handles one cell so far"));
+        assert!(!out.exists());
+    }
+}
+
+/// A sheet of many states prints a line per level of equal energy, and the levels hold every
+/// state, in order; too many rows is refused, naming the limit.
+#[test]
+fn a_large_sheet_prints_its_states_by_energy_level() {
+    let path = file("eight.toml", &format!("{PATTERN}[tessellation]\nrows = 8\ncolumns = 2\n"));
+    let output = morphcut(&["check", path.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(text.contains("256 stable states over 256 branch patterns"), "{text}");
+    let mut next = 1;
+    for line in text.lines().filter(|l| l.contains(" N*mm  ") && l.contains("length =")) {
+        let number = line.split_whitespace().next().unwrap();
+        let (first, last) = number.split_once('-').unwrap_or((number, number));
+        assert_eq!(first.parse::<usize>().unwrap(), next, "{line}");
+        next = last.parse::<usize>().unwrap() + 1;
+    }
+    assert_eq!(next, 257, "the levels hold every state once");
+    assert!(text.lines().count() < 80, "a line per level, not per state: {text}");
+    let path = file("thirteen.toml", &format!("{PATTERN}[tessellation]\nrows = 13\n"));
+    let output = morphcut(&["check", path.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("tessellation.rows = 13"));
+}
