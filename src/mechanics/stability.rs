@@ -85,7 +85,7 @@ impl Stability {
 }
 
 /// The sample nodes of the path for `model`: an even grid plus every special point, ascending.
-fn path_nodes(model: &EnergyModel, settings: &AnalysisSettings) -> Vec<f64> {
+pub(super) fn path_nodes(model: &EnergyModel, settings: &AnalysisSettings) -> Vec<f64> {
     let (lo, hi) = model.cell().path_bounds();
     let n = settings.samples.max(8);
     let mut nodes: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * (i as f64 + 0.5) / n as f64).collect();
