@@ -58,9 +58,11 @@ pub struct BuildOptions {
 
 /// Builds `design` into its output folder and writes a summary to `out`.
 pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Result<PathBuf, Error> {
-    super::one_cell_only(design, "build")?;
     if let Some(twice) = options.formats.iter().enumerate().find(|(k, f)| options.formats[..*k].contains(f)) {
         return Err(Error::Usage(format!("--format lists {:?} twice; give each format once", twice.1)));
+    }
+    if design.tessellation().is_sheet() {
+        return super::build_sheet::build_sheet(design, options, out);
     }
     let Assessment { model: ideal, stability: ideal_check, built, report } = assess(design, &options.settings);
     let report = report.finite()?;

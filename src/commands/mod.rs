@@ -3,6 +3,7 @@
 
 mod assess;
 mod build;
+mod build_sheet;
 mod check;
 mod load;
 mod plot;
@@ -23,7 +24,7 @@ fn one_cell_only(design: &crate::design::Design, command: &str) -> Result<(), cr
     let sheet = design.tessellation();
     if sheet.is_sheet() {
         return Err(crate::Error::Usage(format!(
-            "tessellation = {} x {}: `morphcut {command}` handles one cell so far; `morphcut check` analyses the sheet (its cut files, plots and simulation are not implemented yet)",
+            "tessellation = {} x {}: `morphcut {command}` handles one cell so far; `morphcut check` and `morphcut plot` analyse the sheet and `morphcut build --format fold` writes its FOLD file",
             sheet.rows, sheet.columns
         )));
     }

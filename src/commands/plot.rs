@@ -1,11 +1,13 @@
-//! `morphcut plot`: the energy landscape, force, Poisson's ratio and key frames as a picture.
+//! `morphcut plot`: the energy landscape, force, Poisson's ratio and key frames as a picture; for
+//! a sheet, its energy per class of branch patterns and the force to squeeze it.
 
 use crate::Error;
 use crate::design::Design;
 use crate::export::landscape_plot::landscape_svg;
+use crate::export::sheet_plot::sheet_landscape_svg;
 use crate::export::{OutputFile, OutputKind, write_output};
-use crate::mechanics::EnergyModel;
 use crate::mechanics::{AnalysisSettings, analyze};
+use crate::mechanics::{EnergyModel, SheetModel};
 use crate::safe_fs::is_plain_file_name;
 use std::path::Path;
 
@@ -21,7 +23,6 @@ pub fn plot(
     settings: &AnalysisSettings,
     out: &mut dyn std::io::Write,
 ) -> Result<(), Error> {
-    super::one_cell_only(design, "plot")?;
     let png = match path.extension().and_then(|e| e.to_str()) {
         Some("svg") => false,
         Some("png") => true,
@@ -35,10 +36,18 @@ pub fn plot(
     let Some(name) = path.file_name().and_then(|name| name.to_str()).filter(|name| is_plain_file_name(name)) else {
         return Err(Error::Usage(format!("--out {}: not a plain file name morphcut can write", path.display())));
     };
-    let model = EnergyModel::of(design);
-    let stability = analyze(&model, settings);
-    let title = format!("{}: energy landscape of the Morph origami-string cell", design.name());
-    let svg = landscape_svg(&model, &stability, &title).map_err(Error::Output)?;
+    let svg = if design.tessellation().is_sheet() {
+        let sheet = SheetModel::of(design);
+        let [rows, columns] = sheet.shape();
+        let title = format!("{}: energy landscape of a {rows} x {columns} Morph sheet", design.name());
+        sheet_landscape_svg(&sheet.landscape(), &sheet.analyze(), &title)
+    } else {
+        let model = EnergyModel::of(design);
+        let stability = analyze(&model, settings);
+        let title = format!("{}: energy landscape of the Morph origami-string cell", design.name());
+        landscape_svg(&model, &stability, &title)
+    }
+    .map_err(Error::Output)?;
     let (format, bytes) = if png { ("png", rasterise(&svg, path)?) } else { ("svg", format!("{svg}\n").into_bytes()) };
     let dir = path.parent().unwrap_or(Path::new(""));
     write_output(dir, OutputKind::Plot, design.name(), &[OutputFile::new(name, format, "plot", bytes)])?;

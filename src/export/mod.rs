@@ -20,6 +20,8 @@ pub(crate) mod pdf_canvas;
 mod pdf_sheet;
 mod pdf_tiles;
 pub(crate) mod phase_map;
+mod sheet_fold;
+pub(crate) mod sheet_plot;
 mod sheet_walk;
 mod simulation_fold;
 pub mod simulation_plot;
@@ -33,6 +35,7 @@ pub use operation::Operation;
 pub use output_dir::{LOCK_FILE, LOCK_WAIT, write_output};
 pub use pdf_sheet::write_pdf_sheet;
 pub use pdf_tiles::{MARGIN as TILE_MARGIN, OVERLAP as TILE_OVERLAP, SCALE_BAR, Tiling, write_pdf_tiles};
+pub use sheet_fold::write_sheet_fold;
 pub use simulation_fold::write_simulation_fold;
 pub use svg_sheet::write_svg;
 

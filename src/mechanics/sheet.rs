@@ -160,6 +160,28 @@ pub struct SheetAnalysis {
     pub least_energy: Option<usize>,
 }
 
+impl SheetAnalysis {
+    /// Runs of states alike in energy, width and length (the analysis orders them so), each a
+    /// range of indices into `states`: the patterns of a class share each of its minima.
+    pub fn levels(&self) -> Vec<std::ops::Range<usize>> {
+        let same = |a: f64, b: f64| (a - b).abs() <= SAME_ENERGY_REL_TOL * a.abs().max(b.abs()).max(1.0);
+        let mut levels: Vec<std::ops::Range<usize>> = Vec::new();
+        for (k, state) in self.states.iter().enumerate() {
+            match levels.last_mut() {
+                Some(level)
+                    if same(self.states[level.start].energy, state.energy)
+                        && same(self.states[level.start].width, state.width)
+                        && same(self.states[level.start].length, state.length) =>
+                {
+                    level.end = k + 1
+                }
+                _ => levels.push(k..k + 1),
+            }
+        }
+        levels
+    }
+}
+
 impl SheetModel {
     /// The model of `design`'s sheet: its cell, hinges and each row's strings at the corners.
     pub fn of(design: &Design) -> SheetModel {
@@ -333,23 +355,18 @@ impl SheetModel {
         let nodes = self.sample_nodes();
         let samples = Samples { terms: nodes.iter().map(|&t| self.terms(t)).collect(), nodes };
         let patterns = self.patterns();
-        let mut classes: Vec<Class> = Vec::new();
-        let mut class_index: std::collections::HashMap<(usize, bool), usize> = std::collections::HashMap::new();
-        for (p, signs) in patterns.iter().enumerate() {
-            let k = *class_index.entry(class_of(signs)).or_insert_with(|| {
-                classes.push(self.solve_class(&samples, signs));
-                classes.len() - 1
-            });
-            classes[k].members.push(p);
-        }
-        let reverted = |signs: &[f64]| (0..self.rows).filter(|&i| signs[i] < 0.0).collect::<Vec<_>>();
+        let classes: Vec<Class> = self
+            .classes(&patterns)
+            .into_iter()
+            .map(|members| Class { members: members.clone(), ..self.solve_class(&samples, &patterns[members[0]]) })
+            .collect();
         // Every member's minima: (state, its class, its minimum in the class).
         let mut placed: Vec<(SheetState, usize, usize)> = Vec::new();
         for (c, class) in classes.iter().enumerate() {
             for &p in &class.members {
                 for (m, minimum) in class.minima.iter().enumerate() {
                     let state = SheetState {
-                        reverted_rows: reverted(&patterns[p]),
+                        reverted_rows: reverted_rows(&patterns[p]),
                         t: minimum.t,
                         width: minimum.width,
                         length: minimum.length,
@@ -390,7 +407,7 @@ impl SheetModel {
             // Pattern 0, every row expanded, is a class of its own: the sheet it is loaded from.
             .filter(|class| !class.curve.is_empty() && class.members != [0])
             .map(|class| LoadingBranch {
-                patterns: class.members.iter().map(|&p| reverted(&patterns[p])).collect(),
+                patterns: class.members.iter().map(|&p| reverted_rows(&patterns[p])).collect(),
                 curve: class.curve,
             })
             .collect();
@@ -405,6 +422,45 @@ impl SheetModel {
             loading,
             least_energy,
         }
+    }
+
+    /// The patterns of each class, by index in `patterns`, in the order of their first member.
+    fn classes(&self, patterns: &[Vec<f64>]) -> Vec<Vec<usize>> {
+        let mut classes: Vec<Vec<usize>> = Vec::new();
+        let mut index: std::collections::HashMap<(usize, bool), usize> = std::collections::HashMap::new();
+        for (p, signs) in patterns.iter().enumerate() {
+            let k = *index.entry(class_of(signs)).or_insert_with(|| {
+                classes.push(Vec::new());
+                classes.len() - 1
+            });
+            classes[k].push(p);
+        }
+        classes
+    }
+
+    /// The energy of every class of patterns against the sheet's length over the path, on the
+    /// analysis' samples of t: a curve per class, for plots.
+    pub fn landscape(&self) -> Vec<PatternCurve> {
+        let nodes = self.sample_nodes();
+        let terms: Vec<Terms> = nodes.iter().map(|&t| self.terms(t)).collect();
+        let patterns = self.patterns();
+        self.classes(&patterns)
+            .into_iter()
+            .map(|members| {
+                let signs = &patterns[members[0]];
+                PatternCurve {
+                    patterns: members.iter().map(|&p| reverted_rows(&patterns[p])).collect(),
+                    points: terms
+                        .iter()
+                        .map(|terms| {
+                            let (length, rate) = SheetModel::pattern_length(terms, signs);
+                            let energy = self.pattern_energy(terms, signs);
+                            (length, energy.energy, energy.slope / rate)
+                        })
+                        .collect(),
+                }
+            })
+            .collect()
     }
 
     /// One class's minima, each with the highest energy between it and W1, and its loading
@@ -451,6 +507,21 @@ impl SheetModel {
         let values: Vec<f64> = window.iter().map(|&t| minus(t)).collect();
         minimize_sampled(minus, &window, &values, SHEET_T_TOL).map_or(f64::NAN, |(_, value)| -value)
     }
+}
+
+/// The rows on the reverted branch in pattern `signs`.
+fn reverted_rows(signs: &[f64]) -> Vec<usize> {
+    (0..signs.len()).filter(|&i| signs[i] < 0.0).collect()
+}
+
+/// The energy of a class of patterns along the path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PatternCurve {
+    /// Its patterns, each by its reverted rows.
+    pub patterns: Vec<Vec<usize>>,
+    /// (sheet length, energy, force dU/dΛ) from W1 (t = 0) towards the flat ends of the path
+    /// (mm, N·mm, N); the force is infinite where the length turns.
+    pub points: Vec<(f64, f64, f64)>,
 }
 
 /// The terms of every pattern on the analysis' samples of t.

@@ -94,7 +94,11 @@ fn render_sheet(out: &mut String, sheet: &super::TessellationReport) {
         if states.len() == 1 { "" } else { "s" },
         1usize << sheet.rows
     );
-    let groups = if states.len() <= LISTED_SHEET_STATES { listed_one_by_one(states) } else { energy_levels(states) };
+    let groups: Vec<std::ops::Range<usize>> = if states.len() <= LISTED_SHEET_STATES {
+        (0..states.len()).map(|k| k..k + 1).collect()
+    } else {
+        sheet.levels.iter().map(|&[start, end]| start..end).collect()
+    };
     if groups.len() < states.len() {
         let _ = writeln!(
             out,
@@ -142,32 +146,6 @@ fn render_sheet(out: &mut String, sheet: &super::TessellationReport) {
 
 /// The most sheet states `check` lists one by one; more are shown a line per energy level.
 const LISTED_SHEET_STATES: usize = 32;
-
-/// Each state a group of its own.
-fn listed_one_by_one(states: &[super::SheetStateReport]) -> Vec<std::ops::Range<usize>> {
-    (0..states.len()).map(|k| k..k + 1).collect()
-}
-
-/// Runs of states alike in energy, width and length (the report orders them so): a line each.
-fn energy_levels(states: &[super::SheetStateReport]) -> Vec<std::ops::Range<usize>> {
-    /// Relative difference below which two states are one level.
-    const SAME_LEVEL_REL_TOL: f64 = 1e-9;
-    let same = |a: f64, b: f64| (a - b).abs() <= SAME_LEVEL_REL_TOL * a.abs().max(b.abs()).max(1.0);
-    let mut groups: Vec<std::ops::Range<usize>> = Vec::new();
-    for (k, state) in states.iter().enumerate() {
-        match groups.last_mut() {
-            Some(group)
-                if same(states[group.start].energy, state.energy)
-                    && same(states[group.start].W, state.W)
-                    && same(states[group.start].length, state.length) =>
-            {
-                group.end = k + 1
-            }
-            _ => groups.push(k..k + 1),
-        }
-    }
-    groups
-}
 
 /// "none reverted", "row 2 reverted", "rows 0, 3 reverted".
 fn reverted_rows(rows: &[usize]) -> String {

@@ -20,6 +20,9 @@ pub struct TessellationReport {
     pub expanded: Option<usize>,
     /// The barrier from the expanded sheet to each other state, through W1.
     pub barriers: Vec<SheetBarrierReport>,
+    /// Runs of states alike in energy, width and length, each `[first, end)` in
+    /// `stable_states`: the patterns of one class share each of its minima.
+    pub levels: Vec<[usize; 2]>,
     /// Index of the state the expanded sheet reaches over the lowest barrier.
     pub first_reached: Option<usize>,
     /// Squeezing the sheet: where its rows choose their branches, and the branches that go on
@@ -110,6 +113,7 @@ impl TessellationReport {
                     reverse: barrier.reverse,
                 })
                 .collect(),
+            levels: analysis.levels().into_iter().map(|level| [level.start, level.end]).collect(),
             first_reached: analysis.first_reached,
             loading: LoadingReport {
                 branch_length: analysis.branch_length,

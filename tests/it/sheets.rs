@@ -89,9 +89,11 @@ fn invalid_sheets_name_the_field_and_the_row() {
 fn commands_that_handle_one_cell_refuse_a_sheet() {
     let sheet = template("uniform-4x3");
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets").join("refused");
+    let build = morphcut(&["build", &sheet, "--out", out.to_str().unwrap()]);
+    assert_eq!(build.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&build.stderr).contains("cut files for a sheet are not implemented yet"));
+    assert!(!out.exists());
     for args in [
-        vec!["build", &sheet, "--out", out.to_str().unwrap()],
-        vec!["plot", &sheet, "--out", "refused.svg"],
         vec!["sweep", &sheet, "--vary", "strings.modulus=5:15:3", "--out", out.to_str().unwrap()],
         vec!["tune", &sheet, "--target", "barrier=40"],
     ] {
@@ -124,4 +126,98 @@ fn a_large_sheet_prints_its_states_by_energy_level() {
     let output = morphcut(&["check", path.to_str().unwrap()]);
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("tessellation.rows = 13"));
+}
+
+/// `plot` draws a sheet's energy as a curve per class of patterns (every class in the legend,
+/// the stable states marked by number) and the force to squeeze it.
+#[test]
+fn plot_draws_a_curve_per_class_of_patterns() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets").join("plot");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("programmed.svg");
+    let output = morphcut(&["plot", &template("programmed-4x3"), "--out", out.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(svg.contains("4 x 3 Morph sheet"));
+    // Four rows: 2 x 4 classes (how many reverted, whether row 0 is), one legend entry each.
+    let texts: Vec<&str> = svg
+        .split("<text")
+        .skip(1)
+        .filter_map(|t| t.split_once('>').and_then(|(_, rest)| rest.split_once("</text>")).map(|(text, _)| text.trim()))
+        .collect();
+    for legend in ["none reverted", "row 0 reverted", "row 1 reverted and 2 alike", "rows 0, 1, 2, 3 reverted"] {
+        assert!(texts.contains(&legend), "{legend} in the legend: {texts:?}");
+    }
+    let entries =
+        texts.iter().filter(|t| t.ends_with("reverted") || t.ends_with("alike") || t.ends_with("to W1")).count();
+    assert_eq!(entries, 8 + 4, "8 energy curves and 4 squeezing curves in the legends: {texts:?}");
+    // States of one class lie on one point; the first of each is numbered.
+    for state in [1, 2, 3, 6, 9, 12, 15, 16] {
+        assert!(texts.contains(&state.to_string().as_str()), "state {state} marked: {texts:?}");
+    }
+    let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).expect("a valid SVG");
+    assert!(tree.size().width() >= 1000.0);
+}
+
+fn built_sheet_fold(source: &str, name: &str) -> Value {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets").join(format!("fold-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    let output = morphcut(&["build", source, "--format", "fold", "--out", dir.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    let path = dir.join(format!("{name}-sheet.fold"));
+    if let Some(report) = crate::common::npm_fold_report(&path) {
+        assert!(report.contains(r#""ok":true"#), "{report}");
+    }
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn point(frame: &Value, v: u64) -> [f64; 3] {
+    let c = frame["vertices_coords"][v as usize].as_array().unwrap();
+    [0, 1, 2].map(|k| c[k].as_f64().unwrap())
+}
+
+/// `build --format fold` writes the sheet at rest and a frame per stable state; read back, every
+/// frame keeps every edge at its rest length (the panels are rigid), and a 1 x 1 sheet's fold
+/// angles are the cell file's.
+#[test]
+fn the_sheets_fold_file_is_isometric_in_every_stable_state() {
+    let uniform = built_sheet_fold(&template("uniform-4x3"), "uniform-4x3");
+    let frames = uniform["file_frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 16, "a frame per stable state");
+    let edges = uniform["edges_vertices"].as_array().unwrap();
+    let length = |frame: &Value, e: &Value| {
+        let (p, q) = (point(frame, e[0].as_u64().unwrap()), point(frame, e[1].as_u64().unwrap()));
+        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+    };
+    for frame in frames {
+        for e in edges {
+            let (rest, here) = (length(&uniform, e), length(frame, e));
+            assert!((rest - here).abs() < 1e-5, "{}: edge {e} {rest} vs {here}", frame["frame_title"]);
+        }
+        // Each cell's own creases come first, four a cell, cells row by row; its Y (the third)
+        // is a valley seen from inside while the row is expanded and a mountain once reverted.
+        let reverted: Vec<u64> =
+            frame["morphcut:reverted_rows"].as_array().unwrap().iter().map(|r| r.as_u64().unwrap()).collect();
+        for cell in 0..12u64 {
+            let y = &frame["edges_assignment"][(4 * cell + 2) as usize];
+            let expected = if reverted.contains(&(cell / 3)) { "M" } else { "V" };
+            assert_eq!(y, expected, "{}: cell {cell}'s Y", frame["frame_title"]);
+        }
+    }
+
+    // A 1 x 1 design is the cell and builds as one; the sheet writer gives it the cell's angles.
+    let design = morphcut::design::Design::default_design();
+    let model = morphcut::mechanics::SheetModel::of(&design);
+    let bytes = morphcut::export::write_sheet_fold("prototype", &model, &model.analyze());
+    let sheet: Value = serde_json::from_slice(&bytes).unwrap();
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets").join("fold-cell");
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(morphcut(&["build", "--format", "fold", "--out", dir.to_str().unwrap()]).status.success());
+    let cell: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("prototype-cell.fold")).unwrap()).unwrap();
+    for k in 0..4 {
+        assert_eq!(sheet["edges_vertices"][k], cell["edges_vertices"][k]);
+        let (a, b) = (sheet["edges_foldAngle"][k].as_f64().unwrap(), cell["edges_foldAngle"][k].as_f64().unwrap());
+        assert!((a - b).abs() < 1e-5, "crease {k}: {a} vs {b}");
+    }
 }

@@ -1,0 +1,120 @@
+//! A sheet's landscape: its energy against its length, a curve per class of branch patterns
+//! with the stable states marked, and the force a squeezed sheet needs from rest through W1 and
+//! along each branch it can follow with its length still decreasing.
+
+use super::chart::{ChartStyle, Curve, LineChart, Marker, draw_line_chart, plot_error, rgb};
+use crate::mechanics::{PatternCurve, SheetAnalysis};
+use plotters::prelude::*;
+
+/// How far past the largest force on the way to W1 the force chart reaches (a multiple).
+const FORCE_RANGE_FACTOR: f64 = 4.0;
+
+/// Colours by the number of reverted rows; the expanded sheet is black.
+const PALETTE: [&str; 6] = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"];
+
+/// "none reverted", "row 2 reverted", "rows 0, 3 reverted", and how many patterns are alike.
+fn legend(patterns: &[Vec<usize>]) -> String {
+    let rows = |rows: &[usize]| match rows {
+        [] => "none reverted".to_string(),
+        [row] => format!("row {row} reverted"),
+        _ => format!("rows {} reverted", rows.iter().map(|r| r.to_string()).collect::<Vec<_>>().join(", ")),
+    };
+    match patterns {
+        [] => String::new(),
+        [one] => rows(one),
+        [first, ..] => format!("{} and {} alike", rows(first), patterns.len() - 1),
+    }
+}
+
+fn colour(patterns: &[Vec<usize>]) -> (RGBColor, bool) {
+    let reverted = patterns.first().map_or(0, |rows| rows.len());
+    let row_zero = patterns.first().is_some_and(|rows| rows.first() == Some(&0));
+    if reverted == 0 { (BLACK, false) } else { (rgb(PALETTE[(reverted - 1) % PALETTE.len()]), row_zero) }
+}
+
+/// The two charts: energy against length, and the squeezing force.
+pub fn sheet_charts(curves: &[PatternCurve], analysis: &SheetAnalysis) -> [LineChart; 2] {
+    let energy_curves: Vec<Curve> = curves
+        .iter()
+        .map(|curve| {
+            let (color, dashed) = colour(&curve.patterns);
+            Curve {
+                label: Some(legend(&curve.patterns)),
+                points: curve.points.iter().map(|p| (p.0, p.1)).collect(),
+                color,
+                dashed,
+            }
+        })
+        .collect();
+    let mut energy = LineChart::fitted(
+        "stored energy of the sheet, a curve per class of branch patterns (dashed: row 0 reverted)",
+        "sheet length (mm)",
+        "U (N*mm)",
+        energy_curves,
+        0.06,
+        true,
+    );
+    let mut marked: Vec<(f64, f64)> = Vec::new();
+    for (k, state) in analysis.states.iter().enumerate() {
+        let at = (state.length, state.energy);
+        if marked.iter().all(|m| (m.0 - at.0).abs() > 1e-6 || (m.1 - at.1).abs() > 1e-6) {
+            marked.push(at);
+            energy.markers.push(Marker { at, label: format!("{}", k + 1) });
+        }
+    }
+    let rest = analysis.expanded.map(|k| analysis.states[k].length);
+    let mut squeeze: Vec<Curve> = curves
+        .iter()
+        .filter(|curve| curve.patterns.first().is_some_and(|rows| rows.is_empty()))
+        .map(|curve| Curve {
+            label: Some("none reverted, from rest to W1".into()),
+            points: curve
+                .points
+                .iter()
+                .filter(|p| rest.is_some_and(|rest| p.0 <= rest + 1e-9) && p.2.is_finite())
+                .map(|p| (p.0, p.2))
+                .collect(),
+            color: BLACK,
+            dashed: false,
+        })
+        .collect();
+    // A branch whose length stops decreasing locks: its force grows without bound there. The
+    // chart shows forces up to a multiple of the largest on the way to W1, and each branch until
+    // it leaves that range.
+    let shown = FORCE_RANGE_FACTOR
+        * squeeze.iter().flat_map(|c| c.points.iter()).map(|p| p.1.abs()).fold(0.0, f64::max).max(1e-9);
+    squeeze.extend(analysis.loading.iter().map(|branch| {
+        let (color, dashed) = colour(&branch.patterns);
+        Curve {
+            label: Some(legend(&branch.patterns)),
+            points: branch.curve.iter().map(|p| (p.0, p.1)).take_while(|p| p.1.abs() <= shown).collect(),
+            color,
+            dashed,
+        }
+    }));
+    let force = LineChart::fitted(
+        "force to squeeze the sheet, rest to W1 and then on each branch whose length still decreases",
+        "sheet length (mm)",
+        "F = dU/dLength (N)",
+        squeeze,
+        0.06,
+        true,
+    );
+    [energy, force]
+}
+
+/// Renders the charts of `curves` and `analysis` as an SVG document.
+pub fn sheet_landscape_svg(curves: &[PatternCurve], analysis: &SheetAnalysis, title: &str) -> Result<String, String> {
+    let charts = sheet_charts(curves, analysis);
+    let mut buffer = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buffer, (1000, 1100)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let root = root.titled(title, ("sans-serif", 26)).map_err(plot_error)?;
+        for (panel, chart) in root.split_evenly((2, 1)).iter().zip(&charts) {
+            draw_line_chart(panel, chart, &ChartStyle::SVG)?;
+        }
+        root.present().map_err(plot_error)?;
+    }
+    Ok(buffer)
+}
