@@ -121,37 +121,68 @@ mod tests {
             .collect()
     }
 
+    /// Checks the derivation in one state: every cell's own copy of a shared vertex lands on
+    /// the sheet's vertex, every panel stays a planar parallelogram with the cell's edges and
+    /// sector angle, and every crease stays inside (0, 2π). Lengths to `tolerance` (mm).
+    fn assert_consistent(cell: &MorphCell, pattern: &Tessellation, t: f64, signs: &[f64], tolerance: f64) {
+        let rows: Vec<PathPoint> = signs.iter().map(|&sign| cell.at(sign * t)).collect();
+        let copies = cell_vertices(cell, pattern, &rows, signs);
+        let (x, _) = sheet_positions(cell, pattern, &rows, signs);
+        for (k, (points, _)) in copies.iter().enumerate() {
+            for (n, &vertex) in pattern.cell_vertices[k].iter().enumerate() {
+                assert!((points[n] - x[vertex]).norm() < tolerance, "{signs:?}: vertex {vertex} of cell {k}");
+            }
+        }
+        for face in &pattern.panels {
+            let [o, e1, f, e2] = face.vertices.map(|v| x[v]);
+            let [first, second] = face.panel.creases();
+            assert!(((e1 - o) + (e2 - o) - (f - o)).norm() < tolerance, "planar parallelogram");
+            assert!(((e1 - o).norm() - cell.crease_length(first)).abs() < tolerance);
+            assert!(((e2 - o).norm() - cell.crease_length(second)).abs() < tolerance);
+            let sector = if matches!(face.panel, Panel::A1 | Panel::A2) { cell.alpha() } else { cell.beta() };
+            assert!(((e1 - o).angle(&(e2 - o)) - sector).abs() < 1e-12, "sector angle");
+        }
+        for crease in &pattern.creases {
+            let [i, j, k, l] = pattern.hinge(crease).map(|v| x[v].coords);
+            let angle = fold_angle(&i, &j, &k, &l).angle;
+            assert!(angle > 1e-9 && angle < TAU - 1e-9, "{signs:?} {:?}: {angle}", crease.place);
+        }
+    }
+
     #[test]
     fn shared_vertices_coincide_and_panels_keep_their_shape_in_every_hybrid_state() {
         for cell in cells() {
             let pattern = Tessellation::sheet(4, 3);
             for t in [0.05, 0.3, 0.7].map(|f| f * cell.beta()) {
                 for signs in patterns(4) {
-                    let rows: Vec<PathPoint> = signs.iter().map(|&sign| cell.at(sign * t)).collect();
-                    let copies = cell_vertices(&cell, &pattern, &rows, &signs);
-                    let (x, _) = sheet_positions(&cell, &pattern, &rows, &signs);
-                    for (k, (points, _)) in copies.iter().enumerate() {
-                        for (n, &vertex) in pattern.cell_vertices[k].iter().enumerate() {
-                            assert!((points[n] - x[vertex]).norm() < 1e-12, "{signs:?}: vertex {vertex} of cell {k}");
-                        }
-                    }
-                    for face in &pattern.panels {
-                        let [o, e1, f, e2] = face.vertices.map(|v| x[v]);
-                        let [first, second] = face.panel.creases();
-                        assert!(((e1 - o) + (e2 - o) - (f - o)).norm() < 1e-12, "planar parallelogram");
-                        assert!(((e1 - o).norm() - cell.crease_length(first)).abs() < 1e-12);
-                        assert!(((e2 - o).norm() - cell.crease_length(second)).abs() < 1e-12);
-                        let sector =
-                            if matches!(face.panel, Panel::A1 | Panel::A2) { cell.alpha() } else { cell.beta() };
-                        assert!(((e1 - o).angle(&(e2 - o)) - sector).abs() < 1e-12, "sector angle");
-                    }
-                    for crease in &pattern.creases {
-                        let [i, j, k, l] = pattern.hinge(crease).map(|v| x[v].coords);
-                        let angle = fold_angle(&i, &j, &k, &l).angle;
-                        assert!(angle > 1e-9 && angle < TAU - 1e-9, "{signs:?} {:?}: {angle}", crease.place);
-                    }
+                    assert_consistent(&cell, &pattern, t, &signs, 1e-12);
                 }
             }
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+        /// The same on random sheets: any valid cell, any size up to 5 x 5, any state on the
+        /// open path, any branch pattern. Lengths to 1e-12 of the sheet's size.
+        #[test]
+        fn random_sheets_are_consistent_in_any_state(
+            beta in 5.0f64..80.0,
+            alpha_above in 0.5f64..30.0,
+            a in 1.0f64..100.0,
+            c in 1.0f64..100.0,
+            rows in 1usize..=5,
+            columns in 1usize..=5,
+            fraction in 0.001f64..0.999,
+            bits in 0u32..32,
+        ) {
+            let alpha = (beta + alpha_above).min(89.5);
+            proptest::prop_assume!(alpha > beta + 0.1);
+            let cell = MorphCell::new(deg_to_rad(alpha), deg_to_rad(beta), a, c, deg_to_rad(beta));
+            proptest::prop_assume!(cell.b() >= 0.1);
+            let signs: Vec<f64> = (0..rows).map(|i| if bits >> i & 1 == 1 { -1.0 } else { 1.0 }).collect();
+            let size = (rows + columns) as f64 * (a + cell.b() + c);
+            assert_consistent(&cell, &Tessellation::sheet(rows, columns), fraction * cell.beta(), &signs, 1e-12 * size);
         }
     }
 
