@@ -210,6 +210,12 @@ enum Command {
         /// The design key to adjust.
         #[arg(long, value_enum, default_value = "strings.rest_length")]
         adjust: Adjust,
+        /// On a sheet: the stable state aimed at, by its reverted rows (e.g. 0,2).
+        #[arg(long, value_delimiter = ',')]
+        state: Option<Vec<usize>>,
+        /// On a sheet: adjust this row's bands (tessellation.strings.KEY[ROW]) instead of every row's.
+        #[arg(long)]
+        row: Option<usize>,
         /// Write the tuned design here (comments and key order kept); never over an existing file.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -331,20 +337,13 @@ fn run(cli: &Cli, console: &mut Console) -> Result<(), morphcut::Error> {
                 .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-simulation", design.name())));
             with_progress(|progress| commands::simulate(&design, &scene, &dir, progress, console)).map(drop)
         }),
-        Command::Tune { design, target, adjust, out, accuracy } => commands::load_design_source(design.as_deref())
-            .and_then(|(design, source)| {
-                let (kind, value) = *target;
-                commands::tune(
-                    &design,
-                    &source,
-                    kind,
-                    value,
-                    (*adjust).into(),
-                    out.as_deref(),
-                    &accuracy.settings(),
-                    console,
-                )
-                .map(drop)
-            }),
+        Command::Tune { design, target, adjust, state, row, out, accuracy } => {
+            commands::load_design_source(design.as_deref()).and_then(|(design, source)| {
+                let (kind, target) = *target;
+                let request =
+                    commands::TuneRequest { kind, target, adjust: (*adjust).into(), row: *row, state: state.clone() };
+                commands::tune(&design, &source, &request, out.as_deref(), &accuracy.settings(), console).map(drop)
+            })
+        }
     }
 }

@@ -38,4 +38,4 @@ pub use load::{load_design, load_design_source, load_scene};
 pub use plot::plot;
 pub use simulate::{deviation, simulate};
 pub use sweep::{Axis, PointResult, SWEEP_SETTINGS, parse_axis, sweep, sweep_grid};
-pub use tune::{Adjust, TargetKind, TuneResult, edited_source, parse_target, solve, tune};
+pub use tune::{Adjust, TargetKind, TuneRequest, TuneResult, edited_source, parse_target, solve, tune};

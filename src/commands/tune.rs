@@ -1,10 +1,11 @@
 //! `morphcut tune`: the band length, stiffness or cross-section that gives a wanted barrier or
 //! snap force, solved by bracketing, and written back into the design file with its comments.
+//! On a sheet, the barrier to or from one stable state (chosen by its reverted rows), adjusting
+//! one row's bands or every row's.
 
 use crate::Error;
 use crate::design::{Design, DesignError, DesignFile, FieldError};
-use crate::mechanics::EnergyModel;
-use crate::mechanics::{AnalysisSettings, analyze};
+use crate::mechanics::{AnalysisSettings, EnergyModel, SheetModel, analyze};
 use crate::numerics::{find_root, minimize_sampled};
 use std::io::Write;
 use std::path::Path;
@@ -46,6 +47,32 @@ impl Adjust {
     }
 }
 
+/// What to tune: the target, the key adjusted and, on a sheet, the row and the state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TuneRequest {
+    /// The metric aimed at.
+    pub kind: TargetKind,
+    /// Its wanted value (N*mm or N).
+    pub target: f64,
+    /// The strings key adjusted.
+    pub adjust: Adjust,
+    /// On a sheet, the row whose key (`tessellation.strings.KEY[row]`) is adjusted; `None`
+    /// adjusts `strings.KEY`, which every row without an override of it follows.
+    pub row: Option<usize>,
+    /// On a sheet, the stable state aimed at, by its reverted rows (its first minimum).
+    pub state: Option<Vec<usize>>,
+}
+
+impl TuneRequest {
+    /// The adjusted key as the design file spells it.
+    fn key(&self) -> String {
+        match self.row {
+            Some(row) => format!("tessellation.strings.{}[{row}]", self.adjust.key()),
+            None => format!("strings.{}", self.adjust.key()),
+        }
+    }
+}
+
 /// What `tune` found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TuneResult {
@@ -61,27 +88,77 @@ pub struct TuneResult {
 pub const TARGET_REL_TOL: f64 = 1e-6;
 
 /// The design of `file` with the adjusted key at `value`, validated like any design: `None`
-/// where the value leaves the design's valid range.
-fn with_value(file: &DesignFile, name: &str, adjust: Adjust, value: f64) -> Option<Design> {
+/// where the value leaves the design's valid range. A row's key is set in its row's entry of the
+/// override array, which starts from every row's current value (`rows`) where the file has none.
+fn with_value(file: &DesignFile, name: &str, request: &TuneRequest, rows: &[f64], value: f64) -> Option<Design> {
     let mut file = file.clone();
-    match adjust {
-        Adjust::RestLength => file.strings.rest_length = Some(value),
-        Adjust::Modulus => file.strings.modulus = value,
-        Adjust::Area => file.strings.area = value,
+    match request.row {
+        Some(row) => {
+            let overrides = &mut file.tessellation.strings;
+            let array = match request.adjust {
+                Adjust::RestLength => &mut overrides.rest_length,
+                Adjust::Modulus => &mut overrides.modulus,
+                Adjust::Area => &mut overrides.area,
+            };
+            let values = array.get_or_insert_with(|| rows.to_vec());
+            *values.get_mut(row)? = value;
+        }
+        None => match request.adjust {
+            Adjust::RestLength => file.strings.rest_length = Some(value),
+            Adjust::Modulus => file.strings.modulus = value,
+            Adjust::Area => file.strings.area = value,
+        },
     }
     Design::from_file(file, name).ok()
+}
+
+/// Every row's current value of the adjusted key (mm, MPa or mm²), row 0 first.
+fn row_values(design: &Design, adjust: Adjust) -> Vec<f64> {
+    let rest_width = {
+        let cell = crate::pattern::MorphCell::of(design.pattern());
+        cell.at(cell.rest_s()).width
+    };
+    design
+        .tessellation()
+        .row_strings
+        .iter()
+        .map(|strings| match adjust {
+            Adjust::RestLength => strings.rest_length.unwrap_or(rest_width),
+            Adjust::Modulus => strings.modulus,
+            Adjust::Area => strings.area,
+        })
+        .collect()
 }
 
 /// The target's metric for `design`, from the full stability analysis; `None` when the cell is not
 /// bistable, where no barrier or snap exists to tune (the barrier drops to nothing at the
 /// bistability limit, which is never a solution).
-fn metric(design: &Design, kind: TargetKind, settings: &AnalysisSettings) -> Option<f64> {
+fn metric(design: &Design, request: &TuneRequest, settings: &AnalysisSettings) -> Option<f64> {
+    if let Some(state) = &request.state {
+        return sheet_metric(design, request.kind, state);
+    }
+    let kind = request.kind;
     let stability = analyze(&EnergyModel::of(design), settings);
     let barrier = stability.barrier.as_ref()?;
     let value = match kind {
         TargetKind::Barrier => barrier.forward,
         TargetKind::ReverseBarrier => barrier.reverse,
         TargetKind::SnapForce => -stability.force_min.value,
+    };
+    value.is_finite().then_some(value)
+}
+
+/// The barrier from the expanded sheet to the first stable state with exactly `reverted` rows
+/// reverted (forward), or back from it (reverse), in the rigid sheet model; `None` when the sheet
+/// has no such state.
+fn sheet_metric(design: &Design, kind: TargetKind, reverted: &[usize]) -> Option<f64> {
+    let analysis = SheetModel::of(design).analyze();
+    let k = analysis.states.iter().position(|state| state.reverted_rows == reverted)?;
+    let barrier = analysis.barriers.iter().find(|barrier| barrier.to == k)?;
+    let value = match kind {
+        TargetKind::Barrier => barrier.forward,
+        TargetKind::ReverseBarrier => barrier.reverse,
+        TargetKind::SnapForce => return None,
     };
     value.is_finite().then_some(value)
 }
@@ -96,21 +173,34 @@ fn metric(design: &Design, kind: TargetKind, settings: &AnalysisSettings) -> Opt
 pub fn solve(
     design: &Design,
     source: &str,
-    kind: TargetKind,
-    target: f64,
-    adjust: Adjust,
+    request: &TuneRequest,
     settings: &AnalysisSettings,
 ) -> Result<Option<TuneResult>, Error> {
+    let (adjust, target) = (request.adjust, request.target);
     let file: DesignFile = toml::from_str(source).map_err(|err| Error::Design {
         path: design.name().to_string(),
         source: DesignError::Syntax(err.to_string()),
     })?;
+    let overrides = &file.tessellation.strings;
+    let overridden = match adjust {
+        Adjust::RestLength => overrides.rest_length.is_some(),
+        Adjust::Modulus => overrides.modulus.is_some(),
+        Adjust::Area => overrides.area.is_some(),
+    };
+    if request.row.is_none() && overridden {
+        return Err(Error::Usage(format!(
+            "tessellation.strings.{0} gives every row its own value, so strings.{0} changes nothing: choose a row with --row",
+            adjust.key()
+        )));
+    }
     let model = EnergyModel::of(design);
     let cell = model.cell();
-    let current = match adjust {
-        Adjust::RestLength => model.strings().rest_length,
-        Adjust::Modulus => design.strings().modulus,
-        Adjust::Area => design.strings().area,
+    let rows = row_values(design, adjust);
+    let current = match (request.row, adjust) {
+        (Some(row), _) => rows[row],
+        (None, Adjust::RestLength) => model.strings().rest_length,
+        (None, Adjust::Modulus) => design.strings().modulus,
+        (None, Adjust::Area) => design.strings().area,
     };
     // Rest lengths from a quarter of W0 up to W1 (never taut beyond), in plain steps; stiffness
     // and area over six decades, in logarithmic steps.
@@ -119,8 +209,9 @@ pub fn solve(
         Adjust::Modulus | Adjust::Area => (current * 1e-3, current * 1e3, true),
     };
     let to_value = |t: f64| if log { (lo.ln() + t * (hi.ln() - lo.ln())).exp() } else { lo + t * (hi - lo) };
-    let achieved_at =
-        |t: f64| with_value(&file, design.name(), adjust, to_value(t)).and_then(|d| metric(&d, kind, settings));
+    let achieved_at = |t: f64| {
+        with_value(&file, design.name(), request, &rows, to_value(t)).and_then(|d| metric(&d, request, settings))
+    };
     let gap = |t: f64| achieved_at(t).map_or(f64::NAN, |value| value - target);
     let ts: Vec<f64> = (0..=SCAN_SAMPLES).map(|k| k as f64 / SCAN_SAMPLES as f64).collect();
     let gaps: Vec<f64> = ts.iter().map(|&t| gap(t)).collect();
@@ -147,10 +238,50 @@ pub fn solve(
     Ok(achieved_at(t).map(|achieved| TuneResult { value: to_value(t), achieved, reached: meets(achieved) }))
 }
 
-/// `design`'s TOML `source` with `strings.<key>` set to `value`, comments and key order kept.
-pub fn edited_source(source: &str, adjust: Adjust, value: f64) -> Result<String, DesignError> {
+/// `design`'s TOML `source` with the adjusted key set to `value`, comments and key order kept:
+/// `strings.<key>`, or a row's entry of `tessellation.strings.<key>`, which is written with every
+/// row's current value (`rows`) where the file has no such array.
+pub fn edited_source(source: &str, request: &TuneRequest, rows: &[f64], value: f64) -> Result<String, DesignError> {
     let mut document: toml_edit::DocumentMut =
         source.parse().map_err(|err: toml_edit::TomlError| DesignError::Syntax(err.to_string()))?;
+    let adjust = request.adjust;
+    if let Some(row) = request.row {
+        let not_a_table = |field: &str| {
+            DesignError::Invalid(vec![FieldError {
+                field: field.into(),
+                value: String::new(),
+                reason: "must be a table to be tuned".into(),
+            }])
+        };
+        let sheet = document
+            .entry("tessellation")
+            .or_insert(toml_edit::table())
+            .as_table_like_mut()
+            .ok_or_else(|| not_a_table("tessellation"))?;
+        let strings = sheet
+            .entry("strings")
+            .or_insert(toml_edit::table())
+            .as_table_like_mut()
+            .ok_or_else(|| not_a_table("tessellation.strings"))?;
+        let existing = strings.get_mut(adjust.key()).and_then(|item| item.as_array_mut());
+        match existing {
+            Some(array) if row < array.len() => {
+                let decor = array.get(row).map(|v| v.decor().clone());
+                array.replace(row, value);
+                if let (Some(decor), Some(v)) = (decor, array.get_mut(row)) {
+                    *v.decor_mut() = decor;
+                }
+            }
+            _ => {
+                let mut array = toml_edit::Array::new();
+                for (k, &current) in rows.iter().enumerate() {
+                    array.push(if k == row { value } else { current });
+                }
+                strings.insert(adjust.key(), toml_edit::value(array));
+            }
+        }
+        return Ok(document.to_string());
+    }
     let strings = document.entry("strings").or_insert(toml_edit::table());
     let Some(table) = strings.as_table_like_mut() else {
         return Err(DesignError::Invalid(vec![FieldError {
@@ -177,18 +308,16 @@ pub fn edited_source(source: &str, adjust: Adjust, value: f64) -> Result<String,
 
 /// Runs `tune`: solves, reports to `out`, and writes the tuned design to `new_file` when given
 /// (never over an existing file).
-#[allow(clippy::too_many_arguments)]
 pub fn tune(
     design: &Design,
     source: &str,
-    kind: TargetKind,
-    target: f64,
-    adjust: Adjust,
+    request: &TuneRequest,
     new_file: Option<&Path>,
     settings: &AnalysisSettings,
     out: &mut dyn Write,
 ) -> Result<TuneResult, Error> {
-    super::one_cell_only(design, "tune")?;
+    check_request(design, request)?;
+    let (kind, target, adjust) = (request.kind, request.target, request.adjust);
     if !(target.is_finite() && target > 0.0) {
         return Err(Error::Design {
             path: "--target".into(),
@@ -205,27 +334,30 @@ pub fn tune(
         Adjust::Modulus => "MPa",
         Adjust::Area => "mm^2",
     };
-    let Some(result) = solve(design, source, kind, target, adjust, settings)? else {
+    let key = request.key();
+    let what = if request.state.is_some() { "the sheet has that stable state" } else { "the cell bistable" };
+    let Some(result) = solve(design, source, request, settings)? else {
         return Err(Error::TargetUnreachable(format!(
-            "no value of strings.{} in the range tuned makes the cell bistable, so no {kind:?} can be set; see `morphcut check` for the limits",
-            adjust.key()
+            "no value of {key} in the range tuned makes {what}, so no {kind:?} can be set; see `morphcut check`"
         )));
     };
+    let state = match &request.state {
+        Some(rows) => format!(" of the state with rows {rows:?} reverted"),
+        None => String::new(),
+    };
     let mut text = format!(
-        "morphcut tune: {}\n  target   {:?} = {target} {unit}\n  strings.{} = {:.6} {key_unit} gives {:.6} {unit}\n",
+        "morphcut tune: {}\n  target   {kind:?}{state} = {target} {unit}\n  {key} = {:.6} {key_unit} gives {:.6} {unit}\n",
         design.name(),
-        kind,
-        adjust.key(),
         result.value,
         result.achieved
     );
     if let Some(path) = new_file.filter(|_| result.reached) {
-        let edited = edited_source(source, adjust, result.value)
+        let edited = edited_source(source, request, &row_values(design, adjust), result.value)
             .map_err(|source| Error::Design { path: "<design>".into(), source })?;
         // The file written must give the target itself, read back as `check` will read it.
         let written = Design::from_toml(&edited, design.name())
             .map_err(|source| Error::Design { path: path.display().to_string(), source })?;
-        let achieved = metric(&written, kind, settings);
+        let achieved = metric(&written, request, settings);
         if !achieved.is_some_and(|value| (value - target).abs() <= TARGET_REL_TOL * target) {
             return Err(Error::TargetUnreachable(format!(
                 "the tuned design, written out, gives {achieved:?} {unit} instead of {target} {unit}; nothing written"
@@ -245,12 +377,45 @@ pub fn tune(
         Ok(result)
     } else {
         Err(Error::TargetUnreachable(format!(
-            "the target {target} {unit} cannot be reached by adjusting strings.{} while the cell stays bistable; the closest is {:.6} {unit} at strings.{} = {:.6} {key_unit}",
-            adjust.key(),
-            result.achieved,
-            adjust.key(),
-            result.value
+            "the target {target} {unit} cannot be reached by adjusting {key} while {what}; the closest is {:.6} {unit} at {key} = {:.6} {key_unit}",
+            result.achieved, result.value
         )))
+    }
+}
+
+/// Refuses a request that does not fit the design: a state or a row on a single cell, a sheet
+/// without a state, a row past the last, a snap force on a sheet.
+fn check_request(design: &Design, request: &TuneRequest) -> Result<(), Error> {
+    let sheet = design.tessellation();
+    let usage = |message: String| Err(Error::Usage(message));
+    match (&request.state, sheet.is_sheet()) {
+        (Some(_), false) => return usage("--state: the design is one cell; --state chooses a sheet's state".into()),
+        (None, true) => {
+            return usage(format!(
+                "tessellation = {} x {}: tune a sheet's state, e.g. --state 0,2 (its reverted rows, as `morphcut check` lists them)",
+                sheet.rows, sheet.columns
+            ));
+        }
+        _ => {}
+    }
+    if let Some(state) = &request.state {
+        if let Some(&row) = state.iter().find(|&&row| row >= sheet.rows) {
+            return usage(format!("--state {row}: the sheet has rows 0 to {}", sheet.rows - 1));
+        }
+        if state.windows(2).any(|pair| pair[0] >= pair[1]) {
+            return usage(format!("--state {state:?}: list each reverted row once, in ascending order"));
+        }
+        if state.is_empty() {
+            return usage("--state: the expanded sheet has no barrier of its own; name the reverted rows".into());
+        }
+        if request.kind == TargetKind::SnapForce {
+            return usage("--target snap_force: on a sheet, tune barrier or reverse_barrier".into());
+        }
+    }
+    match request.row {
+        Some(_) if !sheet.is_sheet() => usage("--row: the design is one cell; --row chooses a sheet's row".into()),
+        Some(row) if row >= sheet.rows => usage(format!("--row {row}: the sheet has rows 0 to {}", sheet.rows - 1)),
+        _ => Ok(()),
     }
 }
 

@@ -93,9 +93,16 @@ fn commands_that_handle_one_cell_refuse_a_sheet() {
     assert_eq!(build.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&build.stderr).contains("cut files for a sheet are not implemented yet"));
     assert!(!out.exists());
+    let scene = file(
+        "sheet-scene.toml",
+        &format!(
+            "{}\n[simulation]\neffects = [\"fold_hinges\", \"strings\"]\n",
+            std::fs::read_to_string(&sheet).unwrap()
+        ),
+    );
     for args in [
         vec!["sweep", &sheet, "--vary", "strings.modulus=5:15:3", "--out", out.to_str().unwrap()],
-        vec!["tune", &sheet, "--target", "barrier=40"],
+        vec!["simulate", scene.to_str().unwrap(), "--out", out.to_str().unwrap()],
     ] {
         let output = morphcut(&args);
         assert_eq!(output.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&output.stderr));
@@ -219,5 +226,87 @@ fn the_sheets_fold_file_is_isometric_in_every_stable_state() {
         assert_eq!(sheet["edges_vertices"][k], cell["edges_vertices"][k]);
         let (a, b) = (sheet["edges_foldAngle"][k].as_f64().unwrap(), cell["edges_foldAngle"][k].as_f64().unwrap());
         assert!((a - b).abs() < 1e-5, "crease {k}: {a} vs {b}");
+    }
+}
+
+fn reverse_barrier(path: &std::path::Path, reverted: &[u64]) -> f64 {
+    let output = morphcut(&["check", "--json", path.to_str().unwrap()]);
+    let json: Value = serde_json::from_slice(&output.stdout).unwrap();
+    let sheet = &json["tessellation"];
+    let states = sheet["stable_states"].as_array().unwrap();
+    let rows =
+        |s: &Value| s["reverted_rows"].as_array().unwrap().iter().map(|r| r.as_u64().unwrap()).collect::<Vec<_>>();
+    let k = states.iter().position(|s| rows(s) == reverted).expect("the state") as u64;
+    let barrier = sheet["barriers"].as_array().unwrap().iter().find(|b| b["to"].as_u64() == Some(k)).unwrap();
+    barrier["reverse"].as_f64().unwrap()
+}
+
+/// `tune` on a sheet sets one row's bands for the reverse barrier of a chosen state; `check`
+/// of the written file gives it, the file keeps its comments, and only that row changes. A
+/// sheet without overrides gains the array, every other row at its current value.
+#[test]
+fn tune_sets_a_rows_bands_for_a_states_reverse_barrier() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets").join("tune");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let before = reverse_barrier(std::path::Path::new(&template("programmed-4x3")), &[1]);
+    let target = before - 5.0;
+    let out = dir.join("programmed.toml");
+    let output = morphcut(&[
+        "tune",
+        &template("programmed-4x3"),
+        "--target",
+        &format!("reverse_barrier={target}"),
+        "--state",
+        "1",
+        "--row",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    let achieved = reverse_barrier(&out, &[1]);
+    assert!((achieved - target).abs() <= 1e-6 * target, "{achieved} vs {target}");
+    let written = std::fs::read_to_string(&out).unwrap();
+    let line = written.lines().find(|l| l.starts_with("rest_length = [")).unwrap();
+    assert!(line.starts_with("rest_length = [20.0, ") && line.contains(", 21.0, 21.5]"), "{line}");
+    assert!(line.ends_with("# W_s of each row (mm), row 0 first"), "{line}");
+    assert!(!line.contains(" 20.5,"), "row 1 moved: {line}");
+
+    let out = dir.join("uniform.toml");
+    let output = morphcut(&[
+        "tune",
+        &template("uniform-4x3"),
+        "--target",
+        "reverse_barrier=1100",
+        "--state",
+        "0,2",
+        "--row",
+        "2",
+        "--adjust",
+        "strings.modulus",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!((reverse_barrier(&out, &[0, 2]) - 1100.0).abs() <= 1e-6 * 1100.0);
+    let written = std::fs::read_to_string(&out).unwrap();
+    let line = written.lines().find(|l| l.starts_with("modulus = [")).expect("the override array");
+    assert!(line.starts_with("modulus = [12.0, 12.0, ") && line.ends_with(", 12.0]"), "{line}");
+
+    for (args, needle) in [
+        (vec!["tune", &template("uniform-4x3"), "--target", "barrier=1000"], "--state"),
+        (vec!["tune", "--target", "barrier=40", "--state", "1"], "one cell"),
+        (vec!["tune", &template("uniform-4x3"), "--target", "barrier=1000", "--state", "1", "--row", "4"], "--row 4"),
+        (vec!["tune", &template("uniform-4x3"), "--target", "barrier=1000", "--state", "2,1"], "ascending"),
+        (vec!["tune", &template("programmed-4x3"), "--target", "barrier=1000", "--state", "1"], "--row"),
+    ] {
+        let output = morphcut(&args);
+        assert_eq!(output.status.code(), Some(2), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&output.stderr).contains(needle),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
     }
 }
