@@ -68,15 +68,7 @@ impl EnergyModel {
     /// Energy, slope and force at path parameter `s`.
     pub fn at(&self, s: f64) -> EnergyPoint {
         let point = self.cell.at(s);
-        let mut hinge_energy = 0.0;
-        let mut hinge_slope = 0.0;
-        for crease in Crease::ALL {
-            let i = crease.index();
-            let weight = self.hinge_stiffness * self.cell.crease_length(crease);
-            let turn = point.dihedral[i] - self.rest_dihedral[i];
-            hinge_energy += 0.5 * weight * turn * turn;
-            hinge_slope += weight * turn * point.rate.dihedral[i];
-        }
+        let (hinge_energy, hinge_slope) = self.hinges(&point);
         let string_energy = self.strings.energy(point.width);
         let string_slope = self.strings.energy_slope(point.width) * point.rate.width;
         let slope = hinge_slope + string_slope;
@@ -90,6 +82,16 @@ impl EnergyModel {
             force,
             point,
         }
+    }
+
+    /// The four creases' energy at `point` and its rate along s (N·mm, N·mm/rad).
+    pub fn hinges(&self, point: &PathPoint) -> (f64, f64) {
+        Crease::ALL.iter().fold((0.0, 0.0), |(energy, slope), &crease| {
+            let i = crease.index();
+            let weight = self.hinge_stiffness * self.cell.crease_length(crease);
+            let turn = point.dihedral[i] - self.rest_dihedral[i];
+            (energy + 0.5 * weight * turn * turn, slope + weight * turn * point.rate.dihedral[i])
+        })
     }
 
     /// dU_T/ds at `s`.

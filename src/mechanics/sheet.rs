@@ -90,6 +90,8 @@ pub struct SheetModel {
     columns: usize,
     /// Each row's cell model (hinges and that row's strings).
     row_models: Vec<EnergyModel>,
+    /// The rows' distinct strings, each with how many rows carry it.
+    distinct_strings: Vec<(StringSet, f64)>,
     k_f: f64,
     /// Rest angles of the between-column creases (X-, Y-parallel) and the between-row ones
     /// (c1-, c2-parallel), at rest.
@@ -189,7 +191,7 @@ impl SheetModel {
         let spec = design.tessellation();
         let base = EnergyModel::of(design);
         let rest_width = cell.at(cell.rest_s()).width;
-        let row_models = spec
+        let row_models: Vec<EnergyModel> = spec
             .row_strings
             .iter()
             .map(|strings| {
@@ -198,11 +200,19 @@ impl SheetModel {
                 base.with_strings(StringSet::corner_anchored(law, strings.area, rest_length))
             })
             .collect();
+        let mut distinct_strings: Vec<(StringSet, f64)> = Vec::new();
+        for row in row_models.iter().map(|model: &EnergyModel| model.strings()) {
+            match distinct_strings.iter_mut().find(|(strings, _)| strings == row) {
+                Some((_, count)) => *count += 1.0,
+                None => distinct_strings.push((row.clone(), 1.0)),
+            }
+        }
         let mut model = SheetModel {
             cell,
             rows: spec.rows,
             columns: spec.columns,
             row_models,
+            distinct_strings,
             k_f: hinge_stiffness(design),
             rest_between_columns: Vec::new(),
             rest_between_rows: Vec::new(),
@@ -263,8 +273,8 @@ impl SheetModel {
         let points = [self.cell.at(t), self.cell.at(-t)];
         let hinges = |k: usize| {
             let sign = if k == 0 { 1.0 } else { -1.0 };
-            let at = self.row_models[0].at(sign * t);
-            Term { energy: at.hinge_energy, slope: sign * at.hinge_slope }
+            let (energy, slope) = self.row_models[0].hinges(&points[k]);
+            Term { energy, slope: sign * slope }
         };
         let columns = |k: usize| {
             let sign = if k == 0 { 1.0 } else { -1.0 };
@@ -277,9 +287,8 @@ impl SheetModel {
             self.springs(&angles, &self.rest_between_rows)
         };
         let (width, width_rate) = (points[0].width, points[0].rate.width);
-        let strings = self.row_models.iter().fold(Term::default(), |mut sum, model| {
-            let strings = model.strings();
-            sum += Term { energy: strings.energy(width), slope: strings.energy_slope(width) * width_rate };
+        let strings = self.distinct_strings.iter().fold(Term::default(), |mut sum, (strings, rows)| {
+            sum += *rows * Term { energy: strings.energy(width), slope: strings.energy_slope(width) * width_rate };
             sum
         });
         Terms {
