@@ -87,9 +87,11 @@ fn render_sheet(out: &mut String, sheet: &super::TessellationReport) {
     let _ = writeln!(out);
     let _ = writeln!(
         out,
-        "sheet      {} rows x {} columns: {} stable state{} over {} branch patterns (the cell's figures above are one cell's)",
+        "sheet      {} row{} x {} column{}: {} stable state{} over {} branch patterns (the cell's figures above are one cell's)",
         sheet.rows,
+        if sheet.rows == 1 { "" } else { "s" },
         sheet.columns,
+        if sheet.columns == 1 { "" } else { "s" },
         states.len(),
         if states.len() == 1 { "" } else { "s" },
         1usize << sheet.rows
@@ -164,11 +166,12 @@ fn render_sheet_loading(out: &mut String, loading: &super::LoadingReport) {
     let patterns: usize = loading.branches.iter().map(|b| b.patterns.len()).sum();
     let _ = writeln!(
         out,
-        "loading    squeezed, every row reaches psi_max together at length {:.4} mm (W1): the rows are mode-locked, so in the rigid model they snap together; then {patterns} branch pattern{} in {} energy curve{} go on with the length decreasing",
+        "loading    squeezed, every row reaches psi_max together at length {:.4} mm (W1): the rows are mode-locked, so in the rigid model they snap together; then {patterns} branch pattern{} in {} energy curve{} {} on with the length decreasing",
         loading.branch_length,
         if patterns == 1 { "" } else { "s" },
         loading.branches.len(),
         if loading.branches.len() == 1 { "" } else { "s" },
+        if patterns == 1 { "goes" } else { "go" },
     );
     if let Some(least) = loading.least_energy.and_then(|k| loading.branches.get(k)) {
         let like = least.patterns.first().map_or_else(String::new, |rows| reverted_rows(rows));

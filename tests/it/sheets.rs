@@ -310,3 +310,26 @@ fn tune_sets_a_rows_bands_for_a_states_reverse_barrier() {
         );
     }
 }
+
+/// A sheet can hold hybrid states when one cell alone does not snap: the expanded rows keep a
+/// reverted one away from W1. `check` says so, and its exit code stays the cell's verdict.
+#[test]
+fn a_sheet_of_cells_that_do_not_snap_can_still_hold_hybrid_states() {
+    let path = file(
+        "monostable-cells.toml",
+        &format!("{PATTERN}[strings]\nrest_length = 28\n[tessellation]\nrows = 3\ncolumns = 2\n"),
+    );
+    let output = morphcut(&["check", "--json", path.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(3), "the cell does not snap");
+    let json: Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(json["bistable"], false);
+    let sheet = &json["tessellation"];
+    assert_eq!(sheet["multistable"], true);
+    let states = sheet["stable_states"].as_array().unwrap();
+    let hybrid = states.iter().find(|s| s["reverted_rows"] == serde_json::json!([0])).expect("row 0 reverted holds");
+    let w1 = json["geometry"]["W1"].as_f64().unwrap();
+    assert!(hybrid["W"].as_f64().unwrap() < w1 - 1.0, "held away from W1");
+    assert!(states.iter().all(|s| s["reverted_rows"].as_array().unwrap().len() < 3), "all reverted does not hold");
+    let text = morphcut(&["check", path.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("sheet      multistable: 4 stable states"));
+}
