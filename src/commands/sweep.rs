@@ -1,5 +1,7 @@
 //! `morphcut sweep`: a grid of full stability analyses over one or two design keys, in parallel,
-//! written as `sweep.csv` and a phase map.
+//! written as `sweep.csv` and a phase map. On a sheet, each point is the rigid sheet's analysis:
+//! whether it is multistable, how many states it holds, and the barrier to the state it reaches
+//! first.
 
 use super::Progress;
 use crate::Error;
@@ -7,7 +9,7 @@ use crate::design::{Design, DesignFile};
 use crate::export::phase_map::{MapAxis, MapCell, PhaseMap, phase_map_svg};
 use crate::export::{OutputFile, OutputKind, write_output};
 use crate::mechanics::{AnalysisSettings, analyze};
-use crate::mechanics::{EnergyModel, hinge_stiffness};
+use crate::mechanics::{EnergyModel, SheetModel, hinge_stiffness};
 use rayon::prelude::*;
 use std::path::Path;
 
@@ -54,12 +56,40 @@ pub fn parse_axis(text: &str) -> Result<Axis, String> {
 /// One grid point's result; `None` where the design is invalid there.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointResult {
-    /// Whether the cell snaps.
+    /// Whether the cell snaps; for a sheet, whether it holds more than one state.
     pub bistable: bool,
-    /// Forward and reverse barrier heights (N*mm), 0 when monostable.
+    /// How many stable states.
+    pub states: usize,
+    /// Forward and reverse barrier heights (N*mm), 0 when monostable; for a sheet, those of the
+    /// state the expanded sheet reaches first.
     pub barrier: [f64; 2],
-    /// Force extremes min and max (N).
+    /// Force extremes min and max (N); 0 for a sheet, whose CSV has no force columns.
     pub force: [f64; 2],
+}
+
+impl PointResult {
+    /// The cell's stability analysis at a point.
+    fn of_cell(design: &Design) -> PointResult {
+        let stability = analyze(&EnergyModel::of(design), &SWEEP_SETTINGS);
+        PointResult {
+            bistable: stability.is_bistable(),
+            states: stability.stable_states.len(),
+            barrier: stability.barrier.map_or([0.0, 0.0], |b| [b.forward, b.reverse]),
+            force: [stability.force_min.value, stability.force_max.value],
+        }
+    }
+
+    /// The rigid sheet's analysis at a point.
+    fn of_sheet(design: &Design) -> PointResult {
+        let analysis = SheetModel::of(design).analyze();
+        let first = analysis.first_reached.and_then(|k| analysis.barriers.iter().find(|b| b.to == k));
+        PointResult {
+            bistable: analysis.states.len() > 1,
+            states: analysis.states.len(),
+            barrier: first.map_or([0.0, 0.0], |b| [b.forward, b.reverse]),
+            force: [0.0, 0.0],
+        }
+    }
 }
 
 /// Sets the dotted `key` of a parsed design table to `value`.
@@ -114,11 +144,10 @@ pub fn sweep_grid(
                 .ok()
                 .and_then(|file| Design::from_file(file, name).ok())
                 .map(|design| {
-                    let stability = analyze(&EnergyModel::of(&design), &SWEEP_SETTINGS);
-                    PointResult {
-                        bistable: stability.is_bistable(),
-                        barrier: stability.barrier.map_or([0.0, 0.0], |b| [b.forward, b.reverse]),
-                        force: [stability.force_min.value, stability.force_max.value],
+                    if design.tessellation().is_sheet() {
+                        PointResult::of_sheet(&design)
+                    } else {
+                        PointResult::of_cell(&design)
                     }
                 })
                 // A point whose analysis is not finite lies outside the model: an empty row.
@@ -130,11 +159,16 @@ pub fn sweep_grid(
     Ok(results)
 }
 
-/// The grid as CSV: a column per varied key, then the verdict, barriers and force extremes;
-/// invalid points have empty result columns.
-pub fn to_csv(axes: &[Axis], results: &[Option<PointResult>]) -> String {
+/// The grid as CSV: a column per varied key, then the verdict, barriers and force extremes (for a
+/// `sheet`, whether it is multistable, its count of states and the barriers to the state reached
+/// first); invalid points have empty result columns.
+pub fn to_csv(axes: &[Axis], results: &[Option<PointResult>], sheet: bool) -> String {
     let mut out = axes.iter().map(|a| a.key.clone()).collect::<Vec<_>>().join(",");
-    out += ",bistable,barrier_forward,barrier_reverse,force_min,force_max\n";
+    out += if sheet {
+        ",multistable,stable_states,barrier_forward,barrier_reverse\n"
+    } else {
+        ",bistable,barrier_forward,barrier_reverse,force_min,force_max\n"
+    };
     for (index, result) in results.iter().enumerate() {
         let mut rest = index;
         let mut coords = vec![0.0; axes.len()];
@@ -144,9 +178,11 @@ pub fn to_csv(axes: &[Axis], results: &[Option<PointResult>]) -> String {
         }
         let keys: Vec<String> = coords.iter().map(|v| format!("{v}")).collect();
         let tail = match result {
+            Some(r) if sheet => format!("{},{},{:.9},{:.9}", r.bistable, r.states, r.barrier[0], r.barrier[1]),
             Some(r) => {
                 format!("{},{:.9},{:.9},{:.9},{:.9}", r.bistable, r.barrier[0], r.barrier[1], r.force[0], r.force[1])
             }
+            None if sheet => ",,,".to_string(),
             None => ",,,,".to_string(),
         };
         out += &format!("{},{tail}\n", keys.join(","));
@@ -179,6 +215,7 @@ pub fn phase_map(
     axes: &[Axis],
     results: &[Option<PointResult>],
     design_point: Option<&[f64]>,
+    sheet: bool,
 ) -> Result<String, Error> {
     let axis = |axis: &Axis| MapAxis { label: axis_label(&axis.key), values: axis.values.clone() };
     let cells = results
@@ -194,6 +231,11 @@ pub fn phase_map(
         y: axes.get(1).map(axis),
         cells,
         design_point: design_point.map(<[f64]>::to_vec),
+        labels: if sheet {
+            ["multistable: first barrier".into(), "one state".into()]
+        } else {
+            ["bistable: forward barrier".into(), "monostable".into()]
+        },
     };
     phase_map_svg(&map).map_err(Error::Output)
 }
@@ -226,7 +268,6 @@ pub fn sweep(
     progress: Progress,
     out: &mut dyn std::io::Write,
 ) -> Result<(), Error> {
-    super::one_cell_only(design, "sweep")?;
     if axes.is_empty() || axes.len() > 2 {
         return Err(Error::Usage("give one or two --vary KEY=FROM:TO:COUNT".into()));
     }
@@ -239,19 +280,26 @@ pub fn sweep(
             "the grid has {points} points; morphcut sweeps at most {MAX_GRID_POINTS} (for example 500 x 500)"
         )));
     }
+    let sheet = design.tessellation().is_sheet();
     let start = std::time::Instant::now();
     let results = sweep_grid(source, design.name(), axes, progress)?;
     let elapsed = start.elapsed();
     let point: Option<Vec<f64>> = axes.iter().map(|a| design_value(source, &a.key, design)).collect();
     let files = [
-        OutputFile::new("sweep.csv", "csv", "sweep", to_csv(axes, &results).into_bytes()),
-        OutputFile::new("phase-map.svg", "svg", "sweep", phase_map(axes, &results, point.as_deref())?.into_bytes()),
+        OutputFile::new("sweep.csv", "csv", "sweep", to_csv(axes, &results, sheet).into_bytes()),
+        OutputFile::new(
+            "phase-map.svg",
+            "svg",
+            "sweep",
+            phase_map(axes, &results, point.as_deref(), sheet)?.into_bytes(),
+        ),
     ];
     write_output(dir, OutputKind::Sweep, design.name(), &files)?;
     let bistable = results.iter().flatten().filter(|r| r.bistable).count();
     let invalid = results.iter().filter(|r| r.is_none()).count();
+    let (many, one) = if sheet { ("multistable", "with one state") } else { ("bistable", "monostable") };
     let text = format!(
-        "morphcut sweep: {} points in {:.2} s: {bistable} bistable, {} monostable, {invalid} invalid\nwrote sweep.csv and phase-map.svg to {}\n",
+        "morphcut sweep: {} points in {:.2} s: {bistable} {many}, {} {one}, {invalid} invalid\nwrote sweep.csv and phase-map.svg to {}\n",
         results.len(),
         elapsed.as_secs_f64(),
         results.len() - bistable - invalid,

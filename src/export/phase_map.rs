@@ -37,6 +37,8 @@ pub struct PhaseMap {
     pub cells: Vec<MapCell>,
     /// The design's own values on the axes.
     pub design_point: Option<Vec<f64>>,
+    /// The legend's words for the coloured cells and for the grey ones.
+    pub labels: [String; 2],
 }
 
 /// Colour of monostable cells.
@@ -116,7 +118,7 @@ pub fn phase_map_svg(map: &PhaseMap) -> Result<String, String> {
         }
         // The legend: the barrier ramp, monostable, invalid, the design's point.
         let text = |label: &str, at: (i32, i32), size: u32| Text::new(label.to_string(), at, ("sans-serif", size));
-        legend.draw(&text("bistable: forward barrier", (4, 20), 14)).map_err(plot_error)?;
+        legend.draw(&text(&map.labels[0], (4, 20), 14)).map_err(plot_error)?;
         for k in 0..=10 {
             let t = k as f64 / 10.0;
             let top = 40 + (10 - k) * 18;
@@ -125,7 +127,7 @@ pub fn phase_map_svg(map: &PhaseMap) -> Result<String, String> {
         legend.draw(&text(&format!("{max_barrier:.1} N*mm"), (40, 44), 13)).map_err(plot_error)?;
         legend.draw(&text("0 N*mm", (40, 220), 13)).map_err(plot_error)?;
         legend.draw(&Rectangle::new([(10, 250), (34, 266)], MONOSTABLE.filled())).map_err(plot_error)?;
-        legend.draw(&text("monostable", (40, 254), 13)).map_err(plot_error)?;
+        legend.draw(&text(&map.labels[1], (40, 254), 13)).map_err(plot_error)?;
         legend.draw(&text("crossed: invalid", (4, 290), 13)).map_err(plot_error)?;
         legend.draw(&text("red circle: this design", (4, 312), 13)).map_err(plot_error)?;
         root.present().map_err(plot_error)?;

@@ -100,10 +100,8 @@ fn commands_that_handle_one_cell_refuse_a_sheet() {
             std::fs::read_to_string(&sheet).unwrap()
         ),
     );
-    for args in [
-        vec!["sweep", &sheet, "--vary", "strings.modulus=5:15:3", "--out", out.to_str().unwrap()],
-        vec!["simulate", scene.to_str().unwrap(), "--out", out.to_str().unwrap()],
-    ] {
+    {
+        let args = ["simulate", scene.to_str().unwrap(), "--out", out.to_str().unwrap()];
         let output = morphcut(&args);
         assert_eq!(output.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&output.stderr));
         assert!(String::from_utf8_lossy(&output.stderr).contains("handles one cell so far"));
@@ -332,4 +330,47 @@ fn a_sheet_of_cells_that_do_not_snap_can_still_hold_hybrid_states() {
     assert!(states.iter().all(|s| s["reverted_rows"].as_array().unwrap().len() < 3), "all reverted does not hold");
     let text = morphcut(&["check", path.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&text.stdout).contains("sheet      multistable: 4 stable states"));
+}
+
+/// `sweep` on a sheet: a row per point with whether it is multistable, its count of states and
+/// the barriers to the state reached first, each what `check` says of that point.
+#[test]
+fn sweep_analyses_the_sheet_at_every_point() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets").join("sweep");
+    let _ = std::fs::remove_dir_all(&dir);
+    let text = format!("{PATTERN}[strings]\nrest_length = 26\n[tessellation]\nrows = 3\ncolumns = 2\n");
+    let design = file("sweep.toml", &text);
+    let output = morphcut(&[
+        "sweep",
+        design.to_str().unwrap(),
+        "--vary",
+        "strings.rest_length=20:29:4",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("strings.rest_length,multistable,stable_states,barrier_forward,barrier_reverse"));
+    let mut counts = Vec::new();
+    for line in lines {
+        let fields: Vec<&str> = line.split(',').collect();
+        let point = file(
+            "point.toml",
+            &format!("{PATTERN}[strings]\nrest_length = {}\n[tessellation]\nrows = 3\ncolumns = 2\n", fields[0]),
+        );
+        let json: Value =
+            serde_json::from_slice(&morphcut(&["check", "--json", point.to_str().unwrap()]).stdout).unwrap();
+        let sheet = &json["tessellation"];
+        let states = sheet["stable_states"].as_array().unwrap().len();
+        assert_eq!(fields[2].parse::<usize>().unwrap(), states, "{line}");
+        assert_eq!(fields[1] == "true", sheet["multistable"].as_bool().unwrap(), "{line}");
+        let first = sheet["first_reached"].as_u64().unwrap();
+        let barrier = sheet["barriers"].as_array().unwrap().iter().find(|b| b["to"].as_u64() == Some(first)).unwrap();
+        let forward = barrier["forward"].as_f64().unwrap();
+        assert!((fields[3].parse::<f64>().unwrap() - forward).abs() < 1e-6 * forward.max(1.0), "{line}");
+        counts.push(states);
+    }
+    assert_eq!(counts.len(), 4);
+    assert!(counts.windows(2).any(|w| w[0] != w[1]), "longer bands lose states: {counts:?}");
 }
