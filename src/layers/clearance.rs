@@ -118,6 +118,10 @@ pub fn clearance(cell: &MorphCell, fabrication: &Fabrication, fab: &FabricationS
     let offset = 0.5 * Material::Base.thickness(fab) + Material::Adhesive.thickness(fab);
     let thickness = Material::Cover.thickness(fab);
     let (lo, hi) = (cell.reverted_s(), cell.rest_s());
+    let samples: Vec<f64> =
+        (0..=CLEARANCE_SAMPLES).map(|k| lo + (hi - lo) * k as f64 / CLEARANCE_SAMPLES as f64).collect();
+    // The path's dihedrals at the samples, shared by the four creases.
+    let dihedrals: Vec<[f64; 4]> = samples.iter().map(|&s| cell.at(s).dihedral).collect();
     let hinges = Crease::ALL
         .iter()
         .map(|&crease| {
@@ -125,9 +129,8 @@ pub fn clearance(cell: &MorphCell, fabrication: &Fabrication, fab: &FabricationS
             // Crease i is the first crease of panel i and the second of panel i − 1.
             let gaps = [fabrication.cover_gaps[i][0], fabrication.cover_gaps[Panel::ALL[(i + 3) % 4].index()][1]];
             let gap_at = |s: f64| section_gap(TAU - cell.at(s).dihedral[i], gaps, offset, thickness);
-            let samples: Vec<f64> =
-                (0..=CLEARANCE_SAMPLES).map(|k| lo + (hi - lo) * k as f64 / CLEARANCE_SAMPLES as f64).collect();
-            let gaps_at: Vec<f64> = samples.iter().map(|&s| gap_at(s)).collect();
+            let gaps_at: Vec<f64> =
+                dihedrals.iter().map(|dihedral| section_gap(TAU - dihedral[i], gaps, offset, thickness)).collect();
             let (s, value) = minimize_sampled(gap_at, &samples, &gaps_at, CLEARANCE_S_TOL).unwrap_or((lo, f64::NAN));
             HingeClearance { crease, clearance: value, s, length: cell.at(s).length }
         })
