@@ -656,6 +656,93 @@ mod tests {
 }
 
 #[cfg(test)]
+mod verified {
+    use super::tests_support::*;
+
+    fn signs_of(model: &SheetModel, reverted: &[usize]) -> Vec<f64> {
+        (0..model.rows).map(|i| if reverted.contains(&i) { -1.0 } else { 1.0 }).collect()
+    }
+
+    /// Every barrier's top is the highest energy on the way from the expanded sheet to W1 and
+    /// on to its state, found again by a dense scan of the energy.
+    #[test]
+    fn each_barrier_is_the_highest_energy_on_the_way_through_w1() {
+        let model = sheet(4, 3, "[tessellation.strings]\nrest_length = [20.0, 20.5, 21.0, 21.5]\n");
+        let analysis = model.analyze();
+        let home = &analysis.states[analysis.expanded.unwrap()];
+        let highest = |signs: &[f64], to: f64| {
+            (0..=20_000).map(|k| model.energy(signs, to * k as f64 / 20_000.0).0).fold(f64::NEG_INFINITY, f64::max)
+        };
+        let leave = highest(&[1.0; 4], home.t);
+        assert_eq!(analysis.barriers.len(), analysis.states.len() - 1);
+        for barrier in &analysis.barriers {
+            let state = &analysis.states[barrier.to];
+            let scanned = leave.max(highest(&signs_of(&model, &state.reverted_rows), state.t));
+            assert!(
+                scanned <= barrier.top + 1e-9 && barrier.top - scanned < 1e-6 * barrier.top,
+                "{barrier:?}: {scanned}"
+            );
+            assert!((barrier.reverse - (barrier.top - state.energy)).abs() < 1e-9);
+        }
+    }
+
+    /// Every pattern has as many stable states as a dense scan of its energy has local minima,
+    /// each within a grid step of one found; on a sheet of cells that do not snap alone, some
+    /// patterns have none.
+    #[test]
+    fn the_stable_states_are_the_minima_a_dense_scan_finds() {
+        let model = sheet(3, 2, "[strings]\nrest_length = 28\n[tessellation.strings]\nmodulus = [14.0, 12.0, 10.0]\n");
+        let analysis = model.analyze();
+        let end = model.cell.beta() * (1.0 - PATH_END_MARGIN);
+        let steps = 20_000;
+        let step = end / steps as f64;
+        let mut none = 0;
+        for signs in model.patterns() {
+            let energy: Vec<f64> = (1..steps).map(|k| model.energy(&signs, k as f64 * step).0).collect();
+            let scanned: Vec<f64> = (1..energy.len() - 1)
+                .filter(|&k| energy[k] < energy[k - 1] && energy[k] <= energy[k + 1])
+                .map(|k| (k + 1) as f64 * step)
+                .collect();
+            let reverted: Vec<usize> = (0..signs.len()).filter(|&i| signs[i] < 0.0).collect();
+            let found: Vec<f64> = analysis.states.iter().filter(|s| s.reverted_rows == reverted).map(|s| s.t).collect();
+            assert_eq!(found.len(), scanned.len(), "{reverted:?}: {found:?} vs {scanned:?}");
+            none += usize::from(scanned.is_empty());
+            for t in scanned {
+                assert!(found.iter().any(|f| (f - t).abs() <= 2.0 * step), "{reverted:?}: {t} in {found:?}");
+            }
+        }
+        assert!(none > 0 && none < 8, "some patterns hold no state, some do: {none}");
+    }
+
+    /// The cheapest loading branch is the one of least energy at the shortest length every
+    /// branch reaches, found again by solving each branch's length for that length.
+    #[test]
+    fn the_cheapest_loading_branch_is_cheapest_at_the_common_length() {
+        let model = sheet(4, 3, "[tessellation.strings]\nmodulus = [16.0, 12.0, 10.0, 8.0]\n");
+        let analysis = model.analyze();
+        assert!(analysis.loading.len() > 1, "several branches to choose from");
+        let common = analysis.loading.iter().map(|b| b.curve.last().unwrap().0).fold(f64::NEG_INFINITY, f64::max);
+        let energy_at_common = |branch: &LoadingBranch| {
+            let signs = signs_of(&model, &branch.patterns[0]);
+            // The length decreases along the branch from W1 (t = 0) on: bracket its first
+            // crossing of `common` on a grid, then bisect.
+            let end = model.cell.beta() * (1.0 - PATH_END_MARGIN);
+            let grid: Vec<f64> = (0..=2000).map(|k| end * k as f64 / 2000.0).collect();
+            let k = grid.iter().position(|&t| model.length(&signs, t).0 <= common).unwrap();
+            let (mut lo, mut hi) = (grid[k.saturating_sub(1)], grid[k]);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if model.length(&signs, mid).0 > common { lo = mid } else { hi = mid }
+            }
+            model.energy(&signs, 0.5 * (lo + hi)).0
+        };
+        let energies: Vec<f64> = analysis.loading.iter().map(energy_at_common).collect();
+        let cheapest = (0..energies.len()).min_by(|&a, &b| energies[a].total_cmp(&energies[b])).unwrap();
+        assert_eq!(analysis.least_energy, Some(cheapest), "{energies:?}");
+    }
+}
+
+#[cfg(test)]
 mod programming {
     use super::tests_support::*;
 
