@@ -52,7 +52,11 @@ pub fn assess(design: &Design, settings: &AnalysisSettings) -> Assessment {
         (built, built_stability)
     });
     let built_view = built.as_ref().map(|(b, s)| (b, s)).map_err(|err| err.to_string());
-    let sheet = design.tessellation().is_sheet().then(|| SheetModel::of(design).analyze());
-    let report = CheckReport::new(design, &model, &stability, &limits, built_view, sheet.as_ref());
+    let sheet = design.tessellation().is_sheet().then(|| {
+        let sheet = SheetModel::of(design);
+        (sheet.analyze(), sheet.row_limits())
+    });
+    let sheet_view = sheet.as_ref().map(|(analysis, row_limits)| (analysis, row_limits.as_slice()));
+    let report = CheckReport::new(design, &model, &stability, &limits, built_view, sheet_view);
     Assessment { model, stability, built, report }
 }

@@ -1,7 +1,7 @@
 //! The programmability limits: the longest and the softest band that still snaps.
 
 use super::stability::path_nodes;
-use super::{AnalysisSettings, EnergyModel, is_bistable};
+use super::{AnalysisSettings, EnergyModel, StringSet, is_bistable};
 use crate::numerics::{find_root, minimize};
 
 /// The tightest relative bracket a limit is bisected to, whatever the settings ask: a few ε.
@@ -101,51 +101,84 @@ pub fn programmability_limits(model: &EnergyModel, settings: &AnalysisSettings) 
     Limits { max_rest_length, min_modulus }
 }
 
-/// The modulus E_s (MPa) that makes `s` stationary, all else as in `model`: the strings' slope
-/// is E_s times a function of the geometry, so E_s = −E·h/σ with h the hinges' slope and σ the
-/// strings' at the design's E. `None` where no positive modulus does (slack strings, or strings
-/// pulling the way the hinges do).
-fn stationary_modulus(model: &EnergyModel, s: f64) -> Option<f64> {
-    let at = model.at(s);
-    let string_slope = at.slope - at.hinge_slope;
-    let modulus = -at.hinge_slope / string_slope * model.strings().law.modulus;
-    (modulus.is_finite() && modulus > 0.0).then_some(modulus)
+/// A band's share of the slope dU/dq at one point of a path with parameter q: `weight` bands
+/// of `strings` at `width`, which changes at `width_rate`, and `other`, the rest of the slope
+/// (the hinges', and any other band's).
+pub(crate) struct BandAt<'a> {
+    pub other: f64,
+    pub strings: &'a StringSet,
+    pub weight: f64,
+    pub width: f64,
+    pub width_rate: f64,
 }
 
-/// The rest length W_s (mm) that makes `s` stationary, all else as in `model`: the stretch λ =
-/// W/W_s at which the strings' slope A·σ(λ)·dW/ds balances the hinges', bracketed upwards from
-/// λ = 1 and refined by Brent's method, so the smallest such stretch (the longest band). `None`
-/// where no taut band does.
-fn stationary_rest_length(model: &EnergyModel, s: f64) -> Option<f64> {
-    let at = model.at(s);
-    let strings = model.strings();
-    let width = at.point.width;
-    let slope_at_stretch = |stretch: f64| {
-        let mut variant = strings.clone();
-        variant.rest_length = width / stretch;
-        at.hinge_slope + variant.energy_slope(width) * at.point.rate.width
-    };
-    let slack = at.hinge_slope;
-    let (mut lo, mut hi) = (1.0, 1.0 + STRETCH_BRACKET_START);
-    let mut f_hi = slope_at_stretch(hi);
-    for _ in 0..MAX_STRETCH_BRACKET_STEPS {
-        if f_hi * slack <= 0.0 || !f_hi.is_finite() {
-            break;
+impl BandAt<'_> {
+    /// The slope with the band's `strings` in place of its own.
+    fn slope_with(&self, strings: &StringSet) -> f64 {
+        self.other + self.weight * strings.energy_slope(self.width) * self.width_rate
+    }
+
+    /// The modulus E_s (MPa) that makes the point stationary: the band's slope is E_s times a
+    /// function of the geometry, so E_s = −E·h/σ with h the other slope and σ the band's at its
+    /// own E. `None` where no positive modulus does (a slack band, or one pulling the way the
+    /// rest does).
+    pub fn stationary_modulus(&self) -> Option<f64> {
+        let band_slope = self.slope_with(self.strings) - self.other;
+        let modulus = -self.other / band_slope * self.strings.law.modulus;
+        (modulus.is_finite() && modulus > 0.0).then_some(modulus)
+    }
+
+    /// The rest length W_s (mm) that makes the point stationary: the stretch λ = W/W_s at which
+    /// the band's slope balances the rest, bracketed upwards from λ = 1 and refined by Brent's
+    /// method, so the smallest such stretch (the longest band). `None` where no taut band does.
+    pub fn stationary_rest_length(&self) -> Option<f64> {
+        let slope_at_stretch = |stretch: f64| {
+            let mut variant = self.strings.clone();
+            variant.rest_length = self.width / stretch;
+            self.slope_with(&variant)
+        };
+        let slack = self.other;
+        let (mut lo, mut hi) = (1.0, 1.0 + STRETCH_BRACKET_START);
+        let mut f_hi = slope_at_stretch(hi);
+        for _ in 0..MAX_STRETCH_BRACKET_STEPS {
+            if f_hi * slack <= 0.0 || !f_hi.is_finite() {
+                break;
+            }
+            (lo, hi) = (hi, 1.0 + (hi - 1.0) * BRACKET_STEP);
+            f_hi = slope_at_stretch(hi);
         }
-        (lo, hi) = (hi, 1.0 + (hi - 1.0) * BRACKET_STEP);
-        f_hi = slope_at_stretch(hi);
+        if !(f_hi.is_finite() && f_hi * slack <= 0.0 && slack != 0.0) {
+            return None;
+        }
+        let f_lo = if lo == 1.0 { slack } else { slope_at_stretch(lo) };
+        let stretch = find_root(slope_at_stretch, lo, hi, f_lo, f_hi, STRETCH_TOL);
+        Some(self.width / stretch)
     }
-    if !(f_hi.is_finite() && f_hi * slack <= 0.0 && slack != 0.0) {
-        return None;
+}
+
+/// The cell's strings at `s`, the hinges the rest of the slope.
+fn cell_band(model: &EnergyModel, s: f64) -> BandAt<'_> {
+    let at = model.at(s);
+    BandAt {
+        other: at.hinge_slope,
+        strings: model.strings(),
+        weight: 1.0,
+        width: at.point.width,
+        width_rate: at.point.rate.width,
     }
-    let f_lo = if lo == 1.0 { slack } else { slope_at_stretch(lo) };
-    let stretch = find_root(slope_at_stretch, lo, hi, f_lo, f_hi, STRETCH_TOL);
-    Some(width / stretch)
+}
+
+fn stationary_modulus(model: &EnergyModel, s: f64) -> Option<f64> {
+    cell_band(model, s).stationary_modulus()
+}
+
+fn stationary_rest_length(model: &EnergyModel, s: f64) -> Option<f64> {
+    cell_band(model, s).stationary_rest_length()
 }
 
 /// The local extrema of the parameter `p(s)` over the path, each refined between its
 /// neighbouring nodes to `tolerance` in s: the folds, where stationary points appear or vanish.
-fn folds(nodes: &[f64], tolerance: f64, p: impl Fn(f64) -> Option<f64>) -> Vec<Fold> {
+pub(crate) fn folds(nodes: &[f64], tolerance: f64, p: impl Fn(f64) -> Option<f64>) -> Vec<Fold> {
     let values: Vec<Option<f64>> = nodes.iter().map(|&s| p(s)).collect();
     let mut found = Vec::new();
     for i in 1..nodes.len().saturating_sub(1) {
@@ -172,16 +205,16 @@ fn folds(nodes: &[f64], tolerance: f64, p: impl Fn(f64) -> Option<f64>) -> Vec<F
 
 /// Where a stationary point appears or vanishes as a band's parameter changes.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Fold {
+pub(crate) struct Fold {
     /// The point of the path (rad).
-    s: f64,
+    pub s: f64,
     /// The parameter's value there (mm or MPa).
-    value: f64,
+    pub value: f64,
 }
 
 /// The fold nearest `good` (bistable) on the way to `bad` at which the verdict turns: bistable a
 /// relative [`FOLD_PROBE_REL`] before it, not after.
-fn confirmed_fold(folds: &[Fold], good: f64, bad: f64, bistable: impl Fn(f64) -> bool) -> Option<f64> {
+pub(crate) fn confirmed_fold(folds: &[Fold], good: f64, bad: f64, bistable: impl Fn(f64) -> bool) -> Option<f64> {
     let toward = (bad - good).signum();
     let mut ahead: Vec<f64> =
         folds.iter().map(|f| f.value).filter(|&f| (f - good) * toward > 0.0 && (bad - f) * toward > 0.0).collect();
@@ -194,7 +227,7 @@ fn confirmed_fold(folds: &[Fold], good: f64, bad: f64, bistable: impl Fn(f64) ->
 
 /// The boundary between `good` (predicate true) and `bad` (false), to `tolerance` relative (at
 /// least [`LIMIT_REL_FLOOR`]); returns the last value known good.
-fn bisect(mut good: f64, mut bad: f64, tolerance: f64, predicate: impl Fn(f64) -> bool) -> f64 {
+pub(crate) fn bisect(mut good: f64, mut bad: f64, tolerance: f64, predicate: impl Fn(f64) -> bool) -> f64 {
     while (bad - good).abs() > tolerance.max(LIMIT_REL_FLOOR) * good.abs() {
         let mid = 0.5 * (good + bad);
         if mid == good || mid == bad {

@@ -8,7 +8,7 @@
 mod design_model;
 mod energy;
 mod hinge_stiffness;
-mod limits;
+pub(crate) mod limits;
 mod sheet;
 mod stability;
 mod stationary;
@@ -19,7 +19,7 @@ pub use design_model::{hinge_stiffness, string_law};
 pub use energy::{EnergyModel, EnergyPoint};
 pub use hinge_stiffness::{KF_SCALE, hinge_stiffness_eq22};
 pub use limits::{Limits, programmability_limits};
-pub use sheet::{LoadingBranch, PatternCurve, SheetAnalysis, SheetBarrier, SheetModel, SheetState};
+pub use sheet::{LoadingBranch, PatternCurve, RowLimit, SheetAnalysis, SheetBarrier, SheetModel, SheetState};
 pub use stability::{AnalysisSettings, Barrier, ForceExtreme, Stability, analyze, is_bistable};
 pub use stationary::{Stationary, StationaryKind, stationary_points};
 pub use string_law::OgdenLaw;

@@ -22,6 +22,10 @@
 //! rates come from its gradient and the vertices' rates, so the whole sheet costs a few cell
 //! evaluations at any t, however many cells it has.
 
+mod row_limits;
+
+pub use row_limits::RowLimit;
+
 use super::{EnergyModel, StationaryKind, StringSet, hinge_stiffness, stationary_points, string_law};
 use crate::design::Design;
 use crate::numerics::minimize_sampled;
@@ -200,13 +204,7 @@ impl SheetModel {
                 base.with_strings(StringSet::corner_anchored(law, strings.area, rest_length))
             })
             .collect();
-        let mut distinct_strings: Vec<(StringSet, f64)> = Vec::new();
-        for row in row_models.iter().map(|model: &EnergyModel| model.strings()) {
-            match distinct_strings.iter_mut().find(|(strings, _)| strings == row) {
-                Some((_, count)) => *count += 1.0,
-                None => distinct_strings.push((row.clone(), 1.0)),
-            }
-        }
+        let distinct_strings = distinct_strings(&row_models);
         let mut model = SheetModel {
             cell,
             rows: spec.rows,
@@ -516,6 +514,18 @@ impl SheetModel {
         let values: Vec<f64> = window.iter().map(|&t| minus(t)).collect();
         minimize_sampled(minus, &window, &values, SHEET_T_TOL).map_or(f64::NAN, |(_, value)| -value)
     }
+}
+
+/// The rows' distinct strings, each with how many rows carry it.
+fn distinct_strings(row_models: &[EnergyModel]) -> Vec<(StringSet, f64)> {
+    let mut distinct: Vec<(StringSet, f64)> = Vec::new();
+    for row in row_models.iter().map(EnergyModel::strings) {
+        match distinct.iter_mut().find(|(strings, _)| strings == row) {
+            Some((_, count)) => *count += 1.0,
+            None => distinct.push((row.clone(), 1.0)),
+        }
+    }
+    distinct
 }
 
 /// The rows on the reverted branch in pattern `signs`.

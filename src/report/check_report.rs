@@ -3,7 +3,7 @@
 use crate::design::Design;
 use crate::layers::AsBuilt;
 use crate::layers::Clearance;
-use crate::mechanics::{EnergyModel, EnergyPoint, ForceExtreme, Limits, SheetAnalysis, Stability};
+use crate::mechanics::{EnergyModel, EnergyPoint, ForceExtreme, Limits, RowLimit, SheetAnalysis, Stability};
 use crate::units::rad_to_deg;
 use serde::Serialize;
 
@@ -221,7 +221,7 @@ impl CheckReport {
         stability: &Stability,
         limits: &Limits,
         built: Result<(&AsBuilt, &Stability), String>,
-        sheet: Option<&SheetAnalysis>,
+        sheet: Option<(&SheetAnalysis, &[RowLimit])>,
     ) -> Self {
         let cell = model.cell();
         let rest = cell.at(cell.rest_s());
@@ -272,7 +272,7 @@ impl CheckReport {
                 landscape: LandscapeReport::new(built_stability),
             }),
             fabrication_problem: built.err(),
-            tessellation: sheet.map(super::TessellationReport::new),
+            tessellation: sheet.map(|(analysis, row_limits)| super::TessellationReport::new(analysis, row_limits)),
         }
     }
 }

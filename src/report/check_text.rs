@@ -135,6 +135,7 @@ fn render_sheet(out: &mut String, sheet: &super::TessellationReport) {
         let _ = writeln!(out, "           over the lowest barrier the expanded sheet reaches state {}", first + 1);
     }
     render_sheet_loading(out, &sheet.loading);
+    render_row_limits(out, &sheet.row_limits);
     let _ = writeln!(
         out,
         "sheet      {}",
@@ -158,6 +159,23 @@ fn reverted_rows(rows: &[usize]) -> String {
             let list: Vec<String> = rows.iter().map(|r| r.to_string()).collect();
             format!("rows {} reverted", list.join(", "))
         }
+    }
+}
+
+/// Each row's band limits, a line per row.
+fn render_row_limits(out: &mut String, limits: &[super::RowLimitReport]) {
+    for (k, limit) in limits.iter().enumerate() {
+        let head = if k == 0 { "row limits" } else { "          " };
+        let text = match (limit.holds, limit.max_string_rest_length, limit.min_string_modulus) {
+            (false, ..) => "the sheet does not hold it reverted alone".to_string(),
+            (true, None, None) => "held reverted alone by the other rows whatever its own band".to_string(),
+            (true, w, e) => {
+                let w = w.map_or("any W_s up to W1".to_string(), |w| format!("W_s <= {w:.4} mm"));
+                let e = e.map_or("any E_s".to_string(), |e| format!("E_s >= {e:.4} MPa"));
+                format!("held reverted alone with {w} and {e}")
+            }
+        };
+        let _ = writeln!(out, "{head} row {}: {text}", limit.row);
     }
 }
 

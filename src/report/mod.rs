@@ -11,4 +11,6 @@ pub use check_report::{
 };
 pub use check_text::render_text;
 pub use finite::first_non_finite;
-pub use sheet_report::{LoadingBranchReport, LoadingReport, SheetBarrierReport, SheetStateReport, TessellationReport};
+pub use sheet_report::{
+    LoadingBranchReport, LoadingReport, RowLimitReport, SheetBarrierReport, SheetStateReport, TessellationReport,
+};

@@ -1,7 +1,7 @@
 //! What `check` says about a sheet: its stable states over every branch pattern, the barriers
 //! from the expanded sheet, and what a squeezed sheet can follow past W1.
 
-use crate::mechanics::SheetAnalysis;
+use crate::mechanics::{RowLimit, SheetAnalysis};
 use serde::Serialize;
 
 /// The `tessellation` object of `check --json`. Lengths mm, energies N·mm for the whole sheet,
@@ -28,6 +28,23 @@ pub struct TessellationReport {
     /// Squeezing the sheet: where its rows choose their branches, and the branches that go on
     /// with the length decreasing.
     pub loading: LoadingReport,
+    /// Each row's bands: how long and how soft they may be while the sheet holds that row
+    /// reverted alone.
+    pub row_limits: Vec<RowLimitReport>,
+}
+
+/// The limits of one row's bands, all else as designed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowLimitReport {
+    /// The row, from 0.
+    pub row: usize,
+    /// Whether the sheet holds the state with this row alone reverted.
+    pub holds: bool,
+    /// The longest W_s of this row for which it still does (mm); `null` when any band up to W1
+    /// does (the other rows hold it), or it does not hold as designed.
+    pub max_string_rest_length: Option<f64>,
+    /// The softest E_s of this row for which it still does (MPa); `null` likewise.
+    pub min_string_modulus: Option<f64>,
 }
 
 /// A stable state of the sheet.
@@ -87,7 +104,7 @@ pub struct LoadingBranchReport {
 
 impl TessellationReport {
     /// The report of `analysis`.
-    pub fn new(analysis: &SheetAnalysis) -> TessellationReport {
+    pub fn new(analysis: &SheetAnalysis, row_limits: &[RowLimit]) -> TessellationReport {
         let [rows, columns] = analysis.shape;
         TessellationReport {
             rows,
@@ -130,6 +147,15 @@ impl TessellationReport {
                     .collect(),
                 least_energy: analysis.least_energy,
             },
+            row_limits: row_limits
+                .iter()
+                .map(|limit| RowLimitReport {
+                    row: limit.row,
+                    holds: limit.holds,
+                    max_string_rest_length: limit.max_rest_length,
+                    min_string_modulus: limit.min_modulus,
+                })
+                .collect(),
         }
     }
 }

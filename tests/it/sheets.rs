@@ -374,3 +374,25 @@ fn sweep_analyses_the_sheet_at_every_point() {
     assert_eq!(counts.len(), 4);
     assert!(counts.windows(2).any(|w| w[0] != w[1]), "longer bands lose states: {counts:?}");
 }
+
+/// `check` gives each row's band limits: a single row has them, a row among others is held by
+/// their bands whatever its own.
+#[test]
+fn check_reports_each_rows_band_limits() {
+    let one_row = file("one-row.toml", &format!("{PATTERN}[tessellation]\nrows = 1\ncolumns = 5\n"));
+    let json: Value =
+        serde_json::from_slice(&morphcut(&["check", "--json", one_row.to_str().unwrap()]).stdout).unwrap();
+    let limit = &json["tessellation"]["row_limits"][0];
+    let (w, e) = (limit["max_string_rest_length"].as_f64().unwrap(), limit["min_string_modulus"].as_f64().unwrap());
+    // The creases between the cells stiffen the row: a shorter, stiffer band than one cell's.
+    assert!(w < json["limits"]["max_string_rest_length"].as_f64().unwrap());
+    assert!(e > json["limits"]["min_string_modulus"].as_f64().unwrap());
+    let json: Value =
+        serde_json::from_slice(&morphcut(&["check", "--json", &template("programmed-4x3")]).stdout).unwrap();
+    let limits = json["tessellation"]["row_limits"].as_array().unwrap();
+    assert_eq!(limits.len(), 4);
+    for limit in limits {
+        assert_eq!(limit["holds"], true);
+        assert!(limit["max_string_rest_length"].is_null() && limit["min_string_modulus"].is_null(), "{limit}");
+    }
+}
