@@ -76,11 +76,10 @@ pub struct SheetBarrierReport {
 /// lets the rows choose their branches.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LoadingReport {
-    /// The sheet's length with every row at ψmax (mm).
+    /// The sheet's length with every row at ψmax (mm). The rows are mode-locked: in the rigid
+    /// model no row changes branch but here, all at once, so a squeezed sheet's rows snap
+    /// together.
     pub branch_length: f64,
-    /// Whether the rows must snap together: in the rigid model no row changes branch but at W1,
-    /// all at once.
-    pub rows_snap_together: bool,
     /// The branches a sheet can follow from W1 with its length still decreasing.
     pub branches: Vec<LoadingBranchReport>,
     /// The branch of least energy at the shortest length every branch reaches, an index into
@@ -134,7 +133,6 @@ impl TessellationReport {
             first_reached: analysis.first_reached,
             loading: LoadingReport {
                 branch_length: analysis.branch_length,
-                rows_snap_together: true,
                 branches: analysis
                     .loading
                     .iter()

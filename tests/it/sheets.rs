@@ -45,7 +45,6 @@ fn check_reports_every_branch_pattern_of_a_sheet() {
         assert!((rest["length"].as_f64().unwrap() - 4.0 * l0).abs() < 1e-9, "{name}: 4 L0");
         assert!((rest["W"].as_f64().unwrap() - w0).abs() < 1e-9);
         assert!(rest["energy"].as_f64().unwrap().abs() < 1e-20, "stress-free at rest");
-        assert!(sheet["loading"]["rows_snap_together"].as_bool().unwrap());
         let branch = sheet["loading"]["branch_length"].as_f64().unwrap();
         assert!((branch - 4.0 * json["geometry"]["L1"].as_f64().unwrap()).abs() < 1e-9, "4 L1");
     }
