@@ -32,15 +32,17 @@ pub(super) fn assignment(angle: f64) -> &'static str {
     }
 }
 
-/// A folded state of the cell as a FOLD frame.
-fn folded_frame(cell: &MorphCell, point: &PathPoint, title: &str, anchors: &AnchorPlan) -> Value {
-    let pattern = Tessellation::cell();
-    let coords: Vec<[f64; 3]> = Tessellation::cell_positions(cell, point).iter().map(|p| [p.x, p.y, p.z]).collect();
+/// The edges of a folded `pattern`: its creases, each with its dihedral from `dihedrals` (rad, in
+/// the creases' order) as a fold angle and assignment, then its boundary.
+pub(super) fn folded_edges(
+    pattern: &Tessellation,
+    dihedrals: impl Iterator<Item = f64>,
+) -> (Vec<[usize; 2]>, Vec<&'static str>, Vec<f64>) {
     let mut edges = Vec::new();
     let mut assignments = Vec::new();
     let mut angles = Vec::new();
-    for crease in &pattern.creases {
-        let angle = fold_angle(point.dihedral[crease.crease.index()]);
+    for (crease, dihedral) in pattern.creases.iter().zip(dihedrals) {
+        let angle = fold_angle(dihedral);
         edges.push(crease.vertices);
         assignments.push(assignment(angle));
         angles.push(round(angle));
@@ -50,6 +52,15 @@ fn folded_frame(cell: &MorphCell, point: &PathPoint, title: &str, anchors: &Anch
         assignments.push("B");
         angles.push(0.0);
     }
+    (edges, assignments, angles)
+}
+
+/// A folded state of the cell as a FOLD frame.
+fn folded_frame(cell: &MorphCell, point: &PathPoint, title: &str, anchors: &AnchorPlan) -> Value {
+    let pattern = Tessellation::cell();
+    let coords: Vec<[f64; 3]> = Tessellation::cell_positions(cell, point).iter().map(|p| [p.x, p.y, p.z]).collect();
+    let (edges, assignments, angles) =
+        folded_edges(&pattern, pattern.creases.iter().map(|crease| point.dihedral[crease.crease.index()]));
     let faces: Vec<[usize; 4]> = pattern.panels.iter().map(|face| face.vertices).collect();
     // The anchor holes, inset from the far corners along both panel edges.
     let anchor_coords: Vec<[f64; 3]> = Panel::ALL

@@ -6,7 +6,7 @@
 //! `180° − γ` with γ the dihedral on the inner face, from the sheet's own vertices. Over
 //! [`MAX_LISTED_FRAMES`] stable states, one frame stands for each level of equal energy.
 
-use super::fold::{assignment, fold_angle, fold_file, round};
+use super::fold::{fold_file, folded_edges, round};
 use crate::mechanics::{SheetAnalysis, SheetModel};
 use crate::pattern::{Tessellation, sheet_positions};
 use serde_json::{Value, json};
@@ -19,21 +19,11 @@ fn sheet_frame(model: &SheetModel, pattern: &Tessellation, signs: &[f64], t: f64
     let cell = model.cell();
     let rows: Vec<_> = signs.iter().map(|&sign| cell.at(sign * t)).collect();
     let (x, _) = sheet_positions(cell, pattern, &rows, signs);
-    let mut edges = Vec::new();
-    let mut assignments = Vec::new();
-    let mut angles = Vec::new();
-    for crease in &pattern.creases {
+    let dihedrals = pattern.creases.iter().map(|crease| {
         let [i, j, k, l] = pattern.hinge(crease).map(|n| x[n].coords);
-        let angle = fold_angle(crate::pattern::fold_angle(&i, &j, &k, &l).angle);
-        edges.push(crease.vertices);
-        assignments.push(assignment(angle));
-        angles.push(round(angle));
-    }
-    for &edge in &pattern.boundary {
-        edges.push(edge);
-        assignments.push("B");
-        angles.push(0.0);
-    }
+        crate::pattern::fold_angle(&i, &j, &k, &l).angle
+    });
+    let (edges, assignments, angles) = folded_edges(pattern, dihedrals);
     let reverted: Vec<usize> = (0..signs.len()).filter(|&i| signs[i] < 0.0).collect();
     json!({
         "frame_title": title,

@@ -14,11 +14,7 @@ const PALETTE: [&str; 6] = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd
 
 /// "none reverted", "row 2 reverted", "rows 0, 3 reverted", and how many patterns are alike.
 fn legend(patterns: &[Vec<usize>]) -> String {
-    let rows = |rows: &[usize]| match rows {
-        [] => "none reverted".to_string(),
-        [row] => format!("row {row} reverted"),
-        _ => format!("rows {} reverted", rows.iter().map(|r| r.to_string()).collect::<Vec<_>>().join(", ")),
-    };
+    let rows = crate::report::reverted_rows_label;
     match patterns {
         [] => String::new(),
         [one] => rows(one),

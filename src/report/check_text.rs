@@ -118,11 +118,11 @@ fn render_sheet(out: &mut String, sheet: &super::TessellationReport) {
             (false, None) => String::new(),
         };
         let (number, who) = if group.len() == 1 {
-            (format!("{}", group.start + 1), reverted_rows(&first.reverted_rows))
+            (format!("{}", group.start + 1), super::reverted_rows_label(&first.reverted_rows))
         } else {
             (
                 format!("{}-{}", group.start + 1, group.end),
-                format!("{} like {}", group.len(), reverted_rows(&first.reverted_rows)),
+                format!("{} like {}", group.len(), super::reverted_rows_label(&first.reverted_rows)),
             )
         };
         let _ = writeln!(
@@ -149,18 +149,6 @@ fn render_sheet(out: &mut String, sheet: &super::TessellationReport) {
 
 /// The most sheet states `check` lists one by one; more are shown a line per energy level.
 const LISTED_SHEET_STATES: usize = 32;
-
-/// "none reverted", "row 2 reverted", "rows 0, 3 reverted".
-fn reverted_rows(rows: &[usize]) -> String {
-    match rows {
-        [] => "none reverted".to_string(),
-        [row] => format!("row {row} reverted"),
-        _ => {
-            let list: Vec<String> = rows.iter().map(|r| r.to_string()).collect();
-            format!("rows {} reverted", list.join(", "))
-        }
-    }
-}
 
 /// Each row's band limits, a line per row.
 fn render_row_limits(out: &mut String, limits: &[super::RowLimitReport]) {
@@ -192,7 +180,7 @@ fn render_sheet_loading(out: &mut String, loading: &super::LoadingReport) {
         if patterns == 1 { "goes" } else { "go" },
     );
     if let Some(least) = loading.least_energy.and_then(|k| loading.branches.get(k)) {
-        let like = least.patterns.first().map_or_else(String::new, |rows| reverted_rows(rows));
+        let like = least.patterns.first().map_or_else(String::new, |rows| super::reverted_rows_label(rows));
         let others = least.patterns.len() - 1;
         let _ = writeln!(
             out,

@@ -13,4 +13,5 @@ pub use check_text::render_text;
 pub use finite::first_non_finite;
 pub use sheet_report::{
     LoadingBranchReport, LoadingReport, RowLimitReport, SheetBarrierReport, SheetStateReport, TessellationReport,
+    reverted_rows_label,
 };

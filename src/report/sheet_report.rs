@@ -4,6 +4,18 @@
 use crate::mechanics::{RowLimit, SheetAnalysis};
 use serde::Serialize;
 
+/// "none reverted", "row 2 reverted", "rows 0, 3 reverted": a pattern by its reverted rows.
+pub fn reverted_rows_label(rows: &[usize]) -> String {
+    match rows {
+        [] => "none reverted".to_string(),
+        [row] => format!("row {row} reverted"),
+        _ => {
+            let list: Vec<String> = rows.iter().map(|r| r.to_string()).collect();
+            format!("rows {} reverted", list.join(", "))
+        }
+    }
+}
+
 /// The `tessellation` object of `check --json`. Lengths mm, energies N·mm for the whole sheet,
 /// forces N.
 #[derive(Debug, Clone, PartialEq, Serialize)]
