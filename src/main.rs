@@ -18,6 +18,8 @@ enum Format {
     Pdf,
     /// FOLD 1.2 of the assembled cell, for origami tools.
     Fold,
+    /// NAME-viewer.html: the cell in 3D along its folding path, in a browser.
+    Html,
 }
 
 /// Which DXF dialect to write.
@@ -73,6 +75,7 @@ impl From<Format> for commands::Format {
             Format::Dxf => commands::Format::Dxf,
             Format::Pdf => commands::Format::Pdf,
             Format::Fold => commands::Format::Fold,
+            Format::Html => commands::Format::Html,
         }
     }
 }
@@ -149,7 +152,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Formats to write, comma-separated.
-        #[arg(long, value_delimiter = ',', default_value = "svg,dxf,pdf,fold")]
+        #[arg(long, value_delimiter = ',', default_value = "svg,dxf,pdf,fold,html")]
         format: Vec<Format>,
         /// DXF dialect.
         #[arg(long, value_enum, default_value_t)]
@@ -169,6 +172,22 @@ enum Command {
         /// Design file (TOML); the embedded default when omitted.
         design: Option<PathBuf>,
         /// Output picture; the format follows the extension (.svg) [default: morphcut-out/<name>-landscape.svg].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// How hard the analysis works (see docs/accuracy.md).
+        #[arg(long, value_enum, default_value_t)]
+        accuracy: Accuracy,
+    },
+    /// Write the viewer page alone: the cell (or sheet) in 3D along its folding path, with its
+    /// energy and force, for a browser, from disk.
+    View {
+        /// Design file (TOML), or with --scene a scene; the embedded default when omitted.
+        design: Option<PathBuf>,
+        /// Simulate the scene (a scene file or a design with a [simulation] table) and show its
+        /// frames: the bar-and-hinge shape at every increment, with the effects' energies.
+        #[arg(long)]
+        scene: bool,
+        /// Output page (.html) [default: morphcut-out/<name>-viewer.html].
         #[arg(long)]
         out: Option<PathBuf>,
         /// How hard the analysis works (see docs/accuracy.md).
@@ -323,6 +342,22 @@ fn run(cli: &Cli, console: &mut Console) -> Result<(), morphcut::Error> {
                 .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-landscape.svg", design.name())));
             commands::plot(&design, &path, &accuracy.settings(), console)
         }),
+        Command::View { design, scene: true, out, .. } => {
+            commands::load_scene(design.as_deref()).and_then(|(design, scene)| {
+                let path = out.clone().unwrap_or_else(|| {
+                    PathBuf::from("morphcut-out").join(format!("{}-simulation-viewer.html", design.name()))
+                });
+                commands::view_simulation(&design, &scene, &path, console)
+            })
+        }
+        Command::View { design, scene: false, out, accuracy } => {
+            commands::load_design(design.as_deref()).and_then(|design| {
+                let path = out
+                    .clone()
+                    .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-viewer.html", design.name())));
+                commands::view(&design, &path, &accuracy.settings(), console)
+            })
+        }
         Command::Sweep { design, vary, out } => {
             commands::load_design_source(design.as_deref()).and_then(|(design, source)| {
                 let dir = out

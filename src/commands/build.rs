@@ -27,6 +27,8 @@ pub enum Format {
     Pdf,
     /// FOLD 1.2 of the assembled cell, for origami tools.
     Fold,
+    /// `NAME-viewer.html`: the cell in 3D along its folding path, in a browser.
+    Html,
 }
 
 /// Which DXF dialect to write.
@@ -97,6 +99,10 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
         let bytes = write_fold(design.name(), ideal.cell(), &fabrication.fans, &fabrication.anchors);
         files.push(OutputFile::new(format!("{}-cell.fold", design.name()), "fold", "cell", bytes));
     }
+    if options.formats.contains(&Format::Html) {
+        let name = format!("{}-viewer.html", design.name());
+        files.push(super::view::cell_viewer_file(design, &as_built, &built_check, &summary, &name)?);
+    }
     let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(design.name()));
     write_output(&dir, OutputKind::Build, design.name(), &files)?;
 
@@ -108,7 +114,7 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
 
 /// What the analysis says, before anything is written: the two models' verdicts, the holes,
 /// the clearance and its warning.
-fn verdicts(design: &Design, ideal: &Stability, built: &Stability, as_built: &AsBuilt) -> String {
+pub(super) fn verdicts(design: &Design, ideal: &Stability, built: &Stability, as_built: &AsBuilt) -> String {
     let AsBuilt { fabrication, bom, clearance, .. } = as_built;
     let barrier = |check: &Stability| match &check.barrier {
         Some(b) => format!(
@@ -199,13 +205,13 @@ fn render(design: &Design, sheets: &[Sheet], bom: &BillOfMaterials, options: &Bu
     let mut files = Vec::new();
     for sheet in sheets {
         let stem = format!("{}-{}-{}", design.name(), sheet.material.key(), sheet.number);
-        for format in options.formats.iter().filter(|f| **f != Format::Fold) {
+        for format in options.formats.iter().filter(|f| !matches!(f, Format::Fold | Format::Html)) {
             let (extension, kind, bytes) = match (format, options.dxf_version) {
                 (Format::Svg, _) => ("svg", "svg", write_svg(sheet)),
                 (Format::Dxf, DxfVersion::R2000) => ("dxf", "dxf-r2000", write_dxf_r2000(sheet)),
                 (Format::Dxf, DxfVersion::R12) => ("dxf", "dxf-r12", write_dxf_r12(sheet)),
                 (Format::Pdf, _) => ("pdf", "pdf", write_pdf_sheet(sheet, &stem)),
-                (Format::Fold, _) => unreachable!("FOLD describes the cell, not a sheet"),
+                (Format::Fold | Format::Html, _) => unreachable!("FOLD and the viewer describe the cell, not a sheet"),
             };
             files.push(
                 OutputFile::new(format!("{stem}.{extension}"), kind, sheet.material.key(), bytes)

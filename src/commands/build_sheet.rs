@@ -1,5 +1,6 @@
-//! `morphcut build` of a sheet: so far its FOLD file only, the assembled sheet and its stable
-//! states; its cut files (nets with tabs for the non-developable sheet) are not written yet.
+//! `morphcut build` of a sheet: so far its FOLD file (the assembled sheet and its stable states)
+//! and its viewer page; its cut files (nets with tabs for the non-developable sheet) are not
+//! written yet.
 
 use super::build::{BuildOptions, Format};
 use crate::Error;
@@ -9,13 +10,13 @@ use crate::mechanics::SheetModel;
 use std::io::Write;
 use std::path::PathBuf;
 
-/// Builds `design`'s sheet into its output folder: `NAME-sheet.fold`, when the formats are
-/// `fold` alone; refuses any other format rather than cut one cell for a sheet.
+/// Builds `design`'s sheet into its output folder: `NAME-sheet.fold` and `NAME-viewer.html`, as
+/// the formats ask; refuses any other format rather than cut one cell for a sheet.
 pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Result<PathBuf, Error> {
     let sheet = design.tessellation();
-    if options.formats != [Format::Fold] {
+    if options.formats.iter().any(|f| !matches!(f, Format::Fold | Format::Html)) {
         return Err(Error::Usage(format!(
-            "tessellation = {} x {}: cut files for a sheet are not implemented yet; `morphcut build --format fold` writes the sheet's FOLD file, `morphcut check` analyses it",
+            "tessellation = {} x {}: cut files for a sheet are not implemented yet; `morphcut build --format fold,html` writes the sheet's FOLD file and viewer page, `morphcut check` analyses it",
             sheet.rows, sheet.columns
         )));
     }
@@ -30,16 +31,25 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
             "the sheet has a single stable state in the rigid model (see `morphcut check`); nothing written. Use --force to write the file anyway".into(),
         ));
     }
-    let name = format!("{}-sheet.fold", design.name());
-    let bytes = write_sheet_fold(design.name(), &model, &analysis);
+    let mut files = Vec::new();
+    if options.formats.contains(&Format::Fold) {
+        let bytes = write_sheet_fold(design.name(), &model, &analysis);
+        files.push(OutputFile::new(format!("{}-sheet.fold", design.name()), "fold", "sheet", bytes));
+    }
+    if options.formats.contains(&Format::Html) {
+        let name = format!("{}-viewer.html", design.name());
+        files.push(super::view::sheet_viewer_file(design, &model, &analysis, &name)?);
+    }
     let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(design.name()));
-    write_output(&dir, OutputKind::Build, design.name(), &[OutputFile::new(name.clone(), "fold", "sheet", bytes)])?;
+    write_output(&dir, OutputKind::Build, design.name(), &files)?;
+    let names: Vec<&str> = files.iter().map(|file| file.name.as_str()).collect();
     let summary = format!(
-        "morphcut build: {} ({} rows x {} columns)\n  {} stable states in the rigid model\n  wrote {name} and manifest.json to {}\n",
+        "morphcut build: {} ({} rows x {} columns)\n  {} stable states in the rigid model\n  wrote {} and manifest.json to {}\n",
         design.name(),
         sheet.rows,
         sheet.columns,
         analysis.states.len(),
+        names.join(", "),
         dir.display()
     );
     out.write_all(summary.as_bytes()).map_err(|source| Error::Io { path: "<stdout>".into(), source })?;

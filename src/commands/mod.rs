@@ -10,6 +10,7 @@ mod plot;
 mod simulate;
 mod sweep;
 mod tune;
+mod view;
 
 pub use assess::{Accuracy, Assessment, assess};
 pub use build::{BuildOptions, DxfVersion, Format, build};
@@ -31,6 +32,13 @@ fn one_cell_only(design: &crate::design::Design, command: &str) -> Result<(), cr
     Ok(())
 }
 
+/// The plain file name of `--out FILE`, for commands that write one file into FILE's folder.
+fn out_file_name(path: &std::path::Path) -> Result<&str, crate::Error> {
+    path.file_name().and_then(|name| name.to_str()).filter(|name| crate::safe_fs::is_plain_file_name(name)).ok_or_else(
+        || crate::Error::Usage(format!("--out {}: not a plain file name morphcut can write", path.display())),
+    )
+}
+
 /// A [`Progress`] that shows nothing.
 pub fn no_progress(_done: usize, _total: usize) {}
 pub use check::check;
@@ -39,3 +47,4 @@ pub use plot::plot;
 pub use simulate::{deviation, simulate};
 pub use sweep::{Axis, PointResult, SWEEP_SETTINGS, parse_axis, sweep, sweep_grid};
 pub use tune::{Adjust, TargetKind, TuneRequest, TuneResult, edited_source, parse_target, solve, tune};
+pub use view::{view, view_simulation};

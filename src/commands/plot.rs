@@ -8,7 +8,6 @@ use crate::export::sheet_plot::sheet_landscape_svg;
 use crate::export::{OutputFile, OutputKind, write_output};
 use crate::mechanics::{AnalysisSettings, analyze};
 use crate::mechanics::{EnergyModel, SheetModel};
-use crate::safe_fs::is_plain_file_name;
 use std::path::Path;
 
 /// PNG pixels per SVG pixel: 2000 x 3000 for the landscape, legible when printed.
@@ -33,9 +32,7 @@ pub fn plot(
             )));
         }
     };
-    let Some(name) = path.file_name().and_then(|name| name.to_str()).filter(|name| is_plain_file_name(name)) else {
-        return Err(Error::Usage(format!("--out {}: not a plain file name morphcut can write", path.display())));
-    };
+    let name = super::out_file_name(path)?;
     let svg = if design.tessellation().is_sheet() {
         let sheet = SheetModel::of(design);
         let [rows, columns] = sheet.shape();

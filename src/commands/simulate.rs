@@ -109,6 +109,10 @@ pub fn simulate(
             write_simulation_fold(name, &run),
         ));
     }
+    if scene.writes(SimulationOutput::Viewer) {
+        let page = format!("{name}-simulation-viewer.html");
+        files.push(super::view::simulation_viewer_file(design, scene, &run, &page)?);
+    }
     write_output(dir, OutputKind::Simulate, name, &files)?;
     out.write_all(summary(scene, &run, &reference, elapsed, dir, &files).as_bytes())
         .map_err(|source| Error::Io { path: "<stdout>".into(), source })?;

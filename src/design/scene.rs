@@ -73,6 +73,8 @@ pub enum SimulationOutput {
     Plot,
     /// `<name>-simulation.fold`: the deformed cell at the `frames` increments.
     Fold,
+    /// `<name>-simulation-viewer.html`: the deformed cell at every increment in a browser.
+    Viewer,
 }
 
 /// `[simulation]` as written. Angles in degrees, lengths in mm, moduli in MPa.
@@ -150,6 +152,6 @@ mod paper {
         1e-9
     }
     pub fn outputs() -> Vec<SimulationOutput> {
-        vec![SimulationOutput::Csv, SimulationOutput::Plot, SimulationOutput::Fold]
+        vec![SimulationOutput::Csv, SimulationOutput::Plot, SimulationOutput::Fold, SimulationOutput::Viewer]
     }
 }

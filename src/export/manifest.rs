@@ -20,6 +20,8 @@ pub enum OutputKind {
     Simulate,
     /// `morphcut plot`: one picture per file, each replaced on its own.
     Plot,
+    /// `morphcut view`: one viewer page per file, each replaced on its own.
+    View,
 }
 
 impl OutputKind {
@@ -30,13 +32,14 @@ impl OutputKind {
             OutputKind::Sweep => "sweep",
             OutputKind::Simulate => "simulate",
             OutputKind::Plot => "plot",
+            OutputKind::View => "view",
         }
     }
 
     /// Whether a run replaces the whole set of files its command wrote before, removing the ones
     /// it no longer writes (build, sweep, simulate), rather than only the file it writes (plot).
     pub fn replaces_its_set(self) -> bool {
-        self != OutputKind::Plot
+        !matches!(self, OutputKind::Plot | OutputKind::View)
     }
 }
 

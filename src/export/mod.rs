@@ -26,6 +26,7 @@ mod sheet_walk;
 mod simulation_fold;
 pub mod simulation_plot;
 mod svg_sheet;
+pub mod viewer;
 
 pub use dxf_r12::write_dxf_r12;
 pub use dxf_r2000::write_dxf_r2000;

@@ -47,12 +47,8 @@ pub fn write_sheet_fold(name: &str, model: &SheetModel, analysis: &SheetAnalysis
     let pattern = Tessellation::sheet(rows, columns);
     let expanded = vec![1.0; rows];
     let file = sheet_frame(model, &pattern, &expanded, model.cell().rest_s(), "rest state, every row expanded");
-    let shown: Vec<usize> = if analysis.states.len() <= MAX_LISTED_FRAMES {
-        (0..analysis.states.len()).collect()
-    } else {
-        analysis.levels().into_iter().map(|level| level.start).collect()
-    };
-    let frames = shown
+    let frames = analysis
+        .shown_states(MAX_LISTED_FRAMES)
         .into_iter()
         .map(|k| {
             let state = &analysis.states[k];

@@ -28,6 +28,7 @@ pub use clearance::{Clearance, HingeClearance, clearance, section_gap};
 pub use label_fit::MIN_LABEL_HEIGHT;
 pub use layout::{REFERENCE_SIZE, Sheet, layout};
 pub use material::Material;
+pub use panel_piece::PanelLayers;
 pub use piece::{Face, Hole, Label, Piece};
 
 use crate::design::{Design, FabricationSpec};
@@ -47,6 +48,8 @@ pub struct Fabrication {
     pub cover_gaps: [[f64; 2]; 4],
     /// The base pieces' panels as laid flat, in fan order: the crease pattern.
     pub fans: Vec<Vec<FlatPanel>>,
+    /// Where each panel's cover and decorative paper sit on it, in [`Panel::ALL`] order.
+    pub panel_layers: Vec<PanelLayers>,
 }
 
 /// Why a design cannot be made as specified.
@@ -114,9 +117,11 @@ pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
     let mut covers = Vec::new();
     let mut decor = Vec::new();
     let mut cover_gaps = [[0.0; 2]; 4];
+    let mut panel_layers = Vec::new();
     for panel in Panel::ALL {
         let flat = &base.panels[panel.index()];
         let cover = panel_piece::cover(flat, fab, &anchors);
+        panel_layers.push(panel_piece::panel_layers(flat, &cover, fab));
         warnings.extend(cover.warnings);
         cover_gaps[panel.index()] = cover.crease_gaps;
         covers.push(cover.piece);
@@ -149,5 +154,5 @@ pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
     pieces.extend(covers);
     pieces.extend(adhesive);
     pieces.extend(decor);
-    Ok(Fabrication { pieces, anchors, warnings, cover_gaps, fans: base.fans })
+    Ok(Fabrication { pieces, anchors, warnings, cover_gaps, fans: base.fans, panel_layers })
 }

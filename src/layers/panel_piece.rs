@@ -4,6 +4,7 @@ use super::base::FlatPanel;
 use super::polygon::{P2, inside_convex};
 use super::{AnchorPlan, Face, Hole, Material, Piece};
 use crate::design::FabricationSpec;
+use crate::pattern::Panel;
 
 /// A cover and what it means for the panel.
 pub struct Cover {
@@ -13,6 +14,28 @@ pub struct Cover {
     pub crease_gaps: [f64; 2],
     /// Trims the maker should know about.
     pub warnings: Vec<String>,
+    /// Where it sits on its panel, before mirroring: corners in (u, v), mm along the panel's
+    /// first and second crease.
+    pub on_panel: [[f64; 2]; 4],
+}
+
+/// Where a panel's cover and decorative paper sit on it, for 3D views: each outline's corners
+/// in the panel's oblique coordinates (u, v), mm along its first and second crease.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PanelLayers {
+    /// Which panel.
+    pub panel: Panel,
+    /// The panel's two crease lengths (mm): u runs to the first, v to the second.
+    pub lengths: [f64; 2],
+    /// The cover, on the outer face.
+    pub cover: [[f64; 2]; 4],
+    /// The decorative paper, on the inner face.
+    pub decor: [[f64; 2]; 4],
+}
+
+/// The corners of `[u0, u1] × [v0, v1]` as (u, v), counter-clockwise like [`FlatPanel::quad`].
+fn corners([u0, u1]: [f64; 2], [v0, v1]: [f64; 2]) -> [[f64; 2]; 4] {
+    [[u0, v0], [u1, v0], [u1, v1], [u0, v1]]
 }
 
 /// The cover of `flat`: the panel scaled by `cover_scale` about its centre, with each edge on a
@@ -51,20 +74,36 @@ pub fn cover(flat: &FlatPanel, fab: &FabricationSpec, anchors: &AnchorPlan) -> C
     let piece = with_anchor(piece, flat, anchors);
     // The edge v = v0 runs along the first crease, u = u0 along the second.
     let sin = flat.sector.sin();
-    Cover { piece: mirror(piece), crease_gaps: [ranges[1][0] * sin, ranges[0][0] * sin], warnings }
+    Cover {
+        piece: mirror(piece),
+        crease_gaps: [ranges[1][0] * sin, ranges[0][0] * sin],
+        warnings,
+        on_panel: corners(ranges[0], ranges[1]),
+    }
 }
 
 /// The decorative paper of `flat` for the cell's inner face, the face the base layout shows, so it
 /// is cut as laid out (not mirrored), printed side up: clear of the hinge bands on the crease
 /// edges and `decor_margin` inside the free edges.
 pub fn decorative(flat: &FlatPanel, fab: &FabricationSpec, anchors: &AnchorPlan) -> Piece {
-    let sin = flat.sector.sin();
-    let start = 0.5 * fab.hinge_width / sin + fab.decor_margin / sin;
-    let ranges = flat.lengths.map(|length| [start, length - fab.decor_margin / sin]);
+    let ranges = decor_ranges(flat, fab);
     let outline = flat.quad(ranges[0], ranges[1]);
     let name = format!("decor {} inner", flat.panel.name());
     let identity = (vec![flat.panel], Face::Inner);
     with_anchor(Piece::labelled(&name, Material::Decorative, identity, outline, flat.label_height()), flat, anchors)
+}
+
+/// The decorative paper's ranges of u and v on `flat` (mm).
+fn decor_ranges(flat: &FlatPanel, fab: &FabricationSpec) -> [[f64; 2]; 2] {
+    let sin = flat.sector.sin();
+    let start = 0.5 * fab.hinge_width / sin + fab.decor_margin / sin;
+    flat.lengths.map(|length| [start, length - fab.decor_margin / sin])
+}
+
+/// Where the cover and the decorative paper of `flat` sit on it.
+pub fn panel_layers(flat: &FlatPanel, cover: &Cover, fab: &FabricationSpec) -> PanelLayers {
+    let [u, v] = decor_ranges(flat, fab);
+    PanelLayers { panel: flat.panel, lengths: flat.lengths, cover: cover.on_panel, decor: corners(u, v) }
 }
 
 /// Punches the panel's anchor hole through `piece`, since the band passes through every layer

@@ -186,6 +186,16 @@ impl SheetAnalysis {
         }
         levels
     }
+
+    /// The states to show one by one: all of them when there are at most `max`, else the
+    /// first of each level.
+    pub fn shown_states(&self, max: usize) -> Vec<usize> {
+        if self.states.len() <= max {
+            (0..self.states.len()).collect()
+        } else {
+            self.levels().into_iter().map(|level| level.start).collect()
+        }
+    }
 }
 
 impl SheetModel {
@@ -236,6 +246,11 @@ impl SheetModel {
     /// The cell.
     pub fn cell(&self) -> &MorphCell {
         &self.cell
+    }
+
+    /// Row `row`'s strings (each of its cells has this set).
+    pub fn row_strings(&self, row: usize) -> &StringSet {
+        self.row_models[row].strings()
     }
 
     /// The between-cell creases of `pattern` (a 1 × 2 or 2 × 1 sheet) in `rows`: (dihedral, its

@@ -51,6 +51,8 @@ pub struct Increment {
     /// unstable state at this L, or the end of a branch within the increment (bounded by the
     /// previous state's energy plus the work of the increment at its force).
     pub jumped_from: Option<f64>,
+    /// Node positions (mm).
+    pub positions: Vec<Vector3<f64>>,
 }
 
 impl Increment {
@@ -165,10 +167,11 @@ fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize
     let mut increments = Vec::with_capacity(lengths.len());
     for (n, &length) in lengths.iter().enumerate() {
         let (energies, force) = model.state(length);
-        increments.push(Increment { length, energies, force, stable: true, jumped_from: None });
+        let positions = rigid_positions(&mesh, &cell, length);
+        increments.push(Increment { length, energies, force, stable: true, jumped_from: None, positions });
         progress(n, scene.increments);
     }
-    let frames = scene.frames.iter().map(|&n| (n, rigid_positions(&mesh, &cell, lengths[n]))).collect();
+    let frames = scene.frames.iter().map(|&n| (n, increments[n].positions.clone())).collect();
     SimulationRun { kind: ModelKind::Rigid, mesh, increments, frames, newton_iterations: 0 }
 }
 
@@ -215,6 +218,7 @@ fn bar_and_hinge(
             force: solver.force(&state),
             stable: state.stable,
             jumped_from,
+            positions: state.positions(),
         });
         if scene.frames.contains(&n) {
             frames.push((n, state.positions()));

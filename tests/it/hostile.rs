@@ -273,13 +273,13 @@ fn issue_11_item_5_a_failed_build_leaves_the_folder_as_it_was() {
 fn issue_11_item_5_a_full_disk_leaves_the_folder_as_it_was() {
     let dir = scratch("disk-full");
     let mounted = Command::new("mount")
-        .args(["-t", "tmpfs", "-o", "size=256k", "tmpfs"])
+        .args(["-t", "tmpfs", "-o", "size=512k", "tmpfs"])
         .arg(&dir)
         .stderr(Stdio::null())
         .status()
         .is_ok_and(|s| s.success());
     if !mounted {
-        eprintln!("skipping: mounting a 256 kB tmpfs is not allowed here (it needs root)");
+        eprintln!("skipping: mounting a 512 kB tmpfs is not allowed here (it needs root)");
         return;
     }
     let out = dir.join("out");

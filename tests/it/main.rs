@@ -23,3 +23,4 @@ mod sheets;
 mod simulation;
 mod sweep;
 mod tune;
+mod viewer;

@@ -1,0 +1,139 @@
+//! `morphcut view`, and `build`'s `NAME-viewer.html`: the page that turns the cell or sheet in
+//! 3D along its folding path (see [`crate::export::viewer`]).
+
+use super::assess::{Assessment, assess};
+use crate::Error;
+use crate::design::Design;
+use crate::design::Effect;
+use crate::export::viewer::{
+    CellViewInput, SimulationViewInput, ViewerScene, cell_scene, sheet_scene, simulation_scene, write_viewer,
+};
+use crate::export::{OutputFile, OutputKind, write_output};
+use crate::layers::AsBuilt;
+use crate::mechanics::{AnalysisSettings, EnergyModel, SheetAnalysis, SheetModel, Stability};
+use crate::simulation::{SimulationRun, SimulationSpec};
+use std::path::Path;
+
+/// The page of the cell as built, analysed as `built_check`, with the build's `verdicts` beside it.
+pub(super) fn cell_viewer_file(
+    design: &Design,
+    as_built: &AsBuilt,
+    built_check: &Stability,
+    verdicts: &str,
+    name: &str,
+) -> Result<OutputFile, Error> {
+    let scene = cell_scene(&CellViewInput {
+        title: format!("{}: Morph origami-string cell, as built", design.name()),
+        summary: verdicts.lines().skip(1).map(|line| line.trim().to_string()).collect(),
+        model: &as_built.model,
+        stability: built_check,
+        fabrication: &as_built.fabrication,
+        fab: design.fabrication(),
+    });
+    viewer_file(&scene, name)
+}
+
+/// The page of a sheet in the rigid model.
+pub(super) fn sheet_viewer_file(
+    design: &Design,
+    model: &SheetModel,
+    analysis: &SheetAnalysis,
+    name: &str,
+) -> Result<OutputFile, Error> {
+    let [rows, columns] = model.shape();
+    let mut summary = vec![format!(
+        "{} stable states in the rigid model (rows are mode-locked: each row is expanded or reverted, and a row changes branch only where the whole sheet passes W1)",
+        analysis.states.len()
+    )];
+    if let Some(k) = analysis.least_energy {
+        summary.push(format!("least energy: state {} at {:.4} N*mm", k + 1, analysis.states[k].energy));
+    }
+    summary.push("panels drawn bare: the sheet's cut pieces are not made yet".into());
+    let title = format!("{}: {rows} x {columns} Morph origami-string sheet", design.name());
+    viewer_file(&sheet_scene(title, summary, model, analysis), name)
+}
+
+/// The page of a simulation `run` of `scene`.
+pub(super) fn simulation_viewer_file(
+    design: &Design,
+    scene: &SimulationSpec,
+    run: &SimulationRun,
+    name: &str,
+) -> Result<OutputFile, Error> {
+    let strings = scene.has(Effect::Strings).then(|| EnergyModel::of(design).strings().rest_length);
+    let effects: Vec<&str> = scene.effects.iter().map(|effect| effect.name()).collect();
+    let [from, to] = scene.lengths;
+    let mut summary = vec![
+        format!("effects: {}", effects.join(", ")),
+        format!("loading: L from {from:.3} mm to {to:.3} mm in {} increments", scene.increments),
+    ];
+    let minima: Vec<String> = run.energy_minima().iter().map(|l| format!("{l:.3}")).collect();
+    summary.push(format!("energy minima at L = {} mm", minima.join(", ")));
+    let page = simulation_scene(&SimulationViewInput {
+        title: format!("{}: {}", design.name(), run.kind.describe()),
+        summary,
+        run,
+        effects: &scene.effects,
+        string_rest_length: strings,
+    });
+    viewer_file(&page, name)
+}
+
+fn viewer_file(scene: &ViewerScene, name: &str) -> Result<OutputFile, Error> {
+    if !scene.is_finite() {
+        return Err(Error::Output("the viewer's data has a non-finite number; nothing written".into()));
+    }
+    Ok(OutputFile::new(name, "html", "viewer", write_viewer(scene)))
+}
+
+/// The plain file name of a viewer page at `path`, or why it cannot be one.
+fn page_name(path: &Path) -> Result<&str, Error> {
+    if path.extension().and_then(|e| e.to_str()) != Some("html") {
+        return Err(Error::Usage(format!(
+            "--out {}: the viewer is a web page; give a file ending in .html",
+            path.display()
+        )));
+    }
+    super::out_file_name(path)
+}
+
+/// Writes `file` to `path`'s folder, replacing only a page morphcut wrote there.
+fn write_page(design: &Design, path: &Path, file: OutputFile, out: &mut dyn std::io::Write) -> Result<(), Error> {
+    let dir = path.parent().unwrap_or(Path::new(""));
+    write_output(dir, OutputKind::View, design.name(), &[file])?;
+    writeln!(out, "wrote {}", path.display()).map_err(|source| Error::Io { path: "<stdout>".into(), source })
+}
+
+/// Runs `scene` on `design` and writes its viewer page alone to `path` (`.html`).
+pub fn view_simulation(
+    design: &Design,
+    scene: &SimulationSpec,
+    path: &Path,
+    out: &mut dyn std::io::Write,
+) -> Result<(), Error> {
+    super::one_cell_only(design, "view --scene")?;
+    let name = page_name(path)?;
+    let run = crate::simulation::simulate(design, scene, &mut |_, _| {})?;
+    write_page(design, path, simulation_viewer_file(design, scene, &run, name)?, out)
+}
+
+/// Writes the viewer page of `design` alone to `path` (`.html`).
+pub fn view(
+    design: &Design,
+    path: &Path,
+    settings: &AnalysisSettings,
+    out: &mut dyn std::io::Write,
+) -> Result<(), Error> {
+    let name = page_name(path)?;
+    let file = if design.tessellation().is_sheet() {
+        let model = SheetModel::of(design);
+        let analysis = model.analyze();
+        sheet_viewer_file(design, &model, &analysis, name)?
+    } else {
+        let Assessment { stability, built, .. } = assess(design, settings);
+        let (as_built, built_check) = built?;
+        let verdicts = super::build::verdicts(design, &stability, &built_check, &as_built);
+        cell_viewer_file(design, &as_built, &built_check, &verdicts, name)?
+    };
+    write_page(design, path, file, out)
+}

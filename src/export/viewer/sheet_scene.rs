@@ -1,0 +1,141 @@
+//! The viewer's data for a sheet in the rigid model: its panels, creases and string segments,
+//! and for each shown stable state a path from the expanded sheet through W1 (every row at
+//! ψmax, where the branches meet) out along that state's pattern to the state itself.
+//!
+//! The sheet's cut pieces are not made yet, so its panels are drawn without covers; its strings
+//! run between the far corners, as the sheet model has them.
+
+use super::scene::{Frame, Mark, ViewFace, ViewPath, ViewString, ViewerScene, point, value};
+use crate::export::fold_angle;
+use crate::mechanics::{SheetAnalysis, SheetModel};
+use crate::pattern::{Panel, Tessellation, fold_angle as dihedral_of, sheet_positions};
+
+/// Frames of a path's half (rest to W1, W1 to the state) for a small sheet.
+const MAX_HALF_FRAMES: usize = 40;
+/// The fewest frames of a half, however large the sheet.
+const MIN_HALF_FRAMES: usize = 4;
+/// About how many vertex positions the page holds in all: it keeps a 16 × 16 sheet's page to
+/// a few MB.
+const VERTEX_BUDGET: usize = 150_000;
+/// The most states shown one by one (beyond, one per level of equal energy).
+const MAX_SHOWN_STATES: usize = 32;
+/// |dΛ/dt| (mm per unit t) below which the sheet's length is stationary and no force is shown.
+const STATIONARY_LENGTH_RATE: f64 = 1e-9;
+
+/// The sheet's viewer data.
+pub fn sheet_scene(title: String, summary: Vec<String>, model: &SheetModel, analysis: &SheetAnalysis) -> ViewerScene {
+    let [rows, columns] = model.shape();
+    let pattern = Tessellation::sheet(rows, columns);
+    let cell = model.cell();
+    let shown = analysis.shown_states(MAX_SHOWN_STATES);
+    let half = (VERTEX_BUDGET / (pattern.vertex_count * (shown.len() + 1))).clamp(MIN_HALF_FRAMES, MAX_HALF_FRAMES);
+
+    let frame = |signs: &[f64], t: f64| -> Frame {
+        let at: Vec<_> = signs.iter().map(|&sign| cell.at(sign * t)).collect();
+        let (x, _) = sheet_positions(cell, &pattern, &at, signs);
+        let (energy, slope) = model.energy(signs, t);
+        let (length, rate) = model.length(signs, t);
+        let width = at[0].width;
+        Frame {
+            s: value(t),
+            length: value(length),
+            width: value(width),
+            energy: value(energy),
+            force: (rate.abs() > STATIONARY_LENGTH_RATE).then(|| value(slope / rate)),
+            points: x.iter().map(point).collect(),
+            folds: pattern
+                .creases
+                .iter()
+                .map(|crease| {
+                    let [i, j, k, l] = pattern.hinge(crease).map(|n| x[n].coords);
+                    value(fold_angle(dihedral_of(&i, &j, &k, &l).angle))
+                })
+                .collect(),
+            stretch: pattern
+                .strings
+                .iter()
+                .map(|segment| value(width / model.row_strings(segment.cell[0]).rest_length))
+                .collect(),
+            parts: Vec::new(),
+        }
+    };
+
+    // From the expanded state (or the rest state, when the sheet has none) to W1, every row
+    // expanded: the same for every state. The strings only pull the expanded state further from
+    // W1 than the rest state, so it is where the path starts.
+    let expanded = vec![1.0; rows];
+    let start = analysis.expanded.map_or(cell.rest_s(), |k| analysis.states[k].t).max(cell.rest_s());
+    let mut frames: Vec<Frame> = (0..=half).map(|k| frame(&expanded, start * (1.0 - k as f64 / half as f64))).collect();
+    let common: Vec<usize> = (0..frames.len()).collect();
+
+    // The page opens on the way to the state a squeezed sheet reaches first, else to the first
+    // state with a reverted row.
+    let start_path = analysis
+        .first_reached
+        .and_then(|k| shown.iter().position(|&j| j == k))
+        .or_else(|| shown.iter().position(|&k| !analysis.states[k].reverted_rows.is_empty()))
+        .unwrap_or(0);
+    let paths = shown
+        .into_iter()
+        .map(|k| {
+            let state = &analysis.states[k];
+            let signs: Vec<f64> =
+                (0..rows).map(|i| if state.reverted_rows.contains(&i) { -1.0 } else { 1.0 }).collect();
+            let mut indices = common.clone();
+            if !state.reverted_rows.is_empty() {
+                for j in 1..=half {
+                    frames.push(frame(&signs, state.t * j as f64 / half as f64));
+                    indices.push(frames.len() - 1);
+                }
+            }
+            let mut marks = Vec::new();
+            if analysis.expanded.is_some() {
+                marks.push(Mark { label: "expanded".into(), kind: "stable", at: 0 });
+            }
+            marks.push(Mark { label: "W1: every row at psi_max".into(), kind: "psi_max", at: half });
+            let top = (0..indices.len())
+                .max_by(|&a, &b| frames[indices[a]].energy.total_cmp(&frames[indices[b]].energy))
+                .expect("a path has frames");
+            marks.push(Mark { label: "highest on the way".into(), kind: "barrier", at: top });
+            if !state.reverted_rows.is_empty() {
+                let label = format!("state {} (U = {:.4} N*mm)", k + 1, state.energy);
+                marks.push(Mark { label, kind: "stable", at: indices.len() - 1 });
+            }
+            let name = format!("state {}: {}", k + 1, crate::report::reverted_rows_label(&state.reverted_rows));
+            ViewPath { name, frames: indices, marks }
+        })
+        .collect();
+
+    let faces = pattern
+        .panels
+        .iter()
+        .map(|face| ViewFace {
+            vertices: face.vertices.to_vec(),
+            name: format!("{} of cell ({}, {})", face.panel.name(), face.cell[0] + 1, face.cell[1] + 1),
+            family: u8::from(matches!(face.panel, Panel::B1 | Panel::B2)),
+            cover: None,
+            decor: None,
+        })
+        .collect();
+    let strings = pattern
+        .strings
+        .iter()
+        .map(|segment| ViewString {
+            name: format!("{} string of cell ({}, {})", segment.pair.name(), segment.cell[0] + 1, segment.cell[1] + 1),
+            anchors: segment.anchors,
+        })
+        .collect();
+    ViewerScene {
+        title,
+        kind: "sheet",
+        summary,
+        faces,
+        creases: pattern.creases.iter().map(|c| c.vertices).collect(),
+        strings,
+        parts: Vec::new(),
+        layers: None,
+        frames,
+        paths,
+        start_path,
+    }
+}

@@ -1,0 +1,248 @@
+//! The viewer page (issue 18): its embedded numbers are `check`'s (or `simulate`'s), it is small
+//! and needs no network, and in Debian's headless Chromium it draws, follows the slider to the
+//! barrier, plays the snap into the reverted state and looks like its golden picture at rest.
+
+use super::common::browser_report;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The largest page for one cell (the issue's limit).
+const MAX_CELL_PAGE_BYTES: usize = 2_000_000;
+/// The most of the golden picture's pixels that may differ (by more than the checker's
+/// per-channel tolerance): antialiasing and font hinting across Chromium builds.
+const MAX_GOLDEN_DIFFERENCE: f64 = 0.02;
+/// Printed quantities are rounded to 1e-6 in the page.
+const PAGE_VALUE_TOL: f64 = 1e-6;
+
+fn morphcut(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_morphcut")).args(args).output().unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("viewer").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The JSON embedded in a page.
+fn embedded(page: &str) -> Value {
+    let open = "<script type=\"application/json\" id=\"morphcut-data\">";
+    let start = page.find(open).expect("the page embeds its data") + open.len();
+    let end = start + page[start..].find("</script>").unwrap();
+    serde_json::from_str(&page[start..end]).unwrap()
+}
+
+fn built_page(dir: &Path, args: &[&str]) -> PathBuf {
+    let out = dir.to_str().unwrap();
+    let mut all = vec!["build", "--format", "html", "--out", out];
+    all.extend(args);
+    let output = morphcut(&all);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let html: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "html"))
+        .collect();
+    assert_eq!(html.len(), 1, "one page: {html:?}");
+    html[0].clone()
+}
+
+fn close(a: &Value, b: f64, what: &str) {
+    let a = a.as_f64().unwrap_or_else(|| panic!("{what}: {a}"));
+    assert!((a - b).abs() <= PAGE_VALUE_TOL * b.abs().max(1.0), "{what}: page {a}, check {b}");
+}
+
+#[test]
+fn the_cell_page_shows_checks_numbers_and_needs_no_network() {
+    let dir = scratch("cell-data");
+    let page_path = built_page(&dir, &[]);
+    let bytes = std::fs::read(&page_path).unwrap();
+    assert!(bytes.len() < MAX_CELL_PAGE_BYTES, "{} bytes", bytes.len());
+    let page = String::from_utf8(bytes).unwrap();
+    for remote in ["http:", "https:", "//cdn", "src=\"", "@import"] {
+        assert!(!page.contains(remote), "the page loads nothing: found {remote}");
+    }
+    let data = embedded(&page);
+    let check: Value = serde_json::from_slice(&morphcut(&["check", "--json"]).stdout).unwrap();
+    let built = &check["as_built"];
+
+    let path = &data["paths"][0];
+    let frames: Vec<&Value> =
+        path["frames"].as_array().unwrap().iter().map(|k| &data["frames"][k.as_u64().unwrap() as usize]).collect();
+    let s: Vec<f64> = frames.iter().map(|f| f["s"].as_f64().unwrap()).collect();
+    assert!(s.windows(2).all(|w| w[0] > w[1]), "the slider runs one way along the path");
+    let mark = |kind: &str, k: usize| -> &Value {
+        let marks: Vec<&Value> = path["marks"].as_array().unwrap().iter().filter(|m| m["kind"] == kind).collect();
+        frames[marks[k]["at"].as_u64().unwrap() as usize]
+    };
+    for (k, state) in built["stable_states"].as_array().unwrap().iter().enumerate() {
+        close(&mark("stable", k)["energy"], state["energy"].as_f64().unwrap(), "stable energy");
+        close(&mark("stable", k)["length"], state["L"].as_f64().unwrap(), "stable length");
+        close(&mark("stable", k)["width"], state["W"].as_f64().unwrap(), "stable width");
+    }
+    close(&mark("barrier", 0)["energy"], built["barrier"]["energy"].as_f64().unwrap(), "barrier energy");
+    close(&mark("barrier", 0)["length"], built["barrier"]["L"].as_f64().unwrap(), "barrier length");
+    close(&mark("psi_max", 0)["length"], check["geometry"]["L1"].as_f64().unwrap(), "L1 at psi_max");
+    // The peak push as built is the force chart's minimum.
+    let push = frames.iter().map(|f| f["force"].as_f64().unwrap()).fold(f64::INFINITY, f64::min);
+    let peak = built["force"]["min"]["value"].as_f64().unwrap();
+    assert!((push - peak).abs() < 0.01 * peak.abs(), "sampled peak push {push} against {peak}");
+    // The strings' stretch is W / W_s; slack at rest.
+    let rest_length = check["strings"]["rest_length"].as_f64().unwrap();
+    for frame in &frames {
+        for stretch in frame["stretch"].as_array().unwrap() {
+            close(stretch, frame["width"].as_f64().unwrap() / rest_length, "stretch");
+        }
+    }
+    // Covers on every panel, inside it.
+    for face in data["faces"].as_array().unwrap() {
+        for corner in face["cover"].as_array().unwrap().iter().chain(face["decor"].as_array().unwrap()) {
+            let [u, v] = [0, 1].map(|i| corner[i].as_f64().unwrap());
+            assert!(u > 0.0 && u < 1.0 && v > 0.0 && v < 1.0, "{}: {corner}", face["name"]);
+        }
+    }
+}
+
+#[test]
+fn the_cell_page_works_in_headless_chromium() {
+    let dir = scratch("cell-browser");
+    let page = built_page(&dir, &[]);
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/viewer/prototype-rest.png");
+    let shot = dir.join("rest.png");
+    let bless = std::env::var_os("MORPHCUT_BLESS").is_some();
+    let Some(report) = browser_report(&page, &shot, (!bless).then_some(golden.as_path())) else { return };
+    assert_eq!(report["console_errors"], serde_json::json!([]), "{report:#}");
+    assert_eq!(report["network_requests"], serde_json::json!([]), "{report:#}");
+
+    let rest = &report["rest"];
+    assert!(rest["coloured_fraction"].as_f64().unwrap() > 0.05, "the view is not blank: {rest}");
+    assert!(rest["distinct_colours"].as_u64().unwrap() > 50, "shaded, not flat: {rest}");
+    assert_eq!(rest["mark"], "stable", "it opens at the expanded state");
+
+    let barrier = &report["barrier"];
+    assert_eq!(barrier["mark"], "barrier");
+    assert!(barrier["changed_fraction"].as_f64().unwrap() > 0.01, "the picture changes: {barrier}");
+    assert_ne!(barrier["marker"], rest["marker"], "the chart's marker follows the slider");
+    assert!(barrier["readout"].as_str().unwrap().contains("barrier"));
+
+    let play = &report["play"];
+    assert_eq!(play["playing"], "done");
+    assert_eq!(play["mark"], "stable");
+    assert!(play["end_label"].as_str().unwrap().starts_with("reverted"), "play lands in the reverted state: {play}");
+    assert!(report["orbit_changed_fraction"].as_f64().unwrap() > 0.01, "dragging turns the view");
+
+    if bless {
+        std::fs::create_dir_all(golden.parent().unwrap()).unwrap();
+        std::fs::copy(&shot, &golden).unwrap();
+        return;
+    }
+    let compared = &report["golden"];
+    assert_eq!(compared["same_size"], true, "{compared}");
+    let differing = compared["differing_fraction"].as_f64().unwrap();
+    assert!(
+        differing < MAX_GOLDEN_DIFFERENCE,
+        "{:.2} % of the pixels differ from {}; the new picture is {} (bless with MORPHCUT_BLESS=1 if meant)",
+        100.0 * differing,
+        golden.display(),
+        shot.display()
+    );
+}
+
+#[test]
+fn the_sheet_page_lists_every_stable_state_with_its_path() {
+    let dir = scratch("sheet");
+    let template = format!("{}/templates/sheets/programmed-4x3.toml", env!("CARGO_MANIFEST_DIR"));
+    let page = built_page(&dir, &[&template]);
+    let data = embedded(&std::fs::read_to_string(&page).unwrap());
+    let check: Value = serde_json::from_slice(&morphcut(&["check", "--json", &template]).stdout).unwrap();
+    let states = check["tessellation"]["stable_states"].as_array().unwrap();
+    let paths = data["paths"].as_array().unwrap();
+    assert_eq!(paths.len(), states.len(), "a path per stable state");
+    let frames = data["frames"].as_array().unwrap();
+    for (path, state) in paths.iter().zip(states) {
+        let last = &frames[path["frames"].as_array().unwrap().last().unwrap().as_u64().unwrap() as usize];
+        let reverted = state["reverted_rows"].as_array().unwrap();
+        if !reverted.is_empty() {
+            close(&last["energy"], state["energy"].as_f64().unwrap(), "the path ends in its state");
+            close(&last["length"], state["length"].as_f64().unwrap(), "at its length");
+        }
+        let w1 = path["marks"].as_array().unwrap().iter().find(|m| m["kind"] == "psi_max").unwrap();
+        let at = &frames[path["frames"][w1["at"].as_u64().unwrap() as usize].as_u64().unwrap() as usize];
+        close(&at["width"], check["geometry"]["W1"].as_f64().unwrap(), "W1");
+    }
+    let shot = dir.join("rest.png");
+    let Some(report) = browser_report(&page, &shot, None) else { return };
+    assert_eq!(report["console_errors"], serde_json::json!([]), "{report:#}");
+    let opened = report["paths"].as_array().unwrap();
+    assert_eq!(opened.len(), states.len());
+    for (k, path) in opened.iter().enumerate() {
+        assert_eq!(path["path"], k);
+        assert!(path["coloured_fraction"].as_f64().unwrap() > 0.02, "state {} is drawn: {path}", k + 1);
+    }
+    assert_eq!(report["play"]["mark"], "stable", "play ends in a stable state");
+}
+
+#[test]
+fn view_writes_the_page_alone_and_only_to_an_html_file() {
+    let dir = scratch("view");
+    let target = dir.join("cell.html");
+    let output = morphcut(&["view", "--out", target.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let page = std::fs::read_to_string(&target).unwrap();
+    assert_eq!(embedded(&page)["kind"], "cell");
+    let refused = morphcut(&["view", "--out", dir.join("cell.svg").to_str().unwrap()]);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains(".html"));
+    // A link where the page goes is not followed.
+    let outside = dir.join("outside.html");
+    std::fs::write(&outside, "mine").unwrap();
+    std::os::unix::fs::symlink(&outside, dir.join("link.html")).unwrap();
+    let linked = morphcut(&["view", "--out", dir.join("link.html").to_str().unwrap()]);
+    assert!(!linked.status.success());
+    assert_eq!(std::fs::read_to_string(&outside).unwrap(), "mine");
+}
+
+#[test]
+fn the_simulation_page_shows_every_increment_as_simulated() {
+    let dir = scratch("simulation");
+    let page_path = dir.join("sim.html");
+    let output = morphcut(&["view", "--scene", "--out", page_path.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let simulated = dir.join("simulate");
+    let output = morphcut(&["simulate", "--out", simulated.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let page = std::fs::read_to_string(&page_path).unwrap();
+    let data = embedded(&page);
+    assert_eq!(data["kind"], "simulation");
+    let from_simulate = std::fs::read_to_string(simulated.join("prototype-simulation-viewer.html")).unwrap();
+    assert_eq!(embedded(&from_simulate), data, "`simulate` writes the same page as `view --scene`");
+
+    // Every increment of the CSV, with its energy, each effect's share and its force.
+    let csv = std::fs::read_to_string(simulated.join("prototype-simulation.csv")).unwrap();
+    let mut rows = csv.lines();
+    let header: Vec<&str> = rows.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let frames = data["frames"].as_array().unwrap();
+    let parts: Vec<&str> = data["parts"].as_array().unwrap().iter().map(|p| p.as_str().unwrap()).collect();
+    let rows: Vec<Vec<f64>> = rows.map(|r| r.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(frames.len(), rows.len(), "a frame per increment");
+    for (frame, row) in frames.iter().zip(&rows) {
+        close(&frame["length"], row[column("L_mm")], "L");
+        close(&frame["energy"], row[column("energy_Nmm")], "energy");
+        close(&frame["force"], row[column("force_N")], "force");
+        for (k, part) in parts.iter().enumerate() {
+            close(&frame["parts"][k], row[column(&format!("{part}_Nmm"))], part);
+        }
+    }
+    // The panels are drawn as the mesh's triangles, so a bent panel shows bent.
+    assert!(data["faces"].as_array().unwrap().iter().all(|f| f["vertices"].as_array().unwrap().len() == 3));
+
+    let shot = dir.join("rest.png");
+    let Some(report) = browser_report(&page_path, &shot, None) else { return };
+    assert_eq!(report["console_errors"], serde_json::json!([]), "{report:#}");
+    assert!(report["rest"]["coloured_fraction"].as_f64().unwrap() > 0.05);
+    assert!(report["barrier"]["changed_fraction"].as_f64().unwrap() > 0.01);
+    assert_eq!(report["play"]["mark"], "stable", "play lands in the reverted energy minimum: {report:#}");
+}
