@@ -112,6 +112,7 @@ fn the_cell_page_works_in_headless_chromium() {
     let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/viewer/prototype-rest.png");
     let shot = dir.join("rest.png");
     let bless = std::env::var_os("MORPHCUT_BLESS").is_some();
+    assert!(bless || golden.is_file(), "{} is missing; bless it with MORPHCUT_BLESS=1", golden.display());
     let Some(report) = browser_report(&page, &shot, (!bless).then_some(golden.as_path())) else { return };
     assert_eq!(report["console_errors"], serde_json::json!([]), "{report:#}");
     assert_eq!(report["network_requests"], serde_json::json!([]), "{report:#}");
