@@ -3,7 +3,7 @@
 
 use super::Progress;
 use crate::Error;
-use crate::design::{Design, SimulationOutput};
+use crate::design::{Design, Loading, SimulationOutput};
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold};
 use crate::simulation::SimulationSpec;
@@ -130,9 +130,16 @@ fn summary(
     let effects: Vec<&str> = scene.effects.iter().map(|e| e.name()).collect();
     let mut text = format!("morphcut simulate: {}\n  effects: {}\n", run.kind.describe(), effects.join(", "));
     let [from, to] = scene.lengths;
+    let control = match scene.loading {
+        Loading::Displacement => format!("L from {from:.3} mm to {to:.3} mm in {} increments", scene.increments),
+        Loading::Force => format!(
+            "a force along L from {from:.3} mm to {to:.3} mm, arc-length steps of up to {:.3} mm ({} steps)",
+            (to - from).abs() / scene.increments as f64,
+            run.increments.len() - 1
+        ),
+    };
     text += &format!(
-        "  loading: L from {from:.3} mm to {to:.3} mm in {} increments, {} Newton iterations, {:.1} ms\n",
-        scene.increments,
+        "  loading: {control}, {} Newton iterations, {:.1} ms\n",
         run.newton_iterations,
         elapsed.as_secs_f64() * 1e3
     );
@@ -145,9 +152,21 @@ fn summary(
     );
     let unstable = run.increments.iter().filter(|s| !s.stable).count();
     if unstable > 0 {
-        text += &format!(
-            "  {unstable} increments are unstable with L held (column `stable` = 0): a real cell jumps there\n"
-        );
+        let held = match scene.loading {
+            Loading::Displacement => "with L held",
+            Loading::Force => "under the force",
+        };
+        text +=
+            &format!("  {unstable} increments are unstable {held} (column `stable` = 0): a real cell jumps there\n");
+    }
+    for point in &run.limit_points {
+        let what = if point.force < 0.0 { "push" } else { "pull" };
+        let lands = match point.lands_at {
+            Some(length) => format!("the cell jumps to L = {length:.3} mm, where the path carries the same force"),
+            None => "no state along the loading carries that force: the cell jumps beyond it".to_string(),
+        };
+        text +=
+            &format!("  limit point: a {what} of {:.4} N at L = {:.3} mm; {lands}\n", point.force.abs(), point.length);
     }
     for (n, step) in run.increments.iter().enumerate() {
         if let Some(from) = step.jumped_from {

@@ -63,6 +63,18 @@ pub enum LengthEnd {
     State(String),
 }
 
+/// How the cell is loaded along its length.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Loading {
+    /// L is prescribed, increment by increment: the path through the snap stays stable.
+    #[default]
+    Displacement,
+    /// A force along L is applied and followed by an arc-length method past its limit points,
+    /// where a cell pressed by hand jumps.
+    Force,
+}
+
 /// What `simulate` writes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -97,6 +109,9 @@ pub struct SimulationTable {
     /// Within this angle of folding flat a hinge stiffens (degrees).
     #[serde(default = "paper::contact_angle")]
     pub contact_angle: f64,
+    /// Prescribed length or applied force.
+    #[serde(default)]
+    pub loading: Loading,
     /// Where the loading starts.
     #[serde(default = "paper::from")]
     pub from: LengthEnd,

@@ -8,8 +8,10 @@
 //! ends or turns unstable, as a real cell does. Every element's gradient and Hessian is tested
 //! against central differences of its energy.
 
+mod arc_length;
 mod bar;
 mod effects;
+mod limit_points;
 mod mesh;
 mod model;
 mod path;
@@ -20,6 +22,7 @@ mod scene;
 
 pub use crate::pattern::{FoldAngle, HingeMatrix, fold_angle, fold_angle_hessian};
 pub use bar::{Bar, BarLaw, LinearGreenLagrange};
+pub use limit_points::LimitPoint;
 pub use mesh::{CellMesh, EdgeKind, MeshEdge, MeshHinge};
 pub use model::{Assembled, BarHingeModel, EffectEnergies, positions_of};
 pub use path::{Equilibrium, NoConvergence, PathFollower};

@@ -66,6 +66,42 @@ pub struct NoConvergence {
     pub smallest_step: f64,
 }
 
+/// Fig. 4A's supports on a model's coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Supports {
+    /// The coordinates neither fixed nor driven.
+    pub free: Vec<usize>,
+    /// x of Y's far end, which L moves.
+    pub driven: usize,
+    /// The driven coordinate at L = 0: x of X's end, so that x_Y = origin − L.
+    pub origin: f64,
+}
+
+impl Supports {
+    /// The supports of `model`'s mesh.
+    pub fn of(model: &BarHingeModel) -> Supports {
+        let pattern = &model.mesh().pattern;
+        let [origin_node, x_node] = pattern.crease(Crease::X).vertices;
+        let y_node = pattern.crease(Crease::Y).vertices[1];
+        let (x_end, y_end) = (3 * x_node, 3 * y_node);
+        let fixed = [x_end, x_end + 1, x_end + 2, y_end + 1, y_end + 2, 3 * origin_node + 1];
+        let driven = y_end;
+        let free = (0..3 * model.mesh().node_count).filter(|dof| !fixed.contains(dof) && *dof != driven).collect();
+        Supports { free, driven, origin: model.rest_positions()[x_node].x }
+    }
+
+    /// The rest state of `model`, stable when its Hessian on `free` is positive definite.
+    pub fn rest(model: &BarHingeModel, free: &[usize]) -> Equilibrium {
+        let coordinates = DVector::from_iterator(
+            3 * model.mesh().node_count,
+            model.rest_positions().iter().flat_map(|p| p.iter().copied()),
+        );
+        let assembled = model.assemble(&positions_of(&coordinates));
+        let stable = assembled.hessian.select_rows(free).select_columns(free).cholesky().is_some();
+        Equilibrium { coordinates, assembled, stable }
+    }
+}
+
 /// The displacement-controlled solver of one model.
 pub struct PathFollower<'a> {
     model: &'a BarHingeModel,
@@ -81,26 +117,13 @@ pub struct PathFollower<'a> {
 impl<'a> PathFollower<'a> {
     /// A solver for `model` converging when the largest correction is below `tolerance` (mm).
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
-        let pattern = &model.mesh().pattern;
-        let [origin_node, x_node] = pattern.crease(Crease::X).vertices;
-        let y_node = pattern.crease(Crease::Y).vertices[1];
-        let (x_end, y_end) = (3 * x_node, 3 * y_node);
-        let fixed = [x_end, x_end + 1, x_end + 2, y_end + 1, y_end + 2, 3 * origin_node + 1];
-        let driven = y_end;
-        let free = (0..3 * model.mesh().node_count).filter(|dof| !fixed.contains(dof) && *dof != driven).collect();
-        let origin = model.rest_positions()[x_node].x;
+        let Supports { free, driven, origin } = Supports::of(model);
         PathFollower { model, free, driven, origin, tolerance, newton_iterations: 0 }
     }
 
     /// The rest state.
     pub fn rest(&self) -> Equilibrium {
-        let coordinates = DVector::from_iterator(
-            3 * self.model.mesh().node_count,
-            self.model.rest_positions().iter().flat_map(|p| p.iter().copied()),
-        );
-        let assembled = self.model.assemble(&positions_of(&coordinates));
-        let stable = self.is_positive_definite(&assembled.hessian);
-        Equilibrium { coordinates, assembled, stable }
+        Supports::rest(self.model, &self.free)
     }
 
     /// The cell length L of a state (mm).

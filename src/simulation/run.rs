@@ -1,19 +1,27 @@
 //! One simulation of a scene: the loading schedule, the choice between the rigid and the
-//! bar-and-hinge model, what each increment records (jumps included), and the stable states
-//! the loading passes.
+//! bar-and-hinge model and between displacement and force control, what each increment records
+//! (jumps included), the stable states the loading passes and, under force control, its limit
+//! points.
 
 use super::SimulationSpec;
+use super::arc_length::ForceFollower;
+use super::limit_points::{LimitPoint, limit_points};
 use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies};
 use super::path::{Equilibrium, PathFollower};
 use super::rigid::RigidModel;
-use crate::design::{Design, Mesh};
+use crate::design::{Design, Loading, Mesh};
 use crate::pattern::{Crease, MorphCell};
 use nalgebra::{DVector, Vector3};
 
 /// Force, as a fraction of the largest along the loading, below which the cell counts as at
-/// rest.
-const STATIONARY_FORCE_FRACTION: f64 = 1e-9;
+/// rest. Round-off in stiff panel bars is of the order of their stiffness times machine epsilon:
+/// measured 1.2e-7 N at rest with E_p = 1e8 MPa, against 24 N at most along the loading.
+const STATIONARY_FORCE_FRACTION: f64 = 1e-6;
+/// Arc-length steps allowed per scheduled increment under force control, halvings included.
+const MAX_ARC_STEPS_PER_INCREMENT: usize = 8;
+/// Times an arc-length step may be halved before the solver gives up.
+const MAX_ARC_HALVINGS: u32 = 12;
 
 /// Which model answered the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -82,6 +90,9 @@ pub struct SimulationRun {
     pub frames: Vec<(usize, Vec<Vector3<f64>>)>,
     /// Newton iterations over the whole loading (0 for the rigid model).
     pub newton_iterations: usize,
+    /// Under force control, where the applied force passes an extreme (empty under displacement
+    /// control).
+    pub limit_points: Vec<LimitPoint>,
 }
 
 impl SimulationRun {
@@ -152,7 +163,9 @@ pub fn simulate(
     scene: &SimulationSpec,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<SimulationRun, SimulationError> {
-    if scene.needs_bar_and_hinge() {
+    if scene.needs_bar_and_hinge() && scene.loading == Loading::Force {
+        force_controlled(design, scene, progress)
+    } else if scene.needs_bar_and_hinge() {
         bar_and_hinge(design, scene, progress)
     } else {
         Ok(rigid(design, scene, progress))
@@ -172,7 +185,14 @@ fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize
         progress(n, scene.increments);
     }
     let frames = scene.frames.iter().map(|&n| (n, increments[n].positions.clone())).collect();
-    SimulationRun { kind: ModelKind::Rigid, mesh, increments, frames, newton_iterations: 0 }
+    // Force control on the rigid cell is its force-length curve read the other way.
+    let limit_points = match scene.loading {
+        Loading::Displacement => Vec::new(),
+        Loading::Force => limit_points(
+            &increments.iter().map(|s| ((s.length - lengths[0]).abs(), s.length, s.force)).collect::<Vec<_>>(),
+        ),
+    };
+    SimulationRun { kind: ModelKind::Rigid, mesh, increments, frames, newton_iterations: 0, limit_points }
 }
 
 /// The rigid cell's node positions at cell length `length` (mm), with X's far end where it is at
@@ -232,6 +252,92 @@ fn bar_and_hinge(
         increments,
         frames,
         newton_iterations,
+        limit_points: Vec::new(),
+    })
+}
+
+/// Force control on the bar-and-hinge model: from the loading's start (reached under
+/// displacement control, at the force it takes there), arc-length steps of the scheduled
+/// increment's size until L passes the loading's end. Frames are the steps nearest the scheduled
+/// frames' lengths.
+fn force_controlled(
+    design: &Design,
+    scene: &SimulationSpec,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<SimulationRun, SimulationError> {
+    let model = BarHingeModel::new(design, scene);
+    let lengths = schedule(scene);
+    let mut lead = PathFollower::new(&model, scene.tolerance);
+    let rest = lead.rest();
+    let start = advance(&mut lead, rest, lengths[0], 0)?;
+    let mut solver = ForceFollower::new(&model, scene.tolerance);
+    let mut state = solver.loaded(start);
+    let [from, to] = scene.lengths;
+    let towards = (to - from).signum();
+    let nominal = (to - from).abs() / scene.increments as f64;
+    let record = |solver: &ForceFollower, state: &super::arc_length::LoadedState| Increment {
+        length: solver.length(&state.equilibrium),
+        energies: state.equilibrium.assembled.energies,
+        force: state.force,
+        stable: state.equilibrium.stable,
+        jumped_from: None,
+        positions: state.equilibrium.positions(),
+    };
+    let mut increments = vec![record(&solver, &state)];
+    let mut arcs = vec![0.0];
+    let mut previous: Option<DVector<f64>> = None;
+    let mut arc = nominal;
+    for _ in 0..MAX_ARC_STEPS_PER_INCREMENT * scene.increments {
+        let mut halvings = 0;
+        let (next, increment) = loop {
+            match solver.step(&state, arc, previous.as_ref()) {
+                Some(found) => break found,
+                None if halvings < MAX_ARC_HALVINGS => {
+                    arc *= 0.5;
+                    halvings += 1;
+                }
+                None => {
+                    return Err(SimulationError {
+                        length: solver.length(&state.equilibrium),
+                        increment: increments.len(),
+                        smallest_step: arc,
+                    });
+                }
+            }
+        };
+        let length = solver.length(&next.equilibrium);
+        // Past the loading's end, or back past its start: the loading is done.
+        if (length - to) * towards > 0.0 || (length - from) * towards < 0.0 {
+            break;
+        }
+        state = next;
+        previous = Some(increment);
+        arcs.push(arcs.last().copied().unwrap_or(0.0) + arc);
+        increments.push(record(&solver, &state));
+        progress(((length - from) / (to - from) * scene.increments as f64) as usize, scene.increments);
+        arc = (2.0 * arc).min(nominal);
+    }
+    let path: Vec<(f64, f64, f64)> = increments.iter().zip(&arcs).map(|(s, &a)| (a, s.length, s.force)).collect();
+    let frames = scene
+        .frames
+        .iter()
+        .map(|&n| {
+            let target = lengths[n];
+            let nearest = (0..increments.len())
+                .min_by(|&a, &b| {
+                    (increments[a].length - target).abs().total_cmp(&(increments[b].length - target).abs())
+                })
+                .expect("the start is recorded");
+            (nearest, increments[nearest].positions.clone())
+        })
+        .collect();
+    Ok(SimulationRun {
+        kind: ModelKind::BarAndHinge(scene.mesh),
+        mesh: model.mesh().clone(),
+        increments,
+        frames,
+        newton_iterations: lead.newton_iterations + solver.newton_iterations,
+        limit_points: limit_points(&path),
     })
 }
 

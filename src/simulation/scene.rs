@@ -1,7 +1,9 @@
 //! A scene validated against its design's cell: the effects, the mesh, the loading and the
 //! outputs of `morphcut simulate`, in radians and mm.
 
-use crate::design::{Design, DesignError, Effect, Findings, LengthEnd, Mesh, SimulationOutput, SimulationTable};
+use crate::design::{
+    Design, DesignError, Effect, Findings, LengthEnd, Loading, Mesh, SimulationOutput, SimulationTable,
+};
 use crate::pattern::{Crease, MorphCell};
 use crate::units::{deg_to_rad, rad_to_deg};
 use std::f64::consts::PI;
@@ -21,6 +23,8 @@ pub struct SimulationSpec {
     pub bar_area: f64,
     /// Contact angle θ_c (rad).
     pub contact_angle: f64,
+    /// Prescribed length or applied force.
+    pub loading: Loading,
     /// L where the loading starts and ends (mm).
     pub lengths: [f64; 2],
     /// Number of equal increments of L.
@@ -83,6 +87,7 @@ impl SimulationSpec {
             tolerance: table.tolerance,
             outputs,
             frames,
+            loading: table.loading,
         })
     }
 }

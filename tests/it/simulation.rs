@@ -382,3 +382,60 @@ fn simulate_into_a_build_folder_keeps_every_file_of_the_build() {
     assert!(morphcut(&["build", "--format", "svg", "--out", dir.to_str().unwrap()]).status.success());
     assert_eq!(contents(&dir), after);
 }
+
+/// The peak push the issue names for the default design (N), and how closely force control on
+/// stiff panels must find it (relative).
+const PEAK_PUSH_REL_TOL: f64 = 1e-3;
+
+#[test]
+fn force_control_on_stiff_panels_follows_the_analytical_curve_through_the_snap() {
+    let design = Design::default_design();
+    let check: serde_json::Value = serde_json::from_slice(
+        &Command::new(env!("CARGO_BIN_EXE_morphcut")).args(["check", "--json"]).output().unwrap().stdout,
+    )
+    .unwrap();
+    let peak_push = check["force"]["min"]["value"].as_f64().unwrap();
+    for mesh in ["N5B8", "N4B5"] {
+        let keys = format!(
+            "effects = {ALL_EFFECTS}\nmesh = \"{mesh}\"\nbending_ratio = 1e7\npanel_modulus = 1e8\nincrements = 100\nloading = \"force\""
+        );
+        let run = run(&design, &keys);
+        let (energy, force) = deviation_from_paper_model(&design, &run);
+        assert!(energy < STIFF_PANEL_TOL && force < STIFF_PANEL_TOL, "{mesh}: {energy} {force}");
+        // Both sides of the snap: the push and the pull, and the path past both force extremes.
+        let lengths: Vec<f64> = run.increments.iter().map(|s| s.length).collect();
+        let (shortest, longest) = (lengths.iter().cloned().fold(f64::INFINITY, f64::min), lengths[0]);
+        assert!(longest > 30.0 && shortest < 10.4, "{mesh}: L from {longest} to {shortest}");
+        let push = run.limit_points.iter().find(|p| p.force < 0.0).expect("a peak push");
+        assert!(
+            (push.force - peak_push).abs() < PEAK_PUSH_REL_TOL * peak_push.abs(),
+            "{mesh}: limit point {push:?}, check's peak push {peak_push}"
+        );
+        assert!(run.limit_points.iter().any(|p| p.force > 0.0), "and a peak pull: {:?}", run.limit_points);
+        // Past the peak push the cell is unstable under force control; the reverted state holds.
+        assert!(run.increments.iter().any(|s| !s.stable) && run.increments.last().unwrap().stable);
+        assert_eq!(run.energy_minima().len(), 2, "{mesh}: the expanded and reverted states: {:?}", run.energy_minima());
+    }
+}
+
+#[test]
+fn force_control_without_panel_effects_is_the_analytical_curve_read_the_other_way() {
+    let design = Design::default_design();
+    let check: serde_json::Value = serde_json::from_slice(
+        &Command::new(env!("CARGO_BIN_EXE_morphcut")).args(["check", "--json"]).output().unwrap().stdout,
+    )
+    .unwrap();
+    let run = run(&design, "effects = [\"fold_hinges\", \"strings\"]\nloading = \"force\"\nincrements = 200");
+    assert_eq!(run.kind, ModelKind::Rigid);
+    assert_eq!(run.newton_iterations, 0, "no bar-and-hinge model is built");
+    let [push, pull] = [run.limit_points[0], run.limit_points[1]];
+    for (point, key) in [(push, "min"), (pull, "max")] {
+        let expected = &check["force"][key];
+        let (force, length) = (expected["value"].as_f64().unwrap(), expected["L"].as_f64().unwrap());
+        assert!((point.force - force).abs() < PEAK_PUSH_REL_TOL * force.abs(), "{point:?} against {expected}");
+        assert!((point.length - length).abs() < 0.01, "{point:?} against {expected}");
+    }
+    // Pushed harder than its peak push, the default cell folds past its reverted state: no
+    // state along the loading carries that push again.
+    assert_eq!(push.lands_at, None);
+}

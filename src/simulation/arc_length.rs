@@ -1,0 +1,151 @@
+//! Force control: a force P along L on the far end of crease Y, followed through its limit
+//! points by the cylindrical arc-length method (Crisfield, 1981).
+//!
+//! The unknowns are the free coordinates and the end's x (which L moves), plus the load factor
+//! λ = P = dU/dL (N). Equilibrium is `r = ∇U − λ q = 0` with `q = −e_Y` (L shrinks as x_Y grows);
+//! each step keeps the length of the displacement increment, `|Δx| = Δl`, and solves for Δx and
+//! Δλ together, so it passes the limit points where a cell pressed by hand jumps (the tangent
+//! stiffness is singular there and plain load control stops) and any snap-back in L.
+//!
+//! Why cylindrical and not MERLIN2's MGDCM: the constraint holds displacements only, so no
+//! scaling between newtons and millimetres enters it; on the cell's 39 unknowns the quadratic's
+//! root is chosen reliably by the angle to the previous increment. MGDCM avoids that choice but
+//! needs a reference stiffness parameter; both pass the same points.
+
+use super::model::{BarHingeModel, positions_of};
+use super::path::{Equilibrium, Supports};
+use nalgebra::linalg::LU;
+use nalgebra::{DMatrix, DVector, Dyn};
+
+/// Corrector iterations allowed in one step before it is halved.
+const MAX_CORRECTOR_ITERATIONS: usize = 25;
+
+/// An equilibrium under an applied force.
+pub struct LoadedState {
+    /// The equilibrium.
+    pub equilibrium: Equilibrium,
+    /// The applied force P = dU/dL (N).
+    pub force: f64,
+}
+
+/// The force-controlled solver of one model.
+pub struct ForceFollower<'a> {
+    model: &'a BarHingeModel,
+    /// Free coordinates and the loaded end's x, in that order.
+    unknowns: Vec<usize>,
+    /// The driven coordinate at L = 0 (see [`Supports`]).
+    origin: f64,
+    driven: usize,
+    tolerance: f64,
+    /// Corrector iterations since construction (for cost reports).
+    pub newton_iterations: usize,
+}
+
+impl<'a> ForceFollower<'a> {
+    /// A solver for `model` converging when the largest correction is below `tolerance` (mm).
+    pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
+        let Supports { mut free, driven, origin } = Supports::of(model);
+        free.push(driven);
+        ForceFollower { model, unknowns: free, origin, driven, tolerance, newton_iterations: 0 }
+    }
+
+    /// The cell length L of a state (mm).
+    pub fn length(&self, state: &Equilibrium) -> f64 {
+        self.origin - state.coordinates[self.driven]
+    }
+
+    /// The load vector q on the unknowns: −1 on the loaded end's x.
+    fn load(&self) -> DVector<f64> {
+        let mut q = DVector::zeros(self.unknowns.len());
+        q[self.unknowns.len() - 1] = -1.0;
+        q
+    }
+
+    /// The equilibrium `state` (reached any way) under the force it carries: the reaction dU/dL.
+    pub fn loaded(&self, state: Equilibrium) -> LoadedState {
+        let force = -state.assembled.gradient[self.driven];
+        let stable = self.is_positive_definite(&state.assembled.hessian);
+        LoadedState { equilibrium: Equilibrium { stable, ..state }, force }
+    }
+
+    /// One arc-length step of length `arc` (mm of displacement) from `state`, continuing along
+    /// `previous` (the last step's increment of the unknowns) or, at the start, towards shorter
+    /// L. Returns the new state and its increment, or `None` when the corrector fails.
+    pub fn step(
+        &mut self,
+        state: &LoadedState,
+        arc: f64,
+        previous: Option<&DVector<f64>>,
+    ) -> Option<(LoadedState, DVector<f64>)> {
+        let q = self.load();
+        let tangent = self.factor(&state.equilibrium.assembled.hessian).solve(&q)?;
+        let direction = match previous {
+            Some(previous) => tangent.dot(previous),
+            // Towards shorter L: the end's x grows.
+            None => tangent[self.unknowns.len() - 1],
+        };
+        let load_step = direction.signum() * arc / tangent.norm();
+        if !load_step.is_finite() {
+            return None;
+        }
+        let mut increment = &tangent * load_step;
+        let mut force = state.force + load_step;
+        let mut coordinates = state.equilibrium.coordinates.clone();
+        self.add(&mut coordinates, &increment);
+        for _ in 0..MAX_CORRECTOR_ITERATIONS {
+            self.newton_iterations += 1;
+            let assembled = self.model.assemble(&positions_of(&coordinates));
+            let residual = DVector::from_iterator(
+                self.unknowns.len(),
+                self.unknowns.iter().zip(q.iter()).map(|(&dof, &load)| -(assembled.gradient[dof] - force * load)),
+            );
+            let stiffness = self.factor(&assembled.hessian);
+            let to_equilibrium = stiffness.solve(&residual)?;
+            let per_load = stiffness.solve(&q)?;
+            let base = &increment + &to_equilibrium;
+            // |base + δλ per_load|² = arc²: the root that turns the increment least.
+            let a = per_load.norm_squared();
+            let b = 2.0 * per_load.dot(&base);
+            let c = base.norm_squared() - arc * arc;
+            let discriminant = b * b - 4.0 * a * c;
+            if discriminant < 0.0 || a == 0.0 {
+                return None;
+            }
+            let root = discriminant.sqrt();
+            let (q1, q2) = ((-b + root) / (2.0 * a), (-b - root) / (2.0 * a));
+            let turn = |dl: f64| (&base + &per_load * dl).dot(&increment);
+            let load_correction = if turn(q1) >= turn(q2) { q1 } else { q2 };
+            let correction = to_equilibrium + &per_load * load_correction;
+            if !correction.iter().all(|c| c.is_finite()) {
+                return None;
+            }
+            self.add(&mut coordinates, &correction);
+            increment += &correction;
+            force += load_correction;
+            if correction.amax() < self.tolerance {
+                let assembled = self.model.assemble(&positions_of(&coordinates));
+                let stable = self.is_positive_definite(&assembled.hessian);
+                let equilibrium = Equilibrium { coordinates, assembled, stable };
+                return Some((LoadedState { equilibrium, force }, increment));
+            }
+        }
+        None
+    }
+
+    fn add(&self, coordinates: &mut DVector<f64>, delta: &DVector<f64>) {
+        for (&dof, d) in self.unknowns.iter().zip(delta.iter()) {
+            coordinates[dof] += d;
+        }
+    }
+
+    /// Stable under the applied force: the Hessian on every unknown, the loaded end's x
+    /// included, is positive definite.
+    fn is_positive_definite(&self, hessian: &DMatrix<f64>) -> bool {
+        hessian.select_rows(&self.unknowns).select_columns(&self.unknowns).cholesky().is_some()
+    }
+
+    /// The factorised stiffness on the unknowns (LU: it is indefinite past a limit point).
+    fn factor(&self, hessian: &DMatrix<f64>) -> LU<f64, Dyn, Dyn> {
+        hessian.select_rows(&self.unknowns).select_columns(&self.unknowns).lu()
+    }
+}
