@@ -439,3 +439,20 @@ fn force_control_without_panel_effects_is_the_analytical_curve_read_the_other_wa
     // state along the loading carries that push again.
     assert_eq!(push.lands_at, None);
 }
+
+#[test]
+fn force_control_on_hard_designs_runs_to_the_end_with_finite_results() {
+    for (name, design) in hard_designs() {
+        for ratio in [1.0, 100.0] {
+            let keys =
+                format!("effects = {ALL_EFFECTS}\nbending_ratio = {ratio}\ncontact_angle = 0.5\nloading = \"force\"");
+            let run = simulate(&design, &scene_for(&design, &keys), &mut |_, _| {})
+                .unwrap_or_else(|error| panic!("{name}, {ratio}: {error}"));
+            assert!(run.increments.len() > 1, "{name}, {ratio}: it moves");
+            for (n, step) in run.increments.iter().enumerate() {
+                assert!(step.energy().is_finite() && step.force.is_finite(), "{name}, {ratio}: step {n}");
+            }
+            assert!(run.limit_points.iter().all(|p| p.force.is_finite() && p.length.is_finite()));
+        }
+    }
+}
