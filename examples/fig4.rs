@@ -2,14 +2,15 @@
 //! K_b/K_f = 1, 10, 100 and 1000 against the analytical rigid model, and what the simulation's
 //! accuracy costs in time (mesh, increments, Newton tolerance).
 //!
-//! `cargo run --release --example fig4` writes `docs/fig4.svg` and `docs/simulation-accuracy.md`
-//! and prints both tables.
+//! `cargo run --release --example fig4` writes `docs/fig4.svg`, `docs/simulation-accuracy.md` and
+//! `docs/effects.md` (what each effect and each loading costs on the template scene) and prints
+//! the tables.
 
 use morphcut::commands::deviation;
-use morphcut::design::{Design, SimulationTable};
+use morphcut::design::{Design, Effect, SimulationTable};
 use morphcut::export::simulation_plot::{LoadCurve, load_curves_svg};
 use morphcut::mechanics::EnergyModel;
-use morphcut::simulation::{SimulationRun, SimulationSpec, simulate};
+use morphcut::simulation::{BarHingeModel, SimulationRun, SimulationSpec, simulate};
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -85,7 +86,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let accuracy = accuracy_study(&design);
     std::fs::write("docs/simulation-accuracy.md", &accuracy)?;
     println!("{accuracy}");
-    println!("wrote docs/fig4.svg and docs/simulation-accuracy.md");
+    let effects = effects_cost(&design);
+    std::fs::write("docs/effects.md", &effects)?;
+    println!("{effects}");
+    println!("wrote docs/fig4.svg, docs/simulation-accuracy.md and docs/effects.md");
     Ok(())
 }
 
@@ -172,5 +176,55 @@ fn accuracy_study(design: &Design) -> String {
     md += "N4B5 is a different model, not a coarser N5B8: its panels bend only along one diagonal, so they are stiffer \
            and its errors against the N5B8 reference measure that difference. morphcut simulates one cell; it does not \
            tessellate, so there is no cost-per-cell figure.\n";
+    md
+}
+
+/// What each effect and each loading costs on the template scene: the elements each listed
+/// effect adds (an unlisted one adds none), the model that answers, the Newton iterations and the
+/// time.
+fn effects_cost(design: &Design) -> String {
+    let mut md = String::from("# What each effect costs\n\n");
+    let _ = writeln!(
+        md,
+        "Written by `cargo run --release --example fig4` (fastest of {REPEATS} runs, this machine): the template scene \
+         (default design, N5B8, K_b/K_f = 100, 120 increments from L0 to L2, tolerance 1e-9 mm) with the effects and \
+         loading of each row. An effect the scene does not list has no elements and costs nothing; a scene without \
+         panel effects is answered by the analytical rigid model, with no bar-and-hinge model built.\n"
+    );
+    md += "| effects | loading | model | elements (fold hinges, strings, panel bending, panel stretching) | Newton iterations | time (ms) |\n|---|---|---|---|---|---|\n";
+    let rows = [
+        (r#"["fold_hinges"]"#, "displacement"),
+        (r#"["fold_hinges", "strings"]"#, "displacement"),
+        (r#"["fold_hinges", "strings"]"#, "force"),
+        (r#"["panel_bending", "panel_stretching"]"#, "displacement"),
+        (r#"["fold_hinges", "panel_bending", "panel_stretching"]"#, "displacement"),
+        (ALL_EFFECTS, "displacement"),
+        (ALL_EFFECTS, "force"),
+    ];
+    for (effects, loading) in rows {
+        let table: SimulationTable = toml::from_str(&format!(
+            "effects = {effects}\nbending_ratio = 100\nloading = \"{loading}\""
+        ))
+        .expect("scene TOML");
+        let spec = SimulationSpec::from_table(&table, design).expect("valid scene");
+        let (run, ms) = timed(design, &spec);
+        let counts: Vec<String> = if spec.needs_bar_and_hinge() {
+            let model = BarHingeModel::new(design, &spec);
+            Effect::ALL.iter().map(|&effect| model.element_count(effect).to_string()).collect()
+        } else {
+            vec!["-".into(); Effect::ALL.len()]
+        };
+        let model = if spec.needs_bar_and_hinge() { "bar-and-hinge" } else { "rigid (analytical)" };
+        let _ = writeln!(
+            md,
+            "| {} | {loading} | {model} | {} | {} | {ms:.2} |",
+            effects.replace('"', ""),
+            counts.join(", "),
+            run.newton_iterations
+        );
+    }
+    md += "\nUnder force control the arc-length steps are at most the scheduled increment of L long, measured in all \
+           the node coordinates, so a loading takes more steps than displacement control: its cost is per step, not per \
+           increment.\n";
     md
 }
