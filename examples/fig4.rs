@@ -202,10 +202,9 @@ fn effects_cost(design: &Design) -> String {
         (ALL_EFFECTS, "force"),
     ];
     for (effects, loading) in rows {
-        let table: SimulationTable = toml::from_str(&format!(
-            "effects = {effects}\nbending_ratio = 100\nloading = \"{loading}\""
-        ))
-        .expect("scene TOML");
+        let table: SimulationTable =
+            toml::from_str(&format!("effects = {effects}\nbending_ratio = 100\nloading = \"{loading}\""))
+                .expect("scene TOML");
         let spec = SimulationSpec::from_table(&table, design).expect("valid scene");
         let (run, ms) = timed(design, &spec);
         let counts: Vec<String> = if spec.needs_bar_and_hinge() {
