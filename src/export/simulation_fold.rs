@@ -59,7 +59,7 @@ fn frame(run: &SimulationRun, increment: usize, positions: &[Vector3<f64>]) -> V
 
 /// The FOLD file of `run`: its first frame is the file's own, the others follow in `file_frames`.
 pub fn write_simulation_fold(name: &str, run: &SimulationRun) -> Vec<u8> {
-    let mut frames = run.frames.iter().map(|(n, positions)| frame(run, *n, positions));
+    let mut frames = run.frames.iter().map(|&n| frame(run, n, &run.increments[n].positions));
     let file = frames.next().unwrap_or_else(|| json!({}));
     let rest: Vec<Value> = frames
         .map(|mut f| {

@@ -13,7 +13,7 @@
 //! needs a reference stiffness parameter; both pass the same points.
 
 use super::model::{BarHingeModel, positions_of};
-use super::path::{Equilibrium, Supports};
+use super::path::{Equilibrium, Supports, add_at};
 use nalgebra::linalg::LU;
 use nalgebra::{DMatrix, DVector, Dyn};
 
@@ -91,7 +91,7 @@ impl<'a> ForceFollower<'a> {
         let mut increment = &tangent * load_step;
         let mut force = state.force + load_step;
         let mut coordinates = state.equilibrium.coordinates.clone();
-        self.add(&mut coordinates, &increment);
+        add_at(&mut coordinates, &self.unknowns, &increment);
         for _ in 0..MAX_CORRECTOR_ITERATIONS {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));
@@ -119,7 +119,7 @@ impl<'a> ForceFollower<'a> {
             if !correction.iter().all(|c| c.is_finite()) {
                 return None;
             }
-            self.add(&mut coordinates, &correction);
+            add_at(&mut coordinates, &self.unknowns, &correction);
             increment += &correction;
             force += load_correction;
             if correction.amax() < self.tolerance {
@@ -130,12 +130,6 @@ impl<'a> ForceFollower<'a> {
             }
         }
         None
-    }
-
-    fn add(&self, coordinates: &mut DVector<f64>, delta: &DVector<f64>) {
-        for (&dof, d) in self.unknowns.iter().zip(delta.iter()) {
-            coordinates[dof] += d;
-        }
     }
 
     /// Stable under the applied force: the Hessian on every unknown, the loaded end's x

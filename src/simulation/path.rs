@@ -102,6 +102,13 @@ impl Supports {
     }
 }
 
+/// Adds `delta` to the coordinates `dofs` of `coordinates`.
+pub(super) fn add_at(coordinates: &mut DVector<f64>, dofs: &[usize], delta: &DVector<f64>) {
+    for (&dof, d) in dofs.iter().zip(delta.iter()) {
+        coordinates[dof] += d;
+    }
+}
+
 /// The displacement-controlled solver of one model.
 pub struct PathFollower<'a> {
     model: &'a BarHingeModel,
@@ -268,9 +275,7 @@ impl<'a> PathFollower<'a> {
     }
 
     fn add_free(&self, coordinates: &mut DVector<f64>, delta: &DVector<f64>) {
-        for (&dof, d) in self.free.iter().zip(delta.iter()) {
-            coordinates[dof] += d;
-        }
+        add_at(coordinates, &self.free, delta);
     }
 
     fn is_positive_definite(&self, hessian: &DMatrix<f64>) -> bool {

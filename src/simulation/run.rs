@@ -86,8 +86,9 @@ pub struct SimulationRun {
     pub mesh: CellMesh,
     /// Increment 0 (the start) to `increments`.
     pub increments: Vec<Increment>,
-    /// The node positions (mm) at each of the scene's frame increments.
-    pub frames: Vec<(usize, Vec<Vector3<f64>>)>,
+    /// The increments written as FOLD frames: the scene's frames (under force control, the
+    /// steps nearest their scheduled lengths).
+    pub frames: Vec<usize>,
     /// Newton iterations over the whole loading (0 for the rigid model).
     pub newton_iterations: usize,
     /// Under force control, where the applied force passes an extreme (empty under displacement
@@ -184,7 +185,7 @@ fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize
         increments.push(Increment { length, energies, force, stable: true, jumped_from: None, positions });
         progress(n, scene.increments);
     }
-    let frames = scene.frames.iter().map(|&n| (n, increments[n].positions.clone())).collect();
+    let frames = scene.frames.clone();
     // Force control on the rigid cell is its force-length curve read the other way.
     let limit_points = match scene.loading {
         Loading::Displacement => Vec::new(),
@@ -225,7 +226,6 @@ fn bar_and_hinge(
         state = advance(&mut solver, state, length, 0)?;
     }
     let mut increments = Vec::with_capacity(lengths.len());
-    let mut frames = Vec::new();
     let cell = MorphCell::of(design.pattern());
     for (n, &length) in lengths.iter().enumerate() {
         let mut jumped_from = None;
@@ -240,9 +240,6 @@ fn bar_and_hinge(
             jumped_from,
             positions: state.positions(),
         });
-        if scene.frames.contains(&n) {
-            frames.push((n, state.positions()));
-        }
         progress(n, scene.increments);
     }
     let newton_iterations = solver.newton_iterations;
@@ -250,7 +247,7 @@ fn bar_and_hinge(
         kind: ModelKind::BarAndHinge(scene.mesh),
         mesh: model.mesh().clone(),
         increments,
-        frames,
+        frames: scene.frames.clone(),
         newton_iterations,
         limit_points: Vec::new(),
     })
@@ -323,12 +320,11 @@ fn force_controlled(
         .iter()
         .map(|&n| {
             let target = lengths[n];
-            let nearest = (0..increments.len())
+            (0..increments.len())
                 .min_by(|&a, &b| {
                     (increments[a].length - target).abs().total_cmp(&(increments[b].length - target).abs())
                 })
-                .expect("the start is recorded");
-            (nearest, increments[nearest].positions.clone())
+                .expect("the start is recorded")
         })
         .collect();
     Ok(SimulationRun {
