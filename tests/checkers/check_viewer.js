@@ -162,6 +162,16 @@ async function main() {
     await page.mouse.up();
     await snapshot("turned");
     report.orbit_changed_fraction = await changed("before turning", "turned");
+    // The wheel zooms, a right-button drag pans.
+    await page.mouse.move(canvasBox.x + 320, canvasBox.y + 240);
+    await page.mouse.wheel(0, -400);
+    await snapshot("zoomed");
+    report.zoom_changed_fraction = await changed("turned", "zoomed");
+    await page.mouse.down({ button: "right" });
+    await page.mouse.move(canvasBox.x + 380, canvasBox.y + 200, { steps: 5 });
+    await page.mouse.up({ button: "right" });
+    await snapshot("panned");
+    report.pan_changed_fraction = await changed("zoomed", "panned");
   } finally {
     await context.close();
     fs.rmSync(profile, { recursive: true, force: true });

@@ -133,6 +133,8 @@ fn the_cell_page_works_in_headless_chromium() {
     assert_eq!(play["mark"], "stable");
     assert!(play["end_label"].as_str().unwrap().starts_with("reverted"), "play lands in the reverted state: {play}");
     assert!(report["orbit_changed_fraction"].as_f64().unwrap() > 0.01, "dragging turns the view");
+    assert!(report["zoom_changed_fraction"].as_f64().unwrap() > 0.01, "the wheel zooms: {report:#}");
+    assert!(report["pan_changed_fraction"].as_f64().unwrap() > 0.01, "a right-button drag pans: {report:#}");
 
     if bless {
         std::fs::create_dir_all(golden.parent().unwrap()).unwrap();
