@@ -104,10 +104,14 @@ fn sheets(c: &mut Criterion) {
         c.bench_function(&format!("check sheet (cell and sheet)/{name}"), |b| {
             b.iter(|| assess(black_box(&design), &AnalysisSettings::default()))
         });
-        c.bench_function(&format!("sheet analysis alone/{name}"), |b| {
-            b.iter(|| morphcut::mechanics::SheetModel::of(black_box(&design)).analyze())
+        c.bench_function(&format!("sheet analysis and row limits (check's second thread)/{name}"), |b| {
+            b.iter(|| morphcut::mechanics::SheetModel::of(black_box(&design)).analyze_with_row_limits())
         });
     }
+    let cell = Design::from_toml(pattern, "cell").unwrap();
+    c.bench_function("check of the sheets' cell alone (check's first thread)", |b| {
+        b.iter(|| assess(black_box(&cell), &AnalysisSettings::default()))
+    });
 }
 
 criterion_group! {

@@ -46,10 +46,7 @@ pub struct Assessment {
 /// beside the cell's, which it does not depend on.
 pub fn assess(design: &Design, settings: &AnalysisSettings) -> Assessment {
     let model = EnergyModel::of(design);
-    let sheet_analysis = || {
-        let sheet = SheetModel::of(design);
-        (sheet.analyze(), sheet.row_limits())
-    };
+    let sheet_analysis = || SheetModel::of(design).analyze_with_row_limits();
     let cell_analysis = || {
         let stability = analyze(&model, settings);
         let limits = programmability_limits(&model, settings);

@@ -90,18 +90,13 @@ impl Clearance {
 pub fn section_gap(gamma: f64, gaps: [f64; 2], offset: f64, thickness: f64) -> f64 {
     let slab = |gap: f64, along: Vector2<f64>, inward: Vector2<f64>| {
         let at = |a: f64, b: f64| P2::from(along * a + inward * b);
-        vec![
-            at(gap, offset),
-            at(SECTION_REACH, offset),
-            at(SECTION_REACH, offset + thickness),
-            at(gap, offset + thickness),
-        ]
+        [at(gap, offset), at(SECTION_REACH, offset), at(SECTION_REACH, offset + thickness), at(gap, offset + thickness)]
     };
     let first = slab(gaps[0], Vector2::new(1.0, 0.0), Vector2::new(0.0, 1.0));
     let (sin, cos) = gamma.sin_cos();
     let second = slab(gaps[1], Vector2::new(cos, sin), Vector2::new(sin, -cos));
     // Counter-clockwise order for the distance routine.
-    let ccw = |mut poly: Vec<P2>| {
+    let ccw = |mut poly: [P2; 4]| {
         if super::polygon::signed_area(&poly) < 0.0 {
             poly.reverse();
         }

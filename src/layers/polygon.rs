@@ -78,9 +78,8 @@ pub fn convex_distance(first: &[P2], second: &[P2]) -> f64 {
     // The separating-axis bound: positive when some edge normal separates the two.
     let mut separation = f64::NEG_INFINITY;
     for (a, b) in [(first, second), (second, first)] {
-        let n = a.len();
-        for i in 0..n {
-            let edge = (a[(i + 1) % n] - a[i]).normalize();
+        for (start, end) in edges(a) {
+            let edge = (end - start).normalize();
             let outward = Vector2::new(edge.y, -edge.x);
             let (a_max, b_min) = (
                 a.iter().map(|p| p.coords.dot(&outward)).fold(f64::NEG_INFINITY, f64::max),
@@ -95,14 +94,18 @@ pub fn convex_distance(first: &[P2], second: &[P2]) -> f64 {
     // Apart: the exact gap is a vertex-to-edge distance.
     let mut gap = f64::INFINITY;
     for (a, b) in [(first, second), (second, first)] {
-        let n = b.len();
         for p in a {
-            for i in 0..n {
-                gap = gap.min(point_segment(p, &b[i], &b[(i + 1) % n]));
+            for (start, end) in edges(b) {
+                gap = gap.min(point_segment(p, &start, &end));
             }
         }
     }
     gap
+}
+
+/// A closed polygon's edges, each from one corner to the next.
+fn edges(polygon: &[P2]) -> impl Iterator<Item = (P2, P2)> + '_ {
+    polygon.iter().copied().zip(polygon.iter().copied().cycle().skip(1))
 }
 
 /// Whether `point` lies inside the convex counter-clockwise polygon, at least `margin` from
@@ -129,10 +132,6 @@ pub fn point_segment(p: &P2, a: &P2, b: &P2) -> f64 {
 /// Distance between the boundaries of two closed polygons (mm): 0 where they cross or touch.
 /// Of a polygon inside the other, it is the web of material between them.
 pub fn boundary_distance(first: &[P2], second: &[P2]) -> f64 {
-    fn edges(poly: &[P2]) -> impl Iterator<Item = (P2, P2)> + '_ {
-        let n = poly.len();
-        (0..n).map(move |i| (poly[i], poly[(i + 1) % n]))
-    }
     let mut gap = f64::INFINITY;
     for (p0, p1) in edges(first) {
         for (q0, q1) in edges(second) {

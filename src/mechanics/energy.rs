@@ -86,11 +86,16 @@ impl EnergyModel {
 
     /// The four creases' energy at `point` and its rate along s (N·mm, N·mm/rad).
     pub fn hinges(&self, point: &PathPoint) -> (f64, f64) {
-        Crease::ALL.iter().fold((0.0, 0.0), |(energy, slope), &crease| {
+        self.crease_springs(point).iter().fold((0.0, 0.0), |(energy, slope), (e, d)| (energy + e, slope + d))
+    }
+
+    /// Each crease's spring at `point`, in [`Crease::ALL`] order: its energy (N·mm) and dU/ds.
+    pub fn crease_springs(&self, point: &PathPoint) -> [(f64, f64); 4] {
+        Crease::ALL.map(|crease| {
             let i = crease.index();
             let weight = self.hinge_stiffness * self.cell.crease_length(crease);
             let turn = point.dihedral[i] - self.rest_dihedral[i];
-            (energy + 0.5 * weight * turn * turn, slope + weight * turn * point.rate.dihedral[i])
+            (0.5 * weight * turn * turn, weight * turn * point.rate.dihedral[i])
         })
     }
 

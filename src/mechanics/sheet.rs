@@ -8,28 +8,27 @@
 //! Its energy is every crease, counted once, plus every string segment:
 //!
 //! - each cell's own four creases and two strings: the cell's model, with the row's strings;
-//! - between the cells of a row, the creases parallel to X and Y: their dihedral depends on the
-//!   row's state only;
-//! - between two rows, the creases parallel to c1 and c2: their dihedral depends on the upper
-//!   row's branch only (X is even in s, so a lower row meets the row above alike on either
-//!   branch; proved in the tests).
+//! - between the cells of a row, the creases parallel to X and Y;
+//! - between two rows, the creases parallel to c1 and c2.
 //!
-//! So a pattern's energy depends only on how many rows are reverted and whether row 0 (whose
-//! lower edge is free) is one of them: its class. The analysis solves each class once.
-//!
-//! Every crease springs back to its angle in the rest state, all rows expanded at s0. The
-//! between-cell dihedrals are measured on a 1 × 2 and a 2 × 1 sheet with the fold angle, and their
-//! rates come from its gradient and the vertices' rates, so the whole sheet costs a few cell
-//! evaluations at any t, however many cells it has.
+//! A crease between cells is a translate of the parallel crease of the upper of its cells' rows
+//! with the opposite mountain/valley: it folds to 2π − γ where that crease folds to γ (proved on
+//! every pattern of random sheets in [`crate::pattern::sheet`]'s tests). Every crease springs back
+//! to its angle in the rest state, all rows expanded at s0, so each stores what its parallel cell
+//! crease stores: the whole sheet costs two cell states, s = ±t, however many cells it has. The
+//! creases between two rows depend on the upper row's branch only, so a pattern's energy depends
+//! only on how many rows are reverted and whether row 0 (whose lower edge is free) is one of
+//! them: its class. The analysis solves each class once. A brute-force count over the whole
+//! sheet's vertices with the fold angle checks the sum.
 
 mod row_limits;
 
 pub use row_limits::RowLimit;
 
-use super::{EnergyModel, StationaryKind, StringSet, hinge_stiffness, stationary_points, string_law};
+use super::{EnergyModel, StationaryKind, StringSet, stationary_points, string_law};
 use crate::design::Design;
 use crate::numerics::minimize_sampled;
-use crate::pattern::{CreasePlace, MorphCell, PathPoint, Tessellation, fold_angle, sheet_positions};
+use crate::pattern::{Crease, MorphCell};
 
 /// Samples of t over the open path (0, β) before refinement.
 const SHEET_SAMPLES: usize = 256;
@@ -99,13 +98,6 @@ pub struct SheetModel {
     row_models: Vec<EnergyModel>,
     /// The rows' distinct strings, each with how many rows carry it.
     distinct_strings: Vec<(StringSet, f64)>,
-    k_f: f64,
-    /// Rest angles of the between-column creases (X-, Y-parallel) and the between-row ones
-    /// (c1-, c2-parallel), at rest.
-    rest_between_columns: Vec<f64>,
-    rest_between_rows: Vec<f64>,
-    pair_columns: Tessellation,
-    pair_rows: Tessellation,
 }
 
 /// A local minimum of the sheet's energy.
@@ -218,27 +210,7 @@ impl SheetModel {
             })
             .collect();
         let distinct_strings = distinct_strings(&row_models);
-        let mut model = SheetModel {
-            cell,
-            rows: spec.rows,
-            columns: spec.columns,
-            row_models,
-            distinct_strings,
-            k_f: hinge_stiffness(design),
-            rest_between_columns: Vec::new(),
-            rest_between_rows: Vec::new(),
-            pair_columns: Tessellation::sheet(1, 2),
-            pair_rows: Tessellation::sheet(2, 1),
-        };
-        let rest = model.cell.at(model.cell.rest_s());
-        model.rest_between_columns = model
-            .between_angles(&model.pair_columns, std::slice::from_ref(&rest), &[1.0])
-            .iter()
-            .map(|a| a.0)
-            .collect();
-        model.rest_between_rows =
-            model.between_angles(&model.pair_rows, &[rest.clone(), rest], &[1.0, 1.0]).iter().map(|a| a.0).collect();
-        model
+        SheetModel { cell, rows: spec.rows, columns: spec.columns, row_models, distinct_strings }
     }
 
     /// Rows and columns.
@@ -256,60 +228,28 @@ impl SheetModel {
         self.row_models[row].strings()
     }
 
-    /// The between-cell creases of `pattern` (a 1 × 2 or 2 × 1 sheet) in `rows`: (dihedral, its
-    /// rate d/dt, crease length) each.
-    fn between_angles(&self, pattern: &Tessellation, rows: &[PathPoint], signs: &[f64]) -> Vec<(f64, f64, f64)> {
-        let (x, v) = sheet_positions(&self.cell, pattern, rows, signs);
-        pattern
-            .creases
-            .iter()
-            .filter(|crease| crease.place != CreasePlace::Within)
-            .map(|crease| {
-                let nodes = pattern.hinge(crease);
-                let [i, j, k, l] = nodes.map(|n| x[n].coords);
-                let angle = fold_angle(&i, &j, &k, &l);
-                let rate = nodes.iter().zip(&angle.gradient).map(|(&n, g)| g.dot(&v[n])).sum();
-                (angle.angle, rate, self.cell.crease_length(crease.crease))
-            })
-            .collect()
-    }
-
-    /// The springs' energy and its rate for between-cell creases at `angles` with `rest` angles.
-    fn springs(&self, angles: &[(f64, f64, f64)], rest: &[f64]) -> Term {
-        angles.iter().zip(rest).fold(Term::default(), |sum, (&(angle, rate, length), &rest)| {
-            let weight = self.k_f * length;
-            Term {
-                energy: sum.energy + 0.5 * weight * (angle - rest).powi(2),
-                slope: sum.slope + weight * (angle - rest) * rate,
-            }
-        })
-    }
-
+    /// The terms at `t`, from the cell's creases in the states s = t and s = −t.
     fn terms(&self, t: f64) -> Terms {
         let points = [self.cell.at(t), self.cell.at(-t)];
-        let hinges = |k: usize| {
+        let springs = |k: usize| {
             let sign = if k == 0 { 1.0 } else { -1.0 };
-            let (energy, slope) = self.row_models[0].hinges(&points[k]);
-            Term { energy, slope: sign * slope }
+            self.row_models[0].crease_springs(&points[k]).map(|(energy, slope)| Term { energy, slope: sign * slope })
         };
-        let columns = |k: usize| {
-            let sign = if k == 0 { 1.0 } else { -1.0 };
-            let angles = self.between_angles(&self.pair_columns, std::slice::from_ref(&points[k]), &[sign]);
-            self.springs(&angles, &self.rest_between_columns)
-        };
-        let below = |k: usize| {
-            let signs = [1.0, if k == 0 { 1.0 } else { -1.0 }];
-            let angles = self.between_angles(&self.pair_rows, &[points[0].clone(), points[k].clone()], &signs);
-            self.springs(&angles, &self.rest_between_rows)
+        let springs = [springs(0), springs(1)];
+        let sum = |k: usize, creases: &[Crease]| {
+            creases.iter().fold(Term::default(), |mut total, crease| {
+                total += springs[k][crease.index()];
+                total
+            })
         };
         let (width, width_rate) = (points[0].width, points[0].rate.width);
         Terms {
             width,
             width_rate,
             lengths: [(points[0].length, points[0].rate.length), (points[1].length, -points[1].rate.length)],
-            cell_hinges: [hinges(0), hinges(1)],
-            between_columns: [columns(0), columns(1)],
-            below: [below(0), below(1)],
+            cell_hinges: [0, 1].map(|k| sum(k, &Crease::ALL)),
+            between_columns: [0, 1].map(|k| sum(k, &[Crease::X, Crease::Y])),
+            below: [0, 1].map(|k| sum(k, &[Crease::C1, Crease::C2])),
             strings: self.strings_term(width, width_rate),
         }
     }
@@ -400,12 +340,21 @@ impl SheetModel {
     /// Patterns of one class ([`class_of`]) have the same energy and length at every t: each
     /// class is solved once and its solution placed on every member pattern.
     pub fn analyze(&self) -> SheetAnalysis {
+        self.analyze_on(&self.samples())
+    }
+
+    /// [`SheetModel::analyze`] and [`SheetModel::row_limits`] together, sampling the creases once.
+    pub fn analyze_with_row_limits(&self) -> (SheetAnalysis, Vec<RowLimit>) {
         let samples = self.samples();
+        (self.analyze_on(&samples), self.row_limits_on(&samples))
+    }
+
+    fn analyze_on(&self, samples: &Samples) -> SheetAnalysis {
         let patterns = self.patterns();
         let classes: Vec<Class> = self
             .classes(&patterns)
             .into_iter()
-            .map(|members| Class { members: members.clone(), ..self.solve_class(&samples, &patterns[members[0]]) })
+            .map(|members| Class { members: members.clone(), ..self.solve_class(samples, &patterns[members[0]]) })
             .collect();
         // Every member's minima: (state, its class, its minimum in the class).
         let mut placed: Vec<(SheetState, usize, usize)> = Vec::new();
@@ -589,6 +538,13 @@ struct Samples {
     terms: Vec<Terms>,
 }
 
+impl Samples {
+    /// The terms at `t` when it is one of the nodes.
+    fn at(&self, t: f64) -> Option<&Terms> {
+        self.nodes.binary_search_by(|n| n.total_cmp(&t)).ok().map(|k| &self.terms[k])
+    }
+}
+
 /// What one class of patterns shares.
 struct Class {
     /// Its patterns, by index in binary order.
@@ -636,14 +592,27 @@ fn least_energy_branch(branches: &[LoadingBranch]) -> Option<usize> {
 mod tests {
     use super::tests_support::*;
 
+    /// The fast terms against the brute-force count on sheets of one, two and three rows and
+    /// columns, two cells, every pattern, across the path.
     #[test]
     fn the_fast_terms_count_every_crease_and_string_of_the_sheet() {
-        let model = sheet(3, 2, "[tessellation.strings]\nrest_length = [20.0, 21.0, 22.5]\n");
-        for signs in model.patterns() {
-            for t in [0.1, 0.35, 0.6] {
-                let (fast, _) = model.energy(&signs, t);
-                let slow = brute_force(&model, &signs, t);
-                assert!((fast - slow).abs() <= 1e-9 * slow.abs().max(1.0), "{signs:?} at {t}: {fast} vs {slow}");
+        let other_cell = "[pattern]\nalpha = 75\nbeta = 30\na = 10\nc = 40\nrest_psi = 40\n";
+        for (rows, columns) in [(1, 2), (2, 1), (3, 2), (2, 3)] {
+            let bands = format!("[tessellation.strings]\nrest_length = {:?}\n", [20.0, 21.0, 22.5][..rows].to_vec());
+            let shape = format!("[tessellation]\nrows = {rows}\ncolumns = {columns}\n{bands}");
+            let other = Design::from_toml(&format!("{other_cell}{shape}"), "other").unwrap();
+            for model in [sheet(rows, columns, &bands), SheetModel::of(&other)] {
+                for signs in model.patterns() {
+                    for fraction in [0.02, 0.1, 0.35, 0.6, 0.9, 0.98] {
+                        let t = fraction * model.cell.beta();
+                        let (fast, _) = model.energy(&signs, t);
+                        let slow = brute_force(&model, &signs, t);
+                        assert!(
+                            (fast - slow).abs() <= 1e-9 * slow.abs().max(1.0),
+                            "{signs:?} at {t}: {fast} vs {slow}"
+                        );
+                    }
+                }
             }
         }
     }
@@ -663,7 +632,8 @@ mod tests {
         for s in [0.5, 0.2, -0.2, -0.5] {
             let point = cell_model.at(s);
             let crease = |k: usize| {
-                let weight = model.k_f * model.cell.crease_length(crate::pattern::Crease::ALL[k]);
+                let weight =
+                    model.row_models[0].hinge_stiffness() * model.cell.crease_length(crate::pattern::Crease::ALL[k]);
                 0.5 * weight * (point.point.dihedral[k] - rest[k]).powi(2)
             };
             let (x, c1, y, c2) = (crease(0), crease(1), crease(2), crease(3));
@@ -820,24 +790,6 @@ mod programming {
         }
     }
 
-    /// The fact the fast terms rest on: the creases between two rows fold alike whichever branch
-    /// the lower row is on, all along the path.
-    #[test]
-    fn the_creases_between_rows_depend_on_the_upper_rows_branch_only() {
-        let model = sheet(2, 1, "");
-        for k in 1..40 {
-            let t = model.cell.beta() * k as f64 / 40.0;
-            let point = |sign: f64| model.cell.at(sign * t);
-            for upper in [1.0, -1.0] {
-                let angles =
-                    |lower: f64| model.between_angles(&model.pair_rows, &[point(lower), point(upper)], &[lower, upper]);
-                for (a, b) in angles(1.0).iter().zip(&angles(-1.0)) {
-                    assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-9, "t = {t}: {a:?} vs {b:?}");
-                }
-            }
-        }
-    }
-
     /// Between two rows, the crease angle depends on the upper row's branch only: X is even in
     /// s, so a reverted row below an expanded one meets it as an expanded row does. Hybrids with
     /// as many reverted rows store the same energy unless row 0, whose lower edge is free, is
@@ -865,6 +817,7 @@ mod programming {
 #[cfg(test)]
 mod tests_support {
     pub use super::*;
+    pub use crate::pattern::{PathPoint, Tessellation, fold_angle, sheet_positions};
 
     /// The energy of every crease and string of the whole sheet, from the vertex positions alone:
     /// the slow, general count the fast terms must agree with.
@@ -884,7 +837,7 @@ mod tests_support {
             .iter()
             .map(|crease| {
                 let turn = angle(&x, crease) - angle(&x0, crease);
-                0.5 * model.k_f * model.cell.crease_length(crease.crease) * turn * turn
+                0.5 * model.row_models[0].hinge_stiffness() * model.cell.crease_length(crease.crease) * turn * turn
             })
             .sum();
         let strings: f64 = pattern

@@ -13,6 +13,8 @@
 //! coincides and every panel keeps its shape is what the tests prove.
 
 #[cfg(test)]
+use super::CreasePlace;
+#[cfg(test)]
 use super::Panel;
 use super::{CellVertex, Crease, MorphCell, PathPoint, Tessellation};
 use nalgebra::{Point3, Vector3};
@@ -40,6 +42,58 @@ fn offset(vertex: CellVertex, v: &[Vector3<f64>; 4]) -> Vector3<f64> {
     }
 }
 
+/// The rows' crease vectors and the origins of their first cells in one state of the sheet,
+/// with their rates d/dt along a pattern where row i moves as s_i = `signs[i]`·t: where any
+/// cell's vertex is follows from them.
+#[derive(Debug, Clone)]
+struct SheetPlacement {
+    rows: Vec<RowPlacement>,
+}
+
+/// One row's part of a [`SheetPlacement`].
+#[derive(Debug, Clone)]
+struct RowPlacement {
+    /// Crease vectors and their rates.
+    vectors: (PerCrease, PerCrease),
+    /// O of the row's cell in column 0, and its rate.
+    origin: (Vector3<f64>, Vector3<f64>),
+    /// The period c1 − c2 from one column to the next, and its rate.
+    period: (Vector3<f64>, Vector3<f64>),
+}
+
+impl SheetPlacement {
+    /// The placement of a sheet whose row i is in the state `rows[i]`, moving with sign `signs[i]`.
+    fn new(cell: &MorphCell, rows: &[PathPoint], signs: &[f64]) -> SheetPlacement {
+        debug_assert!(rows.len() == signs.len());
+        let (x, c1, y, c2) = (Crease::X.index(), Crease::C1.index(), Crease::Y.index(), Crease::C2.index());
+        let mut placed: Vec<RowPlacement> = Vec::with_capacity(rows.len());
+        for (point, sign) in rows.iter().zip(signs) {
+            let (v, dv) = crease_vectors(cell, point);
+            let dv = dv.map(|d| d * *sign);
+            let origin = match placed.last() {
+                None => (Vector3::zeros(), Vector3::zeros()),
+                Some(below) => {
+                    let (previous, d_previous) = &below.vectors;
+                    (below.origin.0 + previous[x] - v[y], below.origin.1 + d_previous[x] - dv[y])
+                }
+            };
+            let period = (v[c1] - v[c2], dv[c1] - dv[c2]);
+            placed.push(RowPlacement { vectors: (v, dv), origin, period });
+        }
+        SheetPlacement { rows: placed }
+    }
+
+    /// Vertex `vertex` of the cell in row `cell[0]`, column `cell[1]` (mm), and its rate d/dt.
+    fn vertex(&self, cell: [usize; 2], vertex: CellVertex) -> (Point3<f64>, Vector3<f64>) {
+        let row = &self.rows[cell[0]];
+        let column = cell[1] as f64;
+        let (v, dv) = &row.vectors;
+        let o = row.origin.0 + row.period.0 * column;
+        let d_o = row.origin.1 + row.period.1 * column;
+        (Point3::from(o + offset(vertex, v)), d_o + offset(vertex, dv))
+    }
+}
+
 /// Every cell's nine vertices in the rows' states `rows` (one [`PathPoint`] per row), each cell
 /// placed on its own, with the rates d/dt along a pattern where row i moves as s_i = `signs[i]`·t.
 /// A vertex shared by cells appears once per cell: the tests check that the copies coincide.
@@ -50,35 +104,15 @@ pub fn cell_vertices(
     signs: &[f64],
 ) -> Vec<CellPlacement> {
     let [row_count, columns] = pattern.shape;
-    debug_assert!(rows.len() == row_count && signs.len() == row_count);
-    let vectors: Vec<(PerCrease, PerCrease)> = rows
-        .iter()
-        .zip(signs)
-        .map(|(point, sign)| {
-            let (v, dv) = crease_vectors(cell, point);
-            (v, dv.map(|d| d * *sign))
+    debug_assert!(rows.len() == row_count);
+    let placement = SheetPlacement::new(cell, rows, signs);
+    (0..row_count)
+        .flat_map(|i| (0..columns).map(move |j| [i, j]))
+        .map(|at| {
+            let placed = CellVertex::ALL.map(|vertex| placement.vertex(at, vertex));
+            (placed.map(|(point, _)| point), placed.map(|(_, rate)| rate))
         })
-        .collect();
-    let (x, c1, y, c2) = (Crease::X.index(), Crease::C1.index(), Crease::Y.index(), Crease::C2.index());
-    let mut origin = (Vector3::zeros(), Vector3::zeros());
-    let mut out = Vec::with_capacity(row_count * columns);
-    for i in 0..row_count {
-        let (v, dv) = &vectors[i];
-        if i > 0 {
-            let (previous, d_previous) = &vectors[i - 1];
-            origin.0 += previous[x] - v[y];
-            origin.1 += d_previous[x] - dv[y];
-        }
-        let (period, d_period) = (v[c1] - v[c2], dv[c1] - dv[c2]);
-        for j in 0..columns {
-            let o = origin.0 + period * j as f64;
-            let d_o = origin.1 + d_period * j as f64;
-            let points = CellVertex::ALL.map(|vertex| Point3::from(o + offset(vertex, v)));
-            let rates = CellVertex::ALL.map(|vertex| d_o + offset(vertex, dv));
-            out.push((points, rates));
-        }
-    }
-    out
+        .collect()
 }
 
 /// Every vertex of the sheet in the rows' states `rows`, with the rates d/dt for s_i =
@@ -146,6 +180,17 @@ mod tests {
             let [i, j, k, l] = pattern.hinge(crease).map(|v| x[v].coords);
             let angle = fold_angle(&i, &j, &k, &l).angle;
             assert!(angle > 1e-9 && angle < TAU - 1e-9, "{signs:?} {:?}: {angle}", crease.place);
+            // A crease between cells folds as the parallel crease of the upper of its cells'
+            // rows, with the opposite mountain/valley: to 2π − γ.
+            let row = crease.panels.map(|p| pattern.panels[p].cell[0]).into_iter().max().unwrap_or(0);
+            let own = rows[row].dihedral[crease.crease.index()];
+            let expected = if crease.place == CreasePlace::Within { own } else { TAU - own };
+            assert!(
+                (angle - expected).abs() < 1e-11,
+                "{signs:?} {:?} {:?}: {angle} vs {expected}",
+                crease.place,
+                crease.crease
+            );
         }
     }
 

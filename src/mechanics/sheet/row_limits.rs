@@ -53,19 +53,31 @@ impl SheetModel {
         !self.solve_class(samples, signs).minima.is_empty()
     }
 
-    /// Row `row`'s bands in pattern `signs` at `t`: their share of the sheet's slope dU/dt.
-    fn row_band(&self, row: usize, signs: &[f64], t: f64) -> (f64, f64, f64) {
-        let terms = self.terms(t);
-        let total = self.pattern_energy(&terms, signs).slope;
-        let width_rate = self.cell.at(t).rate.width;
-        let own = self.columns as f64 * self.row_models[row].strings().energy_slope(terms.width) * width_rate;
-        (total - own, terms.width, width_rate)
+    /// Row `row`'s bands in pattern `signs` at `t`: the rest of the sheet's slope dU/dt, W and
+    /// dW/dt. At a node of `samples`, its terms are used.
+    fn row_band(&self, row: usize, signs: &[f64], samples: &Samples, t: f64) -> (f64, f64, f64) {
+        let fresh;
+        let terms = match samples.at(t) {
+            Some(terms) => terms,
+            None => {
+                fresh = self.terms(t);
+                &fresh
+            }
+        };
+        let total = self.pattern_energy(terms, signs).slope;
+        let own = self.columns as f64 * self.row_models[row].strings().energy_slope(terms.width) * terms.width_rate;
+        (total - own, terms.width, terms.width_rate)
     }
 
     /// The limits of every row's bands. Rows whose "alone reverted" patterns share a class and
     /// whose bands are alike have the same limits (a pattern's energy depends on its class and on
     /// the rows' bands as a whole, see [`class_of`]), so each such group is solved once.
     pub fn row_limits(&self) -> Vec<RowLimit> {
+        self.row_limits_on(&self.samples())
+    }
+
+    /// [`SheetModel::row_limits`] from this sheet's `samples`.
+    pub(super) fn row_limits_on(&self, samples: &Samples) -> Vec<RowLimit> {
         let mut solved: Vec<((usize, bool), &StringSet, RowLimit)> = Vec::new();
         (0..self.rows)
             .map(|row| {
@@ -73,7 +85,7 @@ impl SheetModel {
                 if let Some((.., limit)) = solved.iter().find(|(c, s, _)| *c == class && *s == strings) {
                     return RowLimit { row, ..*limit };
                 }
-                let limit = self.row_limit(row);
+                let limit = self.row_limit(row, samples);
                 solved.push((class, strings, limit));
                 limit
             })
@@ -85,29 +97,29 @@ impl SheetModel {
         (0..self.rows).map(|i| if i == row { -1.0 } else { 1.0 }).collect()
     }
 
-    fn row_limit(&self, row: usize) -> RowLimit {
+    /// Row `row`'s limits, from this sheet's samples `base`: only the strings' terms change
+    /// with the band, so the creases' are sampled once.
+    fn row_limit(&self, row: usize, base: &Samples) -> RowLimit {
         let signs = self.alone(row);
-        // Only the strings' terms change with the band: the creases' are sampled once.
-        let base = self.samples();
-        if !self.holds_on(&base, &signs) {
+        if !self.holds_on(base, &signs) {
             return RowLimit { row, holds: false, max_rest_length: None, min_modulus: None };
         }
         let strings = self.row_models[row].strings().clone();
-        let nodes = self.sample_nodes();
+        let nodes = &base.nodes;
         let band = |t: f64, strings: &StringSet, pick: fn(&BandAt) -> Option<f64>| {
-            let (other, width, width_rate) = self.row_band(row, &signs, t);
+            let (other, width, width_rate) = self.row_band(row, &signs, base, t);
             pick(&BandAt { other, strings, weight: self.columns as f64, width, width_rate })
         };
         let holds_with = |strings: StringSet| {
             let variant = self.with_row_strings(row, strings);
-            variant.holds_on(&variant.restrung(&base), &signs)
+            variant.holds_on(&variant.restrung(base), &signs)
         };
 
         let longest_taut = self.cell.max_width();
         let with_rest_length = |w: f64| StringSet { rest_length: w, ..strings.clone() };
         let max_rest_length =
             (strings.rest_length < longest_taut && !holds_with(with_rest_length(longest_taut))).then(|| {
-                let folds = folds(&nodes, SHEET_T_TOL, |t| band(t, &strings, |b| b.stationary_rest_length()));
+                let folds = folds(nodes, SHEET_T_TOL, |t| band(t, &strings, |b| b.stationary_rest_length()));
                 let holds = |w: f64| holds_with(with_rest_length(w));
                 confirmed_fold(&folds, strings.rest_length, longest_taut, holds)
                     .unwrap_or_else(|| bisect(strings.rest_length, longest_taut, ROW_LIMIT_REL_TOL, holds))
@@ -119,7 +131,7 @@ impl SheetModel {
         };
         let softest = SOFTEST_FRACTION * strings.law.modulus;
         let min_modulus = (!holds_with(with_modulus(softest))).then(|| {
-            let folds = folds(&nodes, SHEET_T_TOL, |t| band(t, &strings, |b| b.stationary_modulus()));
+            let folds = folds(nodes, SHEET_T_TOL, |t| band(t, &strings, |b| b.stationary_modulus()));
             let holds = |e: f64| holds_with(with_modulus(e));
             confirmed_fold(&folds, strings.law.modulus, softest, holds)
                 .unwrap_or_else(|| bisect(strings.law.modulus, softest, ROW_LIMIT_REL_TOL, holds))
@@ -156,9 +168,9 @@ mod tests {
             };
             assert!(with_e(e * (1.0 + 1e-9)).holds(&signs) && !with_e(e * (1.0 - 1e-9)).holds(&signs), "{limit:?}");
             // The longest band is a fold: there the pattern's slope and its rate vanish.
-            let nodes = model.sample_nodes();
-            let folds = folds(&nodes, SHEET_T_TOL, |t| {
-                let (other, width, width_rate) = model.row_band(limit.row, &signs, t);
+            let samples = model.samples();
+            let folds = folds(&samples.nodes, SHEET_T_TOL, |t| {
+                let (other, width, width_rate) = model.row_band(limit.row, &signs, &samples, t);
                 BandAt { other, strings: &strings, weight: model.columns as f64, width, width_rate }
                     .stationary_rest_length()
             });
@@ -183,7 +195,7 @@ mod tests {
             let model = sheet(4, 2, extra);
             let shared = model.row_limits();
             for (row, limit) in shared.iter().enumerate() {
-                assert_eq!(*limit, model.row_limit(row), "row {row} of {extra:?}");
+                assert_eq!(*limit, model.row_limit(row, &model.samples()), "row {row} of {extra:?}");
             }
         }
     }
