@@ -13,7 +13,9 @@ pub use error::{DesignError, FieldError};
 pub use file::{
     DesignFile, FabricationTable, HingesTable, PatternTable, RowStringsTable, StringsTable, TessellationTable,
 };
-pub use scene::{DynamicsTable, Effect, LengthEnd, Loading, Mesh, SceneFile, SimulationOutput, SimulationTable};
+pub use scene::{
+    DynamicsTable, Effect, LengthEnd, Loading, Mesh, SceneFile, SimulationOutput, SimulationTable, Solver,
+};
 pub use validate::Findings;
 pub use validate::{MAX_NAME_LEN, range};
 

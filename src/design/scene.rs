@@ -90,6 +90,19 @@ pub enum Loading {
     Force,
 }
 
+/// How the stiffness is stored and factored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Solver {
+    /// Dense for small models, sparse from a measured size on.
+    #[default]
+    Auto,
+    /// Dense matrices, Cholesky or LU.
+    Dense,
+    /// A sparse matrix and sparse LDLᵀ.
+    Sparse,
+}
+
 /// What `simulate` writes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -143,6 +156,9 @@ pub struct SimulationTable {
     /// Newton's iterations stop when the largest displacement correction is below this (mm).
     #[serde(default = "paper::tolerance")]
     pub tolerance: f64,
+    /// Dense or sparse linear algebra; `auto` chooses by the model's size.
+    #[serde(default)]
+    pub solver: Solver,
     /// What to write.
     #[serde(default = "paper::outputs")]
     pub outputs: Vec<SimulationOutput>,

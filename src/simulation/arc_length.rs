@@ -12,10 +12,11 @@
 //! root is chosen reliably by the angle to the previous increment. MGDCM avoids that choice but
 //! needs a reference stiffness parameter; both pass the same points.
 
+use super::linear_solver::{Factor, ReducedSystem};
 use super::model::{BarHingeModel, positions_of};
 use super::path::{Equilibrium, Supports, add_at};
-use nalgebra::linalg::LU;
-use nalgebra::{DMatrix, DVector, Dyn};
+use super::stiffness::Stiffness;
+use nalgebra::DVector;
 
 /// Corrector iterations allowed in one step before it is halved.
 const MAX_CORRECTOR_ITERATIONS: usize = 25;
@@ -31,8 +32,8 @@ pub struct LoadedState {
 /// The force-controlled solver of one model.
 pub struct ForceFollower<'a> {
     model: &'a BarHingeModel,
-    /// Free coordinates and the loaded end's x, in that order.
-    unknowns: Vec<usize>,
+    /// The system on the free coordinates and the loaded end's x, in that order.
+    system: ReducedSystem,
     /// The driven coordinate at L = 0 (see [`Supports`]).
     origin: f64,
     driven: usize,
@@ -46,7 +47,8 @@ impl<'a> ForceFollower<'a> {
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
         let Supports { mut free, driven, origin } = Supports::of(model);
         free.push(driven);
-        ForceFollower { model, unknowns: free, origin, driven, tolerance, newton_iterations: 0 }
+        let system = ReducedSystem::new(model.pattern(), free);
+        ForceFollower { model, system, origin, driven, tolerance, newton_iterations: 0 }
     }
 
     /// The cell length L of a state (mm).
@@ -56,8 +58,8 @@ impl<'a> ForceFollower<'a> {
 
     /// The load vector q on the unknowns: −1 on the loaded end's x.
     fn load(&self) -> DVector<f64> {
-        let mut q = DVector::zeros(self.unknowns.len());
-        q[self.unknowns.len() - 1] = -1.0;
+        let mut q = DVector::zeros(self.system.free().len());
+        q[self.system.free().len() - 1] = -1.0;
         q
     }
 
@@ -78,11 +80,11 @@ impl<'a> ForceFollower<'a> {
         previous: Option<&DVector<f64>>,
     ) -> Option<(LoadedState, DVector<f64>)> {
         let q = self.load();
-        let tangent = self.factor(&state.equilibrium.assembled.hessian).solve(&q)?;
+        let tangent = self.factor(&state.equilibrium.assembled.hessian)?.solve(&q)?;
         let direction = match previous {
             Some(previous) => tangent.dot(previous),
             // Towards shorter L: the end's x grows.
-            None => tangent[self.unknowns.len() - 1],
+            None => tangent[self.system.free().len() - 1],
         };
         let load_step = direction.signum() * arc / tangent.norm();
         if !load_step.is_finite() {
@@ -91,15 +93,15 @@ impl<'a> ForceFollower<'a> {
         let mut increment = &tangent * load_step;
         let mut force = state.force + load_step;
         let mut coordinates = state.equilibrium.coordinates.clone();
-        add_at(&mut coordinates, &self.unknowns, &increment);
+        add_at(&mut coordinates, self.system.free(), &increment);
         for _ in 0..MAX_CORRECTOR_ITERATIONS {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));
             let residual = DVector::from_iterator(
-                self.unknowns.len(),
-                self.unknowns.iter().zip(q.iter()).map(|(&dof, &load)| -(assembled.gradient[dof] - force * load)),
+                self.system.free().len(),
+                self.system.free().iter().zip(q.iter()).map(|(&dof, &load)| -(assembled.gradient[dof] - force * load)),
             );
-            let stiffness = self.factor(&assembled.hessian);
+            let stiffness = self.factor(&assembled.hessian)?;
             let to_equilibrium = stiffness.solve(&residual)?;
             let per_load = stiffness.solve(&q)?;
             let base = &increment + &to_equilibrium;
@@ -119,7 +121,7 @@ impl<'a> ForceFollower<'a> {
             if !correction.iter().all(|c| c.is_finite()) {
                 return None;
             }
-            add_at(&mut coordinates, &self.unknowns, &correction);
+            add_at(&mut coordinates, self.system.free(), &correction);
             increment += &correction;
             force += load_correction;
             if correction.amax() < self.tolerance {
@@ -134,12 +136,12 @@ impl<'a> ForceFollower<'a> {
 
     /// Stable under the applied force: the Hessian on every unknown, the loaded end's x
     /// included, is positive definite.
-    fn is_positive_definite(&self, hessian: &DMatrix<f64>) -> bool {
-        hessian.select_rows(&self.unknowns).select_columns(&self.unknowns).cholesky().is_some()
+    fn is_positive_definite(&self, hessian: &Stiffness) -> bool {
+        self.system.is_positive_definite(hessian)
     }
 
-    /// The factorised stiffness on the unknowns (LU: it is indefinite past a limit point).
-    fn factor(&self, hessian: &DMatrix<f64>) -> LU<f64, Dyn, Dyn> {
-        hessian.select_rows(&self.unknowns).select_columns(&self.unknowns).lu()
+    /// The factorised stiffness on the unknowns (indefinite past a limit point).
+    fn factor<'s>(&'s self, hessian: &Stiffness) -> Option<Factor<'s>> {
+        self.system.factor(hessian, 0.0)
     }
 }

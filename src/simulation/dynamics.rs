@@ -129,7 +129,7 @@ impl Integrator<'_> {
         let mut gradient =
             DVector::from_iterator(self.unknowns.len(), self.unknowns.iter().map(|&d| assembled.gradient[d]));
         gradient[self.unknowns.len() - 1] += self.force;
-        (gradient, assembled.hessian.select_rows(&self.unknowns).select_columns(&self.unknowns))
+        (gradient, assembled.hessian.dense().select_rows(&self.unknowns).select_columns(&self.unknowns))
     }
 
     fn length(&self, x: &DVector<f64>) -> f64 {
@@ -205,7 +205,7 @@ pub fn snap(
     let masses =
         DVector::from_iterator(unknowns.len(), unknowns.iter().map(|&dof| weights[dof / 3] / GRAVITY_MM_PER_S2));
     let assembled = model.assemble(&positions_of(&coordinates));
-    let stiffness = assembled.hessian.select_rows(&unknowns).select_columns(&unknowns);
+    let stiffness = assembled.hessian.dense().select_rows(&unknowns).select_columns(&unknowns);
     let damping = DMatrix::from_diagonal(&masses) * spec.mass_damping + stiffness * spec.stiffness_damping;
     let mut integrator =
         Integrator { model, unknowns, driven, origin, force, masses, damping, tolerance, newton_iterations: 0 };

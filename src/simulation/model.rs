@@ -5,9 +5,18 @@
 use super::SimulationSpec;
 use super::effects::{self, Accumulator, EffectElements, ModelContext};
 use super::mesh::CellMesh;
-use crate::design::{Design, Effect};
-use crate::pattern::MorphCell;
-use nalgebra::{DMatrix, DVector, Vector3};
+use super::stiffness::{BlockPattern, Stiffness};
+use crate::design::{Design, Effect, Solver};
+use crate::pattern::{MorphCell, Tessellation, sheet_positions};
+use nalgebra::{DVector, Vector3};
+use std::sync::Arc;
+
+/// Under `solver = "auto"`, models with at least this many coordinates assemble a sparse
+/// stiffness and factor it with sparse LDLᵀ; smaller ones stay dense. Measured by
+/// `cargo run --release --example simulation_scale` (docs/simulation-scale.md): a 2 × 3 sheet
+/// (177 coordinates) costs about as much either way, a 3 × 3 sheet (255) is a third cheaper
+/// sparse, and a cell (39) half again as dear.
+pub const SPARSE_FROM_DOFS: usize = 250;
 
 /// Energy per effect (N·mm), indexed by [`Effect`]; unlisted effects hold 0.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -40,7 +49,7 @@ pub struct Assembled {
     /// ∂U/∂x.
     pub gradient: DVector<f64>,
     /// ∂²U/∂x².
-    pub hessian: DMatrix<f64>,
+    pub hessian: Stiffness,
 }
 
 /// The elements of the listed effects, and nothing else.
@@ -49,6 +58,9 @@ pub struct BarHingeModel {
     mesh: CellMesh,
     rest_positions: Vec<Vector3<f64>>,
     effects: Vec<Box<dyn EffectElements>>,
+    /// The sparse stiffness's pattern, when the scene's solver is sparse (by [`SPARSE_FROM_DOFS`]
+    /// under `auto`).
+    pattern: Option<Arc<BlockPattern>>,
 }
 
 impl BarHingeModel {
@@ -61,17 +73,46 @@ impl BarHingeModel {
         BarHingeModel::on_mesh(design, scene, mesh, rest_positions)
     }
 
+    /// The model of `design`'s whole sheet, its tessellation's rows × columns cells meshed
+    /// together, at rest with every row expanded.
+    pub fn of_sheet(design: &Design, scene: &SimulationSpec) -> Self {
+        let cell = MorphCell::of(design.pattern());
+        let spec = design.tessellation();
+        let pattern = Tessellation::sheet(spec.rows, spec.columns);
+        let rest = vec![cell.at(cell.rest_s()); spec.rows];
+        let (vertices, _) = sheet_positions(&cell, &pattern, &rest, &vec![1.0; spec.rows]);
+        let mesh = CellMesh::of(pattern, &vertices, scene.mesh);
+        let positions = mesh.node_positions(&vertices);
+        BarHingeModel::on_mesh(design, scene, mesh, positions)
+    }
+
     /// The elements of `scene`'s effects on `mesh` (a cell's or a sheet's), stress-free at
     /// `rest_positions` but for the strings.
     pub fn on_mesh(design: &Design, scene: &SimulationSpec, mesh: CellMesh, rest_positions: Vec<Vector3<f64>>) -> Self {
         let context = ModelContext { design, scene, mesh: &mesh, rest: &rest_positions };
-        let effects = scene.effects.iter().map(|&effect| effects::build(effect, &context)).collect();
-        BarHingeModel { mesh, rest_positions, effects }
+        let effects: Vec<Box<dyn EffectElements>> =
+            scene.effects.iter().map(|&effect| effects::build(effect, &context)).collect();
+        let sparse = match scene.solver {
+            Solver::Auto => 3 * mesh.node_count >= SPARSE_FROM_DOFS,
+            Solver::Dense => false,
+            Solver::Sparse => true,
+        };
+        let pattern = sparse.then(|| {
+            Arc::new(BlockPattern::from_elements(mesh.node_count, |each| {
+                effects.iter().for_each(|elements| elements.element_nodes(each))
+            }))
+        });
+        BarHingeModel { mesh, rest_positions, effects, pattern }
     }
 
     /// The mesh.
     pub fn mesh(&self) -> &CellMesh {
         &self.mesh
+    }
+
+    /// The sparse stiffness's pattern, or `None` where the stiffness is dense.
+    pub fn pattern(&self) -> Option<&BlockPattern> {
+        self.pattern.as_deref()
     }
 
     /// Node positions in the rest state (mm).
@@ -95,7 +136,10 @@ impl BarHingeModel {
 
     /// Energy per effect, gradient and Hessian at positions `x`.
     pub fn assemble(&self, x: &[Vector3<f64>]) -> Assembled {
-        let mut sum = Accumulator::new(3 * self.mesh.node_count);
+        let mut sum = match &self.pattern {
+            Some(pattern) => Accumulator::sparse(pattern.clone()),
+            None => Accumulator::new(3 * self.mesh.node_count),
+        };
         let mut energies = EffectEnergies::default();
         for elements in &self.effects {
             energies[elements.effect()] += elements.assemble(x, &mut sum);
@@ -158,14 +202,14 @@ mod tests {
             let fd_column = (model.assemble(&plus).gradient - model.assemble(&minus).gradient) / (2.0 * FD_STEP);
             for row in 0..3 * x.len() {
                 assert!(
-                    (fd_column[row] - assembled.hessian[(row, dof)]).abs() <= FD_REL_TOL * scale_h,
+                    (fd_column[row] - assembled.hessian.get(row, dof)).abs() <= FD_REL_TOL * scale_h,
                     "{what} hessian {row},{dof}"
                 );
             }
         }
         let flat: Vec<f64> = x.iter().flat_map(|p| p.iter().copied()).collect();
         let energy_of = |y: &[f64]| energy(&y.chunks_exact(3).map(Vector3::from_column_slice).collect::<Vec<_>>());
-        assert_hessian_matches_energy(energy_of, |i, j| assembled.hessian[(i, j)], &flat, what);
+        assert_hessian_matches_energy(energy_of, |i, j| assembled.hessian.get(i, j), &flat, what);
     }
 
     #[test]
@@ -243,7 +287,7 @@ bending_ratio = 10"#,
                 let model = BarHingeModel::on_mesh(&design, &spec, mesh, positions);
                 let assembled = model.assemble(model.rest_positions());
                 assert!(assembled.gradient.amax() < 1e-12, "stress-free at rest");
-                let eigen = assembled.hessian.clone().symmetric_eigen();
+                let eigen = assembled.hessian.dense().into_owned().symmetric_eigen();
                 let mut values: Vec<f64> = eigen.eigenvalues.iter().copied().collect();
                 values.sort_by(f64::total_cmp);
                 let largest = values.last().copied().unwrap();
@@ -265,7 +309,7 @@ bending_ratio = 10"#,
                 let mut unknowns = supports.free.clone();
                 unknowns.push(supports.driven);
                 assert_eq!(unknowns.len(), 3 * model.mesh().node_count - 6);
-                let reduced = assembled.hessian.select_rows(&unknowns).select_columns(&unknowns);
+                let reduced = assembled.hessian.dense().select_rows(&unknowns).select_columns(&unknowns);
                 let smallest = reduced.symmetric_eigen().eigenvalues.min();
                 assert!(smallest > 1e-8 * largest, "{rows}x{columns} {scheme:?}: {smallest:e} of {largest:e}");
             }

@@ -12,9 +12,10 @@
 //! it (its y and z are fixed, its x is driven); O stays in the symmetry plane y = 0. That removes
 //! the six rigid motions and nothing else.
 
+use super::linear_solver::ReducedSystem;
 use super::model::{Assembled, BarHingeModel, positions_of};
 use crate::pattern::{CellVertex, Crease};
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DVector, Vector3};
 
 /// Newton iterations allowed in one (sub)increment before it is halved.
 const MAX_NEWTON_ITERATIONS: usize = 25;
@@ -33,6 +34,10 @@ const MIN_STEP_FRACTION: f64 = 1e-12;
 /// How far (mm, over the free coordinates' unit mode) an unstable state is pushed along its most
 /// unstable mode before it settles.
 const UNSTABLE_MODE_KICK: f64 = 1e-2;
+/// Inverse iterations allowed for the most unstable mode of a sparse stiffness.
+const MAX_MODE_ITERATIONS: usize = 200;
+/// The mode has converged when its direction changes by less than this (unit vector norm).
+const MODE_TOL: f64 = 1e-10;
 
 /// A converged equilibrium.
 pub struct Equilibrium {
@@ -98,14 +103,15 @@ impl Supports {
         Supports { free, driven, origin: model.rest_positions()[x_node].x }
     }
 
-    /// The rest state of `model`, stable when its Hessian on `free` is positive definite.
-    pub fn rest(model: &BarHingeModel, free: &[usize]) -> Equilibrium {
+    /// The rest state of `model`, stable when its Hessian on `system`'s coordinates is positive
+    /// definite.
+    pub fn rest(model: &BarHingeModel, system: &ReducedSystem) -> Equilibrium {
         let coordinates = DVector::from_iterator(
             3 * model.mesh().node_count,
             model.rest_positions().iter().flat_map(|p| p.iter().copied()),
         );
         let assembled = model.assemble(&positions_of(&coordinates));
-        let stable = assembled.hessian.select_rows(free).select_columns(free).cholesky().is_some();
+        let stable = system.is_positive_definite(&assembled.hessian);
         Equilibrium { coordinates, assembled, stable }
     }
 }
@@ -120,7 +126,8 @@ pub(super) fn add_at(coordinates: &mut DVector<f64>, dofs: &[usize], delta: &DVe
 /// The displacement-controlled solver of one model.
 pub struct PathFollower<'a> {
     model: &'a BarHingeModel,
-    free: Vec<usize>,
+    /// The free coordinates' system.
+    system: ReducedSystem,
     driven: usize,
     /// The driven coordinate at L = 0: x of X's end, so that x_Y = origin − L.
     origin: f64,
@@ -133,12 +140,17 @@ impl<'a> PathFollower<'a> {
     /// A solver for `model` converging when the largest correction is below `tolerance` (mm).
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
         let Supports { free, driven, origin } = Supports::of(model);
-        PathFollower { model, free, driven, origin, tolerance, newton_iterations: 0 }
+        let system = ReducedSystem::new(model.pattern(), free);
+        PathFollower { model, system, driven, origin, tolerance, newton_iterations: 0 }
     }
 
     /// The rest state.
     pub fn rest(&self) -> Equilibrium {
-        Supports::rest(self.model, &self.free)
+        Supports::rest(self.model, &self.system)
+    }
+
+    fn free(&self) -> &[usize] {
+        self.system.free()
     }
 
     /// The cell length L of a state (mm).
@@ -186,8 +198,8 @@ impl<'a> PathFollower<'a> {
         let step = (self.origin - length) - from.coordinates[self.driven];
         let hessian = &from.assembled.hessian;
         let coupling =
-            DVector::from_iterator(self.free.len(), self.free.iter().map(|&dof| hessian[(dof, self.driven)]));
-        let predictor = self.solve(hessian, &(-coupling * step))?;
+            DVector::from_iterator(self.free().len(), self.free().iter().map(|&dof| hessian.get(dof, self.driven)));
+        let predictor = self.system.factor(hessian, 0.0)?.solve(&(-coupling * step))?;
         let mut coordinates = from.coordinates.clone();
         coordinates[self.driven] += step;
         self.add_free(&mut coordinates, &predictor);
@@ -204,24 +216,9 @@ impl<'a> PathFollower<'a> {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));
             let gradient =
-                DVector::from_iterator(self.free.len(), self.free.iter().map(|&dof| assembled.gradient[dof]));
-            let mut reduced = assembled.hessian.select_rows(&self.free).select_columns(&self.free);
-            let scale = reduced.diagonal().amax().max(f64::MIN_POSITIVE);
-            let mut shift = 0.0;
-            let mut step = None;
-            for _ in 0..MAX_SHIFTS {
-                if let Some(cholesky) = reduced.clone().cholesky() {
-                    step = Some(-cholesky.solve(&gradient));
-                    break;
-                }
-                let next = if shift == 0.0 { SHIFT_START * scale } else { 10.0 * shift };
-                for k in 0..self.free.len() {
-                    reduced[(k, k)] += next - shift;
-                }
-                shift = next;
-            }
-            // A Hessian no shift makes positive definite holds a non-finite entry.
-            let step = step?;
+                DVector::from_iterator(self.free().len(), self.free().iter().map(|&dof| assembled.gradient[dof]));
+            let (shift, factor) = self.positive_definite_shift(&assembled)?;
+            let step = -factor.solve(&gradient)?;
             if shift == 0.0 && step.amax() < self.tolerance {
                 return self.newton(coordinates).filter(|state| state.stable);
             }
@@ -243,13 +240,43 @@ impl<'a> PathFollower<'a> {
         None
     }
 
+    /// The smallest diagonal shift (0, or tenfold steps from [`SHIFT_START`] of the largest
+    /// diagonal entry, at most [`MAX_SHIFTS`]) that makes the free block of `assembled`'s
+    /// Hessian positive definite, and its factor; `None` when no shift does, for a Hessian with a
+    /// non-finite entry.
+    fn positive_definite_shift(&self, assembled: &Assembled) -> Option<(f64, super::linear_solver::Factor<'_>)> {
+        self.system.positive_definite_shift(&assembled.hessian, SHIFT_START, MAX_SHIFTS)
+    }
+
+    /// The most unstable mode of the free block of `assembled`'s Hessian, a unit vector: by
+    /// the symmetric eigensolver on a dense stiffness, by inverse iteration on the positive
+    /// definite shifted block of a sparse one, which converges to the eigenvector of the
+    /// smallest eigenvalue.
+    fn most_unstable_mode(&self, assembled: &Assembled) -> Option<DVector<f64>> {
+        if self.model.pattern().is_none() {
+            let reduced = assembled.hessian.dense().select_rows(self.free()).select_columns(self.free());
+            let eigen = reduced.symmetric_eigen();
+            let (mode, _) = eigen.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;
+            return Some(eigen.eigenvectors.column(mode).into_owned());
+        }
+        let (_, factor) = self.positive_definite_shift(assembled)?;
+        // A start with a part along every mode.
+        let mut mode = DVector::from_fn(self.free().len(), |k, _| 1.0 + (k % 7) as f64 / 7.0).normalize();
+        for _ in 0..MAX_MODE_ITERATIONS {
+            let next = factor.solve(&mode)?.normalize();
+            let change = (&next - &mode).norm().min((&next + &mode).norm());
+            mode = next;
+            if change < MODE_TOL {
+                break;
+            }
+        }
+        mode.iter().all(|v| v.is_finite()).then_some(mode)
+    }
+
     /// A stable state near the unstable equilibrium `state`: the cell leaves it along its most
     /// unstable mode, either way, and settles; the landing with less energy wins.
     pub fn leave_unstable(&mut self, state: &Equilibrium) -> Option<Equilibrium> {
-        let reduced = state.assembled.hessian.select_rows(&self.free).select_columns(&self.free);
-        let eigen = reduced.symmetric_eigen();
-        let (mode, _) = eigen.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;
-        let direction = eigen.eigenvectors.column(mode).into_owned() * UNSTABLE_MODE_KICK;
+        let direction = self.most_unstable_mode(&state.assembled)? * UNSTABLE_MODE_KICK;
         let length = self.length(state);
         [1.0, -1.0]
             .into_iter()
@@ -267,8 +294,8 @@ impl<'a> PathFollower<'a> {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));
             let residual =
-                DVector::from_iterator(self.free.len(), self.free.iter().map(|&dof| -assembled.gradient[dof]));
-            let correction = self.solve(&assembled.hessian, &residual)?;
+                DVector::from_iterator(self.free().len(), self.free().iter().map(|&dof| -assembled.gradient[dof]));
+            let correction = self.system.factor(&assembled.hessian, 0.0)?.solve(&residual)?;
             self.add_free(&mut coordinates, &correction);
             if !correction.iter().all(|c| c.is_finite()) {
                 return None;
@@ -283,20 +310,10 @@ impl<'a> PathFollower<'a> {
     }
 
     fn add_free(&self, coordinates: &mut DVector<f64>, delta: &DVector<f64>) {
-        add_at(coordinates, &self.free, delta);
+        add_at(coordinates, self.system.free(), delta);
     }
 
-    fn is_positive_definite(&self, hessian: &DMatrix<f64>) -> bool {
-        hessian.select_rows(&self.free).select_columns(&self.free).cholesky().is_some()
-    }
-
-    /// Solves `K_ff x = rhs` on the free coordinates: Cholesky where K_ff is positive definite (a
-    /// stable state), LU otherwise.
-    fn solve(&self, hessian: &DMatrix<f64>, rhs: &DVector<f64>) -> Option<DVector<f64>> {
-        let reduced = hessian.select_rows(&self.free).select_columns(&self.free);
-        match reduced.clone().cholesky() {
-            Some(cholesky) => Some(cholesky.solve(rhs)),
-            None => reduced.lu().solve(rhs),
-        }
+    fn is_positive_definite(&self, hessian: &super::stiffness::Stiffness) -> bool {
+        self.system.is_positive_definite(hessian)
     }
 }

@@ -3,7 +3,7 @@
 
 use super::effects::{LayerPatch, layer_patches};
 use crate::design::{
-    Design, DesignError, Effect, Findings, LengthEnd, Loading, Mesh, SimulationOutput, SimulationTable,
+    Design, DesignError, Effect, Findings, LengthEnd, Loading, Mesh, SimulationOutput, SimulationTable, Solver,
 };
 use crate::layers::{CoverSection, fabricate};
 use crate::pattern::{Crease, MorphCell};
@@ -40,6 +40,8 @@ pub struct SimulationSpec {
     pub increments: usize,
     /// Newton tolerance on the displacement correction (mm).
     pub tolerance: f64,
+    /// Dense or sparse linear algebra.
+    pub solver: Solver,
     /// What to write.
     pub outputs: Vec<SimulationOutput>,
     /// Increments written as FOLD frames, ascending.
@@ -114,6 +116,7 @@ impl SimulationSpec {
             lengths,
             increments,
             tolerance: table.tolerance,
+            solver: table.solver,
             outputs,
             frames,
             loading: table.loading,

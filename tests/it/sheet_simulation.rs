@@ -120,3 +120,29 @@ fn a_large_panel_sheet_weighs_twelve_cells_and_sags_at_rest() {
     assert!(sag.is_finite() && sag > 1.0, "a sag of {sag} mm");
     assert!(settled.stable && settled.energy().is_finite());
 }
+
+/// A sheet large enough for the sparse solver by default follows, with it, the path the dense
+/// solver follows, and the rest state's inertia is read alike: stable.
+#[test]
+fn a_sheet_takes_the_sparse_solver_and_follows_the_dense_path() {
+    let design = sheet_design(3, 3, "");
+    let keys =
+        "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\n";
+    let sparse = sheet_model(&design, keys);
+    let dense = sheet_model(&design, &format!("{keys}solver = \"dense\"\n"));
+    assert!(3 * sparse.mesh().node_count >= morphcut::simulation::SPARSE_FROM_DOFS);
+    assert!(sparse.pattern().is_some() && dense.pattern().is_none(), "auto picks sparse for a 3 x 3 sheet");
+    let (mut a, mut b) = (PathFollower::new(&dense, 1e-9), PathFollower::new(&sparse, 1e-9));
+    let (mut x, mut y) = (a.rest(), b.rest());
+    assert!(x.stable && y.stable);
+    let rest = a.length(&x);
+    for k in 1..=10 {
+        let length = rest - 0.2 * k as f64;
+        x = a.advance(x, length).expect("dense");
+        y = b.advance(y, length).expect("sparse");
+        let scale = x.energy().abs().max(1.0);
+        assert!((x.energy() - y.energy()).abs() <= 1e-9 * scale, "{length} mm: {} vs {}", x.energy(), y.energy());
+        assert!((a.force(&x) - b.force(&y)).abs() <= 1e-9 * a.force(&x).abs().max(1.0), "{length} mm");
+        assert_eq!(x.stable, y.stable, "{length} mm");
+    }
+}

@@ -232,6 +232,41 @@ fn hard_designs_run_to_the_end_with_finite_results_and_jumps_that_release_energy
     assert!(run.increments.iter().any(|s| s.jumped()));
 }
 
+/// The sparse stiffness and its LDLᵀ follow the path the dense matrices follow, jumps and
+/// force control included: the same increments, the same verdicts, the same numbers.
+#[test]
+fn the_sparse_solver_follows_the_dense_solvers_path_with_its_jumps() {
+    let prototype = Design::from_toml(morphcut::design::DEFAULT_DESIGN, "prototype").unwrap();
+    let mut scenes = vec![
+        (prototype.clone(), format!("effects = {ALL_EFFECTS}\nbending_ratio = 100")),
+        (prototype, format!("effects = {ALL_EFFECTS}\nbending_ratio = 100\nloading = \"force\"")),
+    ];
+    // The hard cases with panels a hundred times stiffer than the hinges, but not the stiff
+    // strings: with them, and with softer panels, some unstable branches end where the energy
+    // descent that leaves them meets a minimum with a singular Hessian, which no shift short of
+    // zero clears, and whether it lands within its capped iterations turns on round-off, in
+    // either solver.
+    for (name, design) in hard_designs().into_iter().filter(|(name, _)| *name != "stiff strings") {
+        scenes.push((design, format!("# {name}\neffects = {ALL_EFFECTS}\nbending_ratio = 100")));
+    }
+    let mut jumps = 0;
+    for (design, keys) in &scenes {
+        let dense = run(design, &format!("{keys}\nsolver = \"dense\""));
+        let sparse = run(design, &format!("{keys}\nsolver = \"sparse\""));
+        assert_eq!(dense.increments.len(), sparse.increments.len(), "{keys}");
+        let scale = dense.increments.iter().map(|s| s.energy().abs().max(s.force.abs())).fold(1.0, f64::max);
+        for (n, (a, b)) in dense.increments.iter().zip(&sparse.increments).enumerate() {
+            let what = format!("{keys}: increment {n}");
+            assert_eq!((a.stable, a.jumped()), (b.stable, b.jumped()), "{what}");
+            assert!((a.length - b.length).abs() <= 1e-9 * scale, "{what}");
+            assert!((a.energy() - b.energy()).abs() <= 1e-9 * scale, "{what}: {} vs {}", a.energy(), b.energy());
+            assert!((a.force - b.force).abs() <= 1e-9 * scale, "{what}: {} vs {}", a.force, b.force);
+        }
+        jumps += sparse.increments.iter().filter(|s| s.jumped()).count();
+    }
+    assert!(jumps > 0, "some scene jumps");
+}
+
 #[test]
 fn very_stiff_panels_match_the_analytical_model_on_hard_designs_with_moderate_loads() {
     // Stiff strings (1e4 MPa) bend even K_b = 1e5 K_f panels, and the nearly developable vertex

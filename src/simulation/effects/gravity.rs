@@ -70,6 +70,9 @@ impl EffectElements for Gravity {
         }
         self.energy(x)
     }
+
+    /// A constant load couples no coordinates.
+    fn element_nodes(&self, _each: &mut dyn FnMut(&[usize])) {}
 }
 
 /// Every layer's piece on every panel of `fabrication`, the prototype of `design`.

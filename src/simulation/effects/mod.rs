@@ -19,8 +19,10 @@ pub use gravity::{LayerPatch, layer_patches, nodal_weights};
 
 use super::SimulationSpec;
 use super::mesh::CellMesh;
+use super::stiffness::{BlockPattern, SparseStiffness, Stiffness};
 use crate::design::{Design, Effect};
 use nalgebra::{DMatrix, DVector, Vector3};
+use std::sync::Arc;
 
 /// What an effect's elements are built from: the design, the scene, the mesh and its rest state.
 pub struct ModelContext<'a> {
@@ -39,13 +41,19 @@ pub struct Accumulator {
     /// ∂U/∂x.
     pub gradient: DVector<f64>,
     /// ∂²U/∂x².
-    pub hessian: DMatrix<f64>,
+    pub hessian: Stiffness,
 }
 
 impl Accumulator {
-    /// Zeros for `dofs` coordinates.
+    /// Zeros for `dofs` coordinates, with a dense Hessian.
     pub fn new(dofs: usize) -> Accumulator {
-        Accumulator { gradient: DVector::zeros(dofs), hessian: DMatrix::zeros(dofs, dofs) }
+        Accumulator { gradient: DVector::zeros(dofs), hessian: Stiffness::Dense(DMatrix::zeros(dofs, dofs)) }
+    }
+
+    /// Zeros with a Hessian in `pattern`.
+    pub fn sparse(pattern: Arc<BlockPattern>) -> Accumulator {
+        let dofs = pattern.dofs();
+        Accumulator { gradient: DVector::zeros(dofs), hessian: Stiffness::Sparse(SparseStiffness::zeros(pattern)) }
     }
 
     /// Adds an element's gradient and Hessian, given in its nodes' coordinates.
@@ -54,7 +62,7 @@ impl Accumulator {
         for (row, &g) in gradient.iter().enumerate().take(3 * nodes.len()) {
             self.gradient[dof(row)] += g;
             for column in 0..3 * nodes.len() {
-                self.hessian[(dof(row), dof(column))] += hessian(row, column);
+                self.hessian.add(dof(row), dof(column), hessian(row, column));
             }
         }
     }
@@ -70,6 +78,8 @@ pub trait EffectElements: std::fmt::Debug + Send + Sync {
     fn energy(&self, x: &[Vector3<f64>]) -> f64;
     /// Adds their gradient and Hessian at `x` into `sum`, and returns their energy (N·mm).
     fn assemble(&self, x: &[Vector3<f64>], sum: &mut Accumulator) -> f64;
+    /// Hands each element's nodes to `each`: the nodes whose coordinates it couples.
+    fn element_nodes(&self, each: &mut dyn FnMut(&[usize]));
 }
 
 /// The elements of `effect` for the model described by `context`.

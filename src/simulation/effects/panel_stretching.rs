@@ -47,4 +47,8 @@ impl EffectElements for PanelStretching {
     fn assemble(&self, x: &[Vector3<f64>], sum: &mut Accumulator) -> f64 {
         bars::assemble(&self.bars, &self.law, x, sum)
     }
+
+    fn element_nodes(&self, each: &mut dyn FnMut(&[usize])) {
+        self.bars.iter().for_each(|bar| each(&bar.nodes));
+    }
 }

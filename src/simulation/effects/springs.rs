@@ -66,4 +66,8 @@ impl<Law: HingeLaw + Debug + Send + Sync> EffectElements for HingeElements<Law> 
     fn assemble(&self, x: &[Vector3<f64>], sum: &mut Accumulator) -> f64 {
         assemble_springs(&self.hinges, x, sum)
     }
+
+    fn element_nodes(&self, each: &mut dyn FnMut(&[usize])) {
+        self.hinges.iter().for_each(|hinge| each(&hinge.nodes));
+    }
 }

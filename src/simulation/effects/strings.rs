@@ -66,4 +66,8 @@ impl EffectElements for Strings {
     fn assemble(&self, x: &[Vector3<f64>], sum: &mut Accumulator) -> f64 {
         self.rows.iter().map(|(law, bars)| bars::assemble(bars, law, x, sum)).sum()
     }
+
+    fn element_nodes(&self, each: &mut dyn FnMut(&[usize])) {
+        self.rows.iter().flat_map(|(_, bars)| bars).for_each(|bar| each(&bar.nodes));
+    }
 }

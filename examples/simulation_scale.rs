@@ -1,0 +1,183 @@
+//! What the bar-and-hinge model costs at sheet scale, dense against sparse.
+//!
+//! `cargo run --release --example simulation_scale` writes `docs/simulation-scale.md`: for
+//! sheets of 1 × 1 to 12 × 64 cells on the N5B8 mesh (a design has at most 12 rows, for `check`'s
+//! 2^rows patterns, so 12 × 21 stands for 16 × 16 and 12 × 64 is the largest sheet there is), their coordinates and stored entries, the
+//! time of one Newton iteration (assembly, factorization, solve) with the dense and the sparse
+//! solver, the time per increment of a stiff sheet's loading, and the process's peak memory; the
+//! fitted growth of the sparse iteration's time with the coordinates; and a 10 × 10 sheet's
+//! loading in 55 increments beside MERLIN2's time for a 10 × 10 Miura sheet.
+
+use morphcut::design::{Design, SimulationTable};
+use morphcut::simulation::{BarHingeModel, PathFollower, SPARSE_FROM_DOFS, SimulationSpec};
+use std::fmt::Write as _;
+use std::time::Instant;
+
+/// The scene: every panel effect, panels a hundred times stiffer than the hinges.
+const KEYS: &str = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                    bending_ratio = 100\n";
+/// Each increment shortens every row by this much (mm): the loading of an issue's 120
+/// increments covers 6 mm per row, from rest towards the branch point.
+const STEP_PER_ROW: f64 = 0.05;
+/// The sheets timed, rows × columns, and the increments timed on each (fewer on the largest).
+const SHEETS: [([usize; 2], usize); 6] =
+    [([1, 1], 20), ([2, 2], 20), ([4, 4], 20), ([8, 8], 10), ([12, 21], 5), ([12, 64], 3)];
+/// Largest sheet the dense solver is timed on: its factorization grows as the cube.
+const DENSE_UP_TO_DOFS: usize = 2500;
+/// The crossover is searched on sheets this small.
+const CROSSOVER_SHEETS: [[usize; 2]; 5] = [[1, 1], [1, 2], [2, 2], [2, 3], [3, 3]];
+
+fn design(rows: usize, columns: usize) -> Design {
+    let text = format!(
+        "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[tessellation]\nrows = {rows}\ncolumns = {columns}\n"
+    );
+    Design::from_toml(&text, "sheet").expect("a valid sheet")
+}
+
+fn model(design: &Design, solver: &str) -> BarHingeModel {
+    let table: SimulationTable = toml::from_str(&format!("{KEYS}solver = \"{solver}\"\n")).expect("scene TOML");
+    let scene = SimulationSpec::from_table(&table, design).expect("valid scene");
+    BarHingeModel::of_sheet(design, &scene)
+}
+
+/// Seconds per Newton iteration and per increment over `increments` increments of the loading,
+/// with the Newton iterations they took.
+fn loading(model: &BarHingeModel, rows: usize, increments: usize) -> (f64, f64, usize) {
+    let mut solver = PathFollower::new(model, 1e-9);
+    let mut state = solver.rest();
+    let rest = solver.length(&state);
+    let start = Instant::now();
+    for k in 1..=increments {
+        let length = rest - STEP_PER_ROW * rows as f64 * k as f64;
+        state = solver.advance(state, length).expect("the stiff sheet follows the loading");
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    let iterations = solver.newton_iterations.max(1);
+    (seconds / iterations as f64, seconds / increments as f64, iterations)
+}
+
+/// The process's peak resident memory (MiB), from /proc.
+fn peak_memory_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|line| line.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
+}
+
+/// The least-squares slope of ln(time) against ln(dofs).
+fn growth_exponent(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let (sx, sy) = points.iter().fold((0.0, 0.0), |(a, b), (x, y)| (a + x.ln(), b + y.ln()));
+    let (mx, my) = (sx / n, sy / n);
+    let (num, den) = points
+        .iter()
+        .fold((0.0, 0.0), |(num, den), (x, y)| (num + (x.ln() - mx) * (y.ln() - my), den + (x.ln() - mx).powi(2)));
+    num / den
+}
+
+fn main() {
+    let mut out = String::new();
+    writeln!(out, "# What the bar-and-hinge model costs at sheet scale\n").unwrap();
+    writeln!(
+        out,
+        "Written by `cargo run --release --example simulation_scale` on this project's 2-core machine. \
+         Scene: fold hinges, strings, panel bending (K_b/K_f = 100) and stretching, N5B8 mesh; a \
+         loading from rest shortening every row by {STEP_PER_ROW} mm per increment, Newton to 1e-9 mm. \
+         One Newton iteration is an assembly, a factorization and a solve.\n"
+    )
+    .unwrap();
+
+    writeln!(out, "## Dense or sparse: the crossover\n").unwrap();
+    writeln!(out, "| sheet | coordinates | dense, per iteration | sparse, per iteration |").unwrap();
+    writeln!(out, "|---|---|---|---|").unwrap();
+    let mut crossover = None;
+    for [rows, columns] in CROSSOVER_SHEETS {
+        let design = design(rows, columns);
+        let (dense, sparse) = (model(&design, "dense"), model(&design, "sparse"));
+        let dofs = 3 * dense.mesh().node_count;
+        // Best of five, 20 increments each.
+        let best = |model: &BarHingeModel| (0..5).map(|_| loading(model, rows, 20).0).fold(f64::INFINITY, f64::min);
+        let (d, s) = (best(&dense), best(&sparse));
+        if s < d && crossover.is_none() {
+            crossover = Some(dofs);
+        }
+        writeln!(out, "| {rows} × {columns} | {dofs} | {:.3} ms | {:.3} ms |", d * 1e3, s * 1e3).unwrap();
+        println!("crossover {rows}x{columns}: {dofs} dofs, dense {:.3} ms, sparse {:.3} ms", d * 1e3, s * 1e3);
+    }
+    match crossover {
+        Some(dofs) => writeln!(
+            out,
+            "\nThe sparse solver is the faster from {dofs} coordinates on in this run. Run to run, the sheets \
+             near the crossover come out either way; `solver = \"auto\"` turns sparse at {SPARSE_FROM_DOFS} coordinates.\n"
+        )
+        .unwrap(),
+        None => writeln!(out, "\nThe dense solver is the faster on every sheet above.\n").unwrap(),
+    }
+
+    writeln!(out, "## Sheets\n").unwrap();
+    writeln!(
+        out,
+        "| sheet | coordinates | stored entries | dense, per iteration | sparse, per iteration | sparse, per increment | iterations per increment | sparse, 120 increments (estimated) | peak memory |"
+    )
+    .unwrap();
+    writeln!(out, "|---|---|---|---|---|---|---|---|---|").unwrap();
+    let mut growth = Vec::new();
+    for ([rows, columns], increments) in SHEETS {
+        let design = design(rows, columns);
+        let sparse = model(&design, "sparse");
+        let dofs = 3 * sparse.mesh().node_count;
+        let entries = sparse.pattern().map_or(0, |p| p.entries());
+        let dense = if dofs <= DENSE_UP_TO_DOFS {
+            let (per_iteration, ..) = loading(&model(&design, "dense"), rows, 2);
+            format!("{:.3} ms", per_iteration * 1e3)
+        } else {
+            "—".to_string()
+        };
+        let (per_iteration, per_increment, iterations) = loading(&sparse, rows, increments);
+        if rows >= 4 {
+            growth.push((dofs as f64, per_iteration));
+        }
+        let memory = peak_memory_mib().map_or("—".to_string(), |m| format!("{m:.0} MiB"));
+        writeln!(
+            out,
+            "| {rows} × {columns} | {dofs} | {entries} | {dense} | {:.3} ms | {:.3} ms | {:.1} | {:.2} s | {memory} |",
+            per_iteration * 1e3,
+            per_increment * 1e3,
+            iterations as f64 / increments as f64,
+            per_increment * 120.0
+        )
+        .unwrap();
+        println!(
+            "{rows}x{columns}: {dofs} dofs, {:.3} ms per iteration, {:.3} ms per increment",
+            per_iteration * 1e3,
+            per_increment * 1e3
+        );
+    }
+    writeln!(
+        out,
+        "\nPeak memory is the process's (VmHWM), measured after each sheet, so it holds the largest sheet so far. \
+         The sparse iteration's time grows as DOF^{:.2} from 4 × 4 to 12 × 64 (least squares on ln t against ln DOF).\n",
+        growth_exponent(&growth)
+    )
+    .unwrap();
+
+    writeln!(out, "## A 10 × 10 sheet in 55 increments\n").unwrap();
+    let design = design(10, 10);
+    let sparse = model(&design, "sparse");
+    let dofs = 3 * sparse.mesh().node_count;
+    let start = Instant::now();
+    let (_, _, iterations) = loading(&sparse, 10, 55);
+    let seconds = start.elapsed().as_secs_f64();
+    writeln!(
+        out,
+        "{dofs} coordinates, 55 increments, {iterations} Newton iterations: {seconds:.2} s. MERLIN2 (sparse \
+         MATLAB/Octave) took 95 s for a 10 × 10 Miura sheet of 2,523 coordinates in 55 increments on this kind \
+         of machine, as the issue reports: as many coordinates on the same mesh, another pattern and loading."
+    )
+    .unwrap();
+    println!("10x10, 55 increments: {seconds:.2} s");
+
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/simulation-scale.md");
+    std::fs::write(path, out).expect("docs/simulation-scale.md written");
+    println!("wrote {path}");
+}

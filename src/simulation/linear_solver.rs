@@ -1,0 +1,357 @@
+//! Factorizations of the stiffness on the free coordinates, which the path follower solves with
+//! and reads stability from.
+//!
+//! A dense stiffness is factored by Cholesky where it is positive definite and by LU otherwise,
+//! as before. A sparse one is factored by faer's sparse LDLᵀ: the free block's lower triangle is
+//! gathered into a fixed compressed-column pattern, ordered once by approximate minimum degree
+//! with its symbolic factorization, and factored numerically at every iteration. LDLᵀ without
+//! pivoting needs no definiteness; by Sylvester's law of inertia its negative pivots count the
+//! negative eigenvalues, the unstable modes, which is what stability is read from. faer was
+//! chosen over sprs-ldl (whose orderings are reverse Cuthill–McKee, or AMD through a C library)
+//! for its own AMD, its supernodal kernels and its upkeep.
+
+use super::stiffness::{BlockPattern, SparseStiffness, Stiffness};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+    factorize_symbolic_cholesky,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, Mat, Par, Side, Spec};
+use nalgebra::DVector;
+
+/// The free coordinates' system of one model.
+#[derive(Debug)]
+pub(crate) struct ReducedSystem {
+    free: Vec<usize>,
+    sparse: Option<SparsePlan>,
+}
+
+/// The free block's lower triangle in compressed columns, where each entry comes from in the
+/// full stiffness, and its symbolic factorization.
+#[derive(Debug)]
+pub(crate) struct SparsePlan {
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    /// The slot in the full stiffness of each stored entry.
+    source: Vec<usize>,
+    /// The position in `row_idx` of each column's diagonal entry.
+    diagonal: Vec<usize>,
+    symbolic: SymbolicCholesky<usize>,
+}
+
+/// A factored free block.
+pub(crate) enum Factor<'a> {
+    /// Dense and positive definite.
+    Cholesky(nalgebra::Cholesky<f64, nalgebra::Dyn>),
+    /// Dense and not positive definite.
+    Lu(nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>),
+    /// Sparse LDLᵀ.
+    Ldlt {
+        /// The plan it was factored on.
+        plan: &'a SparsePlan,
+        /// L's values, with D on its diagonal.
+        values: Vec<f64>,
+        /// How many pivots of D are negative.
+        negative_pivots: usize,
+    },
+}
+
+impl ReducedSystem {
+    /// The system on coordinates `free` of a model whose stiffness is dense, or sparse in
+    /// `pattern`: then its ordering and symbolic factorization.
+    pub fn new(pattern: Option<&BlockPattern>, free: Vec<usize>) -> ReducedSystem {
+        let sparse = pattern.map(|pattern| SparsePlan::new(pattern, &free));
+        ReducedSystem { free, sparse }
+    }
+
+    /// The free coordinates.
+    pub fn free(&self) -> &[usize] {
+        &self.free
+    }
+
+    /// The free block of `stiffness` plus `shift` on its diagonal (N/mm), factored; `None` when
+    /// it is singular or holds a non-finite entry.
+    pub fn factor(&self, stiffness: &Stiffness, shift: f64) -> Option<Factor<'_>> {
+        match (stiffness, &self.sparse) {
+            (Stiffness::Sparse(sparse), Some(plan)) => plan.factor(sparse, shift),
+            (stiffness, _) => {
+                let dense = stiffness.dense();
+                let mut reduced = dense.select_rows(&self.free).select_columns(&self.free);
+                if shift != 0.0 {
+                    for k in 0..self.free.len() {
+                        reduced[(k, k)] += shift;
+                    }
+                }
+                if !reduced.iter().all(|v| v.is_finite()) {
+                    return None;
+                }
+                match reduced.clone().cholesky() {
+                    Some(cholesky) => Some(Factor::Cholesky(cholesky)),
+                    None => Some(Factor::Lu(reduced.lu())),
+                }
+            }
+        }
+    }
+
+    /// The smallest diagonal shift, 0 or `first` times the largest diagonal entry and tenfold
+    /// from there (at most `attempts` tried), that makes the free block of `stiffness` positive
+    /// definite, with its factor. A dense block is shifted in place, step by step, as it always
+    /// was; a sparse one is refactored with each shift.
+    pub fn positive_definite_shift(
+        &self,
+        stiffness: &Stiffness,
+        first: f64,
+        attempts: usize,
+    ) -> Option<(f64, Factor<'_>)> {
+        match (stiffness, &self.sparse) {
+            (Stiffness::Sparse(sparse), Some(plan)) => {
+                let scale = plan
+                    .diagonal
+                    .iter()
+                    .map(|&k| sparse.values()[plan.source[k]].abs())
+                    .fold(f64::MIN_POSITIVE, f64::max);
+                let mut shift = 0.0;
+                for _ in 0..attempts {
+                    if let Some(factor) = plan.factor(sparse, shift).filter(Factor::is_positive_definite) {
+                        return Some((shift, factor));
+                    }
+                    shift = if shift == 0.0 { first * scale } else { 10.0 * shift };
+                }
+                None
+            }
+            (stiffness, _) => {
+                let mut reduced = stiffness.dense().select_rows(&self.free).select_columns(&self.free);
+                let scale = reduced.diagonal().amax().max(f64::MIN_POSITIVE);
+                let mut shift = 0.0;
+                for _ in 0..attempts {
+                    if let Some(cholesky) = reduced.clone().cholesky() {
+                        return Some((shift, Factor::Cholesky(cholesky)));
+                    }
+                    let next = if shift == 0.0 { first * scale } else { 10.0 * shift };
+                    for k in 0..self.free.len() {
+                        reduced[(k, k)] += next - shift;
+                    }
+                    shift = next;
+                }
+                None
+            }
+        }
+    }
+
+    /// Whether the free block of `stiffness` is positive definite.
+    pub fn is_positive_definite(&self, stiffness: &Stiffness) -> bool {
+        self.factor(stiffness, 0.0).is_some_and(|factor| factor.is_positive_definite())
+    }
+}
+
+impl Factor<'_> {
+    /// Whether the factored matrix is positive definite.
+    pub fn is_positive_definite(&self) -> bool {
+        match self {
+            Factor::Cholesky(_) => true,
+            Factor::Lu(_) => false,
+            Factor::Ldlt { negative_pivots, .. } => *negative_pivots == 0,
+        }
+    }
+
+    /// How many negative eigenvalues the matrix has, where the factorization tells.
+    #[cfg(test)]
+    pub fn negative_eigenvalues(&self) -> Option<usize> {
+        match self {
+            Factor::Cholesky(_) => Some(0),
+            Factor::Lu(_) => None,
+            Factor::Ldlt { negative_pivots, .. } => Some(*negative_pivots),
+        }
+    }
+
+    /// The solution x of K x = `rhs`; `None` when it is not finite.
+    pub fn solve(&self, rhs: &DVector<f64>) -> Option<DVector<f64>> {
+        let x = match self {
+            Factor::Cholesky(cholesky) => cholesky.solve(rhs),
+            Factor::Lu(lu) => lu.solve(rhs)?,
+            Factor::Ldlt { plan, values, .. } => plan.solve(values, rhs),
+        };
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    }
+}
+
+impl SparsePlan {
+    fn new(pattern: &BlockPattern, free: &[usize]) -> SparsePlan {
+        let mut reduced_index = vec![usize::MAX; pattern.dofs()];
+        for (k, &dof) in free.iter().enumerate() {
+            reduced_index[dof] = k;
+        }
+        let (mut col_ptr, mut row_idx, mut source, mut diagonal) = (vec![0], Vec::new(), Vec::new(), Vec::new());
+        for (column, &dof) in free.iter().enumerate() {
+            // The lower triangle: rows at or below the diagonal, in increasing order (`free` need
+            // not be sorted: force control puts the loaded end last).
+            let mut entries: Vec<(usize, usize)> = pattern
+                .column(dof)
+                .map(|(row, slot)| (reduced_index[row], slot))
+                .filter(|&(reduced, _)| reduced != usize::MAX && reduced >= column)
+                .collect();
+            entries.sort_unstable();
+            for (reduced, slot) in entries {
+                if reduced == column {
+                    diagonal.push(row_idx.len());
+                }
+                row_idx.push(reduced);
+                source.push(slot);
+            }
+            col_ptr.push(row_idx.len());
+        }
+        let n = free.len();
+        let symbolic_matrix = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+        let symbolic = factorize_symbolic_cholesky(
+            symbolic_matrix,
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            CholeskySymbolicParams::default(),
+        )
+        .expect("a square pattern with its diagonal");
+        SparsePlan { col_ptr, row_idx, source, diagonal, symbolic }
+    }
+
+    fn matrix<'a>(&'a self, values: &'a [f64]) -> SparseColMatRef<'a, usize, f64> {
+        let n = self.col_ptr.len() - 1;
+        SparseColMatRef::new(SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx), values)
+    }
+
+    fn factor(&self, stiffness: &SparseStiffness, shift: f64) -> Option<Factor<'_>> {
+        let full = stiffness.values();
+        let mut values: Vec<f64> = self.source.iter().map(|&slot| full[slot]).collect();
+        for &k in &self.diagonal {
+            values[k] += shift;
+        }
+        if !values.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let params: Spec<LdltParams, f64> = Default::default();
+        let mut buffer = MemBuffer::new(self.symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, params));
+        let mut l_values = vec![0.0; self.symbolic.len_val()];
+        self.symbolic
+            .factorize_numeric_ldlt(
+                &mut l_values,
+                self.matrix(&values),
+                Side::Lower,
+                LdltRegularization::default(),
+                Par::Seq,
+                MemStack::new(&mut buffer),
+                params,
+            )
+            .ok()?;
+        let pivots = self.pivots(&l_values);
+        if !pivots.iter().all(|d| d.is_finite() && *d != 0.0) {
+            return None;
+        }
+        let negative_pivots = pivots.iter().filter(|d| **d < 0.0).count();
+        Some(Factor::Ldlt { plan: self, values: l_values, negative_pivots })
+    }
+
+    /// D, read from the factor's storage: the first entry of each simplicial column, the
+    /// diagonal of each supernode's leading block.
+    fn pivots(&self, l_values: &[f64]) -> Vec<f64> {
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(simplicial) => {
+                let col_ptr = simplicial.col_ptr();
+                (0..simplicial.nrows()).map(|j| l_values[col_ptr[j]]).collect()
+            }
+            SymbolicCholeskyRaw::Supernodal(supernodal) => {
+                let factor = faer::sparse::linalg::cholesky::supernodal::SupernodalLdltRef::new(supernodal, l_values);
+                (0..supernodal.n_supernodes())
+                    .flat_map(|s| {
+                        let block = factor.supernode(s).val();
+                        (0..block.ncols()).map(move |k| block[(k, k)])
+                    })
+                    .collect()
+            }
+        }
+    }
+
+    fn solve(&self, l_values: &[f64], rhs: &DVector<f64>) -> DVector<f64> {
+        let mut x = Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]);
+        let mut buffer = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        LdltRef::new(&self.symbolic, l_values).solve_in_place_with_conj(
+            Conj::No,
+            x.as_mut(),
+            Par::Seq,
+            MemStack::new(&mut buffer),
+        );
+        DVector::from_iterator(rhs.len(), (0..rhs.len()).map(|i| x[(i, 0)]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+    use std::sync::Arc;
+
+    fn pattern_of(stiffness: &Stiffness) -> Option<&BlockPattern> {
+        match stiffness {
+            Stiffness::Sparse(sparse) => Some(sparse.pattern()),
+            Stiffness::Dense(_) => None,
+        }
+    }
+
+    /// A chain of `nodes` nodes, each coupled to the next, with a stiffness whose diagonal is
+    /// `diagonal` and whose couplings are −1: indefinite when the diagonal is small.
+    fn chain(nodes: usize, diagonal: impl Fn(usize) -> f64) -> (Stiffness, Stiffness) {
+        let pairs: Vec<[usize; 2]> = (1..nodes).map(|k| [k - 1, k]).collect();
+        let pattern = Arc::new(BlockPattern::from_elements(nodes, |each| pairs.iter().for_each(|p| each(p))));
+        let mut sparse = Stiffness::Sparse(SparseStiffness::zeros(pattern));
+        let mut dense = Stiffness::Dense(DMatrix::zeros(3 * nodes, 3 * nodes));
+        for dof in 0..3 * nodes {
+            sparse.add(dof, dof, diagonal(dof));
+            dense.add(dof, dof, diagonal(dof));
+        }
+        for [a, b] in pairs {
+            for i in 0..3 {
+                for (row, column) in [(3 * a + i, 3 * b + i), (3 * b + i, 3 * a + i)] {
+                    sparse.add(row, column, -1.0);
+                    dense.add(row, column, -1.0);
+                }
+                // A coupling across axes, so that the blocks are full.
+                sparse.add(3 * a + i, 3 * b + (i + 1) % 3, 0.25);
+                sparse.add(3 * b + (i + 1) % 3, 3 * a + i, 0.25);
+                dense.add(3 * a + i, 3 * b + (i + 1) % 3, 0.25);
+                dense.add(3 * b + (i + 1) % 3, 3 * a + i, 0.25);
+            }
+        }
+        (sparse, dense)
+    }
+
+    #[test]
+    fn the_sparse_ldlt_solves_as_the_dense_solvers_and_counts_the_negative_eigenvalues() {
+        for (nodes, diagonal) in [(40, 3.0), (40, 1.5), (40, 0.9), (400, 2.2), (400, 0.7)] {
+            // Every other coordinate fixed at the ends, as supports would.
+            let free: Vec<usize> = (0..3 * nodes).filter(|&d| d != 1 && d != 3 * nodes - 2).collect();
+            let (sparse, dense) = chain(nodes, |dof| diagonal + 0.01 * (dof % 7) as f64);
+            let (sparse_system, dense_system) =
+                (ReducedSystem::new(pattern_of(&sparse), free.clone()), ReducedSystem::new(None, free.clone()));
+            let rhs = DVector::from_fn(free.len(), |i, _| ((i * 37) % 11) as f64 - 5.0);
+            let sparse_factor = sparse_system.factor(&sparse, 0.0).expect("nonsingular");
+            let dense_factor = dense_system.factor(&dense, 0.0).expect("nonsingular");
+            let (x, y) = (sparse_factor.solve(&rhs).unwrap(), dense_factor.solve(&rhs).unwrap());
+            assert!((&x - &y).amax() <= 1e-9 * y.amax(), "{nodes} nodes, diagonal {diagonal}");
+            let reduced = dense.dense().select_rows(&free).select_columns(&free);
+            let negative = reduced.symmetric_eigenvalues().iter().filter(|e| **e < 0.0).count();
+            assert_eq!(sparse_factor.negative_eigenvalues(), Some(negative), "{nodes} nodes, diagonal {diagonal}");
+            assert_eq!(sparse_factor.is_positive_definite(), dense_factor.is_positive_definite());
+            // A shift moves every eigenvalue: enough of one makes the block positive definite.
+            assert!(sparse_system.factor(&sparse, 10.0).unwrap().is_positive_definite());
+        }
+    }
+
+    #[test]
+    fn a_non_finite_entry_gives_no_factor() {
+        let (mut sparse, mut dense) = chain(5, |_| 3.0);
+        sparse.add(4, 4, f64::NAN);
+        dense.add(4, 4, f64::NAN);
+        let free: Vec<usize> = (0..15).collect();
+        assert!(ReducedSystem::new(pattern_of(&sparse), free.clone()).factor(&sparse, 0.0).is_none());
+        assert!(ReducedSystem::new(None, free).factor(&dense, 0.0).is_none());
+    }
+}

@@ -1,0 +1,192 @@
+//! The stiffness matrix, the energy's Hessian (N/mm) in every node coordinate, as the model
+//! stores it: dense for a cell, sparse in a fixed pattern for a sheet, where a dense matrix of
+//! 25,000 coordinates would take 5 GB.
+//!
+//! Two nodes couple when an element holds both, as a 3 × 3 block. The pattern is found once per
+//! model from the elements' node lists ([`BlockPattern::from_elements`]); each assembly then adds
+//! into its slots, and a factorization's symbolic part is computed once for it.
+
+use nalgebra::DMatrix;
+use std::borrow::Cow;
+use std::sync::Arc;
+
+/// Which nodes couple, and where each coupling's 3 × 3 block lies in the values.
+///
+/// Both triangles are stored, column by column: node b's three columns hold, each, three rows
+/// per node coupled to b, in node order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockPattern {
+    /// Each node's coupled nodes, sorted, itself among them.
+    neighbours: Vec<Vec<usize>>,
+    /// Where each node's first column starts in the values.
+    start: Vec<usize>,
+    /// Stored entries.
+    entries: usize,
+}
+
+impl BlockPattern {
+    /// The pattern of `node_count` nodes coupled by elements whose node lists `each_element`
+    /// hands to its callback.
+    pub fn from_elements(node_count: usize, each_element: impl FnOnce(&mut dyn FnMut(&[usize]))) -> BlockPattern {
+        let mut neighbours: Vec<Vec<usize>> = (0..node_count).map(|node| vec![node]).collect();
+        each_element(&mut |nodes: &[usize]| {
+            for &a in nodes {
+                neighbours[a].extend_from_slice(nodes);
+            }
+        });
+        let mut start = Vec::with_capacity(node_count);
+        let mut entries = 0;
+        for list in &mut neighbours {
+            list.sort_unstable();
+            list.dedup();
+            start.push(entries);
+            entries += 9 * list.len();
+        }
+        BlockPattern { neighbours, start, entries }
+    }
+
+    /// Coordinates: three per node.
+    pub fn dofs(&self) -> usize {
+        3 * self.neighbours.len()
+    }
+
+    /// Stored entries, both triangles.
+    pub fn entries(&self) -> usize {
+        self.entries
+    }
+
+    /// The slot of entry (`row`, `column`), if the pattern holds it.
+    fn slot(&self, row: usize, column: usize) -> Option<usize> {
+        let (node, axis) = (column / 3, column % 3);
+        let list = &self.neighbours[node];
+        let position = list.binary_search(&(row / 3)).ok()?;
+        Some(self.start[node] + axis * 3 * list.len() + 3 * position + row % 3)
+    }
+
+    /// Column `column`'s stored entries: (row, slot), rows increasing.
+    pub fn column(&self, column: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let (node, axis) = (column / 3, column % 3);
+        let list = &self.neighbours[node];
+        let first = self.start[node] + axis * 3 * list.len();
+        list.iter().flat_map(|&n| (0..3).map(move |i| 3 * n + i)).enumerate().map(move |(k, row)| (row, first + k))
+    }
+}
+
+/// A stiffness in a [`BlockPattern`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SparseStiffness {
+    pattern: Arc<BlockPattern>,
+    values: Vec<f64>,
+}
+
+impl SparseStiffness {
+    /// Zeros in `pattern`.
+    pub fn zeros(pattern: Arc<BlockPattern>) -> SparseStiffness {
+        let values = vec![0.0; pattern.entries()];
+        SparseStiffness { pattern, values }
+    }
+
+    /// Its pattern.
+    pub fn pattern(&self) -> &Arc<BlockPattern> {
+        &self.pattern
+    }
+
+    /// The stored values, in the pattern's slots.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+}
+
+/// The stiffness, dense or sparse.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stiffness {
+    /// Every entry.
+    Dense(DMatrix<f64>),
+    /// The entries of coupled nodes.
+    Sparse(SparseStiffness),
+}
+
+impl Stiffness {
+    /// Adds `value` to entry (`row`, `column`).
+    ///
+    /// # Panics
+    /// On a sparse stiffness, when the pattern lacks the entry: the elements' node lists
+    /// ([`BlockPattern::from_elements`]) must name every node an element adds to.
+    pub fn add(&mut self, row: usize, column: usize, value: f64) {
+        match self {
+            Stiffness::Dense(matrix) => matrix[(row, column)] += value,
+            Stiffness::Sparse(sparse) => {
+                let slot = sparse.pattern.slot(row, column).expect("every element's nodes are in the pattern");
+                sparse.values[slot] += value;
+            }
+        }
+    }
+
+    /// Entry (`row`, `column`): zero where two nodes do not couple.
+    pub fn get(&self, row: usize, column: usize) -> f64 {
+        match self {
+            Stiffness::Dense(matrix) => matrix[(row, column)],
+            Stiffness::Sparse(sparse) => sparse.pattern.slot(row, column).map_or(0.0, |slot| sparse.values[slot]),
+        }
+    }
+
+    /// The largest entry's magnitude.
+    pub fn amax(&self) -> f64 {
+        match self {
+            Stiffness::Dense(matrix) => matrix.amax(),
+            Stiffness::Sparse(sparse) => sparse.values.iter().fold(0.0, |m: f64, v| m.max(v.abs())),
+        }
+    }
+
+    /// Every entry, for the dense solvers (force control, dynamics) and the tests.
+    pub fn dense(&self) -> Cow<'_, DMatrix<f64>> {
+        match self {
+            Stiffness::Dense(matrix) => Cow::Borrowed(matrix),
+            Stiffness::Sparse(sparse) => {
+                let n = sparse.pattern.dofs();
+                let mut matrix = DMatrix::zeros(n, n);
+                for column in 0..n {
+                    for (row, slot) in sparse.pattern.column(column) {
+                        matrix[(row, column)] = sparse.values[slot];
+                    }
+                }
+                Cow::Owned(matrix)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sparse_stiffness_holds_what_a_dense_one_holds() {
+        // Three elements on five nodes, seven pairs of them coupled: nodes 0 and 4 never share one.
+        let elements: [&[usize]; 3] = [&[0, 1, 2], &[2, 3], &[3, 4, 1]];
+        let pattern = Arc::new(BlockPattern::from_elements(5, |each| elements.iter().for_each(|nodes| each(nodes))));
+        let mut sparse = Stiffness::Sparse(SparseStiffness::zeros(pattern.clone()));
+        let mut dense = Stiffness::Dense(DMatrix::zeros(15, 15));
+        for (k, nodes) in elements.iter().enumerate() {
+            for &a in nodes.iter() {
+                for &b in nodes.iter() {
+                    for (i, j) in (0..3).flat_map(|i| (0..3).map(move |j| (i, j))) {
+                        let value = (k + 1) as f64 * (1.0 + (3 * a + i) as f64 * 0.1 + (3 * b + j) as f64 * 0.01);
+                        sparse.add(3 * a + i, 3 * b + j, value);
+                        dense.add(3 * a + i, 3 * b + j, value);
+                    }
+                }
+            }
+        }
+        assert_eq!(sparse.dense().as_ref(), dense.dense().as_ref());
+        assert_eq!(sparse.get(0, 14), 0.0);
+        assert_eq!(pattern.entries(), 9 * (5 + 2 * 7));
+        for column in 0..15 {
+            let rows: Vec<usize> = pattern.column(column).map(|(row, _)| row).collect();
+            assert!(rows.windows(2).all(|w| w[0] < w[1]), "rows increase");
+            for (row, slot) in pattern.column(column) {
+                assert_eq!(pattern.slot(row, column), Some(slot));
+            }
+        }
+    }
+}
