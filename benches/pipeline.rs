@@ -112,6 +112,24 @@ fn sheets(c: &mut Criterion) {
     c.bench_function("check of the sheets' cell alone (check's first thread)", |b| {
         b.iter(|| assess(black_box(&cell), &AnalysisSettings::default()))
     });
+    // The bar-and-hinge model of a 4 x 4 sheet (435 coordinates, sparse): 20 increments of its
+    // loading from rest; docs/simulation-scale.md has the larger sheets.
+    let sheet = Design::from_toml(&format!("{pattern}[tessellation]\nrows = 4\ncolumns = 4\n"), "sheet").unwrap();
+    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\n";
+    let table: morphcut::design::SimulationTable = toml::from_str(keys).unwrap();
+    let scene = morphcut::simulation::SimulationSpec::from_table(&table, &sheet).unwrap();
+    let model = morphcut::simulation::BarHingeModel::of_sheet(&sheet, &scene);
+    c.bench_function("bar-and-hinge 4 x 4 sheet, sparse, 20 increments", |b| {
+        b.iter(|| {
+            let mut solver = morphcut::simulation::PathFollower::new(black_box(&model), 1e-9);
+            let mut state = solver.rest();
+            let rest = solver.length(&state);
+            for k in 1..=20 {
+                state = solver.advance(state, rest - 0.2 * k as f64).unwrap();
+            }
+            state
+        })
+    });
 }
 
 criterion_group! {

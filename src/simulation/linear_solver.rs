@@ -72,7 +72,7 @@ impl ReducedSystem {
     }
 
     /// The free block of `stiffness` plus `shift` on its diagonal (N/mm), factored; `None` when
-    /// it is singular or holds a non-finite entry.
+    /// a sparse one is singular or holds a non-finite entry (a dense one's solve is refused then).
     pub fn factor(&self, stiffness: &Stiffness, shift: f64) -> Option<Factor<'_>> {
         match (stiffness, &self.sparse) {
             (Stiffness::Sparse(sparse), Some(plan)) => plan.factor(sparse, shift),
@@ -84,9 +84,8 @@ impl ReducedSystem {
                         reduced[(k, k)] += shift;
                     }
                 }
-                if !reduced.iter().all(|v| v.is_finite()) {
-                    return None;
-                }
+                // A non-finite entry fails Cholesky and leaves LU's solution non-finite, which
+                // `Factor::solve` refuses.
                 match reduced.clone().cholesky() {
                     Some(cholesky) => Some(Factor::Cholesky(cholesky)),
                     None => Some(Factor::Lu(reduced.lu())),
@@ -346,12 +345,15 @@ mod tests {
     }
 
     #[test]
-    fn a_non_finite_entry_gives_no_factor() {
+    fn a_non_finite_entry_gives_no_factor_or_no_solution() {
         let (mut sparse, mut dense) = chain(5, |_| 3.0);
         sparse.add(4, 4, f64::NAN);
         dense.add(4, 4, f64::NAN);
         let free: Vec<usize> = (0..15).collect();
         assert!(ReducedSystem::new(pattern_of(&sparse), free.clone()).factor(&sparse, 0.0).is_none());
-        assert!(ReducedSystem::new(None, free).factor(&dense, 0.0).is_none());
+        let rhs = DVector::from_element(15, 1.0);
+        let system = ReducedSystem::new(None, free);
+        assert!(system.factor(&dense, 0.0).is_none_or(|factor| factor.solve(&rhs).is_none()));
+        assert!(!system.is_positive_definite(&dense));
     }
 }

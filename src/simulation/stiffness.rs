@@ -63,6 +63,19 @@ impl BlockPattern {
         Some(self.start[node] + axis * 3 * list.len() + 3 * position + row % 3)
     }
 
+    /// The first slot of the block of nodes (`row_node`, `column_node`): its entry (i, k) lies at
+    /// that slot + k · [`BlockPattern::column_stride`] + i.
+    fn block(&self, row_node: usize, column_node: usize) -> Option<usize> {
+        let list = &self.neighbours[column_node];
+        let position = list.binary_search(&row_node).ok()?;
+        Some(self.start[column_node] + 3 * position)
+    }
+
+    /// The distance between two columns of one node's block in the values.
+    fn column_stride(&self, column_node: usize) -> usize {
+        3 * self.neighbours[column_node].len()
+    }
+
     /// Column `column`'s stored entries: (row, slot), rows increasing.
     pub fn column(&self, column: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
         let (node, axis) = (column / 3, column % 3);
@@ -94,6 +107,26 @@ impl SparseStiffness {
     /// The stored values, in the pattern's slots.
     pub fn values(&self) -> &[f64] {
         &self.values
+    }
+
+    /// Adds an element's Hessian, `hessian(row, column)` in its `nodes`' coordinates: one block
+    /// look-up per pair of nodes.
+    ///
+    /// # Panics
+    /// When the pattern lacks a pair of the element's nodes.
+    #[inline(never)]
+    pub fn add_element(&mut self, nodes: &[usize], hessian: impl Fn(usize, usize) -> f64) {
+        for (q, &b) in nodes.iter().enumerate() {
+            let stride = self.pattern.column_stride(b);
+            for (p, &a) in nodes.iter().enumerate() {
+                let first = self.pattern.block(a, b).expect("every element's nodes are in the pattern");
+                for k in 0..3 {
+                    for i in 0..3 {
+                        self.values[first + k * stride + i] += hessian(3 * p + i, 3 * q + k);
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -179,6 +212,15 @@ mod tests {
             }
         }
         assert_eq!(sparse.dense().as_ref(), dense.dense().as_ref());
+        // Element by element, a block look-up per pair of nodes, gives the same entries.
+        let mut by_element = SparseStiffness::zeros(pattern.clone());
+        for (k, nodes) in elements.iter().enumerate() {
+            by_element.add_element(nodes, |r, c| {
+                let (row, column) = (3 * nodes[r / 3] + r % 3, 3 * nodes[c / 3] + c % 3);
+                (k + 1) as f64 * (1.0 + row as f64 * 0.1 + column as f64 * 0.01)
+            });
+        }
+        assert_eq!(Stiffness::Sparse(by_element).dense().as_ref(), dense.dense().as_ref());
         assert_eq!(sparse.get(0, 14), 0.0);
         assert_eq!(pattern.entries(), 9 * (5 + 2 * 7));
         for column in 0..15 {

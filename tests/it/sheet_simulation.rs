@@ -1,11 +1,12 @@
 //! The bar-and-hinge model on sheets (issue 15, so far): a 1 × 1 sheet is today's cell
-//! simulation, and very stiff panels follow the rigid sheet model along the loading of an
-//! all-expanded sheet, up to the branch point where its rows could part.
+//! simulation, very stiff panels follow the rigid sheet model along the loading of an
+//! all-expanded sheet, up to the branch point where its rows could part, and a sheet large
+//! enough takes the sparse solver and follows the dense solver's path.
 
 use morphcut::design::{Design, SimulationTable};
 use morphcut::mechanics::SheetModel;
-use morphcut::pattern::{MorphCell, Tessellation, sheet_positions};
-use morphcut::simulation::{BarHingeModel, CellMesh, PathFollower, SimulationSpec, simulate};
+use morphcut::pattern::MorphCell;
+use morphcut::simulation::{BarHingeModel, PathFollower, SimulationSpec, simulate};
 
 /// Stiff panels must match the rigid model this closely (fraction of the largest energy and
 /// force along the loading): the issue's 1 %.
@@ -27,15 +28,7 @@ fn sheet_design(rows: usize, columns: usize, extra: &str) -> Design {
 /// The model of `design`'s whole sheet, at rest, with the scene `keys`.
 fn sheet_model(design: &Design, keys: &str) -> BarHingeModel {
     let table: SimulationTable = toml::from_str(keys).unwrap();
-    let scene = SimulationSpec::from_table(&table, design).unwrap();
-    let cell = MorphCell::of(design.pattern());
-    let [rows, columns] = [design.tessellation().rows, design.tessellation().columns];
-    let pattern = Tessellation::sheet(rows, columns);
-    let rest = vec![cell.at(cell.rest_s()); rows];
-    let (vertices, _) = sheet_positions(&cell, &pattern, &rest, &vec![1.0; rows]);
-    let mesh = CellMesh::of(pattern, &vertices, scene.mesh);
-    let positions = mesh.node_positions(&vertices);
-    BarHingeModel::on_mesh(design, &scene, mesh, positions)
+    BarHingeModel::of_sheet(design, &SimulationSpec::from_table(&table, design).unwrap())
 }
 
 #[test]

@@ -56,14 +56,24 @@ impl Accumulator {
         Accumulator { gradient: DVector::zeros(dofs), hessian: Stiffness::Sparse(SparseStiffness::zeros(pattern)) }
     }
 
-    /// Adds an element's gradient and Hessian, given in its nodes' coordinates.
+    /// Adds an element's gradient and Hessian, given in its nodes' coordinates. Inlined into
+    /// each element's assembly, where the dense loop is the cell's hottest code.
+    #[inline]
     pub fn add(&mut self, nodes: &[usize], gradient: &[f64], hessian: impl Fn(usize, usize) -> f64) {
         let dof = |local: usize| 3 * nodes[local / 3] + local % 3;
-        for (row, &g) in gradient.iter().enumerate().take(3 * nodes.len()) {
+        let local = 3 * nodes.len();
+        for (row, &g) in gradient.iter().enumerate().take(local) {
             self.gradient[dof(row)] += g;
-            for column in 0..3 * nodes.len() {
-                self.hessian.add(dof(row), dof(column), hessian(row, column));
+        }
+        match &mut self.hessian {
+            Stiffness::Dense(matrix) => {
+                for row in 0..local {
+                    for column in 0..local {
+                        matrix[(dof(row), dof(column))] += hessian(row, column);
+                    }
+                }
             }
+            Stiffness::Sparse(sparse) => sparse.add_element(nodes, hessian),
         }
     }
 }
