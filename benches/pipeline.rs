@@ -115,7 +115,8 @@ fn sheets(c: &mut Criterion) {
     // The bar-and-hinge model of a 4 x 4 sheet (435 coordinates, sparse): 20 increments of its
     // loading from rest; docs/simulation-scale.md has the larger sheets.
     let sheet = Design::from_toml(&format!("{pattern}[tessellation]\nrows = 4\ncolumns = 4\n"), "sheet").unwrap();
-    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\n";
+    let keys =
+        "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\n";
     let table: morphcut::design::SimulationTable = toml::from_str(keys).unwrap();
     let scene = morphcut::simulation::SimulationSpec::from_table(&table, &sheet).unwrap();
     let model = morphcut::simulation::BarHingeModel::of_sheet(&sheet, &scene);
