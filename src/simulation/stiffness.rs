@@ -140,11 +140,13 @@ pub enum Stiffness {
 }
 
 impl Stiffness {
-    /// Adds `value` to entry (`row`, `column`).
+    /// Adds `value` to entry (`row`, `column`): the tests' entry-by-entry assembly (elements add
+    /// through [`SparseStiffness::add_element`] or the dense loop of the accumulator).
     ///
     /// # Panics
     /// On a sparse stiffness, when the pattern lacks the entry: the elements' node lists
     /// ([`BlockPattern::from_elements`]) must name every node an element adds to.
+    #[cfg(test)]
     pub fn add(&mut self, row: usize, column: usize, value: f64) {
         match self {
             Stiffness::Dense(matrix) => matrix[(row, column)] += value,
