@@ -78,14 +78,18 @@ fn sweep_grid(c: &mut Criterion) {
 fn simulation(c: &mut Criterion) {
     let (design, scene) = morphcut::commands::load_scene(None).unwrap();
     c.bench_function("simulate bar-and-hinge N5B8, 120 increments/prototype", |b| {
-        b.iter(|| morphcut::simulation::simulate(black_box(&design), &scene, &mut |_, _| {}).unwrap())
+        b.iter(|| {
+            morphcut::simulation::simulate(black_box(&design), &scene, &mut morphcut::simulation::unwatched).unwrap()
+        })
     });
     let rigid = morphcut::simulation::SimulationSpec {
         effects: vec![morphcut::design::Effect::FoldHinges, morphcut::design::Effect::Strings],
         ..scene.clone()
     };
     c.bench_function("simulate rigid (no panel effects), 120 increments/prototype", |b| {
-        b.iter(|| morphcut::simulation::simulate(black_box(&design), &rigid, &mut |_, _| {}).unwrap())
+        b.iter(|| {
+            morphcut::simulation::simulate(black_box(&design), &rigid, &mut morphcut::simulation::unwatched).unwrap()
+        })
     });
 }
 

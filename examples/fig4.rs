@@ -34,7 +34,7 @@ fn timed(design: &Design, scene: &SimulationSpec) -> (SimulationRun, f64) {
     let mut result = None;
     for _ in 0..REPEATS {
         let start = Instant::now();
-        let run = simulate(design, scene, &mut |_, _| {}).expect("the solver follows the path");
+        let run = simulate(design, scene, &mut morphcut::simulation::unwatched).expect("the solver follows the path");
         best = best.min(start.elapsed().as_secs_f64() * 1e3);
         result = Some(run);
     }
@@ -61,7 +61,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for ratio in [1.0, 10.0, 100.0, 1000.0] {
         let (run, ms) = timed(&design, &scene(&design, &format!("bending_ratio = {ratio}")));
         let reference = rigid(&design, &run);
-        let (du, df) = deviation(&run, &reference);
+        let (du, df) = deviation(&run, &reference.iter().copied().map(Some).collect::<Vec<_>>());
         let below = run.increments.iter().zip(&reference).filter(|(s, r)| s.energy() <= r.0 + 1e-9).count();
         let _ = writeln!(
             table,
@@ -85,7 +85,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     std::fs::create_dir_all("docs")?;
     let title = "Fig. 4 B-C reproduced: default design, N5B8, E_p = 1000 MPa, A_p = 15 mm^2";
-    std::fs::write("docs/fig4.svg", load_curves_svg(title, &curves, &[])?)?;
+    std::fs::write("docs/fig4.svg", load_curves_svg(title, &curves, &[], "cell length L (mm)")?)?;
     println!("Deviation from the analytical model (of its largest energy and force magnitude):\n\n{table}");
 
     let accuracy = accuracy_study(&design);
@@ -316,7 +316,7 @@ fn gravity_and_contact() -> String {
     let run_of = |design: &Design, keys: &str| {
         let table: SimulationTable = toml::from_str(keys).expect("scene TOML");
         let spec = SimulationSpec::from_table(&table, design).expect("valid scene");
-        simulate(design, &spec, &mut |_, _| {}).expect("the loading runs")
+        simulate(design, &spec, &mut morphcut::simulation::unwatched).expect("the loading runs")
     };
     // The barrier from the expanded state: the highest energy along the loading less the start's.
     let barrier = |run: &SimulationRun| {

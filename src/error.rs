@@ -55,11 +55,13 @@ pub enum Error {
 
 impl Error {
     /// The process exit code: 2 for an invalid design or usage, 3 for a valid design that does
-    /// not snap, or whose `tune` target cannot be reached, 1 for anything else.
+    /// not snap, or whose `tune` target cannot be reached, 130 for a run stopped by Ctrl-C (as a
+    /// shell reports SIGINT), 1 for anything else.
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Design { .. } | Error::Fabrication(_) | Error::Usage(_) | Error::NonFinite { .. } => 2,
             Error::NotBistable(_) | Error::TargetUnreachable(_) => 3,
+            Error::Simulation(crate::simulation::SimulationError::Interrupted { .. }) => 130,
             Error::Io { .. } | Error::Output(_) | Error::Simulation(_) => 1,
         }
     }

@@ -1,11 +1,18 @@
 //! The `morphcut` command line: parses arguments, calls the library, maps errors to exit codes.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use indicatif::ProgressBar;
+use indicatif::{ProgressBar, ProgressStyle};
 use morphcut::commands::{self, BuildOptions, TargetKind};
+use morphcut::simulation::RunProgress;
 use std::io::{IsTerminal, Write};
+use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Set by Ctrl-C during `simulate`: the run stops after the increment it is solving and writes
+/// nothing. Once the outputs are being written, they are written whole.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// A file format `build` can write.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -283,6 +290,26 @@ fn with_progress<T>(command: impl FnOnce(commands::Progress) -> T) -> T {
     result
 }
 
+/// Runs `simulate` with a progress bar showing the increment and the energy on a terminal, and
+/// Ctrl-C stopping it at the next increment.
+fn with_simulation_progress<T>(command: impl FnOnce(morphcut::simulation::Watch) -> T) -> T {
+    if let Err(err) = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst)) {
+        report(format_args!("morphcut: Ctrl-C will not stop this run cleanly: {err}"));
+    }
+    let bar = if std::io::stderr().is_terminal() { ProgressBar::new(0) } else { ProgressBar::hidden() };
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} increment {pos}/{len}, energy {msg}") {
+        bar.set_style(style);
+    }
+    let result = command(&mut |progress: RunProgress| {
+        bar.set_length(progress.total as u64);
+        bar.set_position(progress.done as u64);
+        bar.set_message(format!("{:.4} N*mm", progress.energy));
+        if INTERRUPTED.load(Ordering::SeqCst) { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+    });
+    bar.finish_and_clear();
+    result
+}
+
 /// Writes to standard error, ignoring a stream that cannot take it.
 fn report(message: std::fmt::Arguments) {
     let _ = writeln!(std::io::stderr(), "{message}");
@@ -370,7 +397,7 @@ fn run(cli: &Cli, console: &mut Console) -> Result<(), morphcut::Error> {
             let dir = out
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("morphcut-out").join(format!("{}-simulation", design.name())));
-            with_progress(|progress| commands::simulate(&design, &scene, &dir, progress, console)).map(drop)
+            with_simulation_progress(|watch| commands::simulate(&design, &scene, &dir, watch, console)).map(drop)
         }),
         Command::Tune { design, target, adjust, state, row, out, accuracy } => {
             commands::load_design_source(design.as_deref()).and_then(|(design, source)| {

@@ -19,19 +19,6 @@ pub use build::{BuildOptions, DxfVersion, Format, build};
 /// binary draws a progress bar with it.
 pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
 
-/// Refuses a sheet design in a command that so far handles one cell only, rather than answer for
-/// one cell as if it were the sheet.
-fn one_cell_only(design: &crate::design::Design, command: &str) -> Result<(), crate::Error> {
-    let sheet = design.tessellation();
-    if sheet.is_sheet() {
-        return Err(crate::Error::Usage(format!(
-            "tessellation = {} x {}: `morphcut {command}` handles one cell so far; `morphcut check` and `morphcut plot` analyse the sheet and `morphcut build --format fold` writes its FOLD file",
-            sheet.rows, sheet.columns
-        )));
-    }
-    Ok(())
-}
-
 /// The plain file name of `--out FILE`, for commands that write one file into FILE's folder.
 fn out_file_name(path: &std::path::Path) -> Result<&str, crate::Error> {
     path.file_name().and_then(|name| name.to_str()).filter(|name| crate::safe_fs::is_plain_file_name(name)).ok_or_else(
@@ -44,7 +31,7 @@ pub fn no_progress(_done: usize, _total: usize) {}
 pub use check::check;
 pub use load::{load_design, load_design_source, load_scene};
 pub use plot::plot;
-pub use simulate::{deviation, simulate};
+pub use simulate::{deviation, rigid_reference, simulate};
 pub use sweep::{Axis, PointResult, SWEEP_SETTINGS, parse_axis, sweep, sweep_grid};
 pub use tune::{Adjust, TargetKind, TuneRequest, TuneResult, edited_source, parse_target, solve, tune};
 pub use view::{view, view_simulation};

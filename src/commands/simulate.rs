@@ -1,54 +1,124 @@
 //! `morphcut simulate`: runs a scene and writes the energy, each effect's share, the reaction
 //! force (CSV), the curves over the analytical ones (SVG) and FOLD frames of the deformed cell.
 
-use super::Progress;
 use crate::Error;
-use crate::design::{Design, Loading, SimulationOutput};
+use crate::design::{Design, Effect, Loading, SimulationOutput};
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold, write_snap_fold};
+use crate::mechanics::SheetModel;
+use crate::pattern::{Crease, CreasePlace};
 use crate::simulation::SimulationSpec;
 use crate::simulation::{MAX_STEPS_PER_NOMINAL, Snap};
-use crate::simulation::{ModelKind, RigidModel, SimulationRun, simulate as run_scene};
+use crate::simulation::{ModelKind, RigidModel, RowBranch, SimulationRun, Watch, fold_angle, simulate as run_scene};
 use std::path::Path;
 
-/// The analytical (rigid) energy and force at each increment's L, for the same effects: the run
-/// itself when the rigid model answered it.
-fn rigid_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun) -> Vec<(f64, f64)> {
+/// The analytical (rigid) energy and force at each increment's L, for the same effects: the
+/// run itself when the rigid model answered it. On a sheet, the rigid sheet in the pattern of
+/// the rows' branches, at the t of that length nearest the cells' own (read from their
+/// creases Y); `None` where a row's cells are not all on one branch, and everywhere when the
+/// scene's effects are not the rigid sheet's (fold hinges and strings, with the panels').
+pub fn rigid_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun) -> Vec<Option<(f64, f64)>> {
     if run.kind == ModelKind::Rigid {
-        return run.increments.iter().map(|step| (step.energy(), step.force)).collect();
+        return run.increments.iter().map(|step| Some((step.energy(), step.force))).collect();
+    }
+    if design.tessellation().is_sheet() {
+        return sheet_reference(design, scene, run);
     }
     let rigid = RigidModel::new(design, scene);
     run.increments
         .iter()
         .map(|step| {
             let (energies, force) = rigid.state(step.length);
-            (energies.total(), force)
+            Some((energies.total(), force))
         })
         .collect()
 }
 
-/// The largest deviation of the run from `reference`, relative to the reference's largest
-/// magnitude: (energy, force).
-pub fn deviation(run: &SimulationRun, reference: &[(f64, f64)]) -> (f64, f64) {
-    let scale = |pick: fn(&(f64, f64)) -> f64| reference.iter().map(|r| pick(r).abs()).fold(0.0, f64::max);
-    let (u_scale, f_scale) = (scale(|r| r.0), scale(|r| r.1));
-    run.increments.iter().zip(reference).fold((0.0f64, 0.0f64), |(du, df), (step, r)| {
+/// See [`rigid_reference`].
+fn sheet_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun) -> Vec<Option<(f64, f64)>> {
+    let rigid_effects = scene
+        .effects
+        .iter()
+        .all(|effect| effect.is_panel_compliance() || matches!(effect, Effect::FoldHinges | Effect::Strings));
+    if !(rigid_effects && scene.has(Effect::FoldHinges) && scene.has(Effect::Strings)) {
+        return vec![None; run.increments.len()];
+    }
+    let model = SheetModel::of(design);
+    let cell = model.cell();
+    let pattern = &run.mesh.pattern;
+    let y_creases: Vec<[usize; 4]> = pattern
+        .creases
+        .iter()
+        .filter(|edge| edge.crease == Crease::Y && edge.place == CreasePlace::Within)
+        .map(|edge| pattern.hinge(edge))
+        .collect();
+    run.increments
+        .iter()
+        .map(|step| {
+            let signs: Vec<f64> = run
+                .row_branches(step)
+                .into_iter()
+                .map(|branch| match branch {
+                    RowBranch::Expanded => Some(1.0),
+                    RowBranch::Reverted => Some(-1.0),
+                    RowBranch::Parted { .. } => None,
+                })
+                .collect::<Option<_>>()?;
+            let x = &step.positions;
+            let cells: Vec<f64> = y_creases
+                .iter()
+                .filter_map(|&[i, j, k, l]| cell.s_at_y_dihedral(fold_angle(&x[i], &x[j], &x[k], &x[l]).angle))
+                .map(f64::abs)
+                .collect();
+            let near = cells.iter().sum::<f64>() / cells.len().max(1) as f64;
+            let t = model.t_at_length(&signs, step.length, near)?;
+            let (energy, slope) = model.energy(&signs, t);
+            let force = slope / model.length(&signs, t).1;
+            (energy.is_finite() && force.is_finite()).then_some((energy, force))
+        })
+        .collect()
+}
+
+/// The largest deviation of the run from `reference` where it has one, relative to the
+/// reference's largest magnitude: (energy, force).
+pub fn deviation(run: &SimulationRun, reference: &[Option<(f64, f64)>]) -> (f64, f64) {
+    let known = || run.increments.iter().zip(reference).filter_map(|(step, r)| Some((step, (*r)?)));
+    let (u_scale, f_scale) = known().fold((0.0f64, 0.0f64), |(u, f), (_, r)| (u.max(r.0.abs()), f.max(r.1.abs())));
+    known().fold((0.0f64, 0.0f64), |(du, df), (step, r)| {
         (du.max((step.energy() - r.0).abs() / u_scale), df.max((step.force - r.1).abs() / f_scale))
     })
 }
 
-fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[(f64, f64)]) -> String {
+/// One row per increment; a sheet's adds, per row, how many of its cells are reverted. A rigid
+/// reference the sheet has not (a row parted) is left empty.
+fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[Option<(f64, f64)>]) -> String {
+    let [rows, columns] = run.mesh.pattern.shape;
+    let sheet = rows * columns > 1;
     let mut out = String::from("increment,L_mm,energy_Nmm");
     for effect in &scene.effects {
         out += &format!(",{}_Nmm", effect.name());
     }
-    out += ",force_N,stable,jump,rigid_energy_Nmm,rigid_force_N\n";
-    for (n, (step, (u, f))) in run.increments.iter().zip(reference).enumerate() {
+    out += ",force_N,stable,jump,rigid_energy_Nmm,rigid_force_N";
+    if sheet {
+        (0..rows).for_each(|row| out += &format!(",row{row}_reverted_cells"));
+    }
+    out += "\n";
+    for (n, (step, reference)) in run.increments.iter().zip(reference).enumerate() {
         out += &format!("{n},{:.9},{:.9e}", step.length, step.energy());
         for &effect in &scene.effects {
             out += &format!(",{:.9e}", step.energies[effect]);
         }
-        out += &format!(",{:.9e},{},{},{u:.9e},{f:.9e}\n", step.force, u8::from(step.stable), u8::from(step.jumped()));
+        out += &format!(",{:.9e},{},{}", step.force, u8::from(step.stable), u8::from(step.jumped()));
+        out += &match reference {
+            Some((u, f)) => format!(",{u:.9e},{f:.9e}"),
+            None => ",,".to_string(),
+        };
+        if sheet {
+            for cells in step.reverted.chunks(columns) {
+                out += &format!(",{}", cells.iter().filter(|&&reverted| reverted).count());
+            }
+        }
+        out += "\n";
     }
     out
 }
@@ -70,17 +140,17 @@ fn snap_csv(snap: &Snap) -> String {
     out
 }
 
-/// Runs `scene` on `design`, writes its outputs into `dir` and a summary to `out`.
+/// Runs `scene` on `design`, telling `watch` of each increment (when it says stop, the run ends
+/// before anything is written), then writes its outputs into `dir` and a summary to `out`.
 pub fn simulate(
     design: &Design,
     scene: &SimulationSpec,
     dir: &Path,
-    progress: Progress,
+    watch: Watch,
     out: &mut dyn std::io::Write,
 ) -> Result<SimulationRun, Error> {
-    super::one_cell_only(design, "simulate")?;
     let start = std::time::Instant::now();
-    let run = run_scene(design, scene, &mut |done, _| progress(done, scene.increments))?;
+    let run = run_scene(design, scene, watch)?;
     let elapsed = start.elapsed();
     let reference = rigid_reference(design, scene, &run);
 
@@ -97,7 +167,12 @@ pub fn simulate(
     if scene.writes(SimulationOutput::Plot) {
         let mut curves = vec![LoadCurve {
             label: "analytical (rigid panels)".into(),
-            points: run.increments.iter().zip(&reference).map(|(s, r)| (s.length, r.0, r.1)).collect(),
+            points: run
+                .increments
+                .iter()
+                .zip(&reference)
+                .filter_map(|(s, r)| r.map(|r| (s.length, r.0, r.1)))
+                .collect(),
             reference: true,
         }];
         if run.kind != ModelKind::Rigid {
@@ -116,7 +191,8 @@ pub fn simulate(
             })
             .collect();
         let title = format!("{name}: energy and force along L");
-        let svg = load_curves_svg(&title, &curves, &shares).map_err(Error::Output)?;
+        let axis = if design.tessellation().is_sheet() { "sheet length (mm)" } else { "cell length L (mm)" };
+        let svg = load_curves_svg(&title, &curves, &shares, axis).map_err(Error::Output)?;
         files.push(OutputFile::new(format!("{name}-simulation.svg"), "svg", "simulation", svg.into_bytes()));
     }
     if scene.writes(SimulationOutput::Fold) {
@@ -149,7 +225,7 @@ pub fn simulate(
 fn summary(
     scene: &SimulationSpec,
     run: &SimulationRun,
-    reference: &[(f64, f64)],
+    reference: &[Option<(f64, f64)>],
     elapsed: std::time::Duration,
     dir: &Path,
     files: &[OutputFile],
@@ -221,14 +297,19 @@ fn summary(
     } else if scene.dynamics.is_some() {
         text += "  snap: the loading passes no limit point, so there is no snap to release\n";
     }
+    let [rows, columns] = run.mesh.pattern.shape;
+    let what = if rows * columns > 1 { "sheet" } else { "cell" };
     for (n, step) in run.increments.iter().enumerate() {
         if let Some(from) = step.jumped_from {
             text += &format!(
-                "  the cell jumps at increment {n} (L = {:.3} mm): its branch ends or turns unstable; energy {from:.4} -> {:.4} N*mm\n",
+                "  the {what} jumps at increment {n} (L = {:.3} mm): its branch ends or turns unstable; energy {from:.4} -> {:.4} N*mm\n",
                 step.length,
                 step.energy()
             );
         }
+    }
+    if rows * columns > 1 {
+        text += &rows_summary(run);
     }
     let peak = run.increments.iter().map(|s| s.energy()).fold(f64::MIN, f64::max);
     let (f_min, f_max) = run.increments.iter().fold((0.0f64, 0.0f64), |(a, b), s| (a.min(s.force), b.max(s.force)));
@@ -243,6 +324,38 @@ fn summary(
     }
     let names: Vec<&str> = files.iter().map(|file| file.name.as_str()).collect();
     text += &format!("wrote {} to {}\n", names.join(", "), dir.display());
+    text
+}
+
+/// A sheet's lines of the summary: which rows change branch, where, and the force across it.
+fn rows_summary(run: &SimulationRun) -> String {
+    let name = |branch: RowBranch| match branch {
+        RowBranch::Expanded => "expanded".to_string(),
+        RowBranch::Reverted => "reverted".to_string(),
+        RowBranch::Parted { reverted } => format!("parted ({reverted} cells reverted)"),
+    };
+    let snaps = run.row_snaps();
+    let mut text = String::new();
+    if snaps.is_empty() {
+        text += "  rows: no row changes branch along the loading\n";
+    }
+    for snap in &snaps {
+        let rows: Vec<String> = snap.rows.iter().map(|&(row, branch)| format!("row {row} {}", name(branch))).collect();
+        text += &format!(
+            "  rows: at increment {} (L = {:.3} mm) {}; the force goes from {:.4} N to {:.4} N, the energy from {:.4} to {:.4} N*mm\n",
+            snap.increment,
+            snap.length,
+            rows.join(", "),
+            snap.force[0],
+            snap.force[1],
+            snap.energy[0],
+            snap.energy[1]
+        );
+    }
+    if let Some(last) = run.increments.last() {
+        let end: Vec<String> = run.row_branches(last).into_iter().map(name).collect();
+        text += &format!("  rows at the end, row 0 first: {}\n", end.join(", "));
+    }
     text
 }
 

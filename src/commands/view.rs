@@ -10,7 +10,7 @@ use crate::export::viewer::{
 };
 use crate::export::{OutputFile, OutputKind, write_output};
 use crate::layers::AsBuilt;
-use crate::mechanics::{AnalysisSettings, EnergyModel, SheetAnalysis, SheetModel, Stability};
+use crate::mechanics::{AnalysisSettings, SheetAnalysis, SheetModel, Stability};
 use crate::simulation::{SimulationRun, SimulationSpec};
 use std::path::Path;
 
@@ -60,7 +60,10 @@ pub(super) fn simulation_viewer_file(
     run: &SimulationRun,
     name: &str,
 ) -> Result<OutputFile, Error> {
-    let strings = scene.has(Effect::Strings).then(|| EnergyModel::of(design).strings().rest_length);
+    let strings = scene.has(Effect::Strings).then(|| {
+        let model = SheetModel::of(design);
+        run.mesh.pattern.strings.iter().map(|segment| model.row_strings(segment.cell[0]).rest_length).collect()
+    });
     let effects: Vec<&str> = scene.effects.iter().map(|effect| effect.name()).collect();
     let [from, to] = scene.lengths;
     let mut summary = vec![
@@ -74,7 +77,7 @@ pub(super) fn simulation_viewer_file(
         summary,
         run,
         effects: &scene.effects,
-        string_rest_length: strings,
+        string_rest_lengths: strings,
     });
     viewer_file(&page, name)
 }
@@ -111,9 +114,8 @@ pub fn view_simulation(
     path: &Path,
     out: &mut dyn std::io::Write,
 ) -> Result<(), Error> {
-    super::one_cell_only(design, "view --scene")?;
     let name = page_name(path)?;
-    let run = crate::simulation::simulate(design, scene, &mut |_, _| {})?;
+    let run = crate::simulation::simulate(design, scene, &mut crate::simulation::unwatched)?;
     write_page(design, path, simulation_viewer_file(design, scene, &run, name)?, out)
 }
 

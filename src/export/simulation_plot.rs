@@ -34,9 +34,10 @@ const PALETTE: [RGBColor; 6] = [
     RGBColor(140, 86, 75),
 ];
 
-/// The charts of `curves` and `shares`: energy, then force, then (when `shares` is not empty)
+/// The charts of `curves` and `shares` against the length (its axis labelled `length_axis`):
+/// energy, then force, then (when `shares` is not empty)
 /// each effect's share of the energy.
-pub fn load_charts(curves: &[LoadCurve], shares: &[ShareCurve]) -> Vec<LineChart> {
+pub fn load_charts(curves: &[LoadCurve], shares: &[ShareCurve], length_axis: &str) -> Vec<LineChart> {
     let as_curves = |pick: fn(&(f64, f64, f64)) -> f64| -> Vec<Curve> {
         let mut colour = 0;
         curves
@@ -58,15 +59,8 @@ pub fn load_charts(curves: &[LoadCurve], shares: &[ShareCurve]) -> Vec<LineChart
             .collect()
     };
     let mut charts = vec![
-        LineChart::fitted("stored energy", "cell length L (mm)", "U (N*mm)", as_curves(|p| p.1), 0.06, true),
-        LineChart::fitted(
-            "reaction force along L",
-            "cell length L (mm)",
-            "F = dU/dL (N)",
-            as_curves(|p| p.2),
-            0.06,
-            true,
-        ),
+        LineChart::fitted("stored energy", length_axis, "U (N*mm)", as_curves(|p| p.1), 0.06, true),
+        LineChart::fitted("reaction force along L", length_axis, "F = dU/dL (N)", as_curves(|p| p.2), 0.06, true),
     ];
     if !shares.is_empty() {
         let shares: Vec<Curve> = shares
@@ -81,7 +75,7 @@ pub fn load_charts(curves: &[LoadCurve], shares: &[ShareCurve]) -> Vec<LineChart
             .collect();
         let mut chart = LineChart::fitted(
             "each effect's share of the simulated energy",
-            "cell length L (mm)",
+            length_axis,
             "energy (N*mm)",
             shares,
             0.06,
@@ -94,8 +88,13 @@ pub fn load_charts(curves: &[LoadCurve], shares: &[ShareCurve]) -> Vec<LineChart
 }
 
 /// The charts of [`load_charts`] as an SVG document.
-pub fn load_curves_svg(title: &str, curves: &[LoadCurve], shares: &[ShareCurve]) -> Result<String, String> {
-    let charts = load_charts(curves, shares);
+pub fn load_curves_svg(
+    title: &str,
+    curves: &[LoadCurve],
+    shares: &[ShareCurve],
+    length_axis: &str,
+) -> Result<String, String> {
+    let charts = load_charts(curves, shares, length_axis);
     let mut buffer = String::new();
     {
         let root = SVGBackend::with_string(&mut buffer, (1000, 550 * charts.len() as u32)).into_drawing_area();

@@ -27,7 +27,7 @@ pub use row_limits::RowLimit;
 
 use super::{EnergyModel, StationaryKind, StringSet, stationary_points, string_law};
 use crate::design::Design;
-use crate::numerics::minimize_sampled;
+use crate::numerics::{find_root, minimize_sampled};
 use crate::pattern::{Crease, MorphCell};
 
 /// Samples of t over the open path (0, β) before refinement.
@@ -312,6 +312,20 @@ impl SheetModel {
     /// The sheet's length (mm) with row i at `signs[i]`·t, and its rate.
     pub fn length(&self, signs: &[f64], t: f64) -> (f64, f64) {
         SheetModel::pattern_length(&self.terms(t), signs)
+    }
+
+    /// The t at which the sheet in pattern `signs` is `length` long (mm), the one nearest `near`
+    /// when several are: Λ need not be monotonic in t where rows part. `None` when no t on the
+    /// path gives that length. The roots are bracketed on the analysis' grid of t, then refined.
+    pub fn t_at_length(&self, signs: &[f64], length: f64, near: f64) -> Option<f64> {
+        let end = self.cell.beta() * (1.0 - PATH_END_MARGIN);
+        let excess = |t: f64| self.length(signs, t).0 - length;
+        let grid: Vec<(f64, f64)> =
+            (0..=SHEET_SAMPLES).map(|k| end * k as f64 / SHEET_SAMPLES as f64).map(|t| (t, excess(t))).collect();
+        grid.windows(2)
+            .filter(|pair| pair[0].1 * pair[1].1 <= 0.0 && pair[0].1 != pair[1].1)
+            .map(|pair| find_root(excess, pair[0].0, pair[1].0, pair[0].1, pair[1].1, SHEET_T_TOL))
+            .min_by(|a, b| (a - near).abs().total_cmp(&(b - near).abs()))
     }
 
     /// Every branch pattern: `signs` for rows 0..R, in binary order (all expanded first).
@@ -681,6 +695,21 @@ mod verified {
 
     fn signs_of(model: &SheetModel, reverted: &[usize]) -> Vec<f64> {
         (0..model.rows).map(|i| if reverted.contains(&i) { -1.0 } else { 1.0 }).collect()
+    }
+
+    /// The t of a length is the t that gave it, on every pattern of three rows, the root nearest
+    /// `near` when the length turns; and there is none for a length no t gives.
+    #[test]
+    fn the_t_of_a_length_is_the_t_that_gave_it() {
+        let model = sheet(3, 2, "");
+        for signs in model.patterns() {
+            for t in [0.05, 0.3, 0.6] {
+                let (length, _) = model.length(&signs, t);
+                let found = model.t_at_length(&signs, length, t).expect("a length the pattern reaches");
+                assert!((found - t).abs() < 1e-9, "{signs:?} at t = {t}: found {found}");
+            }
+            assert_eq!(model.t_at_length(&signs, 1e6, 0.3), None, "{signs:?}: no t makes the sheet a kilometre long");
+        }
     }
 
     /// Every barrier's top is the highest energy on the way from the expanded sheet to W1 and

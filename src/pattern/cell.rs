@@ -8,6 +8,9 @@ use nalgebra::Vector3;
 /// Absolute tolerance on the path parameter when inverting the path (rad; about 1e-14 of the
 /// path's length, so every reported length is at full f64 precision).
 const PATH_INVERSION_TOL: f64 = 1e-15;
+/// How far inside the path's ends, as a fraction of β, a dihedral is still read (the panels'
+/// normals are undefined at the ends, where the cell folds flat).
+const FLAT_END_MARGIN: f64 = 1e-9;
 
 /// One Morph cell: sector angles α > β, edge lengths a, b, c (b from Eq. 4) and its rest state.
 ///
@@ -113,6 +116,19 @@ impl MorphCell {
     pub fn s_at_length(&self, length: f64) -> Option<f64> {
         let (lo, hi) = self.path_bounds();
         let f = |s: f64| self.length_at(s) - length;
+        let (f_lo, f_hi) = (f(lo), f(hi));
+        if !(f_lo < 0.0 && f_hi > 0.0) {
+            return None;
+        }
+        Some(find_root(f, lo, hi, f_lo, f_hi, PATH_INVERSION_TOL))
+    }
+
+    /// The path parameter at which crease Y's dihedral is `dihedral` (rad), or `None` outside the
+    /// range the path reaches. γ3 falls strictly along `s`, through π at `s = 0`.
+    pub fn s_at_y_dihedral(&self, dihedral: f64) -> Option<f64> {
+        let (lo, hi) = self.path_bounds();
+        let (lo, hi) = (lo * (1.0 - FLAT_END_MARGIN), hi * (1.0 - FLAT_END_MARGIN));
+        let f = |s: f64| dihedral - self.at(s).dihedral[Crease::Y.index()];
         let (f_lo, f_hi) = (f(lo), f(hi));
         if !(f_lo < 0.0 && f_hi > 0.0) {
             return None;
@@ -284,6 +300,19 @@ mod tests {
             assert!(reverted.length < rest.length);
             assert!(rest.dihedral.iter().all(|&gamma| gamma < std::f64::consts::PI));
             assert!(reverted.dihedral[2] > std::f64::consts::PI, "Y is a valley once reverted");
+        }
+    }
+
+    /// Crease Y's dihedral gives back the path parameter, through ψ_max where it is π.
+    #[test]
+    fn the_y_dihedral_gives_back_the_path_parameter() {
+        for cell in cells() {
+            for s in [cell.rest_s(), 0.4 * cell.rest_s(), 0.0, -0.7 * cell.rest_s(), cell.reverted_s()] {
+                let dihedral = cell.at(s).dihedral[Crease::Y.index()];
+                let found = cell.s_at_y_dihedral(dihedral).expect("a dihedral on the path");
+                assert!((found - s).abs() < 1e-9, "s = {s}: found {found}");
+            }
+            assert_eq!(cell.s_at_y_dihedral(0.0), None, "γ3 never reaches 0 on the open path");
         }
     }
 }

@@ -45,7 +45,9 @@ pub struct ForceFollower<'a> {
 impl<'a> ForceFollower<'a> {
     /// A solver for `model` converging when the largest correction is below `tolerance` (mm).
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
-        let Supports { mut free, driven, origin } = Supports::of(model);
+        // One loaded end: force control holds a cell (or a sheet) at its first column's corners.
+        let Supports { mut free, driven, origin } = Supports::corners(model);
+        let driven = driven[0].0;
         free.push(driven);
         let system = ReducedSystem::new(model.pattern(), free);
         ForceFollower { model, system, origin, driven, tolerance, newton_iterations: 0 }

@@ -198,7 +198,8 @@ pub fn snap(
     spec: &DynamicsSpec,
     tolerance: f64,
 ) -> Snap {
-    let Supports { mut free, driven, origin } = Supports::of(model);
+    let Supports { mut free, driven, origin } = Supports::corners(model);
+    let driven = driven[0].0;
     free.push(driven);
     let unknowns = free;
     let weights = nodal_weights(model.mesh(), model.rest_positions(), layers);

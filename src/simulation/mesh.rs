@@ -3,9 +3,10 @@
 //! pattern description's vertices ([`Tessellation`]), then, for N5B8, one centre per panel.
 
 use crate::design::Mesh;
-use crate::pattern::{Crease, MorphCell, Panel, PathPoint, Tessellation};
+use crate::pattern::{Crease, CreasePlace, MorphCell, Panel, PathPoint, Tessellation, fold_angle};
 use nalgebra::{Point3, Vector3};
 use std::collections::BTreeMap;
+use std::f64::consts::PI;
 
 /// What a mesh edge is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -140,6 +141,21 @@ impl CellMesh {
         }
         x
     }
+
+    /// Which cells are reverted at `positions`, row by row: those whose crease Y has turned past
+    /// flat. γ3 is below π at rest and monotonic along the path (π at ψ_max), so it tells the
+    /// branch of a compliant cell as it does of a rigid one.
+    pub fn reverted_cells(&self, positions: &[Vector3<f64>]) -> Vec<bool> {
+        self.pattern
+            .creases
+            .iter()
+            .filter(|edge| edge.crease == Crease::Y && edge.place == CreasePlace::Within)
+            .map(|edge| {
+                let [i, j, k, l] = self.pattern.hinge(edge).map(|vertex| &positions[vertex]);
+                fold_angle(i, j, k, l).angle > PI
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]
@@ -167,6 +183,24 @@ mod tests {
         let mesh = CellMesh::new(&cell, Mesh::N4B5);
         assert_eq!((mesh.node_count, mesh.triangles.len(), mesh.edges.len()), (9, 8, 16));
         assert_eq!(count(&mesh, |k| *k == EdgeKind::Interior), (4, 4));
+    }
+
+    /// Each cell of a sheet placed in its row's state reads as that row's branch, on every
+    /// pattern of three rows, near ψ_max and far from it.
+    #[test]
+    fn reverted_cells_are_the_rows_on_the_reverted_branch() {
+        let cell = MorphCell::of(Design::default_design().pattern());
+        let pattern = Tessellation::sheet(3, 2);
+        let mesh = CellMesh::of(pattern.clone(), &vec![Point3::origin(); pattern.vertex_count], Mesh::N5B8);
+        for bits in 0..8u32 {
+            let signs: Vec<f64> = (0..3).map(|i| if bits >> i & 1 == 1 { -1.0 } else { 1.0 }).collect();
+            for t in [1e-3, 0.2, cell.rest_s()] {
+                let rows: Vec<PathPoint> = signs.iter().map(|sign| cell.at(sign * t)).collect();
+                let (vertices, _) = crate::pattern::sheet_positions(&cell, &pattern, &rows, &signs);
+                let expected: Vec<bool> = signs.iter().flat_map(|&sign| [sign < 0.0; 2]).collect();
+                assert_eq!(mesh.reverted_cells(&mesh.node_positions(&vertices)), expected, "{signs:?} at t = {t}");
+            }
+        }
     }
 
     #[test]

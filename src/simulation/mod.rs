@@ -35,6 +35,9 @@ pub use model::{Assembled, BarHingeModel, EffectEnergies, SPARSE_FROM_DOFS, posi
 pub use path::{Equilibrium, NoConvergence, PathFollower};
 pub use rigid::RigidModel;
 pub use rotational_spring::{Hinge, HingeLaw, HingeState, HingeVector, RotationalSpring};
-pub use run::{Increment, ModelKind, SelfWeight, SimulationError, SimulationRun, schedule, simulate};
+pub use run::{
+    Increment, ModelKind, RowBranch, RowSnap, RunProgress, SelfWeight, SimulationError, SimulationRun, Watch, schedule,
+    simulate, unwatched,
+};
 pub use scene::{DynamicsSpec, SimulationSpec};
 pub use stiffness::{BlockPattern, SparseStiffness, Stiffness};

@@ -305,9 +305,9 @@ bending_ratio = 10"#,
                 );
                 // Fig. 4A's supports, for a sheet, remove exactly those six: the stiffness on every
                 // other coordinate, the driven end's included, is positive definite.
-                let supports = Supports::of(&model);
+                let supports = Supports::corners(&model);
                 let mut unknowns = supports.free.clone();
-                unknowns.push(supports.driven);
+                unknowns.push(supports.driven[0].0);
                 assert_eq!(unknowns.len(), 3 * model.mesh().node_count - 6);
                 let reduced = assembled.hessian.dense().select_rows(&unknowns).select_columns(&unknowns);
                 let smallest = reduced.symmetric_eigen().eigenvalues.min();

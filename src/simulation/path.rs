@@ -10,11 +10,13 @@
 //!
 //! Boundary conditions: the far end of X is fixed; the far end of Y moves along the line through
 //! it (its y and z are fixed, its x is driven); O stays in the symmetry plane y = 0. That removes
-//! the six rigid motions and nothing else.
+//! the six rigid motions and nothing else. A sheet is held the same way at its first column and
+//! pressed as between two plates: every other X end of its last row is held in x, every other Y
+//! end of its first row driven in x with the first ([`Supports::press`]).
 
 use super::linear_solver::ReducedSystem;
 use super::model::{Assembled, BarHingeModel, positions_of};
-use crate::pattern::{CellVertex, Crease};
+use crate::pattern::{CellVertex, Crease, Tessellation};
 use nalgebra::{DVector, Vector3};
 
 /// Newton iterations allowed in one (sub)increment before it is halved.
@@ -27,6 +29,9 @@ const MAX_SETTLE_ITERATIONS: usize = 500;
 const SHIFT_START: f64 = 1e-8;
 /// Most tenfold shifts tried: from 1e-8 of the diagonal to 1e22 of it, past any finite Hessian.
 const MAX_SHIFTS: usize = 30;
+/// A promised energy decrease below this fraction of the energy is round-off to the line search
+/// (the energy sums thousands of terms, each to about 1e-16 of itself).
+const ENERGY_ROUND_OFF: f64 = 1e-12;
 /// Sufficient-decrease constant of the line search.
 const ARMIJO: f64 = 1e-4;
 /// Smallest line-search step, as a fraction of the Newton step, before the descent gives up.
@@ -76,31 +81,50 @@ pub struct NoConvergence {
 pub(super) struct Supports {
     /// The coordinates neither fixed nor driven.
     pub free: Vec<usize>,
-    /// x of Y's far end, which L moves.
-    pub driven: usize,
-    /// The driven coordinate at L = 0: x of X's end, so that x_Y = origin − L.
+    /// The driven coordinates, which L moves together, each with its x at rest less the first's:
+    /// x of Y's far end first, then, on a pressed sheet, the other Y ends of its first row.
+    pub driven: Vec<(usize, f64)>,
+    /// The first driven coordinate at L = 0: x of X's end, so that x_Y = origin − L.
     pub origin: f64,
 }
 
 impl Supports {
-    /// The supports of `model`'s mesh. On a sheet of rows × columns cells, the fixed end is the
+    /// Fig. 4A's supports of `model`'s mesh, with one driven end. On a sheet of rows × columns cells, the fixed end is the
     /// far end of X in the last row's first cell, the driven one the far end of Y in the first
     /// row's first cell, and the O held in y = 0 is the first cell's: the same six constraints
     /// as on a cell, on the line the sheet's length runs along (X − Y is horizontal in every row).
-    pub fn of(model: &BarHingeModel) -> Supports {
+    pub fn corners(model: &BarHingeModel) -> Supports {
+        Supports::held(model, false)
+    }
+
+    /// [`Supports::corners`], and a sheet pressed between two plates across its width: the X
+    /// ends of its last row's other cells held in x, the Y ends of its first row's other cells
+    /// driven in x with the first. On one cell, the corners.
+    pub fn press(model: &BarHingeModel) -> Supports {
+        Supports::held(model, true)
+    }
+
+    fn held(model: &BarHingeModel, press: bool) -> Supports {
         let pattern = &model.mesh().pattern;
         let [rows, columns] = pattern.shape;
         let vertex = |cell: usize, vertex: CellVertex| {
             pattern.cell_vertices[cell][CellVertex::ALL.iter().position(|v| *v == vertex).expect("one of the nine")]
         };
         let origin_node = vertex(0, CellVertex::Origin);
-        let x_node = vertex((rows - 1) * columns, CellVertex::End(Crease::X));
+        let x_node = fixed_node(pattern);
         let y_node = vertex(0, CellVertex::End(Crease::Y));
         let (x_end, y_end) = (3 * x_node, 3 * y_node);
-        let fixed = [x_end, x_end + 1, x_end + 2, y_end + 1, y_end + 2, 3 * origin_node + 1];
-        let driven = y_end;
-        let free = (0..3 * model.mesh().node_count).filter(|dof| !fixed.contains(dof) && *dof != driven).collect();
-        Supports { free, driven, origin: model.rest_positions()[x_node].x }
+        let mut fixed = vec![x_end, x_end + 1, x_end + 2, y_end + 1, y_end + 2, 3 * origin_node + 1];
+        let mut driven = vec![y_end];
+        if press {
+            fixed.extend((1..columns).map(|j| 3 * vertex((rows - 1) * columns + j, CellVertex::End(Crease::X))));
+            driven.extend((1..columns).map(|j| 3 * vertex(j, CellVertex::End(Crease::Y))));
+        }
+        let rest = model.rest_positions();
+        let free =
+            (0..3 * model.mesh().node_count).filter(|dof| !fixed.contains(dof) && !driven.contains(dof)).collect();
+        let driven = driven.iter().map(|&dof| (dof, rest[dof / 3].x - rest[y_node].x)).collect();
+        Supports { free, driven, origin: rest[x_node].x }
     }
 
     /// The rest state of `model`, stable when its Hessian on `system`'s coordinates is positive
@@ -116,6 +140,13 @@ impl Supports {
     }
 }
 
+/// The node held fixed in x, y and z: the far end of X in the last row's first cell.
+pub(super) fn fixed_node(pattern: &Tessellation) -> usize {
+    let [rows, columns] = pattern.shape;
+    let end = CellVertex::ALL.iter().position(|v| *v == CellVertex::End(Crease::X)).expect("one of the nine");
+    pattern.cell_vertices[(rows - 1) * columns][end]
+}
+
 /// Adds `delta` to the coordinates `dofs` of `coordinates`.
 pub(super) fn add_at(coordinates: &mut DVector<f64>, dofs: &[usize], delta: &DVector<f64>) {
     for (&dof, d) in dofs.iter().zip(delta.iter()) {
@@ -128,8 +159,9 @@ pub struct PathFollower<'a> {
     model: &'a BarHingeModel,
     /// The free coordinates' system.
     system: ReducedSystem,
-    driven: usize,
-    /// The driven coordinate at L = 0: x of X's end, so that x_Y = origin − L.
+    /// The driven coordinates and their offsets (see [`Supports::driven`]).
+    driven: Vec<(usize, f64)>,
+    /// The first driven coordinate at L = 0: x of X's end, so that x_Y = origin − L.
     origin: f64,
     tolerance: f64,
     /// Newton iterations since construction (for cost reports).
@@ -139,7 +171,7 @@ pub struct PathFollower<'a> {
 impl<'a> PathFollower<'a> {
     /// A solver for `model` converging when the largest correction is below `tolerance` (mm).
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
-        let Supports { free, driven, origin } = Supports::of(model);
+        let Supports { free, driven, origin } = Supports::press(model);
         let system = ReducedSystem::new(model.pattern(), free);
         PathFollower { model, system, driven, origin, tolerance, newton_iterations: 0 }
     }
@@ -155,12 +187,13 @@ impl<'a> PathFollower<'a> {
 
     /// The cell length L of a state (mm).
     pub fn length(&self, state: &Equilibrium) -> f64 {
-        self.origin - state.coordinates[self.driven]
+        self.origin - state.coordinates[self.driven[0].0]
     }
 
-    /// The reaction force dU/dL (N) at an equilibrium.
+    /// The reaction force dU/dL (N) at an equilibrium: on a pressed sheet, the sum over its
+    /// driven ends.
     pub fn force(&self, state: &Equilibrium) -> f64 {
-        -state.assembled.gradient[self.driven]
+        -self.driven.iter().map(|&(dof, _)| state.assembled.gradient[dof]).sum::<f64>()
     }
 
     /// The equilibrium at cell length `length`, from `state`; an increment that fails is halved.
@@ -195,13 +228,15 @@ impl<'a> PathFollower<'a> {
     /// One Newton solve at `length` from the equilibrium `from`, with the tangent predictor
     /// `K_ff δ_f = −K_fd Δd`.
     fn solve_at(&mut self, from: &Equilibrium, length: f64) -> Option<Equilibrium> {
-        let step = (self.origin - length) - from.coordinates[self.driven];
+        let step = (self.origin - length) - from.coordinates[self.driven[0].0];
         let hessian = &from.assembled.hessian;
-        let coupling =
-            DVector::from_iterator(self.free().len(), self.free().iter().map(|&dof| hessian.get(dof, self.driven)));
+        let coupling = DVector::from_iterator(
+            self.free().len(),
+            self.free().iter().map(|&free| self.driven.iter().map(|&(dof, _)| hessian.get(free, dof)).sum::<f64>()),
+        );
         let predictor = self.system.factor(hessian, 0.0)?.solve(&(-coupling * step))?;
         let mut coordinates = from.coordinates.clone();
-        coordinates[self.driven] += step;
+        self.driven.iter().for_each(|&(dof, _)| coordinates[dof] += step);
         self.add_free(&mut coordinates, &predictor);
         self.newton(coordinates)
     }
@@ -210,7 +245,7 @@ impl<'a> PathFollower<'a> {
     /// stable equilibrium reached by descending the energy (Newton steps on a Hessian shifted
     /// until positive definite, with a backtracking line search), as a damped jump would.
     pub fn settle(&mut self, mut coordinates: DVector<f64>, length: f64) -> Option<Equilibrium> {
-        coordinates[self.driven] = self.origin - length;
+        self.driven.iter().for_each(|&(dof, offset)| coordinates[dof] = self.origin - length + offset);
         let energy = |x: &DVector<f64>| self.model.energies(&positions_of(x)).total();
         for _ in 0..MAX_SETTLE_ITERATIONS {
             self.newton_iterations += 1;
@@ -219,10 +254,12 @@ impl<'a> PathFollower<'a> {
                 DVector::from_iterator(self.free().len(), self.free().iter().map(|&dof| assembled.gradient[dof]));
             let (shift, factor) = self.positive_definite_shift(&assembled)?;
             let step = -factor.solve(&gradient)?;
-            if shift == 0.0 && step.amax() < self.tolerance {
+            let (start, slope) = (energy(&coordinates), gradient.dot(&step));
+            // Close to a minimum the decrease a step promises drowns in the energy's round-off
+            // and the line search would creep; Newton's method finishes from there.
+            if shift == 0.0 && (step.amax() < self.tolerance || -slope <= ENERGY_ROUND_OFF * start.abs()) {
                 return self.newton(coordinates).filter(|state| state.stable);
             }
-            let (start, slope) = (energy(&coordinates), gradient.dot(&step));
             let mut fraction = 1.0;
             loop {
                 let mut trial = coordinates.clone();

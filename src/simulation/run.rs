@@ -11,11 +11,12 @@ use super::effects::nodal_weights;
 use super::limit_points::{LimitPoint, limit_points};
 use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies};
-use super::path::{Equilibrium, PathFollower};
+use super::path::{Equilibrium, PathFollower, fixed_node};
 use super::rigid::RigidModel;
 use crate::design::{Design, Effect, Loading, Mesh};
-use crate::pattern::{Crease, MorphCell};
+use crate::pattern::{Crease, MorphCell, sheet_positions};
 use nalgebra::{DVector, Vector3};
+use std::ops::ControlFlow;
 
 /// Force, as a fraction of the largest along the loading, below which the cell counts as at
 /// rest. Round-off in stiff panel bars is of the order of their stiffness times machine epsilon:
@@ -64,6 +65,8 @@ pub struct Increment {
     pub jumped_from: Option<f64>,
     /// Node positions (mm).
     pub positions: Vec<Vector3<f64>>,
+    /// Which cells are on the reverted branch, row by row ([`CellMesh::reverted_cells`]).
+    pub reverted: Vec<bool>,
 }
 
 impl Increment {
@@ -78,6 +81,36 @@ impl Increment {
     pub fn energy(&self) -> f64 {
         self.energies.total()
     }
+}
+
+/// The branch of a sheet's row, from its cells'.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RowBranch {
+    /// Every cell expanded.
+    Expanded,
+    /// Every cell reverted.
+    Reverted,
+    /// Its cells on both branches, `reverted` of them reverted.
+    Parted {
+        /// How many cells of the row are reverted.
+        reverted: usize,
+    },
+}
+
+/// Where rows change branch between two increments: the snap of a row, or of several at once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RowSnap {
+    /// The increment reached by it.
+    pub increment: usize,
+    /// Length there (mm).
+    pub length: f64,
+    /// The rows that changed, with the branch each reached.
+    pub rows: Vec<(usize, RowBranch)>,
+    /// The reaction force at the increments before and after (N).
+    pub force: [f64; 2],
+    /// The energy at the increments before and after (N·mm): under a prescribed length, a drop
+    /// is a snap.
+    pub energy: [f64; 2],
 }
 
 /// A whole loading.
@@ -115,12 +148,18 @@ pub struct SelfWeight {
     pub sag: Option<f64>,
 }
 
-/// The layers' total weight (N) on `mesh`, when `scene` lists gravity.
-fn layers_weight(scene: &SimulationSpec, mesh: &CellMesh, cell: &MorphCell) -> Option<f64> {
-    scene.has(Effect::Gravity).then(|| {
-        let rest = mesh.rigid_positions(cell, &cell.at(cell.rest_s()));
-        nodal_weights(mesh, &rest, &scene.self_weight).iter().sum()
-    })
+/// The layers' total weight (N) on `mesh` at rest (`rest`), when `scene` lists gravity.
+fn layers_weight(scene: &SimulationSpec, mesh: &CellMesh, rest: &[Vector3<f64>]) -> Option<f64> {
+    scene.has(Effect::Gravity).then(|| nodal_weights(mesh, rest, &scene.self_weight).iter().sum())
+}
+
+/// The bar-and-hinge model of `design`: its cell's, or its whole sheet's.
+fn model_of(design: &Design, scene: &SimulationSpec) -> BarHingeModel {
+    if design.tessellation().is_sheet() {
+        BarHingeModel::of_sheet(design, scene)
+    } else {
+        BarHingeModel::new(design, scene)
+    }
 }
 
 /// Where a snap starts: the last stable state before the path first turns unstable under the
@@ -145,6 +184,41 @@ fn largest_displacement(state: &Equilibrium, rest: &[Vector3<f64>]) -> f64 {
 }
 
 impl SimulationRun {
+    /// The branch of every row at `step`.
+    pub fn row_branches(&self, step: &Increment) -> Vec<RowBranch> {
+        step.reverted
+            .chunks(self.mesh.pattern.shape[1])
+            .map(|cells| match cells.iter().filter(|&&reverted| reverted).count() {
+                0 => RowBranch::Expanded,
+                n if n == cells.len() => RowBranch::Reverted,
+                reverted => RowBranch::Parted { reverted },
+            })
+            .collect()
+    }
+
+    /// Every change of the rows' branches along the loading, in order.
+    pub fn row_snaps(&self) -> Vec<RowSnap> {
+        let branches: Vec<Vec<RowBranch>> = self.increments.iter().map(|step| self.row_branches(step)).collect();
+        (1..self.increments.len())
+            .filter_map(|n| {
+                let rows: Vec<(usize, RowBranch)> = branches[n]
+                    .iter()
+                    .zip(&branches[n - 1])
+                    .enumerate()
+                    .filter(|(_, (now, before))| now != before)
+                    .map(|(row, (&now, _))| (row, now))
+                    .collect();
+                (!rows.is_empty()).then(|| RowSnap {
+                    increment: n,
+                    length: self.increments[n].length,
+                    rows,
+                    force: [self.increments[n - 1].force, self.increments[n].force],
+                    energy: [self.increments[n - 1].energy(), self.increments[n].energy()],
+                })
+            })
+            .collect()
+    }
+
     /// The cell lengths (mm) where the energy has a local minimum along the loading: the stable
     /// states it passes. They are where the slope of the energy along the loading, F·dL, turns
     /// from negative to positive, interpolated linearly between increments; an increment where
@@ -186,18 +260,57 @@ impl SimulationRun {
 
 /// Why a simulation stopped.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error(
-    "the bar-and-hinge solver lost the equilibrium path at L = {length:.4} mm (increment {increment}), even with steps of \
-     {smallest_step:.2e} mm, and found no stable state of lower energy to jump to near the rigid cell's; the panels may be \
-     too soft for this cell: raise simulation.bending_ratio or simulation.panel_modulus, or simulate up to this L"
-)]
-pub struct SimulationError {
-    /// Where it stopped (mm).
-    pub length: f64,
-    /// The increment it was solving.
-    pub increment: usize,
-    /// The smallest step tried (mm).
-    pub smallest_step: f64,
+pub enum SimulationError {
+    /// The solver found no way on.
+    #[error(
+        "the bar-and-hinge solver lost the equilibrium path at L = {length:.4} mm (increment {increment}), even with steps of \
+         {smallest_step:.2e} mm, and found no stable state of lower energy to jump to near the rigid cell's; the panels may be \
+         too soft for this cell: raise simulation.bending_ratio or simulation.panel_modulus, or simulate up to this L"
+    )]
+    LostPath {
+        /// Where it stopped (mm).
+        length: f64,
+        /// The increment it was solving.
+        increment: usize,
+        /// The smallest step tried (mm).
+        smallest_step: f64,
+    },
+    /// The watcher stopped the run (Ctrl-C).
+    #[error("interrupted after increment {increment} of {total}; nothing was written")]
+    Interrupted {
+        /// The last increment done.
+        increment: usize,
+        /// The loading's increments.
+        total: usize,
+    },
+}
+
+/// How far a run is, after an increment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunProgress {
+    /// Increments done (under force control, the share of the loading's length covered).
+    pub done: usize,
+    /// The loading's increments.
+    pub total: usize,
+    /// The energy of the state reached (N·mm).
+    pub energy: f64,
+}
+
+/// Told of every increment as the run goes; `Break` stops it with
+/// [`SimulationError::Interrupted`].
+pub type Watch<'a> = &'a mut dyn FnMut(RunProgress) -> ControlFlow<()>;
+
+/// A watcher that lets every run go to its end.
+pub fn unwatched(_: RunProgress) -> ControlFlow<()> {
+    ControlFlow::Continue(())
+}
+
+/// Tells `watch` of an increment done: the run's error when it says stop.
+fn report(watch: Watch, done: usize, total: usize, energy: f64) -> Result<(), SimulationError> {
+    match watch(RunProgress { done, total, energy }) {
+        ControlFlow::Continue(()) => Ok(()),
+        ControlFlow::Break(()) => Err(SimulationError::Interrupted { increment: done, total }),
+    }
 }
 
 /// The cell lengths of the scene's increments, start to end.
@@ -206,22 +319,18 @@ pub fn schedule(scene: &SimulationSpec) -> Vec<f64> {
     (0..=scene.increments).map(|n| from + (to - from) * n as f64 / scene.increments as f64).collect()
 }
 
-/// Runs `scene` on `design`, calling `progress(done, total)` after each increment.
-pub fn simulate(
-    design: &Design,
-    scene: &SimulationSpec,
-    progress: &mut dyn FnMut(usize, usize),
-) -> Result<SimulationRun, SimulationError> {
+/// Runs `scene` on `design`, telling `watch` of each increment.
+pub fn simulate(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<SimulationRun, SimulationError> {
     if scene.needs_bar_and_hinge() && scene.loading == Loading::Force {
-        force_controlled(design, scene, progress)
+        force_controlled(design, scene, watch)
     } else if scene.needs_bar_and_hinge() {
-        bar_and_hinge(design, scene, progress)
+        bar_and_hinge(design, scene, watch)
     } else {
-        Ok(rigid(design, scene, progress))
+        rigid(design, scene, watch)
     }
 }
 
-fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize, usize)) -> SimulationRun {
+fn rigid(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<SimulationRun, SimulationError> {
     let cell = MorphCell::of(design.pattern());
     let mesh = CellMesh::new(&cell, scene.mesh);
     let lengths = schedule(scene);
@@ -230,8 +339,9 @@ fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize
     for (n, &length) in lengths.iter().enumerate() {
         let (energies, force) = model.state(length);
         let positions = rigid_positions(&mesh, &cell, length);
-        increments.push(Increment { length, energies, force, stable: true, jumped_from: None, positions });
-        progress(n, scene.increments);
+        let reverted = mesh.reverted_cells(&positions);
+        increments.push(Increment { length, energies, force, stable: true, jumped_from: None, positions, reverted });
+        report(watch, n, scene.increments, energies.total())?;
     }
     let frames = scene.frames.clone();
     // Force control on the rigid cell is its force-length curve read the other way.
@@ -241,9 +351,10 @@ fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize
             &increments.iter().map(|s| ((s.length - lengths[0]).abs(), s.length, s.force)).collect::<Vec<_>>(),
         ),
     };
-    let self_weight = layers_weight(scene, &mesh, &cell).map(|weight| SelfWeight { weight, sag: None });
+    let rest = mesh.rigid_positions(&cell, &cell.at(cell.rest_s()));
+    let self_weight = layers_weight(scene, &mesh, &rest).map(|weight| SelfWeight { weight, sag: None });
     let cover_approaches = approaches(scene, &mesh, &increments);
-    SimulationRun {
+    Ok(SimulationRun {
         kind: ModelKind::Rigid,
         mesh,
         increments,
@@ -253,7 +364,7 @@ fn rigid(design: &Design, scene: &SimulationSpec, progress: &mut dyn FnMut(usize
         self_weight,
         cover_approaches,
         snap: None,
-    }
+    })
 }
 
 /// The rigid cell's node positions at cell length `length` (mm), with X's far end where it is at
@@ -267,18 +378,32 @@ fn rigid_positions(mesh: &CellMesh, cell: &MorphCell, length: f64) -> Vec<Vector
     positions
 }
 
-fn bar_and_hinge(
-    design: &Design,
-    scene: &SimulationSpec,
-    progress: &mut dyn FnMut(usize, usize),
-) -> Result<SimulationRun, SimulationError> {
-    let model = BarHingeModel::new(design, scene);
+/// Where a jump's landing is first sought at length `length` (mm): the rigid cell, or the rigid
+/// sheet with every row in the same state, its fixed end where it is at rest.
+fn uniform_positions(model: &BarHingeModel, cell: &MorphCell, length: f64) -> Vec<Vector3<f64>> {
+    let mesh = model.mesh();
+    let pattern = &mesh.pattern;
+    let rows = pattern.shape[0];
+    if pattern.cell_vertices.len() == 1 {
+        return rigid_positions(mesh, cell, length);
+    }
+    let s = cell.s_at_length(length / rows as f64).expect("validated lengths lie on the path");
+    let (vertices, _) = sheet_positions(cell, pattern, &vec![cell.at(s); rows], &vec![1.0; rows]);
+    let mut positions = mesh.node_positions(&vertices);
+    let fixed = fixed_node(pattern);
+    let shift = model.rest_positions()[fixed] - positions[fixed];
+    positions.iter_mut().for_each(|p| *p += shift);
+    positions
+}
+
+fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<SimulationRun, SimulationError> {
+    let model = model_of(design, scene);
     let mut solver = PathFollower::new(&model, scene.tolerance);
     let lengths = schedule(scene);
     let mut state = solver.rest();
     let rest_length = solver.length(&state);
     // Under its own weight the cell first settles at its rest length.
-    let self_weight = match layers_weight(scene, model.mesh(), &MorphCell::of(design.pattern())) {
+    let self_weight = match layers_weight(scene, model.mesh(), model.rest_positions()) {
         Some(weight) => {
             state = advance(&mut solver, state, rest_length, 0)?;
             Some(SelfWeight { weight, sag: Some(largest_displacement(&state, model.rest_positions())) })
@@ -306,9 +431,10 @@ fn bar_and_hinge(
             force: solver.force(&state),
             stable: state.stable,
             jumped_from,
+            reverted: model.mesh().reverted_cells(&state.positions()),
             positions: state.positions(),
         });
-        progress(n, scene.increments);
+        report(watch, n, scene.increments, state.energy())?;
     }
     let newton_iterations = solver.newton_iterations;
     Ok(SimulationRun {
@@ -328,18 +454,14 @@ fn bar_and_hinge(
 /// displacement control, at the force it takes there), arc-length steps of the scheduled
 /// increment's size until L passes the loading's end. Frames are the steps nearest the scheduled
 /// frames' lengths.
-fn force_controlled(
-    design: &Design,
-    scene: &SimulationSpec,
-    progress: &mut dyn FnMut(usize, usize),
-) -> Result<SimulationRun, SimulationError> {
-    let model = BarHingeModel::new(design, scene);
+fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<SimulationRun, SimulationError> {
+    let model = model_of(design, scene);
     let lengths = schedule(scene);
     let mut lead = PathFollower::new(&model, scene.tolerance);
     let rest = lead.rest();
     let rest_length = lead.length(&rest);
     // Under its own weight the cell first settles at its rest length.
-    let (self_weight, rest) = match layers_weight(scene, model.mesh(), &MorphCell::of(design.pattern())) {
+    let (self_weight, rest) = match layers_weight(scene, model.mesh(), model.rest_positions()) {
         Some(weight) => {
             let settled = advance(&mut lead, rest, rest_length, 0)?;
             let sag = largest_displacement(&settled, model.rest_positions());
@@ -360,6 +482,7 @@ fn force_controlled(
         stable: state.equilibrium.stable,
         jumped_from: None,
         positions: state.equilibrium.positions(),
+        reverted: model.mesh().reverted_cells(&state.equilibrium.positions()),
     };
     let mut increments = vec![record(&solver, &state)];
     let mut arcs = vec![0.0];
@@ -375,7 +498,7 @@ fn force_controlled(
                     halvings += 1;
                 }
                 None => {
-                    return Err(SimulationError {
+                    return Err(SimulationError::LostPath {
                         length: solver.length(&state.equilibrium),
                         increment: increments.len(),
                         smallest_step: arc,
@@ -392,7 +515,8 @@ fn force_controlled(
         previous = Some(increment);
         arcs.push(arcs.last().copied().unwrap_or(0.0) + arc);
         increments.push(record(&solver, &state));
-        progress(((length - from) / (to - from) * scene.increments as f64) as usize, scene.increments);
+        let done = ((length - from) / (to - from) * scene.increments as f64) as usize;
+        report(watch, done, scene.increments, state.equilibrium.energy())?;
         arc = (2.0 * arc).min(nominal);
     }
     let path: Vec<(f64, f64, f64)> = increments.iter().zip(&arcs).map(|(s, &a)| (a, s.length, s.force)).collect();
@@ -450,14 +574,18 @@ fn next_state(
         // The branch ends within the increment: the cell jumps, at this L, to a stable state of
         // less energy, settling from where it was or from the rigid cell.
         Err(failure) => {
-            let rigid = rigid_positions(model.mesh(), cell, length);
+            let rigid = uniform_positions(model, cell, length);
             let rigid = DVector::from_iterator(3 * rigid.len(), rigid.iter().flat_map(|p| p.iter().copied()));
             let landing = [before, rigid]
                 .into_iter()
                 .filter_map(|start| solver.settle(start, length))
                 .filter(|landing| landing.energy() < allowance)
                 .min_by(|a, b| a.energy().total_cmp(&b.energy()))
-                .ok_or(SimulationError { length: failure.length, increment, smallest_step: failure.smallest_step })?;
+                .ok_or(SimulationError::LostPath {
+                    length: failure.length,
+                    increment,
+                    smallest_step: failure.smallest_step,
+                })?;
             (landing, Some(allowance))
         }
     };
@@ -476,7 +604,7 @@ fn advance(
     length: f64,
     increment: usize,
 ) -> Result<Equilibrium, SimulationError> {
-    solver.advance(state, length).map_err(|failure| SimulationError {
+    solver.advance(state, length).map_err(|failure| SimulationError::LostPath {
         length: failure.length,
         increment,
         smallest_step: failure.smallest_step,

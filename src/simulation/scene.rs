@@ -91,11 +91,15 @@ impl SimulationSpec {
         findings.positive("simulation.tolerance", table.tolerance, " mm");
         let cell = MorphCell::of(design.pattern());
         let contact_angle = check_contact_angle(table, &cell, &mut findings);
-        let lengths = check_loading(table, &cell, &mut findings);
+        let rows = design.tessellation().rows;
+        let lengths = check_loading(table, &cell, rows, &mut findings);
         let (increments, frames) = check_increments_and_frames(table, &mut findings);
         let gravity_direction = check_gravity_direction(table, &mut findings);
         let dynamics = table.dynamics.as_ref().map(|d| check_dynamics(d, table, &effects, &mut findings));
         let (self_weight, cover_sections) = check_layers(design, &effects, dynamics.is_some(), &mut findings);
+        if design.tessellation().is_sheet() {
+            check_sheet_scene(table, &effects, &mut findings);
+        }
         if table.outputs.is_empty() {
             findings.add("simulation.outputs", "[]", "lists nothing to write; name some of csv, plot, fold");
         }
@@ -316,14 +320,52 @@ fn check_gravity_direction(table: &SimulationTable, findings: &mut Findings) -> 
     direction / norm
 }
 
-/// The loading's ends as lengths L (mm): named states or lengths on the path, not equal.
-fn check_loading(table: &SimulationTable, cell: &MorphCell, findings: &mut Findings) -> [f64; 2] {
+/// What a sheet's scene may ask for so far: the bar-and-hinge model (the rigid sheet is
+/// `morphcut check`'s) under a prescribed length, without force control, the covers' contact
+/// and the snap in time, which are modelled on one cell only.
+fn check_sheet_scene(table: &SimulationTable, effects: &[Effect], findings: &mut Findings) {
+    let listed = format!("{:?}", effects.iter().map(|effect| effect.name()).collect::<Vec<_>>());
+    if !effects.iter().any(|effect| effect.is_panel_compliance()) {
+        findings.add(
+            "simulation.effects",
+            listed.clone(),
+            "a sheet is simulated with compliant panels; add panel_bending and panel_stretching (`morphcut check` analyses the rigid sheet)",
+        );
+    }
+    if effects.contains(&Effect::CoverContact) {
+        findings.add(
+            "simulation.effects",
+            listed,
+            "cover_contact is modelled on one cell only so far; leave it out for a sheet",
+        );
+    }
+    if table.loading == Loading::Force {
+        findings.add(
+            "simulation.loading",
+            "\"force\"",
+            "force control is simulated on one cell only so far; a sheet is pressed with its length prescribed (\"displacement\")",
+        );
+    }
+    if table.dynamics.is_some() {
+        findings.add(
+            "simulation.dynamics",
+            "(a table)",
+            "the snap in time is simulated on one cell only so far; leave it out for a sheet",
+        );
+    }
+}
+
+/// The loading's ends as lengths (mm): named states or lengths on the path, not equal. On a
+/// sheet of `rows` rows the length is the sheet's, the sum of its rows' L, and a named state is
+/// every row's.
+fn check_loading(table: &SimulationTable, cell: &MorphCell, rows: usize, findings: &mut Findings) -> [f64; 2] {
     let (low, high) = cell.path_bounds();
-    let (shortest, longest) = (cell.length_at(low), cell.length_at(high));
+    let rows = rows as f64;
+    let (shortest, longest) = (rows * cell.length_at(low), rows * cell.length_at(high));
     let mut resolve = |field: &str, end: &LengthEnd| -> f64 {
         match end {
-            LengthEnd::State(name) if name == "rest" => cell.length_at(cell.rest_s()),
-            LengthEnd::State(name) if name == "reverted" => cell.length_at(cell.reverted_s()),
+            LengthEnd::State(name) if name == "rest" => rows * cell.length_at(cell.rest_s()),
+            LengthEnd::State(name) if name == "reverted" => rows * cell.length_at(cell.reverted_s()),
             LengthEnd::State(name) => {
                 findings.add(field, format!("{name:?}"), "must be \"rest\", \"reverted\" or a length L in mm");
                 f64::NAN

@@ -13,7 +13,7 @@ const CLEARANCE_TOL_MM: f64 = 1e-6;
 fn run(design: &Design, keys: &str) -> SimulationRun {
     let table: SimulationTable = toml::from_str(keys).expect("scene TOML");
     let scene = SimulationSpec::from_table(&table, design).expect("valid scene");
-    simulate(design, &scene, &mut |_, _| {}).expect("the loading runs")
+    simulate(design, &scene, &mut morphcut::simulation::unwatched).expect("the loading runs")
 }
 
 fn across(run: &SimulationRun, crease: Crease) -> CoverApproach {

@@ -27,7 +27,7 @@ fn spec(keys: &str) -> (Design, SimulationSpec) {
 
 fn run(keys: &str) -> (Design, SimulationRun) {
     let (design, spec) = spec(keys);
-    let run = simulate(&design, &spec, &mut |_, _| {}).expect("the loading runs");
+    let run = simulate(&design, &spec, &mut morphcut::simulation::unwatched).expect("the loading runs");
     (design, run)
 }
 
@@ -78,7 +78,9 @@ fn with_damping_the_cell_settles_where_the_static_path_carries_the_force() {
     // needs the force the cell is held at.
     let table: SimulationTable =
         toml::from_str(&format!("{}to = {}\nincrements = 400", fig4("displacement"), end.length)).unwrap();
-    let statics = simulate(&design, &SimulationSpec::from_table(&table, &design).unwrap(), &mut |_, _| {}).unwrap();
+    let statics =
+        simulate(&design, &SimulationSpec::from_table(&table, &design).unwrap(), &mut morphcut::simulation::unwatched)
+            .unwrap();
     let at_rest = statics.increments.last().unwrap();
     assert!(at_rest.stable, "a stable state");
     assert!(

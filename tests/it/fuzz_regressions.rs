@@ -18,7 +18,7 @@ fn replay(text: &str) {
         if let Some(Ok(mut scene)) = design.simulation().map(|table| SimulationSpec::from_table(table, &design)) {
             scene.increments = scene.increments.min(FUZZ_INCREMENTS);
             scene.frames.retain(|&frame| frame <= scene.increments);
-            if let Ok(run) = morphcut::simulation::simulate(&design, &scene, &mut |_, _| {}) {
+            if let Ok(run) = morphcut::simulation::simulate(&design, &scene, &mut morphcut::simulation::unwatched) {
                 assert!(run.increments.iter().all(|s| s.energy().is_finite() && s.force.is_finite()));
             }
         }

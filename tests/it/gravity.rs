@@ -105,7 +105,7 @@ fn stiff_panels_under_gravity_match_the_rigid_model_with_its_added_potential() {
     let rigid = simulate(
         &design,
         &scene_for(&design, &format!("effects = [\"fold_hinges\", \"strings\", \"gravity\"]\n{common}")),
-        &mut |_, _| {},
+        &mut morphcut::simulation::unwatched,
     )
     .unwrap();
     assert_eq!(rigid.kind, ModelKind::Rigid);
@@ -118,7 +118,7 @@ fn stiff_panels_under_gravity_match_the_rigid_model_with_its_added_potential() {
                  bending_ratio = 1e7\npanel_modulus = 1e8\n{common}"
             ),
         ),
-        &mut |_, _| {},
+        &mut morphcut::simulation::unwatched,
     )
     .unwrap();
     let largest = |pick: &dyn Fn(&morphcut::simulation::Increment) -> f64| {
@@ -141,7 +141,8 @@ fn the_rigid_force_is_the_slope_of_the_energy_with_gravity() {
         // Fine increments (0.005 mm), so that central differences of the energy are accurate
         // to about 1e-6 of the largest force.
         let keys = format!("effects = {effects}\ngravity_direction = [1, 0.5, -2]\nincrements = 4000");
-        let increments = simulate(&design, &scene_for(&design, &keys), &mut |_, _| {}).unwrap().increments;
+        let increments =
+            simulate(&design, &scene_for(&design, &keys), &mut morphcut::simulation::unwatched).unwrap().increments;
         let largest = increments.iter().map(|s| s.force.abs()).fold(0.0, f64::max);
         for pair in increments.windows(3) {
             let slope = (pair[2].energy() - pair[0].energy()) / (pair[2].length - pair[0].length);
@@ -173,7 +174,7 @@ fn the_sag_at_rest_grows_with_the_layers_weight() {
             "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\", \"gravity\"]\n\
              bending_ratio = 100\nincrements = 4\nto = 70.0",
         );
-        simulate(&design, &scene, &mut |_, _| {}).unwrap().self_weight.unwrap()
+        simulate(&design, &scene, &mut morphcut::simulation::unwatched).unwrap().self_weight.unwrap()
     };
     let (light, heavy) = (with_density(1.0), with_density(2.0));
     assert!((heavy.weight / light.weight - 2.0).abs() < 1e-12);

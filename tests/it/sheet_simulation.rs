@@ -1,12 +1,16 @@
-//! The bar-and-hinge model on sheets (issue 15, so far): a 1 × 1 sheet is today's cell
-//! simulation, very stiff panels follow the rigid sheet model along the loading of an
-//! all-expanded sheet, up to the branch point where its rows could part, and a sheet large
-//! enough takes the sparse solver and follows the dense solver's path.
+//! The bar-and-hinge model on sheets (issue 15): a 1 × 1 sheet is today's cell simulation, very
+//! stiff panels follow the rigid sheet model up to the branch point and on through the whole
+//! loading, a sheet large enough takes the sparse solver and follows the dense solver's path,
+//! and `morphcut simulate` runs a sheet, says which rows snap, and stops on Ctrl-C leaving
+//! nothing behind.
 
+use morphcut::commands::rigid_reference;
 use morphcut::design::{Design, SimulationTable};
 use morphcut::mechanics::SheetModel;
 use morphcut::pattern::MorphCell;
-use morphcut::simulation::{BarHingeModel, PathFollower, SimulationSpec, simulate};
+use morphcut::simulation::{BarHingeModel, PathFollower, RowBranch, SimulationSpec, simulate, unwatched};
+use std::path::PathBuf;
+use std::process::Command;
 
 /// Stiff panels must match the rigid model this closely (fraction of the largest energy and
 /// force along the loading): the issue's 1 %.
@@ -37,7 +41,9 @@ fn a_one_by_one_sheet_is_the_cells_simulation() {
     let keys = format!("{STIFF}increments = 20\nto = 20.0");
     let model = sheet_model(&design, &keys);
     let table: SimulationTable = toml::from_str(&keys).unwrap();
-    let cell_run = simulate(&design, &SimulationSpec::from_table(&table, &design).unwrap(), &mut |_, _| {}).unwrap();
+    let cell_run =
+        simulate(&design, &SimulationSpec::from_table(&table, &design).unwrap(), &mut morphcut::simulation::unwatched)
+            .unwrap();
     let mut solver = PathFollower::new(&model, 1e-9);
     let mut state = solver.rest();
     for step in &cell_run.increments[1..] {
@@ -92,11 +98,12 @@ fn a_large_panel_sheet_weighs_twelve_cells_and_sags_at_rest() {
     let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\", \"gravity\"]\n\
                 bending_ratio = 1000\n";
     let table: SimulationTable = toml::from_str(keys).unwrap();
-    let cell_weight = simulate(&single, &SimulationSpec::from_table(&table, &single).unwrap(), &mut |_, _| {})
-        .unwrap()
-        .self_weight
-        .unwrap()
-        .weight;
+    let cell_weight =
+        simulate(&single, &SimulationSpec::from_table(&table, &single).unwrap(), &mut morphcut::simulation::unwatched)
+            .unwrap()
+            .self_weight
+            .unwrap()
+            .weight;
     let model = sheet_model(&sheet, keys);
     let gravity = model.assemble(model.rest_positions()).gradient;
     // At rest every other effect is stress-free (the strings just taut, W_s = W0), so the
@@ -138,4 +145,131 @@ fn a_sheet_takes_the_sparse_solver_and_follows_the_dense_path() {
         assert!((a.force(&x) - b.force(&y)).abs() <= 1e-9 * a.force(&x).abs().max(1.0), "{length} mm");
         assert_eq!(x.stable, y.stable, "{length} mm");
     }
+}
+
+fn spec(design: &Design, keys: &str) -> SimulationSpec {
+    SimulationSpec::from_table(&toml::from_str(keys).unwrap(), design).unwrap()
+}
+
+/// Very stiff panels follow the rigid sheet through the whole loading, from rest to every row
+/// reverted, with the rows changing branch on the way.
+///
+/// At every increment where the rigid sheet reaches the length in the pattern of the rows'
+/// branches, the energy is within 1 % of the largest, and so is the force but where rows have
+/// just changed branch. A snap lands next to W1 or next to the shortest length of a parted
+/// pattern, and there dΛ/dt vanishes (at W1, on a pattern with as many rows reverted as
+/// expanded): the rigid force dU/dΛ is the ratio of two rates, and a sheet a hair softer than
+/// rigid, a hair away in t, has a force far from it while its energy is not. A sheet with every
+/// row on one branch always has its rigid state; past the shortest length of a parted pattern
+/// the rigid sheet has none, and the compliant one is pressed until its expanded rows snap.
+#[test]
+fn stiff_panels_follow_the_rigid_sheet_through_the_whole_loading() {
+    for (rows, columns) in [(2, 2), (4, 3)] {
+        let design = sheet_design(rows, columns, "");
+        let scene = spec(&design, &format!("{STIFF}increments = 60\n"));
+        let run = simulate(&design, &scene, &mut unwatched).expect("the stiff sheet runs");
+        let reference = rigid_reference(&design, &scene, &run);
+        let branches: Vec<Vec<RowBranch>> = run.increments.iter().map(|step| run.row_branches(step)).collect();
+        let uniform = |n: usize| {
+            branches[n].iter().all(|&b| b == RowBranch::Expanded || b == RowBranch::Reverted)
+                && branches[n].iter().all(|&b| b == branches[n][0])
+        };
+        let known: Vec<usize> = (0..run.increments.len()).filter(|&n| reference[n].is_some()).collect();
+        let (energy_scale, force_scale) = known
+            .iter()
+            .filter_map(|&n| reference[n])
+            .fold((0.0f64, 0.0f64), |(u, f), r| (u.max(r.0.abs()), f.max(r.1.abs())));
+        let mut forces_compared = 0;
+        for &n in &known {
+            let (step, (energy, force)) = (&run.increments[n], reference[n].unwrap());
+            let du = (step.energy() - energy).abs() / energy_scale;
+            assert!(du < STIFF_PANEL_TOL, "{rows}x{columns} at {} mm: energy off by {du:e}", step.length);
+            if n == 0 || branches[n] == branches[n - 1] {
+                let df = (step.force - force).abs() / force_scale;
+                assert!(df < STIFF_PANEL_TOL, "{rows}x{columns} at {} mm: force off by {df:e}", step.length);
+                forces_compared += 1;
+            }
+        }
+        for n in (0..run.increments.len()).filter(|&n| reference[n].is_none()) {
+            assert!(!uniform(n), "{rows}x{columns}: increment {n} has every row on one branch and no rigid state");
+        }
+        let snaps = run.row_snaps();
+        assert!(!snaps.is_empty() && forces_compared + snaps.len() + 3 > run.increments.len(), "{rows}x{columns}");
+        assert!(branches[0].iter().all(|&b| b == RowBranch::Expanded), "{rows}x{columns} starts expanded");
+        assert!(branches.last().unwrap().iter().all(|&b| b == RowBranch::Reverted), "{rows}x{columns} ends reverted");
+    }
+}
+
+fn scene_file(name: &str, text: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-simulation");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const SHEET_PATTERN: &str = "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n";
+
+/// `morphcut simulate` of a 2 x 2 sheet writes its files, a column per row of reverted cells,
+/// and says which rows snap and in which state the rows end.
+#[test]
+fn simulate_runs_a_sheet_and_says_which_rows_snap() {
+    let scene = scene_file(
+        "two-by-two.toml",
+        &format!(
+            "{SHEET_PATTERN}[tessellation]\nrows = 2\ncolumns = 2\n[simulation]\n\
+             effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+             bending_ratio = 1e5\nincrements = 40\n"
+        ),
+    );
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-simulation").join("two-by-two-out");
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_morphcut"))
+        .args(["simulate", scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+    assert!(stdout.contains("rows at the end, row 0 first: reverted, reverted"), "{stdout}");
+    assert!(stdout.contains("rows: at increment"), "{stdout}");
+    let csv = std::fs::read_to_string(out.join("two-by-two-simulation.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.ends_with(",row0_reverted_cells,row1_reverted_cells"), "{header}");
+    let last = csv.lines().last().unwrap();
+    assert!(last.ends_with(",2,2"), "every cell reverted at the end: {last}");
+    for name in ["two-by-two-simulation.svg", "two-by-two-simulation.fold", "two-by-two-simulation-viewer.html"] {
+        assert!(out.join(name).is_file(), "{name}");
+    }
+}
+
+/// Ctrl-C stops a long sheet simulation: exit 130, a message saying nothing was written, and
+/// no output folder.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_a_sheet_simulation_leaving_no_output() {
+    let scene = scene_file(
+        "long.toml",
+        &format!(
+            "{SHEET_PATTERN}[tessellation]\nrows = 4\ncolumns = 4\n[simulation]\n\
+             effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+             bending_ratio = 100\nincrements = 5000\n"
+        ),
+    );
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-simulation").join("long-out");
+    let _ = std::fs::remove_dir_all(&out);
+    let child = Command::new(env!("CARGO_BIN_EXE_morphcut"))
+        .args(["simulate", scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Long enough for the run to be under way: 5000 increments of a 4 x 4 sheet take minutes.
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("interrupted after increment") && stderr.contains("nothing was written"), "{stderr}");
+    assert!(!out.exists(), "no output folder after Ctrl-C");
 }

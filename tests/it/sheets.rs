@@ -85,7 +85,7 @@ fn invalid_sheets_name_the_field_and_the_row() {
 }
 
 #[test]
-fn commands_that_handle_one_cell_refuse_a_sheet() {
+fn commands_that_handle_one_cell_refuse_a_sheet_and_simulate_asks_for_compliant_panels() {
     let sheet = template("uniform-4x3");
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets").join("refused");
     let build = morphcut(&["build", &sheet, "--out", out.to_str().unwrap()]);
@@ -103,7 +103,8 @@ fn commands_that_handle_one_cell_refuse_a_sheet() {
         let args = ["simulate", scene.to_str().unwrap(), "--out", out.to_str().unwrap()];
         let output = morphcut(&args);
         assert_eq!(output.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&output.stderr));
-        assert!(String::from_utf8_lossy(&output.stderr).contains("handles one cell so far"));
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains("simulation.effects") && stderr.contains("a sheet is simulated with compliant panels"));
         assert!(!out.exists());
     }
 }

@@ -24,19 +24,20 @@ fn scene_for(design: &Design, keys: &str) -> SimulationSpec {
 }
 
 fn run(design: &Design, keys: &str) -> SimulationRun {
-    simulate(design, &scene_for(design, keys), &mut |_, _| {}).expect("the solver follows the path")
+    simulate(design, &scene_for(design, keys), &mut morphcut::simulation::unwatched)
+        .expect("the solver follows the path")
 }
 
 /// Largest deviation from the paper's analytical model (hinges and strings), relative to the
 /// model's largest energy and largest force magnitude along the run.
 fn deviation_from_paper_model(design: &Design, run: &SimulationRun) -> (f64, f64) {
     let model = EnergyModel::of(design);
-    let reference: Vec<(f64, f64)> = run
+    let reference: Vec<Option<(f64, f64)>> = run
         .increments
         .iter()
         .map(|step| {
             let point = model.at(model.cell().s_at_length(step.length).unwrap());
-            (point.energy, point.force)
+            Some((point.energy, point.force))
         })
         .collect();
     morphcut::commands::deviation(run, &reference)
@@ -481,7 +482,7 @@ fn force_control_on_hard_designs_runs_to_the_end_with_finite_results() {
         for ratio in [1.0, 100.0] {
             let keys =
                 format!("effects = {ALL_EFFECTS}\nbending_ratio = {ratio}\ncontact_angle = 0.5\nloading = \"force\"");
-            let run = simulate(&design, &scene_for(&design, &keys), &mut |_, _| {})
+            let run = simulate(&design, &scene_for(&design, &keys), &mut morphcut::simulation::unwatched)
                 .unwrap_or_else(|error| panic!("{name}, {ratio}: {error}"));
             assert!(run.increments.len() > 1, "{name}, {ratio}: it moves");
             for (n, step) in run.increments.iter().enumerate() {

@@ -249,3 +249,39 @@ fn the_simulation_page_shows_every_increment_as_simulated() {
     assert!(report["barrier"]["changed_fraction"].as_f64().unwrap() > 0.01);
     assert_eq!(report["play"]["mark"], "stable", "play lands in the reverted energy minimum: {report:#}");
 }
+
+/// A sheet's simulation page: a frame per increment with every node of the sheet's mesh, each
+/// string segment stretched against its own row's W_s (rows with bands of their own), and it
+/// draws in headless Chromium without an error.
+#[test]
+fn a_sheet_simulation_page_shows_every_node_and_each_rows_bands() {
+    let dir = scratch("sheet-simulation");
+    let scene = dir.join("sheet.toml");
+    std::fs::write(
+        &scene,
+        "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n\
+         [tessellation]\nrows = 2\ncolumns = 2\n[tessellation.strings]\nrest_length = [20.0, 21.0]\n\
+         [simulation]\neffects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+         bending_ratio = 1e5\nincrements = 40\n",
+    )
+    .unwrap();
+    let page_path = dir.join("sheet.html");
+    let output = morphcut(&["view", "--scene", scene.to_str().unwrap(), "--out", page_path.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let data = embedded(&std::fs::read_to_string(&page_path).unwrap());
+    let frames = data["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 41, "a frame per increment");
+    // A 2 x 2 sheet: 4 centres O, 6 crease ends along each lattice, 9 far corners, and the 16
+    // panels' centre nodes.
+    assert!(frames.iter().all(|f| f["points"].as_array().unwrap().len() == 41));
+    // At rest W = W0 = 2 c sin(ψ0/2) = 20 mm: row 0's bands just taut, row 1's 20/21 of theirs.
+    let stretch: Vec<f64> = frames[0]["stretch"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert_eq!(stretch.len(), 8, "two segments per cell");
+    let (row0, row1) = stretch.split_at(4);
+    assert!(row0.iter().all(|s| (s - 1.0).abs() < 1e-6), "{stretch:?}");
+    assert!(row1.iter().all(|s| (s - 20.0 / 21.0).abs() < 1e-6), "{stretch:?}");
+
+    let Some(report) = browser_report(&page_path, &dir.join("rest.png"), None) else { return };
+    assert_eq!(report["console_errors"], serde_json::json!([]), "{report:#}");
+    assert!(report["rest"]["coloured_fraction"].as_f64().unwrap() > 0.05, "{report:#}");
+}

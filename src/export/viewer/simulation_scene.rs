@@ -19,8 +19,9 @@ pub struct SimulationViewInput<'a> {
     pub run: &'a SimulationRun,
     /// The scene's effects, in the order their energies are shown.
     pub effects: &'a [Effect],
-    /// The strings' rest length W_s (mm), when the scene lists them.
-    pub string_rest_length: Option<f64>,
+    /// Each string segment's rest length W_s (mm), in the pattern's order, when the scene lists
+    /// the strings: a sheet's rows may have bands of their own.
+    pub string_rest_lengths: Option<Vec<f64>>,
 }
 
 /// The simulation's viewer data.
@@ -57,11 +58,12 @@ pub fn simulation_scene(input: &SimulationViewInput) -> ViewerScene {
                     .iter()
                     .map(|&[i, j, k, l]| value(fold_angle(dihedral_of(&x[i], &x[j], &x[k], &x[l]).angle)))
                     .collect(),
-                stretch: match input.string_rest_length {
+                stretch: match &input.string_rest_lengths {
                     Some(rest) => pattern
                         .strings
                         .iter()
-                        .map(|segment| value((x[segment.anchors[0]] - x[segment.anchors[1]]).norm() / rest))
+                        .zip(rest)
+                        .map(|(segment, rest)| value((x[segment.anchors[0]] - x[segment.anchors[1]]).norm() / rest))
                         .collect(),
                     None => Vec::new(),
                 },
@@ -99,7 +101,7 @@ pub fn simulation_scene(input: &SimulationViewInput) -> ViewerScene {
             decor: None,
         })
         .collect();
-    let strings = match input.string_rest_length {
+    let strings = match input.string_rest_lengths {
         Some(_) => pattern
             .strings
             .iter()
