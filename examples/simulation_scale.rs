@@ -9,7 +9,7 @@
 //! loading in 55 increments beside MERLIN2's time for a 10 × 10 Miura sheet.
 
 use morphcut::design::{Design, SimulationTable};
-use morphcut::simulation::{BarHingeModel, PathFollower, SPARSE_FROM_DOFS, SimulationSpec};
+use morphcut::simulation::{BarHingeModel, PathFollower, SPARSE_FROM_DOFS, SimulationSpec, simulate, unwatched};
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -81,8 +81,9 @@ fn main() {
     writeln!(
         out,
         "Written by `cargo run --release --example simulation_scale` on this project's 2-core machine. \
-         Scene: fold hinges, strings, panel bending (K_b/K_f = 100) and stretching, N5B8 mesh; a \
-         loading from rest shortening every row by {STEP_PER_ROW} mm per increment, Newton to 1e-9 mm. \
+         Scene: fold hinges, strings, panel bending (K_b/K_f = 100) and stretching, N5B8 mesh; the sheet \
+         pressed as between two plates, from rest, every row shortened by {STEP_PER_ROW} mm per increment, \
+         Newton to 1e-9 mm. \
          One Newton iteration is an assembly, a factorization and a solve.\n"
     )
     .unwrap();
@@ -165,14 +166,24 @@ fn main() {
     let design = design(10, 10);
     let sparse = model(&design, "sparse");
     let dofs = 3 * sparse.mesh().node_count;
+    let follower = PathFollower::new(&sparse, 1e-9);
+    let rest = follower.length(&follower.rest());
+    // The same loading as above, 0.05 mm per row and increment, run as `simulate` runs it: the
+    // pressed sheet's branch ends on the way, and the run jumps there.
+    let keys = format!("{KEYS}solver = \"sparse\"\nincrements = 55\nto = {}\n", rest - 55.0 * 10.0 * STEP_PER_ROW);
+    let table: SimulationTable = toml::from_str(&keys).expect("scene TOML");
+    let scene = SimulationSpec::from_table(&table, &design).expect("valid scene");
     let start = Instant::now();
-    let (_, _, iterations) = loading(&sparse, 10, 55);
+    let run = simulate(&design, &scene, &mut unwatched).expect("the 10 x 10 sheet's loading runs");
     let seconds = start.elapsed().as_secs_f64();
+    let jumps = run.increments.iter().filter(|step| step.jumped()).count();
     writeln!(
         out,
-        "{dofs} coordinates, 55 increments, {iterations} Newton iterations: {seconds:.2} s. MERLIN2 (sparse \
-         MATLAB/Octave) took 95 s for a 10 × 10 Miura sheet of 2,523 coordinates in 55 increments on this kind \
-         of machine, as the issue reports: as many coordinates on the same mesh, another pattern and loading."
+        "{dofs} coordinates, 55 increments as `simulate` runs them ({jumps} of them jumps), {} Newton iterations: \
+         {seconds:.2} s. MERLIN2 (sparse MATLAB/Octave) took 95 s for a 10 × 10 Miura sheet of 2,523 coordinates \
+         in 55 increments on this kind of machine, as the issue reports: as many coordinates on the same mesh, \
+         another pattern and loading.",
+        run.newton_iterations
     )
     .unwrap();
     println!("10x10, 55 increments: {seconds:.2} s");

@@ -212,10 +212,12 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Simulate the cell with compliant panels (bar-and-hinge), only the effects a scene lists.
+    /// Simulate the cell or sheet with compliant panels (bar-and-hinge), only the effects a
+    /// scene lists.
     ///
-    /// Writes the energy, each effect's share and the reaction force against L (CSV), a plot
-    /// over the analytical curves (SVG) and FOLD frames of the deformed cell.
+    /// Writes the energy, each effect's share and the reaction force against L (CSV; on a sheet,
+    /// each row's reverted cells), a plot over the analytical curves (SVG), FOLD frames of the
+    /// deformed cell or sheet and its viewer page. Ctrl-C stops it, writing nothing.
     Simulate {
         /// Scene: a scene file (design = "...") or a design with a [simulation] table; the
         /// embedded default (Fig. 4 on the paper's prototype) when omitted.

@@ -314,10 +314,21 @@ fn summary(
     let peak = run.increments.iter().map(|s| s.energy()).fold(f64::MIN, f64::max);
     let (f_min, f_max) = run.increments.iter().fold((0.0f64, 0.0f64), |(a, b), s| (a.min(s.force), b.max(s.force)));
     text += &format!("  peak energy {peak:.4} N*mm; force from {f_min:.4} N to {f_max:.4} N\n");
-    if run.kind != ModelKind::Rigid {
+    let compared = reference.iter().flatten().count();
+    if run.kind != ModelKind::Rigid && compared == 0 {
+        text += "  against the rigid model: no rigid state to compare; the rigid sheet has fold hinges and strings only, and a state only where each row's cells are on one branch\n";
+    } else if run.kind != ModelKind::Rigid {
         let (du, df) = deviation(run, reference);
+        let at = if compared < reference.len() {
+            format!(
+                ", at the {compared} of {} increments the rigid sheet reaches in the rows' pattern",
+                reference.len()
+            )
+        } else {
+            String::new()
+        };
         text += &format!(
-            "  against the rigid model: energy within {:.2} %, force within {:.2} % (of their largest magnitudes)\n",
+            "  against the rigid model: energy within {:.2} %, force within {:.2} % (of their largest magnitudes{at})\n",
             du * 100.0,
             df * 100.0
         );

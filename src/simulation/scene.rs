@@ -6,7 +6,7 @@ use crate::design::{
     Design, DesignError, Effect, Findings, LengthEnd, Loading, Mesh, SimulationOutput, SimulationTable, Solver,
 };
 use crate::layers::{CoverSection, fabricate};
-use crate::pattern::{Crease, MorphCell};
+use crate::pattern::{Crease, MorphCell, Tessellation};
 use crate::units::{deg_to_rad, rad_to_deg};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -99,6 +99,7 @@ impl SimulationSpec {
         let (self_weight, cover_sections) = check_layers(design, &effects, dynamics.is_some(), &mut findings);
         if design.tessellation().is_sheet() {
             check_sheet_scene(table, &effects, &mut findings);
+            check_sheet_cost(design, table.mesh, increments, &mut findings);
         }
         if table.outputs.is_empty() {
             findings.add("simulation.outputs", "[]", "lists nothing to write; name some of csv, plot, fold");
@@ -351,6 +352,31 @@ fn check_sheet_scene(table: &SimulationTable, effects: &[Effect], findings: &mut
             "simulation.dynamics",
             "(a table)",
             "the snap in time is simulated on one cell only so far; leave it out for a sheet",
+        );
+    }
+}
+
+/// Coordinates × increments a sheet's scene may ask for: an increment of a large pressed sheet
+/// cost up to 470 µs per coordinate on a 2-core machine (docs/simulation-scale.md: 9.0 s for a
+/// 12 × 64 sheet's 18,891, its steps halved), so this keeps a run to about a quarter of an hour.
+const MAX_COORDINATE_INCREMENTS: usize = 2_000_000;
+
+/// A sheet's scene within [`MAX_COORDINATE_INCREMENTS`].
+fn check_sheet_cost(design: &Design, mesh: Mesh, increments: usize, findings: &mut Findings) {
+    let sheet = design.tessellation();
+    let pattern = Tessellation::sheet(sheet.rows, sheet.columns);
+    let centres = if mesh == Mesh::N5B8 { pattern.panels.len() } else { 0 };
+    let coordinates = 3 * (pattern.vertex_count + centres);
+    if coordinates * increments > MAX_COORDINATE_INCREMENTS {
+        findings.add(
+            "simulation.increments",
+            increments.to_string(),
+            format!(
+                "is more than a {} x {} sheet's {coordinates} coordinates can take in about a quarter of an hour; ask for at most {}",
+                sheet.rows,
+                sheet.columns,
+                MAX_COORDINATE_INCREMENTS / coordinates
+            ),
         );
     }
 }

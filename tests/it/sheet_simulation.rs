@@ -252,7 +252,7 @@ fn ctrl_c_stops_a_sheet_simulation_leaving_no_output() {
         &format!(
             "{SHEET_PATTERN}[tessellation]\nrows = 4\ncolumns = 4\n[simulation]\n\
              effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
-             bending_ratio = 100\nincrements = 5000\n"
+             bending_ratio = 100\nincrements = 4000\n"
         ),
     );
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-simulation").join("long-out");
@@ -263,7 +263,7 @@ fn ctrl_c_stops_a_sheet_simulation_leaving_no_output() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // Long enough for the run to be under way: 5000 increments of a 4 x 4 sheet take minutes.
+    // Long enough for the run to be under way: 4000 increments of a 4 x 4 sheet take minutes.
     std::thread::sleep(std::time::Duration::from_millis(1500));
     let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
     assert!(kill.success());
@@ -272,4 +272,47 @@ fn ctrl_c_stops_a_sheet_simulation_leaving_no_output() {
     assert_eq!(output.status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("interrupted after increment") && stderr.contains("nothing was written"), "{stderr}");
     assert!(!out.exists(), "no output folder after Ctrl-C");
+}
+
+/// A sheet's scene is bounded by its cost: a 12 × 64 sheet may not ask for a thousand
+/// increments (hours of computing), and is told how many it may; the same count on a 2 × 2
+/// sheet is fine.
+#[test]
+fn a_large_sheet_cannot_ask_for_hours_of_increments() {
+    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                bending_ratio = 100\nincrements = 1000\n";
+    let table: SimulationTable = toml::from_str(keys).unwrap();
+    let large = sheet_design(12, 64, "");
+    let err = SimulationSpec::from_table(&table, &large).expect_err("too many increments for the sheet").to_string();
+    assert!(err.contains("simulation.increments") && err.contains("1000"), "{err}");
+    // 12 x 64 on N5B8 has 18,891 coordinates (docs/simulation-scale.md): 2e6 / 18,891 = 105.9.
+    assert!(err.contains("18891 coordinates") && err.contains("ask for at most 105"), "{err}");
+    assert!(SimulationSpec::from_table(&table, &sheet_design(2, 2, "")).is_ok());
+}
+
+/// A sheet's scene with an effect the rigid sheet has not (gravity) is not compared with it: the
+/// summary says so rather than print a deviation of nothing, and the CSV's rigid columns are
+/// empty.
+#[test]
+fn a_sheet_with_gravity_has_no_rigid_reference_and_says_so() {
+    let scene = scene_file(
+        "gravity.toml",
+        &format!(
+            "{SHEET_PATTERN}[tessellation]\nrows = 2\ncolumns = 2\n[simulation]\n\
+             effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\", \"gravity\"]\n\
+             bending_ratio = 1e5\nincrements = 4\nto = 55.0\n"
+        ),
+    );
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-simulation").join("gravity-out");
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_morphcut"))
+        .args(["simulate", scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+    assert!(stdout.contains("against the rigid model: no rigid state to compare"), "{stdout}");
+    assert!(!stdout.contains("within 0.00 %"), "{stdout}");
+    let csv = std::fs::read_to_string(out.join("gravity-simulation.csv")).unwrap();
+    assert!(csv.lines().skip(1).all(|line| line.contains(",,")), "{csv}");
 }
