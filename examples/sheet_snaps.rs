@@ -31,21 +31,13 @@ fn scene(design: &Design, ratio: f64) -> SimulationSpec {
     SimulationSpec::from_table(&table, design).expect("a valid scene")
 }
 
-fn branch(branch: RowBranch) -> String {
-    match branch {
-        RowBranch::Expanded => "expanded".into(),
-        RowBranch::Reverted => "reverted".into(),
-        RowBranch::Parted { reverted } => format!("parted ({reverted} cells reverted)"),
-    }
-}
-
 /// The table's cells for a run: each change of the rows' branches, and how the rows went.
 fn describe(run: &SimulationRun) -> (String, String) {
     let snaps = run.row_snaps();
     let events: Vec<String> = snaps
         .iter()
         .map(|snap| {
-            let rows: Vec<String> = snap.rows.iter().map(|&(row, to)| format!("row {row} {}", branch(to))).collect();
+            let rows: Vec<String> = snap.rows.iter().map(|(row, to)| format!("row {row} {to}")).collect();
             format!(
                 "L = {:.2} mm: {}; F {:.2} → {:.2} N, U {:.1} → {:.1} N·mm",
                 snap.length,
@@ -103,8 +95,8 @@ fn main() {
                     let (events, how) = describe(&run);
                     let end: Vec<String> = run
                         .row_branches(run.increments.last().expect("a run has increments"))
-                        .into_iter()
-                        .map(branch)
+                        .iter()
+                        .map(RowBranch::to_string)
                         .collect();
                     writeln!(out, "| {name} | {ratio} | {events} | {how} | {} | {seconds:.1} s |", end.join(", "))
                         .unwrap();

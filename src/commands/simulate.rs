@@ -340,18 +340,13 @@ fn summary(
 
 /// A sheet's lines of the summary: which rows change branch, where, and the force across it.
 fn rows_summary(run: &SimulationRun) -> String {
-    let name = |branch: RowBranch| match branch {
-        RowBranch::Expanded => "expanded".to_string(),
-        RowBranch::Reverted => "reverted".to_string(),
-        RowBranch::Parted { reverted } => format!("parted ({reverted} cells reverted)"),
-    };
     let snaps = run.row_snaps();
     let mut text = String::new();
     if snaps.is_empty() {
         text += "  rows: no row changes branch along the loading\n";
     }
     for snap in &snaps {
-        let rows: Vec<String> = snap.rows.iter().map(|&(row, branch)| format!("row {row} {}", name(branch))).collect();
+        let rows: Vec<String> = snap.rows.iter().map(|(row, branch)| format!("row {row} {branch}")).collect();
         text += &format!(
             "  rows: at increment {} (L = {:.3} mm) {}; the force goes from {:.4} N to {:.4} N, the energy from {:.4} to {:.4} N*mm\n",
             snap.increment,
@@ -364,7 +359,7 @@ fn rows_summary(run: &SimulationRun) -> String {
         );
     }
     if let Some(last) = run.increments.last() {
-        let end: Vec<String> = run.row_branches(last).into_iter().map(name).collect();
+        let end: Vec<String> = run.row_branches(last).iter().map(RowBranch::to_string).collect();
         text += &format!("  rows at the end, row 0 first: {}\n", end.join(", "));
     }
     text

@@ -97,6 +97,17 @@ pub enum RowBranch {
     },
 }
 
+impl std::fmt::Display for RowBranch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RowBranch::Expanded => f.write_str("expanded"),
+            RowBranch::Reverted => f.write_str("reverted"),
+            RowBranch::Parted { reverted: 1 } => f.write_str("parted (1 cell reverted)"),
+            RowBranch::Parted { reverted } => write!(f, "parted ({reverted} cells reverted)"),
+        }
+    }
+}
+
 /// Where rows change branch between two increments: the snap of a row, or of several at once.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RowSnap {

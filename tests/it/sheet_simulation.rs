@@ -210,6 +210,17 @@ fn scene_file(name: &str, text: &str) -> PathBuf {
 
 const SHEET_PATTERN: &str = "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n";
 
+/// `morphcut simulate SCENE --out DIR` into a fresh folder `name`: its output and the folder.
+fn simulate_into(scene: &std::path::Path, name: &str) -> (std::process::Output, PathBuf) {
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-simulation").join(name);
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_morphcut"))
+        .args(["simulate", scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    (output, out)
+}
+
 /// `morphcut simulate` of a 2 x 2 sheet writes its files, a column per row of reverted cells,
 /// and says which rows snap and in which state the rows end.
 #[test]
@@ -222,12 +233,7 @@ fn simulate_runs_a_sheet_and_says_which_rows_snap() {
              bending_ratio = 1e5\nincrements = 40\n"
         ),
     );
-    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-simulation").join("two-by-two-out");
-    let _ = std::fs::remove_dir_all(&out);
-    let output = Command::new(env!("CARGO_BIN_EXE_morphcut"))
-        .args(["simulate", scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let (output, out) = simulate_into(&scene, "two-by-two-out");
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
     assert!(stdout.contains("rows at the end, row 0 first: reverted, reverted"), "{stdout}");
@@ -303,12 +309,7 @@ fn a_sheet_with_gravity_has_no_rigid_reference_and_says_so() {
              bending_ratio = 1e5\nincrements = 4\nto = 55.0\n"
         ),
     );
-    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-simulation").join("gravity-out");
-    let _ = std::fs::remove_dir_all(&out);
-    let output = Command::new(env!("CARGO_BIN_EXE_morphcut"))
-        .args(["simulate", scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let (output, out) = simulate_into(&scene, "gravity-out");
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
     assert!(stdout.contains("against the rigid model: no rigid state to compare"), "{stdout}");
