@@ -6,10 +6,9 @@ use crate::design::{Design, Effect, Loading, SimulationOutput};
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold, write_snap_fold};
 use crate::mechanics::SheetModel;
-use crate::pattern::{Crease, CreasePlace};
 use crate::simulation::SimulationSpec;
 use crate::simulation::{MAX_STEPS_PER_NOMINAL, Snap};
-use crate::simulation::{ModelKind, RigidModel, RowBranch, SimulationRun, Watch, fold_angle, simulate as run_scene};
+use crate::simulation::{ModelKind, RigidModel, RowBranch, SimulationRun, Watch, simulate as run_scene};
 use std::path::Path;
 
 /// The analytical (rigid) energy and force at each increment's L, for the same effects: the
@@ -45,13 +44,6 @@ fn sheet_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun)
     }
     let model = SheetModel::of(design);
     let cell = model.cell();
-    let pattern = &run.mesh.pattern;
-    let y_creases: Vec<[usize; 4]> = pattern
-        .creases
-        .iter()
-        .filter(|edge| edge.crease == Crease::Y && edge.place == CreasePlace::Within)
-        .map(|edge| pattern.hinge(edge))
-        .collect();
     run.increments
         .iter()
         .map(|step| {
@@ -64,10 +56,11 @@ fn sheet_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun)
                     RowBranch::Parted { .. } => None,
                 })
                 .collect::<Option<_>>()?;
-            let x = &step.positions;
-            let cells: Vec<f64> = y_creases
-                .iter()
-                .filter_map(|&[i, j, k, l]| cell.s_at_y_dihedral(fold_angle(&x[i], &x[j], &x[k], &x[l]).angle))
+            let cells: Vec<f64> = run
+                .mesh
+                .y_dihedrals(&step.positions)
+                .into_iter()
+                .filter_map(|dihedral| cell.s_at_y_dihedral(dihedral))
                 .map(f64::abs)
                 .collect();
             let near = cells.iter().sum::<f64>() / cells.len().max(1) as f64;

@@ -142,19 +142,24 @@ impl CellMesh {
         x
     }
 
-    /// Which cells are reverted at `positions`, row by row: those whose crease Y has turned past
-    /// flat. γ3 is below π at rest and monotonic along the path (π at ψ_max), so it tells the
-    /// branch of a compliant cell as it does of a rigid one.
-    pub fn reverted_cells(&self, positions: &[Vector3<f64>]) -> Vec<bool> {
+    /// Every cell's crease Y dihedral γ3 at `positions` (rad), row by row.
+    pub fn y_dihedrals(&self, positions: &[Vector3<f64>]) -> Vec<f64> {
         self.pattern
             .creases
             .iter()
             .filter(|edge| edge.crease == Crease::Y && edge.place == CreasePlace::Within)
             .map(|edge| {
                 let [i, j, k, l] = self.pattern.hinge(edge).map(|vertex| &positions[vertex]);
-                fold_angle(i, j, k, l).angle > PI
+                fold_angle(i, j, k, l).angle
             })
             .collect()
+    }
+
+    /// Which cells are reverted at `positions`, row by row: those whose crease Y has turned past
+    /// flat. γ3 is below π at rest and monotonic along the path (π at ψ_max), so it tells the
+    /// branch of a compliant cell as it does of a rigid one.
+    pub fn reverted_cells(&self, positions: &[Vector3<f64>]) -> Vec<bool> {
+        self.y_dihedrals(positions).into_iter().map(|dihedral| dihedral > PI).collect()
     }
 }
 

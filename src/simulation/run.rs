@@ -436,14 +436,15 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
         if n > 0 {
             (state, jumped_from) = next_state(&mut solver, &model, &cell, state, [lengths[n - 1], length], n)?;
         }
+        let positions = state.positions();
         increments.push(Increment {
             length,
             energies: state.assembled.energies,
             force: solver.force(&state),
             stable: state.stable,
             jumped_from,
-            reverted: model.mesh().reverted_cells(&state.positions()),
-            positions: state.positions(),
+            reverted: model.mesh().reverted_cells(&positions),
+            positions,
         });
         report(watch, n, scene.increments, state.energy())?;
     }
@@ -486,14 +487,17 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     let [from, to] = scene.lengths;
     let towards = (to - from).signum();
     let nominal = (to - from).abs() / scene.increments as f64;
-    let record = |solver: &ForceFollower, state: &super::arc_length::LoadedState| Increment {
-        length: solver.length(&state.equilibrium),
-        energies: state.equilibrium.assembled.energies,
-        force: state.force,
-        stable: state.equilibrium.stable,
-        jumped_from: None,
-        positions: state.equilibrium.positions(),
-        reverted: model.mesh().reverted_cells(&state.equilibrium.positions()),
+    let record = |solver: &ForceFollower, state: &super::arc_length::LoadedState| {
+        let positions = state.equilibrium.positions();
+        Increment {
+            length: solver.length(&state.equilibrium),
+            energies: state.equilibrium.assembled.energies,
+            force: state.force,
+            stable: state.equilibrium.stable,
+            jumped_from: None,
+            reverted: model.mesh().reverted_cells(&positions),
+            positions,
+        }
     };
     let mut increments = vec![record(&solver, &state)];
     let mut arcs = vec![0.0];
