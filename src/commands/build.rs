@@ -202,6 +202,13 @@ fn stdout_error(source: std::io::Error) -> Error {
 
 /// Every cut sheet in every format, and the bill of materials.
 fn render(design: &Design, sheets: &[Sheet], bom: &BillOfMaterials, options: &BuildOptions) -> Vec<OutputFile> {
+    let mut files = cut_files(design, sheets, options);
+    files.push(OutputFile::new(format!("{}-bom.csv", design.name()), "csv", "bom", bom.to_csv().into_bytes()));
+    files
+}
+
+/// Every cut sheet in every cut format the options ask for (SVG, DXF, PDF and its tiles).
+pub(super) fn cut_files(design: &Design, sheets: &[Sheet], options: &BuildOptions) -> Vec<OutputFile> {
     let mut files = Vec::new();
     for sheet in sheets {
         let stem = format!("{}-{}-{}", design.name(), sheet.material.key(), sheet.number);
@@ -211,7 +218,7 @@ fn render(design: &Design, sheets: &[Sheet], bom: &BillOfMaterials, options: &Bu
                 (Format::Dxf, DxfVersion::R2000) => ("dxf", "dxf-r2000", write_dxf_r2000(sheet)),
                 (Format::Dxf, DxfVersion::R12) => ("dxf", "dxf-r12", write_dxf_r12(sheet)),
                 (Format::Pdf, _) => ("pdf", "pdf", write_pdf_sheet(sheet, &stem)),
-                (Format::Fold | Format::Html, _) => unreachable!("FOLD and the viewer describe the cell, not a sheet"),
+                (Format::Fold | Format::Html, _) => unreachable!("FOLD and the viewer are not cut sheets"),
             };
             files.push(
                 OutputFile::new(format!("{stem}.{extension}"), kind, sheet.material.key(), bytes)
@@ -227,6 +234,5 @@ fn render(design: &Design, sheets: &[Sheet], bom: &BillOfMaterials, options: &Bu
             }
         }
     }
-    files.push(OutputFile::new(format!("{}-bom.csv", design.name()), "csv", "bom", bom.to_csv().into_bytes()));
     files
 }

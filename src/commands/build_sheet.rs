@@ -1,25 +1,21 @@
-//! `morphcut build` of a sheet: so far its FOLD file (the assembled sheet and its stable states)
-//! and its viewer page; its cut files (nets with tabs for the non-developable sheet) are not
+//! `morphcut build` of a sheet: its base layer as nets with tabs (SVG, DXF, PDF), its FOLD file
+//! (the assembled sheet and its stable states) and its viewer page. The other layers (covers,
+//! their adhesive, decorative paper), the band cut list and the assembly guide of a sheet are not
 //! written yet.
 
-use super::build::{BuildOptions, Format};
+use super::build::{BuildOptions, Format, cut_files};
 use crate::Error;
 use crate::design::Design;
 use crate::export::{OutputFile, OutputKind, write_output, write_sheet_fold};
+use crate::layers::{Material, Piece, Sheet, SheetBase, layout, sheet_base};
 use crate::mechanics::SheetModel;
 use std::io::Write;
 use std::path::PathBuf;
 
-/// Builds `design`'s sheet into its output folder: `NAME-sheet.fold` and `NAME-viewer.html`, as
-/// the formats ask; refuses any other format rather than cut one cell for a sheet.
+/// Builds `design`'s sheet into its output folder: its base sheets in the cut formats, then
+/// `NAME-sheet.fold` and `NAME-viewer.html`, as the formats ask.
 pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Result<PathBuf, Error> {
     let sheet = design.tessellation();
-    if options.formats.iter().any(|f| !matches!(f, Format::Fold | Format::Html)) {
-        return Err(Error::Usage(format!(
-            "tessellation = {} x {}: cut files for a sheet are not implemented yet; `morphcut build --format fold,html` writes the sheet's FOLD file and viewer page, `morphcut check` analyses it",
-            sheet.rows, sheet.columns
-        )));
-    }
     let model = SheetModel::of(design);
     let analysis = model.analyze();
     let finite = analysis.states.iter().all(|s| s.t.is_finite() && s.energy.is_finite() && s.length.is_finite());
@@ -31,7 +27,15 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
             "the sheet has a single stable state in the rigid model (see `morphcut check`); nothing written. Use --force to write the file anyway".into(),
         ));
     }
+    let cutting = options.formats.iter().any(|f| matches!(f, Format::Svg | Format::Dxf | Format::Pdf));
+    let base = if cutting { Some(sheet_base(design)?) } else { None };
     let mut files = Vec::new();
+    let mut cut_summary = String::new();
+    if let Some(base) = &base {
+        let sheets = layout(&base.pieces, design.fabrication())?;
+        files.extend(cut_files(design, &sheets, options));
+        cut_summary = cut_report(base, &sheets);
+    }
     if options.formats.contains(&Format::Fold) {
         let bytes = write_sheet_fold(design.name(), &model, &analysis);
         files.push(OutputFile::new(format!("{}-sheet.fold", design.name()), "fold", "sheet", bytes));
@@ -44,7 +48,7 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
     write_output(&dir, OutputKind::Build, design.name(), &files)?;
     let names: Vec<&str> = files.iter().map(|file| file.name.as_str()).collect();
     let summary = format!(
-        "morphcut build: {} ({} rows x {} columns)\n  {} stable states in the rigid model\n  wrote {} and manifest.json to {}\n",
+        "morphcut build: {} ({} rows x {} columns)\n  {} stable states in the rigid model\n{cut_summary}  wrote {} and manifest.json to {}\n",
         design.name(),
         sheet.rows,
         sheet.columns,
@@ -54,4 +58,26 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
     );
     out.write_all(summary.as_bytes()).map_err(|source| Error::Io { path: "<stdout>".into(), source })?;
     Ok(dir)
+}
+
+/// What the base layer came to: pieces against the bound, seams, laser sheets and material use,
+/// and what is not made yet.
+fn cut_report(base: &SheetBase, sheets: &[Sheet]) -> String {
+    let base_sheets: Vec<&Sheet> = sheets.iter().filter(|s| s.material == Material::Base).collect();
+    let piece_area: f64 = base_sheets.iter().flat_map(|s| &s.pieces).map(Piece::area).sum();
+    let sheet_area: f64 = base_sheets.iter().map(|s| s.size[0] * s.size[1]).sum();
+    let mut text = format!(
+        "  base: {} pieces (no net on these sheets can have fewer than {}), {} seams with tabs, on {} sheet{} ({:.0} % of the material used)\n",
+        base.net.pieces.len(),
+        base.bounds.pieces,
+        base.net.seams.len(),
+        base_sheets.len(),
+        if base_sheets.len() == 1 { "" } else { "s" },
+        100.0 * piece_area / sheet_area
+    );
+    for note in &base.notes {
+        text += &format!("  note: {note}\n");
+    }
+    text += "  not made yet for sheets: covers, their adhesive, decorative paper, the band cut list and the assembly guide\n";
+    text
 }

@@ -184,7 +184,7 @@ mod tests {
             size,
             pieces: Vec::new(),
             reference: Vec::new(),
-            reference_label: Label { at: P2::origin(), height: 2.0, text: String::new() },
+            reference_label: Label { at: P2::origin(), height: 2.0, text: String::new(), within: None },
         }
     }
 

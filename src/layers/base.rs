@@ -4,7 +4,7 @@ use super::band::{Band, fit_bands};
 use super::polygon::{P2, convex_overlap};
 use super::{AnchorPlan, FabricationError, Face, Hole, Label, Material, Piece};
 use crate::design::FabricationSpec;
-use crate::pattern::{Crease, MorphCell, Panel};
+use crate::pattern::{CellPanel, Crease, MorphCell, Panel};
 use nalgebra::Vector2;
 
 /// Slope of a glue tab's sides (60°, as paper-model tools use), as the cotangent.
@@ -101,9 +101,7 @@ fn fan(cell: &MorphCell, order: &[Panel]) -> Vec<FlatPanel> {
 
 /// The hinge band on crease `crease`, of length `crease_length` along `dir` from the origin.
 fn hinge_band(fab: &FabricationSpec, crease: Crease, dir: Vector2<f64>, crease_length: f64) -> Band {
-    let length = fab.hinge_length.unwrap_or(crease_length - 2.0 * fab.hinge_end_clearance);
-    let from = 0.5 * (crease_length - length);
-    Band { name: format!("crease {}", crease.name()), dir, from, to: from + length, width: fab.hinge_width }
+    Band::hinge(fab, format!("crease {}", crease.name()), [P2::origin(), P2::origin() + dir * crease_length])
 }
 
 fn check_hinge_lengths(cell: &MorphCell, fab: &FabricationSpec) -> Result<(), FabricationError> {
@@ -138,7 +136,12 @@ fn tab(fab: &FabricationSpec, seam: &str, dir: Vector2<f64>, length: f64) -> (Ve
         at(margin + depth * TAB_SIDE_COT, depth),
         at(margin, 0.0),
     ];
-    let band = Band { name: format!("tab {seam}"), dir, from: margin, to: margin + root, width: fab.hinge_width };
+    let band = Band::on_crease(
+        format!("tab {seam}"),
+        [at(0.0, 0.0), at(length, 0.0)],
+        [margin, margin + root],
+        fab.hinge_width,
+    );
     (shape, band)
 }
 
@@ -165,7 +168,7 @@ fn tab_overlaps(layout: &BaseLayout) -> bool {
         layout
             .panels
             .iter()
-            .filter(|flat| piece.panels.contains(&flat.panel))
+            .filter(|flat| piece.panels.contains(&CellPanel::of_cell(flat.panel)))
             .any(|flat| convex_overlap(&flat.outline(), &tab.outline, OVERLAP_TOL))
     })
 }
@@ -201,6 +204,7 @@ fn build_fans(
                 at: centre,
                 height: flat.label_height(),
                 text: format!("{} {}", flat.panel.name(), Face::Inner.name()),
+                within: None,
             });
             holes.push(flat.anchor(anchors));
         }
@@ -216,11 +220,16 @@ fn build_fans(
         notes.extend(fit_bands(&outline, &mut bands, fab.min_web)?);
         let engraved = bands.iter().map(Band::polygon).collect();
         let tab_centre = super::piece::centroid(&tab_shape);
-        labels.push(Label { at: tab_centre, height: 0.3 * fab.tab_depth.clamp(3.0, 10.0), text: seam_label.clone() });
+        labels.push(Label {
+            at: tab_centre,
+            height: 0.3 * fab.tab_depth.clamp(3.0, 10.0),
+            text: seam_label.clone(),
+            within: None,
+        });
         tabs.push(Piece::labelled(
             &format!("tab {seam_label} inner"),
             Material::Base,
-            (vec![last.panel], Face::Inner),
+            (vec![CellPanel::of_cell(last.panel)], Face::Inner),
             tab_shape,
             2.0,
         ));
@@ -229,7 +238,7 @@ fn build_fans(
             let slot = flat.panel.index();
             panels[slot] = Some(flat);
         }
-        let panels = order.to_vec();
+        let panels = order.iter().map(|&panel| CellPanel::of_cell(panel)).collect();
         pieces.push(Piece {
             name,
             material: Material::Base,
@@ -248,7 +257,7 @@ fn build_fans(
         let inward = Vector2::new(-opening.dirs[0].y, opening.dirs[0].x);
         // Towards the edge's far end, away from the panel's own label in the middle.
         let at = opening.point(SEAM_LABEL_ALONG * opening.lengths[0], 0.0) + inward * (0.5 * fab.hinge_width + 2.5);
-        pieces[index].labels.push(Label { at, height: 2.5, text: seam_label });
+        pieces[index].labels.push(Label { at, height: 2.5, text: seam_label, within: None });
     }
     let panels = panels.into_iter().map(|p| p.expect("every panel placed")).collect();
     Ok(BaseLayout { pieces, panels, fans: fan_panels, tabs, notes })

@@ -89,7 +89,7 @@ pub fn fit_label(label: &Label, outline: &[P2]) -> Vec<Label> {
         .enumerate()
         .map(|(k, text)| {
             let offset = (0.5 * (count - 1.0) - k as f64) * LINE_PITCH * size;
-            Label { at: P2::new(label.at.x, label.at.y + offset), height: size, text }
+            Label { at: P2::new(label.at.x, label.at.y + offset), height: size, text, within: None }
         })
         .collect()
 }
@@ -104,7 +104,7 @@ mod tests {
 
     #[test]
     fn a_label_that_fits_keeps_its_size_on_one_line() {
-        let label = Label { at: P2::new(20.0, 5.0), height: 2.0, text: "cover A1 outer".into() };
+        let label = Label { at: P2::new(20.0, 5.0), height: 2.0, text: "cover A1 outer".into(), within: None };
         let fitted = fit_label(&label, &rectangle(40.0, 10.0));
         assert_eq!(fitted.len(), 1);
         assert_eq!(fitted[0].height, 2.0);
@@ -112,7 +112,7 @@ mod tests {
 
     #[test]
     fn a_narrow_piece_stacks_the_words_instead_of_shrinking_them() {
-        let label = Label { at: P2::new(6.0, 10.0), height: 2.0, text: "cover B2 outer".into() };
+        let label = Label { at: P2::new(6.0, 10.0), height: 2.0, text: "cover B2 outer".into(), within: None };
         let fitted = fit_label(&label, &rectangle(12.0, 20.0));
         assert!(fitted.len() > 1, "{fitted:?}");
         assert!(fitted.iter().all(|l| l.height >= MIN_LABEL_HEIGHT));
@@ -122,7 +122,7 @@ mod tests {
 
     #[test]
     fn text_never_shrinks_below_the_readable_size() {
-        let label = Label { at: P2::new(1.0, 1.0), height: 3.0, text: "a-very-long-single-word".into() };
+        let label = Label { at: P2::new(1.0, 1.0), height: 3.0, text: "a-very-long-single-word".into(), within: None };
         assert_eq!(fit_label(&label, &rectangle(2.0, 2.0))[0].height, MIN_LABEL_HEIGHT);
     }
 }

@@ -43,6 +43,9 @@ fn transform(piece: &Piece, f: impl Fn(&P2) -> P2) -> Piece {
     }
     for label in &mut out.labels {
         label.at = f(&label.at);
+        if let Some(region) = &mut label.within {
+            *region = region.iter().map(&f).collect();
+        }
     }
     out
 }
@@ -80,10 +83,23 @@ fn settle(piece: &Piece, angle: f64) -> Placed {
     let mut turned = transform(piece, |p| rotation * p);
     // Labels stay horizontal on the sheet: fit them to the piece as it now lies.
     let outline = turned.outline.clone();
-    turned.labels = turned.labels.iter().flat_map(|label| fit_label(label, &outline)).collect();
+    turned.labels =
+        turned.labels.iter().flat_map(|label| fit_label(label, label.within.as_deref().unwrap_or(&outline))).collect();
     let (lo, hi) = bounds(turned.outline.iter().copied());
     let moved = transform(&turned, |p| p - lo.coords);
     Placed { piece: moved, size: [hi.x - lo.x, hi.y - lo.y] }
+}
+
+/// Height kept along a sheet's bottom edge for the reference rectangle, its label and gaps (mm).
+fn reserved_height(fab: &FabricationSpec) -> f64 {
+    REFERENCE_SIZE[1] + REFERENCE_LABEL_HEIGHT + 2.0 * fab.spacing
+}
+
+/// The part of a sheet that takes pieces (mm): less the spacing at its edges and the reference
+/// rectangle's strip.
+pub(super) fn usable(fab: &FabricationSpec) -> [f64; 2] {
+    let [width, height] = fab.sheet;
+    [width - 2.0 * fab.spacing, height - reserved_height(fab) - fab.spacing]
 }
 
 /// Packs `pieces` onto sheets of `fab.sheet`, by material, in shelves from the top edge down to
@@ -92,7 +108,7 @@ fn settle(piece: &Piece, angle: f64) -> Placed {
 pub fn layout(pieces: &[Piece], fab: &FabricationSpec) -> Result<Vec<Sheet>, FabricationError> {
     let [width, height] = fab.sheet;
     let gap = fab.spacing;
-    let reserved = REFERENCE_SIZE[1] + REFERENCE_LABEL_HEIGHT + 2.0 * gap;
+    let reserved = reserved_height(fab);
     if width < REFERENCE_SIZE[0] + 2.0 * gap || height < reserved + gap {
         return Err(FabricationError {
             field: "fabrication.sheet".into(),
@@ -106,17 +122,25 @@ pub fn layout(pieces: &[Piece], fab: &FabricationSpec) -> Result<Vec<Sheet>, Fab
             ),
         });
     }
-    let usable = [width - 2.0 * gap, height - reserved - gap];
+    let usable = usable(fab);
     let mut sheets = Vec::new();
     for material in Material::ALL {
         let mut placed: Vec<Placed> = Vec::new();
         for piece in pieces.iter().filter(|p| p.material == material) {
-            let mut fit = orient(&compensate_kerf(piece, fab.kerf));
+            let compensated = compensate_kerf(piece, fab.kerf);
+            let mut fit = orient(&compensated);
             // Prefer the orientation that lies flat (wider than tall) when it fits.
             if fit.size[1] > fit.size[0] || fit.size[0] > usable[0] {
                 let turned = settle(&fit.piece, std::f64::consts::FRAC_PI_2);
                 if turned.size[0] <= usable[0] && turned.size[1] <= usable[1] {
                     fit = turned;
+                }
+            }
+            // A piece too long for its tightest box may still fit as it was drawn: a sheet's
+            // base pieces are drawn upright to fit.
+            for angle in [0.0, std::f64::consts::FRAC_PI_2] {
+                if fit.size[0] > usable[0] || fit.size[1] > usable[1] {
+                    fit = settle(&compensated, angle);
                 }
             }
             if fit.size[0] > usable[0] || fit.size[1] > usable[1] {
@@ -203,6 +227,7 @@ fn empty_sheet(material: Material, number: usize, fab: &FabricationSpec) -> Shee
         at: P2::new(gap + 0.5 * w, gap + h + 0.5 * gap + 0.5 * REFERENCE_LABEL_HEIGHT),
         height: REFERENCE_LABEL_HEIGHT * 0.8,
         text,
+        within: None,
     };
     Sheet { material, number, size: fab.sheet, pieces: Vec::new(), reference, reference_label }
 }

@@ -16,9 +16,11 @@ mod clearance;
 mod label_fit;
 mod layout;
 mod material;
+pub mod net;
 mod panel_piece;
 mod piece;
 pub mod polygon;
+mod sheet_base;
 
 pub use anchors::{AnchorPlan, HOLE_CLEARANCE, hole_for_strands, strands_per_string};
 pub use as_built::{AsBuilt, as_built};
@@ -30,6 +32,7 @@ pub use layout::{REFERENCE_SIZE, Sheet, layout};
 pub use material::Material;
 pub use panel_piece::PanelLayers;
 pub use piece::{Face, Hole, Label, Piece};
+pub use sheet_base::{SheetBase, sheet_base};
 
 use crate::design::{Design, FabricationSpec};
 use crate::pattern::{MorphCell, Panel};

@@ -4,7 +4,7 @@ use super::base::FlatPanel;
 use super::polygon::{P2, inside_convex};
 use super::{AnchorPlan, Face, Hole, Material, Piece};
 use crate::design::FabricationSpec;
-use crate::pattern::Panel;
+use crate::pattern::{CellPanel, Panel};
 
 /// A cover and what it means for the panel.
 pub struct Cover {
@@ -68,7 +68,7 @@ pub fn cover(flat: &FlatPanel, fab: &FabricationSpec, anchors: &AnchorPlan) -> C
         *range = [start, length - scaled];
     }
     let outline = flat.quad(ranges[0], ranges[1]);
-    let identity = (vec![flat.panel], Face::Outer);
+    let identity = (vec![CellPanel::of_cell(flat.panel)], Face::Outer);
     let piece =
         Piece::labelled(&format!("cover {name} outer"), Material::Cover, identity, outline, flat.label_height());
     let piece = with_anchor(piece, flat, anchors);
@@ -89,7 +89,7 @@ pub fn decorative(flat: &FlatPanel, fab: &FabricationSpec, anchors: &AnchorPlan)
     let ranges = decor_ranges(flat, fab);
     let outline = flat.quad(ranges[0], ranges[1]);
     let name = format!("decor {} inner", flat.panel.name());
-    let identity = (vec![flat.panel], Face::Inner);
+    let identity = (vec![CellPanel::of_cell(flat.panel)], Face::Inner);
     with_anchor(Piece::labelled(&name, Material::Decorative, identity, outline, flat.label_height()), flat, anchors)
 }
 

@@ -2,7 +2,7 @@
 
 use super::Material;
 use super::polygon::{P2, signed_area};
-use crate::pattern::Panel;
+use crate::pattern::CellPanel;
 
 /// A circular hole, cut from the inside.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,6 +22,9 @@ pub struct Label {
     pub height: f64,
     /// The text.
     pub text: String,
+    /// The region it is fitted to when the piece is laid on a sheet, where that is not the whole
+    /// piece (a panel of a sheet's base piece, clear of its seam labels).
+    pub within: Option<Vec<P2>>,
 }
 
 /// A face of the cell: the one the base layout shows, or the other.
@@ -53,7 +56,7 @@ pub struct Piece {
     pub material: Material,
     /// The panels it belongs to: one for a cover or a decorative piece, those of its fan for a
     /// base piece, the panel it hangs from for a tab.
-    pub panels: Vec<Panel>,
+    pub panels: Vec<CellPanel>,
     /// The face of the cell it goes on, and which is up as it is cut: its outline is that face
     /// seen from outside the cell's material.
     pub face: Face,
@@ -73,11 +76,11 @@ impl Piece {
     pub fn labelled(
         name: &str,
         material: Material,
-        (panels, face): (Vec<Panel>, Face),
+        (panels, face): (Vec<CellPanel>, Face),
         outline: Vec<P2>,
         label_height: f64,
     ) -> Piece {
-        let labels = vec![Label { at: centroid(&outline), height: label_height, text: name.to_string() }];
+        let labels = vec![Label { at: centroid(&outline), height: label_height, text: name.to_string(), within: None }];
         Piece {
             name: name.to_string(),
             material,

@@ -148,6 +148,24 @@ pub fn boundary_distance(first: &[P2], second: &[P2]) -> f64 {
     gap
 }
 
+/// Distance between a set of segments and a polygon's boundary (mm): 0 where one meets it.
+pub fn edges_distance(segments: &[(P2, P2)], polygon: &[P2]) -> f64 {
+    let mut gap = f64::INFINITY;
+    for (p0, p1) in segments {
+        for (q0, q1) in edges(polygon) {
+            if segments_meet(p0, p1, &q0, &q1) {
+                return 0.0;
+            }
+            gap = gap
+                .min(point_segment(p0, &q0, &q1))
+                .min(point_segment(p1, &q0, &q1))
+                .min(point_segment(&q0, p0, p1))
+                .min(point_segment(&q1, p0, p1));
+        }
+    }
+    gap
+}
+
 /// Whether `point` lies inside the simple polygon (even-odd rule).
 pub fn contains(polygon: &[P2], point: &P2) -> bool {
     let n = polygon.len();

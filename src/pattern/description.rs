@@ -18,6 +18,31 @@ use super::{Crease, MorphCell, Panel, PathPoint, StringPair};
 use nalgebra::Point3;
 use std::collections::HashMap;
 
+/// A panel of a sheet, named by its cell and its place in the cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CellPanel {
+    /// The cell: row, column.
+    pub cell: [usize; 2],
+    /// Which of the cell's four panels.
+    pub panel: Panel,
+}
+
+impl CellPanel {
+    /// `panel` of the one cell (row 0, column 0).
+    pub fn of_cell(panel: Panel) -> CellPanel {
+        CellPanel { cell: [0, 0], panel }
+    }
+
+    /// Its label on cut pieces: the panel, with its row and column (1-based) on a sheet.
+    pub fn label(&self, sheet: bool) -> String {
+        if sheet {
+            format!("R{}C{} {}", self.cell[0] + 1, self.cell[1] + 1, self.panel.name())
+        } else {
+            self.panel.name().to_string()
+        }
+    }
+}
+
 /// One panel: its four corners, counter-clockwise seen from the inner face, starting at the
 /// corner where its two creases meet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

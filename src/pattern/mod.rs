@@ -25,7 +25,7 @@ mod sheet;
 mod vertices;
 
 pub use cell::MorphCell;
-pub use description::{CellVertex, CreaseEdge, CreasePlace, PanelFace, StringSegment, Tessellation};
+pub use description::{CellPanel, CellVertex, CreaseEdge, CreasePlace, PanelFace, StringSegment, Tessellation};
 pub use dihedral::{DihedralRate, dihedral_angle};
 pub use fold_angle::{FoldAngle, HingeMatrix, fold_angle, fold_angle_hessian};
 pub use path_point::{PathPoint, PathRate};

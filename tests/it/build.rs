@@ -37,7 +37,7 @@ fn manifest(dir: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
 }
 
-fn read_dxf(path: &Path) -> Option<Value> {
+pub(crate) fn read_dxf(path: &Path) -> Option<Value> {
     let available = Command::new("python3").args(["-c", "import ezdxf"]).status().is_ok_and(|s| s.success());
     if !require_tool(available, "python3 with ezdxf") {
         return None;
@@ -48,7 +48,7 @@ fn read_dxf(path: &Path) -> Option<Value> {
     Some(serde_json::from_slice(&output.stdout).unwrap())
 }
 
-fn polygons<'a>(dxf: &'a Value, layer: &'a str) -> impl Iterator<Item = Vec<[f64; 2]>> + 'a {
+pub(crate) fn polygons<'a>(dxf: &'a Value, layer: &'a str) -> impl Iterator<Item = Vec<[f64; 2]>> + 'a {
     dxf["entities"].as_array().unwrap().iter().filter(move |e| e["layer"] == layer && e.get("points").is_some()).map(
         |e| e["points"].as_array().unwrap().iter().map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()]).collect(),
     )

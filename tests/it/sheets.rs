@@ -85,13 +85,10 @@ fn invalid_sheets_name_the_field_and_the_row() {
 }
 
 #[test]
-fn commands_that_handle_one_cell_refuse_a_sheet_and_simulate_asks_for_compliant_panels() {
+fn simulate_asks_a_sheet_for_compliant_panels() {
     let sheet = template("uniform-4x3");
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets").join("refused");
-    let build = morphcut(&["build", &sheet, "--out", out.to_str().unwrap()]);
-    assert_eq!(build.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&build.stderr).contains("cut files for a sheet are not implemented yet"));
-    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(&out);
     let scene = file(
         "sheet-scene.toml",
         &format!(

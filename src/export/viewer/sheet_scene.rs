@@ -2,7 +2,7 @@
 //! and for each shown stable state a path from the expanded sheet through W1 (every row at
 //! ψmax, where the branches meet) out along that state's pattern to the state itself.
 //!
-//! The sheet's cut pieces are not made yet, so its panels are drawn without covers; its strings
+//! A sheet's covers and decorative paper are not made yet, so its panels are drawn bare; its strings
 //! run between the far corners, as the sheet model has them.
 
 use super::scene::{Frame, Mark, ViewFace, ViewPath, ViewString, ViewerScene, point, value};

@@ -1,0 +1,442 @@
+//! Cut files for sheets (issue 16): the base sheets read back from the written SVG alone and
+//! reassembled into the sheet's crease pattern, by the shapes, bands, holes and labels a maker
+//! sees; the expected pattern is the sheet's description and the panel shapes the cell's closed
+//! forms, never the net that wrote the files.
+
+use crate::common::svg::{self, Point};
+use morphcut::design::Design;
+use morphcut::pattern::{MorphCell, Panel, Tessellation};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Panel sides within this of the design (mm), as issue 16 asks.
+const SIDE_TOL: f64 = 0.01;
+/// Panel angles within this of the design (degrees).
+const ANGLE_TOL: f64 = 0.01;
+/// Points written to 0.1 µm that are one point (mm).
+const SAME_POINT: f64 = 1e-3;
+
+fn template(name: &str) -> String {
+    format!("{}/templates/sheets/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Builds template `name` into a folder of its own for test `tag`.
+fn build_svg(name: &str, tag: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-nets").join(format!("{name}-{tag}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.parent().unwrap()).unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_morphcut"))
+        .args(["build", &template(name), "--out", dir.to_str().unwrap(), "--format", "svg"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    dir
+}
+
+fn base_sheets(dir: &Path) -> Vec<svg::Sheet> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.file_name().unwrap().to_string_lossy().contains("-base-"))
+        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+        .collect();
+    paths.sort();
+    assert!(!paths.is_empty(), "base sheets in {}", dir.display());
+    paths.iter().map(|p| svg::read(&std::fs::read_to_string(p).unwrap())).collect()
+}
+
+fn near(a: Point, b: Point) -> bool {
+    (a[0] - b[0]).hypot(a[1] - b[1]) < SAME_POINT
+}
+
+fn distance(a: Point, b: Point) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// Distance of `p` from the line through `a` and `b`.
+fn off_line(p: Point, a: Point, b: Point) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    ((p[0] - a[0]) * dy - (p[1] - a[1]) * dx).abs() / dx.hypot(dy)
+}
+
+fn seam_number(text: &str) -> Option<usize> {
+    text.strip_prefix('S').and_then(|n| n.parse().ok())
+}
+
+/// A panel read back: its label, its corners from its corner at its creases' meeting point
+/// (opposite the anchor hole) counter-clockwise.
+#[derive(Debug, Clone)]
+struct ReadPanel {
+    label: String,
+    corners: Vec<Point>,
+}
+
+/// A join read back: a hinge inside a piece or a seam, between two panels' edges (panel index,
+/// corner index where the edge starts counter-clockwise).
+#[derive(Debug, Clone, Copy)]
+struct Join {
+    sides: [(usize, usize); 2],
+}
+
+/// One side of a seam read back: the panel, the corner its edge starts at, whether it has the tab.
+#[derive(Debug, Clone, Copy)]
+struct SeamSide {
+    panel: usize,
+    edge: usize,
+    tab: bool,
+}
+
+/// Everything the base sheets say.
+struct ReadBack {
+    panels: Vec<ReadPanel>,
+    hinges: Vec<Join>,
+    /// Seam number → its labelled sides.
+    seams: HashMap<usize, Vec<SeamSide>>,
+}
+
+/// Splits polygon `ring` (indices into `points`) along every chord, recursively.
+fn split(ring: Vec<usize>, chords: &[[usize; 2]]) -> Vec<Vec<usize>> {
+    for chord in chords {
+        let (Some(i), Some(j)) = (ring.iter().position(|&v| v == chord[0]), ring.iter().position(|&v| v == chord[1]))
+        else {
+            continue;
+        };
+        let (i, j) = (i.min(j), i.max(j));
+        if j - i < 2 || (i == 0 && j == ring.len() - 1) {
+            continue;
+        }
+        let first: Vec<usize> = ring[i..=j].to_vec();
+        let second: Vec<usize> = ring[j..].iter().chain(&ring[..=i]).copied().collect();
+        let mut faces = split(first, chords);
+        faces.extend(split(second, chords));
+        return faces;
+    }
+    vec![ring]
+}
+
+/// Reads every base piece: its panels and its hinges, and the seams' two sides by number.
+fn read_back(sheets: &[svg::Sheet]) -> ReadBack {
+    let mut panels = Vec::new();
+    let mut joins = Vec::new();
+    let mut seam_sides: HashMap<usize, Vec<SeamSide>> = HashMap::new();
+    for sheet in sheets {
+        let texts = &sheet.layers["ANNOTATE"].texts;
+        let bands = &sheet.layers["ENGRAVE"].polygons;
+        let holes = &sheet.layers["CUT_INNER"].circles;
+        for outline in sheet.layers["CUT"].polygons.iter().filter(|p| p.len() > 4) {
+            let mut ring = svg::counter_clockwise(outline);
+            // Tabs: a trapezoid whose root lies on the line of its neighbours, with its seam's
+            // number inside. Each is cut off, leaving the seam's edge.
+            let mut tabs: Vec<(usize, [Point; 2])> = Vec::new();
+            let mut k = 0;
+            while k < ring.len() && ring.len() > 6 {
+                let n = ring.len();
+                let at = |d: usize| ring[(k + d) % n];
+                let quad = [at(1), at(2), at(3), at(4)];
+                let on_line = off_line(at(1), at(0), at(5)) < SAME_POINT && off_line(at(4), at(0), at(5)) < SAME_POINT;
+                let number = texts.iter().find(|t| svg::contains(&quad, t.at)).and_then(|t| seam_number(&t.text));
+                if let (true, Some(number)) = (on_line, number) {
+                    tabs.push((number, [at(0), at(5)]));
+                    let remove: Vec<usize> = (1..=4).map(|d| (k + d) % n).collect();
+                    ring = ring.iter().enumerate().filter(|(i, _)| !remove.contains(i)).map(|(_, p)| *p).collect();
+                    k = 0;
+                } else {
+                    k += 1;
+                }
+            }
+            // Creases inside: each hinge band's axis ends at the two corners nearest it on its line.
+            let inside: Vec<&Vec<Point>> = bands.iter().filter(|b| svg::contains(outline, b[0])).collect();
+            let mut chords = Vec::new();
+            for band in inside {
+                let (s0, s1) = (distance(band[0], band[1]), distance(band[1], band[2]));
+                let (a, b, c, d) = if s0 < s1 { (0, 1, 2, 3) } else { (1, 2, 3, 0) };
+                let mid = |p: Point, q: Point| [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
+                let (p, q) = (mid(band[a], band[b]), mid(band[c], band[d]));
+                let centre = mid(p, q);
+                let along = [q[0] - p[0], q[1] - p[1]];
+                let side = |v: Point| (v[0] - centre[0]) * along[0] + (v[1] - centre[1]) * along[1];
+                let on: Vec<usize> = (0..ring.len()).filter(|&i| off_line(ring[i], p, q) < SAME_POINT).collect();
+                let nearest = |positive: bool| {
+                    on.iter()
+                        .copied()
+                        .filter(|&i| (side(ring[i]) > 0.0) == positive)
+                        .min_by(|&i, &j| side(ring[i]).abs().total_cmp(&side(ring[j]).abs()))
+                };
+                let (Some(i), Some(j)) = (nearest(false), nearest(true)) else {
+                    panic!("band at {centre:?} has a corner at each end on its line");
+                };
+                // A tab's root band lies on the seam's edge, which is the outline: not a chord.
+                if (j == (i + 1) % ring.len()) || (i == (j + 1) % ring.len()) {
+                    continue;
+                }
+                chords.push([i, j]);
+            }
+            let faces = split((0..ring.len()).collect(), &chords);
+            let first = panels.len();
+            for face in &faces {
+                let corners: Vec<Point> = face.iter().map(|&i| ring[i]).collect();
+                assert_eq!(corners.len(), 4, "every face is a four-sided panel: {corners:?}");
+                let hole =
+                    holes.iter().find(|(c, _)| svg::contains(&corners, *c)).expect("an anchor hole in every panel").0;
+                let far =
+                    (0..4).min_by(|&i, &j| distance(corners[i], hole).total_cmp(&distance(corners[j], hole))).unwrap();
+                let corners: Vec<Point> = (0..4).map(|d| corners[(far + 2 + d) % 4]).collect();
+                let mut lines: Vec<&svg::Text> =
+                    texts.iter().filter(|t| svg::contains(&corners, t.at) && seam_number(&t.text).is_none()).collect();
+                lines.sort_by(|a, b| b.at[1].total_cmp(&a.at[1]));
+                let label = lines.iter().map(|t| t.text.as_str()).collect::<Vec<_>>().join(" ");
+                panels.push(ReadPanel { label, corners });
+            }
+            // The edge (panel, corner index) running from `a` to `b`, or from `b` to `a`.
+            let edge_of = |panels: &[ReadPanel], a: Point, b: Point| {
+                (first..panels.len()).find_map(|p| {
+                    (0..4).find_map(|k| {
+                        let (u, v) = (panels[p].corners[k], panels[p].corners[(k + 1) % 4]);
+                        ((near(u, a) && near(v, b)) || (near(u, b) && near(v, a))).then_some((p, k))
+                    })
+                })
+            };
+            for chord in &chords {
+                let (a, b) = (ring[chord[0]], ring[chord[1]]);
+                let mut sides = (first..panels.len()).flat_map(|p| (0..4).map(move |k| (p, k))).filter(|&(p, k)| {
+                    let (u, v) = (panels[p].corners[k], panels[p].corners[(k + 1) % 4]);
+                    (near(u, a) && near(v, b)) || (near(u, b) && near(v, a))
+                });
+                let (one, other) = (sides.next().expect("a hinge's side"), sides.next().expect("its other side"));
+                joins.push(Join { sides: [one, other] });
+            }
+            for (number, [a, b]) in tabs {
+                let side = edge_of(&panels, a, b).expect("a tab's root is a panel's edge");
+                seam_sides.entry(number).or_default().push(SeamSide { panel: side.0, edge: side.1, tab: true });
+            }
+            for text in texts.iter().filter(|t| svg::contains(&ring, t.at)) {
+                let Some(number) = seam_number(&text.text) else { continue };
+                // The middle of its capitals (cap height 1/1.4 of the font size) above the baseline.
+                let centre = [text.at[0], text.at[1] + 0.5 * text.size / 1.4];
+                let (p, k) = (first..panels.len())
+                    .filter(|&p| svg::contains(&panels[p].corners, centre))
+                    .flat_map(|p| (0..4).map(move |k| (p, k)))
+                    .min_by(|&(p, k), &(q, l)| {
+                        let d = |p: usize, k: usize| {
+                            svg::point_segment(centre, panels[p].corners[k], panels[p].corners[(k + 1) % 4])
+                        };
+                        d(p, k).total_cmp(&d(q, l))
+                    })
+                    .expect("a partner label lies in a panel");
+                seam_sides.entry(number).or_default().push(SeamSide { panel: p, edge: k, tab: false });
+            }
+        }
+    }
+    ReadBack { panels, hinges: joins, seams: seam_sides }
+}
+
+/// The sheet's panels by label ("R2C3 A1"), and its creases as sets of (panel, its edge).
+fn expected(design: &Design) -> (HashMap<String, usize>, Tessellation) {
+    let spec = design.tessellation();
+    let pattern = Tessellation::sheet(spec.rows, spec.columns);
+    let labels = pattern
+        .panels
+        .iter()
+        .enumerate()
+        .map(|(k, face)| (format!("R{}C{} {}", face.cell[0] + 1, face.cell[1] + 1, face.panel.name()), k))
+        .collect();
+    (labels, pattern)
+}
+
+fn check_reassembly(name: &str) {
+    let dir = build_svg(name, "reassembly");
+    let text = std::fs::read_to_string(template(name)).unwrap();
+    let design = Design::from_toml(&text, name).unwrap();
+    let cell = MorphCell::of(design.pattern());
+    let (labels, pattern) = expected(&design);
+    let ReadBack { panels, hinges: joins, seams } = read_back(&base_sheets(&dir));
+    // Every panel exactly once, in its own shape.
+    let mut face_of = Vec::new();
+    let mut seen = vec![false; pattern.panels.len()];
+    for panel in &panels {
+        let &face = labels.get(&panel.label).unwrap_or_else(|| panic!("{name}: '{}' names a panel", panel.label));
+        assert!(!seen[face], "{name}: {} appears once", panel.label);
+        seen[face] = true;
+        let kind = pattern.panels[face].panel;
+        let [first, second] = kind.creases();
+        let sector = if matches!(kind, Panel::A1 | Panel::A2) { cell.alpha() } else { cell.beta() };
+        let c = &panel.corners;
+        let (l0, l1) = (distance(c[0], c[1]), distance(c[0], c[3]));
+        assert!((l0 - cell.crease_length(first)).abs() < SIDE_TOL, "{name} {}: first side {l0}", panel.label);
+        assert!((l1 - cell.crease_length(second)).abs() < SIDE_TOL, "{name} {}: second side {l1}", panel.label);
+        assert!((distance(c[1], c[2]) - l1).abs() < SIDE_TOL && (distance(c[2], c[3]) - l0).abs() < SIDE_TOL);
+        let angle = svg::corner_angle(c, 0);
+        assert!((angle - sector.to_degrees()).abs() < ANGLE_TOL, "{name} {}: angle {angle}", panel.label);
+        face_of.push(face);
+    }
+    let missing: Vec<&String> = labels.iter().filter(|&(_, &k)| !seen[k]).map(|(l, _)| l).collect();
+    assert!(missing.is_empty(), "{name}: every panel is cut; missing {missing:?}");
+    // Every crease exactly once: a hinge or one seam, between the right edges of the right panels.
+    let crease_at = |(p, k): (usize, usize)| {
+        let face = &pattern.panels[face_of[p]];
+        let ends = [face.vertices[k], face.vertices[(k + 1) % 4]];
+        pattern
+            .creases
+            .iter()
+            .position(|c| c.panels.contains(&face_of[p]) && (c.vertices == ends || c.vertices == [ends[1], ends[0]]))
+    };
+    let mut joined = vec![0; pattern.creases.len()];
+    for join in &joins {
+        let [one, other] = join.sides.map(|side| crease_at(side).expect("a hinge lies on a crease"));
+        assert_eq!(one, other, "{name}: a hinge joins the two sides of one crease");
+        joined[one] += 1;
+    }
+    for (number, sides) in &seams {
+        assert_eq!(sides.len(), 2, "{name}: seam S{number} is labelled on both sides: {sides:?}");
+        assert_eq!(sides.iter().filter(|s| s.tab).count(), 1, "{name}: seam S{number} has one tab");
+        let [one, other] = [sides[0], sides[1]].map(|s| crease_at((s.panel, s.edge)).expect("a seam lies on a crease"));
+        assert_eq!(one, other, "{name}: seam S{number} joins the two sides of one crease");
+        assert_ne!(face_of[sides[0].panel], face_of[sides[1].panel], "{name}: seam S{number} joins two panels");
+        joined[one] += 1;
+    }
+    for (k, &count) in joined.iter().enumerate() {
+        assert_eq!(count, 1, "{name}: crease {k} ({:?}) is joined once", pattern.creases[k]);
+    }
+}
+
+#[test]
+fn issue_16_the_uniform_sheet_reassembles_from_its_svg() {
+    check_reassembly("uniform-4x3");
+}
+
+#[test]
+fn issue_16_the_programmed_sheet_reassembles_from_its_svg() {
+    check_reassembly("programmed-4x3");
+}
+
+/// Whether two simple polygons share any area or cross: an edge crossing, or one's vertex inside
+/// the other.
+fn overlap(a: &[Point], b: &[Point]) -> bool {
+    svg::boundary_distance(a, b) == 0.0
+        || a.iter().any(|p| svg::contains(b, *p))
+        || b.iter().any(|p| svg::contains(a, *p))
+}
+
+#[test]
+fn issue_16_no_two_pieces_overlap_and_everything_stays_on_its_sheet() {
+    for name in ["uniform-4x3", "programmed-4x3"] {
+        let dir = build_svg(name, "overlap");
+        for sheet in base_sheets(&dir) {
+            let cuts = &sheet.layers["CUT"].polygons;
+            let on = |p: &Point| (0.0..=sheet.size[0]).contains(&p[0]) && (0.0..=sheet.size[1]).contains(&p[1]);
+            assert!(cuts.iter().flatten().all(on), "{name}: every cut on its sheet");
+            for (i, a) in cuts.iter().enumerate() {
+                for b in &cuts[i + 1..] {
+                    assert!(!overlap(a, b), "{name}: two pieces overlap");
+                }
+            }
+        }
+    }
+}
+
+mod random_sheets {
+    use morphcut::design::Design;
+    use morphcut::layers::polygon::{P2, contains, is_simple};
+    use morphcut::layers::{Material, fabricate, layout, sheet_base};
+    use morphcut::pattern::Tessellation;
+    use proptest::prelude::*;
+
+    /// Whether two simple polygons cross or one holds a corner of the other.
+    fn overlap(a: &[P2], b: &[P2]) -> bool {
+        let crossing = |p0: &P2, p1: &P2, q0: &P2, q1: &P2| {
+            let side = |o: &P2, a: &P2, b: &P2| (a - o).perp(&(b - o));
+            side(q0, q1, p0) * side(q0, q1, p1) < 0.0 && side(p0, p1, q0) * side(p0, p1, q1) < 0.0
+        };
+        let edges = |p: &[P2]| (0..p.len()).map(|i| (p[i], p[(i + 1) % p.len()])).collect::<Vec<_>>();
+        edges(a).iter().any(|(p0, p1)| edges(b).iter().any(|(q0, q1)| crossing(p0, p1, q0, q1)))
+            || a.iter().any(|p| contains(b, p))
+            || b.iter().any(|p| contains(a, p))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+        /// Any sheet of 2 to 9 cells of a design whose cell can be cut unfolds into
+        /// pieces that hold every panel once and every crease once (a hinge or a seam), and the
+        /// pieces lie on their sheets without overlapping.
+        #[test]
+        fn random_sheets_unfold_into_pieces_that_do_not_overlap(
+            beta in 30.0f64..60.0,
+            alpha_over in 5.0f64..25.0,
+            a in 15.0f64..35.0,
+            c in 15.0f64..35.0,
+            rows in 1usize..4,
+            columns in 1usize..4,
+        ) {
+            prop_assume!(rows * columns > 1);
+            let alpha = (beta + alpha_over).min(85.0);
+            let text = format!(
+                "name = \"random\"\n[pattern]\nalpha = {alpha}\nbeta = {beta}\na = {a}\nc = {c}\nrest_psi = {beta}\n\
+                 [strings]\nmodulus = 12.0\narea = 3.0\n[tessellation]\nrows = {rows}\ncolumns = {columns}\n"
+            );
+            let design = Design::from_toml(&text, "random").expect("a valid sheet");
+            // Designs whose one cell can be cut (its holes fit its shortest edge, its bands
+            // their webs): those a sheet must cut too.
+            prop_assume!(fabricate(&design).is_ok());
+            let base = sheet_base(&design).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let pattern = Tessellation::sheet(rows, columns);
+            let mut laid = vec![0; pattern.panels.len()];
+            for piece in &base.net.pieces {
+                for panel in &piece.panels {
+                    laid[panel.face] += 1;
+                }
+            }
+            prop_assert!(laid.iter().all(|&n| n == 1), "every panel once: {:?}", laid);
+            let mut joined = vec![0; pattern.creases.len()];
+            for k in base.net.pieces.iter().flat_map(|p| &p.hinges).chain(base.net.seams.iter().map(|s| &s.crease)) {
+                joined[*k] += 1;
+            }
+            prop_assert!(joined.iter().all(|&n| n == 1), "every crease once: {:?}", joined);
+            let sheets = layout(&base.pieces, design.fabrication()).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            for sheet in sheets.iter().filter(|s| s.material == Material::Base) {
+                let inside = |p: &P2| (0.0..=sheet.size[0]).contains(&p.x) && (0.0..=sheet.size[1]).contains(&p.y);
+                let mut outlines: Vec<&Vec<P2>> = sheet.pieces.iter().map(|p| &p.outline).collect();
+                outlines.push(&sheet.reference);
+                for (i, a) in outlines.iter().enumerate() {
+                    prop_assert!(is_simple(a) && a.iter().all(inside), "a simple outline on the sheet");
+                    for b in &outlines[i + 1..] {
+                        prop_assert!(!overlap(a, b), "two pieces overlap on base sheet {}", sheet.number);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The default `build` of a sheet writes its base sheets in every cut format, the DXF holding
+/// what the SVG holds (ezdxf reads it), and says which layers are not made yet.
+#[test]
+fn issue_16_a_sheet_builds_its_base_in_svg_dxf_and_pdf() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-nets").join("default-build");
+    let _ = std::fs::remove_dir_all(&dir);
+    let output = Command::new(env!("CARGO_BIN_EXE_morphcut"))
+        .args(["build", &template("uniform-4x3"), "--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.contains("not made yet for sheets: covers"), "{stdout}");
+    let sheets = base_sheets(&dir);
+    for (k, sheet) in sheets.iter().enumerate() {
+        let stem = dir.join(format!("uniform-4x3-base-{}", k + 1));
+        for extension in ["pdf", "dxf"] {
+            assert!(stem.with_extension(extension).is_file(), "base sheet {} as {extension}", k + 1);
+        }
+        let pdf = std::fs::read(stem.with_extension("pdf")).unwrap();
+        // One page of 300 x 200 mm: 850.39 x 566.93 pt.
+        assert!(String::from_utf8_lossy(&pdf).contains("MediaBox[0 0 850.39"), "base sheet {} at 1:1", k + 1);
+        let Some(dxf) = crate::build::read_dxf(&stem.with_extension("dxf")) else { return };
+        assert_eq!(dxf["audit_errors"], 0);
+        let count = |layer: &str| crate::build::polygons(&dxf, layer).count();
+        assert_eq!(count("ENGRAVE"), sheet.layers["ENGRAVE"].polygons.len(), "the same hinge bands");
+        assert_eq!(count("CUT"), sheet.layers["CUT"].polygons.len(), "the same outlines");
+        let circles = dxf["entities"].as_array().unwrap().iter().filter(|e| e["type"] == "CIRCLE").count();
+        assert_eq!(circles, sheet.layers["CUT_INNER"].circles.len(), "the same anchor holes");
+    }
+}
