@@ -1,4 +1,5 @@
-//! `morphcut build` of a sheet: its base layer as nets with tabs (SVG, DXF, PDF), its FOLD file
+//! `morphcut build` of a sheet: its base layer as nets with tabs (SVG, DXF, PDF) and the list of
+//! where each piece lies (`NAME-pieces.csv`), its FOLD file
 //! (the assembled sheet and its stable states) and its viewer page. The other layers (covers,
 //! their adhesive, decorative paper), the band cut list and the assembly guide of a sheet are not
 //! written yet.
@@ -7,7 +8,7 @@ use super::build::{BuildOptions, Format, cut_files};
 use crate::Error;
 use crate::design::Design;
 use crate::export::{OutputFile, OutputKind, write_output, write_sheet_fold};
-use crate::layers::{Material, Piece, Sheet, SheetBase, layout, sheet_base};
+use crate::layers::{Material, Piece, Sheet, SheetBase, layout, piece_lines, piece_list_csv, sheet_base};
 use crate::mechanics::SheetModel;
 use std::io::Write;
 use std::path::PathBuf;
@@ -34,6 +35,8 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
     if let Some(base) = &base {
         let sheets = layout(&base.pieces, design.fabrication())?;
         files.extend(cut_files(design, &sheets, options));
+        let list = piece_list_csv(&piece_lines(&sheets, true));
+        files.push(OutputFile::new(format!("{}-pieces.csv", design.name()), "csv", "pieces", list.into_bytes()));
         cut_summary = cut_report(base, &sheets);
     }
     if options.formats.contains(&Format::Fold) {

@@ -19,6 +19,7 @@ mod material;
 pub mod net;
 mod panel_piece;
 mod piece;
+mod piece_list;
 pub mod polygon;
 mod sheet_base;
 
@@ -32,6 +33,7 @@ pub use layout::{REFERENCE_SIZE, Sheet, layout};
 pub use material::Material;
 pub use panel_piece::PanelLayers;
 pub use piece::{Face, Hole, Label, Piece};
+pub use piece_list::{PieceLine, piece_lines, piece_list_csv};
 pub use sheet_base::{SheetBase, sheet_base};
 
 use crate::design::{Design, FabricationSpec};

@@ -440,3 +440,51 @@ fn issue_16_a_sheet_builds_its_base_in_svg_dxf_and_pdf() {
         assert_eq!(circles, sheet.layers["CUT_INNER"].circles.len(), "the same anchor holes");
     }
 }
+
+/// `NAME-pieces.csv` lists every piece of every sheet once, on the sheet whose SVG draws it,
+/// with that outline's bounding box, and the base pieces hold every panel once.
+#[test]
+fn issue_16_the_piece_list_says_where_every_piece_lies() {
+    let dir = build_svg("uniform-4x3", "pieces");
+    let csv = std::fs::read_to_string(dir.join("uniform-4x3-pieces.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let mut listed_count = 0;
+    for material in ["base", "adhesive"] {
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| {
+                p.to_string_lossy().contains(&format!("-{material}-")) && p.extension().is_some_and(|e| e == "svg")
+            })
+            .collect();
+        paths.sort();
+        for (k, path) in paths.iter().enumerate() {
+            let sheet = svg::read(&std::fs::read_to_string(path).unwrap());
+            let listed: Vec<&Vec<&str>> =
+                rows.iter().filter(|r| r[1] == material && r[2] == (k + 1).to_string()).collect();
+            // Every outline but the reference rectangle is a listed piece.
+            let outlines = &sheet.layers["CUT"].polygons;
+            assert_eq!(listed.len() + 1, outlines.len(), "{material} sheet {}", k + 1);
+            listed_count += listed.len();
+            for row in listed {
+                let [x, y, w, h] = [3, 4, 5, 6].map(|i| row[i].parse::<f64>().unwrap());
+                let drawn = outlines.iter().any(|outline| {
+                    let lo = [0, 1].map(|a| outline.iter().map(|p| p[a]).fold(f64::INFINITY, f64::min));
+                    let hi = [0, 1].map(|a| outline.iter().map(|p| p[a]).fold(f64::NEG_INFINITY, f64::max));
+                    [lo[0] - x, lo[1] - y, hi[0] - lo[0] - w, hi[1] - lo[1] - h].iter().all(|d| d.abs() < 0.01)
+                });
+                assert!(drawn, "{} lies where the list says on {material} sheet {}", row[0], k + 1);
+            }
+        }
+    }
+    assert_eq!(listed_count, rows.len(), "every listed piece is on a sheet");
+    let mut panels: Vec<String> = rows
+        .iter()
+        .filter(|r| r[0].starts_with("base piece"))
+        .flat_map(|r| r[8].split(' ').collect::<Vec<_>>().chunks(2).map(|pair| pair.join(" ")).collect::<Vec<_>>())
+        .collect();
+    panels.sort();
+    let count = panels.len();
+    panels.dedup();
+    assert_eq!((count, panels.len()), (48, 48), "every panel in one base piece");
+}
