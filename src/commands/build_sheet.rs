@@ -1,5 +1,5 @@
 //! `morphcut build` of a sheet: its base layer as nets with tabs (SVG, DXF, PDF) and the list of
-//! where each piece lies (`NAME-pieces.csv`), its FOLD file
+//! where each piece lies (`NAME-pieces.csv`), the FOLD of its nets and its FOLD file
 //! (the assembled sheet and its stable states) and its viewer page. The other layers (covers,
 //! their adhesive, decorative paper), the band cut list and the assembly guide of a sheet are not
 //! written yet.
@@ -7,9 +7,10 @@
 use super::build::{BuildOptions, Format, cut_files};
 use crate::Error;
 use crate::design::Design;
-use crate::export::{OutputFile, OutputKind, write_output, write_sheet_fold};
+use crate::export::{OutputFile, OutputKind, rest_fold_angles, write_net_fold, write_output, write_sheet_fold};
 use crate::layers::{Material, Piece, Sheet, SheetBase, layout, piece_lines, piece_list_csv, sheet_base};
 use crate::mechanics::SheetModel;
+use crate::pattern::Tessellation;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -29,19 +30,24 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
         ));
     }
     let cutting = options.formats.iter().any(|f| matches!(f, Format::Svg | Format::Dxf | Format::Pdf));
-    let base = if cutting { Some(sheet_base(design)?) } else { None };
+    let folding = options.formats.contains(&Format::Fold);
+    let base = if cutting || folding { Some(sheet_base(design)?) } else { None };
     let mut files = Vec::new();
     let mut cut_summary = String::new();
-    if let Some(base) = &base {
+    if let Some(base) = base.as_ref().filter(|_| cutting) {
         let sheets = layout(&base.pieces, design.fabrication())?;
         files.extend(cut_files(design, &sheets, options));
         let list = piece_list_csv(&piece_lines(&sheets, true));
         files.push(OutputFile::new(format!("{}-pieces.csv", design.name()), "csv", "pieces", list.into_bytes()));
         cut_summary = cut_report(base, &sheets);
     }
-    if options.formats.contains(&Format::Fold) {
+    if let Some(base) = base.as_ref().filter(|_| folding) {
         let bytes = write_sheet_fold(design.name(), &model, &analysis);
         files.push(OutputFile::new(format!("{}-sheet.fold", design.name()), "fold", "sheet", bytes));
+        let pattern = Tessellation::sheet(sheet.rows, sheet.columns);
+        let angles = rest_fold_angles(&model, &pattern);
+        let bytes = write_net_fold(design.name(), &pattern, &base.net, &angles);
+        files.push(OutputFile::new(format!("{}-nets.fold", design.name()), "fold", "nets", bytes));
     }
     if options.formats.contains(&Format::Html) {
         let name = format!("{}-viewer.html", design.name());

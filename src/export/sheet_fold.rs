@@ -6,24 +6,41 @@
 //! `180° − γ` with γ the dihedral on the inner face, from the sheet's own vertices. Over
 //! [`MAX_LISTED_FRAMES`] stable states, one frame stands for each level of equal energy.
 
-use super::fold::{fold_file, folded_edges, round};
+use super::fold::{fold_angle, fold_file, folded_edges, round};
 use crate::mechanics::{SheetAnalysis, SheetModel};
 use crate::pattern::{Tessellation, sheet_positions};
+use nalgebra::Point3;
 use serde_json::{Value, json};
 
 /// The most stable states written one frame each.
 pub const MAX_LISTED_FRAMES: usize = 32;
 
-/// The sheet with row i at s = `signs[i]`·t as a folded FOLD frame.
-fn sheet_frame(model: &SheetModel, pattern: &Tessellation, signs: &[f64], t: f64, title: &str) -> Value {
+/// The sheet's vertices with row i at s = `signs[i]`·t, and each crease's dihedral there (rad).
+fn folded_sheet(model: &SheetModel, pattern: &Tessellation, signs: &[f64], t: f64) -> (Vec<Point3<f64>>, Vec<f64>) {
     let cell = model.cell();
     let rows: Vec<_> = signs.iter().map(|&sign| cell.at(sign * t)).collect();
     let (x, _) = sheet_positions(cell, pattern, &rows, signs);
-    let dihedrals = pattern.creases.iter().map(|crease| {
-        let [i, j, k, l] = pattern.hinge(crease).map(|n| x[n].coords);
-        crate::pattern::fold_angle(&i, &j, &k, &l).angle
-    });
-    let (edges, assignments, angles) = folded_edges(pattern, dihedrals);
+    let dihedrals = pattern
+        .creases
+        .iter()
+        .map(|crease| {
+            let [i, j, k, l] = pattern.hinge(crease).map(|n| x[n].coords);
+            crate::pattern::fold_angle(&i, &j, &k, &l).angle
+        })
+        .collect();
+    (x, dihedrals)
+}
+
+/// Each crease's FOLD fold angle (degrees) in the sheet's rest state, every row expanded.
+pub fn rest_fold_angles(model: &SheetModel, pattern: &Tessellation) -> Vec<f64> {
+    let expanded = vec![1.0; pattern.shape[0]];
+    folded_sheet(model, pattern, &expanded, model.cell().rest_s()).1.into_iter().map(fold_angle).collect()
+}
+
+/// The sheet with row i at s = `signs[i]`·t as a folded FOLD frame.
+fn sheet_frame(model: &SheetModel, pattern: &Tessellation, signs: &[f64], t: f64, title: &str) -> Value {
+    let (x, dihedrals) = folded_sheet(model, pattern, signs, t);
+    let (edges, assignments, angles) = folded_edges(pattern, dihedrals.into_iter());
     let reverted: Vec<usize> = (0..signs.len()).filter(|&i| signs[i] < 0.0).collect();
     json!({
         "frame_title": title,

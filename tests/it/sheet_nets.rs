@@ -488,3 +488,71 @@ fn issue_16_the_piece_list_says_where_every_piece_lies() {
     panels.dedup();
     assert_eq!((count, panels.len()), (48, 48), "every panel in one base piece");
 }
+
+/// `NAME-nets.fold` is the nets as cut: it passes the npm `fold` library, holds every panel once
+/// at the assembled sheet's edge lengths, and each crease once as a hinge at the assembled
+/// sheet's rest fold angle or as a seam's two boundary edges.
+#[test]
+fn issue_16_the_nets_fold_file_is_the_cut_sheet() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-nets").join("fold");
+    let _ = std::fs::remove_dir_all(&dir);
+    let output = Command::new(env!("CARGO_BIN_EXE_morphcut"))
+        .args(["build", &template("uniform-4x3"), "--format", "fold", "--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let nets_path = dir.join("uniform-4x3-nets.fold");
+    if let Some(report) = crate::common::npm_fold_report(&nets_path) {
+        assert!(report.contains(r#""ok":true"#), "{report}");
+    }
+    let read =
+        |path: PathBuf| -> serde_json::Value { serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap() };
+    let (nets, sheet) = (read(nets_path), read(dir.join("uniform-4x3-sheet.fold")));
+    let text = std::fs::read_to_string(template("uniform-4x3")).unwrap();
+    let (labels, pattern) = expected(&Design::from_toml(&text, "uniform-4x3").unwrap());
+    let coords = |fold: &serde_json::Value, v: &serde_json::Value| -> Vec<f64> {
+        fold["vertices_coords"][v.as_u64().unwrap() as usize]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_f64().unwrap())
+            .collect()
+    };
+    let length = |p: &[f64], q: &[f64]| p.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+    let faces = nets["faces_vertices"].as_array().unwrap();
+    let mut seen = vec![false; pattern.panels.len()];
+    for (k, face) in faces.iter().enumerate() {
+        let label = nets["morphcut:faces_panel"][k].as_str().unwrap();
+        let index = labels[label];
+        assert!(!std::mem::replace(&mut seen[index], true), "{label} once");
+        let assembled = &sheet["faces_vertices"][index];
+        for e in 0..4 {
+            let flat = length(&coords(&nets, &face[e]), &coords(&nets, &face[(e + 1) % 4]));
+            let folded = length(&coords(&sheet, &assembled[e]), &coords(&sheet, &assembled[(e + 1) % 4]));
+            assert!((flat - folded).abs() < 1e-5, "{label} edge {e}: {flat} flat, {folded} assembled");
+        }
+    }
+    assert!(seen.iter().all(|&s| s), "every panel in the nets");
+    let mut hinges = vec![0; pattern.creases.len()];
+    let mut seam_sides = vec![0; pattern.creases.len()];
+    for (e, assignment) in nets["edges_assignment"].as_array().unwrap().iter().enumerate() {
+        let Some(crease) = nets["morphcut:edges_crease"][e].as_u64().map(|c| c as usize) else { continue };
+        if assignment == "B" {
+            assert!(nets["morphcut:edges_seam"][e].is_u64(), "a cut crease is a numbered seam");
+            seam_sides[crease] += 1;
+        } else {
+            hinges[crease] += 1;
+            let angle = nets["edges_foldAngle"][e].as_f64().unwrap();
+            let rest = sheet["edges_foldAngle"][crease].as_f64().unwrap();
+            assert!((angle - rest).abs() < 1e-6, "crease {crease} folds as assembled: {angle} vs {rest}");
+        }
+    }
+    for k in 0..pattern.creases.len() {
+        assert!(
+            (hinges[k], seam_sides[k]) == (1, 0) || (hinges[k], seam_sides[k]) == (0, 2),
+            "crease {k}: {} hinge edges, {} seam sides",
+            hinges[k],
+            seam_sides[k]
+        );
+    }
+}
