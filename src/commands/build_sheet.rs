@@ -1,14 +1,14 @@
-//! `morphcut build` of a sheet: its base layer as nets with tabs (SVG, DXF, PDF) and the list of
-//! where each piece lies (`NAME-pieces.csv`), the FOLD of its nets and its FOLD file
-//! (the assembled sheet and its stable states) and its viewer page. The other layers (covers,
-//! their adhesive, decorative paper), the band cut list and the assembly guide of a sheet are not
-//! written yet.
+//! `morphcut build` of a sheet: its base layer as nets with tabs (SVG, DXF, PDF), where each
+//! piece lies (`NAME-pieces.csv`), the band cut list per row (`NAME-bands.csv`), the FOLD of its
+//! nets and of the assembled sheet and its stable states, and its viewer page. The other layers
+//! (covers, their adhesive, decorative paper) and the assembly guide of a sheet are not written
+//! yet.
 
 use super::build::{BuildOptions, Format, cut_files};
 use crate::Error;
 use crate::design::Design;
 use crate::export::{OutputFile, OutputKind, rest_fold_angles, write_net_fold, write_output, write_sheet_fold};
-use crate::layers::{Material, Piece, Sheet, SheetBase, layout, piece_lines, piece_list_csv, sheet_base};
+use crate::layers::{Material, Piece, Sheet, SheetBase, layout, piece_lines, piece_list_csv, sheet_bands, sheet_base};
 use crate::mechanics::SheetModel;
 use crate::pattern::Tessellation;
 use std::io::Write;
@@ -39,6 +39,13 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
         files.extend(cut_files(design, &sheets, options));
         let list = piece_list_csv(&piece_lines(&sheets, true));
         files.push(OutputFile::new(format!("{}-pieces.csv", design.name()), "csv", "pieces", list.into_bytes()));
+        let bands = sheet_bands(design, &base.anchors)?;
+        files.push(OutputFile::new(
+            format!("{}-bands.csv", design.name()),
+            "csv",
+            "bands",
+            bands.to_csv().into_bytes(),
+        ));
         cut_summary = cut_report(base, &sheets);
     }
     if let Some(base) = base.as_ref().filter(|_| folding) {
@@ -87,6 +94,6 @@ fn cut_report(base: &SheetBase, sheets: &[Sheet]) -> String {
     for note in &base.notes {
         text += &format!("  note: {note}\n");
     }
-    text += "  not made yet for sheets: covers, their adhesive, decorative paper, the band cut list and the assembly guide\n";
+    text += "  not made yet for sheets: covers, their adhesive, decorative paper and the assembly guide\n";
     text
 }

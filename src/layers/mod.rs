@@ -21,6 +21,7 @@ mod panel_piece;
 mod piece;
 mod piece_list;
 pub mod polygon;
+mod sheet_bands;
 mod sheet_base;
 
 pub use anchors::{AnchorPlan, HOLE_CLEARANCE, hole_for_strands, strands_per_string};
@@ -34,6 +35,7 @@ pub use material::Material;
 pub use panel_piece::PanelLayers;
 pub use piece::{Face, Hole, Label, Piece};
 pub use piece_list::{PieceLine, piece_lines, piece_list_csv};
+pub use sheet_bands::{RowBands, SheetBands, sheet_bands};
 pub use sheet_base::{SheetBase, sheet_base};
 
 use crate::design::{Design, FabricationSpec};

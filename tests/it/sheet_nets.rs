@@ -556,3 +556,32 @@ fn issue_16_the_nets_fold_file_is_the_cut_sheet() {
         );
     }
 }
+
+/// `NAME-bands.csv` cuts each row's strands from that row's own W_s (the programmed template's
+/// `[tessellation.strings] rest_length`), at the same span factor in every row, one string per
+/// cell and position, and buys enough bands for all of them.
+#[test]
+fn issue_16_the_band_cut_list_follows_each_rows_rest_length() {
+    let dir = build_svg("programmed-4x3", "bands");
+    let csv = std::fs::read_to_string(dir.join("programmed-4x3-bands.csv")).unwrap();
+    let lines: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rest_lengths = [20.0, 20.5, 21.0, 21.5];
+    let mut kappa: HashMap<String, f64> = HashMap::new();
+    let mut strands = 0;
+    for line in lines.iter().filter(|l| l[0].parse::<usize>().is_ok()) {
+        let row: usize = line[0].parse().unwrap();
+        let (count, each) = (line[2].parse::<usize>().unwrap(), line[3].parse::<usize>().unwrap());
+        let (rest, cut) = (line[4].parse::<f64>().unwrap(), line[5].parse::<f64>().unwrap());
+        assert_eq!(count, 3, "one string per cell of row {row}");
+        assert!((cut - rest - 20.0).abs() < 2e-3, "10 mm per end to tie");
+        let factor = rest / rest_lengths[row - 1];
+        assert!(factor > 0.5 && factor < 1.0, "holes inset from the corners shorten the span: {factor}");
+        let known = *kappa.entry(line[1].to_string()).or_insert(factor);
+        assert!((known - factor).abs() < 1e-4, "row {row} {}: the same span factor in every row", line[1]);
+        strands += count * each;
+    }
+    assert_eq!(kappa.len(), 2, "front and rear strings");
+    let buy = lines.last().unwrap();
+    let per_band: usize = buy[1].split("gives ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    assert_eq!(buy[2].parse::<usize>().unwrap(), strands.div_ceil(per_band), "bands for every strand");
+}
