@@ -1,7 +1,7 @@
 //! The bill of materials and the band cut list.
 
 use super::{Fabrication, FabricationError, Material};
-use crate::design::Design;
+use crate::design::{Design, FabricationSpec};
 use crate::pattern::StringPair;
 
 /// One material: how much, in how many pieces.
@@ -42,6 +42,29 @@ pub struct BandPurchase {
     pub strands_per_band: usize,
     /// Bands to buy for every strand of the cell.
     pub bands: usize,
+}
+
+impl BandPurchase {
+    /// The bands of `fab` to buy for `strands` strands, the longest `longest` mm to cut; refused
+    /// when that strand is longer than a band cut open.
+    pub fn for_strands(fab: &FabricationSpec, longest: f64, strands: usize) -> Result<BandPurchase, FabricationError> {
+        let strip = 2.0 * fab.band_flat_length;
+        let strands_per_band = (strip / longest).floor() as usize;
+        if strands_per_band == 0 {
+            return Err(FabricationError {
+                field: "fabrication.band_flat_length".into(),
+                value: format!("{} mm", fab.band_flat_length),
+                reason: format!(
+                    "cut open, a band is a {strip} mm strip, shorter than one strand ({longest:.1} mm with the tying allowance); use longer bands or a smaller fabrication.tie_allowance"
+                ),
+            });
+        }
+        Ok(BandPurchase {
+            flat_length: fab.band_flat_length,
+            strands_per_band,
+            bands: strands.div_ceil(strands_per_band),
+        })
+    }
 }
 
 /// Everything to buy and cut for one cell.
@@ -99,24 +122,9 @@ impl BillOfMaterials {
             })
             .collect();
         let area_built = bands.iter().map(|b| b.strands as f64 * b.strand_area).sum();
-        let strip = 2.0 * fab.band_flat_length;
         let longest = bands.iter().map(|b| b.cut_length).fold(0.0, f64::max);
-        let strands_per_band = (strip / longest).floor() as usize;
-        if strands_per_band == 0 {
-            return Err(FabricationError {
-                field: "fabrication.band_flat_length".into(),
-                value: format!("{} mm", fab.band_flat_length),
-                reason: format!(
-                    "cut open, a band is a {strip} mm strip, shorter than one strand ({longest:.1} mm with the tying allowance); use longer bands or a smaller fabrication.tie_allowance"
-                ),
-            });
-        }
         let total: usize = bands.iter().map(|b| b.strands).sum();
-        let purchase = BandPurchase {
-            flat_length: fab.band_flat_length,
-            strands_per_band,
-            bands: total.div_ceil(strands_per_band),
-        };
+        let purchase = BandPurchase::for_strands(fab, longest, total)?;
         Ok(BillOfMaterials {
             materials,
             bands,

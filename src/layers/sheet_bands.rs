@@ -59,21 +59,9 @@ pub fn sheet_bands(design: &Design, anchors: &AnchorPlan) -> Result<SheetBands, 
             });
         }
     }
-    let strip = 2.0 * fab.band_flat_length;
     let longest = rows.iter().map(|r| r.cut_length).fold(0.0, f64::max);
-    let strands_per_band = (strip / longest).floor() as usize;
-    if strands_per_band == 0 {
-        return Err(FabricationError {
-            field: "fabrication.band_flat_length".into(),
-            value: format!("{} mm", fab.band_flat_length),
-            reason: format!(
-                "cut open, a band is a {strip} mm strip, shorter than one strand ({longest:.1} mm with the tying allowance); use longer bands or a smaller fabrication.tie_allowance"
-            ),
-        });
-    }
     let total: usize = rows.iter().map(|r| r.strings * r.strands).sum();
-    let purchase =
-        BandPurchase { flat_length: fab.band_flat_length, strands_per_band, bands: total.div_ceil(strands_per_band) };
+    let purchase = BandPurchase::for_strands(fab, longest, total)?;
     Ok(SheetBands { rows, tie_allowance: fab.tie_allowance, purchase })
 }
 
