@@ -33,6 +33,20 @@ pub struct FlatPanel {
 }
 
 impl FlatPanel {
+    /// `panel` of `cell` laid with its corner at its creases' meeting point on `origin` and its
+    /// first crease at `angle` (rad) from x.
+    pub fn laid(cell: &MorphCell, panel: Panel, origin: P2, angle: f64) -> FlatPanel {
+        let [first, second] = panel.creases();
+        let sector = cell.sector(panel);
+        FlatPanel {
+            panel,
+            origin,
+            dirs: [direction(angle), direction(angle + sector)],
+            lengths: [cell.crease_length(first), cell.crease_length(second)],
+            sector,
+        }
+    }
+
     /// The point with oblique coordinates `(u, v)`.
     pub fn point(&self, u: f64, v: f64) -> P2 {
         self.origin + self.dirs[0] * u + self.dirs[1] * v
@@ -84,16 +98,8 @@ fn fan(cell: &MorphCell, order: &[Panel]) -> Vec<FlatPanel> {
     order
         .iter()
         .map(|&panel| {
-            let [first, second] = panel.creases();
-            let sector = if matches!(panel, Panel::A1 | Panel::A2) { cell.alpha() } else { cell.beta() };
-            let flat = FlatPanel {
-                panel,
-                origin: P2::origin(),
-                dirs: [direction(angle), direction(angle + sector)],
-                lengths: [cell.crease_length(first), cell.crease_length(second)],
-                sector,
-            };
-            angle += sector;
+            let flat = FlatPanel::laid(cell, panel, P2::origin(), angle);
+            angle += flat.sector;
             flat
         })
         .collect()

@@ -20,8 +20,8 @@
 //! where it overlaps no panel or tab of its piece, shallower where neither side has room, and
 //! none at all (a strip glued across instead) where even a half-depth tab finds no room.
 
-use super::FabricationError;
 use super::polygon::{P2, bounds, convex_distance, convex_overlap, signed_area};
+use super::{FabricationError, FlatPanel};
 use crate::design::FabricationSpec;
 use crate::pattern::{Crease, CreaseEdge, CreasePlace, MorphCell, Panel, Tessellation};
 use nalgebra::{Rotation2, Vector2};
@@ -114,11 +114,9 @@ pub fn usable_area(fab: &FabricationSpec) -> [f64; 2] {
 /// A panel's corners in its own frame: its corner at its creases' meeting point at the origin,
 /// its first crease along x.
 fn local_corners(cell: &MorphCell, panel: Panel) -> [P2; 4] {
-    let [first, second] = panel.creases();
-    let sector = if matches!(panel, Panel::A1 | Panel::A2) { cell.alpha() } else { cell.beta() };
-    let (l0, l1) = (cell.crease_length(first), cell.crease_length(second));
-    let d1 = Vector2::new(sector.cos(), sector.sin());
-    [P2::origin(), P2::new(l0, 0.0), P2::new(l0, 0.0) + d1 * l1, P2::origin() + d1 * l1]
+    let flat = FlatPanel::laid(cell, panel, P2::origin(), 0.0);
+    let [l0, l1] = flat.lengths;
+    [flat.point(0.0, 0.0), flat.point(l0, 0.0), flat.point(l0, l1), flat.point(0.0, l1)]
 }
 
 /// A piece's extent along each measuring direction: (min, max) along it and across it.
@@ -583,27 +581,27 @@ fn merge_pieces<'a>(
 /// The piece turned so that it fits the usable area upright (its best-fitting measuring
 /// direction along x), with its lower-left corner at the origin.
 fn upright(growing: &Growing, outline: Vec<P2>, usable: [f64; 2], margin: f64) -> NetPiece {
-    let fits = |k: usize| {
+    // Width and height with the margin, along measuring direction k, and a quarter turn on.
+    let size = |k: usize, quarter: bool| {
         let [(u0, u1), (v0, v1)] = growing.extents[k];
-        let (w, h) = (u1 - u0 + 2.0 * margin, v1 - v0 + 2.0 * margin);
-        w <= usable[0] && h <= usable[1]
-    };
-    let area = |k: usize| {
-        let [(u0, u1), (v0, v1)] = growing.extents[k];
-        (u1 - u0) * (v1 - v0)
+        let (along, across) = (u1 - u0 + 2.0 * margin, v1 - v0 + 2.0 * margin);
+        if quarter { [across, along] } else { [along, across] }
     };
     let best = (0..FIT_ORIENTATIONS)
-        .flat_map(|k| [(k, 0.0), (k, std::f64::consts::FRAC_PI_2)])
+        .flat_map(|k| [(k, false), (k, true)])
         .filter(|&(k, quarter)| {
-            if quarter == 0.0 {
-                fits(k)
-            } else {
-                let [(u0, u1), (v0, v1)] = growing.extents[k];
-                v1 - v0 + 2.0 * margin <= usable[0] && u1 - u0 + 2.0 * margin <= usable[1]
-            }
+            let [w, h] = size(k, quarter);
+            w <= usable[0] && h <= usable[1]
         })
-        .min_by(|a, b| area(a.0).total_cmp(&area(b.0)))
-        .unwrap_or((0, 0.0));
+        .min_by(|a, b| {
+            // The tightest box of the panels themselves.
+            let area = |k: usize| {
+                let [(u0, u1), (v0, v1)] = growing.extents[k];
+                (u1 - u0) * (v1 - v0)
+            };
+            area(a.0).total_cmp(&area(b.0))
+        })
+        .map_or((0, 0.0), |(k, quarter)| (k, if quarter { std::f64::consts::FRAC_PI_2 } else { 0.0 }));
     let angle = -(std::f64::consts::PI * best.0 as f64 / FIT_ORIENTATIONS as f64) + best.1;
     let rotation = Rotation2::new(angle);
     let turned: Vec<P2> = outline.iter().map(|p| rotation * p).collect();

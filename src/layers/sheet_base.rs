@@ -90,19 +90,6 @@ fn base_pieces(
     Ok((pieces, notes))
 }
 
-/// Panel `corners` as a [`FlatPanel`] of `cell`.
-fn flat_panel(cell: &MorphCell, face: &crate::pattern::PanelFace, corners: &[P2; 4]) -> FlatPanel {
-    let [first, second] = face.panel.creases();
-    let lengths = [cell.crease_length(first), cell.crease_length(second)];
-    let dirs = [(corners[1] - corners[0]) / lengths[0], (corners[3] - corners[0]) / lengths[1]];
-    let sector = if matches!(face.panel, crate::pattern::Panel::A1 | crate::pattern::Panel::A2) {
-        cell.alpha()
-    } else {
-        cell.beta()
-    };
-    FlatPanel { panel: face.panel, origin: corners[0], dirs, lengths, sector }
-}
-
 fn base_piece(
     cell: &MorphCell,
     pattern: &Tessellation,
@@ -130,7 +117,8 @@ fn base_piece(
     let mut panels = Vec::new();
     for laid in &piece.panels {
         let face = pattern.panels[laid.face];
-        let flat = flat_panel(cell, &face, &laid.corners);
+        let first_crease = laid.corners[1] - laid.corners[0];
+        let flat = FlatPanel::laid(cell, face.panel, laid.corners[0], first_crease.y.atan2(first_crease.x));
         let name = CellPanel { cell: face.cell, panel: face.panel };
         // Fitted to the panel less the strip along each edge a seam's label may take.
         let room = offset_polygon(&flat.outline(), -(SEAM_LABEL_INSET + 0.5 * SEAM_LABEL_HEIGHT));

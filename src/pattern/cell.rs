@@ -1,6 +1,6 @@
 //! The fixed shape of one Morph cell and the map from path parameter to folded state.
 
-use super::{Crease, PathPoint, PathRate, dihedral_angle};
+use super::{Crease, Panel, PathPoint, PathRate, dihedral_angle};
 use crate::design::PatternSpec;
 use crate::numerics::find_root;
 use nalgebra::Vector3;
@@ -50,6 +50,11 @@ impl MorphCell {
     /// Sector angle of the b–c panels B1 and B2 (rad).
     pub fn beta(&self) -> f64 {
         self.beta
+    }
+
+    /// The corner angle of `panel` at its creases' meeting point (rad): α or β.
+    pub fn sector(&self, panel: Panel) -> f64 {
+        if matches!(panel, Panel::A1 | Panel::A2) { self.alpha } else { self.beta }
     }
 
     /// Length of crease X (mm).

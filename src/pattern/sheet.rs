@@ -14,8 +14,6 @@
 
 #[cfg(test)]
 use super::CreasePlace;
-#[cfg(test)]
-use super::Panel;
 use super::{CellVertex, Crease, MorphCell, PathPoint, Tessellation};
 use nalgebra::{Point3, Vector3};
 
@@ -173,7 +171,7 @@ mod tests {
             assert!(((e1 - o) + (e2 - o) - (f - o)).norm() < tolerance, "planar parallelogram");
             assert!(((e1 - o).norm() - cell.crease_length(first)).abs() < tolerance);
             assert!(((e2 - o).norm() - cell.crease_length(second)).abs() < tolerance);
-            let sector = if matches!(face.panel, Panel::A1 | Panel::A2) { cell.alpha() } else { cell.beta() };
+            let sector = cell.sector(face.panel);
             assert!(((e1 - o).angle(&(e2 - o)) - sector).abs() < 1e-12, "sector angle");
         }
         for crease in &pattern.creases {
