@@ -85,7 +85,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     std::fs::create_dir_all("docs")?;
     let title = "Fig. 4 B-C reproduced: default design, N5B8, E_p = 1000 MPa, A_p = 15 mm^2";
-    std::fs::write("docs/fig4.svg", load_curves_svg(title, &curves, &[], "cell length L (mm)")?)?;
+    std::fs::write("docs/fig4.svg", load_curves_svg(title, &curves, &[], "cell length L (mm)", &[])?)?;
     println!("Deviation from the analytical model (of its largest energy and force magnitude):\n\n{table}");
 
     let accuracy = accuracy_study(&design);

@@ -4,9 +4,12 @@
 //! row alike, and `programmed-4x3`, each row with its own bands) from rest to every row
 //! reverted on the bar-and-hinge model, N5B8 panels with K_b/K_f = 100, 1000 and 10⁵, and writes
 //! `docs/sheet-snaps.md`: at which lengths which rows change branch, with the force before and
-//! after, and `docs/sheet-snaps.svg`: the force and energy against the sheet's length.
+//! after, and `docs/sheet-snaps.svg`: the force and energy against the sheet's length, with the
+//! uniform sheet's frames at K_b/K_f = 10⁵, at rest and after each of its snaps.
 
 use morphcut::design::{Design, SimulationTable};
+use morphcut::export::mesh_view::{MAX_PLOT_FRAMES, mesh_picture};
+use morphcut::export::picture::Picture;
 use morphcut::export::simulation_plot::{LoadCurve, load_curves_svg};
 use morphcut::simulation::{RowBranch, SimulationRun, SimulationSpec, simulate, unwatched};
 use std::fmt::Write as _;
@@ -16,6 +19,8 @@ const TEMPLATES: [&str; 2] = ["uniform-4x3", "programmed-4x3"];
 const RATIOS: [f64; 3] = [100.0, 1e3, 1e5];
 /// Increments from rest to every row reverted: 0.68 mm of the 4-row sheet's length each.
 const INCREMENTS: usize = 120;
+/// The ratio whose frames are drawn under the curves: the stiffest, where rows snap whole.
+const FRAMES_RATIO: f64 = 1e5;
 
 fn design(name: &str) -> Design {
     let path = format!("{}/templates/sheets/{name}.toml", env!("CARGO_MANIFEST_DIR"));
@@ -84,6 +89,7 @@ fn main() {
     .unwrap();
     writeln!(out, "|---|---|---|---|---|---|").unwrap();
     let mut curves = Vec::new();
+    let mut frames: Vec<Picture> = Vec::new();
     for name in TEMPLATES {
         let design = design(name);
         for ratio in RATIOS {
@@ -101,6 +107,14 @@ fn main() {
                     writeln!(out, "| {name} | {ratio} | {events} | {how} | {} | {seconds:.1} s |", end.join(", "))
                         .unwrap();
                     println!("{name} at {ratio}: {how} ({seconds:.1} s)");
+                    if name == "uniform-4x3" && ratio == FRAMES_RATIO {
+                        let snapped = run.row_snaps().into_iter().map(|snap| snap.increment);
+                        frames = std::iter::once(0)
+                            .chain(snapped)
+                            .take(MAX_PLOT_FRAMES)
+                            .map(|n| mesh_picture(&run.mesh, &run.increments[n]))
+                            .collect();
+                    }
                     if name == "uniform-4x3" {
                         curves.push(LoadCurve {
                             label: format!("{name}, K_b/K_f = {ratio}"),
@@ -118,7 +132,10 @@ fn main() {
     }
     writeln!(
         out,
-        "\n![Force and energy of the uniform 4 × 3 sheet against its length](sheet-snaps.svg)\n\n\
+        "\n![Force and energy of the uniform 4 × 3 sheet against its length, and its frames at K_b/K_f = 10⁵](sheet-snaps.svg)\n\n\
+         Under the curves, the uniform sheet at K_b/K_f = 10⁵ at rest and after each of its snaps, \
+         seen from above and in front, row 0 at the left, the cells on the reverted branch \
+         in darker shades.\n\n\
          `morphcut simulate` of the same scene writes these curves with the rigid sheet's beside them, the \
          rows' reverted cells per increment in its CSV, and the sheet's shape at every increment in its \
          FOLD frames and viewer page."
@@ -127,10 +144,11 @@ fn main() {
     let docs = concat!(env!("CARGO_MANIFEST_DIR"), "/docs");
     std::fs::write(format!("{docs}/sheet-snaps.md"), out).expect("docs/sheet-snaps.md");
     let svg = load_curves_svg(
-        "uniform-4x3 squeezed: energy and force along the sheet's length",
+        "uniform-4x3 squeezed: energy and force along the sheet's length; frames at K_b/K_f = 100000",
         &curves,
         &[],
         "sheet length (mm)",
+        &frames,
     )
     .expect("the chart");
     std::fs::write(format!("{docs}/sheet-snaps.svg"), svg).expect("docs/sheet-snaps.svg");

@@ -3,6 +3,7 @@
 
 use crate::Error;
 use crate::design::{Design, Effect, Loading, SimulationOutput};
+use crate::export::mesh_view::plot_frames;
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold, write_snap_fold};
 use crate::mechanics::SheetModel;
@@ -185,7 +186,7 @@ pub fn simulate(
             .collect();
         let title = format!("{name}: energy and force along L");
         let axis = if design.tessellation().is_sheet() { "sheet length (mm)" } else { "cell length L (mm)" };
-        let svg = load_curves_svg(&title, &curves, &shares, axis).map_err(Error::Output)?;
+        let svg = load_curves_svg(&title, &curves, &shares, axis, &plot_frames(&run)).map_err(Error::Output)?;
         files.push(OutputFile::new(format!("{name}-simulation.svg"), "svg", "simulation", svg.into_bytes()));
     }
     if scene.writes(SimulationOutput::Fold) {

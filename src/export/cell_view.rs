@@ -36,7 +36,7 @@ pub struct CellView {
 
 /// Projects a 3D point for a view from above and in front (yaw about z, then pitch): the point
 /// on the picture plane and its depth (far is larger).
-fn project(p: &Point3<f64>) -> (P2, f64) {
+pub(super) fn project(p: &Point3<f64>) -> (P2, f64) {
     let (yaw, pitch) = (35f64.to_radians(), 55f64.to_radians());
     let (sy, cy) = yaw.sin_cos();
     let (sp, cp) = pitch.sin_cos();

@@ -1,9 +1,9 @@
 //! The energy landscape as a picture (`morphcut plot`, plotters' SVG backend): U_T and its parts,
 //! the force, Poisson's ratio along the path, and key frames of the cell.
 
-use super::chart::{ChartStyle, Curve, Guide, LineChart, Marker, draw_line_chart, plot_error, rgb};
+use super::chart::{ChartStyle, Curve, Guide, LineChart, Marker, draw_line_chart, plot_error};
+use super::picture::{Picture, Shape, draw_picture};
 use crate::export::cell_view::{CellView, STRING_COLOR};
-use crate::layers::polygon::bounds;
 use crate::mechanics::{EnergyModel, EnergyPoint, Stability};
 use plotters::prelude::*;
 
@@ -130,25 +130,18 @@ pub fn landscape_svg(model: &EnergyModel, stability: &Stability, title: &str) ->
             (cell.reverted_s(), "reverted (L2)"),
         ]) {
             let view = CellView::new(cell, &cell.at(s), None);
-            let (lo, hi) = bounds(view.points());
-            let size = (hi.x - lo.x).max(hi.y - lo.y) * 1.1;
-            let (cx, cy) = (0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
-            let mut frame = ChartBuilder::on(area)
-                .caption(label, ("sans-serif", 16))
-                .build_cartesian_2d((cx - 0.5 * size)..(cx + 0.5 * size), (cy - 0.5 * size)..(cy + 0.5 * size))
-                .map_err(plot_error)?;
-            for panel in &view.panels {
-                let corners: Vec<(f64, f64)> = panel.corners.iter().map(|p| (p.x, p.y)).collect();
-                let fill = rgb(panel.fill);
-                frame.draw_series(std::iter::once(Polygon::new(corners.clone(), fill.filled()))).map_err(plot_error)?;
-                let mut outline = corners.clone();
-                outline.push(corners[0]);
-                frame.draw_series(LineSeries::new(outline, BLACK.mix(0.8))).map_err(plot_error)?;
-            }
-            for string in &view.strings {
-                let line = string.iter().map(|p| (p.x, p.y));
-                frame.draw_series(LineSeries::new(line, rgb(STRING_COLOR).stroke_width(2))).map_err(plot_error)?;
-            }
+            let picture = Picture {
+                caption: label.to_string(),
+                shapes: view
+                    .panels
+                    .into_iter()
+                    .map(|panel| Shape { corners: panel.corners, fill: panel.fill })
+                    .collect(),
+                outline: 0.8,
+                lines: view.strings,
+                line_color: STRING_COLOR,
+            };
+            draw_picture(area, &picture, 16)?;
         }
         root.present().map_err(plot_error)?;
     }

@@ -1,7 +1,9 @@
 //! Energy and reaction force against the cell length L, simulated curves over the analytical
-//! ones, as in the paper's Fig. 4B–C (plotters' SVG backend).
+//! ones, as in the paper's Fig. 4B–C (plotters' SVG backend), with frames of the deformed mesh
+//! under them.
 
 use super::chart::{ChartStyle, Curve, LineChart, draw_line_chart, plot_error};
+use super::picture::{Picture, draw_picture};
 use plotters::prelude::*;
 
 /// One curve of energy U (N·mm) and force F (N) against L (mm).
@@ -87,21 +89,33 @@ pub fn load_charts(curves: &[LoadCurve], shares: &[ShareCurve], length_axis: &st
     charts
 }
 
-/// The charts of [`load_charts`] as an SVG document.
+/// Height of the strip of frames under the charts (pixels).
+const FRAME_STRIP_HEIGHT: u32 = 330;
+
+/// The charts of [`load_charts`] as an SVG document, with `frames` in a strip under them.
 pub fn load_curves_svg(
     title: &str,
     curves: &[LoadCurve],
     shares: &[ShareCurve],
     length_axis: &str,
+    frames: &[Picture],
 ) -> Result<String, String> {
     let charts = load_charts(curves, shares, length_axis);
+    let strip = if frames.is_empty() { 0 } else { FRAME_STRIP_HEIGHT };
     let mut buffer = String::new();
     {
-        let root = SVGBackend::with_string(&mut buffer, (1000, 550 * charts.len() as u32)).into_drawing_area();
+        let charts_height = 550 * charts.len() as u32;
+        let root = SVGBackend::with_string(&mut buffer, (1000, charts_height + strip)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
         let root = root.titled(title, ("sans-serif", 24)).map_err(plot_error)?;
-        for (panel, chart) in root.split_evenly((charts.len(), 1)).iter().zip(&charts) {
+        let (panels, strip) = root.split_vertically(root.dim_in_pixel().1.saturating_sub(strip));
+        for (panel, chart) in panels.split_evenly((charts.len(), 1)).iter().zip(&charts) {
             draw_line_chart(panel, chart, &ChartStyle::SVG)?;
+        }
+        if !frames.is_empty() {
+            for (area, frame) in strip.split_evenly((1, frames.len())).iter().zip(frames) {
+                draw_picture(area, frame, 13)?;
+            }
         }
         root.present().map_err(plot_error)?;
     }

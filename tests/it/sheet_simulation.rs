@@ -246,6 +246,14 @@ fn simulate_runs_a_sheet_and_says_which_rows_snap() {
     for name in ["two-by-two-simulation.svg", "two-by-two-simulation.fold", "two-by-two-simulation-viewer.html"] {
         assert!(out.join(name).is_file(), "{name}");
     }
+    // Under the curves, the five frames (start, quarters, end), a triangle per polygon: 4 cells
+    // of 4 panels of 4 triangles each.
+    let svg = std::fs::read_to_string(out.join("two-by-two-simulation.svg")).unwrap();
+    assert_eq!(svg.matches("<polygon").count(), 5 * 4 * 4 * 4, "five frames of the sheet's 64 triangles");
+    assert!(
+        svg.contains("mm: all expanded") && svg.contains("mm: all reverted"),
+        "the first and last frames' captions"
+    );
 }
 
 /// Ctrl-C stops a long sheet simulation: exit 130, a message saying nothing was written, and

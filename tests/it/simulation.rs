@@ -327,6 +327,9 @@ fn simulate_on_the_template_scene_writes_csv_plot_and_fold_frames() {
     for text in ["analytical (rigid panels)", "K_b/K_f = 100", "share of the simulated energy", "panel_stretching"] {
         assert!(svg.contains(text), "{text}");
     }
+    // The scene's five frames under the curves, from the expanded cell to the reverted one.
+    assert_eq!(svg.matches("<polygon").count(), 5 * 16, "five frames of the cell's 16 triangles");
+    assert!(svg.contains("mm: expanded") && svg.contains("mm: reverted"), "the first and last frames' captions");
     let fold: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("prototype-simulation.fold")).unwrap()).unwrap();
     assert_eq!(fold["file_spec"], 1.2);

@@ -163,6 +163,7 @@ fn the_sheet_page_lists_every_stable_state_with_its_path() {
     let states = check["tessellation"]["stable_states"].as_array().unwrap();
     let paths = data["paths"].as_array().unwrap();
     assert_eq!(paths.len(), states.len(), "a path per stable state");
+    assert_eq!(data["length_axis"], "sheet length (mm)");
     let frames = data["frames"].as_array().unwrap();
     for (path, state) in paths.iter().zip(states) {
         let last = &frames[path["frames"].as_array().unwrap().last().unwrap().as_u64().unwrap() as usize];
@@ -219,6 +220,7 @@ fn the_simulation_page_shows_every_increment_as_simulated() {
     let page = std::fs::read_to_string(&page_path).unwrap();
     let data = embedded(&page);
     assert_eq!(data["kind"], "simulation");
+    assert_eq!(data["length_axis"], "cell length L (mm)");
     let from_simulate = std::fs::read_to_string(simulated.join("prototype-simulation-viewer.html")).unwrap();
     assert_eq!(embedded(&from_simulate), data, "`simulate` writes the same page as `view --scene`");
 
@@ -269,6 +271,7 @@ fn a_sheet_simulation_page_shows_every_node_and_each_rows_bands() {
     let output = morphcut(&["view", "--scene", scene.to_str().unwrap(), "--out", page_path.to_str().unwrap()]);
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let data = embedded(&std::fs::read_to_string(&page_path).unwrap());
+    assert_eq!(data["length_axis"], "sheet length (mm)", "the charts run along the sheet's length");
     let frames = data["frames"].as_array().unwrap();
     assert_eq!(frames.len(), 41, "a frame per increment");
     // A 2 x 2 sheet: 4 centres O, 6 crease ends along each lattice, 9 far corners, and the 16

@@ -2,7 +2,9 @@
 //! the strings between the anchor holes, and frames along the folding path from the expanded to
 //! the reverted state, with the stable states, the barrier and ψmax among them.
 
-use super::scene::{Frame, LayerThicknesses, Mark, ViewFace, ViewPath, ViewString, ViewerScene, point, value};
+use super::scene::{
+    CELL_LENGTH_AXIS, Frame, LayerThicknesses, Mark, ViewFace, ViewPath, ViewString, ViewerScene, point, value,
+};
 use crate::design::FabricationSpec;
 use crate::export::fold_angle;
 use crate::layers::{Fabrication, Material};
@@ -119,6 +121,7 @@ pub fn cell_scene(input: &CellViewInput) -> ViewerScene {
     ViewerScene {
         title: input.title.clone(),
         kind: "cell",
+        length_axis: CELL_LENGTH_AXIS,
         summary: input.summary.clone(),
         faces,
         creases: pattern.creases.iter().map(|c| c.vertices).collect(),

@@ -63,6 +63,7 @@ mod tests {
         let scene = ViewerScene {
             title: "</script><script>alert(1)</script>&\"'".into(),
             kind: "cell",
+            length_axis: scene::CELL_LENGTH_AXIS,
             summary: vec!["</script>".into()],
             faces: Vec::new(),
             creases: Vec::new(),

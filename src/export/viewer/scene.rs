@@ -11,14 +11,20 @@ use serde::Serialize;
 const POINT_DECIMALS: i32 = 3;
 /// Significant decimals of the printed quantities: energies, forces, lengths, angles.
 const VALUE_DECIMALS: i32 = 6;
+/// The charts' length axis on a cell's page.
+pub const CELL_LENGTH_AXIS: &str = "cell length L (mm)";
+/// The charts' length axis on a sheet's page.
+pub const SHEET_LENGTH_AXIS: &str = "sheet length (mm)";
 
 /// The whole page's data.
 #[derive(Debug, Clone, Serialize)]
 pub struct ViewerScene {
     /// The page's title.
     pub title: String,
-    /// `"cell"` or `"sheet"`.
+    /// `"cell"`, `"sheet"` or `"simulation"`.
     pub kind: &'static str,
+    /// The title of the charts' length axis: a cell's L or a sheet's length.
+    pub length_axis: &'static str,
     /// Lines of text beside the view: the verdict and its numbers.
     pub summary: Vec<String>,
     /// The panels.

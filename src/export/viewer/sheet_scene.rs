@@ -5,7 +5,7 @@
 //! A sheet's panels are drawn bare (its covers and decorative paper are cut by `build` but not
 //! drawn here yet); its strings run between the far corners, as the sheet model has them.
 
-use super::scene::{Frame, Mark, ViewFace, ViewPath, ViewString, ViewerScene, point, value};
+use super::scene::{Frame, Mark, SHEET_LENGTH_AXIS, ViewFace, ViewPath, ViewString, ViewerScene, point, value};
 use crate::export::fold_angle;
 use crate::mechanics::{SheetAnalysis, SheetModel};
 use crate::pattern::{Panel, Tessellation, fold_angle as dihedral_of, sheet_positions};
@@ -128,6 +128,7 @@ pub fn sheet_scene(title: String, summary: Vec<String>, model: &SheetModel, anal
     ViewerScene {
         title,
         kind: "sheet",
+        length_axis: SHEET_LENGTH_AXIS,
         summary,
         faces,
         creases: pattern.creases.iter().map(|c| c.vertices).collect(),

@@ -2,7 +2,9 @@
 //! simulation's own triangle mesh (bent and stretched panels as simulated, not the rigid cell),
 //! with the listed effects' energies, the reaction force, the energy minima and the jumps.
 
-use super::scene::{Frame, Mark, ViewFace, ViewPath, ViewString, ViewerScene, point, value};
+use super::scene::{
+    CELL_LENGTH_AXIS, Frame, Mark, SHEET_LENGTH_AXIS, ViewFace, ViewPath, ViewString, ViewerScene, point, value,
+};
 use crate::design::Effect;
 use crate::export::fold_angle;
 use crate::pattern::Panel;
@@ -112,6 +114,7 @@ pub fn simulation_scene(input: &SimulationViewInput) -> ViewerScene {
     ViewerScene {
         title: input.title.clone(),
         kind: "simulation",
+        length_axis: if pattern.cell_vertices.len() > 1 { SHEET_LENGTH_AXIS } else { CELL_LENGTH_AXIS },
         summary: input.summary.clone(),
         faces,
         creases: pattern.creases.iter().map(|c| c.vertices).collect(),

@@ -228,7 +228,7 @@
       ctx.fillText(format(v, yt.step), margin.left - 4, Y(v) + 4);
     }
     ctx.textAlign = "center";
-    ctx.fillText(data.kind === "sheet" ? "sheet length (mm)" : "cell length L (mm)", margin.left + (w - margin.left - margin.right) / 2, h - 6);
+    ctx.fillText(data.length_axis, margin.left + (w - margin.left - margin.right) / 2, h - 6);
     ctx.textAlign = "left";
     ctx.fillText(chart.title, margin.left, 13);
     ctx.strokeStyle = "#222";
