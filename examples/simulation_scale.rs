@@ -35,7 +35,10 @@ fn design(rows: usize, columns: usize) -> Design {
 }
 
 fn model(design: &Design, solver: &str) -> BarHingeModel {
-    let table: SimulationTable = toml::from_str(&format!("{KEYS}solver = \"{solver}\"\n")).expect("scene TOML");
+    // The loading is driven here, increment by increment; the scene's own increments only have
+    // to pass its time limit on the largest sheet.
+    let keys = format!("{KEYS}solver = \"{solver}\"\nincrements = 1\n");
+    let table: SimulationTable = toml::from_str(&keys).expect("scene TOML");
     let scene = SimulationSpec::from_table(&table, design).expect("valid scene");
     BarHingeModel::of_sheet(design, &scene)
 }
@@ -187,6 +190,30 @@ fn main() {
     )
     .unwrap();
     println!("10x10, 55 increments: {seconds:.2} s");
+
+    writeln!(out, "\n## A 10 × 10 sheet's whole loading in 120 increments\n").unwrap();
+    let template = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml"))
+        .expect("the uniform template");
+    let ten = template.replace("rows = 4 ", "rows = 10 ").replace("columns = 3 ", "columns = 10 ");
+    let design = Design::from_toml(&ten, "uniform-10x10").expect("the template at 10 x 10");
+    let shape = (design.tessellation().rows, design.tessellation().columns);
+    assert_eq!(shape, (10, 10), "the template's rows and columns replaced");
+    let table: SimulationTable = toml::from_str(&format!("{KEYS}increments = 120\n")).expect("scene TOML");
+    let scene = SimulationSpec::from_table(&table, &design).expect("valid scene");
+    let start = Instant::now();
+    let run = simulate(&design, &scene, &mut unwatched).expect("the 10 x 10 sheet's whole loading runs");
+    let seconds = start.elapsed().as_secs_f64();
+    let jumps = run.increments.iter().filter(|step| step.jumped()).count();
+    writeln!(
+        out,
+        "The uniform template (`templates/sheets/uniform-4x3.toml`) at 10 rows and 10 columns, {} coordinates, \
+         squeezed from rest to the length of every row reverted in 120 increments as `simulate` runs it ({jumps} jumps), {} Newton \
+         iterations: {seconds:.2} s, against the 1 s aimed at.",
+        3 * run.mesh.node_count,
+        run.newton_iterations
+    )
+    .unwrap();
+    println!("10x10 template, 120 increments: {seconds:.2} s");
 
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/simulation-scale.md");
     std::fs::write(path, out).expect("docs/simulation-scale.md written");

@@ -19,7 +19,19 @@ use faer::sparse::linalg::cholesky::{
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, Mat, Par, Side, Spec};
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
+
+/// Vectors kept beyond the modes asked for in the subspace iteration: they speed the
+/// convergence of the last modes asked for.
+const MODE_GUARDS: usize = 4;
+/// Geometric bisections of the tenfold step below the shift that makes a stiffness positive
+/// definite, for its lowest modes: the shift ends within 4 % of the lowest eigenvalue's size.
+const MODE_SHIFT_BISECTIONS: usize = 6;
+/// Subspace iterations allowed for the lowest modes of a sparse stiffness.
+const MAX_MODE_ITERATIONS: usize = 200;
+/// The modes have converged when their Ritz values change by less than this, relative to the
+/// largest of them.
+const MODE_TOL: f64 = 1e-10;
 
 /// The free coordinates' system of one model.
 #[derive(Debug)]
@@ -142,6 +154,160 @@ impl ReducedSystem {
     /// Whether the free block of `stiffness` is positive definite.
     pub fn is_positive_definite(&self, stiffness: &Stiffness) -> bool {
         self.factor(stiffness, 0.0).is_some_and(|factor| factor.is_positive_definite())
+    }
+
+    /// How many eigenvalues of the free block of `stiffness` are negative: by the inertia of
+    /// its LDLᵀ (Sylvester's law) when sparse, by its eigenvalues when dense; `None` when it
+    /// cannot be factored.
+    pub fn negative_eigenvalues(&self, stiffness: &Stiffness) -> Option<usize> {
+        match (stiffness, &self.sparse) {
+            (Stiffness::Sparse(sparse), Some(plan)) => match plan.factor(sparse, 0.0)? {
+                Factor::Ldlt { negative_pivots, .. } => Some(negative_pivots),
+                _ => None,
+            },
+            (stiffness, _) => {
+                let reduced = stiffness.dense().select_rows(&self.free).select_columns(&self.free);
+                Some(reduced.symmetric_eigenvalues().iter().filter(|e| **e < 0.0).count())
+            }
+        }
+    }
+
+    /// The free block of `stiffness` times `x`.
+    fn product(&self, stiffness: &Stiffness, x: &DVector<f64>) -> DVector<f64> {
+        let mut full = DVector::zeros(stiffness_dofs(stiffness));
+        for (&dof, value) in self.free.iter().zip(x.iter()) {
+            full[dof] = *value;
+        }
+        let y = match stiffness {
+            Stiffness::Dense(matrix) => matrix * full,
+            Stiffness::Sparse(sparse) => {
+                let mut y = DVector::zeros(full.len());
+                for column in 0..full.len() {
+                    if full[column] != 0.0 {
+                        for (row, slot) in sparse.pattern().column(column) {
+                            y[row] += sparse.values()[slot] * full[column];
+                        }
+                    }
+                }
+                y
+            }
+        };
+        DVector::from_iterator(self.free.len(), self.free.iter().map(|&dof| y[dof]))
+    }
+
+    /// The `count` lowest eigenpairs (λ in N/mm, unit vector) of the free block of `stiffness`,
+    /// lowest first: a state's most unstable modes. Dense: the symmetric eigensolver. Sparse:
+    /// subspace inverse iteration on the block shifted to positive definite, which converges to
+    /// the eigenvectors of the lowest eigenvalues, with [`MODE_GUARDS`] more vectors than asked
+    /// for to speed it, then Rayleigh–Ritz on the subspace; the shift as
+    /// [`ReducedSystem::positive_definite_shift`] finds it from `first` and in `attempts`.
+    /// `None` when it cannot be factored.
+    pub fn lowest_modes(
+        &self,
+        stiffness: &Stiffness,
+        count: usize,
+        first: f64,
+        attempts: usize,
+    ) -> Option<Vec<(f64, DVector<f64>)>> {
+        let n = self.free.len();
+        let count = count.min(n);
+        if self.sparse.is_none() || matches!(stiffness, Stiffness::Dense(_)) {
+            let reduced = stiffness.dense().select_rows(&self.free).select_columns(&self.free);
+            let eigen = reduced.symmetric_eigen();
+            let mut order: Vec<usize> = (0..n).collect();
+            order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
+            return Some(
+                order[..count]
+                    .iter()
+                    .map(|&k| (eigen.eigenvalues[k], eigen.eigenvectors.column(k).into_owned()))
+                    .collect(),
+            );
+        }
+        let (shift, mut factor) = self.positive_definite_shift(stiffness, first, attempts)?;
+        // Inverse iteration converges as fast as the lowest eigenvalues of the shifted block
+        // are far apart relative to their size: the shift, found to a tenfold step, is brought
+        // close to the lowest eigenvalue by bisecting (geometrically) the step below it.
+        let (mut low, mut high) = (shift / 10.0, shift);
+        for _ in 0..MODE_SHIFT_BISECTIONS {
+            if high == 0.0 {
+                break;
+            }
+            let middle = (low * high).sqrt();
+            match self.factor(stiffness, middle).filter(Factor::is_positive_definite) {
+                Some(closer) => (high, factor) = (middle, closer),
+                None => low = middle,
+            }
+        }
+        let width = (count + MODE_GUARDS).min(n);
+        // A start with a part along every mode, its columns independent.
+        let mut basis: Vec<DVector<f64>> = (0..width)
+            .map(|j| {
+                DVector::from_fn(n, |k, _| {
+                    1.0 + ((k * (j + 1) + j) % 7) as f64 / 7.0 + if k % width == j { 1.0 } else { 0.0 }
+                })
+            })
+            .collect();
+        orthonormalize(&mut basis);
+        let mut ritz = vec![f64::INFINITY; count];
+        for _ in 0..MAX_MODE_ITERATIONS {
+            basis = basis.iter().map(|v| factor.solve(v)).collect::<Option<Vec<_>>>()?;
+            orthonormalize(&mut basis);
+            let pairs = self.rayleigh_ritz(stiffness, &basis);
+            let values: Vec<f64> = pairs.iter().take(count).map(|(value, _)| *value).collect();
+            let scale = values.iter().fold(f64::MIN_POSITIVE, |m, v| m.max(v.abs()));
+            let settled = values.iter().zip(&ritz).all(|(now, before)| (now - before).abs() <= MODE_TOL * scale);
+            ritz = values;
+            basis = pairs.into_iter().map(|(_, vector)| vector).collect();
+            if settled {
+                break;
+            }
+        }
+        let modes: Vec<(f64, DVector<f64>)> = ritz.into_iter().zip(basis).collect();
+        modes.iter().all(|(value, vector)| value.is_finite() && vector.iter().all(|v| v.is_finite())).then_some(modes)
+    }
+
+    /// The Ritz pairs of the free block of `stiffness` on the orthonormal `basis`, lowest first.
+    fn rayleigh_ritz(&self, stiffness: &Stiffness, basis: &[DVector<f64>]) -> Vec<(f64, DVector<f64>)> {
+        let images: Vec<DVector<f64>> = basis.iter().map(|v| self.product(stiffness, v)).collect();
+        let m = basis.len();
+        let projected = DMatrix::from_fn(m, m, |i, j| 0.5 * (basis[i].dot(&images[j]) + basis[j].dot(&images[i])));
+        let eigen = projected.symmetric_eigen();
+        let mut order: Vec<usize> = (0..m).collect();
+        order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
+        order
+            .into_iter()
+            .map(|k| {
+                let weights = eigen.eigenvectors.column(k);
+                let vector =
+                    basis.iter().zip(weights.iter()).fold(DVector::zeros(basis[0].len()), |sum, (v, w)| sum + v * *w);
+                (eigen.eigenvalues[k], vector.normalize())
+            })
+            .collect()
+    }
+}
+
+/// Coordinates of a stiffness.
+fn stiffness_dofs(stiffness: &Stiffness) -> usize {
+    match stiffness {
+        Stiffness::Dense(matrix) => matrix.nrows(),
+        Stiffness::Sparse(sparse) => sparse.pattern().dofs(),
+    }
+}
+
+/// Makes `vectors` orthonormal in place (modified Gram–Schmidt, twice for round-off).
+fn orthonormalize(vectors: &mut [DVector<f64>]) {
+    for _ in 0..2 {
+        for j in 0..vectors.len() {
+            for i in 0..j {
+                let along = vectors[i].dot(&vectors[j]);
+                let earlier = vectors[i].clone();
+                vectors[j].axpy(-along, &earlier, 1.0);
+            }
+            let norm = vectors[j].norm();
+            if norm > 0.0 {
+                vectors[j] /= norm;
+            }
+        }
     }
 }
 
@@ -341,6 +507,36 @@ mod tests {
             assert_eq!(sparse_factor.is_positive_definite(), dense_factor.is_positive_definite());
             // A shift moves every eigenvalue: enough of one makes the block positive definite.
             assert!(sparse_system.factor(&sparse, 10.0).unwrap().is_positive_definite());
+        }
+    }
+
+    /// The sparse subspace iteration finds the lowest eigenpairs the dense eigensolver finds,
+    /// on blocks with none, one and several negative eigenvalues, and both count them alike.
+    #[test]
+    fn the_lowest_modes_are_the_dense_eigensolvers() {
+        for (nodes, diagonal) in [(40, 3.0), (40, 1.45), (60, 0.9)] {
+            let free: Vec<usize> = (0..3 * nodes).filter(|&d| d != 1 && d != 3 * nodes - 2).collect();
+            let (sparse, dense) = chain(nodes, |dof| diagonal + 0.01 * (dof % 7) as f64);
+            let (sparse_system, dense_system) =
+                (ReducedSystem::new(pattern_of(&sparse), free.clone()), ReducedSystem::new(None, free.clone()));
+            let negative = dense_system.negative_eigenvalues(&dense).unwrap();
+            assert_eq!(sparse_system.negative_eigenvalues(&sparse), Some(negative), "{nodes} nodes, {diagonal}");
+            let count = negative.clamp(1, 3);
+            let expected = dense_system.lowest_modes(&dense, count, 1e-8, 30).unwrap();
+            let found = sparse_system.lowest_modes(&sparse, count, 1e-8, 30).unwrap();
+            let reduced = dense.dense().select_rows(&free).select_columns(&free);
+            for ((value, vector), (expected_value, _)) in found.iter().zip(&expected) {
+                assert!(
+                    (value - expected_value).abs() <= 1e-8 * expected_value.abs().max(1.0),
+                    "{value} vs {expected_value}"
+                );
+                let residual = (&reduced * vector - vector * *value).amax();
+                assert!(residual <= 1e-6, "{nodes} nodes, {diagonal}: K v − λ v = {residual:e}");
+                assert!((vector.norm() - 1.0).abs() < 1e-12);
+            }
+            if negative > 0 {
+                assert!(found[0].0 < 0.0, "the most unstable mode first");
+            }
         }
     }
 

@@ -6,7 +6,8 @@
 //! Soft panels can give the path limit points in L (the branch ends) or bifurcations (it turns
 //! unstable). A real cell jumps there, at a fixed L, to a stable state of less energy;
 //! [`PathFollower::settle`] finds where it lands by descending the energy, and
-//! [`PathFollower::leave_unstable`] pushes an unstable state along its most unstable mode first.
+//! [`PathFollower::leave_unstable`] pushes an unstable state along each of its unstable modes
+//! first.
 //!
 //! Boundary conditions: the far end of X is fixed; the far end of Y moves along the line through
 //! it (its y and z are fixed, its x is driven); O stays in the symmetry plane y = 0. That removes
@@ -39,10 +40,21 @@ const MIN_STEP_FRACTION: f64 = 1e-12;
 /// How far (mm, over the free coordinates' unit mode) an unstable state is pushed along its most
 /// unstable mode before it settles.
 const UNSTABLE_MODE_KICK: f64 = 1e-2;
-/// Inverse iterations allowed for the most unstable mode of a sparse stiffness.
-const MAX_MODE_ITERATIONS: usize = 200;
-/// The mode has converged when its direction changes by less than this (unit vector norm).
-const MODE_TOL: f64 = 1e-10;
+/// Most unstable modes an unstable state is left along: each costs two descents.
+const MAX_UNSTABLE_MODES: usize = 8;
+
+/// Equilibria the fallback predictor extrapolates from: two, for the secant. Measured on the
+/// uniform template at 10 × 10 cells, K_b/K_f = 100, 120 increments: the tangent alone took
+/// 2,757 Newton iterations and lost the path three times; the tangent, then the secant where it
+/// fails, 1,049 and never; the secant first, 1,270; a parabola through three first, 3,480 (the
+/// rows' partings are kinks in the path). On the cell the tangent alone is the fastest, and the
+/// fallback leaves its loading as it was.
+const TRAIL_LENGTH: usize = 2;
+
+/// The secant through the equilibria `older` and `newer` (each with its length, mm), at `length`.
+fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64) -> DVector<f64> {
+    newer + (newer - older) * ((length - at) / (at - before))
+}
 
 /// A converged equilibrium.
 pub struct Equilibrium {
@@ -164,6 +176,9 @@ pub struct PathFollower<'a> {
     /// The first driven coordinate at L = 0: x of X's end, so that x_Y = origin − L.
     origin: f64,
     tolerance: f64,
+    /// The last [`TRAIL_LENGTH`] equilibria [`PathFollower::advance`] reached, older first, each
+    /// with its length (mm), at distinct lengths: the fallback predictor's.
+    trail: Vec<(f64, DVector<f64>)>,
     /// Newton iterations since construction (for cost reports).
     pub newton_iterations: usize,
 }
@@ -173,7 +188,7 @@ impl<'a> PathFollower<'a> {
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
         let Supports { free, driven, origin } = Supports::press(model);
         let system = ReducedSystem::new(model.pattern(), free);
-        PathFollower { model, system, driven, origin, tolerance, newton_iterations: 0 }
+        PathFollower { model, system, driven, origin, tolerance, trail: Vec::new(), newton_iterations: 0 }
     }
 
     /// The rest state.
@@ -199,6 +214,10 @@ impl<'a> PathFollower<'a> {
     /// The equilibrium at cell length `length`, from `state`; an increment that fails is halved.
     pub fn advance(&mut self, state: Equilibrium, length: f64) -> Result<Equilibrium, NoConvergence> {
         let start = self.length(&state);
+        // The trail predicts only from where it ends.
+        if self.trail.last().is_none_or(|(_, end)| *end != state.coordinates) {
+            self.trail.clear();
+        }
         let mut current = state;
         let mut pieces = 1u32;
         let mut done = 0u32;
@@ -207,6 +226,7 @@ impl<'a> PathFollower<'a> {
             let target = start + (length - start) * f64::from(done + 1) / f64::from(pieces);
             match self.solve_at(&current, target) {
                 Some(next) => {
+                    self.extend_trail(target, &next.coordinates);
                     current = next;
                     done += 1;
                 }
@@ -225,8 +245,10 @@ impl<'a> PathFollower<'a> {
         Ok(current)
     }
 
-    /// One Newton solve at `length` from the equilibrium `from`, with the tangent predictor
-    /// `K_ff δ_f = −K_fd Δd`.
+    /// One Newton solve at `length` from the equilibrium `from`, predicted by the tangent
+    /// `K_ff δ_f = −K_fd Δd`; where that fails, and the trail ends at `from`, predicted again
+    /// along the secant of the last two equilibria, which follows the path's curvature where the
+    /// tangent's linear response stretches the stiff panel bars far out of equilibrium.
     fn solve_at(&mut self, from: &Equilibrium, length: f64) -> Option<Equilibrium> {
         let step = (self.origin - length) - from.coordinates[self.driven[0].0];
         let hessian = &from.assembled.hessian;
@@ -238,7 +260,17 @@ impl<'a> PathFollower<'a> {
         let mut coordinates = from.coordinates.clone();
         self.driven.iter().for_each(|&(dof, _)| coordinates[dof] += step);
         self.add_free(&mut coordinates, &predictor);
-        self.newton(coordinates)
+        if let Some(next) = self.newton(coordinates) {
+            return Some(next);
+        }
+        if let [older, newer] = &self.trail[..]
+            && newer.1 == from.coordinates
+        {
+            let mut coordinates = secant([older, newer], length);
+            self.driven.iter().for_each(|&(dof, offset)| coordinates[dof] = self.origin - length + offset);
+            return self.newton(coordinates);
+        }
+        None
     }
 
     /// Where the cell lands when it jumps with L held at `length`, starting from `coordinates`: a
@@ -285,44 +317,36 @@ impl<'a> PathFollower<'a> {
         self.system.positive_definite_shift(&assembled.hessian, SHIFT_START, MAX_SHIFTS)
     }
 
-    /// The most unstable mode of the free block of `assembled`'s Hessian, a unit vector: by
-    /// the symmetric eigensolver on a dense stiffness, by inverse iteration on the positive
-    /// definite shifted block of a sparse one, which converges to the eigenvector of the
-    /// smallest eigenvalue.
-    fn most_unstable_mode(&self, assembled: &Assembled) -> Option<DVector<f64>> {
-        if self.model.pattern().is_none() {
-            let reduced = assembled.hessian.dense().select_rows(self.free()).select_columns(self.free());
-            let eigen = reduced.symmetric_eigen();
-            let (mode, _) = eigen.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;
-            return Some(eigen.eigenvectors.column(mode).into_owned());
-        }
-        let (_, factor) = self.positive_definite_shift(assembled)?;
-        // A start with a part along every mode.
-        let mut mode = DVector::from_fn(self.free().len(), |k, _| 1.0 + (k % 7) as f64 / 7.0).normalize();
-        for _ in 0..MAX_MODE_ITERATIONS {
-            let next = factor.solve(&mode)?.normalize();
-            let change = (&next - &mode).norm().min((&next + &mode).norm());
-            mode = next;
-            if change < MODE_TOL {
-                break;
-            }
-        }
-        mode.iter().all(|v| v.is_finite()).then_some(mode)
+    /// The unstable modes of the free block of `assembled`'s Hessian, unit vectors, the most
+    /// unstable first: one per negative eigenvalue, at most [`MAX_UNSTABLE_MODES`], and at
+    /// least the lowest one (a state that is not stable may have a zero eigenvalue only).
+    fn unstable_modes(&self, assembled: &Assembled) -> Option<Vec<DVector<f64>>> {
+        let negative = self.system.negative_eigenvalues(&assembled.hessian).unwrap_or(1);
+        let count = negative.clamp(1, MAX_UNSTABLE_MODES);
+        let modes = self.system.lowest_modes(&assembled.hessian, count, SHIFT_START, MAX_SHIFTS)?;
+        Some(modes.into_iter().map(|(_, mode)| mode).collect())
     }
 
-    /// A stable state near the unstable equilibrium `state`: the cell leaves it along its most
-    /// unstable mode, either way, and settles; the landing with less energy wins.
+    /// A stable state near the unstable equilibrium `state`: the cell leaves it along each of
+    /// its unstable modes, either way, and settles; the landing of least energy wins. Past the
+    /// bifurcation of a sheet's rows several modes can be unstable at once, one per way the
+    /// rows can snap.
     pub fn leave_unstable(&mut self, state: &Equilibrium) -> Option<Equilibrium> {
-        let direction = self.most_unstable_mode(&state.assembled)? * UNSTABLE_MODE_KICK;
+        let modes = self.unstable_modes(&state.assembled)?;
         let length = self.length(state);
-        [1.0, -1.0]
-            .into_iter()
-            .filter_map(|sign| {
+        let mut best: Option<Equilibrium> = None;
+        for mode in &modes {
+            for sign in [1.0, -1.0] {
                 let mut start = state.coordinates.clone();
-                self.add_free(&mut start, &(&direction * sign));
-                self.settle(start, length)
-            })
-            .min_by(|a, b| a.energy().total_cmp(&b.energy()))
+                self.add_free(&mut start, &(mode * (sign * UNSTABLE_MODE_KICK)));
+                if let Some(landing) = self.settle(start, length)
+                    && best.as_ref().is_none_or(|best| landing.energy() < best.energy())
+                {
+                    best = Some(landing);
+                }
+            }
+        }
+        best
     }
 
     /// Newton's method on the free coordinates from `coordinates`.
@@ -346,11 +370,37 @@ impl<'a> PathFollower<'a> {
         None
     }
 
+    /// Adds the equilibrium `coordinates` at `length` to the trail, in place of its last when
+    /// that is at the same length (its points' lengths must differ).
+    fn extend_trail(&mut self, length: f64, coordinates: &DVector<f64>) {
+        if self.trail.last().is_some_and(|(at, _)| *at == length) {
+            self.trail.pop();
+        }
+        if self.trail.len() == TRAIL_LENGTH {
+            self.trail.remove(0);
+        }
+        self.trail.push((length, coordinates.clone()));
+    }
+
     fn add_free(&self, coordinates: &mut DVector<f64>, delta: &DVector<f64>) {
         add_at(coordinates, self.system.free(), delta);
     }
 
     fn is_positive_definite(&self, hessian: &super::stiffness::Stiffness) -> bool {
         self.system.is_positive_definite(hessian)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_secant_extends_a_straight_path_exactly() {
+        let at = |length: f64| DVector::from_vec(vec![2.0 * length + 1.0, -0.5 * length, 3.0]);
+        let (older, newer) = ((10.0, at(10.0)), (9.5, at(9.5)));
+        for length in [9.0, 8.25, 11.0] {
+            assert!((secant([&older, &newer], length) - at(length)).amax() < 1e-12, "{length} mm");
+        }
     }
 }
