@@ -5,11 +5,17 @@
 //! 2^rows patterns, so 12 × 21 stands for 16 × 16 and 12 × 64 is the largest sheet there is), their coordinates and stored entries, the
 //! time of one Newton iteration (assembly, factorization, solve) with the dense and the sparse
 //! solver, the time per increment of a stiff sheet's loading, and the process's peak memory; the
-//! fitted growth of the sparse iteration's time with the coordinates; and a 10 × 10 sheet's
-//! loading in 55 increments beside MERLIN2's time for a 10 × 10 Miura sheet.
+//! fitted growth of the sparse iteration's time with the coordinates; square sheets up to
+//! 32 × 32 cells, past a design's rows, without strings; a 10 × 10 sheet's loading in 55
+//! increments beside MERLIN2's time for a 10 × 10 Miura sheet; and the uniform template's whole
+//! loading at 10 × 10 cells in 120 increments.
 
+use morphcut::design::MAX_ROWS;
 use morphcut::design::{Design, SimulationTable};
-use morphcut::simulation::{BarHingeModel, PathFollower, SPARSE_FROM_DOFS, SimulationSpec, simulate, unwatched};
+use morphcut::pattern::{MorphCell, Tessellation, sheet_positions};
+use morphcut::simulation::{
+    BarHingeModel, CellMesh, PathFollower, SPARSE_FROM_DOFS, SimulationSpec, simulate, unwatched,
+};
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -22,6 +28,10 @@ const STEP_PER_ROW: f64 = 0.05;
 /// The sheets timed, rows × columns, and the increments timed on each (fewer on the largest).
 const SHEETS: [([usize; 2], usize); 6] =
     [([1, 1], 20), ([2, 2], 20), ([4, 4], 20), ([8, 8], 10), ([12, 21], 5), ([12, 64], 3)];
+/// The square sheets built past a design's rows, and the increments timed on each.
+const SQUARE_SHEETS: [usize; 4] = [4, 8, 16, 32];
+/// See [`SQUARE_SHEETS`].
+const SQUARE_INCREMENTS: usize = 3;
 /// Largest sheet the dense solver is timed on: its factorization grows as the cube.
 const DENSE_UP_TO_DOFS: usize = 2500;
 /// The crossover is searched on sheets this small.
@@ -32,6 +42,20 @@ fn design(rows: usize, columns: usize) -> Design {
         "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[tessellation]\nrows = {rows}\ncolumns = {columns}\n"
     );
     Design::from_toml(&text, "sheet").expect("a valid sheet")
+}
+
+/// The model of a `side` × `side` sheet of `cell_design`'s cell at rest, with every effect of
+/// [`KEYS`] but the strings, whose bands a design holds for at most [`MAX_ROWS`] rows.
+fn stringless_sheet(cell_design: &Design, side: usize) -> BarHingeModel {
+    let keys = format!("{}solver = \"sparse\"\nincrements = 1\n", KEYS.replace("\"strings\", ", ""));
+    let table: SimulationTable = toml::from_str(&keys).expect("scene TOML");
+    let scene = SimulationSpec::from_table(&table, cell_design).expect("valid scene");
+    let cell = MorphCell::of(cell_design.pattern());
+    let pattern = Tessellation::sheet(side, side);
+    let (vertices, _) = sheet_positions(&cell, &pattern, &vec![cell.at(cell.rest_s()); side], &vec![1.0; side]);
+    let mesh = CellMesh::of(pattern, &vertices, scene.mesh);
+    let positions = mesh.node_positions(&vertices);
+    BarHingeModel::on_mesh(cell_design, &scene, mesh, positions)
 }
 
 fn model(design: &Design, solver: &str) -> BarHingeModel {
@@ -162,6 +186,47 @@ fn main() {
         "\nPeak memory is the process's (VmHWM), measured after each sheet, so it holds the largest sheet so far. \
          The sparse iteration's time grows as DOF^{:.2} from 4 × 4 to 12 × 64 (least squares on ln t against ln DOF).\n",
         growth_exponent(&growth)
+    )
+    .unwrap();
+
+    writeln!(out, "## Square sheets up to 32 × 32, without strings\n").unwrap();
+    writeln!(
+        out,
+        "A design has at most {MAX_ROWS} rows, each with its bands, so no design makes a 16 × 16 or 32 × 32 sheet. \
+         Their bar-and-hinge models are built here from the cell's pattern on the sheet's mesh \
+         (`BarHingeModel::on_mesh`), with every effect but the strings, and loaded as above, \
+         {SQUARE_INCREMENTS} increments each.\n"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "| sheet | coordinates | stored entries | sparse, per iteration | sparse, per increment | iterations per increment | peak memory |"
+    )
+    .unwrap();
+    writeln!(out, "|---|---|---|---|---|---|---|").unwrap();
+    let cell_design = design(1, 1);
+    let mut square_growth = Vec::new();
+    for side in SQUARE_SHEETS {
+        let model = stringless_sheet(&cell_design, side);
+        let dofs = 3 * model.mesh().node_count;
+        let entries = model.pattern().map_or(0, |p| p.entries());
+        let (per_iteration, per_increment, iterations) = loading(&model, side, SQUARE_INCREMENTS);
+        square_growth.push((dofs as f64, per_iteration));
+        let memory = peak_memory_mib().map_or("—".to_string(), |m| format!("{m:.0} MiB"));
+        writeln!(
+            out,
+            "| {side} × {side} | {dofs} | {entries} | {:.3} ms | {:.3} ms | {:.1} | {memory} |",
+            per_iteration * 1e3,
+            per_increment * 1e3,
+            iterations as f64 / SQUARE_INCREMENTS as f64
+        )
+        .unwrap();
+        println!("{side}x{side} without strings: {dofs} dofs, {:.3} ms per iteration", per_iteration * 1e3);
+    }
+    writeln!(
+        out,
+        "\nThe iteration's time grows as DOF^{:.2} from 4 × 4 to 32 × 32.\n",
+        growth_exponent(&square_growth)
     )
     .unwrap();
 
