@@ -137,6 +137,27 @@ fn sheets(c: &mut Criterion) {
     });
 }
 
+/// The issue's target case: the uniform template at 10 × 10 cells, squeezed from rest to the
+/// length of every row reverted in 120 increments, as `simulate` runs it (each run takes
+/// seconds, so ten samples).
+fn sheet_loading(c: &mut Criterion) {
+    let template = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml"))
+        .unwrap()
+        .replace("rows = 4 ", "rows = 10 ")
+        .replace("columns = 3 ", "columns = 10 ");
+    let design = Design::from_toml(&template, "uniform-10x10").unwrap();
+    assert_eq!((design.tessellation().rows, design.tessellation().columns), (10, 10));
+    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                bending_ratio = 100\nincrements = 120\noutputs = [\"csv\"]\n";
+    let table: morphcut::design::SimulationTable = toml::from_str(keys).unwrap();
+    let scene = morphcut::simulation::SimulationSpec::from_table(&table, &design).unwrap();
+    c.bench_function("bar-and-hinge 10 x 10 template, whole loading, 120 increments", |b| {
+        b.iter(|| {
+            morphcut::simulation::simulate(black_box(&design), &scene, &mut morphcut::simulation::unwatched).unwrap()
+        })
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30);
@@ -147,4 +168,9 @@ criterion_group! {
     config = Criterion::default().sample_size(10);
     targets = sweep_grid
 }
-criterion_main!(benches, sweeps);
+criterion_group! {
+    name = loadings;
+    config = Criterion::default().sample_size(10);
+    targets = sheet_loading
+}
+criterion_main!(benches, sweeps, loadings);
