@@ -79,7 +79,7 @@ fn main() {
          held in y and z), the first cell's O in the symmetry plane. The snaps are found by the loading \
          itself: where a branch ends or turns unstable, the sheet jumps to the stable state of least \
          energy it reaches by descending the energy, from where it was, from the rigid sheet, or along \
-         its most unstable mode.\n"
+         each of its unstable modes.\n"
     )
     .unwrap();
     writeln!(
