@@ -205,6 +205,11 @@ impl<'a> PathFollower<'a> {
         self.origin - state.coordinates[self.driven[0].0]
     }
 
+    /// The largest force (N) on a free coordinate of `state`: zero at an equilibrium.
+    pub fn out_of_balance(&self, state: &Equilibrium) -> f64 {
+        self.free().iter().map(|&dof| state.assembled.gradient[dof].abs()).fold(0.0, f64::max)
+    }
+
     /// The reaction force dU/dL (N) at an equilibrium: on a pressed sheet, the sum over its
     /// driven ends.
     pub fn force(&self, state: &Equilibrium) -> f64 {

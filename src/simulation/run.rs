@@ -411,16 +411,11 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
     let model = model_of(design, scene);
     let mut solver = PathFollower::new(&model, scene.tolerance);
     let lengths = schedule(scene);
-    let mut state = solver.rest();
-    let rest_length = solver.length(&state);
-    // Under its own weight the cell first settles at its rest length.
-    let self_weight = match layers_weight(scene, model.mesh(), model.rest_positions()) {
-        Some(weight) => {
-            state = advance(&mut solver, state, rest_length, 0)?;
-            Some(SelfWeight { weight, sag: Some(largest_displacement(&state, model.rest_positions())) })
-        }
-        None => None,
-    };
+    let rest = solver.rest();
+    let rest_length = solver.length(&rest);
+    let mut state = equilibrium_at_rest(&mut solver, rest, rest_length)?;
+    let self_weight = layers_weight(scene, model.mesh(), model.rest_positions())
+        .map(|weight| SelfWeight { weight, sag: Some(largest_displacement(&state, model.rest_positions())) });
     // A loading that does not start at rest is first driven there from rest, in steps no
     // larger than its own.
     let step = (lengths[1] - lengths[0]).abs();
@@ -472,15 +467,9 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     let mut lead = PathFollower::new(&model, scene.tolerance);
     let rest = lead.rest();
     let rest_length = lead.length(&rest);
-    // Under its own weight the cell first settles at its rest length.
-    let (self_weight, rest) = match layers_weight(scene, model.mesh(), model.rest_positions()) {
-        Some(weight) => {
-            let settled = advance(&mut lead, rest, rest_length, 0)?;
-            let sag = largest_displacement(&settled, model.rest_positions());
-            (Some(SelfWeight { weight, sag: Some(sag) }), settled)
-        }
-        None => (None, rest),
-    };
+    let rest = equilibrium_at_rest(&mut lead, rest, rest_length)?;
+    let self_weight = layers_weight(scene, model.mesh(), model.rest_positions())
+        .map(|weight| SelfWeight { weight, sag: Some(largest_displacement(&rest, model.rest_positions())) });
     let start = advance(&mut lead, rest, lengths[0], 0)?;
     let mut solver = ForceFollower::new(&model, scene.tolerance);
     let mut state = solver.loaded(start);
@@ -611,6 +600,33 @@ fn next_state(
         return Ok((landing, Some(state.energy())));
     }
     Ok((state, jumped_from))
+}
+
+/// The largest force (N) on a free coordinate of a rest state that still counts as balanced:
+/// a micronewton, above the round-off of the stiffest panels' bars and far below any band's pull.
+const REST_BALANCE_TOL: f64 = 1e-6;
+
+/// The equilibrium at the rest length `rest_length` (mm), from the rest state `rest`. The rest
+/// state is one when nothing is stressed there; under the layers' weight, or with bands shorter
+/// than the rest width, the cell first settles at its rest length, by Newton's method from rest
+/// or, where that fails, by descending the energy from there.
+fn equilibrium_at_rest(
+    solver: &mut PathFollower,
+    rest: Equilibrium,
+    rest_length: f64,
+) -> Result<Equilibrium, SimulationError> {
+    if solver.out_of_balance(&rest) <= REST_BALANCE_TOL {
+        return Ok(rest);
+    }
+    let coordinates = rest.coordinates.clone();
+    match solver.advance(rest, rest_length) {
+        Ok(state) => Ok(state),
+        Err(failure) => solver.settle(coordinates, rest_length).ok_or(SimulationError::LostPath {
+            length: failure.length,
+            increment: 0,
+            smallest_step: failure.smallest_step,
+        }),
+    }
 }
 
 fn advance(

@@ -35,6 +35,37 @@ fn sheet_model(design: &Design, keys: &str) -> BarHingeModel {
     BarHingeModel::of_sheet(design, &SimulationSpec::from_table(&table, design).unwrap())
 }
 
+/// Bands shorter than the rest width pull the sheet out of its rest shape: the loading's first
+/// state is the equilibrium the sheet relaxes to at its rest length (found here by descending
+/// the energy from rest), not the rest shape, which holds more energy.
+#[test]
+fn pre_tensioned_bands_start_the_loading_from_an_equilibrium() {
+    let design = sheet_design(2, 2, "[strings]\nrest_length = 18.0\n");
+    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                bending_ratio = 100\nincrements = 2\n";
+    let model = sheet_model(&design, keys);
+    let run = simulate(&design, &spec(&design, keys), &mut unwatched).expect("the pre-tensioned sheet runs");
+    let mut solver = PathFollower::new(&model, 1e-9);
+    let rest = solver.rest();
+    let rest_length = solver.length(&rest);
+    let relaxed = solver.settle(rest.coordinates.clone(), rest_length).expect("a stable state at the rest length");
+    let start = &run.increments[0];
+    assert!(
+        rest.energy() > relaxed.energy() + 1.0,
+        "the bands do pull: {} against {}",
+        rest.energy(),
+        relaxed.energy()
+    );
+    assert!(
+        (start.energy() - relaxed.energy()).abs() <= 1e-6 * relaxed.energy(),
+        "{} against {}",
+        start.energy(),
+        relaxed.energy()
+    );
+    assert!((start.force - solver.force(&relaxed)).abs() <= 1e-6 * solver.force(&relaxed).abs().max(1.0));
+    assert!(start.stable);
+}
+
 #[test]
 fn a_one_by_one_sheet_is_the_cells_simulation() {
     let design = sheet_design(1, 1, "");
