@@ -14,7 +14,7 @@ use morphcut::design::MAX_ROWS;
 use morphcut::design::{Design, SimulationTable};
 use morphcut::pattern::{MorphCell, Tessellation, sheet_positions};
 use morphcut::simulation::{
-    BarHingeModel, CellMesh, PathFollower, SPARSE_FROM_DOFS, SimulationSpec, simulate, unwatched,
+    BarHingeModel, CellMesh, PathFollower, SPARSE_FROM_DOFS, SimulationRun, SimulationSpec, simulate, unwatched,
 };
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -65,6 +65,18 @@ fn model(design: &Design, solver: &str) -> BarHingeModel {
     let table: SimulationTable = toml::from_str(&keys).expect("scene TOML");
     let scene = SimulationSpec::from_table(&table, design).expect("valid scene");
     BarHingeModel::of_sheet(design, &scene)
+}
+
+/// `simulate` of `design` with the scene `keys`, as the command runs it: the run, its seconds
+/// and its jumps.
+fn timed_simulation(design: &Design, keys: &str) -> (SimulationRun, f64, usize) {
+    let table: SimulationTable = toml::from_str(keys).expect("scene TOML");
+    let scene = SimulationSpec::from_table(&table, design).expect("valid scene");
+    let start = Instant::now();
+    let run = simulate(design, &scene, &mut unwatched).expect("the sheet's loading runs");
+    let seconds = start.elapsed().as_secs_f64();
+    let jumps = run.increments.iter().filter(|step| step.jumped()).count();
+    (run, seconds, jumps)
 }
 
 /// Seconds per Newton iteration and per increment over `increments` increments of the loading,
@@ -239,12 +251,7 @@ fn main() {
     // The same loading as above, 0.05 mm per row and increment, run as `simulate` runs it: the
     // pressed sheet's branch ends on the way, and the run jumps there.
     let keys = format!("{KEYS}solver = \"sparse\"\nincrements = 55\nto = {}\n", rest - 55.0 * 10.0 * STEP_PER_ROW);
-    let table: SimulationTable = toml::from_str(&keys).expect("scene TOML");
-    let scene = SimulationSpec::from_table(&table, &design).expect("valid scene");
-    let start = Instant::now();
-    let run = simulate(&design, &scene, &mut unwatched).expect("the 10 x 10 sheet's loading runs");
-    let seconds = start.elapsed().as_secs_f64();
-    let jumps = run.increments.iter().filter(|step| step.jumped()).count();
+    let (run, seconds, jumps) = timed_simulation(&design, &keys);
     writeln!(
         out,
         "{dofs} coordinates, 55 increments as `simulate` runs them ({jumps} of them jumps), {} Newton iterations: \
@@ -263,12 +270,7 @@ fn main() {
     let design = Design::from_toml(&ten, "uniform-10x10").expect("the template at 10 x 10");
     let shape = (design.tessellation().rows, design.tessellation().columns);
     assert_eq!(shape, (10, 10), "the template's rows and columns replaced");
-    let table: SimulationTable = toml::from_str(&format!("{KEYS}increments = 120\n")).expect("scene TOML");
-    let scene = SimulationSpec::from_table(&table, &design).expect("valid scene");
-    let start = Instant::now();
-    let run = simulate(&design, &scene, &mut unwatched).expect("the 10 x 10 sheet's whole loading runs");
-    let seconds = start.elapsed().as_secs_f64();
-    let jumps = run.increments.iter().filter(|step| step.jumped()).count();
+    let (run, seconds, jumps) = timed_simulation(&design, &format!("{KEYS}increments = 120\n"));
     writeln!(
         out,
         "The uniform template (`templates/sheets/uniform-4x3.toml`) at 10 rows and 10 columns, {} coordinates, \

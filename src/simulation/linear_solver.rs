@@ -174,24 +174,11 @@ impl ReducedSystem {
 
     /// The free block of `stiffness` times `x`.
     fn product(&self, stiffness: &Stiffness, x: &DVector<f64>) -> DVector<f64> {
-        let mut full = DVector::zeros(stiffness_dofs(stiffness));
+        let mut full = DVector::zeros(stiffness.dofs());
         for (&dof, value) in self.free.iter().zip(x.iter()) {
             full[dof] = *value;
         }
-        let y = match stiffness {
-            Stiffness::Dense(matrix) => matrix * full,
-            Stiffness::Sparse(sparse) => {
-                let mut y = DVector::zeros(full.len());
-                for column in 0..full.len() {
-                    if full[column] != 0.0 {
-                        for (row, slot) in sparse.pattern().column(column) {
-                            y[row] += sparse.values()[slot] * full[column];
-                        }
-                    }
-                }
-                y
-            }
-        };
+        let y = stiffness.times(&full);
         DVector::from_iterator(self.free.len(), self.free.iter().map(|&dof| y[dof]))
     }
 
@@ -283,14 +270,6 @@ impl ReducedSystem {
                 (eigen.eigenvalues[k], vector.normalize())
             })
             .collect()
-    }
-}
-
-/// Coordinates of a stiffness.
-fn stiffness_dofs(stiffness: &Stiffness) -> usize {
-    match stiffness {
-        Stiffness::Dense(matrix) => matrix.nrows(),
-        Stiffness::Sparse(sparse) => sparse.pattern().dofs(),
     }
 }
 

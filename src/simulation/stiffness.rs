@@ -6,7 +6,7 @@
 //! model from the elements' node lists ([`BlockPattern::from_elements`]); each assembly then adds
 //! into its slots, and a factorization's symbolic part is computed once for it.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 use std::borrow::Cow;
 use std::sync::Arc;
 
@@ -165,6 +165,30 @@ impl Stiffness {
         }
     }
 
+    /// Coordinates: its rows and columns.
+    pub fn dofs(&self) -> usize {
+        match self {
+            Stiffness::Dense(matrix) => matrix.nrows(),
+            Stiffness::Sparse(sparse) => sparse.pattern.dofs(),
+        }
+    }
+
+    /// The stiffness times `x` (a vector of every coordinate).
+    pub fn times(&self, x: &DVector<f64>) -> DVector<f64> {
+        match self {
+            Stiffness::Dense(matrix) => matrix * x,
+            Stiffness::Sparse(sparse) => {
+                let mut y = DVector::zeros(x.len());
+                for (column, &value) in x.iter().enumerate().filter(|(_, value)| **value != 0.0) {
+                    for (row, slot) in sparse.pattern.column(column) {
+                        y[row] += sparse.values[slot] * value;
+                    }
+                }
+                y
+            }
+        }
+    }
+
     /// The largest entry's magnitude.
     pub fn amax(&self) -> f64 {
         match self {
@@ -214,6 +238,9 @@ mod tests {
             }
         }
         assert_eq!(sparse.dense().as_ref(), dense.dense().as_ref());
+        let x = DVector::from_fn(15, |k, _| if k % 4 == 1 { 0.0 } else { 1.0 + k as f64 });
+        assert!((sparse.times(&x) - dense.times(&x)).amax() <= 1e-12 * dense.times(&x).amax());
+        assert_eq!(sparse.dofs(), 15);
         // Element by element, a block look-up per pair of nodes, gives the same entries.
         let mut by_element = SparseStiffness::zeros(pattern.clone());
         for (k, nodes) in elements.iter().enumerate() {
