@@ -3,8 +3,10 @@
 //!
 //! A dense stiffness is factored by Cholesky where it is positive definite and by LU otherwise,
 //! as before. A sparse one is factored by faer's sparse LDLᵀ: the free block's lower triangle is
-//! gathered into a fixed compressed-column pattern, ordered once by approximate minimum degree
-//! with its symbolic factorization, and factored numerically at every iteration. LDLᵀ without
+//! ordered once by approximate minimum degree, stored in that order in a fixed compressed-column
+//! pattern with its symbolic factorization, and factored numerically at every iteration. The
+//! factor of the last stability check is kept for the same stiffness, which the path follower's
+//! next predictor factors again. LDLᵀ without
 //! pivoting needs no definiteness; by Sylvester's law of inertia its negative pivots count the
 //! negative eigenvalues, the unstable modes, which is what stability is read from. faer was
 //! chosen over sprs-ldl (whose orderings are reverse Cuthill–McKee, or AMD through a C library)
@@ -20,6 +22,7 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, Mat, Par, Side, Spec};
 use nalgebra::{DMatrix, DVector};
+use std::cell::RefCell;
 
 /// Vectors kept beyond the modes asked for in the subspace iteration: they speed the
 /// convergence of the last modes asked for.
@@ -40,8 +43,9 @@ pub(crate) struct ReducedSystem {
     sparse: Option<SparsePlan>,
 }
 
-/// The free block's lower triangle in compressed columns, where each entry comes from in the
-/// full stiffness, and its symbolic factorization.
+/// The free block's lower triangle in compressed columns, its rows and columns in the
+/// fill-reducing ordering, where each entry comes from in the full stiffness, and its symbolic
+/// factorization.
 #[derive(Debug)]
 pub(crate) struct SparsePlan {
     col_ptr: Vec<usize>,
@@ -50,7 +54,33 @@ pub(crate) struct SparsePlan {
     source: Vec<usize>,
     /// The position in `row_idx` of each column's diagonal entry.
     diagonal: Vec<usize>,
+    /// Where each free coordinate comes in the ordering.
+    position: Vec<usize>,
     symbolic: SymbolicCholesky<usize>,
+    /// The factor of the last stability check ([`ReducedSystem::is_positive_definite`]): the
+    /// path follower's next predictor factors the same stiffness.
+    kept: RefCell<Option<KeptFactor>>,
+}
+
+/// A factor kept with the ordered block it was computed from.
+#[derive(Debug)]
+struct KeptFactor {
+    block: Vec<f64>,
+    values: Vec<f64>,
+    negative_pivots: usize,
+}
+
+/// Compressed columns of `n` columns from (column, row, slot) triples sorted by column, then
+/// row: the column pointers, the row indices and the slots.
+fn compressed_columns(n: usize, entries: &[(usize, usize, usize)]) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
+    let mut col_ptr = vec![0; n + 1];
+    for &(column, _, _) in entries {
+        col_ptr[column + 1] += 1;
+    }
+    for j in 0..n {
+        col_ptr[j + 1] += col_ptr[j];
+    }
+    (col_ptr, entries.iter().map(|e| e.1).collect(), entries.iter().map(|e| e.2).collect())
 }
 
 /// A factored free block.
@@ -78,6 +108,11 @@ impl ReducedSystem {
         ReducedSystem { free, sparse }
     }
 
+    /// Whether the stiffness is factored sparse.
+    pub fn is_sparse(&self) -> bool {
+        self.sparse.is_some()
+    }
+
     /// The free coordinates.
     pub fn free(&self) -> &[usize] {
         &self.free
@@ -87,7 +122,7 @@ impl ReducedSystem {
     /// a sparse one is singular or holds a non-finite entry (a dense one's solve is refused then).
     pub fn factor(&self, stiffness: &Stiffness, shift: f64) -> Option<Factor<'_>> {
         match (stiffness, &self.sparse) {
-            (Stiffness::Sparse(sparse), Some(plan)) => plan.factor(sparse, shift),
+            (Stiffness::Sparse(sparse), Some(plan)) => plan.factor(sparse, shift, false),
             (stiffness, _) => {
                 let dense = stiffness.dense();
                 let mut reduced = dense.select_rows(&self.free).select_columns(&self.free);
@@ -125,7 +160,7 @@ impl ReducedSystem {
                     .fold(f64::MIN_POSITIVE, f64::max);
                 let mut shift = 0.0;
                 for _ in 0..attempts {
-                    if let Some(factor) = plan.factor(sparse, shift).filter(Factor::is_positive_definite) {
+                    if let Some(factor) = plan.factor(sparse, shift, false).filter(Factor::is_positive_definite) {
                         return Some((shift, factor));
                     }
                     shift = if shift == 0.0 { first * scale } else { 10.0 * shift };
@@ -151,9 +186,14 @@ impl ReducedSystem {
         }
     }
 
-    /// Whether the free block of `stiffness` is positive definite.
+    /// Whether the free block of `stiffness` is positive definite. A sparse block's factor is
+    /// kept: [`ReducedSystem::factor`] of the same stiffness returns it without factoring again.
     pub fn is_positive_definite(&self, stiffness: &Stiffness) -> bool {
-        self.factor(stiffness, 0.0).is_some_and(|factor| factor.is_positive_definite())
+        let factor = match (stiffness, &self.sparse) {
+            (Stiffness::Sparse(sparse), Some(plan)) => plan.factor(sparse, 0.0, true),
+            (stiffness, _) => self.factor(stiffness, 0.0),
+        };
+        factor.is_some_and(|factor| factor.is_positive_definite())
     }
 
     /// How many eigenvalues of the free block of `stiffness` are negative: by the inertia of
@@ -161,7 +201,7 @@ impl ReducedSystem {
     /// cannot be factored.
     pub fn negative_eigenvalues(&self, stiffness: &Stiffness) -> Option<usize> {
         match (stiffness, &self.sparse) {
-            (Stiffness::Sparse(sparse), Some(plan)) => match plan.factor(sparse, 0.0)? {
+            (Stiffness::Sparse(sparse), Some(plan)) => match plan.factor(sparse, 0.0, false)? {
                 Factor::Ldlt { negative_pivots, .. } => Some(negative_pivots),
                 _ => None,
             },
@@ -322,40 +362,65 @@ impl Factor<'_> {
 }
 
 impl SparsePlan {
+    /// The plan of the free block of `pattern` on `free`: ordered by AMD, then stored in that
+    /// order, so that each numeric factorization starts from the ordered block instead of
+    /// permuting it again.
     fn new(pattern: &BlockPattern, free: &[usize]) -> SparsePlan {
         let mut reduced_index = vec![usize::MAX; pattern.dofs()];
         for (k, &dof) in free.iter().enumerate() {
             reduced_index[dof] = k;
         }
-        let (mut col_ptr, mut row_idx, mut source, mut diagonal) = (vec![0], Vec::new(), Vec::new(), Vec::new());
-        for (column, &dof) in free.iter().enumerate() {
-            // The lower triangle: rows at or below the diagonal, in increasing order (`free` need
-            // not be sorted: force control puts the loaded end last).
-            let mut entries: Vec<(usize, usize)> = pattern
-                .column(dof)
-                .map(|(row, slot)| (reduced_index[row], slot))
-                .filter(|&(reduced, _)| reduced != usize::MAX && reduced >= column)
-                .collect();
-            entries.sort_unstable();
-            for (reduced, slot) in entries {
-                if reduced == column {
-                    diagonal.push(row_idx.len());
+        // The lower triangle in the free coordinates' own order, for the ordering.
+        let entries = |position: &dyn Fn(usize) -> usize| {
+            let mut lower: Vec<(usize, usize, usize)> = Vec::new();
+            for &dof in free {
+                let column = position(reduced_index[dof]);
+                for (row, slot) in pattern.column(dof) {
+                    if reduced_index[row] != usize::MAX {
+                        let row = position(reduced_index[row]);
+                        if row >= column {
+                            lower.push((column, row, slot));
+                        }
+                    }
                 }
-                row_idx.push(reduced);
-                source.push(slot);
             }
-            col_ptr.push(row_idx.len());
-        }
+            lower.sort_unstable();
+            lower
+        };
         let n = free.len();
-        let symbolic_matrix = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
-        let symbolic = factorize_symbolic_cholesky(
-            symbolic_matrix,
+        let (col_ptr, row_idx, _) = compressed_columns(n, &entries(&|k| k));
+        let ordering = factorize_symbolic_cholesky(
+            SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx),
             Side::Lower,
             SymmetricOrdering::Amd,
             CholeskySymbolicParams::default(),
         )
         .expect("a square pattern with its diagonal");
-        SparsePlan { col_ptr, row_idx, source, diagonal, symbolic }
+        // position[k]: where free coordinate k comes in the ordering.
+        let position: Vec<usize> = match ordering.perm() {
+            Some(perm) => perm.arrays().1.to_vec(),
+            None => (0..n).collect(),
+        };
+        let (col_ptr, row_idx, source) = compressed_columns(n, &entries(&|k| position[k]));
+        let diagonal =
+            (0..n).map(|j| col_ptr[j] + row_idx[col_ptr[j]..col_ptr[j + 1]].partition_point(|&r| r < j)).collect();
+        // Without an ordering, faer's symbolic factorization reads the upper triangle whatever
+        // side it is told: the lower one transposed.
+        let mut upper: Vec<(usize, usize, usize)> = (0..n)
+            .flat_map(|j| (col_ptr[j]..col_ptr[j + 1]).map(move |k| (j, k)))
+            .map(|(j, k)| (row_idx[k], j, k))
+            .collect();
+        upper.sort_unstable();
+        let (upper_col_ptr, upper_row_idx, _) = compressed_columns(n, &upper);
+        let symbolic = factorize_symbolic_cholesky(
+            SymbolicSparseColMatRef::new_checked(n, n, &upper_col_ptr, None, &upper_row_idx),
+            Side::Upper,
+            SymmetricOrdering::Identity,
+            CholeskySymbolicParams::default(),
+        )
+        .expect("a square pattern with its diagonal");
+        debug_assert_eq!(symbolic.len_val(), ordering.len_val(), "the stored order is the ordering");
+        SparsePlan { col_ptr, row_idx, source, diagonal, position, symbolic, kept: RefCell::new(None) }
     }
 
     fn matrix<'a>(&'a self, values: &'a [f64]) -> SparseColMatRef<'a, usize, f64> {
@@ -363,11 +428,28 @@ impl SparsePlan {
         SparseColMatRef::new(SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx), values)
     }
 
-    fn factor(&self, stiffness: &SparseStiffness, shift: f64) -> Option<Factor<'_>> {
+    /// The ordered free block of `stiffness`, `shift` added on its diagonal.
+    fn block_values(&self, stiffness: &SparseStiffness, shift: f64) -> Vec<f64> {
         let full = stiffness.values();
         let mut values: Vec<f64> = self.source.iter().map(|&slot| full[slot]).collect();
         for &k in &self.diagonal {
             values[k] += shift;
+        }
+        values
+    }
+
+    /// The factor of the free block of `stiffness` plus `shift`: the kept one when it was
+    /// computed from these very values; kept in turn when `keep` is set.
+    fn factor(&self, stiffness: &SparseStiffness, shift: f64, keep: bool) -> Option<Factor<'_>> {
+        let values = self.block_values(stiffness, shift);
+        if let Some(kept) = self.kept.borrow().as_ref()
+            && kept.block == values
+        {
+            return Some(Factor::Ldlt {
+                plan: self,
+                values: kept.values.clone(),
+                negative_pivots: kept.negative_pivots,
+            });
         }
         if !values.iter().all(|v| v.is_finite()) {
             return None;
@@ -391,6 +473,9 @@ impl SparsePlan {
             return None;
         }
         let negative_pivots = pivots.iter().filter(|d| **d < 0.0).count();
+        if keep {
+            *self.kept.borrow_mut() = Some(KeptFactor { block: values, values: l_values.clone(), negative_pivots });
+        }
         Some(Factor::Ldlt { plan: self, values: l_values, negative_pivots })
     }
 
@@ -414,8 +499,13 @@ impl SparsePlan {
         }
     }
 
+    /// The solution of the free block's system for `rhs`, in the free coordinates' order: the
+    /// factor works in the ordering's.
     fn solve(&self, l_values: &[f64], rhs: &DVector<f64>) -> DVector<f64> {
-        let mut x = Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]);
+        let mut x = Mat::zeros(rhs.len(), 1);
+        for (k, &at) in self.position.iter().enumerate() {
+            x[(at, 0)] = rhs[k];
+        }
         let mut buffer = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
         LdltRef::new(&self.symbolic, l_values).solve_in_place_with_conj(
             Conj::No,
@@ -423,7 +513,7 @@ impl SparsePlan {
             Par::Seq,
             MemStack::new(&mut buffer),
         );
-        DVector::from_iterator(rhs.len(), (0..rhs.len()).map(|i| x[(i, 0)]))
+        DVector::from_iterator(rhs.len(), self.position.iter().map(|&at| x[(at, 0)]))
     }
 }
 
@@ -486,6 +576,16 @@ mod tests {
             assert_eq!(sparse_factor.is_positive_definite(), dense_factor.is_positive_definite());
             // A shift moves every eigenvalue: enough of one makes the block positive definite.
             assert!(sparse_system.factor(&sparse, 10.0).unwrap().is_positive_definite());
+            // A stability check keeps its factor for the same stiffness, and only for it.
+            let _ = sparse_system.is_positive_definite(&sparse);
+            let kept = sparse_system.factor(&sparse, 0.0).expect("nonsingular");
+            assert_eq!(kept.solve(&rhs), sparse_factor.solve(&rhs));
+            let (stiffer, stiffer_dense) = chain(nodes, |dof| diagonal + 1.0 + 0.01 * (dof % 7) as f64);
+            let (x, y) = (
+                sparse_system.factor(&stiffer, 0.0).unwrap().solve(&rhs).unwrap(),
+                dense_system.factor(&stiffer_dense, 0.0).unwrap().solve(&rhs).unwrap(),
+            );
+            assert!((&x - &y).amax() <= 1e-9 * y.amax(), "{nodes} nodes, diagonal {diagonal} + 1");
         }
     }
 

@@ -18,6 +18,11 @@ use std::sync::Arc;
 /// sparse, and a cell (39) half again as dear.
 pub const SPARSE_FROM_DOFS: usize = 250;
 
+/// A sparse model whose elements add at least this many stiffness entries assembles on two
+/// threads, its effects shared between them. Below it, starting the second thread costs more
+/// than it saves.
+const TWO_THREADS_FROM_ENTRIES: usize = 100_000;
+
 /// Energy per effect (N·mm), indexed by [`Effect`]; unlisted effects hold 0.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EffectEnergies([f64; Effect::ALL.len()]);
@@ -61,6 +66,36 @@ pub struct BarHingeModel {
     /// The sparse stiffness's pattern, when the scene's solver is sparse (by [`SPARSE_FROM_DOFS`]
     /// under `auto`).
     pattern: Option<Arc<BlockPattern>>,
+    /// When a sparse model assembles on two threads: the indices in `effects` of each thread's
+    /// effects.
+    threads: Option<[Vec<usize>; 2]>,
+}
+
+/// The effects shared between two threads so that each adds about as many stiffness entries:
+/// the largest effect first, each to the thread with fewer so far; `None` when they add fewer
+/// than [`TWO_THREADS_FROM_ENTRIES`] together, or one effect alone adds more than the others.
+fn shared_between_threads(effects: &[Box<dyn EffectElements>]) -> Option<[Vec<usize>; 2]> {
+    let entries: Vec<usize> = effects
+        .iter()
+        .map(|elements| {
+            let mut sum = 0;
+            elements.element_nodes(&mut |nodes| sum += 9 * nodes.len() * nodes.len());
+            sum
+        })
+        .collect();
+    if entries.iter().sum::<usize>() < TWO_THREADS_FROM_ENTRIES {
+        return None;
+    }
+    let mut order: Vec<usize> = (0..effects.len()).collect();
+    order.sort_by_key(|&k| std::cmp::Reverse(entries[k]));
+    let (mut threads, mut load) = ([Vec::new(), Vec::new()], [0, 0]);
+    for k in order {
+        let lighter = usize::from(load[1] < load[0]);
+        threads[lighter].push(k);
+        load[lighter] += entries[k];
+    }
+    threads.iter_mut().for_each(|effects| effects.sort_unstable());
+    (!threads[1].is_empty()).then_some(threads)
 }
 
 impl BarHingeModel {
@@ -102,7 +137,8 @@ impl BarHingeModel {
                 effects.iter().for_each(|elements| elements.element_nodes(each))
             }))
         });
-        BarHingeModel { mesh, rest_positions, effects, pattern }
+        let threads = pattern.as_ref().and_then(|_| shared_between_threads(&effects));
+        BarHingeModel { mesh, rest_positions, effects, pattern, threads }
     }
 
     /// The mesh.
@@ -134,17 +170,38 @@ impl BarHingeModel {
         energies
     }
 
-    /// Energy per effect, gradient and Hessian at positions `x`.
+    /// Energy per effect, gradient and Hessian at positions `x`: on two threads when the model
+    /// is large and sparse, each summing its effects, their sums added at the end.
     pub fn assemble(&self, x: &[Vector3<f64>]) -> Assembled {
+        let (sum, energies) = match &self.threads {
+            Some([first, second]) => {
+                let ((mut sum, mut energies), (other, other_energies)) = std::thread::scope(|scope| {
+                    let second = scope.spawn(|| self.assemble_effects(second, x));
+                    let first = self.assemble_effects(first, x);
+                    (first, second.join().expect("an assembly thread panicked"))
+                });
+                sum.absorb(other);
+                for effect in Effect::ALL {
+                    energies[effect] += other_energies[effect];
+                }
+                (sum, energies)
+            }
+            None => self.assemble_effects(&(0..self.effects.len()).collect::<Vec<_>>(), x),
+        };
+        Assembled { energies, gradient: sum.gradient, hessian: sum.hessian }
+    }
+
+    /// The gradient, Hessian and energy per effect of the effects at `indices` in `effects`.
+    fn assemble_effects(&self, indices: &[usize], x: &[Vector3<f64>]) -> (Accumulator, EffectEnergies) {
         let mut sum = match &self.pattern {
             Some(pattern) => Accumulator::sparse(pattern.clone()),
             None => Accumulator::new(3 * self.mesh.node_count),
         };
         let mut energies = EffectEnergies::default();
-        for elements in &self.effects {
+        for elements in indices.iter().map(|&k| &self.effects[k]) {
             energies[elements.effect()] += elements.assemble(x, &mut sum);
         }
-        Assembled { energies, gradient: sum.gradient, hessian: sum.hessian }
+        (sum, energies)
     }
 }
 
@@ -266,6 +323,38 @@ bending_ratio = 10"#,
 
     /// The stiffness at rest of a sheet's panels and creases: exactly the six rigid motions in
     /// its null space, on both meshes, and a 1 × 1 sheet's mesh is the cell's.
+    /// A large sparse sheet assembles on two threads, and gets what one thread gets: the same
+    /// energy of each effect, and the gradient and Hessian to round-off (only the order of the
+    /// sums differs).
+    #[test]
+    fn two_threads_assemble_what_one_does() {
+        let design = Design::from_toml(
+            "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[tessellation]\nrows = 5\ncolumns = 5\n",
+            "sheet",
+        )
+        .unwrap();
+        let table: SimulationTable = toml::from_str(
+            "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\nsolver = \"sparse\"",
+        )
+        .unwrap();
+        let model = BarHingeModel::of_sheet(&design, &SimulationSpec::from_table(&table, &design).unwrap());
+        let Some([first, second]) = &model.threads else { panic!("a 5 x 5 sheet assembles on two threads") };
+        assert!(!first.is_empty() && !second.is_empty());
+        let mut x = model.rest_positions().to_vec();
+        for (n, p) in x.iter_mut().enumerate() {
+            *p += Vector3::new((0.7 * n as f64).sin(), (1.3 * n as f64).cos(), 0.0) * 0.2;
+        }
+        let two = model.assemble(&x);
+        let (one, energies) = model.assemble_effects(&(0..model.effects.len()).collect::<Vec<_>>(), &x);
+        assert_eq!(two.energies, energies);
+        assert!((&two.gradient - &one.gradient).amax() <= 1e-12 * one.gradient.amax());
+        let (two, one) = (two.hessian.dense(), one.hessian.dense());
+        assert!((two.as_ref() - one.as_ref()).amax() <= 1e-12 * one.amax());
+        // A cell assembles on one thread.
+        let (design, spec) = scene(r#"["fold_hinges", "panel_bending", "panel_stretching"]"#, Mesh::N5B8);
+        assert!(BarHingeModel::new(&design, &spec).threads.is_none());
+    }
+
     #[test]
     fn a_sheets_stiffness_at_rest_has_exactly_the_rigid_motions_as_null_space() {
         use crate::pattern::{Tessellation, sheet_positions};

@@ -157,6 +157,21 @@ impl Stiffness {
         }
     }
 
+    /// Adds `other`, entry by entry.
+    ///
+    /// # Panics
+    /// When the two are not both dense of one size or both sparse in one pattern.
+    pub fn absorb(&mut self, other: &Stiffness) {
+        match (self, other) {
+            (Stiffness::Dense(matrix), Stiffness::Dense(other)) => *matrix += other,
+            (Stiffness::Sparse(sparse), Stiffness::Sparse(other)) => {
+                assert!(Arc::ptr_eq(&sparse.pattern, &other.pattern), "stiffnesses in one pattern");
+                sparse.values.iter_mut().zip(&other.values).for_each(|(value, other)| *value += other);
+            }
+            _ => panic!("a dense and a sparse stiffness cannot be added"),
+        }
+    }
+
     /// Entry (`row`, `column`): zero where two nodes do not couple.
     pub fn get(&self, row: usize, column: usize) -> f64 {
         match self {

@@ -56,6 +56,12 @@ impl Accumulator {
         Accumulator { gradient: DVector::zeros(dofs), hessian: Stiffness::Sparse(SparseStiffness::zeros(pattern)) }
     }
 
+    /// Adds `other`'s gradient and Hessian (on the same coordinates, in the same pattern).
+    pub fn absorb(&mut self, other: Accumulator) {
+        self.gradient += other.gradient;
+        self.hessian.absorb(&other.hessian);
+    }
+
     /// Adds an element's gradient and Hessian, given in its nodes' coordinates. Inlined into
     /// each element's assembly, where the dense loop is the cell's hottest code.
     #[inline]
