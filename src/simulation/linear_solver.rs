@@ -57,8 +57,8 @@ pub(crate) struct SparsePlan {
     /// Where each free coordinate comes in the ordering.
     position: Vec<usize>,
     symbolic: SymbolicCholesky<usize>,
-    /// The factor of the last stability check ([`ReducedSystem::is_positive_definite`]): the
-    /// path follower's next predictor factors the same stiffness.
+    /// The factor of the last stability check ([`ReducedSystem::is_positive_definite`]) until
+    /// it is used: the path follower's next predictor factors the same stiffness.
     kept: RefCell<Option<KeptFactor>>,
 }
 
@@ -122,7 +122,7 @@ impl ReducedSystem {
     /// a sparse one is singular or holds a non-finite entry (a dense one's solve is refused then).
     pub fn factor(&self, stiffness: &Stiffness, shift: f64) -> Option<Factor<'_>> {
         match (stiffness, &self.sparse) {
-            (Stiffness::Sparse(sparse), Some(plan)) => plan.factor(sparse, shift, false),
+            (Stiffness::Sparse(sparse), Some(plan)) => plan.factor(sparse, shift),
             (stiffness, _) => {
                 let dense = stiffness.dense();
                 let mut reduced = dense.select_rows(&self.free).select_columns(&self.free);
@@ -160,7 +160,7 @@ impl ReducedSystem {
                     .fold(f64::MIN_POSITIVE, f64::max);
                 let mut shift = 0.0;
                 for _ in 0..attempts {
-                    if let Some(factor) = plan.factor(sparse, shift, false).filter(Factor::is_positive_definite) {
+                    if let Some(factor) = plan.factor(sparse, shift).filter(Factor::is_positive_definite) {
                         return Some((shift, factor));
                     }
                     shift = if shift == 0.0 { first * scale } else { 10.0 * shift };
@@ -189,11 +189,10 @@ impl ReducedSystem {
     /// Whether the free block of `stiffness` is positive definite. A sparse block's factor is
     /// kept: [`ReducedSystem::factor`] of the same stiffness returns it without factoring again.
     pub fn is_positive_definite(&self, stiffness: &Stiffness) -> bool {
-        let factor = match (stiffness, &self.sparse) {
-            (Stiffness::Sparse(sparse), Some(plan)) => plan.factor(sparse, 0.0, true),
-            (stiffness, _) => self.factor(stiffness, 0.0),
-        };
-        factor.is_some_and(|factor| factor.is_positive_definite())
+        match (stiffness, &self.sparse) {
+            (Stiffness::Sparse(sparse), Some(plan)) => plan.check_and_keep(sparse),
+            (stiffness, _) => self.factor(stiffness, 0.0).is_some_and(|factor| factor.is_positive_definite()),
+        }
     }
 
     /// How many eigenvalues of the free block of `stiffness` are negative: by the inertia of
@@ -201,7 +200,7 @@ impl ReducedSystem {
     /// cannot be factored.
     pub fn negative_eigenvalues(&self, stiffness: &Stiffness) -> Option<usize> {
         match (stiffness, &self.sparse) {
-            (Stiffness::Sparse(sparse), Some(plan)) => match plan.factor(sparse, 0.0, false)? {
+            (Stiffness::Sparse(sparse), Some(plan)) => match plan.factor(sparse, 0.0)? {
                 Factor::Ldlt { negative_pivots, .. } => Some(negative_pivots),
                 _ => None,
             },
@@ -438,18 +437,25 @@ impl SparsePlan {
         values
     }
 
-    /// The factor of the free block of `stiffness` plus `shift`: the kept one when it was
-    /// computed from these very values; kept in turn when `keep` is set.
-    fn factor(&self, stiffness: &SparseStiffness, shift: f64, keep: bool) -> Option<Factor<'_>> {
+    /// Whether the free block of `stiffness` is positive definite; its factor is kept.
+    fn check_and_keep(&self, stiffness: &SparseStiffness) -> bool {
+        match self.factor(stiffness, 0.0) {
+            Some(Factor::Ldlt { values, negative_pivots, .. }) => {
+                let block = self.block_values(stiffness, 0.0);
+                *self.kept.borrow_mut() = Some(KeptFactor { block, values, negative_pivots });
+                negative_pivots == 0
+            }
+            _ => false,
+        }
+    }
+
+    /// The factor of the free block of `stiffness` plus `shift`: the kept one, handed over, when
+    /// it was computed from these very values.
+    fn factor(&self, stiffness: &SparseStiffness, shift: f64) -> Option<Factor<'_>> {
         let values = self.block_values(stiffness, shift);
-        if let Some(kept) = self.kept.borrow().as_ref()
-            && kept.block == values
-        {
-            return Some(Factor::Ldlt {
-                plan: self,
-                values: kept.values.clone(),
-                negative_pivots: kept.negative_pivots,
-            });
+        let kept = self.kept.borrow_mut().take_if(|kept| kept.block == values);
+        if let Some(KeptFactor { values, negative_pivots, .. }) = kept {
+            return Some(Factor::Ldlt { plan: self, values, negative_pivots });
         }
         if !values.iter().all(|v| v.is_finite()) {
             return None;
@@ -473,9 +479,6 @@ impl SparsePlan {
             return None;
         }
         let negative_pivots = pivots.iter().filter(|d| **d < 0.0).count();
-        if keep {
-            *self.kept.borrow_mut() = Some(KeptFactor { block: values, values: l_values.clone(), negative_pivots });
-        }
         Some(Factor::Ldlt { plan: self, values: l_values, negative_pivots })
     }
 

@@ -9,7 +9,7 @@ use super::stiffness::{BlockPattern, Stiffness};
 use crate::design::{Design, Effect, Solver};
 use crate::pattern::{MorphCell, Tessellation, sheet_positions};
 use nalgebra::{DVector, Vector3};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// Under `solver = "auto"`, models with at least this many coordinates assemble a sparse
 /// stiffness and factor it with sparse LDLᵀ; smaller ones stay dense. Measured by
@@ -69,6 +69,9 @@ pub struct BarHingeModel {
     /// When a sparse model assembles on two threads: the indices in `effects` of each thread's
     /// effects.
     threads: Option<[Vec<usize>; 2]>,
+    /// The second thread's sum, kept from one assembly to the next: allocating it afresh in the
+    /// thread at every assembly cost about as much as the thread saved.
+    second_sum: Mutex<Option<Accumulator>>,
 }
 
 /// The effects shared between two threads so that each adds about as many stiffness entries:
@@ -138,7 +141,7 @@ impl BarHingeModel {
             }))
         });
         let threads = pattern.as_ref().and_then(|_| shared_between_threads(&effects));
-        BarHingeModel { mesh, rest_positions, effects, pattern, threads }
+        BarHingeModel { mesh, rest_positions, effects, pattern, threads, second_sum: Mutex::new(None) }
     }
 
     /// The mesh.
@@ -173,35 +176,44 @@ impl BarHingeModel {
     /// Energy per effect, gradient and Hessian at positions `x`: on two threads when the model
     /// is large and sparse, each summing its effects, their sums added at the end.
     pub fn assemble(&self, x: &[Vector3<f64>]) -> Assembled {
-        let (sum, energies) = match &self.threads {
+        let mut sum = self.zeros();
+        let energies = match &self.threads {
             Some([first, second]) => {
-                let ((mut sum, mut energies), (other, other_energies)) = std::thread::scope(|scope| {
-                    let second = scope.spawn(|| self.assemble_effects(second, x));
-                    let first = self.assemble_effects(first, x);
+                let mut kept = self.second_sum.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+                let other = kept.get_or_insert_with(|| self.zeros());
+                other.clear();
+                let (mut energies, other_energies) = std::thread::scope(|scope| {
+                    let second = scope.spawn(|| self.add_effects(second, x, other));
+                    let first = self.add_effects(first, x, &mut sum);
                     (first, second.join().expect("an assembly thread panicked"))
                 });
                 sum.absorb(other);
                 for effect in Effect::ALL {
                     energies[effect] += other_energies[effect];
                 }
-                (sum, energies)
+                energies
             }
-            None => self.assemble_effects(&(0..self.effects.len()).collect::<Vec<_>>(), x),
+            None => self.add_effects(&(0..self.effects.len()).collect::<Vec<_>>(), x, &mut sum),
         };
         Assembled { energies, gradient: sum.gradient, hessian: sum.hessian }
     }
 
-    /// The gradient, Hessian and energy per effect of the effects at `indices` in `effects`.
-    fn assemble_effects(&self, indices: &[usize], x: &[Vector3<f64>]) -> (Accumulator, EffectEnergies) {
-        let mut sum = match &self.pattern {
+    /// A zero sum in this model's storage.
+    fn zeros(&self) -> Accumulator {
+        match &self.pattern {
             Some(pattern) => Accumulator::sparse(pattern.clone()),
             None => Accumulator::new(3 * self.mesh.node_count),
-        };
+        }
+    }
+
+    /// Adds the gradient and Hessian of the effects at `indices` in `effects` into `sum`;
+    /// returns their energy per effect.
+    fn add_effects(&self, indices: &[usize], x: &[Vector3<f64>], sum: &mut Accumulator) -> EffectEnergies {
         let mut energies = EffectEnergies::default();
         for elements in indices.iter().map(|&k| &self.effects[k]) {
-            energies[elements.effect()] += elements.assemble(x, &mut sum);
+            energies[elements.effect()] += elements.assemble(x, sum);
         }
-        (sum, energies)
+        energies
     }
 }
 
@@ -345,7 +357,10 @@ bending_ratio = 10"#,
             *p += Vector3::new((0.7 * n as f64).sin(), (1.3 * n as f64).cos(), 0.0) * 0.2;
         }
         let two = model.assemble(&x);
-        let (one, energies) = model.assemble_effects(&(0..model.effects.len()).collect::<Vec<_>>(), &x);
+        // The second thread's kept sum starts from zero at every assembly.
+        assert_eq!(model.assemble(&x).gradient, two.gradient);
+        let mut one = model.zeros();
+        let energies = model.add_effects(&(0..model.effects.len()).collect::<Vec<_>>(), &x, &mut one);
         assert_eq!(two.energies, energies);
         assert!((&two.gradient - &one.gradient).amax() <= 1e-12 * one.gradient.amax());
         let (two, one) = (two.hessian.dense(), one.hessian.dense());

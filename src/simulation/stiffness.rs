@@ -172,6 +172,14 @@ impl Stiffness {
         }
     }
 
+    /// Every entry back to zero, keeping its storage.
+    pub fn clear(&mut self) {
+        match self {
+            Stiffness::Dense(matrix) => matrix.fill(0.0),
+            Stiffness::Sparse(sparse) => sparse.values.fill(0.0),
+        }
+    }
+
     /// Entry (`row`, `column`): zero where two nodes do not couple.
     pub fn get(&self, row: usize, column: usize) -> f64 {
         match self {

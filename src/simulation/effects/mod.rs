@@ -37,6 +37,7 @@ pub struct ModelContext<'a> {
 }
 
 /// The energy's gradient (N) and Hessian (N/mm) in every node coordinate, summed over elements.
+#[derive(Debug)]
 pub struct Accumulator {
     /// ∂U/∂x.
     pub gradient: DVector<f64>,
@@ -57,9 +58,15 @@ impl Accumulator {
     }
 
     /// Adds `other`'s gradient and Hessian (on the same coordinates, in the same pattern).
-    pub fn absorb(&mut self, other: Accumulator) {
-        self.gradient += other.gradient;
+    pub fn absorb(&mut self, other: &Accumulator) {
+        self.gradient += &other.gradient;
         self.hessian.absorb(&other.hessian);
+    }
+
+    /// Back to zeros, keeping its storage.
+    pub fn clear(&mut self) {
+        self.gradient.fill(0.0);
+        self.hessian.clear();
     }
 
     /// Adds an element's gradient and Hessian, given in its nodes' coordinates. Inlined into
