@@ -369,7 +369,8 @@ impl SparsePlan {
         for (k, &dof) in free.iter().enumerate() {
             reduced_index[dof] = k;
         }
-        // The lower triangle in the free coordinates' own order, for the ordering.
+        // The free block's lower triangle, (column, row, slot) sorted, each free coordinate at
+        // `position` of its index in `free`.
         let entries = |position: &dyn Fn(usize) -> usize| {
             let mut lower: Vec<(usize, usize, usize)> = Vec::new();
             for &dof in free {

@@ -19,8 +19,10 @@ use std::sync::{Arc, Mutex};
 pub const SPARSE_FROM_DOFS: usize = 250;
 
 /// A sparse model whose elements add at least this many stiffness entries assembles on two
-/// threads, its effects shared between them. Below it, starting the second thread costs more
-/// than it saves.
+/// threads, its effects shared between them. Measured on the 10 × 10 sheet (435,000 entries):
+/// a median of 1.9 to 2.2 ms per assembly on two threads against 2.6 to 3.4 ms on one. A
+/// thread's start costs some tens of microseconds, which a sheet of this size (5 × 5 cells)
+/// repays; the crossover itself is not measured.
 const TWO_THREADS_FROM_ENTRIES: usize = 100_000;
 
 /// Energy per effect (N·mm), indexed by [`Effect`]; unlisted effects hold 0.
@@ -76,7 +78,7 @@ pub struct BarHingeModel {
 
 /// The effects shared between two threads so that each adds about as many stiffness entries:
 /// the largest effect first, each to the thread with fewer so far; `None` when they add fewer
-/// than [`TWO_THREADS_FROM_ENTRIES`] together, or one effect alone adds more than the others.
+/// than [`TWO_THREADS_FROM_ENTRIES`] together, or there is one effect only.
 fn shared_between_threads(effects: &[Box<dyn EffectElements>]) -> Option<[Vec<usize>; 2]> {
     let entries: Vec<usize> = effects
         .iter()
@@ -333,8 +335,6 @@ bending_ratio = 10"#,
         assert!([Effect::FoldHinges, Effect::PanelBending, Effect::PanelStretching].iter().all(|&e| energies[e] > 0.0));
     }
 
-    /// The stiffness at rest of a sheet's panels and creases: exactly the six rigid motions in
-    /// its null space, on both meshes, and a 1 × 1 sheet's mesh is the cell's.
     /// A large sparse sheet assembles on two threads, and gets what one thread gets: the same
     /// energy of each effect, and the gradient and Hessian to round-off (only the order of the
     /// sums differs).
@@ -370,6 +370,8 @@ bending_ratio = 10"#,
         assert!(BarHingeModel::new(&design, &spec).threads.is_none());
     }
 
+    /// The stiffness at rest of a sheet's panels and creases: exactly the six rigid motions in
+    /// its null space, on both meshes, and a 1 × 1 sheet's mesh is the cell's.
     #[test]
     fn a_sheets_stiffness_at_rest_has_exactly_the_rigid_motions_as_null_space() {
         use crate::pattern::{Tessellation, sheet_positions};
