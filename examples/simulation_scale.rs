@@ -26,12 +26,15 @@ const KEYS: &str = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", 
 /// increments covers 6 mm per row, from rest towards the branch point.
 const STEP_PER_ROW: f64 = 0.05;
 /// The sheets timed, rows × columns, and the increments timed on each (fewer on the largest).
+/// The Newton iterations an increment takes change along the loading (on the 12 × 21 sheet,
+/// 22 and 53 for the first two, then 11, 10, 9 and 8), so a few increments would not tell a
+/// loading's cost.
 const SHEETS: [([usize; 2], usize); 6] =
-    [([1, 1], 20), ([2, 2], 20), ([4, 4], 20), ([8, 8], 10), ([12, 21], 5), ([12, 64], 3)];
+    [([1, 1], 20), ([2, 2], 20), ([4, 4], 20), ([8, 8], 20), ([12, 21], 20), ([12, 64], 10)];
 /// The square sheets built past a design's rows, and the increments timed on each.
 const SQUARE_SHEETS: [usize; 4] = [4, 8, 16, 32];
 /// See [`SQUARE_SHEETS`].
-const SQUARE_INCREMENTS: usize = 3;
+const SQUARE_INCREMENTS: usize = 10;
 /// Largest sheet the dense solver is timed on: its factorization grows as the cube.
 const DENSE_UP_TO_DOFS: usize = 2500;
 /// The crossover is searched on sheets this small.
