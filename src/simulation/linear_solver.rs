@@ -70,6 +70,19 @@ struct KeptFactor {
     negative_pivots: usize,
 }
 
+/// faer's symbolic Cholesky factorization of the `n` × `n` pattern (column pointers, row
+/// indices) holding the `side` triangle, under `ordering`.
+fn symbolic_factorization(
+    n: usize,
+    (col_ptr, row_idx): (&[usize], &[usize]),
+    side: Side,
+    ordering: SymmetricOrdering<'_, usize>,
+) -> SymbolicCholesky<usize> {
+    let pattern = SymbolicSparseColMatRef::new_checked(n, n, col_ptr, None, row_idx);
+    factorize_symbolic_cholesky(pattern, side, ordering, CholeskySymbolicParams::default())
+        .expect("a square pattern with its diagonal")
+}
+
 /// Compressed columns of `n` columns from (column, row, slot) triples sorted by column, then
 /// row: the column pointers, the row indices and the slots.
 fn compressed_columns(n: usize, entries: &[(usize, usize, usize)]) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
@@ -389,13 +402,7 @@ impl SparsePlan {
         };
         let n = free.len();
         let (col_ptr, row_idx, _) = compressed_columns(n, &entries(&|k| k));
-        let ordering = factorize_symbolic_cholesky(
-            SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx),
-            Side::Lower,
-            SymmetricOrdering::Amd,
-            CholeskySymbolicParams::default(),
-        )
-        .expect("a square pattern with its diagonal");
+        let ordering = symbolic_factorization(n, (&col_ptr, &row_idx), Side::Lower, SymmetricOrdering::Amd);
         // position[k]: where free coordinate k comes in the ordering.
         let position: Vec<usize> = match ordering.perm() {
             Some(perm) => perm.arrays().1.to_vec(),
@@ -412,13 +419,8 @@ impl SparsePlan {
             .collect();
         upper.sort_unstable();
         let (upper_col_ptr, upper_row_idx, _) = compressed_columns(n, &upper);
-        let symbolic = factorize_symbolic_cholesky(
-            SymbolicSparseColMatRef::new_checked(n, n, &upper_col_ptr, None, &upper_row_idx),
-            Side::Upper,
-            SymmetricOrdering::Identity,
-            CholeskySymbolicParams::default(),
-        )
-        .expect("a square pattern with its diagonal");
+        let symbolic =
+            symbolic_factorization(n, (&upper_col_ptr, &upper_row_idx), Side::Upper, SymmetricOrdering::Identity);
         debug_assert_eq!(symbolic.len_val(), ordering.len_val(), "the stored order is the ordering");
         SparsePlan { col_ptr, row_idx, source, diagonal, position, symbolic, kept: RefCell::new(None) }
     }
