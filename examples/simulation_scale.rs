@@ -98,6 +98,31 @@ fn loading(model: &BarHingeModel, rows: usize, increments: usize) -> (f64, f64, 
     (seconds / iterations as f64, seconds / increments as f64, iterations)
 }
 
+/// A sparse sheet's size and the cost of its first `increments` increments, with the process's
+/// peak memory after them.
+struct SheetTiming {
+    dofs: usize,
+    entries: usize,
+    per_iteration: f64,
+    per_increment: f64,
+    iterations_per_increment: f64,
+    memory: String,
+}
+
+impl SheetTiming {
+    fn of(model: &BarHingeModel, rows: usize, increments: usize) -> SheetTiming {
+        let (per_iteration, per_increment, iterations) = loading(model, rows, increments);
+        SheetTiming {
+            dofs: 3 * model.mesh().node_count,
+            entries: model.pattern().map_or(0, |p| p.entries()),
+            per_iteration,
+            per_increment,
+            iterations_per_increment: iterations as f64 / increments as f64,
+            memory: peak_memory_mib().map_or("—".to_string(), |m| format!("{m:.0} MiB")),
+        }
+    }
+}
+
 /// The process's peak resident memory (MiB), from /proc.
 fn peak_memory_mib() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -168,25 +193,22 @@ fn main() {
     for ([rows, columns], increments) in SHEETS {
         let design = design(rows, columns);
         let sparse = model(&design, "sparse");
-        let dofs = 3 * sparse.mesh().node_count;
-        let entries = sparse.pattern().map_or(0, |p| p.entries());
-        let dense = if dofs <= DENSE_UP_TO_DOFS {
+        let dense = if 3 * sparse.mesh().node_count <= DENSE_UP_TO_DOFS {
             let (per_iteration, ..) = loading(&model(&design, "dense"), rows, 2);
             format!("{:.3} ms", per_iteration * 1e3)
         } else {
             "—".to_string()
         };
-        let (per_iteration, per_increment, iterations) = loading(&sparse, rows, increments);
+        let SheetTiming { dofs, entries, per_iteration, per_increment, iterations_per_increment, memory } =
+            SheetTiming::of(&sparse, rows, increments);
         if rows >= 4 {
             growth.push((dofs as f64, per_iteration));
         }
-        let memory = peak_memory_mib().map_or("—".to_string(), |m| format!("{m:.0} MiB"));
         writeln!(
             out,
-            "| {rows} × {columns} | {dofs} | {entries} | {dense} | {:.3} ms | {:.3} ms | {:.1} | {:.2} s | {memory} |",
+            "| {rows} × {columns} | {dofs} | {entries} | {dense} | {:.3} ms | {:.3} ms | {iterations_per_increment:.1} | {:.2} s | {memory} |",
             per_iteration * 1e3,
             per_increment * 1e3,
-            iterations as f64 / increments as f64,
             per_increment * 120.0
         )
         .unwrap();
@@ -223,17 +245,14 @@ fn main() {
     let mut square_growth = Vec::new();
     for side in SQUARE_SHEETS {
         let model = stringless_sheet(&cell_design, side);
-        let dofs = 3 * model.mesh().node_count;
-        let entries = model.pattern().map_or(0, |p| p.entries());
-        let (per_iteration, per_increment, iterations) = loading(&model, side, SQUARE_INCREMENTS);
+        let SheetTiming { dofs, entries, per_iteration, per_increment, iterations_per_increment, memory } =
+            SheetTiming::of(&model, side, SQUARE_INCREMENTS);
         square_growth.push((dofs as f64, per_iteration));
-        let memory = peak_memory_mib().map_or("—".to_string(), |m| format!("{m:.0} MiB"));
         writeln!(
             out,
-            "| {side} × {side} | {dofs} | {entries} | {:.3} ms | {:.3} ms | {:.1} | {memory} |",
+            "| {side} × {side} | {dofs} | {entries} | {:.3} ms | {:.3} ms | {iterations_per_increment:.1} | {memory} |",
             per_iteration * 1e3,
-            per_increment * 1e3,
-            iterations as f64 / SQUARE_INCREMENTS as f64
+            per_increment * 1e3
         )
         .unwrap();
         println!("{side}x{side} without strings: {dofs} dofs, {:.3} ms per iteration", per_iteration * 1e3);

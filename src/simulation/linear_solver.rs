@@ -57,8 +57,8 @@ pub(crate) struct SparsePlan {
     /// Where each free coordinate comes in the ordering.
     position: Vec<usize>,
     symbolic: SymbolicCholesky<usize>,
-    /// The factor of the last stability check ([`ReducedSystem::is_positive_definite`]) until
-    /// it is used: the path follower's next predictor factors the same stiffness.
+    /// The factor of the last stability check ([`ReducedSystem::is_positive_definite`]), for
+    /// the next factorization: the path follower's next predictor factors the same stiffness.
     kept: RefCell<Option<KeptFactor>>,
 }
 
@@ -440,27 +440,34 @@ impl SparsePlan {
         values
     }
 
-    /// Whether the free block of `stiffness` is positive definite; its factor is kept.
+    /// Whether the free block of `stiffness` is positive definite; its factor is kept for the
+    /// next factorization.
     fn check_and_keep(&self, stiffness: &SparseStiffness) -> bool {
-        match self.factor(stiffness, 0.0) {
-            Some(Factor::Ldlt { values, negative_pivots, .. }) => {
-                let block = self.block_values(stiffness, 0.0);
+        let block = self.block_values(stiffness, 0.0);
+        match self.factor_block(&block) {
+            Some((values, negative_pivots)) => {
                 *self.kept.borrow_mut() = Some(KeptFactor { block, values, negative_pivots });
                 negative_pivots == 0
             }
-            _ => false,
+            None => false,
         }
     }
 
-    /// The factor of the free block of `stiffness` plus `shift`: the kept one, handed over, when
-    /// it was computed from these very values.
+    /// The factor of the free block of `stiffness` plus `shift`. The kept factor serves only
+    /// this next factorization, and only when it was computed from these very values.
     fn factor(&self, stiffness: &SparseStiffness, shift: f64) -> Option<Factor<'_>> {
-        let values = self.block_values(stiffness, shift);
-        let kept = self.kept.borrow_mut().take_if(|kept| kept.block == values);
-        if let Some(KeptFactor { values, negative_pivots, .. }) = kept {
-            return Some(Factor::Ldlt { plan: self, values, negative_pivots });
-        }
-        if !values.iter().all(|v| v.is_finite()) {
+        let block = self.block_values(stiffness, shift);
+        let (values, negative_pivots) = match self.kept.borrow_mut().take().filter(|kept| kept.block == block) {
+            Some(KeptFactor { values, negative_pivots, .. }) => (values, negative_pivots),
+            None => self.factor_block(&block)?,
+        };
+        Some(Factor::Ldlt { plan: self, values, negative_pivots })
+    }
+
+    /// The LDLᵀ factor's values of the ordered block `block` and its count of negative pivots;
+    /// `None` when the block holds a non-finite entry or is singular.
+    fn factor_block(&self, block: &[f64]) -> Option<(Vec<f64>, usize)> {
+        if !block.iter().all(|v| v.is_finite()) {
             return None;
         }
         let params: Spec<LdltParams, f64> = Default::default();
@@ -469,7 +476,7 @@ impl SparsePlan {
         self.symbolic
             .factorize_numeric_ldlt(
                 &mut l_values,
-                self.matrix(&values),
+                self.matrix(block),
                 Side::Lower,
                 LdltRegularization::default(),
                 Par::Seq,
@@ -482,7 +489,7 @@ impl SparsePlan {
             return None;
         }
         let negative_pivots = pivots.iter().filter(|d| **d < 0.0).count();
-        Some(Factor::Ldlt { plan: self, values: l_values, negative_pivots })
+        Some((l_values, negative_pivots))
     }
 
     /// D, read from the factor's storage: the first entry of each simplicial column, the

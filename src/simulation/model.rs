@@ -185,8 +185,8 @@ impl BarHingeModel {
                 let other = kept.get_or_insert_with(|| self.zeros());
                 other.clear();
                 let (mut energies, other_energies) = std::thread::scope(|scope| {
-                    let second = scope.spawn(|| self.add_effects(second, x, other));
-                    let first = self.add_effects(first, x, &mut sum);
+                    let second = scope.spawn(|| self.add_effects(second.iter().copied(), x, other));
+                    let first = self.add_effects(first.iter().copied(), x, &mut sum);
                     (first, second.join().expect("an assembly thread panicked"))
                 });
                 sum.absorb(other);
@@ -195,7 +195,7 @@ impl BarHingeModel {
                 }
                 energies
             }
-            None => self.add_effects(&(0..self.effects.len()).collect::<Vec<_>>(), x, &mut sum),
+            None => self.add_effects(0..self.effects.len(), x, &mut sum),
         };
         Assembled { energies, gradient: sum.gradient, hessian: sum.hessian }
     }
@@ -210,9 +210,14 @@ impl BarHingeModel {
 
     /// Adds the gradient and Hessian of the effects at `indices` in `effects` into `sum`;
     /// returns their energy per effect.
-    fn add_effects(&self, indices: &[usize], x: &[Vector3<f64>], sum: &mut Accumulator) -> EffectEnergies {
+    fn add_effects(
+        &self,
+        indices: impl IntoIterator<Item = usize>,
+        x: &[Vector3<f64>],
+        sum: &mut Accumulator,
+    ) -> EffectEnergies {
         let mut energies = EffectEnergies::default();
-        for elements in indices.iter().map(|&k| &self.effects[k]) {
+        for elements in indices.into_iter().map(|k| &self.effects[k]) {
             energies[elements.effect()] += elements.assemble(x, sum);
         }
         energies
@@ -360,7 +365,7 @@ bending_ratio = 10"#,
         // The second thread's kept sum starts from zero at every assembly.
         assert_eq!(model.assemble(&x).gradient, two.gradient);
         let mut one = model.zeros();
-        let energies = model.add_effects(&(0..model.effects.len()).collect::<Vec<_>>(), &x, &mut one);
+        let energies = model.add_effects(0..model.effects.len(), &x, &mut one);
         assert_eq!(two.energies, energies);
         assert!((&two.gradient - &one.gradient).amax() <= 1e-12 * one.gradient.amax());
         let (two, one) = (two.hessian.dense(), one.hessian.dense());
