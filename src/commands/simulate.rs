@@ -8,7 +8,7 @@ use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold, write_snap_fold};
 use crate::mechanics::SheetModel;
 use crate::simulation::SimulationSpec;
-use crate::simulation::{MAX_STEPS_PER_NOMINAL, Snap};
+use crate::simulation::{Jump, MAX_STEPS_PER_NOMINAL, Snap};
 use crate::simulation::{ModelKind, RigidModel, RowBranch, SimulationRun, Watch, simulate as run_scene};
 use std::path::Path;
 
@@ -294,11 +294,9 @@ fn summary(
     let [rows, columns] = run.mesh.pattern.shape;
     let what = if rows * columns > 1 { "sheet" } else { "cell" };
     for (n, step) in run.increments.iter().enumerate() {
-        if let Some(from) = step.jumped_from {
+        if let Some(Jump { length, energy_before, energy_after }) = step.jump {
             text += &format!(
-                "  the {what} jumps at increment {n} (L = {:.3} mm): its branch ends or turns unstable; energy {from:.4} -> {:.4} N*mm\n",
-                step.length,
-                step.energy()
+                "  the {what} jumps in increment {n}, at L = {length:.3} mm: its branch ends or turns unstable; energy {energy_before:.4} -> {energy_after:.4} N*mm\n"
             );
         }
     }

@@ -32,12 +32,12 @@ pub use effects::{LayerPatch, layer_patches, nodal_weights};
 pub use limit_points::LimitPoint;
 pub use mesh::{CellMesh, EdgeKind, MeshEdge, MeshHinge};
 pub use model::{Assembled, BarHingeModel, EffectEnergies, SPARSE_FROM_DOFS, positions_of};
-pub use path::{Equilibrium, NoConvergence, PathFollower};
+pub use path::{Equilibrium, Followed, NoConvergence, PathFollower};
 pub use rigid::RigidModel;
 pub use rotational_spring::{Hinge, HingeLaw, HingeState, HingeVector, RotationalSpring};
 pub use run::{
-    Increment, ModelKind, RowBranch, RowSnap, RunProgress, SelfWeight, SimulationError, SimulationRun, Watch, schedule,
-    simulate, unwatched,
+    Increment, Jump, ModelKind, RowBranch, RowSnap, RunProgress, SelfWeight, SimulationError, SimulationRun, Watch,
+    schedule, simulate, unwatched,
 };
 pub use scene::{DynamicsSpec, SimulationSpec};
 pub use stiffness::{BlockPattern, SparseStiffness, Stiffness};

@@ -96,6 +96,23 @@ pub struct NoConvergence {
     pub smallest_step: f64,
 }
 
+/// Where [`PathFollower::follow`] got to.
+pub enum Followed {
+    /// The equilibrium at the length asked for.
+    Reached(Equilibrium),
+    /// The branch ends (or Newton's method loses it) between the equilibrium `last` and the
+    /// length `failed_at` (mm), which even the smallest step, `smallest_step` (mm), could not
+    /// reach.
+    Ended {
+        /// The last equilibrium reached on the branch.
+        last: Equilibrium,
+        /// The length the smallest step failed to reach (mm).
+        failed_at: f64,
+        /// That step (mm).
+        smallest_step: f64,
+    },
+}
+
 /// Fig. 4A's supports on a model's coordinates.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Supports {
@@ -226,6 +243,15 @@ impl<'a> PathFollower<'a> {
 
     /// The equilibrium at cell length `length`, from `state`; an increment that fails is halved.
     pub fn advance(&mut self, state: Equilibrium, length: f64) -> Result<Equilibrium, NoConvergence> {
+        match self.follow(state, length) {
+            Followed::Reached(next) => Ok(next),
+            Followed::Ended { failed_at, smallest_step, .. } => Err(NoConvergence { length: failed_at, smallest_step }),
+        }
+    }
+
+    /// [`PathFollower::advance`], and where the branch ends on the way, the last equilibrium
+    /// reached on it: the cell's state just before it jumps.
+    pub fn follow(&mut self, state: Equilibrium, length: f64) -> Followed {
         let start = self.length(&state);
         // The trail predicts only from where it ends.
         if self.trail.last().is_none_or(|(_, end)| *end != state.coordinates) {
@@ -248,14 +274,12 @@ impl<'a> PathFollower<'a> {
                     done *= 2;
                 }
                 None => {
-                    return Err(NoConvergence {
-                        length: target,
-                        smallest_step: (length - start).abs() / f64::from(pieces),
-                    });
+                    let smallest_step = (length - start).abs() / f64::from(pieces);
+                    return Followed::Ended { last: current, failed_at: target, smallest_step };
                 }
             }
         }
-        Ok(current)
+        Followed::Reached(current)
     }
 
     /// One Newton solve at `length` from the equilibrium `from`, predicted by the tangent

@@ -11,7 +11,7 @@ use super::effects::nodal_weights;
 use super::limit_points::{LimitPoint, limit_points};
 use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies};
-use super::path::{Equilibrium, PathFollower, fixed_node};
+use super::path::{Equilibrium, Followed, PathFollower, fixed_node};
 use super::rigid::RigidModel;
 use crate::design::{Design, Effect, Loading, Mesh};
 use crate::pattern::{Crease, MorphCell, sheet_positions};
@@ -26,6 +26,9 @@ const STATIONARY_FORCE_FRACTION: f64 = 1e-6;
 const MAX_ARC_STEPS_PER_INCREMENT: usize = 8;
 /// Times an arc-length step may be halved before the solver gives up.
 const MAX_ARC_HALVINGS: u32 = 12;
+/// Jumps allowed within one increment: each lands on a branch of less energy, and the new
+/// branch may end again before the increment does.
+const MAX_JUMPS_PER_INCREMENT: usize = 4;
 
 /// Which model answered the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -59,10 +62,8 @@ pub struct Increment {
     pub force: f64,
     /// Whether the state is stable with L held (the rigid model's states always count as such).
     pub stable: bool,
-    /// When the cell reached this state by a jump, the energy of the state it left (N·mm): an
-    /// unstable state at this L, or the end of a branch within the increment (bounded by the
-    /// previous state's energy plus the work of the increment at its force).
-    pub jumped_from: Option<f64>,
+    /// When the cell reached this state by a jump, where it jumped.
+    pub jump: Option<Jump>,
     /// Node positions (mm).
     pub positions: Vec<Vector3<f64>>,
     /// Which cells are on the reverted branch, row by row ([`CellMesh::reverted_cells`]).
@@ -72,8 +73,22 @@ pub struct Increment {
 impl Increment {
     /// Whether the cell reached this state by a jump.
     pub fn jumped(&self) -> bool {
-        self.jumped_from.is_some()
+        self.jump.is_some()
     }
+}
+
+/// A jump at a fixed L, from an equilibrium the cell cannot keep to a stable one of less energy:
+/// from an unstable state at the increment's L, or from the end of a branch within the
+/// increment, after which the cell follows the branch it landed on to the increment's L.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jump {
+    /// The length it jumped at (mm): where the branch ended, to within the smallest step.
+    pub length: f64,
+    /// The energy of the state it left (N·mm); at a branch's end, the branch's energy where it
+    /// ended plus the work of the smallest step at its force.
+    pub energy_before: f64,
+    /// The energy of the state it landed on, at the same length (N·mm).
+    pub energy_after: f64,
 }
 
 impl Increment {
@@ -351,7 +366,7 @@ fn rigid(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<Simula
         let (energies, force) = model.state(length);
         let positions = rigid_positions(&mesh, &cell, length);
         let reverted = mesh.reverted_cells(&positions);
-        increments.push(Increment { length, energies, force, stable: true, jumped_from: None, positions, reverted });
+        increments.push(Increment { length, energies, force, stable: true, jump: None, positions, reverted });
         report(watch, n, scene.increments, energies.total())?;
     }
     let frames = scene.frames.clone();
@@ -427,9 +442,9 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
     let mut increments = Vec::with_capacity(lengths.len());
     let cell = MorphCell::of(design.pattern());
     for (n, &length) in lengths.iter().enumerate() {
-        let mut jumped_from = None;
+        let mut jump = None;
         if n > 0 {
-            (state, jumped_from) = next_state(&mut solver, &model, &cell, state, [lengths[n - 1], length], n)?;
+            (state, jump) = next_state(&mut solver, &model, &cell, state, length, n)?;
         }
         let positions = state.positions();
         increments.push(Increment {
@@ -437,7 +452,7 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
             energies: state.assembled.energies,
             force: solver.force(&state),
             stable: state.stable,
-            jumped_from,
+            jump,
             reverted: model.mesh().reverted_cells(&positions),
             positions,
         });
@@ -483,7 +498,7 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
             energies: state.equilibrium.assembled.energies,
             force: state.force,
             stable: state.equilibrium.stable,
-            jumped_from: None,
+            jump: None,
             reverted: model.mesh().reverted_cells(&positions),
             positions,
         }
@@ -559,47 +574,57 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     })
 }
 
-/// The state after the increment from `lengths[0]` to `lengths[1]`, and the energy of the state
-/// the cell jumped from to reach it, if it jumped.
+/// The state at the end of the increment to `length`, and the cell's last jump on the way, if it
+/// jumped.
+///
+/// Where the branch ends within the increment, the cell jumps there, at the length the smallest
+/// step could not reach, to a stable state of less energy (settling from where the branch ended
+/// or from the rigid cell), and the new branch is followed on to the increment's end. Its
+/// energy, not the branch's at the increment's end, is what a landing must undercut: a landing
+/// branch may pull harder than the one the cell left.
 fn next_state(
     solver: &mut PathFollower,
     model: &BarHingeModel,
     cell: &MorphCell,
     state: Equilibrium,
-    [previous, length]: [f64; 2],
+    length: f64,
     increment: usize,
-) -> Result<(Equilibrium, Option<f64>), SimulationError> {
-    let before = state.coordinates.clone();
-    // The most energy the branch can reach within the increment: the state's energy plus the
-    // work of the increment at its force (N·mm).
-    let allowance = state.energy() + (solver.force(&state) * (length - previous)).abs();
-    let (state, jumped_from) = match solver.advance(state, length) {
-        Ok(next) => (next, None),
-        // The branch ends within the increment: the cell jumps, at this L, to a stable state of
-        // less energy, settling from where it was or from the rigid cell.
-        Err(failure) => {
-            let rigid = uniform_positions(model, cell, length);
-            let rigid = DVector::from_iterator(3 * rigid.len(), rigid.iter().flat_map(|p| p.iter().copied()));
-            let landing = [before, rigid]
-                .into_iter()
-                .filter_map(|start| solver.settle(start, length))
-                .filter(|landing| landing.energy() < allowance)
-                .min_by(|a, b| a.energy().total_cmp(&b.energy()))
-                .ok_or(SimulationError::LostPath {
-                    length: failure.length,
-                    increment,
-                    smallest_step: failure.smallest_step,
-                })?;
-            (landing, Some(allowance))
+) -> Result<(Equilibrium, Option<Jump>), SimulationError> {
+    let mut current = state;
+    let mut jump = None;
+    let mut jumps = 0;
+    let state = loop {
+        let (last, failed_at, smallest_step) = match solver.follow(current, length) {
+            Followed::Reached(next) => break next,
+            Followed::Ended { last, failed_at, smallest_step } => (last, failed_at, smallest_step),
+        };
+        let lost = SimulationError::LostPath { length: failed_at, increment, smallest_step };
+        jumps += 1;
+        if jumps > MAX_JUMPS_PER_INCREMENT {
+            return Err(lost);
         }
+        // The branch's energy at `failed_at`, to first order in the smallest step: its energy
+        // where it ended plus the work of that step at its force (N·mm).
+        let energy_before = last.energy() + solver.force(&last) * (failed_at - solver.length(&last));
+        let rigid = uniform_positions(model, cell, failed_at);
+        let rigid = DVector::from_iterator(3 * rigid.len(), rigid.iter().flat_map(|p| p.iter().copied()));
+        current = [last.coordinates.clone(), rigid]
+            .into_iter()
+            .filter_map(|start| solver.settle(start, failed_at))
+            .filter(|landing| landing.energy() < energy_before)
+            .min_by(|a, b| a.energy().total_cmp(&b.energy()))
+            .ok_or(lost)?;
+        jump = Some(Jump { length: failed_at, energy_before, energy_after: current.energy() });
     };
     // Past a bifurcation the path goes on unstable; a real cell leaves it.
     if !state.stable
         && let Some(landing) = solver.leave_unstable(&state)
     {
-        return Ok((landing, Some(state.energy())));
+        let jump =
+            Jump { length: solver.length(&state), energy_before: state.energy(), energy_after: landing.energy() };
+        return Ok((landing, Some(jump)));
     }
-    Ok((state, jumped_from))
+    Ok((state, jump))
 }
 
 /// The largest force (N) on a free coordinate of a rest state that still counts as balanced:

@@ -66,6 +66,31 @@ fn pre_tensioned_bands_start_the_loading_from_an_equilibrium() {
     assert!(start.stable);
 }
 
+/// Bands 4 mm shorter than the rest width: the 6 × 6 sheet's branch ends within increments,
+/// the sheet jumps there, at the length where the branch ended, to a stable state of less energy
+/// at that length, and follows its new branch on to the loading's end. When a landing had instead
+/// to undercut the old branch's energy at the increment's end, the landing of increment 70,
+/// which pulls harder, could not, and the run stopped there with the path lost.
+#[test]
+fn where_a_branch_ends_within_an_increment_the_sheet_jumps_there_and_goes_on() {
+    let design = sheet_design(6, 6, "[strings]\nmodulus = 12.0\narea = 3.0\nrest_length = 16.0\n");
+    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                bending_ratio = 100\n";
+    let run = simulate(&design, &spec(&design, keys), &mut unwatched).expect("the pre-tensioned sheet runs to the end");
+    assert_eq!(run.increments.len(), 121);
+    let mut jumps = 0;
+    for (n, pair) in run.increments.windows(2).enumerate() {
+        let [before, after] = pair else { unreachable!("windows of two") };
+        let Some(jump) = after.jump else { continue };
+        jumps += 1;
+        let (shortest, longest) = (before.length.min(after.length), before.length.max(after.length));
+        assert!(shortest <= jump.length && jump.length <= longest, "increment {}: jumps at {}", n + 1, jump.length);
+        assert!(jump.energy_after < jump.energy_before, "increment {}: {jump:?}", n + 1);
+        assert!(after.stable, "increment {}", n + 1);
+    }
+    assert!(jumps >= 2, "{jumps} jumps");
+}
+
 #[test]
 fn a_one_by_one_sheet_is_the_cells_simulation() {
     let design = sheet_design(1, 1, "");

@@ -220,8 +220,8 @@ fn hard_designs_run_to_the_end_with_finite_results_and_jumps_that_release_energy
             let run = run(&design, &format!("effects = {ALL_EFFECTS}\nbending_ratio = {ratio}\ncontact_angle = 0.5"));
             for (n, step) in run.increments.iter().enumerate() {
                 assert!(step.energy().is_finite() && step.force.is_finite(), "{name}, {ratio}: increment {n}");
-                if let Some(from) = step.jumped_from {
-                    assert!(step.energy() < from, "{name}, {ratio}: a jump must release energy");
+                if let Some(jump) = step.jump {
+                    assert!(jump.energy_after < jump.energy_before, "{name}, {ratio}: a jump must release energy");
                     assert!(step.stable, "{name}, {ratio}: a jump lands on a stable state");
                 }
             }

@@ -87,8 +87,8 @@ pub fn simulation_scene(input: &SimulationViewInput) -> ViewerScene {
     {
         marks.push(Mark { label: "highest energy between the minima".into(), kind: "barrier", at: top });
     }
-    for (n, step) in run.increments.iter().enumerate().filter(|(_, step)| step.jumped()) {
-        marks.push(Mark { label: format!("jump at L = {:.3} mm", step.length), kind: "jump", at: n });
+    for (n, jump) in run.increments.iter().enumerate().filter_map(|(n, step)| Some((n, step.jump?))) {
+        marks.push(Mark { label: format!("jump at L = {:.3} mm", jump.length), kind: "jump", at: n });
     }
     marks.sort_by_key(|mark| mark.at);
 
