@@ -633,8 +633,11 @@ const REST_BALANCE_TOL: f64 = 1e-6;
 
 /// The equilibrium at the rest length `rest_length` (mm), from the rest state `rest`. The rest
 /// state is one when nothing is stressed there; under the layers' weight, or with bands shorter
-/// than the rest width, the cell first settles at its rest length, by Newton's method from rest
-/// or, where that fails, by descending the energy from there.
+/// than the rest width, the cell first settles at its rest length: by Newton's method from rest,
+/// where that reaches a stable state; otherwise by descending the energy from rest, as the
+/// released cell does (Newton's method can reach a saddle: a 3 × 1 sheet with bands of 16 mm
+/// started its loading from one); failing that, from the unstable state along its unstable
+/// modes.
 fn equilibrium_at_rest(
     solver: &mut PathFollower,
     rest: Equilibrium,
@@ -644,9 +647,16 @@ fn equilibrium_at_rest(
         return Ok(rest);
     }
     let coordinates = rest.coordinates.clone();
-    match solver.advance(rest, rest_length) {
-        Ok(state) => Ok(state),
-        Err(failure) => solver.settle(coordinates, rest_length).ok_or(SimulationError::LostPath {
+    let newton = match solver.advance(rest, rest_length) {
+        Ok(state) if state.stable => return Ok(state),
+        other => other,
+    };
+    if let Some(settled) = solver.settle(coordinates, rest_length) {
+        return Ok(settled);
+    }
+    match newton {
+        Ok(unstable) => Ok(solver.leave_unstable(&unstable).unwrap_or(unstable)),
+        Err(failure) => Err(SimulationError::LostPath {
             length: failure.length,
             increment: 0,
             smallest_step: failure.smallest_step,

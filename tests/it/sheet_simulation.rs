@@ -66,6 +66,26 @@ fn pre_tensioned_bands_start_the_loading_from_an_equilibrium() {
     assert!(start.stable);
 }
 
+/// Bands 4 mm shorter than the rest width on a 3 × 1 sheet: Newton's method from the rest shape
+/// reaches a saddle at the rest length, and the loading starts instead from the stable state the
+/// released sheet descends to, of less energy.
+#[test]
+fn a_pre_tensioned_sheet_starts_its_loading_from_a_stable_state() {
+    let design = sheet_design(3, 1, "[strings]\nmodulus = 12.0\narea = 3.0\nrest_length = 16.0\n");
+    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                bending_ratio = 100\nincrements = 2\n";
+    let model = sheet_model(&design, keys);
+    let mut solver = PathFollower::new(&model, 1e-9);
+    let rest = solver.rest();
+    let rest_length = solver.length(&rest);
+    let saddle = solver.advance(rest, rest_length).expect("Newton's method converges from rest");
+    assert!(!saddle.stable, "the case still reaches a saddle by Newton's method");
+    let run = simulate(&design, &spec(&design, keys), &mut unwatched).expect("the pre-tensioned sheet runs");
+    let start = &run.increments[0];
+    assert!(start.stable);
+    assert!(start.energy() < saddle.energy(), "{} against the saddle's {}", start.energy(), saddle.energy());
+}
+
 /// Bands 4 mm shorter than the rest width: the 6 × 6 sheet's branch ends within increments,
 /// the sheet jumps there, at the length where the branch ended, to a stable state of less energy
 /// at that length, and follows its new branch on to the loading's end. When a landing had instead
