@@ -137,16 +137,22 @@ fn sheets(c: &mut Criterion) {
     });
 }
 
-/// The issue's target case: the uniform template at 10 × 10 cells, squeezed from rest to the
-/// length of every row reverted in 120 increments, as `simulate` runs it (each run takes
-/// seconds, so ten samples).
-fn sheet_loading(c: &mut Criterion) {
+/// The uniform template at 10 × 10 cells.
+fn ten_by_ten() -> Design {
     let template = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml"))
         .unwrap()
         .replace("rows = 4 ", "rows = 10 ")
         .replace("columns = 3 ", "columns = 10 ");
     let design = Design::from_toml(&template, "uniform-10x10").unwrap();
     assert_eq!((design.tessellation().rows, design.tessellation().columns), (10, 10));
+    design
+}
+
+/// The issue's target case: the uniform template at 10 × 10 cells, squeezed from rest to the
+/// length of every row reverted in 120 increments, as `simulate` runs it (each run takes
+/// seconds, so ten samples).
+fn sheet_loading(c: &mut Criterion) {
+    let design = ten_by_ten();
     let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
                 bending_ratio = 100\nincrements = 120\noutputs = [\"csv\"]\n";
     let table: morphcut::design::SimulationTable = toml::from_str(keys).unwrap();
@@ -158,10 +164,37 @@ fn sheet_loading(c: &mut Criterion) {
     });
 }
 
+/// One assembly of the 10 × 10 template's energy, gradient and sparse stiffness (the first part
+/// of every Newton iteration), away from rest; and the fold-angle Hessian alone, the largest
+/// per-hinge kernel in it.
+fn assembly(c: &mut Criterion) {
+    let design = ten_by_ten();
+    let keys =
+        "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\n";
+    let table: morphcut::design::SimulationTable = toml::from_str(keys).unwrap();
+    let scene = morphcut::simulation::SimulationSpec::from_table(&table, &design).unwrap();
+    let model = morphcut::simulation::BarHingeModel::of_sheet(&design, &scene);
+    // Every node moved by up to 0.3 mm, so that every hinge is folded and every bar stretched.
+    let moved: Vec<_> = model
+        .rest_positions()
+        .iter()
+        .enumerate()
+        .map(|(n, p)| p + nalgebra::Vector3::new(0.2 * (1.3 * n as f64).cos(), 0.0, 0.3 * (0.7 * n as f64).sin()))
+        .collect();
+    c.bench_function("assembly of the 10 x 10 template's stiffness", |b| b.iter(|| model.assemble(black_box(&moved))));
+    let hinges: Vec<[nalgebra::Vector3<f64>; 4]> =
+        model.mesh().hinges.iter().map(|hinge| hinge.nodes.map(|node| moved[node])).collect();
+    c.bench_function("fold-angle Hessian, every hinge of the 10 x 10 template", |b| {
+        b.iter(|| {
+            hinges.iter().map(|[i, j, k, l]| morphcut::simulation::fold_angle_hessian(i, j, k, l)[(4, 7)]).sum::<f64>()
+        })
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30);
-    targets = pipeline, simulation, sheets
+    targets = pipeline, simulation, sheets, assembly
 }
 criterion_group! {
     name = sweeps;

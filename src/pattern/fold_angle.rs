@@ -87,32 +87,38 @@ pub fn fold_angle_hessian(xi: &Vector3<f64>, xj: &Vector3<f64>, xk: &Vector3<f64
     let gi_by_e = m * e.transpose() / (axis * mm);
     let gl_by_n = (identity / nn - n * n.transpose() * (2.0 / (nn * nn))) * (-axis);
     let gl_by_e = n * e.transpose() * (-1.0 / (axis * nn));
-    // Derivatives of the arguments in each node position (i, j, k, l).
-    let zero = Matrix3::zeros();
     // Skew matrices [v]× with [v]× w = v × w.
     let (ex, ax, cx) = (e.cross_matrix(), a.cross_matrix(), c.cross_matrix());
-    let a_by = [identity, -identity, zero, zero];
-    let e_by = [zero, -identity, identity, zero];
-    let c_by = [zero, zero, identity, -identity];
-    let m_by = [-ex, ex - ax, ax, zero];
-    let n_by = [zero, cx, ex - cx, -ex];
     // Gradients of the projections in a, c and e.
-    let pa_by_a = e / ee;
+    let p_by_wing = e / ee;
     let pa_by_e = a / ee - e * (2.0 * a.dot(&e) / (ee * ee));
-    let pb_by_c = e / ee;
     let pb_by_e = c / ee - e * (2.0 * c.dot(&e) / (ee * ee));
 
+    // The derivatives of G_i, G_l, A and B in x_i, x_k and x_l, by the chain rule through
+    // a = x_i − x_j, e = x_k − x_j, c = x_k − x_l, m = a × e and n = e × c; most links are
+    // zero (G_i does not depend on x_l, nor G_l on x_i).
+    let zero = Matrix3::zeros();
+    let d_gi = [-(gi_by_m * ex), gi_by_m * ax + gi_by_e, zero];
+    let d_gl = [zero, gl_by_n * (ex - cx) + gl_by_e, -(gl_by_n * ex)];
+    let d_pa = [p_by_wing, pa_by_e, Vector3::zeros()];
+    let d_pb = [Vector3::zeros(), p_by_wing + pb_by_e, -p_by_wing];
+
     let mut hessian = HingeMatrix::zeros();
-    for node in 0..4 {
-        let d_gi = gi_by_m * m_by[node] + gi_by_e * e_by[node];
-        let d_gl = gl_by_n * n_by[node] + gl_by_e * e_by[node];
-        let d_pa = (a_by[node].transpose() * pa_by_a + e_by[node].transpose() * pa_by_e).transpose();
-        let d_pb = (c_by[node].transpose() * pb_by_c + e_by[node].transpose() * pb_by_e).transpose();
-        let d_gj = d_gi * (proj_a - 1.0) + g_i * d_pa - d_gl * proj_b - g_l * d_pb;
-        let d_gk = d_gl * (proj_b - 1.0) + g_l * d_pb - d_gi * proj_a - g_i * d_pa;
+    // The angle is unchanged when all four nodes move together, so x_j's column is minus the
+    // sum of the others.
+    let mut column_j = [zero; 4];
+    for (column, node) in [0, 2, 3].into_iter().enumerate() {
+        let (d_gi, d_gl) = (d_gi[column], d_gl[column]);
+        let (outer_a, outer_b) = (g_i * d_pa[column].transpose(), g_l * d_pb[column].transpose());
+        let d_gj = d_gi * (proj_a - 1.0) + outer_a - d_gl * proj_b - outer_b;
+        let d_gk = d_gl * (proj_b - 1.0) + outer_b - d_gi * proj_a - outer_a;
         for (row, block) in [d_gi, d_gj, d_gk, d_gl].iter().enumerate() {
             hessian.fixed_view_mut::<3, 3>(3 * row, 3 * node).copy_from(block);
+            column_j[row] -= block;
         }
+    }
+    for (row, block) in column_j.iter().enumerate() {
+        hessian.fixed_view_mut::<3, 3>(3 * row, 3).copy_from(block);
     }
     hessian
 }
