@@ -6,7 +6,8 @@
 //! ordered once by approximate minimum degree, stored in that order in a fixed compressed-column
 //! pattern with its symbolic factorization, and factored numerically at every iteration. The
 //! factor of the last stability check is kept for the same stiffness, which the path follower's
-//! next predictor factors again. LDLᵀ without
+//! next predictor factors again, and every factorization reuses one scratch buffer and the
+//! storage of the factors dropped before it. LDLᵀ without
 //! pivoting needs no definiteness; by Sylvester's law of inertia its negative pivots count the
 //! negative eigenvalues, the unstable modes, which is what stability is read from. faer was
 //! chosen over sprs-ldl (whose orderings are reverse Cuthill–McKee, or AMD through a C library)
@@ -60,7 +61,27 @@ pub(crate) struct SparsePlan {
     /// The factor of the last stability check ([`ReducedSystem::is_positive_definite`]), for
     /// the next factorization: the path follower's next predictor factors the same stiffness.
     kept: RefCell<Option<KeptFactor>>,
+    /// Memory every factorization and solve reuses.
+    workspace: RefCell<Workspace>,
 }
+
+/// The scratch memory of faer's numeric factorization and solve, and the storage of factors
+/// dropped, for the next ones. Allocated afresh at every iteration, the megabytes of a large
+/// sheet's factor were zeroed and page-faulted in each time, and faer zeroes a factor's storage
+/// itself.
+struct Workspace {
+    scratch: MemBuffer,
+    spare_values: Vec<Vec<f64>>,
+}
+
+impl std::fmt::Debug for Workspace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Workspace").field("spare_values", &self.spare_values.len()).finish_non_exhaustive()
+    }
+}
+
+/// Factors' storages kept for reuse: the path follower holds at most two factors at once.
+const SPARE_FACTORS: usize = 2;
 
 /// A factor kept with the ordered block it was computed from.
 #[derive(Debug)]
@@ -111,6 +132,14 @@ pub(crate) enum Factor<'a> {
         /// How many pivots of D are negative.
         negative_pivots: usize,
     },
+}
+
+impl Drop for Factor<'_> {
+    fn drop(&mut self) {
+        if let Factor::Ldlt { plan, values, .. } = self {
+            plan.recycle(std::mem::take(values));
+        }
+    }
 }
 
 impl ReducedSystem {
@@ -422,7 +451,14 @@ impl SparsePlan {
         let symbolic =
             symbolic_factorization(n, (&upper_col_ptr, &upper_row_idx), Side::Upper, SymmetricOrdering::Identity);
         debug_assert_eq!(symbolic.len_val(), ordering.len_val(), "the stored order is the ordering");
-        SparsePlan { col_ptr, row_idx, source, diagonal, position, symbolic, kept: RefCell::new(None) }
+        let params: Spec<LdltParams, f64> = Default::default();
+        let scratch = MemBuffer::new(
+            symbolic
+                .factorize_numeric_ldlt_scratch::<f64>(Par::Seq, params)
+                .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
+        );
+        let workspace = RefCell::new(Workspace { scratch, spare_values: Vec::new() });
+        SparsePlan { col_ptr, row_idx, source, diagonal, position, symbolic, kept: RefCell::new(None), workspace }
     }
 
     fn matrix<'a>(&'a self, values: &'a [f64]) -> SparseColMatRef<'a, usize, f64> {
@@ -471,25 +507,38 @@ impl SparsePlan {
             return None;
         }
         let params: Spec<LdltParams, f64> = Default::default();
-        let mut buffer = MemBuffer::new(self.symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, params));
-        let mut l_values = vec![0.0; self.symbolic.len_val()];
-        self.symbolic
+        let mut workspace = self.workspace.borrow_mut();
+        let Workspace { scratch, spare_values } = &mut *workspace;
+        // faer fills the storage before it factors.
+        let mut l_values = spare_values.pop().unwrap_or_else(|| vec![0.0; self.symbolic.len_val()]);
+        let factored = self
+            .symbolic
             .factorize_numeric_ldlt(
                 &mut l_values,
                 self.matrix(block),
                 Side::Lower,
                 LdltRegularization::default(),
                 Par::Seq,
-                MemStack::new(&mut buffer),
+                MemStack::new(scratch),
                 params,
             )
-            .ok()?;
+            .is_ok();
+        drop(workspace);
         let pivots = self.pivots(&l_values);
-        if !pivots.iter().all(|d| d.is_finite() && *d != 0.0) {
+        if !factored || !pivots.iter().all(|d| d.is_finite() && *d != 0.0) {
+            self.recycle(l_values);
             return None;
         }
         let negative_pivots = pivots.iter().filter(|d| **d < 0.0).count();
         Some((l_values, negative_pivots))
+    }
+
+    /// Keeps a dropped factor's storage for the next factorization.
+    fn recycle(&self, l_values: Vec<f64>) {
+        let spare = &mut self.workspace.borrow_mut().spare_values;
+        if spare.len() < SPARE_FACTORS {
+            spare.push(l_values);
+        }
     }
 
     /// D, read from the factor's storage: the first entry of each simplicial column, the
@@ -519,12 +568,11 @@ impl SparsePlan {
         for (k, &at) in self.position.iter().enumerate() {
             x[(at, 0)] = rhs[k];
         }
-        let mut buffer = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
         LdltRef::new(&self.symbolic, l_values).solve_in_place_with_conj(
             Conj::No,
             x.as_mut(),
             Par::Seq,
-            MemStack::new(&mut buffer),
+            MemStack::new(&mut self.workspace.borrow_mut().scratch),
         );
         DVector::from_iterator(rhs.len(), self.position.iter().map(|&at| x[(at, 0)]))
     }
@@ -599,6 +647,11 @@ mod tests {
                 dense_system.factor(&stiffer_dense, 0.0).unwrap().solve(&rhs).unwrap(),
             );
             assert!((&x - &y).amax() <= 1e-9 * y.amax(), "{nodes} nodes, diagonal {diagonal} + 1");
+            // Factored in a dropped factor's storage, it is what a fresh plan factors.
+            assert!(!sparse_system.sparse.as_ref().unwrap().workspace.borrow().spare_values.is_empty());
+            let fresh = ReducedSystem::new(pattern_of(&stiffer), free.clone());
+            let reused = sparse_system.factor(&stiffer, 0.0).unwrap().solve(&rhs);
+            assert_eq!(reused, fresh.factor(&stiffer, 0.0).unwrap().solve(&rhs));
         }
     }
 

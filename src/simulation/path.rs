@@ -323,6 +323,7 @@ impl<'a> PathFollower<'a> {
                 DVector::from_iterator(self.free().len(), self.free().iter().map(|&dof| assembled.gradient[dof]));
             let (shift, factor) = self.positive_definite_shift(&assembled)?;
             let step = -factor.solve(&gradient)?;
+            drop(factor);
             let (start, slope) = (energy(&coordinates), gradient.dot(&step));
             // Close to a minimum the decrease a step promises drowns in the energy's round-off
             // and the line search would creep; Newton's method finishes from there.
