@@ -22,6 +22,11 @@ const STIFF_PANEL_TOL: f64 = 0.01;
 const STIFF: &str = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
                      bending_ratio = 1e7\npanel_modulus = 1e8\n";
 
+/// Every effect, with panels a hundred times stiffer than the hinges in bending: soft enough
+/// for pre-tensioned bands to bend them.
+const SOFT_PANELS: &str =
+    "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\n";
+
 fn sheet_design(rows: usize, columns: usize, extra: &str) -> Design {
     let text = format!(
         "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[tessellation]\nrows = {rows}\ncolumns = {columns}\n{extra}"
@@ -41,8 +46,7 @@ fn sheet_model(design: &Design, keys: &str) -> BarHingeModel {
 #[test]
 fn pre_tensioned_bands_start_the_loading_from_an_equilibrium() {
     let design = sheet_design(2, 2, "[strings]\nrest_length = 18.0\n");
-    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
-                bending_ratio = 100\nincrements = 2\n";
+    let keys = &format!("{SOFT_PANELS}increments = 2\n");
     let model = sheet_model(&design, keys);
     let run = simulate(&design, &spec(&design, keys), &mut unwatched).expect("the pre-tensioned sheet runs");
     let mut solver = PathFollower::new(&model, 1e-9);
@@ -72,8 +76,7 @@ fn pre_tensioned_bands_start_the_loading_from_an_equilibrium() {
 #[test]
 fn a_pre_tensioned_sheet_starts_its_loading_from_a_stable_state() {
     let design = sheet_design(3, 1, "[strings]\nmodulus = 12.0\narea = 3.0\nrest_length = 16.0\n");
-    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
-                bending_ratio = 100\nincrements = 2\n";
+    let keys = &format!("{SOFT_PANELS}increments = 2\n");
     let model = sheet_model(&design, keys);
     let mut solver = PathFollower::new(&model, 1e-9);
     let rest = solver.rest();
@@ -94,8 +97,7 @@ fn a_pre_tensioned_sheet_starts_its_loading_from_a_stable_state() {
 #[test]
 fn where_a_branch_ends_within_an_increment_the_sheet_jumps_there_and_goes_on() {
     let design = sheet_design(6, 6, "[strings]\nmodulus = 12.0\narea = 3.0\nrest_length = 16.0\n");
-    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
-                bending_ratio = 100\n";
+    let keys = SOFT_PANELS;
     let run = simulate(&design, &spec(&design, keys), &mut unwatched).expect("the pre-tensioned sheet runs to the end");
     assert_eq!(run.increments.len(), 121);
     let mut jumps = 0;
