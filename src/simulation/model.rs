@@ -5,7 +5,7 @@
 use super::SimulationSpec;
 use super::effects::{self, Accumulator, EffectElements, ModelContext};
 use super::mesh::CellMesh;
-use super::stiffness::{BlockPattern, Stiffness};
+use super::stiffness::{BlockPattern, ElementBlocks, Stiffness};
 use crate::design::{Design, Effect, Solver};
 use crate::pattern::{MorphCell, Tessellation, sheet_positions};
 use nalgebra::{DVector, Vector3};
@@ -65,15 +65,43 @@ pub struct BarHingeModel {
     mesh: CellMesh,
     rest_positions: Vec<Vector3<f64>>,
     effects: Vec<Box<dyn EffectElements>>,
-    /// The sparse stiffness's pattern, when the scene's solver is sparse (by [`SPARSE_FROM_DOFS`]
+    /// The sparse stiffness's layout, when the scene's solver is sparse (by [`SPARSE_FROM_DOFS`]
     /// under `auto`).
-    pattern: Option<Arc<BlockPattern>>,
+    sparse: Option<SparseLayout>,
     /// When a sparse model assembles on two threads: the indices in `effects` of each thread's
     /// effects.
     threads: Option<[Vec<usize>; 2]>,
     /// The second thread's sum, kept from one assembly to the next: allocating it afresh in the
     /// thread at every assembly cost about as much as the thread saved.
     second_sum: Mutex<Option<Accumulator>>,
+}
+
+/// Where a sparse model's elements add: the stiffness's pattern, every element's blocks in it,
+/// and the number of each effect's first element.
+#[derive(Debug)]
+struct SparseLayout {
+    pattern: Arc<BlockPattern>,
+    blocks: Arc<ElementBlocks>,
+    first_elements: Vec<usize>,
+}
+
+impl SparseLayout {
+    /// The layout of `effects` on `node_count` nodes.
+    fn of(node_count: usize, effects: &[Box<dyn EffectElements>]) -> SparseLayout {
+        let each_element =
+            |each: &mut dyn FnMut(&[usize])| effects.iter().for_each(|elements| elements.element_nodes(each));
+        let pattern = BlockPattern::from_elements(node_count, each_element);
+        let blocks = ElementBlocks::of(&pattern, each_element);
+        let first_elements = effects
+            .iter()
+            .scan(0, |count, elements| {
+                let first = *count;
+                elements.element_nodes(&mut |_| *count += 1);
+                Some(first)
+            })
+            .collect();
+        SparseLayout { pattern: Arc::new(pattern), blocks: Arc::new(blocks), first_elements }
+    }
 }
 
 /// The effects shared between two threads so that each adds about as many stiffness entries:
@@ -132,18 +160,14 @@ impl BarHingeModel {
         let context = ModelContext { design, scene, mesh: &mesh, rest: &rest_positions };
         let effects: Vec<Box<dyn EffectElements>> =
             scene.effects.iter().map(|&effect| effects::build(effect, &context)).collect();
-        let sparse = match scene.solver {
+        let factored_sparse = match scene.solver {
             Solver::Auto => 3 * mesh.node_count >= SPARSE_FROM_DOFS,
             Solver::Dense => false,
             Solver::Sparse => true,
         };
-        let pattern = sparse.then(|| {
-            Arc::new(BlockPattern::from_elements(mesh.node_count, |each| {
-                effects.iter().for_each(|elements| elements.element_nodes(each))
-            }))
-        });
-        let threads = pattern.as_ref().and_then(|_| shared_between_threads(&effects));
-        BarHingeModel { mesh, rest_positions, effects, pattern, threads, second_sum: Mutex::new(None) }
+        let sparse = factored_sparse.then(|| SparseLayout::of(mesh.node_count, &effects));
+        let threads = sparse.as_ref().and_then(|_| shared_between_threads(&effects));
+        BarHingeModel { mesh, rest_positions, effects, sparse, threads, second_sum: Mutex::new(None) }
     }
 
     /// The mesh.
@@ -153,7 +177,7 @@ impl BarHingeModel {
 
     /// The sparse stiffness's pattern, or `None` where the stiffness is dense.
     pub fn pattern(&self) -> Option<&BlockPattern> {
-        self.pattern.as_deref()
+        self.sparse.as_ref().map(|layout| layout.pattern.as_ref())
     }
 
     /// Node positions in the rest state (mm).
@@ -202,8 +226,8 @@ impl BarHingeModel {
 
     /// A zero sum in this model's storage.
     fn zeros(&self) -> Accumulator {
-        match &self.pattern {
-            Some(pattern) => Accumulator::sparse(pattern.clone()),
+        match &self.sparse {
+            Some(layout) => Accumulator::sparse(layout.pattern.clone(), layout.blocks.clone()),
             None => Accumulator::new(3 * self.mesh.node_count),
         }
     }
@@ -217,7 +241,11 @@ impl BarHingeModel {
         sum: &mut Accumulator,
     ) -> EffectEnergies {
         let mut energies = EffectEnergies::default();
-        for elements in indices.into_iter().map(|k| &self.effects[k]) {
+        for k in indices {
+            if let Some(layout) = &self.sparse {
+                sum.seek(layout.first_elements[k]);
+            }
+            let elements = &self.effects[k];
             energies[elements.effect()] += elements.assemble(x, sum);
         }
         energies

@@ -3,8 +3,9 @@
 //! 25,000 coordinates would take 5 GB.
 //!
 //! Two nodes couple when an element holds both, as a 3 × 3 block. The pattern is found once per
-//! model from the elements' node lists ([`BlockPattern::from_elements`]); each assembly then adds
-//! into its slots, and a factorization's symbolic part is computed once for it.
+//! model from the elements' node lists ([`BlockPattern::from_elements`]), and so is each
+//! element's place in it ([`ElementBlocks`]); each assembly then adds into its slots, and a
+//! factorization's symbolic part is computed once for it.
 
 use nalgebra::{DMatrix, DVector};
 use std::borrow::Cow;
@@ -116,10 +117,33 @@ impl SparseStiffness {
     /// When the pattern lacks a pair of the element's nodes.
     #[inline(never)]
     pub fn add_element(&mut self, nodes: &[usize], hessian: impl Fn(usize, usize) -> f64) {
+        let pattern = self.pattern.clone();
+        let first =
+            |p: usize, q: usize| pattern.block(nodes[p], nodes[q]).expect("every element's nodes are in the pattern");
+        self.add_blocks(nodes, first, hessian);
+    }
+
+    /// [`SparseStiffness::add_element`] with the blocks' first slots looked up once, in
+    /// `blocks` ([`ElementBlocks::of`]).
+    #[inline(never)]
+    pub fn add_element_at(&mut self, nodes: &[usize], blocks: &[usize], hessian: impl Fn(usize, usize) -> f64) {
+        let n = nodes.len();
+        self.add_blocks(nodes, |p, q| blocks[q * n + p], hessian);
+    }
+
+    /// Adds the element's Hessian, the block of its `p`-th node's rows and `q`-th node's columns
+    /// starting at slot `first(p, q)`.
+    #[inline(always)]
+    fn add_blocks(
+        &mut self,
+        nodes: &[usize],
+        first: impl Fn(usize, usize) -> usize,
+        hessian: impl Fn(usize, usize) -> f64,
+    ) {
         for (q, &b) in nodes.iter().enumerate() {
             let stride = self.pattern.column_stride(b);
-            for (p, &a) in nodes.iter().enumerate() {
-                let first = self.pattern.block(a, b).expect("every element's nodes are in the pattern");
+            for p in 0..nodes.len() {
+                let first = first(p, q);
                 for k in 0..3 {
                     for i in 0..3 {
                         self.values[first + k * stride + i] += hessian(3 * p + i, 3 * q + k);
@@ -127,6 +151,52 @@ impl SparseStiffness {
                 }
             }
         }
+    }
+}
+
+/// Each element's blocks in a [`BlockPattern`], looked up once per model instead of at every
+/// assembly: the look-ups took about two fifths of the sparse assembly's additions.
+///
+/// Elements are numbered in the order the model lists them (effect by effect, each effect's in
+/// its own order); an assembly finds element k's blocks only when it hands the same nodes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElementBlocks {
+    /// Where element k's nodes start in `nodes`, and its blocks in `blocks`; one more entry
+    /// closes the last element.
+    first_node: Vec<usize>,
+    first_block: Vec<usize>,
+    nodes: Vec<usize>,
+    /// Element k's blocks' first slots, the block of its p-th and q-th nodes at
+    /// `first_block[k] + q · (its node count) + p`.
+    blocks: Vec<usize>,
+}
+
+impl ElementBlocks {
+    /// The blocks in `pattern` of the elements whose node lists `each_element` hands to its
+    /// callback, in that order.
+    ///
+    /// # Panics
+    /// When the pattern lacks a pair of an element's nodes.
+    pub fn of(pattern: &BlockPattern, each_element: impl FnOnce(&mut dyn FnMut(&[usize]))) -> ElementBlocks {
+        let mut table =
+            ElementBlocks { first_node: vec![0], first_block: vec![0], nodes: Vec::new(), blocks: Vec::new() };
+        each_element(&mut |nodes: &[usize]| {
+            for &b in nodes {
+                for &a in nodes {
+                    table.blocks.push(pattern.block(a, b).expect("every element's nodes are in the pattern"));
+                }
+            }
+            table.nodes.extend_from_slice(nodes);
+            table.first_node.push(table.nodes.len());
+            table.first_block.push(table.blocks.len());
+        });
+        table
+    }
+
+    /// Element `element`'s blocks, when its nodes are `nodes`.
+    pub fn of_element(&self, element: usize, nodes: &[usize]) -> Option<&[usize]> {
+        let listed = self.nodes.get(*self.first_node.get(element)?..*self.first_node.get(element + 1)?)?;
+        (listed == nodes).then(|| &self.blocks[self.first_block[element]..self.first_block[element + 1]])
     }
 }
 
@@ -273,6 +343,21 @@ mod tests {
             });
         }
         assert_eq!(Stiffness::Sparse(by_element).dense().as_ref(), dense.dense().as_ref());
+        // So do the blocks looked up once, for the elements listed in the same order.
+        let blocks = ElementBlocks::of(&pattern, |each| elements.iter().for_each(|nodes| each(nodes)));
+        let mut at_blocks = SparseStiffness::zeros(pattern.clone());
+        for (k, nodes) in elements.iter().enumerate() {
+            let element_blocks = blocks.of_element(k, nodes).expect("the element's own nodes");
+            at_blocks.add_element_at(nodes, element_blocks, |r, c| {
+                let (row, column) = (3 * nodes[r / 3] + r % 3, 3 * nodes[c / 3] + c % 3);
+                (k + 1) as f64 * (1.0 + row as f64 * 0.1 + column as f64 * 0.01)
+            });
+        }
+        assert_eq!(Stiffness::Sparse(at_blocks).dense().as_ref(), dense.dense().as_ref());
+        // Another element's nodes, or an element past the last, find no blocks.
+        assert_eq!(blocks.of_element(1, elements[0]), None);
+        assert_eq!(blocks.of_element(0, &[1, 0, 2]), None);
+        assert_eq!(blocks.of_element(3, elements[2]), None);
         assert_eq!(sparse.get(0, 14), 0.0);
         assert_eq!(pattern.entries(), 9 * (5 + 2 * 7));
         for column in 0..15 {

@@ -19,7 +19,7 @@ pub use gravity::{LayerPatch, layer_patches, nodal_weights};
 
 use super::SimulationSpec;
 use super::mesh::CellMesh;
-use super::stiffness::{BlockPattern, SparseStiffness, Stiffness};
+use super::stiffness::{BlockPattern, ElementBlocks, SparseStiffness, Stiffness};
 use crate::design::{Design, Effect};
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::sync::Arc;
@@ -43,18 +43,32 @@ pub struct Accumulator {
     pub gradient: DVector<f64>,
     /// ∂²U/∂x².
     pub hessian: Stiffness,
+    /// A sparse model's element blocks, and the number of the next element to add.
+    blocks: Option<(Arc<ElementBlocks>, usize)>,
 }
 
 impl Accumulator {
     /// Zeros for `dofs` coordinates, with a dense Hessian.
     pub fn new(dofs: usize) -> Accumulator {
-        Accumulator { gradient: DVector::zeros(dofs), hessian: Stiffness::Dense(DMatrix::zeros(dofs, dofs)) }
+        Accumulator {
+            gradient: DVector::zeros(dofs),
+            hessian: Stiffness::Dense(DMatrix::zeros(dofs, dofs)),
+            blocks: None,
+        }
     }
 
-    /// Zeros with a Hessian in `pattern`.
-    pub fn sparse(pattern: Arc<BlockPattern>) -> Accumulator {
+    /// Zeros with a Hessian in `pattern`, its elements' blocks in `blocks`.
+    pub fn sparse(pattern: Arc<BlockPattern>, blocks: Arc<ElementBlocks>) -> Accumulator {
         let dofs = pattern.dofs();
-        Accumulator { gradient: DVector::zeros(dofs), hessian: Stiffness::Sparse(SparseStiffness::zeros(pattern)) }
+        let hessian = Stiffness::Sparse(SparseStiffness::zeros(pattern));
+        Accumulator { gradient: DVector::zeros(dofs), hessian, blocks: Some((blocks, 0)) }
+    }
+
+    /// Makes the next element added the model's `element`-th, for its blocks.
+    pub fn seek(&mut self, element: usize) {
+        if let Some((_, next)) = &mut self.blocks {
+            *next = element;
+        }
     }
 
     /// Adds `other`'s gradient and Hessian (on the same coordinates, in the same pattern).
@@ -78,6 +92,10 @@ impl Accumulator {
         for (row, &g) in gradient.iter().enumerate().take(local) {
             self.gradient[dof(row)] += g;
         }
+        let looked_up = self.blocks.as_mut().and_then(|(blocks, next)| {
+            *next += 1;
+            blocks.of_element(*next - 1, nodes)
+        });
         match &mut self.hessian {
             Stiffness::Dense(matrix) => {
                 for row in 0..local {
@@ -86,7 +104,10 @@ impl Accumulator {
                     }
                 }
             }
-            Stiffness::Sparse(sparse) => sparse.add_element(nodes, hessian),
+            Stiffness::Sparse(sparse) => match looked_up {
+                Some(blocks) => sparse.add_element_at(nodes, blocks, hessian),
+                None => sparse.add_element(nodes, hessian),
+            },
         }
     }
 }
