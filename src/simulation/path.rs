@@ -269,7 +269,9 @@ impl<'a> PathFollower<'a> {
                     current = next;
                     done += 1;
                 }
-                None if pieces < 1 << MAX_HALVINGS => {
+                // A step below the tolerance is no step: halving it changes nothing (a
+                // pre-tensioned sheet's first solve is one, at its rest length).
+                None if pieces < 1 << MAX_HALVINGS && (length - start).abs() / f64::from(pieces) >= self.tolerance => {
                     pieces *= 2;
                     done *= 2;
                 }

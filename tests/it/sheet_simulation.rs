@@ -8,7 +8,7 @@ use morphcut::commands::rigid_reference;
 use morphcut::design::{Design, SimulationTable};
 use morphcut::mechanics::SheetModel;
 use morphcut::pattern::MorphCell;
-use morphcut::simulation::{BarHingeModel, PathFollower, RowBranch, SimulationSpec, simulate, unwatched};
+use morphcut::simulation::{BarHingeModel, Followed, PathFollower, RowBranch, SimulationSpec, simulate, unwatched};
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -111,6 +111,24 @@ fn where_a_branch_ends_within_an_increment_the_sheet_jumps_there_and_goes_on() {
         assert!(after.stable, "increment {}", n + 1);
     }
     assert!(jumps >= 2, "{jumps} jumps");
+}
+
+#[test]
+fn a_step_below_the_tolerance_fails_once_and_is_not_halved() {
+    // The pre-tensioned 6 x 6 sheet is out of balance at rest, and Newton's method from there, at
+    // the rest length, finds no equilibrium: the release settles by descent instead. Halving
+    // that zero step would repeat the same failed solve twelve times more.
+    let design = sheet_design(6, 6, "[strings]\nmodulus = 12.0\narea = 3.0\nrest_length = 16.0\n");
+    let model = sheet_model(&design, SOFT_PANELS);
+    let mut solver = PathFollower::new(&model, 1e-9);
+    let rest = solver.rest();
+    let length = solver.length(&rest);
+    match solver.follow(rest, length) {
+        Followed::Ended { failed_at, smallest_step, .. } => assert_eq!((failed_at, smallest_step), (length, 0.0)),
+        Followed::Reached(state) => panic!("Newton's method reached a state at rest, of energy {}", state.energy()),
+    }
+    // One solve: at most 25 Newton iterations (MAX_NEWTON_ITERATIONS), no secant without a trail.
+    assert!(solver.newton_iterations <= 25, "{} Newton iterations", solver.newton_iterations);
 }
 
 #[test]
