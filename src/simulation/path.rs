@@ -7,7 +7,9 @@
 //! unstable). A real cell jumps there, at a fixed L, to a stable state of less energy;
 //! [`PathFollower::settle`] finds where it lands by descending the energy, and
 //! [`PathFollower::leave_unstable`] pushes an unstable state along each of its unstable modes
-//! first.
+//! first. Newton's method alone could land on another branch without a word: a step counts only
+//! where the energy changed by the force's work ([`BRANCH_WORK_FRACTION`]), so that the branch is
+//! followed to its end and every jump is found and reported there.
 //!
 //! Boundary conditions: the far end of X is fixed; the far end of Y moves along the line through
 //! it (its y and z are fixed, its x is driven); O stays in the symmetry plane y = 0. That removes
@@ -32,6 +34,20 @@ const MAX_HALVINGS: u32 = 12;
 /// takes more. A dense system (a cell) factors in less time than it assembles, and always
 /// refactors.
 const REUSE_FACTOR_BELOW: f64 = 1e-5;
+/// A step's equilibrium lies on the branch it started from only when the energy changed by the
+/// work of the force over the step (trapezoidal rule) to within this fraction of that work.
+/// Newton's method converges to whichever equilibrium its prediction is near: past a branch's
+/// end, or near it, that can be another branch's, and the sheet would have jumped without a
+/// report. Such a step is halved, so that the branch is followed to its end and the jump found
+/// there. On one branch the rule's error shrinks as the step's square, so the fraction only needs
+/// to clear the coarsest increments' error; at the smallest step any mismatch is a jump.
+const BRANCH_WORK_FRACTION: f64 = 0.5;
+/// Below this (N·mm) a mismatch of energy and work is no jump: a stress-free rest state's
+/// energy is exactly zero, and a step of round-off from it changes the energy by round-off.
+const BRANCH_ENERGY_FLOOR: f64 = 1e-9;
+/// The largest force (N) on a free coordinate of a state that still counts as balanced: a
+/// micronewton, above the round-off of the stiffest panels' bars and far below any band's pull.
+pub(super) const BALANCED_FORCE: f64 = 1e-6;
 /// Descent steps allowed when the cell settles after a jump.
 const MAX_SETTLE_ITERATIONS: usize = 500;
 /// First diagonal shift of an indefinite Hessian, relative to its largest diagonal entry.
@@ -263,7 +279,7 @@ impl<'a> PathFollower<'a> {
         // Advance in `pieces` equal parts, doubling them whenever one fails.
         while done < pieces {
             let target = start + (length - start) * f64::from(done + 1) / f64::from(pieces);
-            match self.solve_at(&current, target) {
+            match self.solve_at(&current, target).filter(|next| self.on_one_branch(&current, next)) {
                 Some(next) => {
                     self.extend_trail(target, &next.coordinates);
                     current = next;
@@ -282,6 +298,19 @@ impl<'a> PathFollower<'a> {
             }
         }
         Followed::Reached(current)
+    }
+
+    /// Whether the equilibrium `next` lies on the branch of `from`, by its energy
+    /// ([`BRANCH_WORK_FRACTION`]); the energies' round-off is allowed for. From a state out of
+    /// balance (a pre-tensioned sheet's rest state) there is no branch to keep to.
+    fn on_one_branch(&self, from: &Equilibrium, next: &Equilibrium) -> bool {
+        if self.out_of_balance(from) > BALANCED_FORCE {
+            return true;
+        }
+        let work = 0.5 * (self.force(from) + self.force(next)) * (self.length(next) - self.length(from));
+        let change = next.energy() - from.energy();
+        let round_off = ENERGY_ROUND_OFF * from.energy().abs().max(next.energy().abs());
+        (change - work).abs() <= BRANCH_WORK_FRACTION * work.abs() + round_off.max(BRANCH_ENERGY_FLOOR)
     }
 
     /// One Newton solve at `length` from the equilibrium `from`, predicted by the tangent

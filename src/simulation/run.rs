@@ -11,7 +11,7 @@ use super::effects::nodal_weights;
 use super::limit_points::{LimitPoint, limit_points};
 use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies};
-use super::path::{Equilibrium, Followed, PathFollower, fixed_node};
+use super::path::{BALANCED_FORCE, Equilibrium, Followed, PathFollower, fixed_node};
 use super::rigid::RigidModel;
 use crate::design::{Design, Effect, Loading, Mesh};
 use crate::pattern::{Crease, MorphCell, sheet_positions};
@@ -627,10 +627,6 @@ fn next_state(
     Ok((state, jump))
 }
 
-/// The largest force (N) on a free coordinate of a rest state that still counts as balanced:
-/// a micronewton, above the round-off of the stiffest panels' bars and far below any band's pull.
-const REST_BALANCE_TOL: f64 = 1e-6;
-
 /// The equilibrium at the rest length `rest_length` (mm), from the rest state `rest`. The rest
 /// state is one when nothing is stressed there; under the layers' weight, or with bands shorter
 /// than the rest width, the cell first settles at its rest length: by Newton's method from rest,
@@ -643,7 +639,7 @@ fn equilibrium_at_rest(
     rest: Equilibrium,
     rest_length: f64,
 ) -> Result<Equilibrium, SimulationError> {
-    if solver.out_of_balance(&rest) <= REST_BALANCE_TOL {
+    if solver.out_of_balance(&rest) <= BALANCED_FORCE {
         return Ok(rest);
     }
     let coordinates = rest.coordinates.clone();

@@ -114,6 +114,31 @@ fn where_a_branch_ends_within_an_increment_the_sheet_jumps_there_and_goes_on() {
 }
 
 #[test]
+fn a_sheet_leaves_its_branch_only_by_a_reported_jump() {
+    // With bands of 16 mm a 5 x 5 sheet's branch ends in increment 45. Newton's method used to
+    // wander from there, in and out of definiteness, onto a stable state of another branch, and
+    // the loading went on as if on one branch: in increment 46 the energy fell by 0.6 N·mm while
+    // the press did 11.8 N·mm of work on the sheet.
+    let design = sheet_design(5, 5, "[strings]\nmodulus = 12.0\narea = 3.0\nrest_length = 16.0\n");
+    let run = simulate(&design, &spec(&design, SOFT_PANELS), &mut unwatched).expect("the sheet runs to the end");
+    assert!(run.increments.iter().any(|step| step.jump.is_some()), "the branch ends on the way");
+    for (n, pair) in run.increments.windows(2).enumerate() {
+        let [before, after] = pair else { unreachable!("windows of two") };
+        if after.jump.is_some() {
+            continue;
+        }
+        // On one branch the energy grows by the work of the force, dU/dL (trapezoidal rule).
+        let work = 0.5 * (before.force + after.force) * (after.length - before.length);
+        let change = after.energy() - before.energy();
+        assert!(
+            (change - work).abs() <= 0.5 * work.abs(),
+            "increment {}: energy {change} N·mm, work {work} N·mm",
+            n + 1
+        );
+    }
+}
+
+#[test]
 fn a_step_below_the_tolerance_fails_once_and_is_not_halved() {
     // The pre-tensioned 6 x 6 sheet is out of balance at rest, and Newton's method from there, at
     // the rest length, finds no equilibrium: the release settles by descent instead. Halving
