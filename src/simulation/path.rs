@@ -29,7 +29,8 @@ const MAX_HALVINGS: u32 = 12;
 /// A Newton correction below this (mm) leaves the next iteration the same factor, on a sparse
 /// system: so close to the equilibrium the stiffness hardly changes, and the solve converges
 /// on almost as fast for a fraction of the cost. Measured on the uniform template at 10 × 10
-/// cells, K_b/K_f = 100, 120 increments: 112 of 1,049 iterations reuse a factor, and the loading
+/// cells, K_b/K_f = 100, 120 increments, before steps were checked against the work
+/// ([`BRANCH_WORK_FRACTION`]): 112 of 1,049 iterations reuse a factor, and the loading
 /// takes as many iterations as without reuse, to the same energies and forces; from 1e-4 mm it
 /// takes more. A dense system (a cell) factors in less time than it assembles, and always
 /// refactors.
@@ -68,7 +69,8 @@ const UNSTABLE_MODE_KICK: f64 = 1e-2;
 const MAX_UNSTABLE_MODES: usize = 8;
 
 /// Equilibria the fallback predictor extrapolates from: two, for the secant. Measured on the
-/// uniform template at 10 × 10 cells, K_b/K_f = 100, 120 increments: the tangent alone took
+/// uniform template at 10 × 10 cells, K_b/K_f = 100, 120 increments, before steps were checked
+/// against the work ([`BRANCH_WORK_FRACTION`]): the tangent alone took
 /// 2,757 Newton iterations and lost the path three times; the tangent, then the secant where it
 /// fails, 1,049 and never; the secant first, 1,270; a parabola through three first, 3,480 (the
 /// rows' partings are kinks in the path). On the cell the tangent alone is the fastest, and the
