@@ -117,10 +117,10 @@ impl SparseStiffness {
     /// When the pattern lacks a pair of the element's nodes.
     #[inline(never)]
     pub fn add_element(&mut self, nodes: &[usize], hessian: impl Fn(usize, usize) -> f64) {
-        let pattern = self.pattern.clone();
+        let SparseStiffness { pattern, values } = self;
         let first =
             |p: usize, q: usize| pattern.block(nodes[p], nodes[q]).expect("every element's nodes are in the pattern");
-        self.add_blocks(nodes, first, hessian);
+        add_blocks(pattern, values, nodes, first, hessian);
     }
 
     /// [`SparseStiffness::add_element`] with the blocks' first slots looked up once, in
@@ -128,26 +128,27 @@ impl SparseStiffness {
     #[inline(never)]
     pub fn add_element_at(&mut self, nodes: &[usize], blocks: &[usize], hessian: impl Fn(usize, usize) -> f64) {
         let n = nodes.len();
-        self.add_blocks(nodes, |p, q| blocks[q * n + p], hessian);
+        add_blocks(&self.pattern, &mut self.values, nodes, |p, q| blocks[q * n + p], hessian);
     }
+}
 
-    /// Adds the element's Hessian, the block of its `p`-th node's rows and `q`-th node's columns
-    /// starting at slot `first(p, q)`.
-    #[inline(always)]
-    fn add_blocks(
-        &mut self,
-        nodes: &[usize],
-        first: impl Fn(usize, usize) -> usize,
-        hessian: impl Fn(usize, usize) -> f64,
-    ) {
-        for (q, &b) in nodes.iter().enumerate() {
-            let stride = self.pattern.column_stride(b);
-            for p in 0..nodes.len() {
-                let first = first(p, q);
-                for k in 0..3 {
-                    for i in 0..3 {
-                        self.values[first + k * stride + i] += hessian(3 * p + i, 3 * q + k);
-                    }
+/// Adds an element's Hessian into `values` in `pattern`, the block of its `p`-th node's rows and
+/// `q`-th node's columns starting at slot `first(p, q)`.
+#[inline(always)]
+fn add_blocks(
+    pattern: &BlockPattern,
+    values: &mut [f64],
+    nodes: &[usize],
+    first: impl Fn(usize, usize) -> usize,
+    hessian: impl Fn(usize, usize) -> f64,
+) {
+    for (q, &b) in nodes.iter().enumerate() {
+        let stride = pattern.column_stride(b);
+        for p in 0..nodes.len() {
+            let first = first(p, q);
+            for k in 0..3 {
+                for i in 0..3 {
+                    values[first + k * stride + i] += hessian(3 * p + i, 3 * q + k);
                 }
             }
         }
