@@ -129,7 +129,7 @@ impl<'a> ForceFollower<'a> {
             if correction.amax() < self.tolerance {
                 let assembled = self.model.assemble(&positions_of(&coordinates));
                 let stable = self.is_positive_definite(&assembled.hessian);
-                let equilibrium = Equilibrium { coordinates, assembled, stable };
+                let equilibrium = Equilibrium { coordinates, assembled, stable, balanced: true };
                 return Some((LoadedState { equilibrium, force }, increment));
             }
         }

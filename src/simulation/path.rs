@@ -48,7 +48,7 @@ const BRANCH_WORK_FRACTION: f64 = 0.5;
 const BRANCH_ENERGY_FLOOR: f64 = 1e-9;
 /// The largest force (N) on a free coordinate of a state that still counts as balanced: a
 /// micronewton, above the round-off of the stiffest panels' bars and far below any band's pull.
-pub(super) const BALANCED_FORCE: f64 = 1e-6;
+const BALANCED_FORCE: f64 = 1e-6;
 /// Descent steps allowed when the cell settles after a jump.
 const MAX_SETTLE_ITERATIONS: usize = 500;
 /// First diagonal shift of an indefinite Hessian, relative to its largest diagonal entry.
@@ -82,7 +82,7 @@ fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64
     newer + (newer - older) * ((length - at) / (at - before))
 }
 
-/// A converged equilibrium.
+/// A converged equilibrium, or the rest state, which need not be one.
 pub struct Equilibrium {
     /// Node coordinates (mm), flat.
     pub coordinates: DVector<f64>,
@@ -91,6 +91,11 @@ pub struct Equilibrium {
     /// Whether it is stable under the displacement control: the Hessian in the free
     /// coordinates is positive definite.
     pub stable: bool,
+    /// Whether it is in balance: reached by Newton's method, or a rest state with no force on a
+    /// free coordinate above [`BALANCED_FORCE`]. A converged state's residual is round-off, but
+    /// on stiff panels that exceeds any fixed force (2.6e-6 N in the middle of a 4 × 3 sheet's
+    /// loading at K_b/K_f = 10⁷), so a converged state is never tested against one.
+    pub balanced: bool,
 }
 
 impl Equilibrium {
@@ -191,7 +196,8 @@ impl Supports {
         );
         let assembled = model.assemble(&positions_of(&coordinates));
         let stable = system.is_positive_definite(&assembled.hessian);
-        Equilibrium { coordinates, assembled, stable }
+        let balanced = system.free().iter().all(|&dof| assembled.gradient[dof].abs() <= BALANCED_FORCE);
+        Equilibrium { coordinates, assembled, stable, balanced }
     }
 }
 
@@ -306,7 +312,7 @@ impl<'a> PathFollower<'a> {
     /// ([`BRANCH_WORK_FRACTION`]); the energies' round-off is allowed for. From a state out of
     /// balance (a pre-tensioned sheet's rest state) there is no branch to keep to.
     fn on_one_branch(&self, from: &Equilibrium, next: &Equilibrium) -> bool {
-        if self.out_of_balance(from) > BALANCED_FORCE {
+        if !from.balanced {
             return true;
         }
         let work = 0.5 * (self.force(from) + self.force(next)) * (self.length(next) - self.length(from));
@@ -439,7 +445,7 @@ impl<'a> PathFollower<'a> {
             if correction.amax() < self.tolerance {
                 let assembled = self.model.assemble(&positions_of(&coordinates));
                 let stable = self.is_positive_definite(&assembled.hessian);
-                return Some(Equilibrium { coordinates, assembled, stable });
+                return Some(Equilibrium { coordinates, assembled, stable, balanced: true });
             }
             let reuse = self.system.is_sparse() && correction.amax() < REUSE_FACTOR_BELOW;
             factor = reuse.then_some(current);

@@ -11,7 +11,7 @@ use super::effects::nodal_weights;
 use super::limit_points::{LimitPoint, limit_points};
 use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies};
-use super::path::{BALANCED_FORCE, Equilibrium, Followed, PathFollower, fixed_node};
+use super::path::{Equilibrium, Followed, PathFollower, fixed_node};
 use super::rigid::RigidModel;
 use crate::design::{Design, Effect, Loading, Mesh};
 use crate::pattern::{Crease, MorphCell, sheet_positions};
@@ -639,7 +639,7 @@ fn equilibrium_at_rest(
     rest: Equilibrium,
     rest_length: f64,
 ) -> Result<Equilibrium, SimulationError> {
-    if solver.out_of_balance(&rest) <= BALANCED_FORCE {
+    if rest.balanced {
         return Ok(rest);
     }
     let coordinates = rest.coordinates.clone();

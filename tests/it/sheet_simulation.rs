@@ -138,6 +138,30 @@ fn a_sheet_leaves_its_branch_only_by_a_reported_jump() {
     }
 }
 
+/// A step is checked against the force's work from every converged state. The check used to be
+/// skipped from any state with more than a micronewton on a free coordinate, meant for a
+/// pre-tensioned sheet's rest state only. On panels this stiff the round-off of a converged state
+/// is above that, the check never ran, and the 4 × 3 sheet hopped without a report in increment
+/// 46 of 60: its energy rose from 105 to 1,061 N·mm while the press did 163 N·mm of work.
+#[test]
+fn every_converged_state_is_in_balance_and_a_pulled_rest_is_not() {
+    let design = sheet_design(4, 3, "");
+    let model = sheet_model(&design, &format!("{STIFF}increments = 60\n"));
+    let mut solver = PathFollower::new(&model, 1e-9);
+    let rest = solver.rest();
+    assert!(rest.balanced, "nothing is stressed at rest");
+    let length = solver.length(&rest) - 20.0;
+    let state = solver.advance(rest, length).expect("the stiff sheet follows the loading");
+    assert!(state.balanced);
+    // The reason no force can tell a converged state: its round-off exceeds a micronewton.
+    assert!(solver.out_of_balance(&state) > 1e-6, "round-off of {} N", solver.out_of_balance(&state));
+
+    let design = sheet_design(2, 2, "[strings]\nrest_length = 18.0\n");
+    let model = sheet_model(&design, SOFT_PANELS);
+    let rest = PathFollower::new(&model, 1e-9).rest();
+    assert!(!rest.balanced, "the bands pull the sheet out of its rest shape");
+}
+
 #[test]
 fn a_step_below_the_tolerance_fails_once_and_is_not_halved() {
     // The pre-tensioned 6 x 6 sheet is out of balance at rest, and Newton's method from there, at
