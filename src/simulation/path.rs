@@ -76,6 +76,15 @@ const MAX_UNSTABLE_MODES: usize = 8;
 /// rows' partings are kinks in the path). On the cell the tangent alone is the fastest, and the
 /// fallback leaves its loading as it was.
 const TRAIL_LENGTH: usize = 2;
+/// An increment cut into this many pieces or more retries no failed solve along the secant: its
+/// steps are short enough for the tangent, and the failure is the branch's end being narrowed
+/// down. Measured on seven scenes (the cell, the stiff 4 × 3 sheet, the uniform template at
+/// 4 × 3 with K_b/K_f = 1000 and 10⁵ and at 10 × 10 with 100, the 5 × 5 and 6 × 6 sheets with
+/// bands of 16 mm): every CSV is the same byte for byte as with the secant at every piece. The
+/// cell takes its 569 Newton iterations still, the sheets 15 to 31 % fewer (10 × 10: 2,360
+/// instead of 2,880). From the first halving on (two pieces), two of the scenes change their
+/// jumps.
+const SECANT_BELOW_PIECES: u32 = 4;
 
 /// The secant through the equilibria `older` and `newer` (each with its length, mm), at `length`.
 fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64) -> DVector<f64> {
@@ -287,7 +296,8 @@ impl<'a> PathFollower<'a> {
         // Advance in `pieces` equal parts, doubling them whenever one fails.
         while done < pieces {
             let target = start + (length - start) * f64::from(done + 1) / f64::from(pieces);
-            match self.solve_at(&current, target).filter(|next| self.on_one_branch(&current, next)) {
+            let retry_on_secant = pieces < SECANT_BELOW_PIECES;
+            match self.solve_at(&current, target, retry_on_secant).filter(|next| self.on_one_branch(&current, next)) {
                 Some(next) => {
                     self.extend_trail(target, &next.coordinates);
                     current = next;
@@ -322,10 +332,11 @@ impl<'a> PathFollower<'a> {
     }
 
     /// One Newton solve at `length` from the equilibrium `from`, predicted by the tangent
-    /// `K_ff δ_f = −K_fd Δd`; where that fails, and the trail ends at `from`, predicted again
-    /// along the secant of the last two equilibria, which follows the path's curvature where the
-    /// tangent's linear response stretches the stiff panel bars far out of equilibrium.
-    fn solve_at(&mut self, from: &Equilibrium, length: f64) -> Option<Equilibrium> {
+    /// `K_ff δ_f = −K_fd Δd`; where that fails, with `retry_on_secant` and where the trail ends at
+    /// `from`, predicted again along the secant of the last two equilibria, which follows the
+    /// path's curvature where the tangent's linear response stretches the stiff panel bars far
+    /// out of equilibrium.
+    fn solve_at(&mut self, from: &Equilibrium, length: f64, retry_on_secant: bool) -> Option<Equilibrium> {
         let step = (self.origin - length) - from.coordinates[self.driven[0].0];
         let hessian = &from.assembled.hessian;
         let coupling = DVector::from_iterator(
@@ -340,6 +351,7 @@ impl<'a> PathFollower<'a> {
             return Some(next);
         }
         if let [older, newer] = &self.trail[..]
+            && retry_on_secant
             && newer.1 == from.coordinates
         {
             let mut coordinates = secant([older, newer], length);
