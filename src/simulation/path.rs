@@ -36,12 +36,17 @@ const MAX_HALVINGS: u32 = 12;
 /// refactors.
 const REUSE_FACTOR_BELOW: f64 = 1e-5;
 /// A step's equilibrium lies on the branch it started from only when the energy changed by the
-/// work of the force over the step (trapezoidal rule) to within this fraction of that work.
-/// Newton's method converges to whichever equilibrium its prediction is near: past a branch's
-/// end, or near it, that can be another branch's, and the sheet would have jumped without a
-/// report. Such a step is halved, so that the branch is followed to its end and the jump found
-/// there. On one branch the rule's error shrinks as the step's square, so the fraction only needs
-/// to clear the coarsest increments' error; at the smallest step any mismatch is a jump.
+/// work of the force over the step (trapezoidal rule) to within this fraction of the largest
+/// work the force could do over it, the step times the larger of its forces. Newton's method
+/// converges to whichever equilibrium its prediction is near: past a branch's end, or near it,
+/// that can be another branch's, and the sheet would have jumped without a report. Such a step
+/// is halved, so that the branch is followed to its end and the jump found there. On one branch
+/// the rule's error shrinks as the step's cube and the allowance as the step, so the fraction
+/// only needs to clear the coarsest increments' error; at the smallest step any mismatch is a
+/// jump. Set against the work itself,
+/// which vanishes where the force changes sign, the cell's snap-through was halved twice
+/// on one branch (43 more Newton iterations on the template's loading), where the force goes
+/// from −1.94 to 4.37 N in one increment.
 const BRANCH_WORK_FRACTION: f64 = 0.5;
 /// Below this (N·mm) a mismatch of energy and work is no jump: a stress-free rest state's
 /// energy is exactly zero, and a step of round-off from it changes the energy by round-off.
@@ -239,6 +244,8 @@ pub struct PathFollower<'a> {
     trail: Vec<(f64, DVector<f64>)>,
     /// Newton iterations since construction (for cost reports).
     pub newton_iterations: usize,
+    /// Steps halved since construction.
+    pub halvings: usize,
 }
 
 impl<'a> PathFollower<'a> {
@@ -246,7 +253,7 @@ impl<'a> PathFollower<'a> {
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
         let Supports { free, driven, origin } = Supports::press(model);
         let system = ReducedSystem::new(model.pattern(), free);
-        PathFollower { model, system, driven, origin, tolerance, trail: Vec::new(), newton_iterations: 0 }
+        PathFollower { model, system, driven, origin, tolerance, trail: Vec::new(), newton_iterations: 0, halvings: 0 }
     }
 
     /// The rest state.
@@ -308,6 +315,7 @@ impl<'a> PathFollower<'a> {
                 None if pieces < 1 << MAX_HALVINGS && (length - start).abs() / f64::from(pieces) >= self.tolerance => {
                     pieces *= 2;
                     done *= 2;
+                    self.halvings += 1;
                 }
                 None => {
                     let smallest_step = (length - start).abs() / f64::from(pieces);
@@ -325,10 +333,12 @@ impl<'a> PathFollower<'a> {
         if !from.balanced {
             return true;
         }
-        let work = 0.5 * (self.force(from) + self.force(next)) * (self.length(next) - self.length(from));
+        let (forces, step) = ([self.force(from), self.force(next)], self.length(next) - self.length(from));
+        let work = 0.5 * (forces[0] + forces[1]) * step;
+        let largest_work = forces[0].abs().max(forces[1].abs()) * step.abs();
         let change = next.energy() - from.energy();
         let round_off = ENERGY_ROUND_OFF * from.energy().abs().max(next.energy().abs());
-        (change - work).abs() <= BRANCH_WORK_FRACTION * work.abs() + round_off.max(BRANCH_ENERGY_FLOOR)
+        (change - work).abs() <= BRANCH_WORK_FRACTION * largest_work + round_off.max(BRANCH_ENERGY_FLOOR)
     }
 
     /// One Newton solve at `length` from the equilibrium `from`, predicted by the tangent

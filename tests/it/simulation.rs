@@ -6,7 +6,7 @@ use crate::common;
 use morphcut::design::{Design, Effect, SimulationTable};
 use morphcut::mechanics::EnergyModel;
 use morphcut::simulation::SimulationSpec;
-use morphcut::simulation::{ModelKind, SimulationRun, simulate};
+use morphcut::simulation::{BarHingeModel, ModelKind, PathFollower, SimulationRun, simulate};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -494,4 +494,25 @@ fn force_control_on_hard_designs_runs_to_the_end_with_finite_results() {
             assert!(run.limit_points.iter().all(|p| p.force.is_finite() && p.length.is_finite()));
         }
     }
+}
+
+/// On one branch a step's energy changes by the force's work, to the trapezoidal rule's error,
+/// and the follower sets that error against the largest work the force could do over the step.
+/// Set against the work itself, which vanishes where the force changes sign, the template's
+/// snap-through was halved on one branch, at L = 17.69 mm, where the force goes from −1.94 to
+/// 4.37 N in one increment.
+#[test]
+fn the_cells_snap_through_is_followed_in_whole_increments() {
+    let design = Design::default_design();
+    let scene = scene_for(&design, &format!("effects = {ALL_EFFECTS}\nbending_ratio = 100.0\n"));
+    let run = simulate(&design, &scene, &mut morphcut::simulation::unwatched).expect("the cell runs");
+    assert!(run.increments.iter().all(|step| step.jump.is_none()), "the template's cell does not jump");
+    let model = BarHingeModel::new(&design, &scene);
+    let mut solver = PathFollower::new(&model, scene.tolerance);
+    let mut state = solver.rest();
+    for step in &run.increments[1..] {
+        state = solver.advance(state, step.length).expect("the cell follows its loading");
+        assert!((state.energy() - step.energy()).abs() <= 1e-9 * step.energy().abs().max(1.0), "at {} mm", step.length);
+    }
+    assert_eq!(solver.halvings, 0, "{} Newton iterations", solver.newton_iterations);
 }
