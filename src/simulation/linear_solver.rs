@@ -185,14 +185,19 @@ impl ReducedSystem {
 
     /// The smallest diagonal shift, 0 or `first` times the largest diagonal entry and tenfold
     /// from there (at most `attempts` tried), that makes the free block of `stiffness` positive
-    /// definite, with its factor. A dense block is shifted in place, step by step, as it always
-    /// was; a sparse one is refactored with each shift.
+    /// definite, with its factor and its rung on that ladder (0 for no shift). A sparse block is
+    /// refactored with each shift, and the ladder is searched from the rung `start`: a block
+    /// positive definite under a shift stays so under any larger one, so the answer is the same
+    /// as from the ladder's foot, found in two factorizations where the shift a descent needs
+    /// stays on one rung. A dense block is shifted in place, step by step from the foot, as it
+    /// always was.
     pub fn positive_definite_shift(
         &self,
         stiffness: &Stiffness,
         first: f64,
         attempts: usize,
-    ) -> Option<(f64, Factor<'_>)> {
+        start: usize,
+    ) -> Option<(usize, f64, Factor<'_>)> {
         match (stiffness, &self.sparse) {
             (Stiffness::Sparse(sparse), Some(plan)) => {
                 let scale = plan
@@ -200,22 +205,30 @@ impl ReducedSystem {
                     .iter()
                     .map(|&k| sparse.values()[plan.source[k]].abs())
                     .fold(f64::MIN_POSITIVE, f64::max);
-                let mut shift = 0.0;
-                for _ in 0..attempts {
-                    if let Some(factor) = plan.factor(sparse, shift).filter(Factor::is_positive_definite) {
-                        return Some((shift, factor));
+                let shift_of = |rung: usize| match rung {
+                    0 => 0.0,
+                    _ => (1..rung).fold(first * scale, |shift, _| 10.0 * shift),
+                };
+                let positive = |rung: usize| plan.factor(sparse, shift_of(rung)).filter(Factor::is_positive_definite);
+                let start = start.min(attempts.checked_sub(1)?);
+                match positive(start) {
+                    Some(mut factor) => {
+                        let mut rung = start;
+                        while let Some(lower) = rung.checked_sub(1).and_then(positive) {
+                            (rung, factor) = (rung - 1, lower);
+                        }
+                        Some((rung, shift_of(rung), factor))
                     }
-                    shift = if shift == 0.0 { first * scale } else { 10.0 * shift };
+                    None => (start + 1..attempts).find_map(|rung| positive(rung).map(|f| (rung, shift_of(rung), f))),
                 }
-                None
             }
             (stiffness, _) => {
                 let mut reduced = stiffness.dense().select_rows(&self.free).select_columns(&self.free);
                 let scale = reduced.diagonal().amax().max(f64::MIN_POSITIVE);
                 let mut shift = 0.0;
-                for _ in 0..attempts {
+                for rung in 0..attempts {
                     if let Some(cholesky) = reduced.clone().cholesky() {
-                        return Some((shift, Factor::Cholesky(cholesky)));
+                        return Some((rung, shift, Factor::Cholesky(cholesky)));
                     }
                     let next = if shift == 0.0 { first * scale } else { 10.0 * shift };
                     for k in 0..self.free.len() {
@@ -291,7 +304,7 @@ impl ReducedSystem {
                     .collect(),
             );
         }
-        let (shift, mut factor) = self.positive_definite_shift(stiffness, first, attempts)?;
+        let (_, shift, mut factor) = self.positive_definite_shift(stiffness, first, attempts, 0)?;
         // Inverse iteration converges as fast as the lowest eigenvalues of the shifted block
         // are far apart relative to their size: the shift, found to a tenfold step, is brought
         // close to the lowest eigenvalue by bisecting (geometrically) the step below it.
@@ -616,6 +629,29 @@ mod tests {
             }
         }
         (sparse, dense)
+    }
+
+    #[test]
+    fn the_ladder_of_shifts_gives_the_same_rung_from_wherever_its_search_starts() {
+        for diagonal in [3.0, 1.5, 0.9, 0.2, -2.0] {
+            let nodes = 60;
+            let free: Vec<usize> = (0..3 * nodes).filter(|&d| d != 1 && d != 3 * nodes - 2).collect();
+            let (sparse, dense) = chain(nodes, |dof| diagonal + 0.01 * (dof % 7) as f64);
+            let (sparse_system, dense_system) =
+                (ReducedSystem::new(pattern_of(&sparse), free.clone()), ReducedSystem::new(None, free));
+            let (foot, shift, _) = dense_system.positive_definite_shift(&dense, 1e-3, 12, 0).expect("a shift");
+            assert!((foot == 0) == (diagonal > 2.0), "diagonal {diagonal}: rung {foot}");
+            for start in 0..14 {
+                let (rung, found, factor) =
+                    sparse_system.positive_definite_shift(&sparse, 1e-3, 12, start).expect("a shift");
+                assert_eq!((rung, found), (foot, shift), "diagonal {diagonal}, from rung {start}");
+                assert!(factor.is_positive_definite());
+            }
+            // No rung of a ladder too short suffices.
+            if foot > 0 {
+                assert!(sparse_system.positive_definite_shift(&sparse, 1e-3, foot, foot + 3).is_none());
+            }
+        }
     }
 
     #[test]

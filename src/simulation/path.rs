@@ -377,12 +377,16 @@ impl<'a> PathFollower<'a> {
     pub fn settle(&mut self, mut coordinates: DVector<f64>, length: f64) -> Option<Equilibrium> {
         self.driven.iter().for_each(|&(dof, offset)| coordinates[dof] = self.origin - length + offset);
         let energy = |x: &DVector<f64>| self.model.energies(&positions_of(x)).total();
+        // The last iteration's rung on the ladder of shifts, where the next one's search starts.
+        let mut rung = 0;
         for _ in 0..MAX_SETTLE_ITERATIONS {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));
             let gradient =
                 DVector::from_iterator(self.free().len(), self.free().iter().map(|&dof| assembled.gradient[dof]));
-            let (shift, factor) = self.positive_definite_shift(&assembled)?;
+            let (found, shift, factor) =
+                self.system.positive_definite_shift(&assembled.hessian, SHIFT_START, MAX_SHIFTS, rung)?;
+            rung = found;
             let step = -factor.solve(&gradient)?;
             drop(factor);
             let (start, slope) = (energy(&coordinates), gradient.dot(&step));
@@ -406,14 +410,6 @@ impl<'a> PathFollower<'a> {
             }
         }
         None
-    }
-
-    /// The smallest diagonal shift (0, or tenfold steps from [`SHIFT_START`] of the largest
-    /// diagonal entry, at most [`MAX_SHIFTS`]) that makes the free block of `assembled`'s
-    /// Hessian positive definite, and its factor; `None` when no shift does, for a Hessian with a
-    /// non-finite entry.
-    fn positive_definite_shift(&self, assembled: &Assembled) -> Option<(f64, super::linear_solver::Factor<'_>)> {
-        self.system.positive_definite_shift(&assembled.hessian, SHIFT_START, MAX_SHIFTS)
     }
 
     /// The unstable modes of the free block of `assembled`'s Hessian, unit vectors, the most
