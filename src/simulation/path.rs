@@ -86,9 +86,8 @@ const TRAIL_LENGTH: usize = 2;
 /// down. Measured on seven scenes (the cell, the stiff 4 × 3 sheet, the uniform template at
 /// 4 × 3 with K_b/K_f = 1000 and 10⁵ and at 10 × 10 with 100, the 5 × 5 and 6 × 6 sheets with
 /// bands of 16 mm): every CSV is the same byte for byte as with the secant at every piece. The
-/// cell takes its 569 Newton iterations still, the sheets 15 to 31 % fewer (10 × 10: 2,360
-/// instead of 2,880). From the first halving on (two pieces), two of the scenes change their
-/// jumps.
+/// cell keeps its Newton iterations, the sheets take 15 to 31 % fewer (10 × 10: 2,360 instead
+/// of 2,880). From the first halving on (two pieces), two of the scenes change their jumps.
 const SECANT_BELOW_PIECES: u32 = 4;
 
 /// The secant through the equilibria `older` and `newer` (each with its length, mm), at `length`.
