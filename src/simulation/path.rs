@@ -43,16 +43,16 @@ const REUSE_FACTOR_BELOW: f64 = 1e-5;
 /// is halved, so that the branch is followed to its end and the jump found there. On one branch
 /// the rule's error shrinks as the step's cube and the allowance as the step, so the fraction
 /// only needs to clear the coarsest increments' error; at the smallest step any mismatch is a
-/// jump. Set against the work itself,
-/// which vanishes where the force changes sign, the cell's snap-through was halved twice
-/// on one branch (43 more Newton iterations on the template's loading), where the force goes
-/// from −1.94 to 4.37 N in one increment.
+/// jump. Set against the work itself, which vanishes where the force changes sign, the cell's
+/// snap-through was halved twice on one branch (43 more Newton iterations on the template's
+/// loading), where the force goes from −1.94 to 4.37 N in one increment.
 const BRANCH_WORK_FRACTION: f64 = 0.5;
 /// Below this (N·mm) a mismatch of energy and work is no jump: a stress-free rest state's
 /// energy is exactly zero, and a step of round-off from it changes the energy by round-off.
 const BRANCH_ENERGY_FLOOR: f64 = 1e-9;
-/// The largest force (N) on a free coordinate of a state that still counts as balanced: a
-/// micronewton, above the round-off of the stiffest panels' bars and far below any band's pull.
+/// The largest force (N) on a free coordinate of a rest state that counts as balanced: a
+/// micronewton, far below any band's pull. A converged state is balanced whatever its residual
+/// ([`Equilibrium::balanced`]).
 const BALANCED_FORCE: f64 = 1e-6;
 /// Descent steps allowed when the cell settles after a jump.
 const MAX_SETTLE_ITERATIONS: usize = 500;
