@@ -78,7 +78,7 @@ fn timed_simulation(design: &Design, keys: &str) -> (SimulationRun, f64, usize) 
     let start = Instant::now();
     let run = simulate(design, &scene, &mut unwatched).expect("the sheet's loading runs");
     let seconds = start.elapsed().as_secs_f64();
-    let jumps = run.increments.iter().filter(|step| step.jumped()).count();
+    let jumps = run.increments.iter().map(|step| step.jumps.len()).sum();
     (run, seconds, jumps)
 }
 

@@ -92,7 +92,7 @@ fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[Option<(f64, f6
     for effect in &scene.effects {
         out += &format!(",{}_Nmm", effect.name());
     }
-    out += ",force_N,stable,jump,rigid_energy_Nmm,rigid_force_N";
+    out += ",force_N,stable,jumps,rigid_energy_Nmm,rigid_force_N";
     if sheet {
         (0..rows).for_each(|row| out += &format!(",row{row}_reverted_cells"));
     }
@@ -102,7 +102,7 @@ fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[Option<(f64, f6
         for &effect in &scene.effects {
             out += &format!(",{:.9e}", step.energies[effect]);
         }
-        out += &format!(",{:.9e},{},{}", step.force, u8::from(step.stable), u8::from(step.jumped()));
+        out += &format!(",{:.9e},{},{}", step.force, u8::from(step.stable), step.jumps.len());
         out += &match reference {
             Some((u, f)) => format!(",{u:.9e},{f:.9e}"),
             None => ",,".to_string(),
@@ -294,7 +294,7 @@ fn summary(
     let [rows, columns] = run.mesh.pattern.shape;
     let what = if rows * columns > 1 { "sheet" } else { "cell" };
     for (n, step) in run.increments.iter().enumerate() {
-        if let Some(Jump { length, energy_before, energy_after }) = step.jump {
+        for &Jump { length, energy_before, energy_after } in &step.jumps {
             text += &format!(
                 "  the {what} jumps in increment {n}, at L = {length:.3} mm: its branch ends or turns unstable; energy {energy_before:.4} -> {energy_after:.4} N*mm\n"
             );

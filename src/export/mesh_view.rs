@@ -115,7 +115,7 @@ mod tests {
             energies: EffectEnergies::default(),
             force: 0.0,
             stable: true,
-            jump: None,
+            jumps: Vec::new(),
             positions: (0..nodes).map(|n| Vector3::new(n as f64, (n % 7) as f64, (n % 3) as f64)).collect(),
             reverted,
         }

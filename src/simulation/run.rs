@@ -62,8 +62,9 @@ pub struct Increment {
     pub force: f64,
     /// Whether the state is stable with L held (the rigid model's states always count as such).
     pub stable: bool,
-    /// When the cell reached this state by a jump, where it jumped.
-    pub jump: Option<Jump>,
+    /// The jumps the cell made on its way to this state within the increment, in order: more
+    /// than one where a branch it landed on ended again before the increment's end.
+    pub jumps: Vec<Jump>,
     /// Node positions (mm).
     pub positions: Vec<Vector3<f64>>,
     /// Which cells are on the reverted branch, row by row ([`CellMesh::reverted_cells`]).
@@ -73,7 +74,7 @@ pub struct Increment {
 impl Increment {
     /// Whether the cell reached this state by a jump.
     pub fn jumped(&self) -> bool {
-        self.jump.is_some()
+        !self.jumps.is_empty()
     }
 }
 
@@ -366,7 +367,7 @@ fn rigid(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<Simula
         let (energies, force) = model.state(length);
         let positions = rigid_positions(&mesh, &cell, length);
         let reverted = mesh.reverted_cells(&positions);
-        increments.push(Increment { length, energies, force, stable: true, jump: None, positions, reverted });
+        increments.push(Increment { length, energies, force, stable: true, jumps: Vec::new(), positions, reverted });
         report(watch, n, scene.increments, energies.total())?;
     }
     let frames = scene.frames.clone();
@@ -442,9 +443,9 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
     let mut increments = Vec::with_capacity(lengths.len());
     let cell = MorphCell::of(design.pattern());
     for (n, &length) in lengths.iter().enumerate() {
-        let mut jump = None;
+        let mut jumps = Vec::new();
         if n > 0 {
-            (state, jump) = next_state(&mut solver, &model, &cell, state, length, n)?;
+            (state, jumps) = next_state(&mut solver, &model, &cell, state, length, n)?;
         }
         let positions = state.positions();
         increments.push(Increment {
@@ -452,7 +453,7 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
             energies: state.assembled.energies,
             force: solver.force(&state),
             stable: state.stable,
-            jump,
+            jumps,
             reverted: model.mesh().reverted_cells(&positions),
             positions,
         });
@@ -498,7 +499,7 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
             energies: state.equilibrium.assembled.energies,
             force: state.force,
             stable: state.equilibrium.stable,
-            jump: None,
+            jumps: Vec::new(),
             reverted: model.mesh().reverted_cells(&positions),
             positions,
         }
@@ -574,8 +575,7 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     })
 }
 
-/// The state at the end of the increment to `length`, and the cell's last jump on the way, if it
-/// jumped.
+/// The state at the end of the increment to `length`, and the cell's jumps on the way, in order.
 ///
 /// Where the branch ends within the increment, the cell jumps there, at the length the smallest
 /// step could not reach, to a stable state of less energy (settling from where the branch ended
@@ -589,18 +589,16 @@ fn next_state(
     state: Equilibrium,
     length: f64,
     increment: usize,
-) -> Result<(Equilibrium, Option<Jump>), SimulationError> {
+) -> Result<(Equilibrium, Vec<Jump>), SimulationError> {
     let mut current = state;
-    let mut jump = None;
-    let mut jumps = 0;
+    let mut jumps = Vec::new();
     let state = loop {
         let (last, failed_at, smallest_step) = match solver.follow(current, length) {
             Followed::Reached(next) => break next,
             Followed::Ended { last, failed_at, smallest_step } => (last, failed_at, smallest_step),
         };
         let lost = SimulationError::LostPath { length: failed_at, increment, smallest_step };
-        jumps += 1;
-        if jumps > MAX_JUMPS_PER_INCREMENT {
+        if jumps.len() == MAX_JUMPS_PER_INCREMENT {
             return Err(lost);
         }
         // The branch's energy at `failed_at`, to first order in the smallest step: its energy
@@ -614,17 +612,20 @@ fn next_state(
             .filter(|landing| landing.energy() < energy_before)
             .min_by(|a, b| a.energy().total_cmp(&b.energy()))
             .ok_or(lost)?;
-        jump = Some(Jump { length: failed_at, energy_before, energy_after: current.energy() });
+        jumps.push(Jump { length: failed_at, energy_before, energy_after: current.energy() });
     };
     // Past a bifurcation the path goes on unstable; a real cell leaves it.
     if !state.stable
         && let Some(landing) = solver.leave_unstable(&state)
     {
-        let jump =
-            Jump { length: solver.length(&state), energy_before: state.energy(), energy_after: landing.energy() };
-        return Ok((landing, Some(jump)));
+        jumps.push(Jump {
+            length: solver.length(&state),
+            energy_before: state.energy(),
+            energy_after: landing.energy(),
+        });
+        return Ok((landing, jumps));
     }
-    Ok((state, jump))
+    Ok((state, jumps))
 }
 
 /// The equilibrium at the rest length `rest_length` (mm), from the rest state `rest`. The rest

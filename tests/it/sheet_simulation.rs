@@ -103,14 +103,45 @@ fn where_a_branch_ends_within_an_increment_the_sheet_jumps_there_and_goes_on() {
     let mut jumps = 0;
     for (n, pair) in run.increments.windows(2).enumerate() {
         let [before, after] = pair else { unreachable!("windows of two") };
-        let Some(jump) = after.jump else { continue };
-        jumps += 1;
+        if !after.jumped() {
+            continue;
+        }
+        jumps += after.jumps.len();
         let (shortest, longest) = (before.length.min(after.length), before.length.max(after.length));
-        assert!(shortest <= jump.length && jump.length <= longest, "increment {}: jumps at {}", n + 1, jump.length);
-        assert!(jump.energy_after < jump.energy_before, "increment {}: {jump:?}", n + 1);
+        for jump in &after.jumps {
+            assert!(shortest <= jump.length && jump.length <= longest, "increment {}: jumps at {}", n + 1, jump.length);
+            assert!(jump.energy_after < jump.energy_before, "increment {}: {jump:?}", n + 1);
+        }
         assert!(after.stable, "increment {}", n + 1);
     }
     assert!(jumps >= 2, "{jumps} jumps");
+}
+
+/// An increment reports every jump within it, in order. The uniform 4 × 3 template at
+/// K_b/K_f = 10⁵, squeezed in 10 increments: in increment 6 row 3's branch ends, the sheet
+/// lands on another, and that one ends too before the increment does. Only the last of such
+/// jumps used to be kept.
+#[test]
+fn an_increment_reports_every_jump_within_it_in_order() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
+    let design = Design::from_toml(&text, "uniform-4x3").unwrap();
+    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                bending_ratio = 1e5\nincrements = 10\n";
+    let run = simulate(&design, &spec(&design, keys), &mut unwatched).expect("the sheet runs to the end");
+    let mut several = 0;
+    for (n, pair) in run.increments.windows(2).enumerate() {
+        let [before, after] = pair else { unreachable!("windows of two") };
+        several += usize::from(after.jumps.len() > 1);
+        let mut at = before.length;
+        for jump in &after.jumps {
+            // Squeezed: each jump at a shorter length than the last, all within the increment.
+            assert!(after.length <= jump.length && jump.length <= at, "increment {}: {:?}", n + 1, after.jumps);
+            assert!(jump.energy_after < jump.energy_before, "increment {}: {jump:?}", n + 1);
+            at = jump.length;
+        }
+    }
+    assert!(several >= 1, "no increment jumps twice");
 }
 
 #[test]
@@ -121,10 +152,10 @@ fn a_sheet_leaves_its_branch_only_by_a_reported_jump() {
     // the press did 11.8 N·mm of work on the sheet.
     let design = sheet_design(5, 5, "[strings]\nmodulus = 12.0\narea = 3.0\nrest_length = 16.0\n");
     let run = simulate(&design, &spec(&design, SOFT_PANELS), &mut unwatched).expect("the sheet runs to the end");
-    assert!(run.increments.iter().any(|step| step.jump.is_some()), "the branch ends on the way");
+    assert!(run.increments.iter().any(|step| step.jumped()), "the branch ends on the way");
     for (n, pair) in run.increments.windows(2).enumerate() {
         let [before, after] = pair else { unreachable!("windows of two") };
-        if after.jump.is_some() {
+        if after.jumped() {
             continue;
         }
         // On one branch the energy grows by the work of the force, dU/dL (trapezoidal rule).

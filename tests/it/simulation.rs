@@ -220,7 +220,7 @@ fn hard_designs_run_to_the_end_with_finite_results_and_jumps_that_release_energy
             let run = run(&design, &format!("effects = {ALL_EFFECTS}\nbending_ratio = {ratio}\ncontact_angle = 0.5"));
             for (n, step) in run.increments.iter().enumerate() {
                 assert!(step.energy().is_finite() && step.force.is_finite(), "{name}, {ratio}: increment {n}");
-                if let Some(jump) = step.jump {
+                for jump in &step.jumps {
                     assert!(jump.energy_after < jump.energy_before, "{name}, {ratio}: a jump must release energy");
                     assert!(step.stable, "{name}, {ratio}: a jump lands on a stable state");
                 }
@@ -506,7 +506,7 @@ fn the_cells_snap_through_is_followed_in_whole_increments() {
     let design = Design::default_design();
     let scene = scene_for(&design, &format!("effects = {ALL_EFFECTS}\nbending_ratio = 100.0\n"));
     let run = simulate(&design, &scene, &mut morphcut::simulation::unwatched).expect("the cell runs");
-    assert!(run.increments.iter().all(|step| step.jump.is_none()), "the template's cell does not jump");
+    assert!(run.increments.iter().all(|step| !step.jumped()), "the template's cell does not jump");
     let model = BarHingeModel::new(&design, &scene);
     let mut solver = PathFollower::new(&model, scene.tolerance);
     let mut state = solver.rest();

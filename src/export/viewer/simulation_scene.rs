@@ -87,7 +87,9 @@ pub fn simulation_scene(input: &SimulationViewInput) -> ViewerScene {
     {
         marks.push(Mark { label: "highest energy between the minima".into(), kind: "barrier", at: top });
     }
-    for (n, jump) in run.increments.iter().enumerate().filter_map(|(n, step)| Some((n, step.jump?))) {
+    for (n, jump) in
+        run.increments.iter().enumerate().flat_map(|(n, step)| step.jumps.iter().map(move |jump| (n, jump)))
+    {
         marks.push(Mark { label: format!("jump at L = {:.3} mm", jump.length), kind: "jump", at: n });
     }
     marks.sort_by_key(|mark| mark.at);
