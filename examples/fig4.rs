@@ -177,10 +177,12 @@ fn accuracy_study(design: &Design) -> String {
     md += "\nAt a given L the equilibrium does not depend on the step that reached it (the path stays on one branch), so \
            the increments only set how finely the curves are sampled, and with them how closely the sampled peaks \
            approach the true ones (where the reference's peak falls on a run's own grid, as for 480 increments here, the two \
-           agree to round-off); the tolerance matters only when loose. ";
+           agree to round-off); the tolerance matters only when loose. Fewer than 120 increments from L0 to L2 cost \
+           about what 120 do: every increment is followed in steps of at most 1/120 of that range, since a longer step \
+           can land on another branch without a report. ";
     md += "N4B5 is a different model, not a coarser N5B8: its panels bend only along one diagonal, so they are stiffer \
-           and its errors against the N5B8 reference measure that difference. morphcut simulates one cell; it does not \
-           tessellate, so there is no cost-per-cell figure.\n";
+           and its errors against the N5B8 reference measure that difference. What a sheet of cells costs is in \
+           [simulation-scale.md](simulation-scale.md).\n";
     md
 }
 

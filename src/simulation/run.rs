@@ -13,6 +13,7 @@ use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies};
 use super::path::{Equilibrium, Followed, PathFollower, fixed_node};
 use super::rigid::RigidModel;
+use super::scene::step_count;
 use crate::design::{Design, Effect, Loading, Mesh};
 use crate::pattern::{Crease, MorphCell, sheet_positions};
 use nalgebra::{DVector, Vector3};
@@ -26,10 +27,9 @@ const STATIONARY_FORCE_FRACTION: f64 = 1e-6;
 const MAX_ARC_STEPS_PER_INCREMENT: usize = 8;
 /// Times an arc-length step may be halved before the solver gives up.
 const MAX_ARC_HALVINGS: u32 = 12;
-/// Jumps allowed within one increment: each lands on a branch of less energy, and the new
-/// branch may end again before the increment does.
-const MAX_JUMPS_PER_INCREMENT: usize = 4;
-
+/// Jumps allowed within one step of the loading: each lands on a branch of less energy, and the
+/// new branch may end again before the step does.
+const MAX_JUMPS_PER_STEP: usize = 4;
 /// Which model answered the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModelKind {
@@ -435,7 +435,7 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
     // A loading that does not start at rest is first driven there from rest, in steps no
     // larger than its own.
     let step = (lengths[1] - lengths[0]).abs();
-    let lead_in = ((lengths[0] - rest_length).abs() / step).ceil() as usize;
+    let lead_in = step_count(rest_length, lengths[0], scene.longest_step.min(step));
     for n in 1..=lead_in {
         let length = rest_length + (lengths[0] - rest_length) * n as f64 / lead_in as f64;
         state = advance(&mut solver, state, length, 0)?;
@@ -445,7 +445,14 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
     for (n, &length) in lengths.iter().enumerate() {
         let mut jumps = Vec::new();
         if n > 0 {
-            (state, jumps) = next_state(&mut solver, &model, &cell, state, length, n)?;
+            let start = lengths[n - 1];
+            let steps = step_count(start, length, scene.longest_step);
+            for k in 1..=steps {
+                let to = if k == steps { length } else { start + (length - start) * k as f64 / steps as f64 };
+                let more;
+                (state, more) = next_state(&mut solver, &model, &cell, state, to, n)?;
+                jumps.extend(more);
+            }
         }
         let positions = state.positions();
         increments.push(Increment {
@@ -575,12 +582,13 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     })
 }
 
-/// The state at the end of the increment to `length`, and the cell's jumps on the way, in order.
+/// The state at the end of the step to `length` within increment `increment`, and the cell's
+/// jumps on the way, in order.
 ///
-/// Where the branch ends within the increment, the cell jumps there, at the length the smallest
-/// step could not reach, to a stable state of less energy (settling from where the branch ended
-/// or from the rigid cell), and the new branch is followed on to the increment's end. Its
-/// energy, not the branch's at the increment's end, is what a landing must undercut: a landing
+/// Where the branch ends within the step, the cell jumps there, at the length the smallest
+/// halving could not reach, to a stable state of less energy (settling from where the branch
+/// ended or from the rigid cell), and the new branch is followed on to the step's end. Its
+/// energy, not the branch's at the step's end, is what a landing must undercut: a landing
 /// branch may pull harder than the one the cell left.
 fn next_state(
     solver: &mut PathFollower,
@@ -598,7 +606,7 @@ fn next_state(
             Followed::Ended { last, failed_at, smallest_step } => (last, failed_at, smallest_step),
         };
         let lost = SimulationError::LostPath { length: failed_at, increment, smallest_step };
-        if jumps.len() == MAX_JUMPS_PER_INCREMENT {
+        if jumps.len() == MAX_JUMPS_PER_STEP {
             return Err(lost);
         }
         // The branch's energy at `failed_at`, to first order in the smallest step: its energy

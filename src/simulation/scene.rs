@@ -38,6 +38,9 @@ pub struct SimulationSpec {
     pub lengths: [f64; 2],
     /// Number of equal increments of L.
     pub increments: usize,
+    /// The longest step (mm) displacement control takes, whatever the increments ask for:
+    /// [`LONGEST_STEP_FRACTION`] of the range from rest to reverted.
+    pub longest_step: f64,
     /// Newton tolerance on the displacement correction (mm).
     pub tolerance: f64,
     /// Dense or sparse linear algebra.
@@ -94,12 +97,19 @@ impl SimulationSpec {
         let rows = design.tessellation().rows;
         let lengths = check_loading(table, &cell, rows, &mut findings);
         let (increments, frames) = check_increments_and_frames(table, &mut findings);
+        let rest_length = rows as f64 * cell.length_at(cell.rest_s());
+        let longest_step =
+            LONGEST_STEP_FRACTION * (rest_length - rows as f64 * cell.length_at(cell.reverted_s())).abs();
         let gravity_direction = check_gravity_direction(table, &mut findings);
         let dynamics = table.dynamics.as_ref().map(|d| check_dynamics(d, table, &effects, &mut findings));
         let (self_weight, cover_sections) = check_layers(design, &effects, dynamics.is_some(), &mut findings);
+        let steps = |increments| loading_steps(lengths, increments, rest_length, longest_step);
+        if table.loading == Loading::Displacement {
+            check_loading_steps(steps(increments), longest_step, &mut findings);
+        }
         if design.tessellation().is_sheet() {
             check_sheet_scene(table, &effects, &mut findings);
-            check_sheet_cost(design, table.mesh, increments, &mut findings);
+            check_sheet_cost(design, table.mesh, increments, steps, &mut findings);
         }
         if table.outputs.is_empty() {
             findings.add("simulation.outputs", "[]", "lists nothing to write; name some of csv, plot, fold");
@@ -120,6 +130,7 @@ impl SimulationSpec {
             contact_angle,
             lengths,
             increments,
+            longest_step,
             tolerance: table.tolerance,
             solver: table.solver,
             outputs,
@@ -356,29 +367,97 @@ fn check_sheet_scene(table: &SimulationTable, effects: &[Effect], findings: &mut
     }
 }
 
-/// Coordinates × increments a sheet's scene may ask for: an increment of a large pressed sheet
-/// cost up to 470 µs per coordinate on a 2-core machine (docs/simulation-scale.md: 9.0 s for a
-/// 12 × 64 sheet's 18,891, its steps halved), so this keeps a run to about a quarter of an hour.
-const MAX_COORDINATE_INCREMENTS: usize = 2_000_000;
+/// The longest step of displacement control, as a fraction of the loading's natural range (from
+/// rest to reverted), whatever the increments ask for: each increment is followed in as many
+/// equal steps as that needs. A longer step can land on another branch with a mismatch of energy
+/// and work inside the step's allowance ([`super::path`]'s `BRANCH_WORK_FRACTION`, which grows
+/// with the step), and the sheet then hops without a report. Measured on the uniform 4 × 3
+/// template at K_b/K_f = 10⁵, squeezed from rest to reverted: 2, 3, 4 and 6 increments reported
+/// no jump, 10 increments 4, 30 increments 2, 60 increments 3, and 120 and 240 increments the
+/// same 5, at the same lengths to 0.001 mm.
+pub(crate) const LONGEST_STEP_FRACTION: f64 = 1.0 / 120.0;
+/// A span longer than a whole number of longest steps by this fraction of one step or less
+/// takes that number: the round-off of a loading split into exactly that many increments.
+const STEP_ROUND_OFF: f64 = 1e-9;
 
-/// A sheet's scene within [`MAX_COORDINATE_INCREMENTS`].
-fn check_sheet_cost(design: &Design, mesh: Mesh, increments: usize, findings: &mut Findings) {
+/// How many equal steps of at most `longest` (mm) take L from `start` to `end`: none for no
+/// span, else at least one.
+pub(crate) fn step_count(start: f64, end: f64, longest: f64) -> usize {
+    let span = (end - start).abs();
+    if span == 0.0 || !longest.is_finite() || longest <= 0.0 {
+        return usize::from(span > 0.0);
+    }
+    ((span / longest - STEP_ROUND_OFF).ceil() as usize).max(1)
+}
+
+/// The steps a displacement-controlled loading from `lengths[0]` to `lengths[1]` in `increments`
+/// takes, each at most `longest` (mm): the lead-in from `rest_length` in steps no longer than an
+/// increment, then every increment's.
+fn loading_steps(lengths: [f64; 2], increments: usize, rest_length: f64, longest: f64) -> usize {
+    let increment = (lengths[1] - lengths[0]).abs() / increments as f64;
+    let lead_in = step_count(rest_length, lengths[0], longest.min(increment));
+    lead_in + increments * step_count(0.0, increment, longest)
+}
+
+/// Steps of L any displacement-controlled loading may take: on a cell, seconds to a minute. A
+/// cell that rests next to W1 has a short range from rest to reverted, and so short steps.
+const MAX_LOADING_STEPS: usize = 100_000;
+
+/// A loading within [`MAX_LOADING_STEPS`] steps of at most `longest` (mm).
+fn check_loading_steps(steps: usize, longest: f64, findings: &mut Findings) {
+    if steps > MAX_LOADING_STEPS {
+        findings.add(
+            "simulation.to",
+            format!("({steps} steps of L)"),
+            format!(
+                "makes the loading longer than {MAX_LOADING_STEPS} steps of at most {longest:.3e} mm, 1/120 of this \
+                 design's range from rest to reverted; shorten it with simulation.from and simulation.to"
+            ),
+        );
+    }
+}
+
+/// Coordinates × steps a sheet's scene may ask for: an increment of a large pressed sheet cost
+/// up to 470 µs per coordinate on a 2-core machine (docs/simulation-scale.md: 9.0 s for a
+/// 12 × 64 sheet's 18,891, its steps halved), so this keeps a run to about 20 minutes, enough
+/// for that sheet's whole loading from rest to reverted.
+const MAX_COORDINATE_STEPS: usize = 2_500_000;
+
+/// A sheet's scene within [`MAX_COORDINATE_STEPS`], with `steps` the steps of the loading in a
+/// number of increments.
+fn check_sheet_cost(
+    design: &Design,
+    mesh: Mesh,
+    increments: usize,
+    steps: impl Fn(usize) -> usize,
+    findings: &mut Findings,
+) {
     let sheet = design.tessellation();
     let pattern = Tessellation::sheet(sheet.rows, sheet.columns);
     let centres = if mesh == Mesh::N5B8 { pattern.panels.len() } else { 0 };
     let coordinates = 3 * (pattern.vertex_count + centres);
-    if coordinates * increments > MAX_COORDINATE_INCREMENTS {
-        findings.add(
-            "simulation.increments",
-            increments.to_string(),
-            format!(
-                "is more than a {} x {} sheet's {coordinates} coordinates can take in about a quarter of an hour; ask for at most {}",
-                sheet.rows,
-                sheet.columns,
-                MAX_COORDINATE_INCREMENTS / coordinates
-            ),
-        );
+    if coordinates * steps(increments) <= MAX_COORDINATE_STEPS {
+        return;
     }
+    // A loading takes at least as many steps as increments, so none above this count fits.
+    let fitting =
+        (1..=MAX_COORDINATE_STEPS / coordinates).rev().find(|&n| coordinates * steps(n) <= MAX_COORDINATE_STEPS);
+    let advice = match fitting {
+        Some(most) => format!("ask for at most {most}"),
+        None => "even one increment does (the loading is followed in steps of at most 1/120 of the range from \
+                 rest to reverted); shorten it with simulation.from and simulation.to"
+            .to_string(),
+    };
+    findings.add(
+        "simulation.increments",
+        increments.to_string(),
+        format!(
+            "takes {} steps of L, more than a {} x {} sheet's {coordinates} coordinates can take in about 20 minutes; {advice}",
+            steps(increments),
+            sheet.rows,
+            sheet.columns,
+        ),
+    );
 }
 
 /// The loading's ends as lengths (mm): named states or lengths on the path, not equal. On a
@@ -457,4 +536,32 @@ fn check_increments_and_frames(table: &SimulationTable, findings: &mut Findings)
     frames.sort_unstable();
     frames.dedup();
     (increments, frames)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The default loading, rest to reverted in 120 increments, is one step an increment however
+    /// its lengths round; an increment a hair longer than two steps takes three.
+    #[test]
+    fn a_loading_in_longest_steps_takes_one_step_an_increment() {
+        let design =
+            Design::from_toml("[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n", "cell").unwrap();
+        let table: SimulationTable = toml::from_str(
+            "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\n",
+        )
+        .unwrap();
+        let scene = SimulationSpec::from_table(&table, &design).unwrap();
+        let [from, to] = scene.lengths;
+        for n in 1..=scene.increments {
+            let (start, end) = (from + (to - from) * (n - 1) as f64 / 120.0, from + (to - from) * n as f64 / 120.0);
+            assert_eq!(step_count(start, end, scene.longest_step), 1, "increment {n}");
+        }
+        assert_eq!(loading_steps(scene.lengths, 120, from, scene.longest_step), 120);
+        assert_eq!(loading_steps(scene.lengths, 7, from, scene.longest_step), 7 * 18, "120/7 = 17.1 steps each");
+        let step = scene.longest_step;
+        assert_eq!(step_count(1.0, 1.0 + 2.0 * step * (1.0 + 1e-6), step), 3);
+        assert_eq!((step_count(1.0, 1.0, step), step_count(1.0, 1.0 + 1e-12, step)), (0, 1));
+    }
 }

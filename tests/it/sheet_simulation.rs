@@ -17,10 +17,12 @@ use std::process::Command;
 const STIFF_PANEL_TOL: f64 = 0.01;
 
 /// Panels stiff enough that the sheet's own compliance stays well inside the tolerance: with
-/// K_b/K_f = 1e5 and E_p = 1e6 MPa (enough for one cell) a 2 x 3 sheet is already 2 % softer,
-/// with these 2e-4 of the largest force.
+/// K_b/K_f = 1e5 and E_p = 1e6 MPa (enough for one cell) a 2 x 3 sheet is already 2 % softer.
+/// Next to W1 the rigid sheet's constraint that its rows share |s| is of second order (W is
+/// even in s), and a sheet ten times softer than these panels parts its rows there at different
+/// |s|, 1.3 % below the rigid energy (see `next_to_the_branch_point_finite_panels_part_their_rows_at_different_s`).
 const STIFF: &str = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
-                     bending_ratio = 1e7\npanel_modulus = 1e8\n";
+                     bending_ratio = 1e8\npanel_modulus = 1e9\n";
 
 /// Every effect, with panels a hundred times stiffer than the hinges in bending: soft enough
 /// for pre-tensioned bands to bend them.
@@ -144,6 +146,37 @@ fn an_increment_reports_every_jump_within_it_in_order() {
     assert!(several >= 1, "no increment jumps twice");
 }
 
+/// However few increments a loading asks for, it is followed in steps of at most 1/120 of the
+/// range from rest to reverted, and reports the jumps a fine loading does. The uniform 4 × 3
+/// template at K_b/K_f = 10⁵, squeezed from rest to reverted, used to report no jump in 2, 3, 4
+/// or 6 increments, 4 jumps in 10, 2 in 30 and 3 in 60, against 5 in 120 and in 240: a step's
+/// energy check allows for a mismatch that grows with the step, and a long step landed on
+/// another branch unreported.
+#[test]
+fn a_coarse_loading_reports_the_jumps_a_fine_one_does() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
+    let design = Design::from_toml(&text, "uniform-4x3").unwrap();
+    let jumps = |increments: usize| {
+        let keys = format!(
+            "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+             bending_ratio = 1e5\nincrements = {increments}\n"
+        );
+        let run = simulate(&design, &spec(&design, &keys), &mut unwatched).expect("the sheet runs to the end");
+        run.increments.into_iter().flat_map(|step| step.jumps).collect::<Vec<_>>()
+    };
+    let fine = jumps(120);
+    assert!(fine.len() >= 4, "{fine:?}");
+    for increments in [3, 10] {
+        let coarse = jumps(increments);
+        assert_eq!(coarse.len(), fine.len(), "{increments} increments: {coarse:?} against {fine:?}");
+        for (c, f) in coarse.iter().zip(&fine) {
+            assert!((c.length - f.length).abs() < 1e-3, "{increments} increments: {c:?} against {f:?}");
+            assert!((c.energy_after - f.energy_after).abs() < 1e-6 * f.energy_after.abs(), "{c:?} against {f:?}");
+        }
+    }
+}
+
 #[test]
 fn a_sheet_leaves_its_branch_only_by_a_reported_jump() {
     // With bands of 16 mm a 5 x 5 sheet's branch ends in increment 45. Newton's method used to
@@ -171,9 +204,10 @@ fn a_sheet_leaves_its_branch_only_by_a_reported_jump() {
 
 /// A step is checked against the force's work from every converged state. The check used to be
 /// skipped from any state with more than a micronewton on a free coordinate, meant for a
-/// pre-tensioned sheet's rest state only. On panels this stiff the round-off of a converged state
-/// is above that, the check never ran, and the 4 × 3 sheet hopped without a report in increment
-/// 46 of 60: its energy rose from 105 to 1,061 N·mm while the press did 163 N·mm of work.
+/// pre-tensioned sheet's rest state only. On very stiff panels the round-off of a converged state
+/// is above that, the check never ran, and the 4 × 3 sheet at K_b/K_f = 10⁷ hopped without a
+/// report in increment 46 of 60: its energy rose from 105 to 1,061 N·mm while the press did
+/// 163 N·mm of work.
 #[test]
 fn every_converged_state_is_in_balance_and_a_pulled_rest_is_not() {
     let design = sheet_design(4, 3, "");
@@ -211,21 +245,25 @@ fn a_step_below_the_tolerance_fails_once_and_is_not_halved() {
     assert!(solver.newton_iterations <= 25, "{} Newton iterations", solver.newton_iterations);
 }
 
+/// A 1 × 1 sheet's model is the cell's: followed through the same lengths, from rest to
+/// 20 mm in 20 increments, the two give the same energy and force to 1e-9.
 #[test]
 fn a_one_by_one_sheet_is_the_cells_simulation() {
     let design = sheet_design(1, 1, "");
     let keys = format!("{STIFF}increments = 20\nto = 20.0");
-    let model = sheet_model(&design, &keys);
+    let sheet = sheet_model(&design, &keys);
     let table: SimulationTable = toml::from_str(&keys).unwrap();
-    let cell_run =
-        simulate(&design, &SimulationSpec::from_table(&table, &design).unwrap(), &mut morphcut::simulation::unwatched)
-            .unwrap();
-    let mut solver = PathFollower::new(&model, 1e-9);
-    let mut state = solver.rest();
-    for step in &cell_run.increments[1..] {
-        state = solver.advance(state, step.length).unwrap();
-        assert!((state.energy() - step.energy()).abs() <= 1e-9 * step.energy().abs().max(1.0), "L = {}", step.length);
-        assert!((solver.force(&state) - step.force).abs() <= 1e-9 * step.force.abs().max(1.0), "L = {}", step.length);
+    let cell = BarHingeModel::new(&design, &SimulationSpec::from_table(&table, &design).unwrap());
+    let (mut a, mut b) = (PathFollower::new(&cell, 1e-9), PathFollower::new(&sheet, 1e-9));
+    let (mut x, mut y) = (a.rest(), b.rest());
+    let rest = a.length(&x);
+    assert!((b.length(&y) - rest).abs() < 1e-12, "the same length at rest");
+    for k in 1..=20 {
+        let length = rest + (20.0 - rest) * k as f64 / 20.0;
+        x = a.advance(x, length).expect("the cell follows the loading");
+        y = b.advance(y, length).expect("the 1 x 1 sheet follows the loading");
+        assert!((x.energy() - y.energy()).abs() <= 1e-9 * x.energy().abs().max(1.0), "L = {length}");
+        assert!((a.force(&x) - b.force(&y)).abs() <= 1e-9 * a.force(&x).abs().max(1.0), "L = {length}");
     }
 }
 
@@ -376,6 +414,54 @@ fn stiff_panels_follow_the_rigid_sheet_through_the_whole_loading() {
     }
 }
 
+/// Next to W1 the rigid sheet's rows must share |s|, but there that constraint is of second
+/// order (a row's width is even in s), so a sheet of finite stiffness can part its rows at
+/// different |s| and take the widths' mismatch in its panels, for less energy than the rigid
+/// sheet has in that pattern. The 4 × 3 sheet with panels ten times softer than [`STIFF`] does
+/// so at L = 70.76 mm: rows 0 and 1 reverted at |s| ≈ 0.087 and 0.086, rows 2 and 3 expanded
+/// at 0.082 and 0.080, 1.37 % below the rigid sheet (whose one state there is at t = 0.039).
+/// That is the panels' compliance, not an error of either model: the deviation shrinks as the
+/// panels stiffen (measured 2.4 %, 1.37 %, 3e-5 of the largest energy).
+#[test]
+fn next_to_the_branch_point_finite_panels_part_their_rows_at_different_s() {
+    let design = sheet_design(4, 3, "");
+    let cell = MorphCell::of(design.pattern());
+    let effects = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n";
+    let mut deviations = Vec::new();
+    for (ratio, modulus) in [(1e6, 1e7), (1e7, 1e8), (1e8, 1e9)] {
+        let scene =
+            spec(&design, &format!("{effects}bending_ratio = {ratio}\npanel_modulus = {modulus}\nincrements = 60\n"));
+        let run = simulate(&design, &scene, &mut unwatched).expect("the sheet runs");
+        let reference = rigid_reference(&design, &scene, &run);
+        let (energy, _) = morphcut::commands::deviation(&run, &reference);
+        if ratio == 1e7 {
+            let scale = reference.iter().flatten().map(|r| r.0.abs()).fold(0.0, f64::max);
+            let worst = (0..run.increments.len())
+                .filter_map(|n| Some((n, (run.increments[n].energy() - reference[n]?.0).abs())))
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(n, _)| n)
+                .unwrap();
+            let step = &run.increments[worst];
+            assert!((step.energy() - reference[worst].unwrap().0) / scale < -STIFF_PANEL_TOL, "below the rigid sheet");
+            let columns = run.mesh.pattern.shape[1];
+            let row_s: Vec<f64> = run
+                .mesh
+                .y_dihedrals(&step.positions)
+                .chunks(columns)
+                .map(|row| row.iter().map(|&d| cell.s_at_y_dihedral(d).unwrap().abs()).sum::<f64>() / columns as f64)
+                .collect();
+            let spread =
+                row_s.iter().fold(0.0f64, |m, &s| m.max(s)) - row_s.iter().fold(f64::INFINITY, |m, &s| m.min(s));
+            assert!(spread > 0.005, "rows at |s| = {row_s:?} at {} mm", step.length);
+            let branches = run.row_branches(step);
+            assert!(branches.contains(&RowBranch::Expanded) && branches.contains(&RowBranch::Reverted), "{branches:?}");
+        }
+        deviations.push(energy);
+    }
+    assert!(deviations.windows(2).all(|pair| pair[1] < pair[0]), "the deviation shrinks: {deviations:?}");
+    assert!(deviations[1] > STIFF_PANEL_TOL && deviations[2] < 0.01 * STIFF_PANEL_TOL, "{deviations:?}");
+}
+
 fn scene_file(name: &str, text: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-simulation");
     std::fs::create_dir_all(&dir).unwrap();
@@ -464,9 +550,10 @@ fn ctrl_c_stops_a_sheet_simulation_leaving_no_output() {
     assert!(!out.exists(), "no output folder after Ctrl-C");
 }
 
-/// A sheet's scene is bounded by its cost: a 12 × 64 sheet may not ask for a thousand
-/// increments (hours of computing), and is told how many it may; the same count on a 2 × 2
-/// sheet is fine.
+/// A sheet's scene is bounded by its cost, the steps of L it takes: a 12 × 64 sheet may not ask
+/// for a thousand increments (hours of computing), and is told how many it may; the same count
+/// on a 2 × 2 sheet is fine. Squeezed past reverted to 90 mm, the 12 × 64 sheet's loading is too
+/// long in any number of increments, and it is told to shorten it.
 #[test]
 fn a_large_sheet_cannot_ask_for_hours_of_increments() {
     let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
@@ -475,9 +562,18 @@ fn a_large_sheet_cannot_ask_for_hours_of_increments() {
     let large = sheet_design(12, 64, "");
     let err = SimulationSpec::from_table(&table, &large).expect_err("too many increments for the sheet").to_string();
     assert!(err.contains("simulation.increments") && err.contains("1000"), "{err}");
-    // 12 x 64 on N5B8 has 18,891 coordinates (docs/simulation-scale.md): 2e6 / 18,891 = 105.9.
-    assert!(err.contains("18891 coordinates") && err.contains("ask for at most 105"), "{err}");
+    // 12 x 64 on N5B8 has 18,891 coordinates (docs/simulation-scale.md): 2.5e6 / 18,891 = 132.3,
+    // and 132 increments from rest to reverted are 132 steps.
+    assert!(err.contains("18891 coordinates") && err.contains("ask for at most 132"), "{err}");
     assert!(SimulationSpec::from_table(&table, &sheet_design(2, 2, "")).is_ok());
+    // Past reverted, to 90 mm, the loading is 136 steps of at most 1/120 of the range from rest
+    // to reverted however few increments it asks for, more than the sheet's 132.
+    let few = |to: f64| -> SimulationTable {
+        toml::from_str(&format!("{}to = {to}\n", keys.replace("increments = 1000", "increments = 2"))).unwrap()
+    };
+    let err = SimulationSpec::from_table(&few(90.0), &large).expect_err("too long a loading").to_string();
+    assert!(err.contains("takes 136 steps of L") && err.contains("shorten it with simulation.from"), "{err}");
+    assert!(SimulationSpec::from_table(&few(200.0), &large).is_ok(), "a shorter loading of it fits");
 }
 
 /// A sheet's scene with an effect the rigid sheet has not (gravity) is not compared with it: the

@@ -516,3 +516,20 @@ fn the_cells_snap_through_is_followed_in_whole_increments() {
     }
     assert_eq!(solver.halvings, 0, "{} Newton iterations", solver.newton_iterations);
 }
+
+/// A loading is followed in steps of at most 1/120 of the design's range from rest to reverted,
+/// so a cell resting next to W1 has tiny steps: one resting 1e-7° from ψmax would take 188,640
+/// of them to 20 mm. The scene is refused, naming the loading's end, and the same cell's loading
+/// from rest to reverted is fine.
+#[test]
+fn a_loading_of_endless_steps_is_refused() {
+    let design =
+        Design::from_toml("[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 89.9999999\n", "next to W1")
+            .unwrap();
+    let keys = format!("effects = {ALL_EFFECTS}\nbending_ratio = 100\n");
+    let table: SimulationTable = toml::from_str(&format!("{keys}to = 20.0\n")).unwrap();
+    let err = SimulationSpec::from_table(&table, &design).expect_err("too many steps").to_string();
+    assert!(err.contains("simulation.to") && err.contains("188640 steps of L"), "{err}");
+    assert!(err.contains("shorten it"), "{err}");
+    scene_for(&design, &keys);
+}
