@@ -228,7 +228,15 @@ fn summary(
     let mut text = format!("morphcut simulate: {}\n  effects: {}\n", run.kind.describe(), effects.join(", "));
     let [from, to] = scene.lengths;
     let control = match scene.loading {
-        Loading::Displacement => format!("L from {from:.3} mm to {to:.3} mm in {} increments", scene.increments),
+        Loading::Displacement => {
+            let steps = scene.steps_per_increment();
+            let split = if steps > 1 && run.kind != ModelKind::Rigid {
+                format!(" (each followed in {steps} steps of at most {:.3} mm)", scene.longest_step)
+            } else {
+                String::new()
+            };
+            format!("L from {from:.3} mm to {to:.3} mm in {} increments{split}", scene.increments)
+        }
         Loading::Force => format!(
             "a force along L from {from:.3} mm to {to:.3} mm, arc-length steps of up to {:.3} mm ({} steps)",
             (to - from).abs() / scene.increments as f64,

@@ -446,7 +446,7 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
         let mut jumps = Vec::new();
         if n > 0 {
             let start = lengths[n - 1];
-            let steps = step_count(start, length, scene.longest_step);
+            let steps = scene.steps_per_increment();
             for k in 1..=steps {
                 let to = if k == steps { length } else { start + (length - start) * k as f64 / steps as f64 };
                 let more;

@@ -79,6 +79,13 @@ impl SimulationSpec {
         self.effects.iter().any(|effect| effect.is_panel_compliance())
     }
 
+    /// How many equal steps of at most [`SimulationSpec::longest_step`] each increment of a
+    /// displacement-controlled loading is followed in.
+    pub fn steps_per_increment(&self) -> usize {
+        let [from, to] = self.lengths;
+        step_count(0.0, (to - from).abs() / self.increments as f64, self.longest_step)
+    }
+
     /// Whether the scene asks for `output`.
     pub fn writes(&self, output: SimulationOutput) -> bool {
         self.outputs.contains(&output)
