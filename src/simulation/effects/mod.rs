@@ -24,6 +24,9 @@ use crate::design::{Design, Effect};
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::sync::Arc;
 
+/// The most coordinates an element has: a hinge's four nodes.
+const MAX_ELEMENT_DOFS: usize = 12;
+
 /// What an effect's elements are built from: the design, the scene, the mesh and its rest state.
 pub struct ModelContext<'a> {
     /// The design.
@@ -98,9 +101,13 @@ impl Accumulator {
         });
         match &mut self.hessian {
             Stiffness::Dense(matrix) => {
-                for row in 0..local {
-                    for column in 0..local {
-                        matrix[(dof(row), dof(column))] += hessian(row, column);
+                let mut dofs = [0; MAX_ELEMENT_DOFS];
+                dofs.iter_mut().enumerate().take(local).for_each(|(local, slot)| *slot = dof(local));
+                // Column by column: the dense matrix is stored by columns.
+                for (column, &at) in dofs.iter().enumerate().take(local) {
+                    let mut into = matrix.column_mut(at);
+                    for (row, &dof) in dofs.iter().enumerate().take(local) {
+                        into[dof] += hessian(row, column);
                     }
                 }
             }
