@@ -30,6 +30,7 @@ const MAX_ARC_HALVINGS: u32 = 12;
 /// Jumps allowed within one step of the loading: each lands on a branch of less energy, and the
 /// new branch may end again before the step does.
 const MAX_JUMPS_PER_STEP: usize = 4;
+
 /// Which model answered the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModelKind {
@@ -436,8 +437,7 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
     // larger than its own.
     let step = (lengths[1] - lengths[0]).abs();
     let lead_in = step_count(rest_length, lengths[0], scene.longest_step.min(step));
-    for n in 1..=lead_in {
-        let length = rest_length + (lengths[0] - rest_length) * n as f64 / lead_in as f64;
+    for length in equal_steps(rest_length, lengths[0], lead_in) {
         state = advance(&mut solver, state, length, 0)?;
     }
     let mut increments = Vec::with_capacity(lengths.len());
@@ -445,10 +445,7 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
     for (n, &length) in lengths.iter().enumerate() {
         let mut jumps = Vec::new();
         if n > 0 {
-            let start = lengths[n - 1];
-            let steps = scene.steps_per_increment();
-            for k in 1..=steps {
-                let to = if k == steps { length } else { start + (length - start) * k as f64 / steps as f64 };
+            for to in equal_steps(lengths[n - 1], length, scene.steps_per_increment()) {
                 let more;
                 (state, more) = next_state(&mut solver, &model, &cell, state, to, n)?;
                 jumps.extend(more);
@@ -580,6 +577,11 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         self_weight,
         snap,
     })
+}
+
+/// The ends of `count` equal steps of L from `start` to `end` (mm), the last exactly `end`.
+fn equal_steps(start: f64, end: f64, count: usize) -> impl Iterator<Item = f64> {
+    (1..=count).map(move |k| if k == count { end } else { start + (end - start) * k as f64 / count as f64 })
 }
 
 /// The state at the end of the step to `length` within increment `increment`, and the cell's

@@ -387,6 +387,11 @@ pub(crate) const LONGEST_STEP_FRACTION: f64 = 1.0 / 120.0;
 /// takes that number: the round-off of a loading split into exactly that many increments.
 const STEP_ROUND_OFF: f64 = 1e-9;
 
+/// How many longest steps the range from rest to reverted is: 1 / [`LONGEST_STEP_FRACTION`].
+fn steps_per_range() -> u32 {
+    (1.0 / LONGEST_STEP_FRACTION).round() as u32
+}
+
 /// How many equal steps of at most `longest` (mm) take L from `start` to `end`: none for no
 /// span, else at least one.
 pub(crate) fn step_count(start: f64, end: f64, longest: f64) -> usize {
@@ -417,8 +422,9 @@ fn check_loading_steps(steps: usize, longest: f64, findings: &mut Findings) {
             "simulation.to",
             format!("({steps} steps of L)"),
             format!(
-                "makes the loading longer than {MAX_LOADING_STEPS} steps of at most {longest:.3e} mm, 1/120 of this \
-                 design's range from rest to reverted; shorten it with simulation.from and simulation.to"
+                "makes the loading longer than {MAX_LOADING_STEPS} steps of at most {longest:.3e} mm, 1/{} of this \
+                 design's range from rest to reverted; shorten it with simulation.from and simulation.to",
+                steps_per_range()
             ),
         );
     }
@@ -451,9 +457,11 @@ fn check_sheet_cost(
         (1..=MAX_COORDINATE_STEPS / coordinates).rev().find(|&n| coordinates * steps(n) <= MAX_COORDINATE_STEPS);
     let advice = match fitting {
         Some(most) => format!("ask for at most {most}"),
-        None => "even one increment does (the loading is followed in steps of at most 1/120 of the range from \
-                 rest to reverted); shorten it with simulation.from and simulation.to"
-            .to_string(),
+        None => format!(
+            "even one increment does (the loading is followed in steps of at most 1/{} of the range from rest to \
+             reverted); shorten it with simulation.from and simulation.to",
+            steps_per_range()
+        ),
     };
     findings.add(
         "simulation.increments",

@@ -8,7 +8,9 @@ use morphcut::commands::rigid_reference;
 use morphcut::design::{Design, SimulationTable};
 use morphcut::mechanics::SheetModel;
 use morphcut::pattern::MorphCell;
-use morphcut::simulation::{BarHingeModel, Followed, PathFollower, RowBranch, SimulationSpec, simulate, unwatched};
+use morphcut::simulation::{
+    BarHingeModel, Followed, PathFollower, RowBranch, SimulationRun, SimulationSpec, simulate, unwatched,
+};
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -119,18 +121,25 @@ fn where_a_branch_ends_within_an_increment_the_sheet_jumps_there_and_goes_on() {
     assert!(jumps >= 2, "{jumps} jumps");
 }
 
+/// The uniform 4 × 3 template at K_b/K_f = 10⁵, squeezed from rest to reverted in `increments`.
+fn squeezed_uniform_template(increments: usize) -> SimulationRun {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
+    let design = Design::from_toml(&text, "uniform-4x3").unwrap();
+    let keys = format!(
+        "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+         bending_ratio = 1e5\nincrements = {increments}\n"
+    );
+    simulate(&design, &spec(&design, &keys), &mut unwatched).expect("the sheet runs to the end")
+}
+
 /// An increment reports every jump within it, in order. The uniform 4 × 3 template at
 /// K_b/K_f = 10⁵, squeezed in 10 increments: in increment 6 row 3's branch ends, the sheet
 /// lands on another, and that one ends too before the increment does. Only the last of such
 /// jumps used to be kept.
 #[test]
 fn an_increment_reports_every_jump_within_it_in_order() {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
-    let design = Design::from_toml(&text, "uniform-4x3").unwrap();
-    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
-                bending_ratio = 1e5\nincrements = 10\n";
-    let run = simulate(&design, &spec(&design, keys), &mut unwatched).expect("the sheet runs to the end");
+    let run = squeezed_uniform_template(10);
     let mut several = 0;
     for (n, pair) in run.increments.windows(2).enumerate() {
         let [before, after] = pair else { unreachable!("windows of two") };
@@ -154,16 +163,8 @@ fn an_increment_reports_every_jump_within_it_in_order() {
 /// another branch unreported.
 #[test]
 fn a_coarse_loading_reports_the_jumps_a_fine_one_does() {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
-    let design = Design::from_toml(&text, "uniform-4x3").unwrap();
     let jumps = |increments: usize| {
-        let keys = format!(
-            "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
-             bending_ratio = 1e5\nincrements = {increments}\n"
-        );
-        let run = simulate(&design, &spec(&design, &keys), &mut unwatched).expect("the sheet runs to the end");
-        run.increments.into_iter().flat_map(|step| step.jumps).collect::<Vec<_>>()
+        squeezed_uniform_template(increments).increments.into_iter().flat_map(|step| step.jumps).collect::<Vec<_>>()
     };
     let fine = jumps(120);
     assert!(fine.len() >= 4, "{fine:?}");
