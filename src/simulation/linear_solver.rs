@@ -1,13 +1,13 @@
 //! Factorizations of the stiffness on the free coordinates, which the path follower solves with
 //! and reads stability from.
 //!
-//! A dense stiffness is factored by Cholesky where it is positive definite and by LU otherwise,
-//! as before. A sparse one is factored by faer's sparse LDLᵀ: the free block's lower triangle is
-//! ordered once by approximate minimum degree, stored in that order in a fixed compressed-column
-//! pattern with its symbolic factorization, and factored numerically at every iteration. The
-//! factor of the last stability check is kept for the same stiffness, which the path follower's
-//! next predictor factors again, and every factorization reuses one scratch buffer and the
-//! storage of the factors dropped before it. LDLᵀ without
+//! A dense stiffness is factored by Cholesky (faer's dense kernel) where it is positive definite
+//! and by LU (nalgebra's) otherwise. A sparse one is factored by faer's sparse LDLᵀ: the free
+//! block's lower triangle is ordered once by approximate minimum degree, stored in that order in
+//! a fixed compressed-column pattern with its symbolic factorization, and factored numerically at
+//! every iteration. The factor of the last stability check, dense or sparse, is kept for the
+//! same stiffness, which the path follower's next predictor factors again, and every sparse
+//! factorization reuses one scratch buffer and the storage of the factors dropped before it. LDLᵀ without
 //! pivoting needs no definiteness; by Sylvester's law of inertia its negative pivots count the
 //! negative eigenvalues, the unstable modes, which is what stability is read from. faer was
 //! chosen over sprs-ldl (whose orderings are reverse Cuthill–McKee, or AMD through a C library)
@@ -16,12 +16,13 @@
 use super::stiffness::{BlockPattern, SparseStiffness, Stiffness};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
+use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization, cholesky_in_place, cholesky_in_place_scratch};
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
     factorize_symbolic_cholesky,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, Mat, Par, Side, Spec};
+use faer::{Conj, Mat, MatMut, Par, Side, Spec};
 use nalgebra::{DMatrix, DVector};
 use std::cell::RefCell;
 
@@ -42,6 +43,9 @@ const MODE_TOL: f64 = 1e-10;
 pub(crate) struct ReducedSystem {
     free: Vec<usize>,
     sparse: Option<SparsePlan>,
+    /// A dense positive definite factor kept ([`ReducedSystem::keep`]) with the free block it
+    /// factors, for the next factorization of the same block.
+    kept_dense: RefCell<Option<(DMatrix<f64>, DenseCholesky)>>,
 }
 
 /// The free block's lower triangle in compressed columns, its rows and columns in the
@@ -119,8 +123,8 @@ fn compressed_columns(n: usize, entries: &[(usize, usize, usize)]) -> (Vec<usize
 
 /// A factored free block.
 pub(crate) enum Factor<'a> {
-    /// Dense and positive definite.
-    Cholesky(nalgebra::Cholesky<f64, nalgebra::Dyn>),
+    /// Dense and positive definite, with the free block it factors (shift included).
+    Cholesky(DenseCholesky, DMatrix<f64>),
     /// Dense and not positive definite.
     Lu(nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>),
     /// Sparse LDLᵀ.
@@ -131,12 +135,18 @@ pub(crate) enum Factor<'a> {
         values: Vec<f64>,
         /// How many pivots of D are negative.
         negative_pivots: usize,
+        /// The ordered block it factors, shift included, so that it can be kept for the next
+        /// factorization of the same block ([`ReducedSystem::keep`]).
+        block: Vec<f64>,
     },
 }
 
 impl Drop for Factor<'_> {
     fn drop(&mut self) {
-        if let Factor::Ldlt { plan, values, .. } = self {
+        // A kept factor's storage has moved to the plan.
+        if let Factor::Ldlt { plan, values, .. } = self
+            && !values.is_empty()
+        {
             plan.recycle(std::mem::take(values));
         }
     }
@@ -147,7 +157,7 @@ impl ReducedSystem {
     /// `pattern`: then its ordering and symbolic factorization.
     pub fn new(pattern: Option<&BlockPattern>, free: Vec<usize>) -> ReducedSystem {
         let sparse = pattern.map(|pattern| SparsePlan::new(pattern, &free));
-        ReducedSystem { free, sparse }
+        ReducedSystem { free, sparse, kept_dense: RefCell::new(None) }
     }
 
     /// Whether the stiffness is factored sparse.
@@ -173,10 +183,13 @@ impl ReducedSystem {
                         reduced[(k, k)] += shift;
                     }
                 }
+                if let Some((block, cholesky)) = self.kept_dense.take().filter(|(block, _)| *block == reduced) {
+                    return Some(Factor::Cholesky(cholesky, block));
+                }
                 // A non-finite entry fails Cholesky and leaves LU's solution non-finite, which
                 // `Factor::solve` refuses.
-                match reduced.clone().cholesky() {
-                    Some(cholesky) => Some(Factor::Cholesky(cholesky)),
+                match DenseCholesky::new(reduced.clone()) {
+                    Some(cholesky) => Some(Factor::Cholesky(cholesky, reduced)),
                     None => Some(Factor::Lu(reduced.lu())),
                 }
             }
@@ -227,8 +240,8 @@ impl ReducedSystem {
                 let scale = reduced.diagonal().amax().max(f64::MIN_POSITIVE);
                 let mut shift = 0.0;
                 for rung in 0..attempts {
-                    if let Some(cholesky) = reduced.clone().cholesky() {
-                        return Some((rung, shift, Factor::Cholesky(cholesky)));
+                    if let Some(cholesky) = DenseCholesky::new(reduced.clone()) {
+                        return Some((rung, shift, Factor::Cholesky(cholesky, reduced)));
                     }
                     let next = if shift == 0.0 { first * scale } else { 10.0 * shift };
                     for k in 0..self.free.len() {
@@ -244,10 +257,26 @@ impl ReducedSystem {
     /// Whether the free block of `stiffness` is positive definite. A sparse block's factor is
     /// kept: [`ReducedSystem::factor`] of the same stiffness returns it without factoring again.
     pub fn is_positive_definite(&self, stiffness: &Stiffness) -> bool {
-        match (stiffness, &self.sparse) {
-            (Stiffness::Sparse(sparse), Some(plan)) => plan.check_and_keep(sparse),
-            (stiffness, _) => self.factor(stiffness, 0.0).is_some_and(|factor| factor.is_positive_definite()),
+        self.factor(stiffness, 0.0).is_some_and(|factor| self.keep(factor))
+    }
+
+    /// Whether `factor` is of a positive definite block. A sparse factor, or a dense one of a
+    /// positive definite block, is kept, as by [`ReducedSystem::is_positive_definite`], for
+    /// the next factorization of the same block.
+    pub fn keep(&self, mut factor: Factor<'_>) -> bool {
+        let positive_definite = factor.is_positive_definite();
+        match &mut factor {
+            Factor::Ldlt { plan, values, negative_pivots, block } => {
+                let (values, block) = (std::mem::take(values), std::mem::take(block));
+                *plan.kept.borrow_mut() = Some(KeptFactor { block, values, negative_pivots: *negative_pivots });
+            }
+            Factor::Cholesky(cholesky, block) => {
+                let block = std::mem::replace(block, DMatrix::zeros(0, 0));
+                *self.kept_dense.borrow_mut() = Some((block, cholesky.clone()));
+            }
+            Factor::Lu(_) => {}
         }
+        positive_definite
     }
 
     /// How many eigenvalues of the free block of `stiffness` are negative: by the inertia of
@@ -384,11 +413,41 @@ fn orthonormalize(vectors: &mut [DVector<f64>]) {
     }
 }
 
+/// The Cholesky factor L of a dense positive definite block, by faer's left-looking blocked
+/// kernel: on the cell's 32 free coordinates it takes a third of the instructions of nalgebra's
+/// (callgrind), and a cell's loading factors about four times per increment.
+#[derive(Debug, Clone)]
+pub(crate) struct DenseCholesky {
+    /// L in the lower triangle; the upper one is the block's, unread.
+    lower: DMatrix<f64>,
+}
+
+impl DenseCholesky {
+    /// The factor of the symmetric `block` (its lower triangle read); `None` unless positive
+    /// definite (a non-finite entry fails a pivot).
+    fn new(mut block: DMatrix<f64>) -> Option<DenseCholesky> {
+        let n = block.nrows();
+        let params: Spec<LltParams, f64> = Default::default();
+        let mut scratch = MemBuffer::new(cholesky_in_place_scratch::<f64>(n, Par::Seq, params));
+        let view = MatMut::from_column_major_slice_mut(block.as_mut_slice(), n, n);
+        cholesky_in_place(view, LltRegularization::default(), Par::Seq, MemStack::new(&mut scratch), params).ok()?;
+        Some(DenseCholesky { lower: block })
+    }
+
+    /// x with L Lᵀ x = `rhs`, by nalgebra's substitutions, which read only L's triangle.
+    fn solve(&self, rhs: &DVector<f64>) -> DVector<f64> {
+        let mut x = rhs.clone();
+        self.lower.solve_lower_triangular_unchecked_mut(&mut x);
+        self.lower.tr_solve_lower_triangular_unchecked_mut(&mut x);
+        x
+    }
+}
+
 impl Factor<'_> {
     /// Whether the factored matrix is positive definite.
     pub fn is_positive_definite(&self) -> bool {
         match self {
-            Factor::Cholesky(_) => true,
+            Factor::Cholesky(..) => true,
             Factor::Lu(_) => false,
             Factor::Ldlt { negative_pivots, .. } => *negative_pivots == 0,
         }
@@ -398,7 +457,7 @@ impl Factor<'_> {
     #[cfg(test)]
     pub fn negative_eigenvalues(&self) -> Option<usize> {
         match self {
-            Factor::Cholesky(_) => Some(0),
+            Factor::Cholesky(..) => Some(0),
             Factor::Lu(_) => None,
             Factor::Ldlt { negative_pivots, .. } => Some(*negative_pivots),
         }
@@ -407,7 +466,7 @@ impl Factor<'_> {
     /// The solution x of K x = `rhs`; `None` when it is not finite.
     pub fn solve(&self, rhs: &DVector<f64>) -> Option<DVector<f64>> {
         let x = match self {
-            Factor::Cholesky(cholesky) => cholesky.solve(rhs),
+            Factor::Cholesky(cholesky, _) => cholesky.solve(rhs),
             Factor::Lu(lu) => lu.solve(rhs)?,
             Factor::Ldlt { plan, values, .. } => plan.solve(values, rhs),
         };
@@ -489,19 +548,6 @@ impl SparsePlan {
         values
     }
 
-    /// Whether the free block of `stiffness` is positive definite; its factor is kept for the
-    /// next factorization.
-    fn check_and_keep(&self, stiffness: &SparseStiffness) -> bool {
-        let block = self.block_values(stiffness, 0.0);
-        match self.factor_block(&block) {
-            Some((values, negative_pivots)) => {
-                *self.kept.borrow_mut() = Some(KeptFactor { block, values, negative_pivots });
-                negative_pivots == 0
-            }
-            None => false,
-        }
-    }
-
     /// The factor of the free block of `stiffness` plus `shift`. The kept factor serves only
     /// this next factorization, and only when it was computed from these very values.
     fn factor(&self, stiffness: &SparseStiffness, shift: f64) -> Option<Factor<'_>> {
@@ -510,7 +556,7 @@ impl SparsePlan {
             Some(KeptFactor { values, negative_pivots, .. }) => (values, negative_pivots),
             None => self.factor_block(&block)?,
         };
-        Some(Factor::Ldlt { plan: self, values, negative_pivots })
+        Some(Factor::Ldlt { plan: self, values, negative_pivots, block })
     }
 
     /// The LDLᵀ factor's values of the ordered block `block` and its count of negative pivots;
@@ -689,6 +735,39 @@ mod tests {
             let reused = sparse_system.factor(&stiffer, 0.0).unwrap().solve(&rhs);
             assert_eq!(reused, fresh.factor(&stiffer, 0.0).unwrap().solve(&rhs));
         }
+    }
+
+    /// faer's dense Cholesky with nalgebra's substitutions solves as nalgebra's Cholesky, fails
+    /// on an indefinite block or a non-finite entry, and a dense factor kept by a stability check
+    /// serves the next factorization of the same block only.
+    #[test]
+    fn the_dense_cholesky_solves_as_nalgebras_and_is_kept_for_the_same_block() {
+        let nodes = 12;
+        let free: Vec<usize> = (0..3 * nodes).filter(|&d| d != 1 && d != 3 * nodes - 2).collect();
+        let rhs = DVector::from_fn(free.len(), |i, _| ((i * 37) % 11) as f64 - 5.0);
+        let (_, dense) = chain(nodes, |dof| 3.0 + 0.01 * (dof % 7) as f64);
+        let reduced = dense.dense().select_rows(&free).select_columns(&free);
+        let expected = reduced.clone().cholesky().expect("positive definite").solve(&rhs);
+        let found = DenseCholesky::new(reduced.clone()).expect("positive definite").solve(&rhs);
+        assert!((&found - &expected).amax() <= 1e-12 * expected.amax());
+        assert!((&reduced * &found - &rhs).amax() <= 1e-12 * rhs.amax());
+        let (_, indefinite) = chain(nodes, |dof| 0.9 + 0.01 * (dof % 7) as f64);
+        assert!(DenseCholesky::new(indefinite.dense().select_rows(&free).select_columns(&free)).is_none());
+        let mut poisoned = reduced.clone();
+        poisoned[(4, 4)] = f64::NAN;
+        assert!(DenseCholesky::new(poisoned).is_none());
+
+        let system = ReducedSystem::new(None, free.clone());
+        assert!(system.is_positive_definite(&dense));
+        assert!(system.kept_dense.borrow().is_some(), "the stability check keeps its factor");
+        let (_, stiffer) = chain(nodes, |dof| 4.0 + 0.01 * (dof % 7) as f64);
+        let stiffer_solution = system.factor(&stiffer, 0.0).unwrap().solve(&rhs).unwrap();
+        assert!(system.kept_dense.borrow().is_none(), "another block's factorization drops it");
+        let stiffer_reduced = stiffer.dense().select_rows(&free).select_columns(&free);
+        assert!((&stiffer_reduced * &stiffer_solution - &rhs).amax() <= 1e-12 * rhs.amax());
+        assert!(system.keep(system.factor(&dense, 0.0).unwrap()));
+        assert_eq!(system.factor(&dense, 0.0).unwrap().solve(&rhs).unwrap(), found);
+        assert!(!system.keep(system.factor(&indefinite, 0.0).unwrap()), "an LU factor is not positive definite");
     }
 
     /// The sparse subspace iteration finds the lowest eigenpairs the dense eigensolver finds,

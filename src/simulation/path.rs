@@ -99,15 +99,17 @@ fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64
 pub struct Equilibrium {
     /// Node coordinates (mm), flat.
     pub coordinates: DVector<f64>,
-    /// Energies, gradient and Hessian there.
+    /// Energies, gradient and Hessian there; reached by Newton's method, as assembled one
+    /// correction below the tolerance before, the gradient carried across it
+    /// ([`PathFollower::newton`]).
     pub assembled: Assembled,
     /// Whether it is stable under the displacement control: the Hessian in the free
     /// coordinates is positive definite.
     pub stable: bool,
     /// Whether it is in balance: reached by Newton's method, or a rest state with no force on a
-    /// free coordinate above [`BALANCED_FORCE`]. A converged state's residual is round-off, but
-    /// on stiff panels that exceeds any fixed force (2.6e-6 N in the middle of a 4 × 3 sheet's
-    /// loading at K_b/K_f = 10⁷), so a converged state is never tested against one.
+    /// free coordinate above [`BALANCED_FORCE`]. An assembly's residual at a converged state is
+    /// round-off, but on stiff panels that exceeds any fixed force (2.6e-6 N in the middle of a
+    /// 4 × 3 sheet's loading at K_b/K_f = 10⁷), so a converged state is never tested against one.
     pub balanced: bool,
 }
 
@@ -446,6 +448,14 @@ impl<'a> PathFollower<'a> {
     /// Newton's method on the free coordinates from `coordinates`. On a sparse system, once a
     /// correction is below [`REUSE_FACTOR_BELOW`], the next iteration solves with the factor
     /// it has instead of factoring again.
+    ///
+    /// The correction below the tolerance ends the solve without another assembly and
+    /// factorization: the state it reaches keeps the assembly it was solved from, the gradient
+    /// carried across it by the Hessian, and the stability of that factor (factored again where
+    /// it was reused). The gradient is then right to the correction's square, the energies to
+    /// its square times the stiffness, the Hessian to the correction. On panels as stiff as the
+    /// validation's (E_p = 10⁹ MPa) a gradient not carried puts the force up to 4e-5 of itself
+    /// off (the stiff 4 × 3 sheet); carried, it is that of a fresh assembly to round-off.
     fn newton(&mut self, mut coordinates: DVector<f64>) -> Option<Equilibrium> {
         let mut factor = None;
         for _ in 0..MAX_NEWTON_ITERATIONS {
@@ -453,17 +463,26 @@ impl<'a> PathFollower<'a> {
             let assembled = self.model.assemble(&positions_of(&coordinates));
             let free = self.system.free();
             let residual = DVector::from_iterator(free.len(), free.iter().map(|&dof| -assembled.gradient[dof]));
-            let current = match factor.take() {
-                Some(kept) => kept,
-                None => self.system.factor(&assembled.hessian, 0.0)?,
+            let (current, factored_here) = match factor.take() {
+                Some(kept) => (kept, false),
+                None => (self.system.factor(&assembled.hessian, 0.0)?, true),
             };
             let correction = current.solve(&residual)?;
-            add_at(&mut coordinates, free, &correction);
             if correction.amax() < self.tolerance {
-                let assembled = self.model.assemble(&positions_of(&coordinates));
-                let stable = self.is_positive_definite(&assembled.hessian);
+                let stable = if factored_here {
+                    self.system.keep(current)
+                } else {
+                    drop(current);
+                    self.is_positive_definite(&assembled.hessian)
+                };
+                let mut step = DVector::zeros(coordinates.len());
+                add_at(&mut step, free, &correction);
+                let mut assembled = assembled;
+                assembled.gradient += assembled.hessian.times(&step);
+                coordinates += step;
                 return Some(Equilibrium { coordinates, assembled, stable, balanced: true });
             }
+            add_at(&mut coordinates, free, &correction);
             let reuse = self.system.is_sparse() && correction.amax() < REUSE_FACTOR_BELOW;
             factor = reuse.then_some(current);
         }

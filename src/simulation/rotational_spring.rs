@@ -101,8 +101,9 @@ impl<Law: HingeLaw> Hinge<Law> {
         let fold = fold_angle(&i, &j, &k, &l);
         let angle_gradient = HingeVector::from_iterator(fold.gradient.iter().flat_map(|g| g.iter().copied()));
         let moment = self.spring.moment(fold.angle);
-        let hessian = angle_gradient * angle_gradient.transpose() * self.spring.tangent_stiffness(fold.angle)
-            + fold_angle_hessian(&i, &j, &k, &l) * moment;
+        let mut hessian = fold_angle_hessian(&i, &j, &k, &l);
+        hessian *= moment;
+        hessian.ger(self.spring.tangent_stiffness(fold.angle), &angle_gradient, &angle_gradient, 1.0);
         HingeState {
             angle: fold.angle,
             energy: self.spring.energy(fold.angle),

@@ -9,7 +9,8 @@ use morphcut::design::{Design, SimulationTable};
 use morphcut::mechanics::SheetModel;
 use morphcut::pattern::MorphCell;
 use morphcut::simulation::{
-    BarHingeModel, Followed, PathFollower, RowBranch, SimulationRun, SimulationSpec, simulate, unwatched,
+    BarHingeModel, Equilibrium, Followed, PathFollower, RowBranch, SimulationRun, SimulationSpec, positions_of,
+    simulate, unwatched,
 };
 use std::path::PathBuf;
 use std::process::Command;
@@ -219,13 +220,44 @@ fn every_converged_state_is_in_balance_and_a_pulled_rest_is_not() {
     let length = solver.length(&rest) - 20.0;
     let state = solver.advance(rest, length).expect("the stiff sheet follows the loading");
     assert!(state.balanced);
-    // The reason no force can tell a converged state: its round-off exceeds a micronewton.
-    assert!(solver.out_of_balance(&state) > 1e-6, "round-off of {} N", solver.out_of_balance(&state));
+    // The reason no force can tell a converged state: the round-off of an assembly there exceeds
+    // a micronewton.
+    let round_off = solver.out_of_balance(&assembled_afresh(&model, &state));
+    assert!(round_off > 1e-6, "round-off of {round_off} N");
 
     let design = sheet_design(2, 2, "[strings]\nrest_length = 18.0\n");
     let model = sheet_model(&design, SOFT_PANELS);
     let rest = PathFollower::new(&model, 1e-9).rest();
     assert!(!rest.balanced, "the bands pull the sheet out of its rest shape");
+}
+
+/// `state` with its assembly made afresh at its coordinates.
+fn assembled_afresh(model: &BarHingeModel, state: &Equilibrium) -> Equilibrium {
+    let assembled = model.assemble(&positions_of(&state.coordinates));
+    Equilibrium { coordinates: state.coordinates.clone(), assembled, stable: state.stable, balanced: true }
+}
+
+/// Newton's method ends on its correction below the tolerance without assembling again
+/// (`PathFollower::newton`): the state keeps the assembly it solved from, its gradient carried
+/// across the correction. On panels this stiff, the force of a gradient not carried was 2.0e-5
+/// of itself off that of a fresh assembly at the state's coordinates over these ten steps;
+/// carried, 3.8e-7, within the round-off of the stiff bars' forces.
+#[test]
+fn an_equilibrium_holds_the_force_and_energy_of_its_own_coordinates() {
+    let design = sheet_design(4, 3, "");
+    let model = sheet_model(&design, STIFF);
+    let mut solver = PathFollower::new(&model, 1e-9);
+    let mut state = solver.rest();
+    let rest_length = solver.length(&state);
+    let mut worst: f64 = 0.0;
+    for k in 1..=10 {
+        state = solver.advance(state, rest_length - 2.0 * k as f64).expect("the stiff sheet follows the loading");
+        let fresh = assembled_afresh(&model, &state);
+        let force = solver.force(&fresh);
+        worst = worst.max((solver.force(&state) - force).abs() / force.abs());
+        assert!((state.energy() - fresh.energy()).abs() <= 1e-9 * fresh.energy(), "step {k}");
+    }
+    assert!(worst <= 2e-6, "the force is off by {worst:e} of itself");
 }
 
 #[test]
