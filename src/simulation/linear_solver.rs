@@ -42,6 +42,8 @@ const MODE_TOL: f64 = 1e-10;
 #[derive(Debug)]
 pub(crate) struct ReducedSystem {
     free: Vec<usize>,
+    /// The free coordinates as runs of consecutive ones, for copying a dense free block.
+    free_runs: Vec<std::ops::Range<usize>>,
     sparse: Option<SparsePlan>,
     /// A dense positive definite factor kept ([`ReducedSystem::keep`]) with the free block it
     /// factors, for the next factorization of the same block.
@@ -157,7 +159,14 @@ impl ReducedSystem {
     /// `pattern`: then its ordering and symbolic factorization.
     pub fn new(pattern: Option<&BlockPattern>, free: Vec<usize>) -> ReducedSystem {
         let sparse = pattern.map(|pattern| SparsePlan::new(pattern, &free));
-        ReducedSystem { free, sparse, kept_dense: RefCell::new(None) }
+        let mut free_runs: Vec<std::ops::Range<usize>> = Vec::new();
+        for &dof in &free {
+            match free_runs.last_mut() {
+                Some(run) if run.end == dof => run.end += 1,
+                _ => free_runs.push(dof..dof + 1),
+            }
+        }
+        ReducedSystem { free, free_runs, sparse, kept_dense: RefCell::new(None) }
     }
 
     /// Whether the stiffness is factored sparse.
@@ -170,6 +179,19 @@ impl ReducedSystem {
         &self.free
     }
 
+    /// The rows and columns of `dense` on the free coordinates, copied column by column in
+    /// runs of consecutive free rows ([`ReducedSystem::free_runs`]): selecting rows, then
+    /// columns, copied the matrix twice.
+    fn free_block(&self, dense: &DMatrix<f64>) -> DMatrix<f64> {
+        let height = dense.nrows();
+        let mut entries = Vec::with_capacity(self.free.len() * self.free.len());
+        for &column in &self.free {
+            let from = &dense.as_slice()[height * column..][..height];
+            self.free_runs.iter().for_each(|run| entries.extend_from_slice(&from[run.clone()]));
+        }
+        DMatrix::from_vec(self.free.len(), self.free.len(), entries)
+    }
+
     /// The free block of `stiffness` plus `shift` on its diagonal (N/mm), factored; `None` when
     /// a sparse one is singular or holds a non-finite entry (a dense one's solve is refused then).
     pub fn factor(&self, stiffness: &Stiffness, shift: f64) -> Option<Factor<'_>> {
@@ -177,7 +199,7 @@ impl ReducedSystem {
             (Stiffness::Sparse(sparse), Some(plan)) => plan.factor(sparse, shift),
             (stiffness, _) => {
                 let dense = stiffness.dense();
-                let mut reduced = dense.select_rows(&self.free).select_columns(&self.free);
+                let mut reduced = self.free_block(&dense);
                 if shift != 0.0 {
                     for k in 0..self.free.len() {
                         reduced[(k, k)] += shift;
@@ -236,7 +258,7 @@ impl ReducedSystem {
                 }
             }
             (stiffness, _) => {
-                let mut reduced = stiffness.dense().select_rows(&self.free).select_columns(&self.free);
+                let mut reduced = self.free_block(&stiffness.dense());
                 let scale = reduced.diagonal().amax().max(f64::MIN_POSITIVE);
                 let mut shift = 0.0;
                 for rung in 0..attempts {
@@ -289,7 +311,7 @@ impl ReducedSystem {
                 _ => None,
             },
             (stiffness, _) => {
-                let reduced = stiffness.dense().select_rows(&self.free).select_columns(&self.free);
+                let reduced = self.free_block(&stiffness.dense());
                 Some(reduced.symmetric_eigenvalues().iter().filter(|e| **e < 0.0).count())
             }
         }
@@ -322,7 +344,7 @@ impl ReducedSystem {
         let n = self.free.len();
         let count = count.min(n);
         if self.sparse.is_none() || matches!(stiffness, Stiffness::Dense(_)) {
-            let reduced = stiffness.dense().select_rows(&self.free).select_columns(&self.free);
+            let reduced = self.free_block(&stiffness.dense());
             let eigen = reduced.symmetric_eigen();
             let mut order: Vec<usize> = (0..n).collect();
             order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
