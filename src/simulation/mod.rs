@@ -10,6 +10,7 @@
 
 mod arc_length;
 mod bar;
+mod convergence;
 mod cover_approach;
 mod dynamics;
 mod effects;

@@ -17,6 +17,7 @@
 //! pressed as between two plates: every other X end of its last row is held in x, every other Y
 //! end of its first row driven in x with the first ([`Supports::press`]).
 
+use super::convergence::Convergence;
 use super::linear_solver::ReducedSystem;
 use super::model::{Assembled, BarHingeModel, positions_of};
 use crate::pattern::{CellVertex, Crease, Tessellation};
@@ -99,9 +100,9 @@ fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64
 pub struct Equilibrium {
     /// Node coordinates (mm), flat.
     pub coordinates: DVector<f64>,
-    /// Energies, gradient and Hessian there; reached by Newton's method, as assembled one
-    /// correction below the tolerance before, the gradient carried across it
-    /// ([`PathFollower::newton`]).
+    /// Energies, gradient and Hessian there; reached by Newton's method, the gradient and
+    /// Hessian those of the state its last correction was solved from, the gradient carried
+    /// across that correction ([`PathFollower::newton`]).
     pub assembled: Assembled,
     /// Whether it is stable under the displacement control: the Hessian in the free
     /// coordinates is positive definite.
@@ -250,7 +251,7 @@ pub struct PathFollower<'a> {
 }
 
 impl<'a> PathFollower<'a> {
-    /// A solver for `model` converging when the largest correction is below `tolerance` (mm).
+    /// A solver for `model` converging to `tolerance` (mm), as [`Convergence`] tells.
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
         let Supports { free, driven, origin } = Supports::press(model);
         let system = ReducedSystem::new(model.pattern(), free);
@@ -449,15 +450,18 @@ impl<'a> PathFollower<'a> {
     /// correction is below [`REUSE_FACTOR_BELOW`], the next iteration solves with the factor
     /// it has instead of factoring again.
     ///
-    /// The correction below the tolerance ends the solve without another assembly and
-    /// factorization: the state it reaches keeps the assembly it was solved from, the gradient
-    /// carried across it by the Hessian, and the stability of that factor (factored again where
-    /// it was reused). The gradient is then right to the correction's square, the energies to
-    /// its square times the stiffness, the Hessian to the correction. On panels as stiff as the
-    /// validation's (E_p = 10⁹ MPa) a gradient not carried puts the force up to 4e-5 of itself
-    /// off (the stiff 4 × 3 sheet); carried, it is that of a fresh assembly to round-off.
+    /// The correction that ends the solve ([`Convergence`]: below the tolerance, or with the
+    /// corrections still to come bounded below it) ends it without another assembly and
+    /// factorization. The state it reaches has its own energies, the gradient it was solved
+    /// from carried across it by the Hessian (right to the correction's square), the Hessian
+    /// solved with (right to the correction) and that factor's stability (factored again where
+    /// it was reused). On panels as stiff as the validation's (E_p = 10⁹ MPa), a gradient not
+    /// carried put the force up to 4e-5 of itself off (the stiff 4 × 3 sheet); carried, it is
+    /// that of a fresh assembly to round-off. The energies, summed per effect, cannot be carried:
+    /// each effect's changes to first order in the correction.
     fn newton(&mut self, mut coordinates: DVector<f64>) -> Option<Equilibrium> {
         let mut factor = None;
+        let mut convergence = Convergence::new(self.tolerance);
         for _ in 0..MAX_NEWTON_ITERATIONS {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));
@@ -468,7 +472,7 @@ impl<'a> PathFollower<'a> {
                 None => (self.system.factor(&assembled.hessian, 0.0)?, true),
             };
             let correction = current.solve(&residual)?;
-            if correction.amax() < self.tolerance {
+            if convergence.ends_with(correction.amax()) {
                 let stable = if factored_here {
                     self.system.keep(current)
                 } else {
@@ -480,6 +484,7 @@ impl<'a> PathFollower<'a> {
                 let mut assembled = assembled;
                 assembled.gradient += assembled.hessian.times(&step);
                 coordinates += step;
+                assembled.energies = self.model.energies(&positions_of(&coordinates));
                 return Some(Equilibrium { coordinates, assembled, stable, balanced: true });
             }
             add_at(&mut coordinates, free, &correction);
