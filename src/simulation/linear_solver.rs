@@ -7,11 +7,11 @@
 //! a fixed compressed-column pattern with its symbolic factorization, and factored numerically at
 //! every iteration. The factor of the last stability check, dense or sparse, is kept for the
 //! same stiffness, which the path follower's next predictor factors again, and every sparse
-//! factorization reuses one scratch buffer and the storage of the factors dropped before it. LDLᵀ without
-//! pivoting needs no definiteness; by Sylvester's law of inertia its negative pivots count the
-//! negative eigenvalues, the unstable modes, which is what stability is read from. faer was
-//! chosen over sprs-ldl (whose orderings are reverse Cuthill–McKee, or AMD through a C library)
-//! for its own AMD, its supernodal kernels and its upkeep.
+//! factorization reuses one scratch buffer and the storage of the factors dropped before it.
+//! LDLᵀ without pivoting needs no definiteness; by Sylvester's law of inertia its negative
+//! pivots count the negative eigenvalues, the unstable modes, which is what stability is read
+//! from. faer was chosen over sprs-ldl (whose orderings are reverse Cuthill–McKee, or AMD
+//! through a C library) for its own AMD, its supernodal kernels and its upkeep.
 
 use super::stiffness::{BlockPattern, SparseStiffness, Stiffness};
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -276,8 +276,9 @@ impl ReducedSystem {
         }
     }
 
-    /// Whether the free block of `stiffness` is positive definite. A sparse block's factor is
-    /// kept: [`ReducedSystem::factor`] of the same stiffness returns it without factoring again.
+    /// Whether the free block of `stiffness` is positive definite. Its factor is kept where
+    /// [`ReducedSystem::keep`] keeps one: [`ReducedSystem::factor`] of the same stiffness returns
+    /// it without factoring again.
     pub fn is_positive_definite(&self, stiffness: &Stiffness) -> bool {
         self.factor(stiffness, 0.0).is_some_and(|factor| self.keep(factor))
     }
@@ -436,8 +437,8 @@ fn orthonormalize(vectors: &mut [DVector<f64>]) {
 }
 
 /// The Cholesky factor L of a dense positive definite block, by faer's left-looking blocked
-/// kernel: on the cell's 32 free coordinates it takes a third of the instructions of nalgebra's
-/// (callgrind), and a cell's loading factors about four times per increment.
+/// kernel: on the cell's 32 free coordinates it takes about half the instructions of
+/// nalgebra's (callgrind: 9.9 M against 18.2 M over the template loading's 527 factorizations).
 #[derive(Debug, Clone)]
 pub(crate) struct DenseCholesky {
     /// L in the lower triangle; the upper one is the block's, unread.

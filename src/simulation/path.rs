@@ -456,9 +456,9 @@ impl<'a> PathFollower<'a> {
     /// from carried across it by the Hessian (right to the correction's square), the Hessian
     /// solved with (right to the correction) and that factor's stability (factored again where
     /// it was reused). On panels as stiff as the validation's (E_p = 10⁹ MPa), a gradient not
-    /// carried put the force up to 4e-5 of itself off (the stiff 4 × 3 sheet); carried, it is
-    /// that of a fresh assembly to round-off. The energies, summed per effect, cannot be carried:
-    /// each effect's changes to first order in the correction.
+    /// carried put the force 3.4e-3 of itself off (the stiff 4 × 3 sheet's first ten steps);
+    /// carried, it is that of a fresh assembly to round-off. The energies, summed per effect,
+    /// cannot be carried: each effect's changes to first order in the correction.
     fn newton(&mut self, mut coordinates: DVector<f64>) -> Option<Equilibrium> {
         let mut factor = None;
         let mut convergence = Convergence::new(self.tolerance);

@@ -237,9 +237,9 @@ fn assembled_afresh(model: &BarHingeModel, state: &Equilibrium) -> Equilibrium {
     Equilibrium { coordinates: state.coordinates.clone(), assembled, stable: state.stable, balanced: true }
 }
 
-/// Newton's method ends on its correction below the tolerance without assembling again
+/// Newton's method ends on its last correction without assembling again
 /// (`PathFollower::newton`): the state keeps the assembly it solved from, its gradient carried
-/// across the correction. On panels this stiff, the force of a gradient not carried was 2.0e-5
+/// across the correction. On panels this stiff, the force of a gradient not carried was 3.4e-3
 /// of itself off that of a fresh assembly at the state's coordinates over these ten steps;
 /// carried, 3.8e-7, within the round-off of the stiff bars' forces.
 #[test]
