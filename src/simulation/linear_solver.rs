@@ -294,8 +294,10 @@ impl ReducedSystem {
                 *plan.kept.borrow_mut() = Some(KeptFactor { block, values, negative_pivots: *negative_pivots });
             }
             Factor::Cholesky(cholesky, block) => {
-                let block = std::mem::replace(block, DMatrix::zeros(0, 0));
-                *self.kept_dense.borrow_mut() = Some((block, cholesky.clone()));
+                let empty = || DMatrix::zeros(0, 0);
+                let (block, cholesky) =
+                    (std::mem::replace(block, empty()), std::mem::replace(cholesky, DenseCholesky { lower: empty() }));
+                *self.kept_dense.borrow_mut() = Some((block, cholesky));
             }
             Factor::Lu(_) => {}
         }
@@ -439,7 +441,7 @@ fn orthonormalize(vectors: &mut [DVector<f64>]) {
 /// The Cholesky factor L of a dense positive definite block, by faer's left-looking blocked
 /// kernel: on the cell's 32 free coordinates it takes about half the instructions of
 /// nalgebra's (callgrind: 9.9 M against 18.2 M over the template loading's 527 factorizations).
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub(crate) struct DenseCholesky {
     /// L in the lower triangle; the upper one is the block's, unread.
     lower: DMatrix<f64>,
