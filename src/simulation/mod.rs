@@ -19,6 +19,7 @@ mod linear_solver;
 mod mesh;
 mod model;
 mod path;
+mod pieces;
 mod rigid;
 mod rotational_spring;
 mod run;

@@ -20,6 +20,7 @@
 use super::convergence::Convergence;
 use super::linear_solver::ReducedSystem;
 use super::model::{Assembled, BarHingeModel, positions_of};
+use super::pieces::{BISECT_FROM_PIECES, Pieces};
 use crate::pattern::{CellVertex, Crease, Tessellation};
 use nalgebra::{DVector, Vector3};
 
@@ -82,14 +83,6 @@ const MAX_UNSTABLE_MODES: usize = 8;
 /// rows' partings are kinks in the path). On the cell the tangent alone is the fastest, and the
 /// fallback leaves its loading as it was.
 const TRAIL_LENGTH: usize = 2;
-/// An increment cut into this many pieces or more retries no failed solve along the secant: its
-/// steps are short enough for the tangent, and the failure is the branch's end being narrowed
-/// down. Measured on seven scenes (the cell, the stiff 4 × 3 sheet, the uniform template at
-/// 4 × 3 with K_b/K_f = 1000 and 10⁵ and at 10 × 10 with 100, the 5 × 5 and 6 × 6 sheets with
-/// bands of 16 mm): every CSV is the same byte for byte as with the secant at every piece. The
-/// cell keeps its Newton iterations, the sheets take 15 to 31 % fewer (10 × 10: 2,360 instead
-/// of 2,880). From the first halving on (two pieces), two of the scenes change their jumps.
-const SECANT_BELOW_PIECES: u32 = 4;
 
 /// The secant through the equilibria `older` and `newer` (each with its length, mm), at `length`.
 fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64) -> DVector<f64> {
@@ -283,7 +276,8 @@ impl<'a> PathFollower<'a> {
         -self.driven.iter().map(|&(dof, _)| state.assembled.gradient[dof]).sum::<f64>()
     }
 
-    /// The equilibrium at cell length `length`, from `state`; an increment that fails is halved.
+    /// The equilibrium at cell length `length`, from `state`; an increment that fails is halved
+    /// ([`Pieces`]).
     pub fn advance(&mut self, state: Equilibrium, length: f64) -> Result<Equilibrium, NoConvergence> {
         match self.follow(state, length) {
             Followed::Reached(next) => Ok(next),
@@ -300,31 +294,25 @@ impl<'a> PathFollower<'a> {
             self.trail.clear();
         }
         let mut current = state;
-        let mut pieces = 1u32;
-        let mut done = 0u32;
-        // Advance in `pieces` equal parts, doubling them whenever one fails.
-        while done < pieces {
-            let target = start + (length - start) * f64::from(done + 1) / f64::from(pieces);
-            let retry_on_secant = pieces < SECANT_BELOW_PIECES;
+        let span = (length - start).abs();
+        let mut pieces = Pieces::new(Pieces::finest(span, self.tolerance, MAX_HALVINGS));
+        while let Some(target) = pieces.next_end(start, length) {
+            let retry_on_secant = pieces.count() < BISECT_FROM_PIECES;
             match self.solve_at(&current, target, retry_on_secant).filter(|next| self.on_one_branch(&current, next)) {
                 Some(next) => {
                     self.extend_trail(target, &next.coordinates);
                     current = next;
-                    done += 1;
+                    pieces.reached();
                 }
-                // A step below the tolerance is no step: halving it changes nothing (a
-                // pre-tensioned sheet's first solve is one, at its rest length).
-                None if pieces < 1 << MAX_HALVINGS && (length - start).abs() / f64::from(pieces) >= self.tolerance => {
-                    pieces *= 2;
-                    done *= 2;
-                    self.halvings += 1;
-                }
+                None if pieces.failed() => {}
                 None => {
-                    let smallest_step = (length - start).abs() / f64::from(pieces);
+                    self.halvings += pieces.halvings();
+                    let smallest_step = pieces.step(span);
                     return Followed::Ended { last: current, failed_at: target, smallest_step };
                 }
             }
         }
+        self.halvings += pieces.halvings();
         Followed::Reached(current)
     }
 
