@@ -21,7 +21,7 @@ use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
     factorize_symbolic_cholesky,
 };
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, Mat, MatMut, Par, Side, Spec};
 use nalgebra::{DMatrix, DVector};
 use std::cell::RefCell;
@@ -55,11 +55,11 @@ pub(crate) struct ReducedSystem {
 /// factorization.
 #[derive(Debug)]
 pub(crate) struct SparsePlan {
-    col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
+    /// The ordered free block's lower triangle, its invariants checked once.
+    block: SymbolicSparseColMat<usize>,
     /// The slot in the full stiffness of each stored entry.
     source: Vec<usize>,
-    /// The position in `row_idx` of each column's diagonal entry.
+    /// The position among `block`'s stored entries of each column's diagonal entry.
     diagonal: Vec<usize>,
     /// Where each free coordinate comes in the ordering.
     position: Vec<usize>,
@@ -555,12 +555,12 @@ impl SparsePlan {
                 .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
         );
         let workspace = RefCell::new(Workspace { scratch, spare_values: Vec::new() });
-        SparsePlan { col_ptr, row_idx, source, diagonal, position, symbolic, kept: RefCell::new(None), workspace }
+        let block = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        SparsePlan { block, source, diagonal, position, symbolic, kept: RefCell::new(None), workspace }
     }
 
     fn matrix<'a>(&'a self, values: &'a [f64]) -> SparseColMatRef<'a, usize, f64> {
-        let n = self.col_ptr.len() - 1;
-        SparseColMatRef::new(SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx), values)
+        SparseColMatRef::new(self.block.as_ref(), values)
     }
 
     /// The ordered free block of `stiffness`, `shift` added on its diagonal.
