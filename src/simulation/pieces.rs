@@ -10,6 +10,10 @@
 //! branch still ends only where the smallest step cannot reach. Once a failed length is passed,
 //! each piece reached doubles the next, back to the increment's first size.
 //!
+//! An increment ends: each piece reached advances it by at least one of its finest pieces (at
+//! most 4,096 of them), and between two pieces reached at most as many solves fail as the
+//! pieces can be halved, and once more where they are the finest and its branch ends.
+//!
 //! Measured on eight scenes against trying every failed length again and never doubling back
 //! (Newton iterations): the template cell 428 and the stiff 4 × 3 sheet 773, as before; the
 //! uniform 4 × 3 template at K_b/K_f = 10⁵ 2,305 → 1,826 and at 1000 1,899 → 1,574; the 5 × 5
@@ -39,7 +43,7 @@ pub(super) struct Pieces {
     count: u32,
     done: u32,
     /// The end of the piece that failed last, in pieces of `count`, until a piece reaches it.
-    failed: Option<u32>,
+    failed_end: Option<u32>,
     /// Whether that failed length is bisected towards: it failed again, tried from a piece
     /// nearer, in pieces of [`BISECT_FROM_PIECES`] or more.
     bisecting: bool,
@@ -52,7 +56,7 @@ impl Pieces {
     /// One piece, which may be halved while it stays below `finest` pieces: a power of two.
     pub fn new(finest: u32) -> Pieces {
         debug_assert!(finest.is_power_of_two(), "{finest} pieces");
-        Pieces { count: 1, done: 0, failed: None, bisecting: false, finest, halvings: 0 }
+        Pieces { count: 1, done: 0, failed_end: None, bisecting: false, finest, halvings: 0 }
     }
 
     /// The most pieces an increment of `span` (mm) may be cut into: halvings at most
@@ -83,7 +87,7 @@ impl Pieces {
         if self.done == self.count {
             return None;
         }
-        if self.bisecting && self.failed == Some(self.done + 1) && self.count < self.finest {
+        if self.bisecting && self.failed_end == Some(self.done + 1) && self.count < self.finest {
             self.halve();
         }
         Some(start + (end - start) * f64::from(self.done + 1) / f64::from(self.count))
@@ -93,11 +97,11 @@ impl Pieces {
     /// twice as long, where the pieces done allow.
     pub fn reached(&mut self) {
         self.done += 1;
-        if self.failed.is_some_and(|failed| self.done >= failed) {
-            self.failed = None;
+        if self.failed_end.is_some_and(|failed| self.done >= failed) {
+            self.failed_end = None;
             self.bisecting = false;
         }
-        if self.failed.is_none() && self.count > 1 && self.done.is_multiple_of(2) {
+        if self.failed_end.is_none() && self.count > 1 && self.done.is_multiple_of(2) {
             self.count /= 2;
             self.done /= 2;
         }
@@ -109,10 +113,10 @@ impl Pieces {
         if self.count >= self.finest {
             return false;
         }
-        if self.count >= BISECT_FROM_PIECES && self.failed == Some(self.done + 1) {
+        if self.count >= BISECT_FROM_PIECES && self.failed_end == Some(self.done + 1) {
             self.bisecting = true;
         }
-        self.failed = Some(self.done + 1);
+        self.failed_end = Some(self.done + 1);
         self.halve();
         true
     }
@@ -125,7 +129,7 @@ impl Pieces {
     fn halve(&mut self) {
         self.count *= 2;
         self.done *= 2;
-        self.failed = self.failed.map(|failed| 2 * failed);
+        self.failed_end = self.failed_end.map(|failed| 2 * failed);
         self.halvings += 1;
     }
 }
