@@ -26,6 +26,15 @@ use nalgebra::{DVector, Vector3};
 
 /// Newton iterations allowed in one (sub)increment before it is halved.
 const MAX_NEWTON_ITERATIONS: usize = 25;
+/// Newton iterations allowed where the pieces bisect towards a branch's end above the finest
+/// ([`Pieces::bisecting`]): a failure there only narrows the bracket, and the finest pieces
+/// still try their lengths with [`MAX_NEWTON_ITERATIONS`]. Traced on six sheet scenes (the
+/// stiff 4 × 3 sheet, the uniform template at 4 × 3 with K_b/K_f = 1000 and 10⁵ and at 10 × 10
+/// with 100, the 5 × 5 and 6 × 6 sheets with bands of 16 mm): the slowest of 101 solves reached
+/// while bisecting took 12 iterations, and 108 of 112 failed ones ran to 25. The cap takes up
+/// to 7.7 % of their iterations (10 × 10: 1,980 → 1,930; 4 × 3 at 10⁵: 1,826 → 1,686; 6 × 6:
+/// 6,370 → 5,937) and leaves every CSV the same byte for byte.
+const BISECTING_NEWTON_ITERATIONS: usize = 15;
 /// Times an increment may be halved before the solver gives up.
 const MAX_HALVINGS: u32 = 12;
 /// A Newton correction below this (mm) leaves the next iteration the same factor, on a sparse
@@ -298,7 +307,9 @@ impl<'a> PathFollower<'a> {
         let mut pieces = Pieces::new(Pieces::finest(span, self.tolerance, MAX_HALVINGS));
         while let Some(target) = pieces.next_end(start, length) {
             let retry_on_secant = pieces.count() < BISECT_FROM_PIECES;
-            match self.solve_at(&current, target, retry_on_secant).filter(|next| self.on_one_branch(&current, next)) {
+            let iterations = if pieces.bisecting() { BISECTING_NEWTON_ITERATIONS } else { MAX_NEWTON_ITERATIONS };
+            let solved = self.solve_at(&current, target, retry_on_secant, iterations);
+            match solved.filter(|next| self.on_one_branch(&current, next)) {
                 Some(next) => {
                     self.extend_trail(target, &next.coordinates);
                     current = next;
@@ -336,7 +347,13 @@ impl<'a> PathFollower<'a> {
     /// `from`, predicted again along the secant of the last two equilibria, which follows the
     /// path's curvature where the tangent's linear response stretches the stiff panel bars far
     /// out of equilibrium.
-    fn solve_at(&mut self, from: &Equilibrium, length: f64, retry_on_secant: bool) -> Option<Equilibrium> {
+    fn solve_at(
+        &mut self,
+        from: &Equilibrium,
+        length: f64,
+        retry_on_secant: bool,
+        iterations: usize,
+    ) -> Option<Equilibrium> {
         let step = (self.origin - length) - from.coordinates[self.driven[0].0];
         let hessian = &from.assembled.hessian;
         let coupling = DVector::from_iterator(
@@ -347,7 +364,7 @@ impl<'a> PathFollower<'a> {
         let mut coordinates = from.coordinates.clone();
         self.driven.iter().for_each(|&(dof, _)| coordinates[dof] += step);
         self.add_free(&mut coordinates, &predictor);
-        if let Some(next) = self.newton(coordinates) {
+        if let Some(next) = self.newton(coordinates, iterations) {
             return Some(next);
         }
         if let [older, newer] = &self.trail[..]
@@ -356,7 +373,7 @@ impl<'a> PathFollower<'a> {
         {
             let mut coordinates = secant([older, newer], length);
             self.driven.iter().for_each(|&(dof, offset)| coordinates[dof] = self.origin - length + offset);
-            return self.newton(coordinates);
+            return self.newton(coordinates, iterations);
         }
         None
     }
@@ -383,7 +400,7 @@ impl<'a> PathFollower<'a> {
             // Close to a minimum the decrease a step promises drowns in the energy's round-off
             // and the line search would creep; Newton's method finishes from there.
             if shift == 0.0 && (step.amax() < self.tolerance || -slope <= ENERGY_ROUND_OFF * start.abs()) {
-                return self.newton(coordinates).filter(|state| state.stable);
+                return self.newton(coordinates, MAX_NEWTON_ITERATIONS).filter(|state| state.stable);
             }
             let mut fraction = 1.0;
             loop {
@@ -434,9 +451,9 @@ impl<'a> PathFollower<'a> {
         best
     }
 
-    /// Newton's method on the free coordinates from `coordinates`. On a sparse system, once a
-    /// correction is below [`REUSE_FACTOR_BELOW`], the next iteration solves with the factor
-    /// it has instead of factoring again.
+    /// Newton's method on the free coordinates from `coordinates`, in at most `iterations`
+    /// iterations. On a sparse system, once a correction is below [`REUSE_FACTOR_BELOW`], the
+    /// next iteration solves with the factor it has instead of factoring again.
     ///
     /// The correction that ends the solve ([`Convergence`]: below the tolerance, or with the
     /// corrections still to come bounded below it) ends it without another assembly and
@@ -447,10 +464,10 @@ impl<'a> PathFollower<'a> {
     /// carried put the force 3.4e-3 of itself off (the stiff 4 × 3 sheet's first ten steps);
     /// carried, it is that of a fresh assembly to round-off. The energies, summed per effect,
     /// cannot be carried: each effect's changes to first order in the correction.
-    fn newton(&mut self, mut coordinates: DVector<f64>) -> Option<Equilibrium> {
+    fn newton(&mut self, mut coordinates: DVector<f64>, iterations: usize) -> Option<Equilibrium> {
         let mut factor = None;
         let mut convergence = Convergence::new(self.tolerance);
-        for _ in 0..MAX_NEWTON_ITERATIONS {
+        for _ in 0..iterations {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));
             let free = self.system.free();

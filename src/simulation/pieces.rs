@@ -7,7 +7,9 @@
 //! twelve. So a failed length is tried again, and where it fails again in pieces of
 //! [`BISECT_FROM_PIECES`] or more, the halvings from there on bisect between the last
 //! equilibrium and it without trying it again. Only the finest pieces try it once more, so a
-//! branch still ends only where the smallest step cannot reach. Once a failed length is passed,
+//! branch still ends only where the smallest step cannot reach; above them, a solve while
+//! bisecting is given fewer Newton iterations (`BISECTING_NEWTON_ITERATIONS` in
+//! [`super::path`]), since its failure only narrows the bracket. Once a failed length is passed,
 //! each piece reached doubles the next, back to the increment's first size.
 //!
 //! An increment ends: each piece reached advances it by at least one of its finest pieces (at
@@ -73,6 +75,12 @@ impl Pieces {
     /// How many pieces the increment is cut into now.
     pub fn count(&self) -> u32 {
         self.count
+    }
+
+    /// Whether the pieces bisect towards a failed length and are not the finest yet: a failed
+    /// solve then only narrows the bracket, and the finest pieces try again.
+    pub fn bisecting(&self) -> bool {
+        self.bisecting && self.count < self.finest
     }
 
     /// Halvings so far, the ones bisecting without a solve included.
@@ -216,6 +224,29 @@ mod tests {
         let (tried, pieces) = follow(4096, |_, _| !std::mem::replace(&mut first, false));
         assert_eq!(tried, vec![(1.0, false), (0.5, true), (1.0, true)]);
         assert_eq!(pieces.halvings(), 1);
+    }
+
+    #[test]
+    fn the_finest_pieces_are_not_bisecting_whatever_failed_before() {
+        let mut pieces = Pieces::new(16);
+        let next = |pieces: &mut Pieces| pieces.next_end(0.0, 1.0).expect("a piece left");
+        assert_eq!(next(&mut pieces), 1.0);
+        assert!(pieces.failed());
+        assert_eq!(next(&mut pieces), 0.5);
+        assert!(pieces.failed());
+        assert_eq!(next(&mut pieces), 0.25);
+        pieces.reached();
+        // Half the increment, tried again from a quarter in four pieces, fails again.
+        assert_eq!(next(&mut pieces), 0.5);
+        assert!(!pieces.bisecting());
+        assert!(pieces.failed());
+        assert_eq!(next(&mut pieces), 0.375);
+        assert!(pieces.bisecting(), "eighths bisect");
+        assert!(pieces.failed());
+        assert_eq!(pieces.count(), 16);
+        assert_eq!(next(&mut pieces), 0.3125);
+        assert!(!pieces.bisecting(), "sixteenths are the finest");
+        assert!(!pieces.failed());
     }
 
     #[test]
