@@ -40,7 +40,7 @@ pub(super) const BISECT_FROM_PIECES: u32 = 4;
 
 /// An increment's pieces: how many, how many are done, and the end of the last one that failed
 /// while it is still ahead.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug)]
 pub(super) struct Pieces {
     count: u32,
     done: u32,
