@@ -49,7 +49,7 @@ impl<'a> ForceFollower<'a> {
         let Supports { mut free, driven, origin } = Supports::corners(model);
         let driven = driven[0].0;
         free.push(driven);
-        let system = ReducedSystem::new(model.pattern(), free);
+        let system = ReducedSystem::new(model.pattern(), Some(model.rest_positions()), free);
         ForceFollower { model, system, origin, driven, tolerance, newton_iterations: 0 }
     }
 

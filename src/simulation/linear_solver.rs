@@ -3,27 +3,31 @@
 //!
 //! A dense stiffness is factored by Cholesky (faer's dense kernel) where it is positive definite
 //! and by LU (nalgebra's) otherwise. A sparse one is factored by faer's sparse LDLᵀ: the free
-//! block's lower triangle is ordered once by approximate minimum degree, stored in that order in
-//! a fixed compressed-column pattern with its symbolic factorization, and factored numerically at
-//! every iteration. The factor of the last stability check, dense or sparse, is kept for the
-//! same stiffness, which the path follower's next predictor factors again, and every sparse
-//! factorization reuses one scratch buffer and the storage of the factors dropped before it.
+//! block's lower triangle is ordered once, by approximate minimum degree or by nested dissection
+//! of the mesh ([`super::ordering`]), whichever factorization takes less work, stored in that
+//! order in a fixed compressed-column pattern with its symbolic factorization, and factored
+//! numerically at every iteration. The factor of the last stability check, dense or sparse, is
+//! kept for the same stiffness, which the path follower's next predictor factors again, and
+//! every sparse factorization reuses one scratch buffer and the storage of the factors dropped
+//! before it.
 //! LDLᵀ without pivoting needs no definiteness; by Sylvester's law of inertia its negative
 //! pivots count the negative eigenvalues, the unstable modes, which is what stability is read
 //! from. faer was chosen over sprs-ldl (whose orderings are reverse Cuthill–McKee, or AMD
 //! through a C library) for its own AMD, its supernodal kernels and its upkeep.
 
+use super::ordering::nested_dissection;
 use super::stiffness::{BlockPattern, SparseStiffness, Stiffness};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
 use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization, cholesky_in_place, cholesky_in_place_scratch};
+use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
     factorize_symbolic_cholesky,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, Mat, MatMut, Par, Side, Spec};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Vector3};
 use std::cell::RefCell;
 
 /// Vectors kept beyond the modes asked for in the subspace iteration: they speed the
@@ -123,6 +127,48 @@ fn compressed_columns(n: usize, entries: &[(usize, usize, usize)]) -> (Vec<usize
     (col_ptr, entries.iter().map(|e| e.1).collect(), entries.iter().map(|e| e.2).collect())
 }
 
+/// The nested-dissection order of the free coordinates `free` of `pattern`'s nodes at
+/// `positions` (mm), as faer's permutation arrays: the free coordinate (its index in `free`,
+/// `reduced_index[dof]`) at each place, and each one's place. A node's free coordinates stay
+/// together, in its order.
+fn dissection_order(
+    pattern: &BlockPattern,
+    positions: &[Vector3<f64>],
+    free: &[usize],
+    reduced_index: &[usize],
+) -> (Vec<usize>, Vec<usize>) {
+    let mut nodes: Vec<usize> = free.iter().map(|&dof| dof / 3).collect();
+    nodes.dedup();
+    let forward: Vec<usize> = nested_dissection(&nodes, positions, pattern.neighbours())
+        .into_iter()
+        .flat_map(|node| (3 * node..3 * node + 3).map(|dof| reduced_index[dof]))
+        .filter(|&k| k != usize::MAX)
+        .collect();
+    let mut inverse = vec![0; forward.len()];
+    forward.iter().enumerate().for_each(|(place, &k)| inverse[k] = place);
+    (forward, inverse)
+}
+
+/// The multiply-adds a numeric factorization under `symbolic` takes, to leading order: the
+/// square of each column's entries below the diagonal, summed (each column's outer product
+/// updates the columns after it).
+fn factorization_work(symbolic: &SymbolicCholesky<usize>) -> f64 {
+    let square = |below: usize| (below * below) as f64;
+    match symbolic.raw() {
+        SymbolicCholeskyRaw::Simplicial(simplicial) => {
+            simplicial.col_ptr().windows(2).map(|column| square((column[1] - column[0]).saturating_sub(1))).sum()
+        }
+        SymbolicCholeskyRaw::Supernodal(supernodal) => (0..supernodal.n_supernodes())
+            .map(|s| {
+                let width = supernodal.supernode_end()[s] - supernodal.supernode_begin()[s];
+                let rows = supernodal.col_ptr_for_row_idx();
+                let below = rows[s + 1] - rows[s];
+                (0..width).map(|k| square(width - 1 - k + below)).sum::<f64>()
+            })
+            .sum(),
+    }
+}
+
 /// A factored free block.
 pub(crate) enum Factor<'a> {
     /// Dense and positive definite, with the free block it factors (shift included).
@@ -156,9 +202,11 @@ impl Drop for Factor<'_> {
 
 impl ReducedSystem {
     /// The system on coordinates `free` of a model whose stiffness is dense, or sparse in
-    /// `pattern`: then its ordering and symbolic factorization.
-    pub fn new(pattern: Option<&BlockPattern>, free: Vec<usize>) -> ReducedSystem {
-        let sparse = pattern.map(|pattern| SparsePlan::new(pattern, &free));
+    /// `pattern`: then its ordering and symbolic factorization, the ordering by nested
+    /// dissection where the nodes' `positions` (mm) are given and its factorization takes less
+    /// work than under AMD.
+    pub fn new(pattern: Option<&BlockPattern>, positions: Option<&[Vector3<f64>]>, free: Vec<usize>) -> ReducedSystem {
+        let sparse = pattern.map(|pattern| SparsePlan::new(pattern, positions, &free));
         let mut free_runs: Vec<std::ops::Range<usize>> = Vec::new();
         for &dof in &free {
             match free_runs.last_mut() {
@@ -500,10 +548,11 @@ impl Factor<'_> {
 }
 
 impl SparsePlan {
-    /// The plan of the free block of `pattern` on `free`: ordered by AMD, then stored in that
-    /// order, so that each numeric factorization starts from the ordered block instead of
-    /// permuting it again.
-    fn new(pattern: &BlockPattern, free: &[usize]) -> SparsePlan {
+    /// The plan of the free block of `pattern` on `free`: ordered by AMD or, with the nodes'
+    /// `positions` (mm), by nested dissection where that takes less work ([`nested_dissection`]),
+    /// then stored in that order, so that each numeric factorization starts from the ordered
+    /// block instead of permuting it again.
+    fn new(pattern: &BlockPattern, positions: Option<&[Vector3<f64>]>, free: &[usize]) -> SparsePlan {
         let mut reduced_index = vec![usize::MAX; pattern.dofs()];
         for (k, &dof) in free.iter().enumerate() {
             reduced_index[dof] = k;
@@ -528,7 +577,18 @@ impl SparsePlan {
         };
         let n = free.len();
         let (col_ptr, row_idx, _) = compressed_columns(n, &entries(&|k| k));
-        let ordering = symbolic_factorization(n, (&col_ptr, &row_idx), Side::Lower, SymmetricOrdering::Amd);
+        let symbolic_of = |ordering| symbolic_factorization(n, (&col_ptr, &row_idx), Side::Lower, ordering);
+        let amd = symbolic_of(SymmetricOrdering::Amd);
+        // The nested dissection where its factorization takes less work than AMD's (on large
+        // sheets).
+        let ordering = match positions {
+            Some(positions) => {
+                let (forward, inverse) = dissection_order(pattern, positions, free, &reduced_index);
+                let dissection = symbolic_of(SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, n)));
+                if factorization_work(&dissection) < factorization_work(&amd) { dissection } else { amd }
+            }
+            None => amd,
+        };
         // position[k]: where free coordinate k comes in the ordering.
         let position: Vec<usize> = match ordering.perm() {
             Some(perm) => perm.arrays().1.to_vec(),
@@ -702,6 +762,67 @@ mod tests {
         (sparse, dense)
     }
 
+    /// A `side` × `side` grid of nodes 1 mm apart, coupled by square elements of four nodes, with
+    /// a diagonally dominant stiffness; every coordinate free but the first node's.
+    fn grid(side: usize) -> (Stiffness, Vec<Vector3<f64>>, Vec<usize>) {
+        let squares: Vec<[usize; 4]> = (0..(side - 1) * (side - 1))
+            .map(|k| {
+                let corner = k / (side - 1) * side + k % (side - 1);
+                [corner, corner + 1, corner + side, corner + side + 1]
+            })
+            .collect();
+        let pattern = Arc::new(BlockPattern::from_elements(side * side, |each| squares.iter().for_each(|s| each(s))));
+        let mut stiffness = Stiffness::Sparse(SparseStiffness::zeros(pattern));
+        for square in &squares {
+            for (&a, &b) in square.iter().flat_map(|a| square.iter().map(move |b| (a, b))) {
+                for i in 0..3 {
+                    stiffness.add(3 * a + i, 3 * b + i, if a == b { 4.0 } else { -0.3 });
+                }
+            }
+        }
+        let positions = (0..side * side).map(|n| Vector3::new((n % side) as f64, (n / side) as f64, 0.0)).collect();
+        (stiffness, positions, (3..3 * side * side).collect())
+    }
+
+    #[test]
+    fn the_plan_orders_by_nested_dissection_where_its_factorization_takes_less_work_than_amds() {
+        // Measured on these grids: AMD takes less work on 4 × 4 nodes (6.6e3 multiply-adds
+        // against 7.2e3), the dissection on 40 × 40 (3.03e7 against 3.20e7).
+        for (side, dissection_wins) in [(4, false), (40, true)] {
+            let (stiffness, positions, free) = grid(side);
+            let pattern = pattern_of(&stiffness).expect("sparse");
+            let work = |system: &ReducedSystem| factorization_work(&system.sparse.as_ref().expect("sparse").symbolic);
+            let amd = ReducedSystem::new(Some(pattern), None, free.clone());
+            // The dissection's work, from the block in the free coordinates' own order.
+            let mut reduced_index = vec![usize::MAX; 3 * side * side];
+            free.iter().enumerate().for_each(|(k, &dof)| reduced_index[dof] = k);
+            let mut lower: Vec<(usize, usize, usize)> = free
+                .iter()
+                .enumerate()
+                .flat_map(|(k, &dof)| pattern.column(dof).map(move |(row, _)| (k, row)))
+                .filter(|&(k, row)| reduced_index[row] != usize::MAX && reduced_index[row] >= k)
+                .map(|(k, row)| (k, reduced_index[row], 0))
+                .collect();
+            lower.sort_unstable();
+            let (col_ptr, row_idx, _) = compressed_columns(free.len(), &lower);
+            let (forward, inverse) = dissection_order(pattern, &positions, &free, &reduced_index);
+            let ordering = SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, free.len()));
+            let dissection =
+                factorization_work(&symbolic_factorization(free.len(), (&col_ptr, &row_idx), Side::Lower, ordering));
+            assert_eq!(dissection < work(&amd), dissection_wins, "{side} × {side} nodes");
+            let chosen = ReducedSystem::new(Some(pattern), Some(&positions), free.clone());
+            assert_eq!(work(&chosen), work(&amd).min(dissection), "{side} × {side} nodes");
+            // Either ordering's factor solves the system.
+            let x = DVector::from_fn(free.len(), |k, _| 1.0 + (k % 5) as f64);
+            let mut full = DVector::zeros(3 * side * side);
+            free.iter().zip(x.iter()).for_each(|(&dof, &v)| full[dof] = v);
+            let product = stiffness.times(&full);
+            let rhs = DVector::from_iterator(free.len(), free.iter().map(|&dof| product[dof]));
+            let solved = chosen.factor(&stiffness, 0.0).expect("factored").solve(&rhs).expect("finite");
+            assert!((solved - x).amax() < 1e-10, "{side} × {side} nodes");
+        }
+    }
+
     #[test]
     fn the_ladder_of_shifts_gives_the_same_rung_from_wherever_its_search_starts() {
         for diagonal in [3.0, 1.5, 0.9, 0.2, -2.0] {
@@ -709,7 +830,7 @@ mod tests {
             let free: Vec<usize> = (0..3 * nodes).filter(|&d| d != 1 && d != 3 * nodes - 2).collect();
             let (sparse, dense) = chain(nodes, |dof| diagonal + 0.01 * (dof % 7) as f64);
             let (sparse_system, dense_system) =
-                (ReducedSystem::new(pattern_of(&sparse), free.clone()), ReducedSystem::new(None, free));
+                (ReducedSystem::new(pattern_of(&sparse), None, free.clone()), ReducedSystem::new(None, None, free));
             let (foot, shift, _) = dense_system.positive_definite_shift(&dense, 1e-3, 12, 0).expect("a shift");
             assert!((foot == 0) == (diagonal > 2.0), "diagonal {diagonal}: rung {foot}");
             for start in 0..14 {
@@ -731,8 +852,10 @@ mod tests {
             // Every other coordinate fixed at the ends, as supports would.
             let free: Vec<usize> = (0..3 * nodes).filter(|&d| d != 1 && d != 3 * nodes - 2).collect();
             let (sparse, dense) = chain(nodes, |dof| diagonal + 0.01 * (dof % 7) as f64);
-            let (sparse_system, dense_system) =
-                (ReducedSystem::new(pattern_of(&sparse), free.clone()), ReducedSystem::new(None, free.clone()));
+            let (sparse_system, dense_system) = (
+                ReducedSystem::new(pattern_of(&sparse), None, free.clone()),
+                ReducedSystem::new(None, None, free.clone()),
+            );
             let rhs = DVector::from_fn(free.len(), |i, _| ((i * 37) % 11) as f64 - 5.0);
             let sparse_factor = sparse_system.factor(&sparse, 0.0).expect("nonsingular");
             let dense_factor = dense_system.factor(&dense, 0.0).expect("nonsingular");
@@ -756,7 +879,7 @@ mod tests {
             assert!((&x - &y).amax() <= 1e-9 * y.amax(), "{nodes} nodes, diagonal {diagonal} + 1");
             // Factored in a dropped factor's storage, it is what a fresh plan factors.
             assert!(!sparse_system.sparse.as_ref().unwrap().workspace.borrow().spare_values.is_empty());
-            let fresh = ReducedSystem::new(pattern_of(&stiffer), free.clone());
+            let fresh = ReducedSystem::new(pattern_of(&stiffer), None, free.clone());
             let reused = sparse_system.factor(&stiffer, 0.0).unwrap().solve(&rhs);
             assert_eq!(reused, fresh.factor(&stiffer, 0.0).unwrap().solve(&rhs));
         }
@@ -782,7 +905,7 @@ mod tests {
         poisoned[(4, 4)] = f64::NAN;
         assert!(DenseCholesky::new(poisoned).is_none());
 
-        let system = ReducedSystem::new(None, free.clone());
+        let system = ReducedSystem::new(None, None, free.clone());
         assert!(system.is_positive_definite(&dense));
         assert!(system.kept_dense.borrow().is_some(), "the stability check keeps its factor");
         let (_, stiffer) = chain(nodes, |dof| 4.0 + 0.01 * (dof % 7) as f64);
@@ -802,8 +925,10 @@ mod tests {
         for (nodes, diagonal) in [(40, 3.0), (40, 1.45), (60, 0.9)] {
             let free: Vec<usize> = (0..3 * nodes).filter(|&d| d != 1 && d != 3 * nodes - 2).collect();
             let (sparse, dense) = chain(nodes, |dof| diagonal + 0.01 * (dof % 7) as f64);
-            let (sparse_system, dense_system) =
-                (ReducedSystem::new(pattern_of(&sparse), free.clone()), ReducedSystem::new(None, free.clone()));
+            let (sparse_system, dense_system) = (
+                ReducedSystem::new(pattern_of(&sparse), None, free.clone()),
+                ReducedSystem::new(None, None, free.clone()),
+            );
             let negative = dense_system.negative_eigenvalues(&dense).unwrap();
             assert_eq!(sparse_system.negative_eigenvalues(&sparse), Some(negative), "{nodes} nodes, {diagonal}");
             let count = negative.clamp(1, 3);
@@ -831,9 +956,9 @@ mod tests {
         sparse.add(4, 4, f64::NAN);
         dense.add(4, 4, f64::NAN);
         let free: Vec<usize> = (0..15).collect();
-        assert!(ReducedSystem::new(pattern_of(&sparse), free.clone()).factor(&sparse, 0.0).is_none());
+        assert!(ReducedSystem::new(pattern_of(&sparse), None, free.clone()).factor(&sparse, 0.0).is_none());
         let rhs = DVector::from_element(15, 1.0);
-        let system = ReducedSystem::new(None, free);
+        let system = ReducedSystem::new(None, None, free);
         assert!(system.factor(&dense, 0.0).is_none_or(|factor| factor.solve(&rhs).is_none()));
         assert!(!system.is_positive_definite(&dense));
     }

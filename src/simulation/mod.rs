@@ -18,6 +18,7 @@ mod limit_points;
 mod linear_solver;
 mod mesh;
 mod model;
+mod ordering;
 mod path;
 mod pieces;
 mod rigid;

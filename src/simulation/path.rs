@@ -256,7 +256,7 @@ impl<'a> PathFollower<'a> {
     /// A solver for `model` converging to `tolerance` (mm), as [`Convergence`] tells.
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
         let Supports { free, driven, origin } = Supports::press(model);
-        let system = ReducedSystem::new(model.pattern(), free);
+        let system = ReducedSystem::new(model.pattern(), Some(model.rest_positions()), free);
         PathFollower { model, system, driven, origin, tolerance, trail: Vec::new(), newton_iterations: 0, halvings: 0 }
     }
 

@@ -51,6 +51,11 @@ impl BlockPattern {
         3 * self.neighbours.len()
     }
 
+    /// Each node's coupled nodes, sorted, itself among them.
+    pub fn neighbours(&self) -> &[Vec<usize>] {
+        &self.neighbours
+    }
+
     /// Stored entries, both triangles.
     pub fn entries(&self) -> usize {
         self.entries
