@@ -13,7 +13,8 @@
 //! (N5B8, K_b/K_f = 100), in multiply-adds per factorization: 32 × 32 cells 9.5e8 against AMD's
 //! 1.42e9, and 91 to 118 ms per Newton iteration against 122 to 137 ms (three runs each, the
 //! two alternating); 16 × 16 cells 1.07e8 against 1.14e8; 8 × 8 cells 1.17e7 against 8.5e6,
-//! where AMD stays. On the sheets with strings up to 10 × 10 cells AMD takes less work.
+//! where AMD stays; so it does on the 6 × 6 sheet with bands of 16 mm (3.1e6 against 4.1e6)
+//! and the uniform template at 10 × 10 cells (2.2e7 against 2.6e7).
 
 use nalgebra::Vector3;
 
