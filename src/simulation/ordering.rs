@@ -4,9 +4,10 @@
 //! cut separate the two halves, so no node of one half couples to one of the other. Numbering
 //! each half first (each cut again the same way) and the separators last confines the factor's
 //! fill to the halves and the separators' dense blocks (George's nested dissection). faer's
-//! approximate minimum degree (AMD) takes no account of the geometry and fills more on large
-//! sheets. The separators here are cut at the median node along the axis of largest extent, on
-//! one side of the cut; the halves are cut down to [`LEAF_NODES`] nodes.
+//! approximate minimum degree (AMD) takes no account of the geometry, and on the 32 × 32 sheet
+//! its factor holds 4.86 M entries against this ordering's 4.35 M. Each set here is cut at its
+//! median node along the axis of its largest extent, the separator taken on the upper side of
+//! the cut, and the halves are cut down to [`LEAF_NODES`] nodes.
 //!
 //! [`crate::simulation::linear_solver`] orders by this where the factorization takes less work
 //! than under AMD. On the square sheets without strings of `examples/simulation_scale.rs`
