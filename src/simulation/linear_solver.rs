@@ -127,16 +127,42 @@ fn compressed_columns(n: usize, entries: &[(usize, usize, usize)]) -> (Vec<usize
     (col_ptr, entries.iter().map(|e| e.1).collect(), entries.iter().map(|e| e.2).collect())
 }
 
-/// The nested-dissection order of the free coordinates `free` of `pattern`'s nodes at
-/// `positions` (mm), as faer's permutation arrays: the free coordinate (its index in `free`,
-/// `reduced_index[dof]`) at each place, and each one's place. A node's free coordinates stay
-/// together, in its order.
-fn dissection_order(
+/// The lower triangle of `pattern`'s block on the free coordinates `free` (each one's index in
+/// `free` at `reduced_index[dof]`, `usize::MAX` for the others), as (column, row, slot) sorted,
+/// each free coordinate at `position` of its index.
+fn free_lower_triangle(
+    pattern: &BlockPattern,
+    free: &[usize],
+    reduced_index: &[usize],
+    position: &dyn Fn(usize) -> usize,
+) -> Vec<(usize, usize, usize)> {
+    let mut lower: Vec<(usize, usize, usize)> = Vec::new();
+    for &dof in free {
+        let column = position(reduced_index[dof]);
+        for (row, slot) in pattern.column(dof) {
+            if reduced_index[row] != usize::MAX {
+                let row = position(reduced_index[row]);
+                if row >= column {
+                    lower.push((column, row, slot));
+                }
+            }
+        }
+    }
+    lower.sort_unstable();
+    lower
+}
+
+/// The symbolic factorization, under the nested-dissection order of `pattern`'s nodes at
+/// `positions` (mm), of the free block whose lower triangle, in the free coordinates' own order,
+/// is `lower` (column pointers, row indices). A node's free coordinates stay together, in its
+/// order.
+fn dissection_ordering(
     pattern: &BlockPattern,
     positions: &[Vector3<f64>],
     free: &[usize],
     reduced_index: &[usize],
-) -> (Vec<usize>, Vec<usize>) {
+    lower: (&[usize], &[usize]),
+) -> SymbolicCholesky<usize> {
     let mut nodes: Vec<usize> = free.iter().map(|&dof| dof / 3).collect();
     nodes.dedup();
     let forward: Vec<usize> = nested_dissection(&nodes, positions, pattern.neighbours())
@@ -146,7 +172,8 @@ fn dissection_order(
         .collect();
     let mut inverse = vec![0; forward.len()];
     forward.iter().enumerate().for_each(|(place, &k)| inverse[k] = place);
-    (forward, inverse)
+    let ordering = SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, free.len()));
+    symbolic_factorization(free.len(), lower, Side::Lower, ordering)
 }
 
 /// The multiply-adds a numeric factorization under `symbolic` takes, to leading order: the
@@ -557,34 +584,15 @@ impl SparsePlan {
         for (k, &dof) in free.iter().enumerate() {
             reduced_index[dof] = k;
         }
-        // The free block's lower triangle, (column, row, slot) sorted, each free coordinate at
-        // `position` of its index in `free`.
-        let entries = |position: &dyn Fn(usize) -> usize| {
-            let mut lower: Vec<(usize, usize, usize)> = Vec::new();
-            for &dof in free {
-                let column = position(reduced_index[dof]);
-                for (row, slot) in pattern.column(dof) {
-                    if reduced_index[row] != usize::MAX {
-                        let row = position(reduced_index[row]);
-                        if row >= column {
-                            lower.push((column, row, slot));
-                        }
-                    }
-                }
-            }
-            lower.sort_unstable();
-            lower
-        };
         let n = free.len();
+        let entries = |position: &dyn Fn(usize) -> usize| free_lower_triangle(pattern, free, &reduced_index, position);
         let (col_ptr, row_idx, _) = compressed_columns(n, &entries(&|k| k));
-        let symbolic_of = |ordering| symbolic_factorization(n, (&col_ptr, &row_idx), Side::Lower, ordering);
-        let amd = symbolic_of(SymmetricOrdering::Amd);
+        let amd = symbolic_factorization(n, (&col_ptr, &row_idx), Side::Lower, SymmetricOrdering::Amd);
         // The nested dissection where its factorization takes less work than AMD's (on large
         // sheets).
         let ordering = match positions {
             Some(positions) => {
-                let (forward, inverse) = dissection_order(pattern, positions, free, &reduced_index);
-                let dissection = symbolic_of(SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, n)));
+                let dissection = dissection_ordering(pattern, positions, free, &reduced_index, (&col_ptr, &row_idx));
                 if factorization_work(&dissection) < factorization_work(&amd) { dissection } else { amd }
             }
             None => amd,
@@ -796,19 +804,15 @@ mod tests {
             // The dissection's work, from the block in the free coordinates' own order.
             let mut reduced_index = vec![usize::MAX; 3 * side * side];
             free.iter().enumerate().for_each(|(k, &dof)| reduced_index[dof] = k);
-            let mut lower: Vec<(usize, usize, usize)> = free
-                .iter()
-                .enumerate()
-                .flat_map(|(k, &dof)| pattern.column(dof).map(move |(row, _)| (k, row)))
-                .filter(|&(k, row)| reduced_index[row] != usize::MAX && reduced_index[row] >= k)
-                .map(|(k, row)| (k, reduced_index[row], 0))
-                .collect();
-            lower.sort_unstable();
+            let lower = free_lower_triangle(pattern, &free, &reduced_index, &|k| k);
             let (col_ptr, row_idx, _) = compressed_columns(free.len(), &lower);
-            let (forward, inverse) = dissection_order(pattern, &positions, &free, &reduced_index);
-            let ordering = SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, free.len()));
-            let dissection =
-                factorization_work(&symbolic_factorization(free.len(), (&col_ptr, &row_idx), Side::Lower, ordering));
+            let dissection = factorization_work(&dissection_ordering(
+                pattern,
+                &positions,
+                &free,
+                &reduced_index,
+                (&col_ptr, &row_idx),
+            ));
             assert_eq!(dissection < work(&amd), dissection_wins, "{side} × {side} nodes");
             let chosen = ReducedSystem::new(Some(pattern), Some(&positions), free.clone());
             assert_eq!(work(&chosen), work(&amd).min(dissection), "{side} × {side} nodes");
