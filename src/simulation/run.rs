@@ -292,7 +292,8 @@ pub enum SimulationError {
     /// The solver found no way on.
     #[error(
         "the bar-and-hinge solver lost the equilibrium path at L = {length:.4} mm (increment {increment}), even with steps of \
-         {smallest_step:.2e} mm, and found no stable state of lower energy to jump to near the rigid cell's; the panels may be \
+         {smallest_step:.2e} mm, and found no stable state of lower energy to jump to, from there, from the rigid cell's shape or \
+         along its lowest modes; the panels may be \
          too soft for this cell: raise simulation.bending_ratio or simulation.panel_modulus, or simulate up to this L"
     )]
     LostPath {
@@ -589,7 +590,8 @@ fn equal_steps(start: f64, end: f64, count: usize) -> impl Iterator<Item = f64> 
 ///
 /// Where the branch ends within the step, the cell jumps there, at the length the smallest
 /// halving could not reach, to a stable state of less energy (settling from where the branch
-/// ended or from the rigid cell), and the new branch is followed on to the step's end. Its
+/// ended or from the rigid cell; where neither lands lower, leaving the last state along each of
+/// its lowest modes), and the new branch is followed on to the step's end. Its
 /// energy, not the branch's at the step's end, is what a landing must undercut: a landing
 /// branch may pull harder than the one the cell left.
 fn next_state(
@@ -616,12 +618,17 @@ fn next_state(
         let energy_before = last.energy() + solver.force(&last) * (failed_at - solver.length(&last));
         let rigid = uniform_positions(model, cell, failed_at);
         let rigid = DVector::from_iterator(3 * rigid.len(), rigid.iter().flat_map(|p| p.iter().copied()));
-        current = [last.coordinates.clone(), rigid]
+        let landing = [last.coordinates.clone(), rigid]
             .into_iter()
             .filter_map(|start| solver.settle(start, failed_at))
             .filter(|landing| landing.energy() < energy_before)
-            .min_by(|a, b| a.energy().total_cmp(&b.energy()))
-            .ok_or(lost)?;
+            .min_by(|a, b| a.energy().total_cmp(&b.energy()));
+        // At a branch point of stiff panels the descent from where the branch ended comes back
+        // to it, and the rigid sheet's lies higher: the sheet leaves along its lowest modes.
+        current = match landing {
+            Some(landing) => landing,
+            None => solver.leave_unstable(&last).filter(|landing| landing.energy() < energy_before).ok_or(lost)?,
+        };
         jumps.push(Jump { length: failed_at, energy_before, energy_after: current.energy() });
     };
     // Past a bifurcation the path goes on unstable; a real cell leaves it.

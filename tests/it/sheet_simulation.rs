@@ -179,6 +179,26 @@ fn a_coarse_loading_reports_the_jumps_a_fine_one_does() {
     }
 }
 
+/// The uniform 4 × 3 template on very stiff panels, squeezed in 240 increments: at L = 70.97 mm
+/// the rows' branch point ends the branch, the descent from there comes back to it and the rigid
+/// sheet's shape lies higher. The run used to stop there with the path lost; the sheet now leaves
+/// along its lowest modes, as row 0 reverts, and goes on to the end.
+#[test]
+fn at_a_stiff_sheets_branch_point_the_sheet_leaves_along_its_lowest_modes() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
+    let design = Design::from_toml(&text, "uniform-4x3").unwrap();
+    let run = simulate(&design, &spec(&design, &format!("{STIFF}increments = 240\n")), &mut unwatched)
+        .expect("the stiff sheet runs to the end");
+    assert_eq!(run.increments.len(), 241);
+    let jumps: Vec<_> = run.increments.iter().flat_map(|step| step.jumps.iter()).collect();
+    assert!(jumps.iter().any(|jump| (70.9..71.0).contains(&jump.length)), "{jumps:?}");
+    for jump in &jumps {
+        assert!(jump.energy_after < jump.energy_before, "{jump:?}");
+    }
+    assert!(run.increments.iter().all(|step| step.stable));
+}
+
 #[test]
 fn a_sheet_leaves_its_branch_only_by_a_reported_jump() {
     // With bands of 16 mm a 5 x 5 sheet's branch ends in increment 45. Newton's method used to
