@@ -8,8 +8,9 @@
 //! [`PathFollower::settle`] finds where it lands by descending the energy, and
 //! [`PathFollower::leave_unstable`] pushes an unstable state along each of its unstable modes
 //! first. Newton's method alone could land on another branch without a word: a step counts only
-//! where the energy changed by the force's work ([`BRANCH_WORK_FRACTION`]), so that the branch is
-//! followed to its end and every jump is found and reported there.
+//! where the energy changed by the force's work ([`BRANCH_WORK_FRACTION`], and tighter where the
+//! state landed far from the tangent's prediction: [`OFF_PREDICTION_WORK_FRACTION`]), so that the
+//! branch is followed to its end and every jump is found and reported there.
 //!
 //! Boundary conditions: the far end of X is fixed; the far end of Y moves along the line through
 //! it (its y and z are fixed, its x is driven); O stays in the symmetry plane y = 0. That removes
@@ -58,6 +59,18 @@ const REUSE_FACTOR_BELOW: f64 = 1e-5;
 /// snap-through was halved twice on one branch (43 more Newton iterations on the template's
 /// loading), where the force goes from −1.94 to 4.37 N in one increment.
 const BRANCH_WORK_FRACTION: f64 = 0.5;
+/// The tighter allowance, against the same largest work, of a step whose Newton correction took
+/// the state farther from the tangent's prediction than the prediction moved it (in the largest
+/// free coordinate's change, or the step's length where the prediction moves less): a state that
+/// lands that far off may be another branch's. On the uniform template at 10 × 10 cells,
+/// K_b/K_f = 100, 120 increments, four steps onto other branches passed the looser allowance and
+/// hid four of the six jumps the loading reports with this one (as 480 increments do): their
+/// energies missed the work by 0.11 to 0.39 of the largest work, and they landed 1.4 to 5.5 times
+/// farther off the prediction than it moved. On one branch the cell's snap-through misses the
+/// work by 0.23 of it but lands at 0.14 of the prediction's motion, and steps that land as far
+/// off as the prediction moved miss by at most 0.027 (the uniform 4 × 3 template at
+/// K_b/K_f = 1000, where a row's cells revert one by one).
+const OFF_PREDICTION_WORK_FRACTION: f64 = 0.05;
 /// Below this (N·mm) a mismatch of energy and work is no jump: a stress-free rest state's
 /// energy is exactly zero, and a step of round-off from it changes the energy by round-off.
 const BRANCH_ENERGY_FLOOR: f64 = 1e-9;
@@ -96,6 +109,17 @@ const TRAIL_LENGTH: usize = 2;
 /// The secant through the equilibria `older` and `newer` (each with its length, mm), at `length`.
 fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64) -> DVector<f64> {
     newer + (newer - older) * ((length - at) / (at - before))
+}
+
+/// Equilibria whose tangents are kept: a step's two ends.
+const TANGENTS_KEPT: usize = 2;
+
+/// The path's tangent at one equilibrium: how far its free coordinates move (mm) per mm the
+/// driven ends move, −K_ff⁻¹ K_fd 1.
+struct Tangent {
+    /// The equilibrium's coordinates (mm), flat: which one it is.
+    coordinates: DVector<f64>,
+    free_motion: DVector<f64>,
 }
 
 /// A converged equilibrium, or the rest state, which need not be one.
@@ -246,6 +270,9 @@ pub struct PathFollower<'a> {
     /// The last [`TRAIL_LENGTH`] equilibria [`PathFollower::advance`] reached, older first, each
     /// with its length (mm), at distinct lengths: the fallback predictor's.
     trail: Vec<(f64, DVector<f64>)>,
+    /// The tangents of the last [`TANGENTS_KEPT`] equilibria asked for, the newest last: a
+    /// step's check and the next step's predictor need the same ones.
+    tangents: Vec<Tangent>,
     /// Newton iterations since construction (for cost reports).
     pub newton_iterations: usize,
     /// Steps halved since construction.
@@ -257,7 +284,17 @@ impl<'a> PathFollower<'a> {
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
         let Supports { free, driven, origin } = Supports::press(model);
         let system = ReducedSystem::new(model.pattern(), Some(model.rest_positions()), free);
-        PathFollower { model, system, driven, origin, tolerance, trail: Vec::new(), newton_iterations: 0, halvings: 0 }
+        PathFollower {
+            model,
+            system,
+            driven,
+            origin,
+            tolerance,
+            trail: Vec::new(),
+            tangents: Vec::new(),
+            newton_iterations: 0,
+            halvings: 0,
+        }
     }
 
     /// The rest state.
@@ -327,10 +364,14 @@ impl<'a> PathFollower<'a> {
         Followed::Reached(current)
     }
 
-    /// Whether the equilibrium `next` lies on the branch of `from`, by its energy
-    /// ([`BRANCH_WORK_FRACTION`]); the energies' round-off is allowed for. From a state out of
-    /// balance (a pre-tensioned sheet's rest state) there is no branch to keep to.
-    fn on_one_branch(&self, from: &Equilibrium, next: &Equilibrium) -> bool {
+    /// Whether the equilibrium `next` lies on the branch of `from`, by its energy: it must have
+    /// changed by the work of the force over the step (trapezoidal rule) to within
+    /// [`BRANCH_WORK_FRACTION`] of the largest work the force could do over it, and to within
+    /// [`OFF_PREDICTION_WORK_FRACTION`] where Newton's method took the state farther from the
+    /// tangent's prediction than the prediction moved it. The energies' round-off is allowed
+    /// for. From a state out of balance (a pre-tensioned sheet's rest state) there is no branch
+    /// to keep to.
+    fn on_one_branch(&mut self, from: &Equilibrium, next: &Equilibrium) -> bool {
         if !from.balanced {
             return true;
         }
@@ -339,7 +380,40 @@ impl<'a> PathFollower<'a> {
         let largest_work = forces[0].abs().max(forces[1].abs()) * step.abs();
         let change = next.energy() - from.energy();
         let round_off = ENERGY_ROUND_OFF * from.energy().abs().max(next.energy().abs());
-        (change - work).abs() <= BRANCH_WORK_FRACTION * largest_work + round_off.max(BRANCH_ENERGY_FLOOR)
+        let mismatch = (change - work).abs() - round_off.max(BRANCH_ENERGY_FLOOR);
+        if mismatch <= OFF_PREDICTION_WORK_FRACTION * largest_work {
+            return true;
+        }
+        // The driven ends move by −step.
+        let Some(predicted) = self.tangent(from).map(|tangent| &tangent.free_motion * -step) else {
+            return false;
+        };
+        let off_prediction = self
+            .free()
+            .iter()
+            .zip(predicted.iter())
+            .map(|(&dof, &predicted)| (next.coordinates[dof] - from.coordinates[dof] - predicted).abs());
+        let off_prediction = off_prediction.fold(0.0, f64::max);
+        mismatch <= BRANCH_WORK_FRACTION * largest_work && off_prediction <= predicted.amax().max(step.abs())
+    }
+
+    /// The path's tangent at the equilibrium `state`, from the factor of its stiffness (the one
+    /// Newton's method kept, where it converged there); `None` where that is singular.
+    fn tangent(&mut self, state: &Equilibrium) -> Option<&Tangent> {
+        if let Some(index) = self.tangents.iter().position(|tangent| tangent.coordinates == state.coordinates) {
+            return Some(&self.tangents[index]);
+        }
+        let hessian = &state.assembled.hessian;
+        let coupling = DVector::from_iterator(
+            self.free().len(),
+            self.free().iter().map(|&free| self.driven.iter().map(|&(dof, _)| hessian.get(free, dof)).sum::<f64>()),
+        );
+        let free_motion = self.system.factor(hessian, 0.0)?.solve(&(-coupling))?;
+        if self.tangents.len() == TANGENTS_KEPT {
+            self.tangents.remove(0);
+        }
+        self.tangents.push(Tangent { coordinates: state.coordinates.clone(), free_motion });
+        self.tangents.last()
     }
 
     /// One Newton solve at `length` from the equilibrium `from`, predicted by the tangent
@@ -355,12 +429,7 @@ impl<'a> PathFollower<'a> {
         iterations: usize,
     ) -> Option<Equilibrium> {
         let step = (self.origin - length) - from.coordinates[self.driven[0].0];
-        let hessian = &from.assembled.hessian;
-        let coupling = DVector::from_iterator(
-            self.free().len(),
-            self.free().iter().map(|&free| self.driven.iter().map(|&(dof, _)| hessian.get(free, dof)).sum::<f64>()),
-        );
-        let predictor = self.system.factor(hessian, 0.0)?.solve(&(-coupling * step))?;
+        let predictor = &self.tangent(from)?.free_motion * step;
         let mut coordinates = from.coordinates.clone();
         self.driven.iter().for_each(|&(dof, _)| coordinates[dof] += step);
         self.add_free(&mut coordinates, &predictor);
@@ -523,6 +592,47 @@ impl<'a> PathFollower<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::design::{Design, SimulationTable};
+    use crate::simulation::SimulationSpec;
+
+    /// The tangent is the path's derivative: the central difference of the equilibria 1e-4 mm
+    /// either side of one on a 2 × 2 sheet's branch, per mm the driven ends move, matches it.
+    #[test]
+    fn the_tangent_is_the_paths_derivative() {
+        let design = Design::from_toml(
+            "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[tessellation]\nrows = 2\ncolumns = 2\n",
+            "sheet",
+        )
+        .unwrap();
+        let table: SimulationTable = toml::from_str(
+            "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100",
+        )
+        .unwrap();
+        let model = BarHingeModel::of_sheet(&design, &SimulationSpec::from_table(&table, &design).unwrap());
+        let (h, tolerance) = (1e-4, 1e-10);
+        // The free coordinates of the equilibrium followed from rest to 5 mm shorter, then `by`.
+        let followed = |by: f64| {
+            let mut solver = PathFollower::new(&model, tolerance);
+            let rest = solver.rest();
+            let length = solver.length(&rest) - 5.0;
+            let state = solver.advance(rest, length).expect("the sheet follows its branch 5 mm");
+            let state = if by == 0.0 { state } else { solver.advance(state, length + by).expect("a step of 1e-4 mm") };
+            let free = solver.free();
+            let coordinates = DVector::from_iterator(free.len(), free.iter().map(|&dof| state.coordinates[dof]));
+            let tangent = solver.tangent(&state).map(|tangent| tangent.free_motion.clone());
+            (coordinates, tangent)
+        };
+        let tangent = followed(0.0).1.expect("a stable state's stiffness factors");
+        // A shorter L moves the driven ends by +h.
+        let difference = (followed(-h).0 - followed(h).0) / (2.0 * h);
+        assert!(tangent.amax() > 1e-3, "the free coordinates do move: {}", tangent.amax());
+        assert!(
+            (&difference - &tangent).amax() <= 1e-5 * tangent.amax(),
+            "{} against {}",
+            difference.amax(),
+            tangent.amax()
+        );
+    }
 
     #[test]
     fn the_secant_extends_a_straight_path_exactly() {

@@ -199,6 +199,28 @@ fn at_a_stiff_sheets_branch_point_the_sheet_leaves_along_its_lowest_modes() {
     assert!(run.increments.iter().all(|step| step.stable));
 }
 
+/// A step that lands far from the tangent's prediction has its energy held to the work more
+/// tightly, so a hop onto another branch is found where the branch ends, as a finer loading finds
+/// it. The 5 × 5 sheet with bands of 16 mm in 120 increments used to report its first two jumps at
+/// 114.50 and 78.39 mm: its steps landed 2.7 and 3.3 times farther off the prediction than it
+/// moved, their energies 0.17 and 0.22 of the largest work off it, inside the allowance of a half.
+/// In 480 increments, as now in 120, they are at 115.48 and 82.02 mm.
+#[test]
+fn a_loading_finds_the_jumps_a_four_times_finer_one_does() {
+    let design = sheet_design(5, 5, "[strings]\nmodulus = 12.0\narea = 3.0\nrest_length = 16.0\n");
+    let jumps = |increments: usize| {
+        let keys = format!("{SOFT_PANELS}increments = {increments}\n");
+        let run = simulate(&design, &spec(&design, &keys), &mut unwatched).expect("the sheet runs to the end");
+        run.increments.into_iter().flat_map(|step| step.jumps).collect::<Vec<_>>()
+    };
+    let (coarse, fine) = (jumps(120), jumps(480));
+    assert!(coarse.len() >= 2 && fine.len() >= 2, "{coarse:?} against {fine:?}");
+    for (c, f) in coarse.iter().zip(&fine).take(2) {
+        assert!((c.length - f.length).abs() < 1e-3, "{c:?} against {f:?}");
+        assert!((c.energy_before - f.energy_before).abs() < 1e-3 * f.energy_before, "{c:?} against {f:?}");
+    }
+}
+
 #[test]
 fn a_sheet_leaves_its_branch_only_by_a_reported_jump() {
     // With bands of 16 mm a 5 x 5 sheet's branch ends in increment 45. Newton's method used to
