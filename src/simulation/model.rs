@@ -257,6 +257,21 @@ pub fn positions_of(u: &DVector<f64>) -> Vec<Vector3<f64>> {
     u.as_slice().chunks_exact(3).map(|p| Vector3::new(p[0], p[1], p[2])).collect()
 }
 
+/// The model of a `rows` × `columns` sheet of the tests' cell (α = 60°, β = 45°, a = 25 mm,
+/// c = 20 mm, ψ = 60° at rest) with the scene's keys `scene`.
+#[cfg(test)]
+pub(super) fn test_sheet(rows: usize, columns: usize, scene: &str) -> BarHingeModel {
+    let design = Design::from_toml(
+        &format!(
+            "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[tessellation]\nrows = {rows}\ncolumns = {columns}\n"
+        ),
+        "sheet",
+    )
+    .unwrap();
+    let table: crate::design::SimulationTable = toml::from_str(scene).unwrap();
+    BarHingeModel::of_sheet(&design, &SimulationSpec::from_table(&table, &design).unwrap())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -373,16 +388,11 @@ bending_ratio = 10"#,
     /// sums differs).
     #[test]
     fn two_threads_assemble_what_one_does() {
-        let design = Design::from_toml(
-            "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[tessellation]\nrows = 5\ncolumns = 5\n",
-            "sheet",
-        )
-        .unwrap();
-        let table: SimulationTable = toml::from_str(
+        let model = test_sheet(
+            5,
+            5,
             "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\nsolver = \"sparse\"",
-        )
-        .unwrap();
-        let model = BarHingeModel::of_sheet(&design, &SimulationSpec::from_table(&table, &design).unwrap());
+        );
         let Some([first, second]) = &model.threads else { panic!("a 5 x 5 sheet assembles on two threads") };
         assert!(!first.is_empty() && !second.is_empty());
         let mut x = model.rest_positions().to_vec();

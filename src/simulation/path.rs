@@ -592,23 +592,17 @@ impl<'a> PathFollower<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::{Design, SimulationTable};
-    use crate::simulation::SimulationSpec;
+    use crate::simulation::model::test_sheet;
 
     /// The tangent is the path's derivative: the central difference of the equilibria 1e-4 mm
     /// either side of one on a 2 × 2 sheet's branch, per mm the driven ends move, matches it.
     #[test]
     fn the_tangent_is_the_paths_derivative() {
-        let design = Design::from_toml(
-            "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[tessellation]\nrows = 2\ncolumns = 2\n",
-            "sheet",
-        )
-        .unwrap();
-        let table: SimulationTable = toml::from_str(
+        let model = test_sheet(
+            2,
+            2,
             "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100",
-        )
-        .unwrap();
-        let model = BarHingeModel::of_sheet(&design, &SimulationSpec::from_table(&table, &design).unwrap());
+        );
         let (h, tolerance) = (1e-4, 1e-10);
         // The free coordinates of the equilibrium followed from rest to 5 mm shorter, then `by`.
         let followed = |by: f64| {
