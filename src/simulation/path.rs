@@ -465,7 +465,7 @@ impl<'a> PathFollower<'a> {
             rung = found;
             let step = -factor.solve(&gradient)?;
             drop(factor);
-            let (start, slope) = (energy(&coordinates), gradient.dot(&step));
+            let (start, slope) = (assembled.energies.total(), gradient.dot(&step));
             // Close to a minimum the decrease a step promises drowns in the energy's round-off
             // and the line search would creep; Newton's method finishes from there.
             if shift == 0.0 && (step.amax() < self.tolerance || -slope <= ENERGY_ROUND_OFF * start.abs()) {
