@@ -257,6 +257,11 @@ pub fn positions_of(u: &DVector<f64>) -> Vec<Vector3<f64>> {
     u.as_slice().chunks_exact(3).map(|p| Vector3::new(p[0], p[1], p[2])).collect()
 }
 
+/// The flat coordinate vector (x0, y0, z0, x1, …) of `positions`: [`positions_of`] reversed.
+pub(super) fn coordinates_of(positions: &[Vector3<f64>]) -> DVector<f64> {
+    DVector::from_iterator(3 * positions.len(), positions.iter().flat_map(|p| p.iter().copied()))
+}
+
 /// The model of a `rows` × `columns` sheet of the tests' cell (α = 60°, β = 45°, a = 25 mm,
 /// c = 20 mm, ψ = 60° at rest) with the scene's keys `scene`.
 #[cfg(test)]

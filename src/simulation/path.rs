@@ -20,7 +20,7 @@
 
 use super::convergence::Convergence;
 use super::linear_solver::ReducedSystem;
-use super::model::{Assembled, BarHingeModel, positions_of};
+use super::model::{Assembled, BarHingeModel, coordinates_of, positions_of};
 use super::pieces::{BISECT_FROM_PIECES, Pieces};
 use crate::pattern::{CellVertex, Crease, Tessellation};
 use nalgebra::{DVector, Vector3};
@@ -232,10 +232,7 @@ impl Supports {
     /// The rest state of `model`, stable when its Hessian on `system`'s coordinates is positive
     /// definite.
     pub fn rest(model: &BarHingeModel, system: &ReducedSystem) -> Equilibrium {
-        let coordinates = DVector::from_iterator(
-            3 * model.mesh().node_count,
-            model.rest_positions().iter().flat_map(|p| p.iter().copied()),
-        );
+        let coordinates = coordinates_of(model.rest_positions());
         let assembled = model.assemble(&positions_of(&coordinates));
         let stable = system.is_positive_definite(&assembled.hessian);
         let balanced = system.free().iter().all(|&dof| assembled.gradient[dof].abs() <= BALANCED_FORCE);

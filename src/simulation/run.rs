@@ -10,7 +10,7 @@ use super::dynamics::{RELEASE_OVERLOAD, Snap, snap};
 use super::effects::nodal_weights;
 use super::limit_points::{LimitPoint, limit_points};
 use super::mesh::CellMesh;
-use super::model::{BarHingeModel, EffectEnergies};
+use super::model::{BarHingeModel, EffectEnergies, coordinates_of};
 use super::path::{Equilibrium, Followed, PathFollower, fixed_node};
 use super::rigid::RigidModel;
 use super::scene::step_count;
@@ -560,10 +560,7 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     let limit_points = limit_points(&path);
     let snap = scene.dynamics.as_ref().and_then(|dynamics| {
         let (release, point) = release_point(&increments, &limit_points)?;
-        let coordinates = DVector::from_iterator(
-            3 * release.positions.len(),
-            release.positions.iter().flat_map(|p| p.iter().copied()),
-        );
+        let coordinates = coordinates_of(&release.positions);
         let force = point.force * (1.0 + RELEASE_OVERLOAD);
         Some(snap(&model, &scene.self_weight, coordinates, force, point.lands_at, dynamics, scene.tolerance))
     });
@@ -616,8 +613,7 @@ fn next_state(
         // The branch's energy at `failed_at`, to first order in the smallest step: its energy
         // where it ended plus the work of that step at its force (N·mm).
         let energy_before = last.energy() + solver.force(&last) * (failed_at - solver.length(&last));
-        let rigid = uniform_positions(model, cell, failed_at);
-        let rigid = DVector::from_iterator(3 * rigid.len(), rigid.iter().flat_map(|p| p.iter().copied()));
+        let rigid = coordinates_of(&uniform_positions(model, cell, failed_at));
         let landing = [last.coordinates.clone(), rigid]
             .into_iter()
             .filter_map(|start| solver.settle(start, failed_at))
