@@ -17,6 +17,22 @@
 //! it left was 0.63 of the tolerance (the 6 × 6 sheet). Without the shrinking contraction, even a
 //! bound of a tenth of the tolerance left one of 6.4 times it (the 5 × 5 sheet, after a soft
 //! mode's overshoot).
+//!
+//! A solve also stalls: past a branch's end, or across a fold its step is too long for, Newton's
+//! corrections cycle (0.023, 1.4, 0.038, 1.3, … mm) or hold still (1.8e-3 mm for 25
+//! iterations) and the solve runs to its cap. [`Convergence::stalled`] says so once
+//! [`STALLED_AFTER`] corrections in a row have not halved the smallest one before them; the
+//! path follower then halves the step at once ([`super::path`]), except in its finest pieces,
+//! where a failure ends the branch and the full cap must fail first.
+
+/// Corrections in a row that do not halve the smallest before them, after which a solve has
+/// stalled. Measured on the scenes of `OnStall` in [`super::path`]: at three, the stiff 4 × 3
+/// sheet lost its path at 70.62 mm (no state of less energy to land on); at five, five of the
+/// six sheets took more Newton iterations than at four (the 10 × 10 template 3,738 against
+/// 3,655, the 6 × 6 sheet 6,331 against 5,574).
+pub(super) const STALLED_AFTER: usize = 4;
+/// A correction makes progress when it is below this fraction of the smallest one before it.
+const PROGRESS_FRACTION: f64 = 0.5;
 
 /// The sizes (largest entries, mm) of one solve's corrections, against its tolerance (mm).
 #[derive(Debug, Clone, Copy)]
@@ -24,17 +40,24 @@ pub(super) struct Convergence {
     tolerance: f64,
     /// The last two corrections' sizes, the older first.
     last: [Option<f64>; 2],
+    /// The smallest correction that made progress ([`PROGRESS_FRACTION`]), and how many came
+    /// after it.
+    smallest: Option<(f64, usize)>,
 }
 
 impl Convergence {
     /// A solve converging to `tolerance` (mm).
     pub fn new(tolerance: f64) -> Self {
-        Convergence { tolerance, last: [None, None] }
+        Convergence { tolerance, last: [None, None], smallest: None }
     }
 
     /// Whether the solve ends with a correction of size `correction` (mm), the corrections
     /// before it given to earlier calls.
     pub fn ends_with(&mut self, correction: f64) -> bool {
+        self.smallest = match self.smallest {
+            Some((smallest, since)) if correction >= PROGRESS_FRACTION * smallest => Some((smallest, since + 1)),
+            _ => Some((correction, 0)),
+        };
         let [older, previous] = self.last;
         self.last = [previous, Some(correction)];
         if correction < self.tolerance {
@@ -45,6 +68,12 @@ impl Convergence {
         contraction <= contraction_before
             && contraction_before < 1.0
             && correction * contraction / (1.0 - contraction) < self.tolerance
+    }
+
+    /// Whether the solve has stalled: its last [`STALLED_AFTER`] corrections did not halve the
+    /// smallest one before them.
+    pub fn stalled(&self) -> bool {
+        self.smallest.is_some_and(|(_, since)| since >= STALLED_AFTER)
     }
 }
 
@@ -83,6 +112,36 @@ mod tests {
         let halving: Vec<f64> = (0..40).map(|k| 1e-6 * 0.5f64.powi(k)).collect();
         let n = taken(&halving).expect("the halvings reach the tolerance");
         assert!(halving[n - 1] < 1e-9, "ended at {:e} mm", halving[n - 1]);
+    }
+
+    /// Whether a solve with `corrections` (mm) has stalled after the last of them.
+    fn stalled(corrections: &[f64]) -> bool {
+        let mut rule = Convergence::new(1e-9);
+        corrections.iter().for_each(|&c| {
+            rule.ends_with(c);
+        });
+        rule.stalled()
+    }
+
+    #[test]
+    fn a_cycling_solve_stalls() {
+        // The 10 × 10 template past a branch's end: corrections alternating between two sizes.
+        let cycle = [9.9e-2, 3.8e-1, 4.5e-2, 5.4e-1, 2.2e-2, 1.5, 3.5e-2, 1.4, 2.3e-2];
+        let first_stalled = (1..=cycle.len()).find(|&n| stalled(&cycle[..n]));
+        assert_eq!(first_stalled, Some(5 + STALLED_AFTER), "2.2e-2 is the last progress");
+        // Holding still.
+        assert!(stalled(&[1.9e-3; 1 + STALLED_AFTER]));
+        assert!(!stalled(&[1.9e-3; STALLED_AFTER]));
+    }
+
+    #[test]
+    fn a_converging_solve_does_not_stall() {
+        // The template cell's quadratic convergence, and a linear one halving a bit faster.
+        assert!(!stalled(&[4.104e-3, 1.005e-3, 2.334e-7, 2.939e-12]));
+        let linear: Vec<f64> = (0..30).map(|k| 1e-3 * 0.45f64.powi(k)).collect();
+        assert!((1..=linear.len()).all(|n| !stalled(&linear[..n])));
+        // Slow progress resets the count: a correction that halves the smallest.
+        assert!(!stalled(&[0.5, 0.2, 0.86, 0.075, 29.0, 2.9, 0.42, 0.03]));
     }
 
     #[test]

@@ -114,6 +114,48 @@ fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64
 /// Equilibria whose tangents are kept: a step's two ends.
 const TANGENTS_KEPT: usize = 2;
 
+/// How long one Newton solve may go on: at most `iterations`, and whether it gives up once it
+/// stalls ([`Convergence::stalled`]).
+#[derive(Debug, Clone, Copy)]
+struct Budget {
+    iterations: usize,
+    on_stall: OnStall,
+}
+
+/// What a Newton solve does once it stalls. A solve in pieces that can still be halved gives
+/// up, and the step is halved at once instead of after the cap; one in the finest pieces goes
+/// on, since its failure ends the branch.
+///
+/// Giving up saves the iterations of solves that were going to fail, and it finds folds that a
+/// long step used to cross: a stalled solve that would have converged in the end often did so
+/// on another branch, within the allowance of the work check ([`BRANCH_WORK_FRACTION`]).
+/// Measured against running every solve to its cap (Newton iterations and jumps, 120
+/// increments unless named):
+/// - the uniform 4 × 3 template at K_b/K_f = 1000 and 10⁵: 1,463 → 1,025 and 1,686 → 1,148,
+///   the CSVs the same byte for byte; the 5 × 5 sheet with bands of 16 mm 3,141 → 2,316, the
+///   same;
+/// - the 10 × 10 template: 3,866 → 3,655, and the seventh jump that 480 increments find
+///   (L = 223.50 mm, 0.22 N·mm released, the nodes moving up to 3.9 mm, the branch's lowest
+///   eigenvalue 4.3e-6 N/mm where it ends); 480 increments report the same seven lengths;
+/// - the stiff 4 × 3 sheet (K_b/K_f = 10⁸, E_p = 10⁹ MPa): 1,994 → 1,934, its first jump at the
+///   rows' branch point, 70.97 mm (the lowest eigenvalue 0.014 N/mm where the branch ends),
+///   instead of 70.76 mm, where the branch had turned unstable; in 6 increments from
+///   72 to 70 mm, 1,430 → 2,951, four folds found at their lengths instead of two jumps at the
+///   ends of increments;
+/// - the 4 × 3 template at K_b/K_f = 10⁷, E_p = 10⁸ MPa in 60 increments: 773 → 4,152, and
+///   the first jumps of 480 increments (71.41 and 70.76 mm), after which it follows a branch
+///   whose panels hold up to 2.9e5 N·mm, as 480 increments do;
+/// - the 6 × 6 sheet with bands of 16 mm: 6,878 → 5,574, 12 jumps instead of 9 (its later
+///   snaps, like every pre-tensioned sheet's, are one of many sequences the model allows);
+/// - the first 10 increments of `examples/simulation_scale.rs`: 742 → 621 on the 12 × 64
+///   sheet, 101 → 71 on the 32 × 32 one;
+/// - the template cell: 428, as before.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum OnStall {
+    GiveUp,
+    GoOn,
+}
+
 /// The path's tangent at one equilibrium: how far its free coordinates move (mm) per mm the
 /// driven ends move, −K_ff⁻¹ K_fd 1.
 struct Tangent {
@@ -342,7 +384,8 @@ impl<'a> PathFollower<'a> {
         while let Some(target) = pieces.next_end(start, length) {
             let retry_on_secant = pieces.count() < BISECT_FROM_PIECES;
             let iterations = if pieces.bisecting() { BISECTING_NEWTON_ITERATIONS } else { MAX_NEWTON_ITERATIONS };
-            let solved = self.solve_at(&current, target, retry_on_secant, iterations);
+            let on_stall = if pieces.are_finest() { OnStall::GoOn } else { OnStall::GiveUp };
+            let solved = self.solve_at(&current, target, retry_on_secant, Budget { iterations, on_stall });
             match solved.filter(|next| self.on_one_branch(&current, next)) {
                 Some(next) => {
                     self.extend_trail(target, &next.coordinates);
@@ -423,14 +466,14 @@ impl<'a> PathFollower<'a> {
         from: &Equilibrium,
         length: f64,
         retry_on_secant: bool,
-        iterations: usize,
+        budget: Budget,
     ) -> Option<Equilibrium> {
         let step = (self.origin - length) - from.coordinates[self.driven[0].0];
         let predictor = &self.tangent(from)?.free_motion * step;
         let mut coordinates = from.coordinates.clone();
         self.driven.iter().for_each(|&(dof, _)| coordinates[dof] += step);
         self.add_free(&mut coordinates, &predictor);
-        if let Some(next) = self.newton(coordinates, iterations) {
+        if let Some(next) = self.newton(coordinates, budget) {
             return Some(next);
         }
         if let [older, newer] = &self.trail[..]
@@ -439,7 +482,7 @@ impl<'a> PathFollower<'a> {
         {
             let mut coordinates = secant([older, newer], length);
             self.driven.iter().for_each(|&(dof, offset)| coordinates[dof] = self.origin - length + offset);
-            return self.newton(coordinates, iterations);
+            return self.newton(coordinates, budget);
         }
         None
     }
@@ -466,7 +509,8 @@ impl<'a> PathFollower<'a> {
             // Close to a minimum the decrease a step promises drowns in the energy's round-off
             // and the line search would creep; Newton's method finishes from there.
             if shift == 0.0 && (step.amax() < self.tolerance || -slope <= ENERGY_ROUND_OFF * start.abs()) {
-                return self.newton(coordinates, MAX_NEWTON_ITERATIONS).filter(|state| state.stable);
+                let budget = Budget { iterations: MAX_NEWTON_ITERATIONS, on_stall: OnStall::GoOn };
+                return self.newton(coordinates, budget).filter(|state| state.stable);
             }
             let mut fraction = 1.0;
             loop {
@@ -517,8 +561,8 @@ impl<'a> PathFollower<'a> {
         best
     }
 
-    /// Newton's method on the free coordinates from `coordinates`, in at most `iterations`
-    /// iterations. On a sparse system, once a correction is below [`REUSE_FACTOR_BELOW`], the
+    /// Newton's method on the free coordinates from `coordinates`, within `budget`. On a sparse
+    /// system, once a correction is below [`REUSE_FACTOR_BELOW`], the
     /// next iteration solves with the factor it has instead of factoring again.
     ///
     /// The correction that ends the solve ([`Convergence`]: below the tolerance, or with the
@@ -530,10 +574,10 @@ impl<'a> PathFollower<'a> {
     /// carried put the force 3.4e-3 of itself off (the stiff 4 × 3 sheet's first ten steps);
     /// carried, it is that of a fresh assembly to round-off. The energies, summed per effect,
     /// cannot be carried: each effect's changes to first order in the correction.
-    fn newton(&mut self, mut coordinates: DVector<f64>, iterations: usize) -> Option<Equilibrium> {
+    fn newton(&mut self, mut coordinates: DVector<f64>, budget: Budget) -> Option<Equilibrium> {
         let mut factor = None;
         let mut convergence = Convergence::new(self.tolerance);
-        for _ in 0..iterations {
+        for _ in 0..budget.iterations {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));
             let free = self.system.free();
@@ -557,6 +601,9 @@ impl<'a> PathFollower<'a> {
                 coordinates += step;
                 assembled.energies = self.model.energies(&positions_of(&coordinates));
                 return Some(Equilibrium { coordinates, assembled, stable, balanced: true });
+            }
+            if budget.on_stall == OnStall::GiveUp && convergence.stalled() {
+                return None;
             }
             add_at(&mut coordinates, free, &correction);
             let reuse = self.system.is_sparse() && correction.amax() < REUSE_FACTOR_BELOW;

@@ -83,6 +83,11 @@ impl Pieces {
         self.bisecting && self.count < self.finest
     }
 
+    /// Whether the pieces are the finest: a failure in them ends the branch.
+    pub fn are_finest(&self) -> bool {
+        self.count == self.finest
+    }
+
     /// Halvings so far, the ones bisecting without a solve included.
     pub fn halvings(&self) -> usize {
         self.halvings

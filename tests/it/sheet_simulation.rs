@@ -22,8 +22,8 @@ const STIFF_PANEL_TOL: f64 = 0.01;
 /// Panels stiff enough that the sheet's own compliance stays well inside the tolerance: with
 /// K_b/K_f = 1e5 and E_p = 1e6 MPa (enough for one cell) a 2 x 3 sheet is already 2 % softer.
 /// Next to W1 the rigid sheet's constraint that its rows share |s| is of second order (W is
-/// even in s), and a sheet ten times softer than these panels parts its rows there at different
-/// |s|, 1.3 % below the rigid energy (see `next_to_the_branch_point_finite_panels_part_their_rows_at_different_s`).
+/// even in s), and a sheet a hundred times softer than these panels parts its rows there at
+/// different |s|, 4.6 % below the rigid energy (see `next_to_the_branch_point_finite_panels_part_their_rows_at_different_s`).
 const STIFF: &str = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
                      bending_ratio = 1e8\npanel_modulus = 1e9\n";
 
@@ -197,6 +197,26 @@ fn at_a_stiff_sheets_branch_point_the_sheet_leaves_along_its_lowest_modes() {
         assert!(jump.energy_after < jump.energy_before, "{jump:?}");
     }
     assert!(run.increments.iter().all(|step| step.stable));
+}
+
+/// A Newton solve that stalls gives up, and the step is halved, instead of running on to its cap
+/// and converging, as it often did, on another branch within the work check's allowance. The
+/// stiff sheet squeezed from 72 to 70 mm in 6 increments used to report two jumps, at the ends
+/// of its fourth and fifth increments (70.667 and 70.333 mm), where the path had turned
+/// unstable; it now finds the rows' branch point where 240 increments do, at 70.97 mm.
+#[test]
+fn a_coarse_loading_of_a_stiff_sheet_finds_its_branch_point() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
+    let design = Design::from_toml(&text, "uniform-4x3").unwrap();
+    let keys = format!("{STIFF}from = 72.0\nto = 70.0\nincrements = 6\n");
+    let run = simulate(&design, &spec(&design, &keys), &mut unwatched).expect("the stiff sheet runs to the end");
+    let jumps: Vec<_> = run.increments.iter().flat_map(|step| step.jumps.iter()).collect();
+    let first = jumps.first().expect("the sheet jumps");
+    assert!((70.9..71.0).contains(&first.length), "{jumps:?}");
+    for jump in &jumps {
+        assert!(jump.energy_after < jump.energy_before, "{jump:?}");
+    }
 }
 
 /// A step that lands far from the tangent's prediction has its energy held to the work more
@@ -492,11 +512,15 @@ fn stiff_panels_follow_the_rigid_sheet_through_the_whole_loading() {
 /// Next to W1 the rigid sheet's rows must share |s|, but there that constraint is of second
 /// order (a row's width is even in s), so a sheet of finite stiffness can part its rows at
 /// different |s| and take the widths' mismatch in its panels, for less energy than the rigid
-/// sheet has in that pattern. The 4 × 3 sheet with panels ten times softer than [`STIFF`] does
-/// so at L = 70.76 mm: rows 0 and 1 reverted at |s| ≈ 0.087 and 0.086, rows 2 and 3 expanded
-/// at 0.082 and 0.080, 1.37 % below the rigid sheet (whose one state there is at t = 0.039).
-/// That is the panels' compliance, not an error of either model: the deviation shrinks as the
-/// panels stiffen (measured 2.4 %, 1.37 %, 3e-5 of the largest energy).
+/// sheet has in that pattern. The 4 × 3 sheet with panels a hundred times softer than
+/// [`STIFF`] does so at L = 70.76 mm, where it lands from a jump: rows 0 and 1 reverted at
+/// |s| ≈ 0.154 and 0.147, rows 2 and 3 expanded at 0.136 and 0.129, 4.6 % below the rigid sheet
+/// (whose one state there is at t = 0.039). That is the panels' compliance, not an error of
+/// either model: the deviation shrinks as the panels stiffen (measured 4.6 %, 0.67 %, 3e-5 of
+/// the largest energy). At ten times softer than [`STIFF`], 60 increments now snap first where
+/// 480 do, at 71.41 and 70.76 mm (landing at 1,154.41 N·mm). Before Newton's solves gave up
+/// once they stalled, the loading stepped over the fold at 71.41 mm and landed at 1,146.09 N·mm,
+/// 1.37 % below the rigid sheet, and the deviations measured 2.4 %, 1.37 % and 3e-5.
 #[test]
 fn next_to_the_branch_point_finite_panels_part_their_rows_at_different_s() {
     let design = sheet_design(4, 3, "");
@@ -509,7 +533,7 @@ fn next_to_the_branch_point_finite_panels_part_their_rows_at_different_s() {
         let run = simulate(&design, &scene, &mut unwatched).expect("the sheet runs");
         let reference = rigid_reference(&design, &scene, &run);
         let (energy, _) = morphcut::commands::deviation(&run, &reference);
-        if ratio == 1e7 {
+        if ratio == 1e6 {
             let scale = reference.iter().flatten().map(|r| r.0.abs()).fold(0.0, f64::max);
             let worst = (0..run.increments.len())
                 .filter_map(|n| Some((n, (run.increments[n].energy() - reference[n]?.0).abs())))
@@ -534,7 +558,7 @@ fn next_to_the_branch_point_finite_panels_part_their_rows_at_different_s() {
         deviations.push(energy);
     }
     assert!(deviations.windows(2).all(|pair| pair[1] < pair[0]), "the deviation shrinks: {deviations:?}");
-    assert!(deviations[1] > STIFF_PANEL_TOL && deviations[2] < 0.01 * STIFF_PANEL_TOL, "{deviations:?}");
+    assert!(deviations[0] > STIFF_PANEL_TOL && deviations[2] < 0.01 * STIFF_PANEL_TOL, "{deviations:?}");
 }
 
 fn scene_file(name: &str, text: &str) -> PathBuf {
