@@ -127,7 +127,7 @@ struct Budget {
 /// on, since its failure ends the branch.
 ///
 /// Giving up saves the iterations of solves that were going to fail, and it finds folds that a
-/// long step used to cross: a stalled solve that would have converged in the end often did so
+/// long step used to cross: a stalled solve that would have converged in the end sometimes did so
 /// on another branch, within the allowance of the work check ([`BRANCH_WORK_FRACTION`]).
 /// Measured against running every solve to its cap (Newton iterations and jumps, 120
 /// increments unless named):

@@ -200,7 +200,7 @@ fn at_a_stiff_sheets_branch_point_the_sheet_leaves_along_its_lowest_modes() {
 }
 
 /// A Newton solve that stalls gives up, and the step is halved, instead of running on to its cap
-/// and converging, as it often did, on another branch within the work check's allowance. The
+/// and converging, as it sometimes did, on another branch within the work check's allowance. The
 /// stiff sheet squeezed from 72 to 70 mm in 6 increments used to report two jumps, at the ends
 /// of its fourth and fifth increments (70.667 and 70.333 mm), where the path had turned
 /// unstable; it now finds the rows' branch point where 240 increments do, at 70.97 mm.
