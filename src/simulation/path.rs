@@ -127,8 +127,8 @@ struct Budget {
 /// on, since its failure ends the branch.
 ///
 /// Giving up saves the iterations of solves that were going to fail, and it finds folds that a
-/// long step used to cross: a stalled solve that would have converged in the end sometimes did so
-/// on another branch, within the allowance of the work check ([`BRANCH_WORK_FRACTION`]).
+/// long step used to cross: a stalled solve that would have converged in the end sometimes did
+/// so on another branch, within the allowance of the work check ([`BRANCH_WORK_FRACTION`]).
 /// Measured against running every solve to its cap (Newton iterations and jumps, 120
 /// increments unless named):
 /// - the uniform 4 × 3 template at K_b/K_f = 1000 and 10⁵: 1,463 → 1,025 and 1,686 → 1,148,
