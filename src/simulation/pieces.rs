@@ -80,7 +80,7 @@ impl Pieces {
     /// Whether the pieces bisect towards a failed length and are not the finest yet: a failed
     /// solve then only narrows the bracket, and the finest pieces try again.
     pub fn bisecting(&self) -> bool {
-        self.bisecting && self.count < self.finest
+        self.bisecting && !self.are_finest()
     }
 
     /// Whether the pieces are the finest: a failure in them ends the branch.
@@ -100,7 +100,7 @@ impl Pieces {
         if self.done == self.count {
             return None;
         }
-        if self.bisecting && self.failed_end == Some(self.done + 1) && self.count < self.finest {
+        if self.bisecting && self.failed_end == Some(self.done + 1) && !self.are_finest() {
             self.halve();
         }
         Some(start + (end - start) * f64::from(self.done + 1) / f64::from(self.count))
