@@ -28,7 +28,8 @@ pub struct Sheet {
     pub reference_label: Label,
 }
 
-/// A piece turned to its smallest bounding box and moved to the origin.
+/// A piece turned to its smallest bounding box and moved to the origin, its labels not yet
+/// fitted: a piece may be turned again before it is placed ([`fit_labels`]).
 struct Placed {
     piece: Piece,
     size: [f64; 2],
@@ -80,14 +81,23 @@ fn orient(piece: &Piece) -> Placed {
 
 fn settle(piece: &Piece, angle: f64) -> Placed {
     let rotation = nalgebra::Rotation2::new(angle);
-    let mut turned = transform(piece, |p| rotation * p);
-    // Labels stay horizontal on the sheet: fit them to the piece as it now lies.
-    let outline = turned.outline.clone();
-    turned.labels =
-        turned.labels.iter().flat_map(|label| fit_label(label, label.within.as_deref().unwrap_or(&outline))).collect();
+    let turned = transform(piece, |p| rotation * p);
     let (lo, hi) = bounds(turned.outline.iter().copied());
     let moved = transform(&turned, |p| p - lo.coords);
     Placed { piece: moved, size: [hi.x - lo.x, hi.y - lo.y] }
+}
+
+/// `placed` with its labels fitted to the piece as it lies on the sheet, where they stay
+/// horizontal. Fitted only once the piece is turned for good: a label broken into stacked lines
+/// and then turned a quarter would put its lines side by side, over each other.
+fn fit_labels(mut placed: Placed) -> Placed {
+    let piece = &mut placed.piece;
+    piece.labels = piece
+        .labels
+        .iter()
+        .flat_map(|label| fit_label(label, label.within.as_deref().unwrap_or(&piece.outline)))
+        .collect();
+    placed
 }
 
 /// Height kept along a sheet's bottom edge for the reference rectangle, its label and gaps (mm).
@@ -153,7 +163,7 @@ pub fn layout(pieces: &[Piece], fab: &FabricationSpec) -> Result<Vec<Sheet>, Fab
                     ),
                 });
             }
-            placed.push(fit);
+            placed.push(fit_labels(fit));
         }
         placed.sort_by(|a, b| b.size[1].total_cmp(&a.size[1]).then(b.size[0].total_cmp(&a.size[0])));
         let mut number = 0;
@@ -230,4 +240,28 @@ fn empty_sheet(material: Material, number: usize, fab: &FabricationSpec) -> Shee
         within: None,
     };
     Sheet { material, number, size: fab.sheet, pieces: Vec::new(), reference, reference_label }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::Design;
+    use crate::layers::Face;
+
+    #[test]
+    fn a_piece_turned_to_lie_flat_has_its_label_fitted_as_it_lies() {
+        let design = Design::from_toml("[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n", "flat")
+            .expect("a valid cell");
+        // Upright, 8 mm wide, the label would break into three stacked lines; turned to lie flat,
+        // 40 mm wide, it fits on one line at its own size.
+        let outline = vec![P2::new(0.0, 0.0), P2::new(8.0, 0.0), P2::new(8.0, 40.0), P2::new(0.0, 40.0)];
+        let piece = Piece::labelled("cover B2 outer", Material::Cover, (Vec::new(), Face::Outer), outline, 2.0);
+        let sheets = layout(&[piece], design.fabrication()).expect("the piece fits");
+        let laid = &sheets[0].pieces[0];
+        let (lo, hi) = bounds(laid.outline.iter().copied());
+        assert!(hi.x - lo.x > hi.y - lo.y, "the piece lies flat");
+        let texts: Vec<&str> = laid.labels.iter().map(|label| label.text.as_str()).collect();
+        assert_eq!(texts, ["cover B2 outer"]);
+        assert_eq!(laid.labels[0].height, 2.0);
+    }
 }

@@ -182,3 +182,50 @@ fn clearance_grows_with_the_gap_left_at_the_hinge() {
     };
     assert!(with_width(1.5) < with_width(2.5) && with_width(2.5) < with_width(3.5));
 }
+
+/// Width of a character over the cap height that a label box is taken to have: the label
+/// fitter's own, generous, estimate (`label_fit.rs`).
+const CHARACTER_ASPECT: f64 = 0.8;
+
+/// The box a label's text covers, centred on it (mm): its cap height tall.
+fn label_box(label: &morphcut::layers::Label) -> [f64; 4] {
+    let half_width = 0.5 * CHARACTER_ASPECT * label.height * label.text.chars().count() as f64;
+    let half_height = 0.5 * label.height;
+    [label.at.x - half_width, label.at.x + half_width, label.at.y - half_height, label.at.y + half_height]
+}
+
+#[test]
+fn no_two_labels_of_a_piece_are_printed_over_each_other() {
+    let cell = Design::default_design();
+    let sheet_text =
+        std::fs::read_to_string(format!("{}/templates/sheets/programmed-4x3.toml", env!("CARGO_MANIFEST_DIR")))
+            .unwrap();
+    let sheet = Design::from_toml(&sheet_text, "programmed-4x3").unwrap();
+    let sheet_pieces = {
+        let base = morphcut::layers::sheet_base(&sheet).unwrap();
+        let pattern = morphcut::pattern::Tessellation::sheet(sheet.tessellation().rows, sheet.tessellation().columns);
+        let layers = morphcut::layers::sheet_layers(
+            &MorphCell::of(sheet.pattern()),
+            &pattern,
+            sheet.fabrication(),
+            &base.anchors,
+        )
+        .unwrap();
+        [base.pieces, layers.pieces].concat()
+    };
+    for (name, design, pieces) in [
+        ("the default cell", &cell, fabricate(&cell).unwrap().pieces),
+        ("the programmed 4 x 3 sheet", &sheet, sheet_pieces),
+    ] {
+        let sheets = layout(&pieces, design.fabrication()).unwrap();
+        for piece in sheets.iter().flat_map(|sheet| &sheet.pieces) {
+            for (i, a) in piece.labels.iter().enumerate() {
+                for b in &piece.labels[i + 1..] {
+                    let ([a0, a1, a2, a3], [b0, b1, b2, b3]) = (label_box(a), label_box(b));
+                    let apart = a1 <= b0 || b1 <= a0 || a3 <= b2 || b3 <= a2;
+                    assert!(apart, "{name}: '{}' and '{}' of piece '{}' overlap", a.text, b.text, piece.name);
+                }
+            }
+        }
+    }
+}
