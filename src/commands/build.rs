@@ -31,6 +31,19 @@ pub enum Format {
     Html,
 }
 
+impl Format {
+    /// Its name on the command line (`--format NAME`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Svg => "svg",
+            Format::Dxf => "dxf",
+            Format::Pdf => "pdf",
+            Format::Fold => "fold",
+            Format::Html => "html",
+        }
+    }
+}
+
 /// Which DXF dialect to write.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DxfVersion {
@@ -61,7 +74,7 @@ pub struct BuildOptions {
 /// Builds `design` into its output folder and writes a summary to `out`.
 pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Result<PathBuf, Error> {
     if let Some(twice) = options.formats.iter().enumerate().find(|(k, f)| options.formats[..*k].contains(f)) {
-        return Err(Error::Usage(format!("--format lists {:?} twice; give each format once", twice.1)));
+        return Err(Error::Usage(format!("--format lists {} twice; give each format once", twice.1.name())));
     }
     if design.tessellation().is_sheet() {
         return super::build_sheet::build_sheet(design, options, out);

@@ -26,6 +26,17 @@ pub enum TargetKind {
     SnapForce,
 }
 
+impl TargetKind {
+    /// What it is called in the report, as a person would say it.
+    fn name(self) -> &'static str {
+        match self {
+            TargetKind::Barrier => "barrier",
+            TargetKind::ReverseBarrier => "reverse barrier",
+            TargetKind::SnapForce => "snap force",
+        }
+    }
+}
+
 /// The design key to adjust.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Adjust {
@@ -338,7 +349,8 @@ pub fn tune(
     let what = if request.state.is_some() { "the sheet has that stable state" } else { "the cell bistable" };
     let Some(result) = solve(design, source, request, settings)? else {
         return Err(Error::TargetUnreachable(format!(
-            "no value of {key} in the range tuned makes {what}, so no {kind:?} can be set; see `morphcut check`"
+            "no value of {key} in the range tuned makes {what}, so no {} can be set; see `morphcut check`",
+            kind.name()
         )));
     };
     let state = match &request.state {
@@ -346,8 +358,9 @@ pub fn tune(
         None => String::new(),
     };
     let mut text = format!(
-        "morphcut tune: {}\n  target   {kind:?}{state} = {target} {unit}\n  {key} = {:.6} {key_unit} gives {:.6} {unit}\n",
+        "morphcut tune: {}\n  target   {}{state} = {target} {unit}\n  {key} = {:.6} {key_unit} gives {:.6} {unit}\n",
         design.name(),
+        kind.name(),
         result.value,
         result.achieved
     );

@@ -246,6 +246,7 @@ fn issue_11_item_5_a_failed_build_leaves_the_folder_as_it_was() {
     let dir = scratch("all-or-nothing");
     let output = morphcut(&["build", "--format", "svg,svg", "--out", dir.join("twice").to_str().unwrap()]);
     assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(stderr(&output).contains("--format lists svg twice"), "named as it was given: {}", stderr(&output));
     assert!(!dir.join("twice").exists());
 
     let out = dir.join("out");

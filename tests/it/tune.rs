@@ -44,6 +44,9 @@ fn snap_force_and_reverse_barrier_targets_through_other_keys() {
         let out = scratch(&format!("{key}.toml"));
         let output = morphcut(&["tune", "--target", target, "--adjust", adjust, "--out", out.to_str().unwrap()]);
         assert_eq!(output.status.code(), Some(0), "{target}: {}", String::from_utf8_lossy(&output.stderr));
+        let said = if key == "min" { "target   snap force = 5 N\n" } else { "target   reverse barrier = 10 N*mm\n" };
+        let report = String::from_utf8_lossy(&output.stdout);
+        assert!(report.contains(said), "{target}, said as a person says it: {report}");
         let json = checked(&out);
         let achieved = if key == "min" {
             -json["force"]["min"]["value"].as_f64().unwrap()
