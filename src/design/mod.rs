@@ -16,7 +16,7 @@ pub use file::{
 pub use scene::{
     DynamicsTable, Effect, LengthEnd, Loading, Mesh, SceneFile, SimulationOutput, SimulationTable, Solver,
 };
-pub use validate::Findings;
+pub use validate::{Findings, readable};
 pub use validate::{MAX_NAME_LEN, MAX_ROWS, range};
 
 /// The embedded default design: the paper's prototype (`templates/prototype.toml`).

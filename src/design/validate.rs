@@ -3,6 +3,17 @@
 use super::{Design, DesignError, DesignFile, FieldError, HingeSpec, PatternSpec, StringSpec};
 use crate::units::deg_to_rad;
 
+/// `value` as a person reads it in a message: as written for everyday magnitudes, in exponent
+/// form past them (1e300, not three hundred digits).
+pub fn readable(value: f64) -> String {
+    let magnitude = value.abs();
+    if magnitude != 0.0 && magnitude.is_finite() && !(1e-6..1e9).contains(&magnitude) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
 /// Collects field errors in file order, so every problem is reported at once.
 #[derive(Default)]
 pub struct Findings(pub Vec<FieldError>);
@@ -21,7 +32,7 @@ impl Findings {
         } else if !(lo..=hi).contains(&value) {
             self.add(
                 field,
-                format!("{value}{unit}"),
+                format!("{}{unit}", readable(value)),
                 format!("must lie in [{lo}, {hi}]{unit}, the range morphcut models"),
             );
             false
@@ -36,7 +47,7 @@ impl Findings {
             self.add(field, format!("{value}"), "is not a finite number");
             false
         } else if value <= 0.0 {
-            self.add(field, format!("{value}{unit}"), "must be positive");
+            self.add(field, format!("{}{unit}", readable(value)), "must be positive");
             false
         } else {
             true

@@ -293,8 +293,9 @@ pub enum SimulationError {
     #[error(
         "the bar-and-hinge solver lost the equilibrium path at L = {length:.4} mm (increment {increment}), even with steps of \
          {smallest_step:.2e} mm, and found no stable state of lower energy to jump to, from there, from the rigid cell's shape or \
-         along its lowest modes; the panels may be \
-         too soft for this cell: raise simulation.bending_ratio or simulation.panel_modulus, or simulate up to this L"
+         along its lowest modes; the panels may be too soft for this cell (raise simulation.bending_ratio or \
+         simulation.panel_modulus), or so much stiffer than its creases that double precision cannot balance them (lower \
+         them), or simulate up to this L"
     )]
     LostPath {
         /// Where it stopped (mm).

@@ -4,6 +4,7 @@
 use super::effects::{LayerPatch, layer_patches};
 use crate::design::{
     Design, DesignError, Effect, Findings, LengthEnd, Loading, Mesh, SimulationOutput, SimulationTable, Solver,
+    readable,
 };
 use crate::layers::{CoverSection, fabricate};
 use crate::pattern::{Crease, MorphCell, Tessellation};
@@ -98,25 +99,38 @@ impl SimulationSpec {
         let bending_ratio = check_bending_ratio(table, effects.contains(&Effect::PanelBending), &mut findings);
         findings.positive("simulation.panel_modulus", table.panel_modulus, " MPa");
         findings.positive("simulation.bar_area", table.bar_area, " mm^2");
-        findings.positive("simulation.tolerance", table.tolerance, " mm");
         let cell = MorphCell::of(design.pattern());
         let contact_angle = check_contact_angle(table, &cell, &mut findings);
         let rows = design.tessellation().rows;
+        let problems_before_loading = findings.0.len();
         let lengths = check_loading(table, &cell, rows, &mut findings);
         let (increments, frames) = check_increments_and_frames(table, &mut findings);
+        // The loading's steps are counted only from ends and increments that are valid.
+        let loading_valid = findings.0.len() == problems_before_loading;
         let rest_length = rows as f64 * cell.length_at(cell.rest_s());
         let longest_step =
             LONGEST_STEP_FRACTION * (rest_length - rows as f64 * cell.length_at(cell.reverted_s())).abs();
+        let step = match table.loading {
+            Loading::Displacement if loading_valid => {
+                longest_step.min((lengths[1] - lengths[0]).abs() / increments as f64)
+            }
+            _ => longest_step,
+        };
+        let columns = design.tessellation().columns;
+        let size = rows.max(columns) as f64 * (cell.a() + cell.c());
+        check_tolerance(table.tolerance, size, step, &mut findings);
         let gravity_direction = check_gravity_direction(table, &mut findings);
         let dynamics = table.dynamics.as_ref().map(|d| check_dynamics(d, table, &effects, &mut findings));
         let (self_weight, cover_sections) = check_layers(design, &effects, dynamics.is_some(), &mut findings);
         let steps = |increments| loading_steps(lengths, increments, rest_length, longest_step);
-        if table.loading == Loading::Displacement {
+        if table.loading == Loading::Displacement && loading_valid {
             check_loading_steps(steps(increments), longest_step, &mut findings);
         }
         if design.tessellation().is_sheet() {
             check_sheet_scene(table, &effects, &mut findings);
-            check_sheet_cost(design, table.mesh, increments, steps, &mut findings);
+            if loading_valid {
+                check_sheet_cost(design, table.mesh, increments, steps, &mut findings);
+            }
         }
         if table.outputs.is_empty() {
             findings.add("simulation.outputs", "[]", "lists nothing to write; name some of csv, plot, fold");
@@ -148,6 +162,46 @@ impl SimulationSpec {
             cover_sections,
             dynamics,
         })
+    }
+}
+
+/// A coordinate's round-off relative to the largest coordinate, about 45 units in the last
+/// place: a Newton correction below it times the model's size is round-off, which no solve can
+/// be asked to reach.
+const COORDINATE_ROUND_OFF: f64 = 1e-14;
+/// Largest Newton tolerance, as a fraction of a step of L: a coarser one cannot tell one step's
+/// equilibrium from the next (the template cell lost its path at increment 76 with 0.1 mm
+/// against its steps of 0.17 mm).
+const MAX_TOLERANCE_PER_STEP: f64 = 0.01;
+
+/// The Newton tolerance `tolerance` (mm): positive, above the round-off of coordinates as large
+/// as `size` (mm), and at most [`MAX_TOLERANCE_PER_STEP`] of the loading's steps of `step` (mm).
+fn check_tolerance(tolerance: f64, size: f64, step: f64, findings: &mut Findings) {
+    const FIELD: &str = "simulation.tolerance";
+    if !findings.positive(FIELD, tolerance, " mm") {
+        return;
+    }
+    let (finest, coarsest) = (COORDINATE_ROUND_OFF * size, MAX_TOLERANCE_PER_STEP * step);
+    let value = format!("{} mm", readable(tolerance));
+    if tolerance < finest {
+        findings.add(
+            FIELD,
+            value,
+            format!(
+                "is below the round-off of coordinates as large as this model's (about {size:.0} mm), which no \
+                 Newton solve can reach; use at least {finest:.1e} mm"
+            ),
+        );
+    } else if tolerance > coarsest {
+        findings.add(
+            FIELD,
+            value,
+            format!(
+                "is more than {:.0} % of the loading's steps of {step:.3} mm, too coarse to tell one step's \
+                 equilibrium from the next; use at most {coarsest:.1e} mm",
+                100.0 * MAX_TOLERANCE_PER_STEP
+            ),
+        );
     }
 }
 
@@ -494,7 +548,7 @@ fn check_loading(table: &SimulationTable, cell: &MorphCell, rows: usize, finding
                 if !(length.is_finite() && *length > shortest && *length < longest) {
                     findings.add(
                         field,
-                        format!("{length} mm"),
+                        format!("{} mm", readable(*length)),
                         format!("must lie between {shortest:.3} mm and {longest:.3} mm, where the cell folds flat"),
                     );
                 }
@@ -556,6 +610,7 @@ fn check_increments_and_frames(table: &SimulationTable, findings: &mut Findings)
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::design::FieldError;
 
     /// The default loading, rest to reverted in 120 increments, is one step an increment however
     /// its lengths round; an increment a hair longer than two steps takes three.
@@ -578,5 +633,50 @@ mod tests {
         let step = scene.longest_step;
         assert_eq!(step_count(1.0, 1.0 + 2.0 * step * (1.0 + 1e-6), step), 3);
         assert_eq!((step_count(1.0, 1.0, step), step_count(1.0, 1.0 + 1e-12, step)), (0, 1));
+    }
+
+    /// The problems `keys` (added to a compliant scene of the template's cell) make, by field.
+    fn problems(keys: &str) -> Vec<FieldError> {
+        let design =
+            Design::from_toml("[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n", "cell").unwrap();
+        let text = format!(
+            "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\n{keys}"
+        );
+        let table: SimulationTable = toml::from_str(&text).unwrap();
+        match SimulationSpec::from_table(&table, &design) {
+            Ok(_) => Vec::new(),
+            Err(DesignError::Invalid(problems)) => problems,
+            Err(other) => panic!("{other}"),
+        }
+    }
+
+    /// A tolerance below the coordinates' round-off never converges, and one near a step of L
+    /// converges on anything: both are refused with the bound they break. Measured on this cell
+    /// before the bounds: 1e-300 mm and 0.1 mm lost the path, 1e-12 mm and 1e-3 mm ran through.
+    #[test]
+    fn a_newton_tolerance_out_of_reach_or_too_coarse_is_refused() {
+        for good in ["tolerance = 1e-12", "tolerance = 1e-3", "tolerance = 1e-9\nincrements = 1920"] {
+            assert_eq!(problems(good), Vec::new(), "{good}");
+        }
+        for (bad, reason) in [
+            ("tolerance = 1e-300", "below the round-off"),
+            ("tolerance = 1e-13", "below the round-off"),
+            ("tolerance = 0.01", "more than 1 % of the loading's steps of 0.170 mm"),
+            ("tolerance = 1e-3\nincrements = 1920", "more than 1 % of the loading's steps of 0.011 mm"),
+        ] {
+            let found = problems(bad);
+            assert_eq!(found.len(), 1, "{bad}: {found:?}");
+            assert_eq!(found[0].field, "simulation.tolerance");
+            assert!(found[0].reason.contains(reason), "{bad}: {}", found[0].reason);
+        }
+    }
+
+    /// A loading end out of range is one problem, said in a number a person can read, and no
+    /// count of steps is made up from it.
+    #[test]
+    fn an_end_far_out_of_range_is_one_readable_problem() {
+        let found = problems("from = 1e300");
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!((found[0].field.as_str(), found[0].value.as_str()), ("simulation.from", "1e300 mm"));
     }
 }

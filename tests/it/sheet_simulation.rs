@@ -667,14 +667,17 @@ fn a_large_sheet_cannot_ask_for_hours_of_increments() {
     // and 132 increments from rest to reverted are 132 steps.
     assert!(err.contains("18891 coordinates") && err.contains("ask for at most 132"), "{err}");
     assert!(SimulationSpec::from_table(&table, &sheet_design(2, 2, "")).is_ok());
-    // Past reverted, to 90 mm, the loading is 136 steps of at most 1/120 of the range from rest
-    // to reverted however few increments it asks for, more than the sheet's 132.
-    let few = |to: f64| -> SimulationTable {
-        toml::from_str(&format!("{}to = {to}\n", keys.replace("increments = 1000", "increments = 2"))).unwrap()
+    // From 400 mm, past rest, to 110 mm, past reverted (the path runs from 109.8 to 409.8 mm),
+    // the loading is 160 steps of at most 1/120 of the range from rest to reverted, its lead-in
+    // from rest included (16 + 2 × 72), however few increments it asks for: more than the
+    // sheet's 132. (An end off the path is its own problem, and no steps are counted from it.)
+    let few = |from: f64, to: f64| -> SimulationTable {
+        let keys = keys.replace("increments = 1000", "increments = 2");
+        toml::from_str(&format!("{keys}from = {from}\nto = {to}\n")).unwrap()
     };
-    let err = SimulationSpec::from_table(&few(90.0), &large).expect_err("too long a loading").to_string();
-    assert!(err.contains("takes 136 steps of L") && err.contains("shorten it with simulation.from"), "{err}");
-    assert!(SimulationSpec::from_table(&few(200.0), &large).is_ok(), "a shorter loading of it fits");
+    let err = SimulationSpec::from_table(&few(400.0, 110.0), &large).expect_err("too long a loading").to_string();
+    assert!(err.contains("takes 160 steps of L") && err.contains("shorten it with simulation.from"), "{err}");
+    assert!(SimulationSpec::from_table(&few(367.0, 200.0), &large).is_ok(), "a shorter loading of it fits");
 }
 
 /// A sheet's scene with an effect the rigid sheet has not (gravity) is not compared with it: the
