@@ -80,6 +80,21 @@ const BRANCH_ENERGY_FLOOR: f64 = 1e-9;
 const BALANCED_FORCE: f64 = 1e-6;
 /// Descent steps allowed when the cell settles after a jump.
 const MAX_SETTLE_ITERATIONS: usize = 500;
+/// A descent has stuck at a saddle once this many steps in a row, each on a shifted Hessian,
+/// lowered the energy by less than [`STUCK_DECREASE`] of itself: it gives up, and the jump is
+/// sought from the rigid sheet or along the unstable modes. Measured on the 10 × 10 template,
+/// the 5 × 5 and 6 × 6 sheets with bands of 16 mm, the uniform 4 × 3 template at K_b/K_f = 1000
+/// and 10⁵, the stiff 4 × 3 sheet (K_b/K_f = 10⁸, E_p = 10⁹ MPa; 120 increments, and 6 from 72
+/// to 70 mm) and the 4 × 3 template at K_b/K_f = 10⁷, E_p = 10⁸ MPa in 60 increments: the
+/// descents that land crept so for at most 68 steps in a row (the 6 × 6 sheet); the four that
+/// ran to [`MAX_SETTLE_ITERATIONS`] and failed, from where a stiff sheet's branch ended at its
+/// branch point, crept for 305 to 499, leaving the saddle by a factor of about 1.0035 in the
+/// gradient a step (on the 10⁷ loading the ladder's foot, 1e-8 of the largest diagonal entry,
+/// is 5.6 N/mm, and that growth puts the negative eigenvalue near 0.02 N/mm). Giving up there leaves every CSV the same byte for byte, and the stiff sheet's
+/// loading takes 1,589 Newton iterations instead of 1,934, the 10⁷ one 3,142 instead of 4,152.
+const STUCK_ITERATIONS: usize = 150;
+/// See [`STUCK_ITERATIONS`]: a decrease this small of the energy, relative to it.
+const STUCK_DECREASE: f64 = 1e-10;
 /// First diagonal shift of an indefinite Hessian, relative to its largest diagonal entry.
 const SHIFT_START: f64 = 1e-8;
 /// Most tenfold shifts tried: from 1e-8 of the diagonal to 1e22 of it, past any finite Hessian.
@@ -495,6 +510,7 @@ impl<'a> PathFollower<'a> {
         let energy = |x: &DVector<f64>| self.model.energies(&positions_of(x)).total();
         // The last iteration's rung on the ladder of shifts, where the next one's search starts.
         let mut rung = 0;
+        let mut stuck = 0;
         for _ in 0..MAX_SETTLE_ITERATIONS {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));
@@ -513,17 +529,22 @@ impl<'a> PathFollower<'a> {
                 return self.newton(coordinates, budget).filter(|state| state.stable);
             }
             let mut fraction = 1.0;
-            loop {
+            let reached = loop {
                 let mut trial = coordinates.clone();
                 self.add_free(&mut trial, &(&step * fraction));
-                if energy(&trial) <= start + ARMIJO * fraction * slope {
+                let reached = energy(&trial);
+                if reached <= start + ARMIJO * fraction * slope {
                     coordinates = trial;
-                    break;
+                    break reached;
                 }
                 fraction *= 0.5;
                 if fraction < MIN_STEP_FRACTION {
                     return None;
                 }
+            };
+            stuck = if shift > 0.0 && start - reached < STUCK_DECREASE * start.abs() { stuck + 1 } else { 0 };
+            if stuck == STUCK_ITERATIONS {
+                return None;
             }
         }
         None
