@@ -165,8 +165,17 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         }
         .map_err(plot_error)?;
         if let Some(label) = &curve.label {
-            let length = 12 * style.line as i32;
-            drawn.label(label.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + length, y)], line));
+            // The legend's sample is drawn as the curve is: a line, or two dashes.
+            let line_width = style.line as i32;
+            let (first, second) = if curve.dashed {
+                let (dash, gap) = (5 * line_width, 3 * line_width);
+                (vec![(0, 0), (dash, 0)], vec![(dash + gap, 0), (2 * dash + gap, 0)])
+            } else {
+                (vec![(0, 0), (12 * line_width, 0)], Vec::new())
+            };
+            drawn.label(label.clone()).legend(move |at| {
+                EmptyElement::at(at) + PathElement::new(first.clone(), line) + PathElement::new(second.clone(), line)
+            });
             labelled = true;
         }
     }

@@ -28,6 +28,34 @@ fn colour(patterns: &[Vec<usize>]) -> (RGBColor, bool) {
     if reverted == 0 { (BLACK, false) } else { (rgb(PALETTE[(reverted - 1) % PALETTE.len()]), row_zero) }
 }
 
+/// Stable states closer than this on the chart, as a fraction of each axis's span, share one
+/// marker and one label ("2, 3"): apart, their numbers would print over each other.
+const SHARED_MARKER: [f64; 2] = [0.015, 0.03];
+/// States this close (mm, N·mm) are the same point: patterns alike, whose marker already names
+/// the first of them.
+const SAME_POINT: f64 = 1e-6;
+
+/// A marker per stable state of `analysis` on `energy`, numbered as `check` lists them.
+fn mark_states(energy: &mut LineChart, analysis: &SheetAnalysis) {
+    let span = [energy.x_range.1 - energy.x_range.0, energy.y_range.1 - energy.y_range.0];
+    let shared = [SHARED_MARKER[0] * span[0], SHARED_MARKER[1] * span[1]];
+    let mut numbered: Vec<(f64, f64)> = Vec::new();
+    for (k, state) in analysis.states.iter().enumerate() {
+        let at = (state.length, state.energy);
+        let near = |point: (f64, f64), tolerance: [f64; 2]| {
+            (point.0 - at.0).abs() <= tolerance[0] && (point.1 - at.1).abs() <= tolerance[1]
+        };
+        if numbered.iter().any(|&point| near(point, [SAME_POINT; 2])) {
+            continue;
+        }
+        numbered.push(at);
+        match energy.markers.iter_mut().find(|marker| near(marker.at, shared)) {
+            Some(marker) => marker.label += &format!(", {}", k + 1),
+            None => energy.markers.push(Marker { at, label: format!("{}", k + 1) }),
+        }
+    }
+}
+
 /// The two charts: energy against length, and the squeezing force.
 pub fn sheet_charts(curves: &[PatternCurve], analysis: &SheetAnalysis) -> [LineChart; 2] {
     let energy_curves: Vec<Curve> = curves
@@ -50,14 +78,7 @@ pub fn sheet_charts(curves: &[PatternCurve], analysis: &SheetAnalysis) -> [LineC
         0.06,
         true,
     );
-    let mut marked: Vec<(f64, f64)> = Vec::new();
-    for (k, state) in analysis.states.iter().enumerate() {
-        let at = (state.length, state.energy);
-        if marked.iter().all(|m| (m.0 - at.0).abs() > 1e-6 || (m.1 - at.1).abs() > 1e-6) {
-            marked.push(at);
-            energy.markers.push(Marker { at, label: format!("{}", k + 1) });
-        }
-    }
+    mark_states(&mut energy, analysis);
     let rest = analysis.expanded.map(|k| analysis.states[k].length);
     let mut squeeze: Vec<Curve> = curves
         .iter()
@@ -113,4 +134,32 @@ pub fn sheet_landscape_svg(curves: &[PatternCurve], analysis: &SheetAnalysis, ti
         root.present().map_err(plot_error)?;
     }
     Ok(buffer)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::Design;
+    use crate::mechanics::SheetModel;
+
+    /// On the programmed 4 × 3 template, states 2 and 3 lie 0.05 mm and 9.6 N·mm apart (states 3
+    /// to 5 at one point): one marker says "2, 3", and every state is named on some marker.
+    #[test]
+    fn states_too_close_to_label_apart_share_a_marker() {
+        let text = include_str!("../../templates/sheets/programmed-4x3.toml");
+        let model = SheetModel::of(&Design::from_toml(text, "programmed-4x3").unwrap());
+        let analysis = model.analyze();
+        let [energy, _] = sheet_charts(&model.landscape(), &analysis);
+        let labels: Vec<&str> = energy.markers.iter().map(|marker| marker.label.as_str()).collect();
+        assert!(labels.contains(&"2, 3"), "{labels:?}");
+        let named: Vec<usize> =
+            labels.iter().flat_map(|label| label.split(", ")).map(|number| number.parse().unwrap()).collect();
+        for (k, state) in analysis.states.iter().enumerate() {
+            let same = |j: &usize| {
+                let other = &analysis.states[*j - 1];
+                (other.length - state.length).abs() <= SAME_POINT && (other.energy - state.energy).abs() <= SAME_POINT
+            };
+            assert!(named.iter().any(same), "state {} is named", k + 1);
+        }
+    }
 }

@@ -154,9 +154,10 @@ fn plot_draws_a_curve_per_class_of_patterns() {
     let entries =
         texts.iter().filter(|t| t.ends_with("reverted") || t.ends_with("alike") || t.ends_with("to W1")).count();
     assert_eq!(entries, 8 + 4, "8 energy curves and 4 squeezing curves in the legends: {texts:?}");
-    // States of one class lie on one point; the first of each is numbered.
-    for state in [1, 2, 3, 6, 9, 12, 15, 16] {
-        assert!(texts.contains(&state.to_string().as_str()), "state {state} marked: {texts:?}");
+    // States of one class lie on one point; the first of each is numbered, and classes whose
+    // points lie too close to label apart share one marker.
+    for marker in ["1", "2, 3", "6, 9", "12, 15", "16"] {
+        assert!(texts.contains(&marker), "states {marker} marked: {texts:?}");
     }
     let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).expect("a valid SVG");
     assert!(tree.size().width() >= 1000.0);
