@@ -167,15 +167,18 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         if let Some(label) = &curve.label {
             // The legend's sample is drawn as the curve is: a line, or two dashes.
             let line_width = style.line as i32;
-            let (first, second) = if curve.dashed {
+            let entry = drawn.label(label.clone());
+            if curve.dashed {
                 let (dash, gap) = (5 * line_width, 3 * line_width);
-                (vec![(0, 0), (dash, 0)], vec![(dash + gap, 0), (2 * dash + gap, 0)])
+                entry.legend(move |at| {
+                    EmptyElement::at(at)
+                        + PathElement::new(vec![(0, 0), (dash, 0)], line)
+                        + PathElement::new(vec![(dash + gap, 0), (2 * dash + gap, 0)], line)
+                });
             } else {
-                (vec![(0, 0), (12 * line_width, 0)], Vec::new())
-            };
-            drawn.label(label.clone()).legend(move |at| {
-                EmptyElement::at(at) + PathElement::new(first.clone(), line) + PathElement::new(second.clone(), line)
-            });
+                let length = 12 * line_width;
+                entry.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + length, y)], line));
+            }
             labelled = true;
         }
     }
