@@ -90,8 +90,10 @@ const MAX_SETTLE_ITERATIONS: usize = 500;
 /// ran to [`MAX_SETTLE_ITERATIONS`] and failed, from where a stiff sheet's branch ended at its
 /// branch point, crept for 305 to 499, leaving the saddle by a factor of about 1.0035 in the
 /// gradient a step (on the 10⁷ loading the ladder's foot, 1e-8 of the largest diagonal entry,
-/// is 5.6 N/mm, and that growth puts the negative eigenvalue near 0.02 N/mm). Giving up there leaves every CSV the same byte for byte, and the stiff sheet's
-/// loading takes 1,589 Newton iterations instead of 1,934, the 10⁷ one 3,142 instead of 4,152.
+/// is 5.6 N/mm, and that growth puts the negative eigenvalue near 0.02 N/mm). Giving up there
+/// leaves every CSV the same byte for byte, and the stiff sheet's loading takes 1,589 Newton
+/// iterations instead of 1,934, the 10⁷ one 3,142 instead of 4,152. A foot set by the negative
+/// eigenvalue would leave such saddles sooner, but changes where other descents land.
 const STUCK_ITERATIONS: usize = 150;
 /// See [`STUCK_ITERATIONS`]: a decrease this small of the energy, relative to it.
 const STUCK_DECREASE: f64 = 1e-10;
