@@ -11,7 +11,7 @@ use crate::export::{
 use crate::layers::{AsBuilt, BillOfMaterials, Fabrication, Sheet, layout};
 use crate::mechanics::{AnalysisSettings, Stability};
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Relative difference between the design's and the built string area worth a note.
 const AREA_NOTE_TOL: f64 = 1e-9;
@@ -120,9 +120,15 @@ pub fn build(design: &Design, options: &BuildOptions, out: &mut dyn Write) -> Re
     write_output(&dir, OutputKind::Build, design.name(), &files)?;
 
     summary += &materials_and_bands(fabrication, bom);
-    summary += &format!("\nwrote {} files to {}\n", files.len() + 1, dir.display());
+    summary += &written(&files, &dir);
     out.write_all(summary.as_bytes()).map_err(stdout_error)?;
     Ok(dir)
+}
+
+/// The build's last line: how many files it wrote, its manifest with them, and where. The
+/// manifest lists each; a sheet's build writes hundreds.
+pub(super) fn written(files: &[OutputFile], dir: &Path) -> String {
+    format!("\nwrote {} files to {}\n", files.len() + 1, dir.display())
 }
 
 /// What the analysis says, before anything is written: the two models' verdicts, the holes,

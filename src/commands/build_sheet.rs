@@ -89,15 +89,13 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
     }
     let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(design.name()));
     write_output(&dir, OutputKind::Build, design.name(), &files)?;
-    let names: Vec<&str> = files.iter().map(|file| file.name.as_str()).collect();
     let summary = format!(
-        "morphcut build: {} ({} rows x {} columns)\n  {} stable states in the rigid model\n{cut_summary}  wrote {} and manifest.json to {}\n",
+        "morphcut build: {} ({} rows x {} columns)\n  {} stable states in the rigid model\n{cut_summary}{}",
         design.name(),
         sheet.rows,
         sheet.columns,
         analysis.states.len(),
-        names.join(", "),
-        dir.display()
+        super::build::written(&files, &dir)
     );
     out.write_all(summary.as_bytes()).map_err(|source| Error::Io { path: "<stdout>".into(), source })?;
     Ok(dir)

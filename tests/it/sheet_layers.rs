@@ -216,7 +216,7 @@ fn issue_16_decorative_paper_keeps_its_margin_on_every_edge() {
 }
 
 /// `build` writes cover, adhesive and decorative sheets for a sheet: a cover outline and a
-/// decorative outline for every panel, each labelled with its panel.
+/// decorative outline for every panel, each labelled with its panel, and says how many files.
 #[test]
 fn issue_16_a_sheet_builds_its_covers_adhesive_and_decorative_paper() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-layers");
@@ -229,6 +229,10 @@ fn issue_16_a_sheet_builds_its_covers_adhesive_and_decorative_paper() {
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(stdout.contains("back from the creases between cells parallel to c1"), "{stdout}");
+    // The last line counts what the folder holds, the manifest with it, as a cell's build does.
+    let written = std::fs::read_dir(&dir).unwrap().count();
+    let last = format!("wrote {written} files to {}\n", dir.display());
+    assert!(stdout.ends_with(&last), "ends with {last:?}: {stdout}");
     let design = template("uniform-4x3");
     let spec = design.tessellation();
     let panels = 4 * spec.rows * spec.columns;

@@ -433,7 +433,9 @@ fn issue_16_a_sheet_builds_its_base_in_svg_dxf_and_pdf() {
         .unwrap();
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(stdout.contains("uniform-4x3-assembly.pdf"), "the guide among the files: {stdout}");
+    let manifest = std::fs::read_to_string(dir.join("manifest.json")).unwrap();
+    assert!(manifest.contains("\"uniform-4x3-assembly.pdf\""), "the guide among the files: {manifest}");
+    assert!(dir.join("uniform-4x3-assembly.pdf").is_file(), "the guide written");
     // A sheet has hundreds of bands and panels: the summary says what was done to them once.
     assert!(stdout.contains("hinge bands are shortened at their ends"), "{stdout}");
     assert!(!stdout.contains("hinge band is shortened"), "no line per band: {stdout}");
