@@ -16,8 +16,9 @@ use std::path::{Path, PathBuf};
 
 /// The largest design or scene file read (bytes): a design is a few kB.
 pub const DESIGN_SIZE_LIMIT: u64 = 1 << 20;
-/// The largest manifest read (bytes).
-pub const MANIFEST_SIZE_LIMIT: u64 = 4 << 20;
+/// The largest manifest read (bytes): twice what the largest sheet's build writes (12 x 64
+/// cells in every format, about 15 MB), so morphcut always reads back its own.
+pub const MANIFEST_SIZE_LIMIT: u64 = 32 << 20;
 /// Attempts at an unused temporary name before giving up.
 const TEMPORARY_NAME_ATTEMPTS: usize = 64;
 

@@ -17,7 +17,7 @@ pub use scene::{
     DynamicsTable, Effect, LengthEnd, Loading, Mesh, SceneFile, SimulationOutput, SimulationTable, Solver,
 };
 pub use validate::{Findings, readable};
-pub use validate::{MAX_NAME_LEN, MAX_ROWS, range};
+pub use validate::{MAX_COLUMNS, MAX_NAME_LEN, MAX_ROWS, range};
 
 /// The embedded default design: the paper's prototype (`templates/prototype.toml`).
 pub const DEFAULT_DESIGN: &str = include_str!("../../templates/prototype.toml");

@@ -655,3 +655,37 @@ fn issue_16_a_name_with_a_comma_keeps_the_bill_in_its_columns() {
         assert!(csv.lines().all(|line| line.split(',').count() == columns), "{file}: {csv}");
     }
 }
+
+/// The largest sheet a design may ask for, with the longest name, builds in every format, and
+/// builds again into its own folder: morphcut reads back the manifest it wrote, replaces its own
+/// files and leaves nothing else.
+#[test]
+fn the_largest_sheet_builds_again_into_its_own_folder() {
+    use morphcut::design::{MAX_COLUMNS, MAX_NAME_LEN, MAX_ROWS};
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-nets").join("largest");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let name = "L".repeat(MAX_NAME_LEN);
+    let text = std::fs::read_to_string(template("uniform-4x3")).unwrap();
+    let text = text
+        .replace("name = \"uniform-4x3\"", &format!("name = \"{name}\""))
+        .replace("rows = 4 ", &format!("rows = {MAX_ROWS} "))
+        .replace("columns = 3 ", &format!("columns = {MAX_COLUMNS} "));
+    let design = dir.join("largest.toml");
+    std::fs::write(&design, &text).unwrap();
+    let out = dir.join("out");
+    let mut written = Vec::new();
+    for run in ["first", "second"] {
+        let output = Command::new(env!("CARGO_BIN_EXE_morphcut"))
+            .args(["build", design.to_str().unwrap(), "--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{run} build: {}", String::from_utf8_lossy(&output.stderr));
+        let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+        assert!(stdout.contains(&format!("({MAX_ROWS} rows x {MAX_COLUMNS} columns)")), "{stdout}");
+        written.push(stdout.lines().last().unwrap().to_string());
+    }
+    assert_eq!(written[0], written[1], "the second build writes what the first did");
+    let files = std::fs::read_dir(&out).unwrap().count();
+    assert_eq!(written[1], format!("wrote {files} files to {}", out.display()), "nothing else in the folder");
+}
