@@ -23,46 +23,92 @@ fn build_guide(paper: &str) -> PathBuf {
     dir.join("prototype-assembly.pdf")
 }
 
-/// Every word's box from `pdftotext -bbox`: (page width, page height, xmin, ymin, xmax, ymax, word).
-fn words(pdf: &Path) -> Vec<(f64, f64, f64, f64, f64, f64, String)> {
+/// A word as `pdftotext -bbox` boxes it (pt, y down from the top of its page).
+#[derive(Debug)]
+struct Word {
+    /// Its page (0-based) and the page's width and height.
+    page: usize,
+    page_size: [f64; 2],
+    x0: f64,
+    y0: f64,
+    x1: f64,
+    y1: f64,
+    text: String,
+}
+
+impl Word {
+    fn height(&self) -> f64 {
+        self.y1 - self.y0
+    }
+
+    fn centre(&self) -> [f64; 2] {
+        [0.5 * (self.x0 + self.x1), 0.5 * (self.y0 + self.y1)]
+    }
+
+    /// Whether the two boxes overlap by more than `slack` pt each way.
+    fn overlaps(&self, other: &Word, slack: f64) -> bool {
+        self.page == other.page
+            && self.x0 < other.x1 - slack
+            && other.x0 < self.x1 - slack
+            && self.y0 < other.y1 - slack
+            && other.y0 < self.y1 - slack
+    }
+
+    /// Distance from `point` to the box (pt), 0 inside it.
+    fn distance(&self, [x, y]: [f64; 2]) -> f64 {
+        let dx = (self.x0 - x).max(x - self.x1).max(0.0);
+        let dy = (self.y0 - y).max(y - self.y1).max(0.0);
+        dx.hypot(dy)
+    }
+}
+
+/// Every word of `pdf`, page by page.
+fn words(pdf: &Path) -> Vec<Word> {
     let html =
         String::from_utf8(Command::new("pdftotext").arg("-bbox").arg(pdf).arg("-").output().unwrap().stdout).unwrap();
     let attr = |tag: &str, name: &str| -> f64 {
         let start = tag.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
         tag[start..].split('"').next().unwrap().parse().unwrap()
     };
-    let mut page = (0.0, 0.0);
+    let (mut page, mut page_size) = (0, [0.0, 0.0]);
     let mut out = Vec::new();
     for line in html.lines() {
         if line.trim_start().starts_with("<page") {
-            page = (attr(line, "width"), attr(line, "height"));
+            if page_size != [0.0, 0.0] {
+                page += 1;
+            }
+            page_size = [attr(line, "width"), attr(line, "height")];
         } else if line.trim_start().starts_with("<word") {
-            let word = line.split('>').nth(1).unwrap().split('<').next().unwrap().to_string();
-            out.push((
-                page.0,
-                page.1,
-                attr(line, "xMin"),
-                attr(line, "yMin"),
-                attr(line, "xMax"),
-                attr(line, "yMax"),
-                word,
-            ));
+            let text = line.split('>').nth(1).unwrap().split('<').next().unwrap().to_string();
+            let [x0, y0, x1, y1] = ["xMin", "yMin", "xMax", "yMax"].map(|name| attr(line, name));
+            out.push(Word { page, page_size, x0, y0, x1, y1, text });
         }
     }
     out
 }
 
+/// How many base pieces and seams a sheet's build says it cut.
+fn base_counts(stdout: &str) -> (usize, usize) {
+    let base_line = stdout.lines().find(|l| l.trim_start().starts_with("base:")).expect("the base's summary");
+    let words: Vec<&str> = base_line.split_whitespace().collect();
+    let count_of = |noun: &str| -> usize {
+        let at = words.iter().position(|w| *w == noun).expect("a count in the summary");
+        words[at - 1].parse().unwrap()
+    };
+    (count_of("pieces"), count_of("seams"))
+}
+
 /// Every word of guide `what` inside the text column and on its page: 12 mm, inside the 15 mm
 /// margin with room for glyph boxes; only the footer sits in the bottom margin. pdftotext
 /// measures y from the top of the page.
-fn assert_inside_margins(what: &str, words: &[(f64, f64, f64, f64, f64, f64, String)]) {
+fn assert_inside_margins(what: &str, words: &[Word]) {
     let margin = 12.0 * 72.0 / 25.4;
-    for (w, h, x0, y0, x1, y1, word) in words {
+    for Word { page_size: [w, h], x0, y0, x1, y1, text, .. } in words {
         assert!(
             *x0 >= margin && *x1 <= w - margin,
-            "{what}: '{word}' runs out of the text column ({x0:.1}..{x1:.1} of {w})"
+            "{what}: '{text}' runs out of the text column ({x0:.1}..{x1:.1} of {w})"
         );
-        assert!(*y0 >= margin && *y1 <= *h, "{what}: '{word}' leaves the page ({y0:.1}..{y1:.1} of {h})");
+        assert!(*y0 >= margin && *y1 <= *h, "{what}: '{text}' leaves the page ({y0:.1}..{y1:.1} of {h})");
     }
 }
 
@@ -80,7 +126,7 @@ fn the_guide_fits_a4_and_letter_with_every_step() {
         let words = words(&pdf);
         assert!(words.len() > 500, "{paper}: only {} words", words.len());
         assert_inside_margins(paper, &words);
-        let text: Vec<&str> = words.iter().map(|w| w.6.as_str()).collect();
+        let text: Vec<&str> = words.iter().map(|w| w.text.as_str()).collect();
         let joined = text.join(" ");
         for needle in [
             "Will it snap?",
@@ -124,7 +170,7 @@ fn issue_16_a_sheet_has_an_assembly_guide_with_its_join_order() {
         assert!(info.contains("595.276 x 841.89 pts"), "{name}: A4: {info}");
         let words = words(&pdf);
         assert_inside_margins(name, &words);
-        let text: Vec<&str> = words.iter().map(|w| w.6.as_str()).collect();
+        let text: Vec<&str> = words.iter().map(|w| w.text.as_str()).collect();
         let joined = text.join(" ");
         for needle in [
             "What it does",
@@ -139,14 +185,7 @@ fn issue_16_a_sheet_has_an_assembly_guide_with_its_join_order() {
             assert!(joined.contains(needle), "{name}: '{needle}' missing");
         }
         // As many pieces and seams as the build says it cut.
-        let stdout = String::from_utf8_lossy(&output.stdout);
-        let base_line = stdout.lines().find(|l| l.trim_start().starts_with("base:")).expect("the base's summary");
-        let words: Vec<&str> = base_line.split_whitespace().collect();
-        let count_of = |noun: &str| -> usize {
-            let at = words.iter().position(|w| *w == noun).expect("a count in the summary");
-            words[at - 1].parse().unwrap()
-        };
-        let (pieces, seams) = (count_of("pieces"), count_of("seams"));
+        let (pieces, seams) = base_counts(&String::from_utf8_lossy(&output.stdout));
         for piece in 1..=pieces {
             assert!(joined.contains(&format!("base piece {piece}")), "{name}: base piece {piece} missing");
         }
@@ -161,4 +200,104 @@ fn issue_16_a_sheet_has_an_assembly_guide_with_its_join_order() {
             );
         }
     }
+}
+
+/// A sheet too long for one drawing of its plan (issue 16, item 4) gets it in parts of whole
+/// columns, each captioned, at a scale where every label reads: no word on any page of the guide
+/// covers another, every piece's number sits in its white disc clear of every other word and
+/// disc, every piece is numbered, and the guide counts the seams left without their number.
+#[test]
+fn a_long_sheets_plan_comes_in_parts_with_every_label_clear() {
+    if !tools_present() {
+        eprintln!("skipping: qpdf and poppler-utils not installed");
+        return;
+    }
+    // The white disc around a piece's number: 0.8 of its 4 mm text (pt).
+    const DISC_RADIUS: f64 = 3.2 * 72.0 / 25.4;
+    // Text sizes relative to the body's 3.5 mm: a piece's number is 4 mm, a seam's at most 2.8.
+    const PIECE_TEXT: f64 = 4.0 / 3.5;
+    const LARGEST_SEAM_TEXT: f64 = 2.8 / 3.5;
+    // Glyph boxes may touch by this much (pt).
+    const SLACK: f64 = 0.5;
+    let columns = 30;
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("guide").join("long-sheet");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let template = std::fs::read_to_string(format!("{}/templates/sheets/uniform-4x3.toml", env!("CARGO_MANIFEST_DIR")));
+    let text = template
+        .unwrap()
+        .replace("name = \"uniform-4x3\"", "name = \"long\"")
+        .replace("rows = 4 ", "rows = 3 ")
+        .replace("columns = 3 ", &format!("columns = {columns} "));
+    std::fs::write(dir.join("long.toml"), text).unwrap();
+    let out = dir.join("out");
+    let output = Command::new(env!("CARGO_BIN_EXE_morphcut"))
+        .args(["build", dir.join("long.toml").to_str().unwrap(), "--format", "pdf", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let (pieces, seams) = base_counts(&String::from_utf8_lossy(&output.stdout));
+    let words = words(&out.join("long-assembly.pdf"));
+    assert_inside_margins("long", &words);
+    for (k, a) in words.iter().enumerate() {
+        for b in &words[k + 1..] {
+            assert!(!a.overlaps(b, SLACK), "'{}' and '{}' overlap on page {}", a.text, b.text, a.page + 1);
+        }
+    }
+
+    // Most words are body text: sizes are read against its box height.
+    let mut heights: Vec<f64> = words.iter().map(Word::height).collect();
+    heights.sort_by(f64::total_cmp);
+    let body = heights[heights.len() / 2];
+    let numbers: Vec<&Word> = words
+        .iter()
+        .filter(|w| w.text.chars().all(|c| c.is_ascii_digit()) && (w.height() / body - PIECE_TEXT).abs() < 0.05)
+        .collect();
+    for (k, number) in numbers.iter().enumerate() {
+        let centre = number.centre();
+        for other in words.iter().filter(|w| w.page == number.page && !std::ptr::eq(*w, *number)) {
+            assert!(
+                other.distance(centre) >= DISC_RADIUS - SLACK,
+                "piece {}'s disc covers '{}' on page {}",
+                number.text,
+                other.text,
+                number.page + 1
+            );
+        }
+        for other in numbers[k + 1..].iter().filter(|w| w.page == number.page) {
+            let [a, b] = [centre, other.centre()];
+            let apart = (a[0] - b[0]).hypot(a[1] - b[1]);
+            assert!(apart >= 2.0 * DISC_RADIUS, "the discs of pieces {} and {} touch", number.text, other.text);
+        }
+    }
+    let numbered: std::collections::BTreeSet<usize> = numbers.iter().map(|w| w.text.parse().unwrap()).collect();
+    assert_eq!(numbered, (1..=pieces).collect(), "every piece numbered on the plan, and nothing else");
+
+    // The parts: captions "columns Ca to Cb", in order, covering every column once.
+    let text: Vec<&str> = words.iter().map(|w| w.text.as_str()).collect();
+    let column = |word: &str| word.strip_prefix('C').and_then(|n| n.parse::<usize>().ok());
+    let parts: Vec<(usize, usize)> = text
+        .windows(4)
+        .filter(|w| w[0] == "columns" && w[2] == "to")
+        .filter_map(|w| Some((column(w[1])?, column(w[3])?)))
+        .collect();
+    assert!(parts.len() >= 2, "a long sheet's plan in parts: {parts:?}");
+    assert!(text.join(" ").contains(&format!("The plan is in {} parts", parts.len())), "the guide says how many");
+    let mut next = 1;
+    for &(first, last) in &parts {
+        assert!(first == next && last >= first, "parts in order, each column once: {parts:?}");
+        next = last + 1;
+    }
+    assert_eq!(next, columns + 1, "the parts cover every column: {parts:?}");
+
+    // The seams with their number on the plan, and the count of the others the guide gives.
+    let labelled: std::collections::BTreeSet<&str> = words
+        .iter()
+        .filter(|w| w.text.starts_with('S') && w.text[1..].parse::<usize>().is_ok())
+        .filter(|w| w.height() / body < LARGEST_SEAM_TEXT + 0.05)
+        .map(|w| w.text.as_str())
+        .collect();
+    let said = text.windows(4).find(|w| w[1] == "of" && w[2] == "the" && w[3] == seams.to_string());
+    let unlabelled = said.map_or(0, |w| w[0].parse::<usize>().unwrap());
+    assert_eq!(labelled.len() + unlabelled, seams, "the guide counts the seams without a number");
 }

@@ -3,6 +3,7 @@
 
 pub(crate) mod drawing;
 mod flow;
+mod plan;
 mod sheet;
 
 pub use sheet::{SheetGuideInput, write_sheet_guide};

@@ -2,34 +2,18 @@
 //! cutting, a plan of the sheet with its pieces and seams, the order to join the pieces, the
 //! layers, the bands row by row, and the test.
 
-use super::flow::{Area, Flow, INK};
+use super::flow::Flow;
+use super::plan::Plan;
 use super::{Paper, cut_sheets, fmt, stack_layers};
 use crate::design::Design;
 use crate::export::OutputFile;
-use crate::export::pdf_canvas::{Align, Canvas, pdf_bytes, text_width};
-use crate::layers::polygon::{P2, bounds};
+use crate::export::pdf_canvas::pdf_bytes;
 use crate::layers::{JoinPlan, Material, Piece, Sheet, SheetBands, SheetBase, SheetLayers, join_plan};
 use crate::mechanics::{SheetAnalysis, SheetModel};
-use crate::pattern::{PathPoint, Tessellation, sheet_positions};
-use nalgebra::Vector2;
+use crate::pattern::Tessellation;
 
 /// States listed one by one in the guide; beyond, one per energy level.
 const SHOWN_STATES: usize = 8;
-/// Fills of the pieces on the plan, in turn.
-const PIECE_FILLS: [&str; 6] = ["#cfe2f3", "#fce5cd", "#d9ead3", "#ead1dc", "#fff2cc", "#d0e0e3"];
-/// Seams on the plan.
-const SEAM_INK: &str = "#cc0000";
-/// Seam numbers on the plan (page mm): this fraction of the shortest seam, within these sizes;
-/// a number longer than its seam, or on another, is left to the pieces.
-const SEAM_TEXT_FRACTION: f64 = 0.3;
-const MIN_PLAN_TEXT: f64 = 1.4;
-const MAX_PLAN_TEXT: f64 = 2.8;
-/// Piece numbers on the plan (page mm), each in a white disc.
-const PIECE_TEXT: f64 = 4.0;
-/// The plan's tallest drawing (mm).
-const PLAN_HEIGHT: f64 = 150.0;
-/// Room on the plan's left and bottom for the column and row labels (mm).
-const PLAN_ROOM: f64 = 6.0;
 
 /// Everything a sheet's guide is made from.
 pub struct SheetGuideInput<'a> {
@@ -68,7 +52,8 @@ pub fn write_sheet_guide(input: &SheetGuideInput, paper: Paper) -> Vec<u8> {
     pdf_bytes(&title, flow.finish(&title).into_iter().map(|page| page.into_page()).collect())
 }
 
-/// One row per laser sheet: its files (the formats after their common name), material, number.
+/// One row per laser sheet: its files (their common name, the endings in brackets), material,
+/// number.
 fn sheet_files(files: &[OutputFile]) -> Vec<Vec<String>> {
     let mut rows: Vec<(String, String, usize, Vec<String>)> = Vec::new();
     for file in files {
@@ -83,7 +68,7 @@ fn sheet_files(files: &[OutputFile]) -> Vec<Vec<String>> {
     }
     rows.into_iter()
         .map(|(name, material, sheet, formats)| {
-            vec![format!("{name} {}", formats.join(" ")), material, sheet.to_string()]
+            vec![format!("{name} ({})", formats.join(", ")), material, sheet.to_string()]
         })
         .collect()
 }
@@ -212,148 +197,33 @@ fn materials(flow: &mut Flow, input: &SheetGuideInput) {
     ));
 }
 
-/// The sheet from above, fitted to a drawing: every vertex in plan (mm on the sheet), the scale
-/// to the page, and the seam numbers that fit without overlapping.
-struct Plan {
-    /// Every vertex of the sheet at rest, seen from above (mm).
-    points: Vec<P2>,
-    /// The plan's lower-left corner (mm).
-    lo: P2,
-    /// Page mm per sheet mm.
-    scale: f64,
-    /// The drawing's height (page mm).
-    height: f64,
-    /// The piece each panel is in.
-    owner: Vec<usize>,
-    /// Seam numbers: where (page mm from the plan's lower-left corner), and the text.
-    seam_labels: Vec<(P2, String)>,
-    /// Their size (page mm).
-    seam_text: f64,
-}
-
-impl Plan {
-    /// The plan of `input`'s sheet drawn `width` page mm wide, less [`PLAN_ROOM`], and as tall as
-    /// the sheet's proportions ask, within [`PLAN_HEIGHT`].
-    fn new(input: &SheetGuideInput, width: f64) -> Plan {
-        let cell = input.model.cell();
-        let rows: Vec<PathPoint> = vec![cell.at(cell.rest_s()); input.analysis.shape[0]];
-        let signs = vec![1.0; rows.len()];
-        let (x, _) = sheet_positions(cell, input.pattern, &rows, &signs);
-        let points: Vec<P2> = x.iter().map(|p| P2::new(p.x, p.y)).collect();
-        let mut owner = vec![0; input.pattern.panels.len()];
-        for (index, piece) in input.base.net.pieces.iter().enumerate() {
-            for laid in &piece.panels {
-                owner[laid.face] = index;
-            }
-        }
-        let (lo, hi) = bounds(points.iter().copied());
-        let height = ((width - PLAN_ROOM) * (hi.y - lo.y) / (hi.x - lo.x) + PLAN_ROOM).min(PLAN_HEIGHT);
-        let scale = ((width - PLAN_ROOM) / (hi.x - lo.x)).min((height - PLAN_ROOM) / (hi.y - lo.y));
-        let seams = &input.base.net.seams;
-        let ends = |crease: usize| input.pattern.creases[crease].vertices.map(|v| P2::from((points[v] - lo) * scale));
-        let shortest = seams.iter().map(|s| ends(s.crease)).map(|[a, b]| (b - a).norm()).fold(f64::INFINITY, f64::min);
-        let seam_text = (SEAM_TEXT_FRACTION * shortest).clamp(MIN_PLAN_TEXT, MAX_PLAN_TEXT);
-        // Greedily, in seam order: each number beside its seam where it fits along the seam and
-        // clear of every number already placed.
-        let mut seam_labels: Vec<(P2, String)> = Vec::new();
-        let mut boxes: Vec<(P2, P2)> = Vec::new();
-        for seam in seams {
-            let [a, b] = ends(seam.crease);
-            let text = format!("S{}", seam.number);
-            let width = text_width(&text, seam_text);
-            if width >= (b - a).norm() {
-                continue;
-            }
-            // Above a seam along the length, to the left of one across it: the text's box moved
-            // off the line's middle until it clears the line.
-            let along = (b - a).normalize() * if b.x < a.x { -1.0 } else { 1.0 };
-            let normal = Vector2::new(-along.y, along.x);
-            let clear_of_line = 0.5 * width * normal.x.abs() + 0.5 * seam_text * normal.y.abs() + 0.2 * seam_text;
-            let centre = P2::from((a.coords + b.coords) * 0.5) + normal * clear_of_line;
-            let half = Vector2::new(0.5 * width, 0.5 * seam_text);
-            let extent = (centre - half, centre + half);
-            // Text is placed by its baseline's middle.
-            let at = P2::new(centre.x, centre.y - 0.35 * seam_text);
-            let clear =
-                |(lo, hi): &(P2, P2)| extent.1.x < lo.x || hi.x < extent.0.x || extent.1.y < lo.y || hi.y < extent.0.y;
-            if boxes.iter().all(clear) {
-                boxes.push(extent);
-                seam_labels.push((at, text));
-            }
-        }
-        Plan { points, lo, scale, height, owner, seam_labels, seam_text }
-    }
-}
-
 /// Step 2: the sheet from above, each piece in its colour, the seams in red with their numbers.
 fn plan_view(flow: &mut Flow, input: &SheetGuideInput) {
-    flow.heading("Step 2. Find where each piece goes", 160.0);
-    let plan = Plan::new(input, flow.width());
+    let plan = Plan::new(input.model.cell(), input.pattern, &input.base.net, flow.width());
+    // The heading, its paragraph and the first drawing on one page.
+    flow.heading("Step 2. Find where each piece goes", plan.parts[0].height + 40.0);
     let mut text = "The sheet at rest, seen from above: the inner face, the face the base sheets show, with the labels. \
                     Each base piece is one colour, numbered as it is on its sheet (base piece N); the red lines are the \
                     seams, with their numbers, and every other line a hinge engraved in a piece. Rows run along the \
                     length (R1 at the left), columns across (C1 at the bottom)."
         .to_string();
-    let unlabelled = input.base.net.seams.len() - plan.seam_labels.len();
+    if plan.parts.len() > 1 {
+        text += &format!(
+            " The plan is in {} parts, each a band of columns; a piece in two parts is numbered in both.",
+            plan.parts.len()
+        );
+    }
+    let seams = input.base.net.seams.len();
+    let unlabelled = seams - plan.labelled_seams();
     if unlabelled > 0 {
         text += &format!(
-            " {unlabelled} of the {} seams have no room for their number here: both sides of every seam are labelled on \
-             the pieces.",
-            input.base.net.seams.len()
+            " {unlabelled} of the {seams} seams have no room for their number here: both sides of every seam are \
+             labelled on the pieces."
         );
     }
     flow.paragraph(&text);
-    flow.drawing(plan.height, |canvas, area| draw_plan(canvas, area, input, &plan));
-}
-
-fn draw_plan(canvas: &mut Canvas, area: Area, input: &SheetGuideInput, plan: &Plan) {
-    let origin = Vector2::new(area.x + PLAN_ROOM, area.y + PLAN_ROOM);
-    let map = |p: &P2| P2::from((p - plan.lo) * plan.scale + origin);
-    let pattern = input.pattern;
-    let points = &plan.points;
-    for (index, face) in pattern.panels.iter().enumerate() {
-        let corners: Vec<P2> = face.vertices.iter().map(|&v| map(&points[v])).collect();
-        canvas.fill(&corners, PIECE_FILLS[plan.owner[index] % PIECE_FILLS.len()]);
-        canvas.stroke(&corners, true, "#888888", 0.1);
-    }
-    for seam in &input.base.net.seams {
-        let [a, b] = pattern.creases[seam.crease].vertices.map(|v| map(&points[v]));
-        canvas.stroke(&[a, b], false, SEAM_INK, 0.5);
-    }
-    for (at, text) in &plan.seam_labels {
-        canvas.text(&(at + origin), plan.seam_text, text, Align::Center, SEAM_INK);
-    }
-    for (index, piece) in input.base.net.pieces.iter().enumerate() {
-        // On the piece's panel nearest its panels' middle, so an L-shaped piece keeps its number.
-        let centre = |face: usize| {
-            let corners = pattern.panels[face].vertices.map(|v| map(&points[v]));
-            P2::from(corners.iter().map(|p| p.coords).sum::<Vector2<f64>>() / 4.0)
-        };
-        let centres: Vec<P2> = piece.panels.iter().map(|laid| centre(laid.face)).collect();
-        let mean = P2::from(centres.iter().map(|p| p.coords).sum::<Vector2<f64>>() / centres.len() as f64);
-        let at = centres.iter().min_by(|p, q| (*p - mean).norm().total_cmp(&(*q - mean).norm())).expect("a panel");
-        let size = PIECE_TEXT;
-        let disc: Vec<P2> = (0..24)
-            .map(|k| {
-                let angle = std::f64::consts::TAU * k as f64 / 24.0;
-                at + Vector2::new(angle.cos(), angle.sin()) * (0.8 * size)
-            })
-            .collect();
-        canvas.fill(&disc, "#ffffff");
-        canvas.stroke(&disc, true, INK, 0.2);
-        canvas.text(&P2::new(at.x, at.y - 0.35 * size), size, &(index + 1).to_string(), Align::Center, INK);
-    }
-    // Row labels along the length, column labels across, at the cells' central vertices.
-    let columns = input.analysis.shape[1];
-    for (k, vertices) in pattern.cell_vertices.iter().enumerate() {
-        let [row, column] = [k / columns, k % columns];
-        let o = map(&points[vertices[0]]);
-        if column == 0 {
-            canvas.text(&P2::new(o.x, area.y + 1.0), 2.5, &format!("R{}", row + 1), Align::Center, INK);
-        }
-        if row == 0 {
-            canvas.text(&P2::new(area.x + 2.5, o.y - 0.9), 2.5, &format!("C{}", column + 1), Align::Center, INK);
-        }
+    for part in &plan.parts {
+        flow.drawing(part.height, |canvas, area| plan.draw(canvas, area, part));
     }
 }
 
