@@ -42,7 +42,7 @@ fn describe(run: &SimulationRun) -> (String, String) {
     let events: Vec<String> = snaps
         .iter()
         .map(|snap| {
-            let rows: Vec<String> = snap.rows.iter().map(|(row, to)| format!("row {row} {to}")).collect();
+            let rows: Vec<String> = snap.rows.iter().map(|(row, to)| format!("row {} {to}", row + 1)).collect();
             format!(
                 "L = {:.2} mm: {}; F {:.2} → {:.2} N, U {:.1} → {:.1} N·mm",
                 snap.length,
@@ -134,7 +134,7 @@ fn main() {
         out,
         "\n![Force and energy of the uniform 4 × 3 sheet against its length, and its frames at K_b/K_f = 10⁵](sheet-snaps.svg)\n\n\
          Under the curves, the uniform sheet at K_b/K_f = 10⁵ at rest and after each of its snaps, \
-         seen from above and in front, row 0 at the left, the cells on the reverted branch \
+         seen from above and in front, row 1 at the left, the cells on the reverted branch \
          in darker shades.\n\n\
          `morphcut simulate` of the same scene writes these curves with the rigid sheet's beside them, the \
          rows' reverted cells per increment in its CSV, and the sheet's shape at every increment in its \

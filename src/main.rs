@@ -238,11 +238,11 @@ enum Command {
         /// The design key to adjust.
         #[arg(long, value_enum, default_value = "strings.rest_length")]
         adjust: Adjust,
-        /// On a sheet: the stable state aimed at, by its reverted rows (e.g. 0,2).
-        #[arg(long, value_delimiter = ',')]
+        /// On a sheet: the stable state aimed at, by its reverted rows, from 1 (e.g. 1,3).
+        #[arg(long, value_delimiter = ',', value_parser = commands::parse_row)]
         state: Option<Vec<usize>>,
-        /// On a sheet: adjust this row's bands (tessellation.strings.KEY[ROW]) instead of every row's.
-        #[arg(long)]
+        /// On a sheet: adjust this row's bands (from 1, as on the pieces) instead of every row's.
+        #[arg(long, value_parser = commands::parse_row)]
         row: Option<usize>,
         /// Write the tuned design here (comments and key order kept); never over an existing file.
         #[arg(long)]

@@ -33,5 +33,5 @@ pub use load::{load_design, load_design_source, load_scene};
 pub use plot::plot;
 pub use simulate::{deviation, rigid_reference, simulate};
 pub use sweep::{Axis, PointResult, SWEEP_SETTINGS, parse_axis, sweep, sweep_grid};
-pub use tune::{Adjust, TargetKind, TuneRequest, TuneResult, edited_source, parse_target, solve, tune};
+pub use tune::{Adjust, TargetKind, TuneRequest, TuneResult, edited_source, parse_row, parse_target, solve, tune};
 pub use view::{view, view_simulation};

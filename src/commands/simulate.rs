@@ -346,7 +346,7 @@ fn rows_summary(run: &SimulationRun) -> String {
         text += "  rows: no row changes branch along the loading\n";
     }
     for snap in &snaps {
-        let rows: Vec<String> = snap.rows.iter().map(|(row, branch)| format!("row {row} {branch}")).collect();
+        let rows: Vec<String> = snap.rows.iter().map(|(row, branch)| format!("row {} {branch}", row + 1)).collect();
         text += &format!(
             "  rows: at increment {} (L = {:.3} mm) {}; the force goes from {:.4} N to {:.4} N, the energy from {:.4} to {:.4} N*mm\n",
             snap.increment,
@@ -360,7 +360,7 @@ fn rows_summary(run: &SimulationRun) -> String {
     }
     if let Some(last) = run.increments.last() {
         let end: Vec<String> = run.row_branches(last).iter().map(RowBranch::to_string).collect();
-        text += &format!("  rows at the end, row 0 first: {}\n", end.join(", "));
+        text += &format!("  rows at the end, row 1 first: {}\n", end.join(", "));
     }
     text
 }

@@ -67,18 +67,19 @@ pub struct TuneRequest {
     pub target: f64,
     /// The strings key adjusted.
     pub adjust: Adjust,
-    /// On a sheet, the row whose key (`tessellation.strings.KEY[row]`) is adjusted; `None`
-    /// adjusts `strings.KEY`, which every row without an override of it follows.
+    /// On a sheet, the row (index from 0) whose key (`tessellation.strings.KEY[row]`) is
+    /// adjusted; `None` adjusts `strings.KEY`, which every row without an override of it follows.
     pub row: Option<usize>,
-    /// On a sheet, the stable state aimed at, by its reverted rows (its first minimum).
+    /// On a sheet, the stable state aimed at, by its reverted rows (indices from 0; its first
+    /// minimum).
     pub state: Option<Vec<usize>>,
 }
 
 impl TuneRequest {
-    /// The adjusted key as the design file spells it.
+    /// The adjusted key as the design file spells it, with the row as a person numbers it.
     fn key(&self) -> String {
         match self.row {
-            Some(row) => format!("tessellation.strings.{}[{row}]", self.adjust.key()),
+            Some(row) => format!("tessellation.strings.{}[{row}] (row {})", self.adjust.key(), row + 1),
             None => format!("strings.{}", self.adjust.key()),
         }
     }
@@ -123,7 +124,7 @@ fn with_value(file: &DesignFile, name: &str, request: &TuneRequest, rows: &[f64]
     Design::from_file(file, name).ok()
 }
 
-/// Every row's current value of the adjusted key (mm, MPa or mm²), row 0 first.
+/// Every row's current value of the adjusted key (mm, MPa or mm²), row 1 first.
 fn row_values(design: &Design, adjust: Adjust) -> Vec<f64> {
     let rest_width = {
         let cell = crate::pattern::MorphCell::of(design.pattern());
@@ -354,7 +355,7 @@ pub fn tune(
         )));
     };
     let state = match &request.state {
-        Some(rows) => format!(" of the state with rows {rows:?} reverted"),
+        Some(rows) => format!(" of the state with {}", crate::report::reverted_rows_label(rows)),
         None => String::new(),
     };
     let mut text = format!(
@@ -405,7 +406,7 @@ fn check_request(design: &Design, request: &TuneRequest) -> Result<(), Error> {
         (Some(_), false) => return usage("--state: the design is one cell; --state chooses a sheet's state".into()),
         (None, true) => {
             return usage(format!(
-                "tessellation = {} x {}: tune a sheet's state, e.g. --state 0,2 (its reverted rows, as `morphcut check` lists them)",
+                "tessellation = {} x {}: tune a sheet's state, e.g. --state 1,3 (its reverted rows, as `morphcut check` lists them)",
                 sheet.rows, sheet.columns
             ));
         }
@@ -413,10 +414,11 @@ fn check_request(design: &Design, request: &TuneRequest) -> Result<(), Error> {
     }
     if let Some(state) = &request.state {
         if let Some(&row) = state.iter().find(|&&row| row >= sheet.rows) {
-            return usage(format!("--state {row}: the sheet has rows 0 to {}", sheet.rows - 1));
+            return usage(format!("--state {}: the sheet has rows 1 to {}", row + 1, sheet.rows));
         }
         if state.windows(2).any(|pair| pair[0] >= pair[1]) {
-            return usage(format!("--state {state:?}: list each reverted row once, in ascending order"));
+            let typed: Vec<String> = state.iter().map(|row| (row + 1).to_string()).collect();
+            return usage(format!("--state {}: list each reverted row once, in ascending order", typed.join(",")));
         }
         if state.is_empty() {
             return usage("--state: the expanded sheet has no barrier of its own; name the reverted rows".into());
@@ -427,8 +429,16 @@ fn check_request(design: &Design, request: &TuneRequest) -> Result<(), Error> {
     }
     match request.row {
         Some(_) if !sheet.is_sheet() => usage("--row: the design is one cell; --row chooses a sheet's row".into()),
-        Some(row) if row >= sheet.rows => usage(format!("--row {row}: the sheet has rows 0 to {}", sheet.rows - 1)),
+        Some(row) if row >= sheet.rows => usage(format!("--row {}: the sheet has rows 1 to {}", row + 1, sheet.rows)),
         _ => Ok(()),
+    }
+}
+
+/// Parses a row as a person numbers it, from 1 (R1 on the pieces), into its index from 0.
+pub fn parse_row(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(row) if row >= 1 => Ok(row - 1),
+        _ => Err(format!("'{text}' is not a row: rows are numbered from 1, as on the pieces (R1)")),
     }
 }
 

@@ -30,7 +30,7 @@ pub struct DesignFile {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TessellationTable {
-    /// Rows, along crease X (the period X − Y); row 0 first.
+    /// Rows, along crease X (the period X − Y); row 1 (R1 on the pieces) first.
     #[serde(default = "one")]
     pub rows: i64,
     /// Columns, across the width (the period c1 − c2).

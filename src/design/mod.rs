@@ -50,7 +50,7 @@ pub struct TessellationSpec {
     pub rows: usize,
     /// Columns, across the width.
     pub columns: usize,
-    /// The strings of each row, row 0 first: the design's `[strings]` where not overridden.
+    /// The strings of each row, row 1 first: the design's `[strings]` where not overridden.
     pub row_strings: Vec<StringSpec>,
 }
 

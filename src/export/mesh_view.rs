@@ -45,8 +45,8 @@ pub fn mesh_picture(mesh: &CellMesh, step: &Increment) -> Picture {
     }
 }
 
-/// The length, then on a sheet the rows that are reverted and those parted: "79.6 mm: row 0
-/// reverted", "68.7 mm: rows 1–3 reverted", "57.8 mm: all reverted", "95.3 mm: row 2: 1 of 3
+/// The length, then on a sheet the rows (from 1) that are reverted and those parted: "79.6 mm:
+/// row 1 reverted", "68.7 mm: rows 2–4 reverted", "57.8 mm: all reverted", "95.3 mm: row 2: 1 of 3
 /// cells". Short enough to stand over a fifth of the plot's width.
 fn caption(mesh: &CellMesh, step: &Increment) -> String {
     let [rows, columns] = mesh.pattern.shape;
@@ -58,17 +58,19 @@ fn caption(mesh: &CellMesh, step: &Increment) -> String {
         n if n == rows => vec!["all reverted".into()],
         0 if counts.iter().all(|&n| n == 0) => vec!["all expanded".into()],
         0 => Vec::new(),
-        1 => vec![format!("row {} reverted", reverted[0])],
+        1 => vec![format!("row {} reverted", reverted[0] + 1)],
         _ => vec![format!("rows {} reverted", row_list(&reverted))],
     };
     for (row, &n) in counts.iter().enumerate().filter(|&(_, &n)| n > 0 && n < columns) {
-        parts.push(format!("row {row}: {n} of {columns} cells"));
+        parts.push(format!("row {}: {n} of {columns} cells", row + 1));
     }
     format!("{:.1} mm: {}", step.length, parts.join("; "))
 }
 
-/// Rows in increasing order, runs of three or more as a range: "0, 1", "1–3", "0, 2–5".
+/// Rows (indices from 0) in increasing order, numbered from 1, runs of three or more as a range:
+/// "1, 2", "2–4", "1, 3–6".
 fn row_list(rows: &[usize]) -> String {
+    let rows: Vec<usize> = rows.iter().map(|row| row + 1).collect();
     let mut parts = Vec::new();
     let mut start = 0;
     while start < rows.len() {
@@ -122,14 +124,14 @@ mod tests {
     }
 
     #[test]
-    fn rows_are_listed_with_runs_of_three_as_ranges() {
-        assert_eq!(row_list(&[0]), "0");
-        assert_eq!(row_list(&[0, 1]), "0, 1");
-        assert_eq!(row_list(&[1, 2, 3]), "1–3");
-        assert_eq!(row_list(&[0, 2, 3, 4, 5, 7, 8]), "0, 2–5, 7, 8");
+    fn rows_are_numbered_from_1_with_runs_of_three_as_ranges() {
+        assert_eq!(row_list(&[0]), "1");
+        assert_eq!(row_list(&[0, 1]), "1, 2");
+        assert_eq!(row_list(&[1, 2, 3]), "2–4");
+        assert_eq!(row_list(&[0, 2, 3, 4, 5, 7, 8]), "1, 3–6, 8, 9");
     }
 
-    /// A 3 × 2 sheet with row 0 reverted and one cell of row 2: one shape per triangle, the
+    /// A 3 × 2 sheet with row 1 reverted and one cell of row 3: one shape per triangle, the
     /// reverted cells' in the darker fills, and a caption naming both rows.
     #[test]
     fn a_sheet_frame_shades_the_reverted_cells_and_names_their_rows() {
@@ -141,7 +143,7 @@ mod tests {
         let per_cell = mesh.triangles.len() / 6;
         let dark = picture.shapes.iter().filter(|shape| REVERTED_FILLS.contains(&shape.fill)).count();
         assert_eq!(dark, 3 * per_cell, "cells (0, 0), (0, 1) and (2, 1)");
-        assert_eq!(picture.caption, "80.0 mm: row 0 reverted; row 2: 1 of 2 cells");
+        assert_eq!(picture.caption, "80.0 mm: row 1 reverted; row 3: 1 of 2 cells");
         let all = mesh_picture(&mesh, &step(50.0, vec![true; 6], mesh.node_count));
         assert_eq!(all.caption, "50.0 mm: all reverted");
         assert!(all.shapes.iter().all(|shape| REVERTED_FILLS.contains(&shape.fill)));
@@ -150,6 +152,6 @@ mod tests {
             "120.0 mm: all expanded"
         );
         let parted = mesh_picture(&mesh, &step(70.0, vec![false, true, false, false, false, false], mesh.node_count));
-        assert_eq!(parted.caption, "70.0 mm: row 0: 1 of 2 cells");
+        assert_eq!(parted.caption, "70.0 mm: row 1: 1 of 2 cells");
     }
 }

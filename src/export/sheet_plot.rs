@@ -12,7 +12,7 @@ const FORCE_RANGE_FACTOR: f64 = 4.0;
 /// Colours by the number of reverted rows; the expanded sheet is black.
 const PALETTE: [&str; 6] = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"];
 
-/// "none reverted", "row 2 reverted", "rows 0, 3 reverted", and how many patterns are alike.
+/// "none reverted", "row 2 reverted", "rows 1, 4 reverted", and how many patterns are alike.
 fn legend(patterns: &[Vec<usize>]) -> String {
     let rows = crate::report::reverted_rows_label;
     match patterns {
@@ -71,7 +71,7 @@ pub fn sheet_charts(curves: &[PatternCurve], analysis: &SheetAnalysis) -> [LineC
         })
         .collect();
     let mut energy = LineChart::fitted(
-        "stored energy of the sheet, a curve per class of branch patterns (dashed: row 0 reverted)",
+        "stored energy of the sheet, a curve per class of branch patterns (dashed: row 1 reverted)",
         "sheet length (mm)",
         "U (N*mm)",
         energy_curves,

@@ -163,7 +163,7 @@ fn render_row_limits(out: &mut String, limits: &[super::RowLimitReport]) {
                 format!("held reverted alone with {w} and {e}")
             }
         };
-        let _ = writeln!(out, "{head} row {}: {text}", limit.row);
+        let _ = writeln!(out, "{head} row {}: {text}", limit.row + 1);
     }
 }
 

@@ -4,13 +4,14 @@
 use crate::mechanics::{RowLimit, SheetAnalysis};
 use serde::Serialize;
 
-/// "none reverted", "row 2 reverted", "rows 0, 3 reverted": a pattern by its reverted rows.
+/// "none reverted", "row 2 reverted", "rows 1, 4 reverted": a pattern by its reverted rows
+/// (indices from 0), numbered from 1 as on the pieces (R1 is row 1).
 pub fn reverted_rows_label(rows: &[usize]) -> String {
     match rows {
         [] => "none reverted".to_string(),
-        [row] => format!("row {row} reverted"),
+        [row] => format!("row {} reverted", row + 1),
         _ => {
-            let list: Vec<String> = rows.iter().map(|r| r.to_string()).collect();
+            let list: Vec<String> = rows.iter().map(|r| (r + 1).to_string()).collect();
             format!("rows {} reverted", list.join(", "))
         }
     }

@@ -597,7 +597,7 @@ fn simulate_runs_a_sheet_and_says_which_rows_snap() {
     let (output, out) = simulate_into(&scene, "two-by-two-out");
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
-    assert!(stdout.contains("rows at the end, row 0 first: reverted, reverted"), "{stdout}");
+    assert!(stdout.contains("rows at the end, row 1 first: reverted, reverted"), "{stdout}");
     // Rest to reverted is 40.8 mm: increments of 1.02 mm, each in three steps of 1/120 of that.
     assert!(stdout.contains("in 40 increments (each followed in 3 steps of at most 0.340 mm)"), "{stdout}");
     assert!(stdout.contains("rows: at increment"), "{stdout}");

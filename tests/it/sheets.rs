@@ -142,13 +142,13 @@ fn plot_draws_a_curve_per_class_of_patterns() {
     assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
     let svg = std::fs::read_to_string(&out).unwrap();
     assert!(svg.contains("4 x 3 Morph sheet"));
-    // Four rows: 2 x 4 classes (how many reverted, whether row 0 is), one legend entry each.
+    // Four rows: 2 x 4 classes (how many reverted, whether row 1 is), one legend entry each.
     let texts: Vec<&str> = svg
         .split("<text")
         .skip(1)
         .filter_map(|t| t.split_once('>').and_then(|(_, rest)| rest.split_once("</text>")).map(|(text, _)| text.trim()))
         .collect();
-    for legend in ["none reverted", "row 0 reverted", "row 1 reverted and 2 alike", "rows 0, 1, 2, 3 reverted"] {
+    for legend in ["none reverted", "row 1 reverted", "row 2 reverted and 2 alike", "rows 1, 2, 3, 4 reverted"] {
         assert!(texts.contains(&legend), "{legend} in the legend: {texts:?}");
     }
     let entries =
@@ -239,7 +239,8 @@ fn reverse_barrier(path: &std::path::Path, reverted: &[u64]) -> f64 {
 
 /// `tune` on a sheet sets one row's bands for the reverse barrier of a chosen state; `check`
 /// of the written file gives it, the file keeps its comments, and only that row changes. A
-/// sheet without overrides gains the array, every other row at its current value.
+/// sheet without overrides gains the array, every other row at its current value. `--state`
+/// and `--row` number rows from 1, as the pieces do (R1); `check --json` gives indices from 0.
 #[test]
 fn tune_sets_a_rows_bands_for_a_states_reverse_barrier() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets").join("tune");
@@ -254,9 +255,9 @@ fn tune_sets_a_rows_bands_for_a_states_reverse_barrier() {
         "--target",
         &format!("reverse_barrier={target}"),
         "--state",
-        "1",
+        "2",
         "--row",
-        "1",
+        "2",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -266,8 +267,8 @@ fn tune_sets_a_rows_bands_for_a_states_reverse_barrier() {
     let written = std::fs::read_to_string(&out).unwrap();
     let line = written.lines().find(|l| l.starts_with("rest_length = [")).unwrap();
     assert!(line.starts_with("rest_length = [20.0, ") && line.contains(", 21.0, 21.5]"), "{line}");
-    assert!(line.ends_with("# W_s of each row (mm), row 0 first"), "{line}");
-    assert!(!line.contains(" 20.5,"), "row 1 moved: {line}");
+    assert!(line.ends_with("# W_s of each row (mm), row 1 first"), "{line}");
+    assert!(!line.contains(" 20.5,"), "row 2 moved: {line}");
 
     let out = dir.join("uniform.toml");
     let output = morphcut(&[
@@ -276,9 +277,9 @@ fn tune_sets_a_rows_bands_for_a_states_reverse_barrier() {
         "--target",
         "reverse_barrier=1100",
         "--state",
-        "0,2",
+        "1,3",
         "--row",
-        "2",
+        "3",
         "--adjust",
         "strings.modulus",
         "--out",
@@ -293,7 +294,15 @@ fn tune_sets_a_rows_bands_for_a_states_reverse_barrier() {
     for (args, needle) in [
         (vec!["tune", &template("uniform-4x3"), "--target", "barrier=1000"], "--state"),
         (vec!["tune", "--target", "barrier=40", "--state", "1"], "one cell"),
-        (vec!["tune", &template("uniform-4x3"), "--target", "barrier=1000", "--state", "1", "--row", "4"], "--row 4"),
+        (
+            vec!["tune", &template("uniform-4x3"), "--target", "barrier=1000", "--state", "1", "--row", "5"],
+            "--row 5: the sheet has rows 1 to 4",
+        ),
+        (
+            vec!["tune", &template("uniform-4x3"), "--target", "barrier=1000", "--state", "1", "--row", "0"],
+            "numbered from 1",
+        ),
+        (vec!["tune", &template("uniform-4x3"), "--target", "barrier=1000", "--state", "0,2"], "numbered from 1"),
         (vec!["tune", &template("uniform-4x3"), "--target", "barrier=1000", "--state", "2,1"], "ascending"),
         (vec!["tune", &template("programmed-4x3"), "--target", "barrier=1000", "--state", "1"], "--row"),
     ] {
@@ -328,6 +337,23 @@ fn a_sheet_of_cells_that_do_not_snap_can_still_hold_hybrid_states() {
     assert!(states.iter().all(|s| s["reverted_rows"].as_array().unwrap().len() < 3), "all reverted does not hold");
     let text = morphcut(&["check", path.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&text.stdout).contains("sheet      multistable: 4 stable states"));
+}
+
+/// Rows are numbered from 1 wherever a person reads them, as on the pieces (R1): `check` names
+/// the state `--json` lists with reverted row index 0 "row 1 reverted", and its row limits run
+/// from row 1 to the last row. No text says "row 0".
+#[test]
+fn check_numbers_rows_from_1_as_the_pieces_do() {
+    let path = template("programmed-4x3");
+    let json: Value = serde_json::from_slice(&morphcut(&["check", "--json", &path]).stdout).unwrap();
+    let states = json["tessellation"]["stable_states"].as_array().unwrap();
+    let first = states.iter().position(|s| s["reverted_rows"] == serde_json::json!([0])).expect("row index 0 reverted");
+    let text = String::from_utf8_lossy(&morphcut(&["check", &path]).stdout).into_owned();
+    let line =
+        text.lines().find(|l| l.trim_start().starts_with(&format!("{}  W =", first + 1))).expect("the state's line");
+    assert!(line.contains("row 1 reverted"), "{line}");
+    assert!(text.contains("row limits row 1:") && text.contains("           row 4:"), "{text}");
+    assert!(!text.contains("row 0") && !text.contains("rows 0"), "{text}");
 }
 
 /// `sweep` on a sheet: a row per point with whether it is multistable, its count of states and
