@@ -205,9 +205,10 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         }
     }
     if labelled {
+        let place = legend_place(chart, context.plotting_area().dim_in_pixel(), style);
         context
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(place)
             .label_font(("sans-serif", style.label))
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)
@@ -215,4 +216,135 @@ pub fn draw_line_chart<DB: DrawingBackend>(
             .map_err(plot_error)?;
     }
     Ok(())
+}
+
+/// The legend's places, in the order taken when several are equally clear.
+const LEGEND_PLACES: [SeriesLabelPosition; 6] = [
+    SeriesLabelPosition::UpperRight,
+    SeriesLabelPosition::UpperLeft,
+    SeriesLabelPosition::MiddleRight,
+    SeriesLabelPosition::MiddleLeft,
+    SeriesLabelPosition::LowerRight,
+    SeriesLabelPosition::LowerLeft,
+];
+/// What covering a marker or a guide's label costs against a stretch of curve (curve pieces of
+/// [`CURVE_STEP`] pixels each cost 1): a hidden label is worse than a hidden bit of line.
+const LABEL_COST: usize = 1000;
+/// Curves are sampled at most this far apart (pixels).
+const CURVE_STEP: f64 = 4.0;
+/// Plotters' legend layout: the sample's width, the padding inside the box, its offset from
+/// the plot's edges (pixels).
+const LEGEND_SAMPLE: f64 = 30.0;
+const LEGEND_PADDING: f64 = 10.0;
+const LEGEND_OFFSET: f64 = 5.0;
+/// A label's width per character and its line's height, in font sizes.
+const CHAR_WIDTH: f64 = 0.6;
+const LINE_HEIGHT: f64 = 1.25;
+
+/// Where the legend covers least of `chart` drawn in a plot `plot` pixels wide and tall: no
+/// marker or guide label if it can, then as little curve as it can.
+fn legend_place(chart: &LineChart, plot: (u32, u32), style: &ChartStyle) -> SeriesLabelPosition {
+    let (w, h) = (f64::from(plot.0), f64::from(plot.1));
+    let font = f64::from(style.label);
+    let labels: Vec<&String> = chart.curves.iter().filter_map(|curve| curve.label.as_ref()).collect();
+    let widest = labels.iter().map(|label| label.chars().count()).max().unwrap_or(0) as f64;
+    let size = (
+        CHAR_WIDTH * font * widest + LEGEND_SAMPLE + 2.0 * LEGEND_PADDING,
+        LINE_HEIGHT * font * labels.len() as f64 + 2.0 * LEGEND_PADDING,
+    );
+    let (x0, x1) = chart.x_range;
+    let (y0, y1) = chart.y_range;
+    let pixel = |(x, y): (f64, f64)| ((x - x0) / (x1 - x0) * w, (y1 - y) / (y1 - y0) * h);
+    let text = |at: (f64, f64), label: &str| {
+        let width = CHAR_WIDTH * font * label.chars().count() as f64;
+        ((at.0, at.1 - font), (at.0 + width, at.1))
+    };
+    // Boxes of the labels drawn on the plot, pixels from its upper-left corner.
+    let mut label_boxes = Vec::new();
+    for marker in &chart.markers {
+        let (x, y) = pixel(marker.at);
+        let offset = f64::from(style.marker) + 3.0;
+        label_boxes.push(((x - offset, y - font - offset), (x + offset, y + offset)));
+        label_boxes.push(text((x + offset, y), &marker.label));
+    }
+    for guide in chart.guides.iter().filter(|guide| !guide.label.is_empty()) {
+        let (x, _) = pixel((guide.x, y1));
+        label_boxes.push(text((x, font), &guide.label));
+    }
+    let mut samples = Vec::new();
+    for curve in &chart.curves {
+        for pair in curve.points.windows(2) {
+            let (a, b) = (pixel(pair[0]), pixel(pair[1]));
+            let pieces = ((b.0 - a.0).hypot(b.1 - a.1) / CURVE_STEP).ceil().clamp(1.0, 1e4) as usize;
+            samples.extend((0..pieces).map(|k| {
+                let t = k as f64 / pieces as f64;
+                (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+            }));
+        }
+        samples.extend(curve.points.last().map(|&p| pixel(p)));
+    }
+    let cost = |place: &SeriesLabelPosition| {
+        let left = match place {
+            SeriesLabelPosition::UpperLeft | SeriesLabelPosition::MiddleLeft | SeriesLabelPosition::LowerLeft => {
+                LEGEND_OFFSET
+            }
+            _ => w - size.0 - LEGEND_OFFSET,
+        };
+        let top = match place {
+            SeriesLabelPosition::UpperLeft | SeriesLabelPosition::UpperRight => LEGEND_OFFSET,
+            SeriesLabelPosition::MiddleLeft | SeriesLabelPosition::MiddleRight => 0.5 * (h - size.1),
+            _ => h - size.1 - LEGEND_OFFSET,
+        };
+        let (lo, hi) = ((left, top), (left + size.0, top + size.1));
+        let inside = |&(x, y): &(f64, f64)| lo.0 <= x && x <= hi.0 && lo.1 <= y && y <= hi.1;
+        let overlaps = |(a, b): &((f64, f64), (f64, f64))| a.0 < hi.0 && lo.0 < b.0 && a.1 < hi.1 && lo.1 < b.1;
+        LABEL_COST * label_boxes.iter().filter(|b| overlaps(b)).count() + samples.iter().filter(|p| inside(p)).count()
+    };
+    let costs: Vec<usize> = LEGEND_PLACES.iter().map(cost).collect();
+    let best = (0..LEGEND_PLACES.len()).min_by_key(|&k| (costs[k], k)).expect("a place");
+    LEGEND_PLACES[best].clone()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 100 x 100 chart with a labelled curve through `points` and guides at `guides`.
+    fn chart(points: Vec<(f64, f64)>, guides: &[f64]) -> LineChart {
+        let curve = Curve { label: Some("total U_T".into()), points, color: BLACK, dashed: false };
+        let mut chart = LineChart::fitted("energy", "L", "U", vec![curve], 0.0, false);
+        (chart.x_range, chart.y_range) = ((0.0, 100.0), (0.0, 100.0));
+        chart.guides = guides.iter().map(|&x| Guide { x, label: "L0".into(), color: BLACK }).collect();
+        chart
+    }
+
+    fn place(chart: &LineChart) -> SeriesLabelPosition {
+        legend_place(chart, (800, 600), &ChartStyle::SVG)
+    }
+
+    #[test]
+    fn the_legend_goes_upper_right_where_nothing_is() {
+        let along_the_bottom = (0..=100).map(|k| (f64::from(k), 5.0)).collect();
+        assert_eq!(place(&chart(along_the_bottom, &[50.0])), SeriesLabelPosition::UpperRight);
+    }
+
+    /// The prototype's energy chart labels L0 at its top right: the legend moves off it.
+    #[test]
+    fn the_legend_leaves_a_guides_label_uncovered() {
+        let along_the_bottom: Vec<(f64, f64)> = (0..=100).map(|k| (f64::from(k), 5.0)).collect();
+        assert_eq!(place(&chart(along_the_bottom.clone(), &[97.0])), SeriesLabelPosition::UpperLeft);
+        assert_eq!(place(&chart(along_the_bottom, &[2.0, 97.0])), SeriesLabelPosition::MiddleRight);
+    }
+
+    /// Where every place has a label clear, the legend covers the least curve.
+    #[test]
+    fn the_legend_covers_the_least_curve() {
+        // Down the left edge and across the middle: the upper right is clear.
+        let mut points: Vec<(f64, f64)> = (0..=100).map(|k| (1.0, f64::from(k))).collect();
+        points.extend((0..=100).map(|k| (f64::from(k), 50.0)));
+        assert_eq!(place(&chart(points.clone(), &[])), SeriesLabelPosition::UpperRight);
+        // A second stretch through the upper right sends it to the lower right.
+        points.extend((0..=100).map(|k| (80.0 + 0.2 * f64::from(k), 99.0)));
+        assert_eq!(place(&chart(points, &[])), SeriesLabelPosition::LowerRight);
+    }
 }

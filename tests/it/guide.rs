@@ -87,6 +87,24 @@ fn words(pdf: &Path) -> Vec<Word> {
     out
 }
 
+/// How far two glyph boxes may run into each other and still read (pt).
+const GLYPH_SLACK: f64 = 0.5;
+
+/// No word of guide `what` covers another: labels, legends and text each stay readable.
+fn assert_no_word_covers_another(what: &str, words: &[Word]) {
+    for (k, a) in words.iter().enumerate() {
+        for b in &words[k + 1..] {
+            assert!(
+                !a.overlaps(b, GLYPH_SLACK),
+                "{what}: '{}' and '{}' overlap on page {}",
+                a.text,
+                b.text,
+                a.page + 1
+            );
+        }
+    }
+}
+
 /// How many base pieces and seams a sheet's build says it cut.
 fn base_counts(stdout: &str) -> (usize, usize) {
     let base_line = stdout.lines().find(|l| l.trim_start().starts_with("base:")).expect("the base's summary");
@@ -126,6 +144,7 @@ fn the_guide_fits_a4_and_letter_with_every_step() {
         let words = words(&pdf);
         assert!(words.len() > 500, "{paper}: only {} words", words.len());
         assert_inside_margins(paper, &words);
+        assert_no_word_covers_another(paper, &words);
         let text: Vec<&str> = words.iter().map(|w| w.text.as_str()).collect();
         let joined = text.join(" ");
         for needle in [
@@ -170,6 +189,7 @@ fn issue_16_a_sheet_has_an_assembly_guide_with_its_join_order() {
         assert!(info.contains("595.276 x 841.89 pts"), "{name}: A4: {info}");
         let words = words(&pdf);
         assert_inside_margins(name, &words);
+        assert_no_word_covers_another(name, &words);
         let text: Vec<&str> = words.iter().map(|w| w.text.as_str()).collect();
         let joined = text.join(" ");
         for needle in [
@@ -217,8 +237,6 @@ fn a_long_sheets_plan_comes_in_parts_with_every_label_clear() {
     // Text sizes relative to the body's 3.5 mm: a piece's number is 4 mm, a seam's at most 2.8.
     const PIECE_TEXT: f64 = 4.0 / 3.5;
     const LARGEST_SEAM_TEXT: f64 = 2.8 / 3.5;
-    // Glyph boxes may touch by this much (pt).
-    const SLACK: f64 = 0.5;
     let columns = 30;
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("guide").join("long-sheet");
     let _ = std::fs::remove_dir_all(&dir);
@@ -239,11 +257,7 @@ fn a_long_sheets_plan_comes_in_parts_with_every_label_clear() {
     let (pieces, seams) = base_counts(&String::from_utf8_lossy(&output.stdout));
     let words = words(&out.join("long-assembly.pdf"));
     assert_inside_margins("long", &words);
-    for (k, a) in words.iter().enumerate() {
-        for b in &words[k + 1..] {
-            assert!(!a.overlaps(b, SLACK), "'{}' and '{}' overlap on page {}", a.text, b.text, a.page + 1);
-        }
-    }
+    assert_no_word_covers_another("long", &words);
 
     // Most words are body text: sizes are read against its box height.
     let mut heights: Vec<f64> = words.iter().map(Word::height).collect();
@@ -257,7 +271,7 @@ fn a_long_sheets_plan_comes_in_parts_with_every_label_clear() {
         let centre = number.centre();
         for other in words.iter().filter(|w| w.page == number.page && !std::ptr::eq(*w, *number)) {
             assert!(
-                other.distance(centre) >= DISC_RADIUS - SLACK,
+                other.distance(centre) >= DISC_RADIUS - GLYPH_SLACK,
                 "piece {}'s disc covers '{}' on page {}",
                 number.text,
                 other.text,
