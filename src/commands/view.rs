@@ -9,8 +9,9 @@ use crate::export::viewer::{
     CellViewInput, SimulationViewInput, ViewerScene, cell_scene, sheet_scene, simulation_scene, write_viewer,
 };
 use crate::export::{OutputFile, OutputKind, write_output};
-use crate::layers::AsBuilt;
+use crate::layers::{AsBuilt, sheet_anchors, sheet_layers};
 use crate::mechanics::{AnalysisSettings, SheetAnalysis, SheetModel, Stability};
+use crate::pattern::Tessellation;
 use crate::simulation::{SimulationRun, SimulationSpec};
 use std::path::Path;
 
@@ -48,9 +49,17 @@ pub(super) fn sheet_viewer_file(
     if let Some(k) = analysis.least_energy {
         summary.push(format!("least energy: state {} at {:.4} N*mm", k + 1, analysis.states[k].energy));
     }
-    summary.push("panels drawn bare: the sheet's covers and decorative paper are not drawn yet".into());
+    // The covers and decorative paper as `build` cuts them; the panels bare where it cannot.
+    let fab = design.fabrication();
+    let layers = sheet_anchors(design)
+        .and_then(|anchors| sheet_layers(model.cell(), &Tessellation::sheet(rows, columns), fab, &anchors));
+    match &layers {
+        Ok(_) => summary.push("covers (outer face) and decorative paper (inner face) as build cuts them".into()),
+        Err(err) => summary.push(format!("panels drawn bare: the covers and decorative paper cannot be cut ({err})")),
+    }
     let title = format!("{}: {rows} x {columns} Morph origami-string sheet", design.name());
-    viewer_file(&sheet_scene(title, summary, model, analysis), name)
+    let scene = sheet_scene(title, summary, model, analysis, layers.as_ref().ok().map(|layers| (layers, fab)));
+    viewer_file(&scene, name)
 }
 
 /// The page of a simulation `run` of `scene`.

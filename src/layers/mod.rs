@@ -40,7 +40,7 @@ pub use panel_piece::PanelLayers;
 pub use piece::{Face, Hole, Label, Piece};
 pub use piece_list::{PieceLine, piece_lines};
 pub use sheet_bands::{RowBands, SheetBands, sheet_bands};
-pub use sheet_base::{SheetBase, sheet_base};
+pub use sheet_base::{SheetBase, sheet_anchors, sheet_base};
 pub use sheet_bom::sheet_bom_csv;
 pub use sheet_layers::{CoverStandoff, SheetLayers, sheet_layers};
 

@@ -40,15 +40,22 @@ pub struct SheetBase {
     pub notes: Vec<String>,
 }
 
+/// The anchor holes of `design`'s sheet: one size for every panel, the one that passes the
+/// thickest row's strands.
+pub fn sheet_anchors(design: &Design) -> Result<AnchorPlan, FabricationError> {
+    let fab = design.fabrication();
+    let spec = design.tessellation();
+    let strands = spec.row_strings.iter().map(|s| strands_per_string(s.area, fab.band_section)).max().unwrap_or(1);
+    AnchorPlan::new(&MorphCell::of(design.pattern()), fab, strands)
+}
+
 /// The sheet of `design` unfolded and cut: its base pieces and the tabs' adhesive.
 pub fn sheet_base(design: &Design) -> Result<SheetBase, FabricationError> {
     let cell = MorphCell::of(design.pattern());
     let fab = design.fabrication();
     let spec = design.tessellation();
     let pattern = Tessellation::sheet(spec.rows, spec.columns);
-    // One hole size for every panel: the one that passes the thickest row's strands.
-    let strands = spec.row_strings.iter().map(|s| strands_per_string(s.area, fab.band_section)).max().unwrap_or(1);
-    let anchors = AnchorPlan::new(&cell, fab, strands)?;
+    let anchors = sheet_anchors(design)?;
     // The net with fewest pieces whose bands all keep their webs.
     let mut refusal = None;
     for net in unfoldings(&cell, &pattern, fab)? {

@@ -188,6 +188,65 @@ fn the_sheet_page_lists_every_stable_state_with_its_path() {
     assert_eq!(report["play"]["mark"], "stable", "play ends in a stable state");
 }
 
+/// A sheet's page carries every panel's cover and decorative paper as `build` cuts them: on each
+/// panel, inside it, and in the sheet at rest as large as the piece cut for it.
+#[test]
+fn the_sheet_page_draws_every_panels_cover_and_decorative_paper() {
+    use morphcut::design::Design;
+    use morphcut::layers::polygon::{P2, signed_area};
+    use morphcut::layers::{Material, sheet_anchors, sheet_layers};
+    use morphcut::pattern::{MorphCell, Tessellation};
+    let dir = scratch("sheet-layers");
+    let template = format!("{}/templates/sheets/programmed-4x3.toml", env!("CARGO_MANIFEST_DIR"));
+    let data = embedded(&std::fs::read_to_string(built_page(&dir, &[&template])).unwrap());
+    assert!(data["layers"]["cover"].as_f64().unwrap() > 0.0, "the layers' thicknesses: {}", data["layers"]);
+    let design = Design::from_toml(&std::fs::read_to_string(&template).unwrap(), "programmed-4x3").unwrap();
+    let spec = design.tessellation();
+    let cell = MorphCell::of(design.pattern());
+    let pattern = Tessellation::sheet(spec.rows, spec.columns);
+    let layers = sheet_layers(&cell, &pattern, design.fabrication(), &sheet_anchors(&design).unwrap()).unwrap();
+    let rest = &data["frames"][0]["points"];
+    let faces = data["faces"].as_array().unwrap();
+    assert_eq!(faces.len(), pattern.panels.len());
+    for (face, panel) in faces.iter().zip(&pattern.panels) {
+        let corner = |k: usize| -> [f64; 3] {
+            let v = face["vertices"][k].as_u64().unwrap() as usize;
+            [0, 1, 2].map(|i| rest[v][i].as_f64().unwrap())
+        };
+        let [o, first, second] = [corner(0), corner(1), corner(3)];
+        let [e1, e2] = [first, second].map(|p| [0, 1, 2].map(|i| p[i] - o[i]));
+        let cross = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]];
+        let panel_area = cross.iter().map(|c| c * c).sum::<f64>().sqrt();
+        for (key, material) in [("cover", Material::Cover), ("decor", Material::Decorative)] {
+            let outline: Vec<P2> = face[key]
+                .as_array()
+                .unwrap_or_else(|| panic!("{}: no {key}", face["name"]))
+                .iter()
+                .map(|c| P2::new(c[0].as_f64().unwrap(), c[1].as_f64().unwrap()))
+                .collect();
+            for p in &outline {
+                assert!(
+                    p.x > 0.0 && p.x < 1.0 && p.y > 0.0 && p.y < 1.0,
+                    "{} {key}: {p} leaves the panel",
+                    face["name"]
+                );
+            }
+            let cut = layers
+                .pieces
+                .iter()
+                .find(|piece| {
+                    piece.material == material
+                        && piece.panels[0].cell == panel.cell
+                        && piece.panels[0].panel == panel.panel
+                })
+                .expect("a piece for every panel");
+            let drawn = signed_area(&outline).abs() * panel_area;
+            let piece = signed_area(&cut.outline).abs();
+            assert!((drawn - piece).abs() < 1e-4 * piece, "{} {key}: {drawn} mm² drawn, {piece} mm² cut", face["name"]);
+        }
+    }
+}
+
 #[test]
 fn view_writes_the_page_alone_and_only_to_an_html_file() {
     let dir = scratch("view");

@@ -100,7 +100,7 @@ pub fn cell_scene(input: &CellViewInput) -> ViewerScene {
         .map(|face| {
             let layers = &fabrication.panel_layers[face.panel.index()];
             let fraction = |corners: [[f64; 2]; 4]| {
-                corners.map(|[u, v]| [value(u / layers.lengths[0]), value(v / layers.lengths[1])])
+                corners.map(|[u, v]| [value(u / layers.lengths[0]), value(v / layers.lengths[1])]).to_vec()
             };
             ViewFace {
                 vertices: face.vertices.to_vec(),

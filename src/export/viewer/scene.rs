@@ -55,10 +55,11 @@ pub struct ViewFace {
     pub name: String,
     /// 0 for the α panels, 1 for the β panels: the fill.
     pub family: u8,
-    /// Its cover on the outer face, corners as fractions (λ, μ) of its first and second crease.
-    pub cover: Option<[[f64; 2]; 4]>,
+    /// Its cover on the outer face, the outline's corners as fractions (λ, μ) of its first and
+    /// second crease.
+    pub cover: Option<Vec<[f64; 2]>>,
     /// Its decorative paper on the inner face, likewise.
-    pub decor: Option<[[f64; 2]; 4]>,
+    pub decor: Option<Vec<[f64; 2]>>,
 }
 
 /// One string segment.

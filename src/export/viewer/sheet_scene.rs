@@ -2,13 +2,20 @@
 //! and for each shown stable state a path from the expanded sheet through W1 (every row at
 //! ψmax, where the branches meet) out along that state's pattern to the state itself.
 //!
-//! A sheet's panels are drawn bare (its covers and decorative paper are cut by `build` but not
-//! drawn here yet); its strings run between the far corners, as the sheet model has them.
+//! Each panel carries its cover and decorative paper as `build` cuts them (the outlines, cut
+//! back from the creases and clear of the anchor holes), or is drawn bare when there are none;
+//! the strings run between the far corners, as the sheet model has them.
 
-use super::scene::{Frame, Mark, SHEET_LENGTH_AXIS, ViewFace, ViewPath, ViewString, ViewerScene, point, value};
+use super::scene::{
+    Frame, LayerThicknesses, Mark, SHEET_LENGTH_AXIS, ViewFace, ViewPath, ViewString, ViewerScene, point, value,
+};
+use crate::design::FabricationSpec;
 use crate::export::fold_angle;
+use crate::layers::polygon::P2;
+use crate::layers::{Face, FlatPanel, Material, Piece, SheetLayers};
 use crate::mechanics::{SheetAnalysis, SheetModel};
-use crate::pattern::{Panel, Tessellation, fold_angle as dihedral_of, sheet_positions};
+use crate::pattern::{MorphCell, Panel, Tessellation, fold_angle as dihedral_of, sheet_positions};
+use std::collections::BTreeMap;
 
 /// Frames of a path's half (rest to W1, W1 to the state) for a small sheet.
 const MAX_HALF_FRAMES: usize = 40;
@@ -22,8 +29,15 @@ const MAX_SHOWN_STATES: usize = 32;
 /// |dΛ/dt| (mm per unit t) below which the sheet's length is stationary and no force is shown.
 const STATIONARY_LENGTH_RATE: f64 = 1e-9;
 
-/// The sheet's viewer data.
-pub fn sheet_scene(title: String, summary: Vec<String>, model: &SheetModel, analysis: &SheetAnalysis) -> ViewerScene {
+/// The sheet's viewer data, with each panel's cover and decorative paper from `layers` (cut
+/// from the materials of the fabrication spec) where given.
+pub fn sheet_scene(
+    title: String,
+    summary: Vec<String>,
+    model: &SheetModel,
+    analysis: &SheetAnalysis,
+    layers: Option<(&SheetLayers, &FabricationSpec)>,
+) -> ViewerScene {
     let [rows, columns] = model.shape();
     let pattern = Tessellation::sheet(rows, columns);
     let cell = model.cell();
@@ -106,15 +120,24 @@ pub fn sheet_scene(title: String, summary: Vec<String>, model: &SheetModel, anal
         })
         .collect();
 
+    let pieces: BTreeMap<([usize; 2], Panel, Material), &Piece> = layers
+        .iter()
+        .flat_map(|(layers, _)| &layers.pieces)
+        .filter(|piece| matches!(piece.material, Material::Cover | Material::Decorative))
+        .filter_map(|piece| piece.panels.first().map(|at| ((at.cell, at.panel, piece.material), piece)))
+        .collect();
     let faces = pattern
         .panels
         .iter()
-        .map(|face| ViewFace {
-            vertices: face.vertices.to_vec(),
-            name: format!("{} of cell ({}, {})", face.panel.name(), face.cell[0] + 1, face.cell[1] + 1),
-            family: u8::from(matches!(face.panel, Panel::B1 | Panel::B2)),
-            cover: None,
-            decor: None,
+        .map(|face| {
+            let layer = |material| pieces.get(&(face.cell, face.panel, material)).map(|piece| fractions(cell, piece));
+            ViewFace {
+                vertices: face.vertices.to_vec(),
+                name: format!("{} of cell ({}, {})", face.panel.name(), face.cell[0] + 1, face.cell[1] + 1),
+                family: u8::from(matches!(face.panel, Panel::B1 | Panel::B2)),
+                cover: layer(Material::Cover),
+                decor: layer(Material::Decorative),
+            }
         })
         .collect();
     let strings = pattern
@@ -134,9 +157,30 @@ pub fn sheet_scene(title: String, summary: Vec<String>, model: &SheetModel, anal
         creases: pattern.creases.iter().map(|c| c.vertices).collect(),
         strings,
         parts: Vec::new(),
-        layers: None,
+        layers: layers.map(|(_, fab)| LayerThicknesses {
+            base: Material::Base.thickness(fab),
+            adhesive: Material::Adhesive.thickness(fab),
+            cover: Material::Cover.thickness(fab),
+            decor: Material::Decorative.thickness(fab),
+        }),
         frames,
         paths,
         start_path,
     }
+}
+
+/// The outline of a panel's `piece` as fractions (λ, μ) of the panel's first and second crease.
+/// The layers are cut on the panel laid flat at the origin, its first crease along x, and a piece
+/// for the outer face is cut mirrored (seen from outside): it is turned back first.
+fn fractions(cell: &MorphCell, piece: &Piece) -> Vec<[f64; 2]> {
+    let panel = piece.panels[0].panel;
+    let flat = FlatPanel::laid(cell, panel, P2::origin(), 0.0);
+    let [e1, e2] = [0, 1].map(|k| flat.dirs[k] * flat.lengths[k]);
+    let det = e1.x * e2.y - e1.y * e2.x;
+    piece
+        .outline
+        .iter()
+        .map(|p| if piece.face == Face::Outer { P2::new(-p.x, p.y) } else { *p })
+        .map(|p| [value((p.x * e2.y - p.y * e2.x) / det), value((e1.x * p.y - e1.y * p.x) / det)])
+        .collect()
 }

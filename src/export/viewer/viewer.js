@@ -85,8 +85,8 @@
     const bottom = corners.map((c) => at(c, from));
     const top = corners.map((c) => at(c, to));
     const polygons = [bottom, top];
-    for (let i = 0; i < 4; i++) {
-      const j = (i + 1) % 4;
+    for (let i = 0; i < corners.length; i++) {
+      const j = (i + 1) % corners.length;
       polygons.push([bottom[i], bottom[j], top[j], top[i]]);
     }
     for (const poly of polygons) {
