@@ -245,18 +245,22 @@ impl Plan {
             if width >= (b - a).norm() {
                 continue;
             }
-            // Above a seam along the length, to the left of one across it: the text's box moved
-            // off the line's middle until it clears the line.
+            // Above a seam along the length, to the left of one across it, else on its other
+            // side: the text's box moved off the line's middle until it clears the line.
             let along = (b - a).normalize() * if b.x < a.x { -1.0 } else { 1.0 };
             let normal = Vector2::new(-along.y, along.x);
             let clear_of_line = 0.5 * width * normal.x.abs() + 0.5 * size * normal.y.abs() + 0.2 * size;
-            let centre = P2::from((a.coords + b.coords) * 0.5) + normal * clear_of_line;
             let half = Vector2::new(0.5 * width, 0.5 * size);
-            let extent = (centre - half, centre + half);
-            let clear =
-                |(lo, hi): &(P2, P2)| extent.1.x < lo.x || hi.x < extent.0.x || extent.1.y < lo.y || hi.y < extent.0.y;
-            let inside = extent.0.x >= 0.0 && extent.0.y >= 0.0 && extent.1.x <= drawn.x && extent.1.y <= drawn.y;
-            if inside && taken.iter().all(clear) {
+            let placed = [1.0, -1.0].into_iter().find_map(|side| {
+                let centre = P2::from((a.coords + b.coords) * 0.5) + normal * (side * clear_of_line);
+                let extent = (centre - half, centre + half);
+                let clear = |(lo, hi): &(P2, P2)| {
+                    extent.1.x < lo.x || hi.x < extent.0.x || extent.1.y < lo.y || hi.y < extent.0.y
+                };
+                let inside = extent.0.x >= 0.0 && extent.0.y >= 0.0 && extent.1.x <= drawn.x && extent.1.y <= drawn.y;
+                (inside && taken.iter().all(clear)).then_some((centre, extent))
+            });
+            if let Some((centre, extent)) = placed {
                 taken.push(extent);
                 // Text is placed by its baseline's middle.
                 seam_labels.push((P2::new(centre.x, centre.y - 0.35 * size), number));
