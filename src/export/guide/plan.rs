@@ -74,8 +74,8 @@ pub struct PlanPart {
     panels: Vec<usize>,
     /// Its lower-left corner (sheet mm).
     lo: P2,
-    /// Its height on the page, with the room for the names and a caption (page mm).
-    pub height: f64,
+    /// The drawing's width and height, without the room for the names and a caption (page mm).
+    drawn: P2,
     /// Whether it has a caption naming its columns.
     captioned: bool,
     /// The piece numbers: each disc's centre (page mm from the drawing's origin) and piece
@@ -85,6 +85,13 @@ pub struct PlanPart {
     /// middle (page mm from the drawing's origin) and the seam's number.
     seams: Vec<usize>,
     seam_labels: Vec<(P2, usize)>,
+}
+
+impl PlanPart {
+    /// Its height on the page, with the room for the names and a caption (page mm).
+    pub fn height(&self) -> f64 {
+        self.drawn.y + PLAN_ROOM + if self.captioned { CAPTION_ROOM } else { 0.0 }
+    }
 }
 
 impl Plan {
@@ -132,6 +139,7 @@ impl Plan {
         // of a piece in it, kept inside the drawing) may still touch, and a larger scale is tried.
         let anchors: Vec<P2> = plan.places(&all).into_iter().map(|(_, centres)| centres[0]).collect();
         let mut scale = fit_scale.max(legible_scale(&anchors).min(width_scale));
+        // The seam numbers are placed once, at the scale taken.
         for _ in 0..SCALE_STEPS {
             plan.lay_out(scale, hi.y - lo.y);
             let clear = plan.parts.iter().all(|part| {
@@ -143,11 +151,15 @@ impl Plan {
             }
             scale = (scale * SCALE_STEP).min(width_scale);
         }
+        let labels: Vec<Vec<(P2, usize)>> = plan.parts.iter().map(|part| plan.seam_labels(part)).collect();
+        for (part, labels) in plan.parts.iter_mut().zip(labels) {
+            part.seam_labels = labels;
+        }
         plan
     }
 
     /// Lays the plan out at `scale` (page mm per sheet mm), the sheet `across` sheet mm across:
-    /// the seam numbers' size and the parts.
+    /// the seam numbers' size and the parts with their discs.
     fn lay_out(&mut self, scale: f64, across: f64) {
         self.scale = scale;
         let shortest = self.seams.iter().map(|([a, b], ..)| (b - a).norm()).fold(f64::INFINITY, f64::min);
@@ -219,27 +231,33 @@ impl Plan {
         discs
     }
 
-    /// The part of the plan holding `columns`.
+    /// The part of the plan holding `columns`, with its discs and seams, its seam numbers not
+    /// placed yet.
     fn part(&self, columns: Range<usize>, captioned: bool) -> PlanPart {
         let panels = self.band(&columns);
         let (lo, hi) = self.extent(&panels);
-        let height = (hi.y - lo.y) * self.scale + PLAN_ROOM + if captioned { CAPTION_ROOM } else { 0.0 };
         let drawn = P2::from((hi - lo) * self.scale);
         let discs = self.discs(&panels, lo, drawn, self.scale);
         let seams: Vec<usize> = (0..self.seams.len())
             .filter(|&k| self.seams[k].2.iter().any(|&panel| columns.contains(&self.column[panel])))
             .collect();
-        // Greedily, in seam order: each number beside its seam where it fits along the seam,
-        // inside the drawing (clear of the names and the caption), clear of every disc and of
-        // every number already placed.
-        let mut taken: Vec<(P2, P2)> = discs
+        PlanPart { columns, panels, lo, drawn, captioned, discs, seams, seam_labels: Vec::new() }
+    }
+
+    /// The seam numbers of `part`, greedily in seam order: each beside its seam where it fits
+    /// along the seam, inside the drawing (clear of the names and the caption), clear of every
+    /// disc and of every number already placed.
+    fn seam_labels(&self, part: &PlanPart) -> Vec<(P2, usize)> {
+        let drawn = part.drawn;
+        let mut taken: Vec<(P2, P2)> = part
+            .discs
             .iter()
             .map(|(at, _)| (at - Vector2::repeat(DISC_RADIUS), at + Vector2::repeat(DISC_RADIUS)))
             .collect();
         let mut seam_labels = Vec::new();
-        for &k in &seams {
+        for &k in &part.seams {
             let ([a, b], number, _) = self.seams[k];
-            let [a, b] = [a, b].map(|p| P2::from((p - lo) * self.scale));
+            let [a, b] = [a, b].map(|p| P2::from((p - part.lo) * self.scale));
             let size = self.seam_text;
             let width = text_width(&format!("S{number}"), size);
             if width >= (b - a).norm() {
@@ -266,7 +284,7 @@ impl Plan {
                 seam_labels.push((P2::new(centre.x, centre.y - 0.35 * size), number));
             }
         }
-        PlanPart { columns, panels, lo, height, captioned, discs, seams, seam_labels }
+        seam_labels
     }
 
     /// How many seams have their number on some part of the plan.

@@ -201,7 +201,7 @@ fn materials(flow: &mut Flow, input: &SheetGuideInput) {
 fn plan_view(flow: &mut Flow, input: &SheetGuideInput) {
     let plan = Plan::new(input.model.cell(), input.pattern, &input.base.net, flow.width());
     // The heading, its paragraph and the first drawing on one page.
-    flow.heading("Step 2. Find where each piece goes", plan.parts[0].height + 40.0);
+    flow.heading("Step 2. Find where each piece goes", plan.parts[0].height() + 40.0);
     let mut text = "The sheet at rest, seen from above: the inner face, the face the base sheets show, with the labels. \
                     Each base piece is one colour, numbered as it is on its sheet (base piece N); the red lines are the \
                     seams, with their numbers, and every other line a hinge engraved in a piece. Rows run along the \
@@ -223,7 +223,7 @@ fn plan_view(flow: &mut Flow, input: &SheetGuideInput) {
     }
     flow.paragraph(&text);
     for part in &plan.parts {
-        flow.drawing(part.height, |canvas, area| plan.draw(canvas, area, part));
+        flow.drawing(part.height(), |canvas, area| plan.draw(canvas, area, part));
     }
 }
 
