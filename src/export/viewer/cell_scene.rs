@@ -7,7 +7,7 @@ use super::scene::{
 };
 use crate::design::FabricationSpec;
 use crate::export::fold_angle;
-use crate::layers::{Fabrication, Material};
+use crate::layers::Fabrication;
 use crate::mechanics::{EnergyModel, Stability};
 use crate::pattern::{Panel, StringPair, Tessellation};
 
@@ -127,12 +127,7 @@ pub fn cell_scene(input: &CellViewInput) -> ViewerScene {
         creases: pattern.creases.iter().map(|c| c.vertices).collect(),
         strings,
         parts: Vec::new(),
-        layers: Some(LayerThicknesses {
-            base: Material::Base.thickness(input.fab),
-            adhesive: Material::Adhesive.thickness(input.fab),
-            cover: Material::Cover.thickness(input.fab),
-            decor: Material::Decorative.thickness(input.fab),
-        }),
+        layers: Some(LayerThicknesses::of(input.fab)),
         paths: vec![ViewPath { name: "expanded to reverted".into(), frames: (0..frames.len()).collect(), marks }],
         start_path: 0,
         frames,

@@ -5,6 +5,8 @@
 //! Lengths in mm, energies in N·mm, forces in N, fold angles in degrees (FOLD's `180° − γ`,
 //! positive for valleys), as in the other files people read.
 
+use crate::design::FabricationSpec;
+use crate::layers::Material;
 use serde::Serialize;
 
 /// Decimal places of the viewer's coordinates (mm): 1 µm, far below what a screen shows.
@@ -82,6 +84,18 @@ pub struct LayerThicknesses {
     pub cover: f64,
     /// The decorative paper.
     pub decor: f64,
+}
+
+impl LayerThicknesses {
+    /// The thicknesses of the materials of `fab`.
+    pub fn of(fab: &FabricationSpec) -> LayerThicknesses {
+        LayerThicknesses {
+            base: Material::Base.thickness(fab),
+            adhesive: Material::Adhesive.thickness(fab),
+            cover: Material::Cover.thickness(fab),
+            decor: Material::Decorative.thickness(fab),
+        }
+    }
 }
 
 /// One state along a path.

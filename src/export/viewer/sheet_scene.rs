@@ -157,12 +157,7 @@ pub fn sheet_scene(
         creases: pattern.creases.iter().map(|c| c.vertices).collect(),
         strings,
         parts: Vec::new(),
-        layers: layers.map(|(_, fab)| LayerThicknesses {
-            base: Material::Base.thickness(fab),
-            adhesive: Material::Adhesive.thickness(fab),
-            cover: Material::Cover.thickness(fab),
-            decor: Material::Decorative.thickness(fab),
-        }),
+        layers: layers.map(|(_, fab)| LayerThicknesses::of(fab)),
         frames,
         paths,
         start_path,
