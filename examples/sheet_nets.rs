@@ -5,16 +5,16 @@
 //! default 300 × 200 mm laser sheets, and writes `docs/sheet-nets.md`: per sheet the base
 //! pieces against the area bound, the seams (and those without room for a tab), the laser sheets
 //! and the material used, and the compute time of the base layer and its layout (the median of
-//! five runs); for every layer, the laser sheets the layout's shelves take against the best of
-//! binpack2d's five MaxRects rules on the same boxes; and `docs/sheet-net.svg`, the uniform
-//! template's first base sheet.
+//! five runs); for every layer, the laser sheets the layout takes (shelves, or the base nested by
+//! outlines) against the best of binpack2d's five MaxRects rules on the pieces' tightest boxes;
+//! and `docs/sheet-net.svg`, the uniform template's first base sheet.
 
 use binpack2d::BinPacker;
 use binpack2d::binpack::maxrects::{Heuristic, pack_bins};
 use binpack2d::dimension::Dimension;
 use morphcut::design::Design;
 use morphcut::export::write_svg;
-use morphcut::layers::polygon::bounds;
+use morphcut::layers::polygon::{P2, bounds, rotate};
 use morphcut::layers::{Material, Piece, REFERENCE_SIZE, Sheet, layout, sheet_base, sheet_layers};
 use morphcut::pattern::{MorphCell, Tessellation};
 use std::fmt::Write as _;
@@ -28,24 +28,43 @@ const SQUARES: [usize; 5] = [2, 4, 8, 10, 12];
 const PACK_UNITS_PER_MM: f64 = 100.0;
 /// Height of the reference rectangle's label on every sheet (mm), as the layout keeps it.
 const REFERENCE_LABEL: f64 = 3.0;
+/// Turns tried for a piece's tightest box: every degree of a half turn.
+const BOX_TURNS: usize = 180;
 
-/// The fewest sheets of binpack2d's MaxRects rules for the boxes of the pieces on `sheets` of
-/// `material`, each box with the spacing on its right and top, in the area the shelves use.
+/// The smallest box of `outline` over [`BOX_TURNS`] turns of a half turn and a quarter turn more
+/// (mm) that fits an area of `width` by `height`.
+fn tightest_box(outline: &[P2], width: f64, height: f64) -> [f64; 2] {
+    (0..BOX_TURNS)
+        .map(|k| {
+            let (lo, hi) = bounds(rotate(outline, k as f64 * std::f64::consts::PI / BOX_TURNS as f64));
+            [hi.x - lo.x, hi.y - lo.y]
+        })
+        .flat_map(|[w, h]| [[w, h], [h, w]])
+        .filter(|&[w, h]| w <= width && h <= height)
+        .min_by(|a, b| (a[0] * a[1]).total_cmp(&(b[0] * b[1])))
+        .expect("the piece fits the area as it was laid out")
+}
+
+/// The fewest sheets of binpack2d's MaxRects rules for the tightest boxes of the pieces on
+/// `sheets` of `material`, each box with the spacing on its right and top, in the area the
+/// layout uses.
 fn max_rects_sheets(sheets: &[Sheet], material: Material, design: &Design) -> usize {
     let fab = design.fabrication();
     let units = |mm: f64| (mm * PACK_UNITS_PER_MM).ceil() as i32;
+    let width = fab.sheet[0] - fab.spacing;
+    let height = fab.sheet[1] - REFERENCE_SIZE[1] - REFERENCE_LABEL - 2.0 * fab.spacing;
     let boxes: Vec<Dimension> = sheets
         .iter()
         .filter(|s| s.material == material)
         .flat_map(|s| &s.pieces)
         .enumerate()
         .map(|(k, piece)| {
-            let (lo, hi) = bounds(piece.outline.iter().copied());
-            Dimension::with_id(k as isize, units(hi.x - lo.x + fab.spacing), units(hi.y - lo.y + fab.spacing), 0)
+            // One unit less, for the rounding up.
+            let room = |side: f64| side - fab.spacing - 1.0 / PACK_UNITS_PER_MM;
+            let [w, h] = tightest_box(&piece.outline, room(width), room(height));
+            Dimension::with_id(k as isize, units(w + fab.spacing), units(h + fab.spacing), 0)
         })
         .collect();
-    let width = fab.sheet[0] - fab.spacing;
-    let height = fab.sheet[1] - REFERENCE_SIZE[1] - REFERENCE_LABEL - 2.0 * fab.spacing;
     [
         Heuristic::BestShortSideFit,
         Heuristic::BestLongSideFit,
@@ -94,7 +113,7 @@ fn main() {
          |---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     let mut packing = String::from(
-        "| sheet | layer | pieces | laser sheets (shelves) | laser sheets (MaxRects, best of 5 rules) | material used |\n\
+        "| sheet | layer | pieces | laser sheets | laser sheets (MaxRects on the tightest boxes, best of 5 rules) | material used |\n\
          |---|---|---:|---:|---:|---:|\n",
     );
     for (name, design) in &designs {
@@ -161,14 +180,19 @@ fn main() {
          weak (every piece must also fit a sheet whole), so the pieces above are an upper bound on how far from the best \
          the greedy lands, not a measured gap. Material used is the base pieces' area over the base sheets' area.\n\n\
          ## Packing every layer\n\n\
-         The layout packs each piece's box (turned to its tightest, then flat) in shelves. A rectangle bin-packing crate \
-         (binpack2d's MaxRects, its five placement rules, on the same boxes in the same area) is the comparison:\n\n\
+         The layout packs each piece's box (turned to its tightest, then flat) in shelves. A sheet's base pieces are \
+         strips and L shapes with tabs, whose boxes are mostly empty: where it takes fewer sheets, they are nested by \
+         their outlines instead (`src/layers/nesting.rs`), largest first, each at 48 turns (24 from its tightest box \
+         and 24 from the way it was drawn, 15 degrees apart), at the highest and then leftmost place on a 1 mm grid of \
+         the first sheet where it keeps the spacing from every piece there. A rectangle bin-packing crate (binpack2d's \
+         MaxRects, its five placement rules, on the pieces' tightest boxes in the same area) is the comparison: the best \
+         that packing boxes can do.\n\n\
          {packing}\n\
-         MaxRects saves at most a sheet of adhesive on the largest sheet, so the layout keeps its shelves and no packing \
-         crate. What is lost is inside the boxes: the base pieces are strips and L shapes with tabs, whose boxes are mostly \
-         empty, and only irregular nesting (pieces interlocking at any angle) would use that. Of the Rust crates for it, \
-         jagua-rs is a collision-detection engine that leaves the optimiser to its user, and u-nesting a 0.x crate of many \
-         recent releases; nesting stays open.\n\n\
+         On the base, nesting takes fewer sheets than MaxRects packs the tightest boxes into, from 4 x 4 on. On the other \
+         layers, covers, decorative paper and adhesive cut to the panels, MaxRects saves at most a sheet of adhesive on the \
+         largest sheet, so they keep their shelves and the layout no packing crate. Of the Rust crates for nesting, \
+         jagua-rs is a collision-detection engine that leaves the optimiser to its user, and u-nesting a 0.x crate of \
+         many recent releases; morphcut nests on its own grid.\n\n\
          The uniform template's first base sheet (`docs/sheet-net.svg`):\n\n![Base sheet 1 of uniform-4x3](sheet-net.svg)\n"
     );
     std::fs::write(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/sheet-nets.md"), doc).expect("docs/ is writable");

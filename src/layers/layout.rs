@@ -1,6 +1,7 @@
 //! Packing the pieces onto sheets: one material per sheet, as many sheets as it takes.
 
 use super::label_fit::fit_label;
+use super::nesting::nest;
 use super::polygon::{P2, bounds, is_simple, offset_polygon, rotate};
 use super::{FabricationError, Label, Material, Piece};
 use crate::design::FabricationSpec;
@@ -8,6 +9,11 @@ use nalgebra::Vector2;
 
 /// The scale-check rectangle every sheet carries (mm), as boxes.py draws it.
 pub const REFERENCE_SIZE: [f64; 2] = [100.0, 10.0];
+/// Turns, evenly spaced, each piece is tried at when nested, from its tightest box and from the
+/// way it was drawn: a net's strips run at any angle, and fit into each other only turned alike.
+/// Measured on the uniform template's square sheets (docs/sheet-nets.md), quarter turns alone
+/// saved 2 of 26 base sheets at 12 x 12; 24 turns save 11 in about a second.
+const NESTING_TURNS: usize = 24;
 /// Height of the reference rectangle's label (mm).
 const REFERENCE_LABEL_HEIGHT: f64 = 3.0;
 
@@ -30,6 +36,7 @@ pub struct Sheet {
 
 /// A piece turned to its smallest bounding box and moved to the origin, its labels not yet
 /// fitted: a piece may be turned again before it is placed ([`fit_labels`]).
+#[derive(Clone)]
 struct Placed {
     piece: Piece,
     size: [f64; 2],
@@ -61,22 +68,21 @@ fn compensate_kerf(piece: &Piece, kerf: f64) -> Piece {
     out
 }
 
-/// Turns `piece` so that one of its outline edges lies along x and its bounding box is the
-/// smallest such; then moves it to the origin.
-fn orient(piece: &Piece) -> Placed {
+/// The turn (rad) that lays one of `piece`'s outline edges along x with the smallest bounding
+/// box of all such turns.
+fn tightest_turn(piece: &Piece) -> f64 {
     let n = piece.outline.len();
     let area_at = |angle: f64| {
         let (lo, hi) = bounds(rotate(&piece.outline, angle));
         (hi.x - lo.x) * (hi.y - lo.y)
     };
-    let best = (0..n)
+    (0..n)
         .map(|i| {
             let edge = piece.outline[(i + 1) % n] - piece.outline[i];
             -edge.y.atan2(edge.x)
         })
         .min_by(|a, b| area_at(*a).total_cmp(&area_at(*b)))
-        .unwrap_or(0.0);
-    settle(piece, best)
+        .unwrap_or(0.0)
 }
 
 fn settle(piece: &Piece, angle: f64) -> Placed {
@@ -112,9 +118,9 @@ pub(super) fn usable(fab: &FabricationSpec) -> [f64; 2] {
     [width - 2.0 * fab.spacing, height - reserved_height(fab) - fab.spacing]
 }
 
-/// Packs `pieces` onto sheets of `fab.sheet`, by material, in shelves from the top edge down to
-/// the reference rectangle along the bottom; each piece is turned to its tightest box, and a
-/// quarter turn more when that lies flatter.
+/// Packs `pieces` onto sheets of `fab.sheet`, by material: in shelves from the top edge down to
+/// the reference rectangle along the bottom ([`shelves`]), or, for base pieces where it saves
+/// sheets, nested by their outlines ([`nested`]).
 pub fn layout(pieces: &[Piece], fab: &FabricationSpec) -> Result<Vec<Sheet>, FabricationError> {
     let [width, height] = fab.sheet;
     let gap = fab.spacing;
@@ -135,62 +141,116 @@ pub fn layout(pieces: &[Piece], fab: &FabricationSpec) -> Result<Vec<Sheet>, Fab
     let usable = usable(fab);
     let mut sheets = Vec::new();
     for material in Material::ALL {
-        let mut placed: Vec<Placed> = Vec::new();
-        for piece in pieces.iter().filter(|p| p.material == material) {
-            let compensated = compensate_kerf(piece, fab.kerf);
-            let mut fit = orient(&compensated);
-            // Prefer the orientation that lies flat (wider than tall) when it fits.
-            if fit.size[1] > fit.size[0] || fit.size[0] > usable[0] {
-                let turned = settle(&fit.piece, std::f64::consts::FRAC_PI_2);
-                if turned.size[0] <= usable[0] && turned.size[1] <= usable[1] {
-                    fit = turned;
-                }
+        let compensated: Vec<Piece> =
+            pieces.iter().filter(|p| p.material == material).map(|p| compensate_kerf(p, fab.kerf)).collect();
+        let placed = compensated
+            .iter()
+            .map(|piece| shelf_turn(piece, usable, fab).map(fit_labels))
+            .collect::<Result<Vec<_>, _>>()?;
+        let shelved = shelves(placed, fab);
+        // A sheet's base pieces are nets whose boxes are mostly empty: nested by their outlines
+        // they take fewer laser sheets. The shelves stay where nesting saves none.
+        let laid = match material {
+            Material::Base if shelved.len() > 1 => {
+                nested(&compensated, usable, fab).filter(|n| n.len() < shelved.len()).unwrap_or(shelved)
             }
-            // A piece too long for its tightest box may still fit as it was drawn: a sheet's
-            // base pieces are drawn upright to fit.
-            for angle in [0.0, std::f64::consts::FRAC_PI_2] {
-                if fit.size[0] > usable[0] || fit.size[1] > usable[1] {
-                    fit = settle(&compensated, angle);
-                }
-            }
-            if fit.size[0] > usable[0] || fit.size[1] > usable[1] {
-                return Err(FabricationError {
-                    field: "fabrication.sheet".into(),
-                    value: format!("[{width}, {height}] mm"),
-                    reason: format!(
-                        "cannot hold piece '{}' ({:.1} x {:.1} mm) with {gap} mm spacing and the reference rectangle; use a larger sheet",
-                        piece.name, fit.size[0], fit.size[1]
-                    ),
-                });
-            }
-            placed.push(fit_labels(fit));
+            _ => shelved,
+        };
+        for (k, pieces) in laid.into_iter().enumerate() {
+            sheets.push(Sheet { pieces, ..empty_sheet(material, k + 1, fab) });
         }
-        placed.sort_by(|a, b| b.size[1].total_cmp(&a.size[1]).then(b.size[0].total_cmp(&a.size[0])));
-        let mut number = 0;
-        let mut current: Option<Sheet> = None;
-        // Shelves hang from the top edge (y up): `top` is the current shelf's upper edge.
-        let (mut x, mut top, mut shelf) = (gap, height - gap, 0.0);
-        for item in placed {
-            if current.is_some() && x + item.size[0] > width - gap {
-                (x, top, shelf) = (gap, top - shelf - gap, 0.0);
-            }
-            if current.is_none() || top - item.size[1] < reserved {
-                sheets.extend(current.take());
-                number += 1;
-                current = Some(empty_sheet(material, number, fab));
-                (x, top, shelf) = (gap, height - gap, 0.0);
-            }
-            let offset = Vector2::new(x, top - item.size[1]);
-            current.as_mut().expect("a sheet is open").pieces.push(transform(&item.piece, |p| p + offset));
-            x += item.size[0] + gap;
-            shelf = f64::max(shelf, item.size[1]);
-        }
-        sheets.extend(current);
     }
     for sheet in &sheets {
         check_drawable(sheet)?;
     }
     Ok(sheets)
+}
+
+/// `piece` turned for the shelves: to its tightest box, and a quarter turn more when that lies
+/// flatter; as it was drawn, or a quarter turn from that, when only that fits.
+fn shelf_turn(piece: &Piece, usable: [f64; 2], fab: &FabricationSpec) -> Result<Placed, FabricationError> {
+    let fits = |way: &Placed| way.size[0] <= usable[0] && way.size[1] <= usable[1];
+    let mut fit = settle(piece, tightest_turn(piece));
+    // Prefer the orientation that lies flat (wider than tall) when it fits.
+    if fit.size[1] > fit.size[0] || fit.size[0] > usable[0] {
+        let turned = settle(&fit.piece, std::f64::consts::FRAC_PI_2);
+        if fits(&turned) {
+            fit = turned;
+        }
+    }
+    // A piece too long for its tightest box may still fit as it was drawn: a sheet's base pieces
+    // are drawn upright to fit.
+    for angle in [0.0, std::f64::consts::FRAC_PI_2] {
+        if !fits(&fit) {
+            fit = settle(piece, angle);
+        }
+    }
+    if !fits(&fit) {
+        let [width, height] = fab.sheet;
+        return Err(FabricationError {
+            field: "fabrication.sheet".into(),
+            value: format!("[{width}, {height}] mm"),
+            reason: format!(
+                "cannot hold piece '{}' ({:.1} x {:.1} mm) with {} mm spacing and the reference rectangle; use a larger sheet",
+                piece.name, fit.size[0], fit.size[1], fab.spacing
+            ),
+        });
+    }
+    Ok(fit)
+}
+
+/// The pieces, each turned as it is to lie, in shelves hanging from each sheet's top edge (y up),
+/// tallest first, a new shelf where a piece would pass the right edge and a new sheet where it
+/// would reach the reference rectangle's strip.
+fn shelves(mut placed: Vec<Placed>, fab: &FabricationSpec) -> Vec<Vec<Piece>> {
+    let [width, height] = fab.sheet;
+    let (gap, reserved) = (fab.spacing, reserved_height(fab));
+    placed.sort_by(|a, b| b.size[1].total_cmp(&a.size[1]).then(b.size[0].total_cmp(&a.size[0])));
+    let mut sheets: Vec<Vec<Piece>> = Vec::new();
+    // `top` is the current shelf's upper edge.
+    let (mut x, mut top, mut shelf) = (gap, height - gap, 0.0);
+    for item in placed {
+        if !sheets.is_empty() && x + item.size[0] > width - gap {
+            (x, top, shelf) = (gap, top - shelf - gap, 0.0);
+        }
+        if sheets.is_empty() || top - item.size[1] < reserved {
+            sheets.push(Vec::new());
+            (x, top, shelf) = (gap, height - gap, 0.0);
+        }
+        let offset = Vector2::new(x, top - item.size[1]);
+        sheets.last_mut().expect("a sheet is open").push(transform(&item.piece, |p| p + offset));
+        x += item.size[0] + gap;
+        shelf = f64::max(shelf, item.size[1]);
+    }
+    sheets
+}
+
+/// The pieces nested by their outlines ([`nest`]), each tried at [`NESTING_TURNS`] turns from its
+/// tightest box and as many from the way it was drawn; `None` if one fits no way.
+fn nested(pieces: &[Piece], usable: [f64; 2], fab: &FabricationSpec) -> Option<Vec<Vec<Piece>>> {
+    use std::f64::consts::TAU;
+    let ways: Vec<Vec<Placed>> = pieces
+        .iter()
+        .map(|piece| {
+            [tightest_turn(piece), 0.0]
+                .into_iter()
+                .flat_map(|start| (0..NESTING_TURNS).map(move |k| start + k as f64 * TAU / NESTING_TURNS as f64))
+                .map(|angle| settle(piece, angle))
+                .filter(|way| way.size[0] <= usable[0] && way.size[1] <= usable[1])
+                .collect()
+        })
+        .collect();
+    let outlines: Vec<Vec<(Vec<P2>, [f64; 2])>> =
+        ways.iter().map(|turns| turns.iter().map(|way| (way.piece.outline.clone(), way.size)).collect()).collect();
+    let placements = nest(&outlines, usable, fab.spacing)?;
+    let mut sheets = vec![Vec::new(); placements.iter().map(|at| at.sheet + 1).max().unwrap_or(0)];
+    let corner = Vector2::new(fab.spacing, reserved_height(fab));
+    for at in placements {
+        let way = fit_labels(ways[at.piece][at.turn].clone());
+        let offset = corner + Vector2::from(at.offset);
+        sheets[at.sheet].push(transform(&way.piece, |p| p + offset));
+    }
+    Some(sheets)
 }
 
 /// Every number on the sheet finite and inside it, every outline and engraved area a simple
@@ -263,5 +323,27 @@ mod tests {
         let texts: Vec<&str> = laid.labels.iter().map(|label| label.text.as_str()).collect();
         assert_eq!(texts, ["cover B2 outer"]);
         assert_eq!(laid.labels[0].height, 2.0);
+    }
+
+    #[test]
+    fn a_large_sheets_base_is_nested_onto_fewer_sheets_than_its_shelves_take() {
+        let text = include_str!("../../templates/sheets/uniform-4x3.toml")
+            .replace("rows = 4 ", "rows = 8 ")
+            .replace("columns = 3 ", "columns = 8 ");
+        let design = Design::from_toml(&text, "uniform 8 x 8").expect("a valid sheet");
+        let fab = design.fabrication();
+        let base = crate::layers::sheet_base(&design).expect("the sheet unfolds");
+        let usable = usable(fab);
+        let compensated: Vec<Piece> =
+            base.pieces.iter().filter(|p| p.material == Material::Base).map(|p| compensate_kerf(p, fab.kerf)).collect();
+        let turned: Vec<Placed> =
+            compensated.iter().map(|p| shelf_turn(p, usable, fab).map(fit_labels).expect("fits")).collect();
+        let shelved = shelves(turned, fab).len();
+        let nested = nested(&compensated, usable, fab).expect("every piece fits").len();
+        assert!(nested < shelved, "nested onto {nested} sheets, shelved onto {shelved}");
+        let laid = layout(&base.pieces, fab).expect("laid out");
+        assert_eq!(laid.iter().filter(|s| s.material == Material::Base).count(), nested);
+        let pieces: usize = laid.iter().filter(|s| s.material == Material::Base).map(|s| s.pieces.len()).sum();
+        assert_eq!(pieces, compensated.len(), "every piece laid once");
     }
 }

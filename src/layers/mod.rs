@@ -17,6 +17,7 @@ mod join_order;
 mod label_fit;
 mod layout;
 mod material;
+mod nesting;
 pub mod net;
 mod panel_piece;
 mod piece;
