@@ -6,7 +6,8 @@ use crate::Error;
 use crate::design::Design;
 use crate::design::Effect;
 use crate::export::viewer::{
-    CellViewInput, SimulationViewInput, ViewerScene, cell_scene, sheet_scene, simulation_scene, write_viewer,
+    CellViewInput, SheetBuilt, SimulationViewInput, ViewerScene, cell_scene, sheet_scene, simulation_scene,
+    write_viewer,
 };
 use crate::export::{OutputFile, OutputKind, write_output};
 use crate::layers::{AsBuilt, sheet_anchors, sheet_layers};
@@ -51,14 +52,21 @@ pub(super) fn sheet_viewer_file(
     }
     // The covers and decorative paper as `build` cuts them; the panels bare where it cannot.
     let fab = design.fabrication();
-    let layers = sheet_anchors(design)
+    let anchors = sheet_anchors(design);
+    let layers = anchors
+        .clone()
         .and_then(|anchors| sheet_layers(model.cell(), &Tessellation::sheet(rows, columns), fab, &anchors));
     match &layers {
         Ok(_) => summary.push("covers (outer face) and decorative paper (inner face) as build cuts them".into()),
         Err(err) => summary.push(format!("panels drawn bare: the covers and decorative paper cannot be cut ({err})")),
     }
+    match &anchors {
+        Ok(_) => summary.push("strings through the anchor holes as build cuts them".into()),
+        Err(err) => summary.push(format!("strings drawn between the far corners: the holes cannot be cut ({err})")),
+    }
     let title = format!("{}: {rows} x {columns} Morph origami-string sheet", design.name());
-    let scene = sheet_scene(title, summary, model, analysis, layers.as_ref().ok().map(|layers| (layers, fab)));
+    let built = SheetBuilt { anchors: anchors.as_ref().ok(), layers: layers.as_ref().ok().map(|layers| (layers, fab)) };
+    let scene = sheet_scene(title, summary, model, analysis, built);
     viewer_file(&scene, name)
 }
 

@@ -14,6 +14,8 @@ const MAX_CELL_PAGE_BYTES: usize = 2_000_000;
 const MAX_GOLDEN_DIFFERENCE: f64 = 0.02;
 /// Printed quantities are rounded to 1e-6 in the page.
 const PAGE_VALUE_TOL: f64 = 1e-6;
+/// Points are written to 1e-3 mm: lengths and distances between them within this (mm).
+const PAGE_POINT_TOL: f64 = 5e-3;
 
 fn morphcut(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_morphcut")).args(args).output().unwrap()
@@ -244,6 +246,84 @@ fn the_sheet_page_draws_every_panels_cover_and_decorative_paper() {
             let piece = signed_area(&cut.outline).abs();
             assert!((drawn - piece).abs() < 1e-4 * piece, "{} {key}: {drawn} mm² drawn, {piece} mm² cut", face["name"]);
         }
+    }
+}
+
+/// A sheet's strings run through the anchor holes as `build` cuts them: in every frame each hole
+/// lies in its panel, as far from both far edges as the plan's inset, and each string spans its
+/// span factor times the far corners' distance, as the mechanics has it.
+#[test]
+fn the_sheet_pages_strings_run_through_the_anchor_holes() {
+    use morphcut::design::Design;
+    use morphcut::layers::sheet_anchors;
+    type P = [f64; 3];
+    let sub = |a: P, b: P| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let norm = |a: P| a.iter().map(|c| c * c).sum::<f64>().sqrt();
+    let cross = |a: P, b: P| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    // Distance of `p` from the line through `a` and `b`.
+    let off_line = |p: P, a: P, b: P| norm(cross(sub(p, a), sub(b, a))) / norm(sub(b, a));
+    let dir = scratch("sheet-holes");
+    let template = format!("{}/templates/sheets/uniform-4x3.toml", env!("CARGO_MANIFEST_DIR"));
+    let data = embedded(&std::fs::read_to_string(built_page(&dir, &[&template])).unwrap());
+    let design = Design::from_toml(&std::fs::read_to_string(&template).unwrap(), "uniform-4x3").unwrap();
+    let plan = sheet_anchors(&design).unwrap();
+    let faces = data["faces"].as_array().unwrap();
+    let face_named = |name: &str| faces.iter().find(|f| f["name"] == name).unwrap_or_else(|| panic!("no face {name}"));
+    let strings = data["strings"].as_array().unwrap();
+    assert!(!strings.is_empty());
+    for frame in data["frames"].as_array().unwrap() {
+        let at = |k: &Value| -> P {
+            let point = &frame["points"][k.as_u64().unwrap() as usize];
+            [0, 1, 2].map(|i| point[i].as_f64().unwrap())
+        };
+        for string in strings {
+            let name = string["name"].as_str().unwrap();
+            let cell = name.split(" of ").nth(1).unwrap();
+            let (panels, kind) = if name.starts_with("front") { (["A1", "A2"], 0) } else { (["B1", "B2"], 1) };
+            let mut far = Vec::new();
+            for (end, panel) in panels.iter().enumerate() {
+                let face = face_named(&format!("{panel} of {cell}"));
+                let [corner, first, far_corner, second] = [0, 1, 2, 3].map(|k| at(&face["vertices"][k]));
+                let hole = at(&string["anchors"][end]);
+                let normal = cross(sub(first, corner), sub(second, corner));
+                let height = sub(hole, corner).iter().zip(normal).map(|(d, n)| d * n).sum::<f64>() / norm(normal);
+                assert!(height.abs() < PAGE_POINT_TOL, "{name}: the hole is {height} mm off panel {panel}");
+                for edge_end in [first, second] {
+                    let inset = off_line(hole, far_corner, edge_end);
+                    assert!(
+                        (inset - plan.insets[kind]).abs() < PAGE_POINT_TOL,
+                        "{name}: the hole {inset} mm from a far edge of {panel}"
+                    );
+                }
+                far.push(far_corner);
+            }
+            let span = norm(sub(at(&string["anchors"][0]), at(&string["anchors"][1])));
+            let width = norm(sub(far[0], far[1]));
+            let expected = plan.span_factors[kind] * width;
+            assert!((span - expected).abs() < PAGE_POINT_TOL, "{name}: spans {span} mm, the mechanics {expected} mm");
+        }
+    }
+    // Holes that cannot be cut: the strings run between the far corners, and the page says why.
+    let inset = dir.join("inset.toml");
+    std::fs::write(
+        &inset,
+        format!("{}\n[fabrication]\nanchor_inset = 40\n", std::fs::read_to_string(&template).unwrap()),
+    )
+    .unwrap();
+    let page = dir.join("inset.html");
+    let output = morphcut(&["view", inset.to_str().unwrap(), "--out", page.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let data = embedded(&std::fs::read_to_string(&page).unwrap());
+    let said = data["summary"].as_array().unwrap().iter().filter_map(Value::as_str).collect::<Vec<_>>().join("\n");
+    assert!(
+        said.contains(
+            "strings drawn between the far corners: the holes cannot be cut (fabrication.anchor_inset = 40 mm"
+        ),
+        "{said}"
+    );
+    let far_corners: Vec<&Value> = data["faces"].as_array().unwrap().iter().map(|face| &face["vertices"][2]).collect();
+    for string in data["strings"].as_array().unwrap() {
+        assert!(string["anchors"].as_array().unwrap().iter().all(|end| far_corners.contains(&end)), "{string}");
     }
 }
 

@@ -15,7 +15,7 @@ mod simulation_scene;
 
 pub use cell_scene::{CellViewInput, cell_scene};
 pub use scene::ViewerScene;
-pub use sheet_scene::sheet_scene;
+pub use sheet_scene::{SheetBuilt, sheet_scene};
 pub use simulation_scene::{SimulationViewInput, simulation_scene};
 
 const PAGE: &str = include_str!("page.html");

@@ -4,7 +4,8 @@
 //!
 //! Each panel carries its cover and decorative paper as `build` cuts them (the outlines, cut
 //! back from the creases and clear of the anchor holes), or is drawn bare when there are none;
-//! the strings run between the far corners, as the sheet model has them.
+//! the strings run through the anchor holes as `build` cuts them, or between the far corners,
+//! as the sheet model has them, when the holes cannot be cut.
 
 use super::scene::{
     Frame, LayerThicknesses, Mark, SHEET_LENGTH_AXIS, ViewFace, ViewPath, ViewString, ViewerScene, point, value,
@@ -12,9 +13,10 @@ use super::scene::{
 use crate::design::FabricationSpec;
 use crate::export::fold_angle;
 use crate::layers::polygon::P2;
-use crate::layers::{Face, FlatPanel, Material, Piece, SheetLayers};
+use crate::layers::{AnchorPlan, Face, FlatPanel, Material, Piece, SheetLayers};
 use crate::mechanics::{SheetAnalysis, SheetModel};
-use crate::pattern::{MorphCell, Panel, Tessellation, fold_angle as dihedral_of, sheet_positions};
+use crate::pattern::{MorphCell, Panel, PanelFace, Tessellation, fold_angle as dihedral_of, sheet_positions};
+use nalgebra::Point3;
 use std::collections::BTreeMap;
 
 /// Frames of a path's half (rest to W1, W1 to the state) for a small sheet.
@@ -29,24 +31,38 @@ const MAX_SHOWN_STATES: usize = 32;
 /// |dΛ/dt| (mm per unit t) below which the sheet's length is stationary and no force is shown.
 const STATIONARY_LENGTH_RATE: f64 = 1e-9;
 
-/// The sheet's viewer data, with each panel's cover and decorative paper from `layers` (cut
-/// from the materials of the fabrication spec) where given.
+/// What `build` cuts for a sheet, where it can: the anchor holes, and each panel's cover and
+/// decorative paper (with the fabrication spec they are cut from).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SheetBuilt<'a> {
+    /// The anchor holes, the same on every panel of a kind.
+    pub anchors: Option<&'a AnchorPlan>,
+    /// Every panel's cover and decorative paper, and the spec of their materials' thicknesses.
+    pub layers: Option<(&'a SheetLayers, &'a FabricationSpec)>,
+}
+
+/// The sheet's viewer data, with the strings through the holes and each panel's cover and
+/// decorative paper from `built` where given.
 pub fn sheet_scene(
     title: String,
     summary: Vec<String>,
     model: &SheetModel,
     analysis: &SheetAnalysis,
-    layers: Option<(&SheetLayers, &FabricationSpec)>,
+    built: SheetBuilt,
 ) -> ViewerScene {
     let [rows, columns] = model.shape();
     let pattern = Tessellation::sheet(rows, columns);
     let cell = model.cell();
     let shown = analysis.shown_states(MAX_SHOWN_STATES);
-    let half = (VERTEX_BUDGET / (pattern.vertex_count * (shown.len() + 1))).clamp(MIN_HALF_FRAMES, MAX_HALF_FRAMES);
+    let holes = if built.anchors.is_some() { pattern.panels.len() } else { 0 };
+    let points_per_frame = pattern.vertex_count + holes;
+    let half = (VERTEX_BUDGET / (points_per_frame * (shown.len() + 1))).clamp(MIN_HALF_FRAMES, MAX_HALF_FRAMES);
 
     let frame = |signs: &[f64], t: f64| -> Frame {
         let at: Vec<_> = signs.iter().map(|&sign| cell.at(sign * t)).collect();
         let (x, _) = sheet_positions(cell, &pattern, &at, signs);
+        let hole_points =
+            built.anchors.iter().flat_map(|plan| pattern.panels.iter().map(|face| hole_at(plan, face, &x)));
         let (energy, slope) = model.energy(signs, t);
         let (length, rate) = model.length(signs, t);
         let width = at[0].width;
@@ -56,7 +72,7 @@ pub fn sheet_scene(
             width: value(width),
             energy: value(energy),
             force: (rate.abs() > STATIONARY_LENGTH_RATE).then(|| value(slope / rate)),
-            points: x.iter().map(point).collect(),
+            points: x.iter().map(point).chain(hole_points.map(|hole| point(&hole))).collect(),
             folds: pattern
                 .creases
                 .iter()
@@ -120,7 +136,8 @@ pub fn sheet_scene(
         })
         .collect();
 
-    let pieces: BTreeMap<([usize; 2], Panel, Material), &Piece> = layers
+    let pieces: BTreeMap<([usize; 2], Panel, Material), &Piece> = built
+        .layers
         .iter()
         .flat_map(|(layers, _)| &layers.pieces)
         .filter(|piece| matches!(piece.material, Material::Cover | Material::Decorative))
@@ -140,12 +157,18 @@ pub fn sheet_scene(
             }
         })
         .collect();
+    // A string ends at its panels' holes, which follow the vertices in every frame, panel by panel.
+    let face_of: BTreeMap<([usize; 2], Panel), usize> =
+        pattern.panels.iter().enumerate().map(|(k, face)| ((face.cell, face.panel), k)).collect();
     let strings = pattern
         .strings
         .iter()
         .map(|segment| ViewString {
             name: format!("{} string of cell ({}, {})", segment.pair.name(), segment.cell[0] + 1, segment.cell[1] + 1),
-            anchors: segment.anchors,
+            anchors: match built.anchors {
+                Some(_) => segment.pair.panels().map(|panel| pattern.vertex_count + face_of[&(segment.cell, panel)]),
+                None => segment.anchors,
+            },
         })
         .collect();
     ViewerScene {
@@ -157,11 +180,19 @@ pub fn sheet_scene(
         creases: pattern.creases.iter().map(|c| c.vertices).collect(),
         strings,
         parts: Vec::new(),
-        layers: layers.map(|(_, fab)| LayerThicknesses::of(fab)),
+        layers: built.layers.map(|(_, fab)| LayerThicknesses::of(fab)),
         frames,
         paths,
         start_path,
     }
+}
+
+/// The anchor hole of `face` in the sheet posed at `x` (mm): back from the far corner along both
+/// far edges by the plan's edge inset, as the holes are cut. A panel is a parallelogram, so its
+/// far edges run along its creases.
+fn hole_at(plan: &AnchorPlan, face: &PanelFace, x: &[Point3<f64>]) -> Point3<f64> {
+    let [corner, first, far, second] = face.vertices.map(|v| x[v]);
+    far - ((first - corner).normalize() + (second - corner).normalize()) * plan.edge_inset_of(face.panel)
 }
 
 /// The outline of a panel's `piece` as fractions (λ, μ) of the panel's first and second crease.
@@ -178,4 +209,28 @@ fn fractions(cell: &MorphCell, piece: &Piece) -> Vec<[f64; 2]> {
         .map(|p| if piece.face == Face::Outer { P2::new(-p.x, p.y) } else { *p })
         .map(|p| [value((p.x * e2.y - p.y * e2.x) / det), value((e1.x * p.y - e1.y * p.x) / det)])
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::Design;
+    use crate::layers::strands_per_string;
+
+    #[test]
+    fn a_hole_lies_where_the_cells_anchor_plan_puts_it_all_along_the_path() {
+        let design = Design::default_design();
+        let (cell, fab) = (MorphCell::of(design.pattern()), design.fabrication());
+        let strands = strands_per_string(design.strings().area, fab.band_section);
+        let plan = AnchorPlan::new(&cell, fab, strands).expect("the prototype's holes are cut");
+        let pattern = Tessellation::cell();
+        for s in [cell.rest_s(), 0.5 * cell.rest_s(), 0.0, -0.5 * cell.rest_s()] {
+            let at = cell.at(s);
+            let x = Tessellation::cell_positions(&cell, &at);
+            for face in &pattern.panels {
+                let (drawn, planned) = (hole_at(&plan, face, &x), plan.position(&cell, &at, face.panel));
+                assert!((drawn - planned).norm() < 1e-12, "{:?} at s = {s}: {drawn} against {planned}", face.panel);
+            }
+        }
+    }
 }
