@@ -29,6 +29,8 @@ pub(super) struct Footprint {
     rows: Vec<(i64, Vec<(i64, i64)>)>,
     /// The box's width and height (mm).
     size: [f64; 2],
+    /// Cells whose centres lie inside the box: wherever the piece goes, these are on the grid.
+    in_box: i64,
 }
 
 impl Footprint {
@@ -67,7 +69,14 @@ impl Footprint {
                 rows.push((row, runs));
             }
         }
-        Footprint { rows, size }
+        let last_column = (size[0] / CELL - 0.5).floor() as i64;
+        let in_box = rows
+            .iter()
+            .filter(|(row, _)| (0.0..=size[1]).contains(&((*row as f64 + 0.5) * CELL)))
+            .flat_map(|(_, runs)| runs)
+            .map(|&(a, b)| (b.min(last_column) - a.max(0) + 1).max(0))
+            .sum();
+        Footprint { rows, size, in_box }
     }
 
     /// Cells covered, for ordering pieces largest first.
@@ -140,6 +149,8 @@ pub(super) struct Grid {
     rows: i64,
     /// Row by row from the bottom, 64 cells to a word.
     taken: Vec<Vec<u64>>,
+    /// Cells not taken.
+    free: i64,
 }
 
 impl Grid {
@@ -148,7 +159,7 @@ impl Grid {
         let columns = (size[0] / CELL).ceil().max(1.0) as i64;
         let rows = (size[1] / CELL).ceil().max(1.0) as i64;
         let words = (columns as usize).div_ceil(64);
-        Grid { size, columns, rows, taken: vec![vec![0; words]; rows as usize] }
+        Grid { size, columns, rows, taken: vec![vec![0; words]; rows as usize], free: columns * rows }
     }
 
     /// The grid point (column, row) of the highest, then leftmost, place where `footprint`
@@ -188,7 +199,12 @@ impl Grid {
             }
             for &(a, b) in runs {
                 for x in (at[0] + a).max(0)..=(at[0] + b).min(self.columns - 1) {
-                    self.taken[y as usize][(x / 64) as usize] |= 1 << (x % 64);
+                    let word = &mut self.taken[y as usize][(x / 64) as usize];
+                    let bit = 1 << (x % 64);
+                    if *word & bit == 0 {
+                        *word |= bit;
+                        self.free -= 1;
+                    }
                 }
             }
         }
@@ -254,7 +270,14 @@ pub(super) fn nest(ways: &[Vec<(Vec<P2>, [f64; 2])>], usable: [f64; 2], spacing:
                 .filter_map(|(turn, footprint)| grid.place(footprint).map(|at| (turn, at)))
                 .max_by(|(t0, a0), (t1, a1)| a0[1].cmp(&a1[1]).then(a1[0].cmp(&a0[0])).then(t1.cmp(t0)))
         };
-        let found = grids.iter().enumerate().find_map(|(sheet, grid)| best_on(grid).map(|place| (sheet, place)));
+        // A sheet with fewer free cells than any way of the piece covers inside its box cannot
+        // hold it.
+        let needs = footprints[piece].iter().map(|footprint| footprint.in_box).min().unwrap_or(0);
+        let found = grids
+            .iter()
+            .enumerate()
+            .filter(|(_, grid)| grid.free >= needs)
+            .find_map(|(sheet, grid)| best_on(grid).map(|place| (sheet, place)));
         let (sheet, (turn, at)) = match found {
             Some(found) => found,
             None => {
@@ -352,5 +375,29 @@ mod tests {
         let gap = Grid::offset(second)[0] - 10.0;
         let reach = 1.0 + CELL * std::f64::consts::FRAC_1_SQRT_2;
         assert!(gap >= 2.0 && gap <= 2.0 * (reach + CELL), "{gap} mm from the first");
+    }
+
+    #[test]
+    fn a_grid_counts_its_free_cells_and_a_box_holds_the_cells_a_piece_needs_anywhere() {
+        let mut grid = Grid::new([40.0, 30.0]);
+        assert_eq!(grid.free, 40 * 30);
+        // A 10 mm square at the upper left corner: its footprint reaches past the grid's edges,
+        // which take only the cells on the grid; the 100 cells of its box are always on it.
+        let footprint = Footprint::of(&square(10.0), [10.0, 10.0], 2.0);
+        assert_eq!(footprint.in_box, 100);
+        let at = grid.place(&footprint).expect("room");
+        grid.take(&footprint, at);
+        let on_grid: i64 = footprint
+            .rows
+            .iter()
+            .filter(|(row, _)| (0..grid.rows).contains(&(at[1] + row)))
+            .flat_map(|(_, runs)| runs)
+            .map(|&(a, b)| (b + at[0]).min(grid.columns - 1) - (a + at[0]).max(0) + 1)
+            .sum();
+        assert!(on_grid < footprint.cells(), "the footprint reaches past the edges");
+        assert_eq!(grid.free, 40 * 30 - on_grid);
+        // Taking the same cells again frees none and takes none.
+        grid.take(&footprint, at);
+        assert_eq!(grid.free, 40 * 30 - on_grid);
     }
 }
