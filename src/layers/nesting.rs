@@ -242,9 +242,13 @@ impl Grid {
 /// left corner of its box how far from the usable area's (mm).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Nested {
+    /// The sheet, from 0 in the order they were started.
     pub sheet: usize,
+    /// The piece, as an index into the ways [`nest`] was given.
     pub piece: usize,
+    /// Which of the piece's ways it lies.
     pub turn: usize,
+    /// Its box's lower left corner from the usable area's (mm).
     pub offset: [f64; 2],
 }
 
