@@ -340,43 +340,48 @@ const SPACING_TOL: f64 = 1e-9;
 
 /// A large sheet's base pieces are nested by their outlines, their boxes over each other, and
 /// still keep the fabrication's spacing from each other, from the reference rectangle and from
-/// the sheet's edges: measured between the outlines themselves.
+/// the sheet's edges: measured between the outlines as cut (grown by half the kerf).
 #[test]
 fn nested_base_pieces_keep_their_spacing() {
     use morphcut::layers::polygon::{P2, boundary_distance, bounds, contains};
     use morphcut::layers::{Material, layout, sheet_base};
-    let text = std::fs::read_to_string(template("uniform-4x3"))
-        .unwrap()
-        .replace("rows = 4 ", "rows = 8 ")
-        .replace("columns = 3 ", "columns = 8 ");
-    let design = Design::from_toml(&text, "uniform 8 x 8").unwrap();
-    let fab = design.fabrication();
-    let base = sheet_base(&design).unwrap();
-    let sheets = layout(&base.pieces, fab).unwrap();
-    let mut boxes_over_each_other = 0;
-    for sheet in sheets.iter().filter(|s| s.material == Material::Base) {
-        let [width, height] = sheet.size;
-        for (i, piece) in sheet.pieces.iter().enumerate() {
-            let within = |p: &P2| {
-                p.x >= fab.spacing - SPACING_TOL
-                    && p.x <= width - fab.spacing + SPACING_TOL
-                    && p.y <= height - fab.spacing + SPACING_TOL
-            };
-            assert!(piece.outline.iter().all(within), "{} reaches the edge of base sheet {}", piece.name, sheet.number);
-            let gap = boundary_distance(&piece.outline, &sheet.reference);
-            assert!(gap >= fab.spacing - SPACING_TOL, "{} is {gap} mm from the reference rectangle", piece.name);
-            for other in &sheet.pieces[i + 1..] {
-                let gap = boundary_distance(&piece.outline, &other.outline);
-                assert!(gap >= fab.spacing - SPACING_TOL, "{} and {} are {gap} mm apart", piece.name, other.name);
-                assert!(!contains(&piece.outline, &other.outline[0]) && !contains(&other.outline, &piece.outline[0]));
-                let (a, b) = (bounds(piece.outline.iter().copied()), bounds(other.outline.iter().copied()));
-                if a.0.x < b.1.x && b.0.x < a.1.x && a.0.y < b.1.y && b.0.y < a.1.y {
-                    boxes_over_each_other += 1;
+    for fabrication in ["", "\n[fabrication]\nkerf = 0.2\nspacing = 1.5\n"] {
+        let text = std::fs::read_to_string(template("uniform-4x3"))
+            .unwrap()
+            .replace("rows = 4 ", "rows = 8 ")
+            .replace("columns = 3 ", "columns = 8 ")
+            + fabrication;
+        let design = Design::from_toml(&text, "uniform 8 x 8").unwrap();
+        let fab = design.fabrication();
+        let base = sheet_base(&design).unwrap();
+        let sheets = layout(&base.pieces, fab).unwrap();
+        let mut boxes_over_each_other = 0;
+        for sheet in sheets.iter().filter(|s| s.material == Material::Base) {
+            let [width, height] = sheet.size;
+            for (i, piece) in sheet.pieces.iter().enumerate() {
+                let within = |p: &P2| {
+                    p.x >= fab.spacing - SPACING_TOL
+                        && p.x <= width - fab.spacing + SPACING_TOL
+                        && p.y <= height - fab.spacing + SPACING_TOL
+                };
+                assert!(piece.outline.iter().all(within), "{} reaches the edge of sheet {}", piece.name, sheet.number);
+                let gap = boundary_distance(&piece.outline, &sheet.reference);
+                assert!(gap >= fab.spacing - SPACING_TOL, "{} is {gap} mm from the reference rectangle", piece.name);
+                for other in &sheet.pieces[i + 1..] {
+                    let gap = boundary_distance(&piece.outline, &other.outline);
+                    assert!(gap >= fab.spacing - SPACING_TOL, "{} and {} are {gap} mm apart", piece.name, other.name);
+                    assert!(
+                        !contains(&piece.outline, &other.outline[0]) && !contains(&other.outline, &piece.outline[0])
+                    );
+                    let (a, b) = (bounds(piece.outline.iter().copied()), bounds(other.outline.iter().copied()));
+                    if a.0.x < b.1.x && b.0.x < a.1.x && a.0.y < b.1.y && b.0.y < a.1.y {
+                        boxes_over_each_other += 1;
+                    }
                 }
             }
         }
+        assert!(boxes_over_each_other > 0, "{fabrication}: the base pieces are nested, not packed by their boxes");
     }
-    assert!(boxes_over_each_other > 0, "the base pieces are nested, not packed by their boxes");
 }
 
 mod random_sheets {
