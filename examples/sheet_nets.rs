@@ -185,8 +185,8 @@ fn main() {
          their outlines instead (`src/layers/nesting.rs`), largest first, each at 48 turns (24 from its tightest box \
          and 24 from the way it was drawn, 15 degrees apart), at the highest and then leftmost place on a 1 mm grid of \
          the first sheet where it keeps the spacing from every piece there. A rectangle bin-packing crate (binpack2d's \
-         MaxRects, its five placement rules, on the pieces' tightest boxes in the same area) is the comparison: the best \
-         that packing boxes can do.\n\n\
+         MaxRects, its five placement rules, on the pieces' tightest boxes in the same area) is the comparison: a strong \
+         packing of the same boxes.\n\n\
          {packing}\n\
          On the base, nesting takes fewer sheets than MaxRects packs the tightest boxes into, from 4 x 4 on. On the other \
          layers, covers, decorative paper and adhesive cut to the panels, MaxRects saves at most a sheet of adhesive on the \
