@@ -149,7 +149,9 @@ pub fn layout(pieces: &[Piece], fab: &FabricationSpec) -> Result<Vec<Sheet>, Fab
             .collect::<Result<Vec<_>, _>>()?;
         let shelved = shelves(placed, fab);
         // A sheet's base pieces are nets whose boxes are mostly empty: nested by their outlines
-        // they take fewer laser sheets. The shelves stay where nesting saves none.
+        // they take fewer laser sheets. The shelves stay where nesting saves none. The other
+        // layers are cut to the panels: nested too, the 12 x 12 sheet's adhesive, covers and
+        // decorative paper took as many sheets as on their shelves, and the build two minutes.
         let laid = match material {
             Material::Base if shelved.len() > 1 => {
                 nested(&compensated, usable, fab).filter(|n| n.len() < shelved.len()).unwrap_or(shelved)
