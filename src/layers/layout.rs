@@ -242,8 +242,8 @@ fn nested(pieces: &[Piece], usable: [f64; 2], fab: &FabricationSpec) -> Option<V
                 .collect()
         })
         .collect();
-    let outlines: Vec<Vec<(Vec<P2>, [f64; 2])>> =
-        ways.iter().map(|turns| turns.iter().map(|way| (way.piece.outline.clone(), way.size)).collect()).collect();
+    let outlines: Vec<Vec<(&[P2], [f64; 2])>> =
+        ways.iter().map(|turns| turns.iter().map(|way| (way.piece.outline.as_slice(), way.size)).collect()).collect();
     let placements = nest(&outlines, usable, fab.spacing)?;
     let mut sheets = vec![Vec::new(); placements.iter().map(|at| at.sheet + 1).max().unwrap_or(0)];
     let corner = Vector2::new(fab.spacing, reserved_height(fab));

@@ -256,10 +256,10 @@ pub(super) struct Nested {
 /// piece is given as the ways it may lie, `(outline, box size)` with the box's lower left corner
 /// at the origin, each fitting the area. The largest pieces go first. `None` if a piece has no
 /// way that fits an empty area.
-pub(super) fn nest(ways: &[Vec<(Vec<P2>, [f64; 2])>], usable: [f64; 2], spacing: f64) -> Option<Vec<Nested>> {
+pub(super) fn nest(ways: &[Vec<(&[P2], [f64; 2])>], usable: [f64; 2], spacing: f64) -> Option<Vec<Nested>> {
     let footprints: Vec<Vec<Footprint>> = ways
         .par_iter()
-        .map(|turns| turns.iter().map(|(outline, size)| Footprint::of(outline, *size, spacing)).collect())
+        .map(|turns| turns.iter().map(|&(outline, size)| Footprint::of(outline, size, spacing)).collect())
         .collect();
     let mut order: Vec<usize> = (0..ways.len()).collect();
     let largest = |k: usize| footprints[k].iter().map(Footprint::cells).min().unwrap_or(0);
