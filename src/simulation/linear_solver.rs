@@ -9,7 +9,8 @@
 //! numerically at every iteration. The factor of the last stability check, dense or sparse, is
 //! kept for the same stiffness, which the path follower's next predictor factors again, and
 //! every sparse factorization reuses one scratch buffer and the storage of the factors dropped
-//! before it.
+//! before it. A fork of a system shares its ordered block and symbolic factorization and has
+//! memory of its own, so that descents can factor side by side.
 //! LDLᵀ without pivoting needs no definiteness; by Sylvester's law of inertia its negative
 //! pivots count the negative eigenvalues, the unstable modes, which is what stability is read
 //! from. faer was chosen over sprs-ldl (whose orderings are reverse Cuthill–McKee, or AMD
@@ -29,6 +30,7 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRe
 use faer::{Conj, Mat, MatMut, Par, Side, Spec};
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::cell::RefCell;
+use std::sync::Arc;
 
 /// Vectors kept beyond the modes asked for in the subspace iteration: they speed the
 /// convergence of the last modes asked for.
@@ -56,9 +58,22 @@ pub(crate) struct ReducedSystem {
 
 /// The free block's lower triangle in compressed columns, its rows and columns in the
 /// fill-reducing ordering, where each entry comes from in the full stiffness, and its symbolic
-/// factorization.
+/// factorization; with the memory its factorizations reuse. Forks of a plan
+/// ([`ReducedSystem::fork`]) share the ordered block and have their own memory.
 #[derive(Debug)]
 pub(crate) struct SparsePlan {
+    ordered: Arc<OrderedBlock>,
+    /// The factor of the last stability check ([`ReducedSystem::is_positive_definite`]), for
+    /// the next factorization: the path follower's next predictor factors the same stiffness.
+    kept: RefCell<Option<KeptFactor>>,
+    /// Memory every factorization and solve reuses.
+    workspace: RefCell<Workspace>,
+}
+
+/// What a [`SparsePlan`] computes once: the ordered block's pattern and its symbolic
+/// factorization.
+#[derive(Debug)]
+struct OrderedBlock {
     /// The ordered free block's lower triangle, its invariants checked once.
     block: SymbolicSparseColMat<usize>,
     /// The slot in the full stiffness of each stored entry.
@@ -68,19 +83,16 @@ pub(crate) struct SparsePlan {
     /// Where each free coordinate comes in the ordering.
     position: Vec<usize>,
     symbolic: SymbolicCholesky<usize>,
-    /// The factor of the last stability check ([`ReducedSystem::is_positive_definite`]), for
-    /// the next factorization: the path follower's next predictor factors the same stiffness.
-    kept: RefCell<Option<KeptFactor>>,
-    /// Memory every factorization and solve reuses.
-    workspace: RefCell<Workspace>,
 }
 
 /// The scratch memory of faer's numeric factorization and solve, and the storage of factors
 /// dropped, for the next ones. Allocated afresh at every iteration, the megabytes of a large
 /// sheet's factor were zeroed and page-faulted in each time, and faer zeroes a factor's storage
-/// itself.
+/// itself. The scratch is allocated at the first factorization or solve, so that a fork costs
+/// nothing until it factors.
+#[derive(Default)]
 struct Workspace {
-    scratch: MemBuffer,
+    scratch: Option<MemBuffer>,
     spare_values: Vec<Vec<f64>>,
 }
 
@@ -244,6 +256,17 @@ impl ReducedSystem {
         ReducedSystem { free, free_runs, sparse, kept_dense: RefCell::new(None) }
     }
 
+    /// A system on the same coordinates and ordered block with memory of its own, for
+    /// factorizations run beside this one's: no factor kept, no scratch until it factors.
+    pub fn fork(&self) -> ReducedSystem {
+        ReducedSystem {
+            free: self.free.clone(),
+            free_runs: self.free_runs.clone(),
+            sparse: self.sparse.as_ref().map(SparsePlan::fork),
+            kept_dense: RefCell::new(None),
+        }
+    }
+
     /// Whether the stiffness is factored sparse.
     pub fn is_sparse(&self) -> bool {
         self.sparse.is_some()
@@ -311,9 +334,10 @@ impl ReducedSystem {
         match (stiffness, &self.sparse) {
             (Stiffness::Sparse(sparse), Some(plan)) => {
                 let scale = plan
+                    .ordered
                     .diagonal
                     .iter()
-                    .map(|&k| sparse.values()[plan.source[k]].abs())
+                    .map(|&k| sparse.values()[plan.ordered.source[k]].abs())
                     .fold(f64::MIN_POSITIVE, f64::max);
                 let shift_of = |rung: usize| match rung {
                     0 => 0.0,
@@ -616,26 +640,43 @@ impl SparsePlan {
         let symbolic =
             symbolic_factorization(n, (&upper_col_ptr, &upper_row_idx), Side::Upper, SymmetricOrdering::Identity);
         debug_assert_eq!(symbolic.len_val(), ordering.len_val(), "the stored order is the ordering");
-        let params: Spec<LdltParams, f64> = Default::default();
-        let scratch = MemBuffer::new(
-            symbolic
-                .factorize_numeric_ldlt_scratch::<f64>(Par::Seq, params)
-                .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
-        );
-        let workspace = RefCell::new(Workspace { scratch, spare_values: Vec::new() });
         let block = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        SparsePlan { block, source, diagonal, position, symbolic, kept: RefCell::new(None), workspace }
+        let ordered = Arc::new(OrderedBlock { block, source, diagonal, position, symbolic });
+        SparsePlan { ordered, kept: RefCell::new(None), workspace: RefCell::new(Workspace::default()) }
+    }
+
+    /// A plan on the same ordered block with memory of its own.
+    fn fork(&self) -> SparsePlan {
+        SparsePlan {
+            ordered: Arc::clone(&self.ordered),
+            kept: RefCell::new(None),
+            workspace: RefCell::new(Workspace::default()),
+        }
+    }
+
+    /// The workspace's scratch, allocated for the numeric factorization and a solve the first
+    /// time it is asked for.
+    fn scratch<'w>(&self, workspace: &'w mut Workspace) -> &'w mut MemBuffer {
+        workspace.scratch.get_or_insert_with(|| {
+            let symbolic = &self.ordered.symbolic;
+            let params: Spec<LdltParams, f64> = Default::default();
+            MemBuffer::new(
+                symbolic
+                    .factorize_numeric_ldlt_scratch::<f64>(Par::Seq, params)
+                    .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
+            )
+        })
     }
 
     fn matrix<'a>(&'a self, values: &'a [f64]) -> SparseColMatRef<'a, usize, f64> {
-        SparseColMatRef::new(self.block.as_ref(), values)
+        SparseColMatRef::new(self.ordered.block.as_ref(), values)
     }
 
     /// The ordered free block of `stiffness`, `shift` added on its diagonal.
     fn block_values(&self, stiffness: &SparseStiffness, shift: f64) -> Vec<f64> {
         let full = stiffness.values();
-        let mut values: Vec<f64> = self.source.iter().map(|&slot| full[slot]).collect();
-        for &k in &self.diagonal {
+        let mut values: Vec<f64> = self.ordered.source.iter().map(|&slot| full[slot]).collect();
+        for &k in &self.ordered.diagonal {
             values[k] += shift;
         }
         values
@@ -660,10 +701,12 @@ impl SparsePlan {
         }
         let params: Spec<LdltParams, f64> = Default::default();
         let mut workspace = self.workspace.borrow_mut();
-        let Workspace { scratch, spare_values } = &mut *workspace;
         // faer fills the storage before it factors.
-        let mut l_values = spare_values.pop().unwrap_or_else(|| vec![0.0; self.symbolic.len_val()]);
+        let spare = workspace.spare_values.pop();
+        let mut l_values = spare.unwrap_or_else(|| vec![0.0; self.ordered.symbolic.len_val()]);
+        let scratch = self.scratch(&mut workspace);
         let factored = self
+            .ordered
             .symbolic
             .factorize_numeric_ldlt(
                 &mut l_values,
@@ -696,7 +739,7 @@ impl SparsePlan {
     /// D, read from the factor's storage: the first entry of each simplicial column, the
     /// diagonal of each supernode's leading block.
     fn pivots(&self, l_values: &[f64]) -> Vec<f64> {
-        match self.symbolic.raw() {
+        match self.ordered.symbolic.raw() {
             SymbolicCholeskyRaw::Simplicial(simplicial) => {
                 let col_ptr = simplicial.col_ptr();
                 (0..simplicial.nrows()).map(|j| l_values[col_ptr[j]]).collect()
@@ -717,16 +760,16 @@ impl SparsePlan {
     /// factor works in the ordering's.
     fn solve(&self, l_values: &[f64], rhs: &DVector<f64>) -> DVector<f64> {
         let mut x = Mat::zeros(rhs.len(), 1);
-        for (k, &at) in self.position.iter().enumerate() {
+        for (k, &at) in self.ordered.position.iter().enumerate() {
             x[(at, 0)] = rhs[k];
         }
-        LdltRef::new(&self.symbolic, l_values).solve_in_place_with_conj(
+        LdltRef::new(&self.ordered.symbolic, l_values).solve_in_place_with_conj(
             Conj::No,
             x.as_mut(),
             Par::Seq,
-            MemStack::new(&mut self.workspace.borrow_mut().scratch),
+            MemStack::new(self.scratch(&mut self.workspace.borrow_mut())),
         );
-        DVector::from_iterator(rhs.len(), self.position.iter().map(|&at| x[(at, 0)]))
+        DVector::from_iterator(rhs.len(), self.ordered.position.iter().map(|&at| x[(at, 0)]))
     }
 }
 
@@ -734,7 +777,6 @@ impl SparsePlan {
 mod tests {
     use super::*;
     use nalgebra::DMatrix;
-    use std::sync::Arc;
 
     fn pattern_of(stiffness: &Stiffness) -> Option<&BlockPattern> {
         match stiffness {
@@ -799,7 +841,8 @@ mod tests {
         for (side, dissection_wins) in [(4, false), (40, true)] {
             let (stiffness, positions, free) = grid(side);
             let pattern = pattern_of(&stiffness).expect("sparse");
-            let work = |system: &ReducedSystem| factorization_work(&system.sparse.as_ref().expect("sparse").symbolic);
+            let work =
+                |system: &ReducedSystem| factorization_work(&system.sparse.as_ref().expect("sparse").ordered.symbolic);
             let amd = ReducedSystem::new(Some(pattern), None, free.clone());
             // The dissection's work, from the block in the free coordinates' own order.
             let mut reduced_index = vec![usize::MAX; 3 * side * side];

@@ -7,7 +7,8 @@
 //! unstable). A real cell jumps there, at a fixed L, to a stable state of less energy;
 //! [`PathFollower::settle`] finds where it lands by descending the energy, and
 //! [`PathFollower::leave_unstable`] pushes an unstable state along each of its unstable modes
-//! first. Newton's method alone could land on another branch without a word: a step counts only
+//! first; the descents of one jump run side by side ([`PathFollower::settle_each`]). Newton's
+//! method alone could land on another branch without a word: a step counts only
 //! where the energy changed by the force's work ([`BRANCH_WORK_FRACTION`], and tighter where the
 //! state landed far from the tangent's prediction: [`OFF_PREDICTION_WORK_FRACTION`]), so that the
 //! branch is followed to its end and every jump is found and reported there.
@@ -24,6 +25,7 @@ use super::model::{Assembled, BarHingeModel, coordinates_of, positions_of};
 use super::pieces::{BISECT_FROM_PIECES, Pieces};
 use crate::pattern::{CellVertex, Crease, Tessellation};
 use nalgebra::{DVector, Vector3};
+use rayon::prelude::*;
 
 /// Newton iterations allowed in one (sub)increment before it is halved.
 const MAX_NEWTON_ITERATIONS: usize = 25;
@@ -353,6 +355,22 @@ impl<'a> PathFollower<'a> {
         }
     }
 
+    /// A follower on the same model, supports and tolerance with a system of its own
+    /// ([`ReducedSystem::fork`]) and nothing reached yet: for a descent run beside this one's.
+    fn fork(&self) -> PathFollower<'a> {
+        PathFollower {
+            model: self.model,
+            system: self.system.fork(),
+            driven: self.driven.clone(),
+            origin: self.origin,
+            tolerance: self.tolerance,
+            trail: Vec::new(),
+            tangents: Vec::new(),
+            newton_iterations: 0,
+            halvings: 0,
+        }
+    }
+
     /// The rest state.
     pub fn rest(&self) -> Equilibrium {
         Supports::rest(self.model, &self.system)
@@ -552,6 +570,21 @@ impl<'a> PathFollower<'a> {
         None
     }
 
+    /// Where the cell lands from each of `starts` with L held at `length`
+    /// ([`PathFollower::settle`]), in their order. The descents run side by side, each on a fork
+    /// of this follower, and their Newton iterations count as its own. A descent reads nothing
+    /// a follower has reached, so each lands where it would alone, to the bit.
+    pub fn settle_each(&mut self, starts: Vec<DVector<f64>>, length: f64) -> Vec<Option<Equilibrium>> {
+        let forks: Vec<PathFollower> = starts.iter().map(|_| self.fork()).collect();
+        let landings: Vec<(Option<Equilibrium>, usize)> = forks
+            .into_par_iter()
+            .zip(starts)
+            .map(|(mut fork, start)| (fork.settle(start, length), fork.newton_iterations))
+            .collect();
+        self.newton_iterations += landings.iter().map(|(_, iterations)| iterations).sum::<usize>();
+        landings.into_iter().map(|(landing, _)| landing).collect()
+    }
+
     /// The unstable modes of the free block of `assembled`'s Hessian, unit vectors, the most
     /// unstable first: one per negative eigenvalue, at most [`MAX_UNSTABLE_MODES`], and at
     /// least the lowest one (a state that is not stable may have a zero eigenvalue only).
@@ -568,17 +601,19 @@ impl<'a> PathFollower<'a> {
     /// rows can snap.
     pub fn leave_unstable(&mut self, state: &Equilibrium) -> Option<Equilibrium> {
         let modes = self.unstable_modes(&state.assembled)?;
-        let length = self.length(state);
+        let starts = modes.iter().flat_map(|mode| [1.0, -1.0].map(|sign| mode * (sign * UNSTABLE_MODE_KICK)));
+        let starts = starts.map(|kick| {
+            let mut start = state.coordinates.clone();
+            self.add_free(&mut start, &kick);
+            start
+        });
+        let starts = starts.collect();
+        let landings = self.settle_each(starts, self.length(state));
+        // The first of the least energy.
         let mut best: Option<Equilibrium> = None;
-        for mode in &modes {
-            for sign in [1.0, -1.0] {
-                let mut start = state.coordinates.clone();
-                self.add_free(&mut start, &(mode * (sign * UNSTABLE_MODE_KICK)));
-                if let Some(landing) = self.settle(start, length)
-                    && best.as_ref().is_none_or(|best| landing.energy() < best.energy())
-                {
-                    best = Some(landing);
-                }
+        for landing in landings.into_iter().flatten() {
+            if best.as_ref().is_none_or(|best| landing.energy() < best.energy()) {
+                best = Some(landing);
             }
         }
         best
@@ -693,6 +728,62 @@ mod tests {
             difference.amax(),
             tangent.amax()
         );
+    }
+
+    /// Descents run side by side ([`PathFollower::settle_each`]) land where each lands when run
+    /// alone, to the bit, in the order of their starts, and count the same Newton iterations:
+    /// on a 2 × 2 sheet 5 mm shorter than at rest, dense and sparse, from its equilibrium
+    /// pushed 1, 2 and 4 mm across its free coordinates.
+    #[test]
+    fn descents_side_by_side_land_where_each_lands_alone() {
+        for solver in ["dense", "sparse"] {
+            let model = test_sheet(
+                2,
+                2,
+                &format!(
+                    "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                     bending_ratio = 100\nsolver = \"{solver}\""
+                ),
+            );
+            let mut follower = PathFollower::new(&model, 1e-9);
+            assert_eq!(follower.system.is_sparse(), solver == "sparse");
+            let rest = follower.rest();
+            let length = follower.length(&rest) - 5.0;
+            let state = follower.advance(rest, length).expect("the sheet follows its branch 5 mm");
+            let starts: Vec<DVector<f64>> = [1.0, 2.0, 4.0]
+                .iter()
+                .map(|&push| {
+                    let free = follower.free().len();
+                    let kick = DVector::from_fn(free, |k, _| push * (k as f64 * 0.7).sin());
+                    let mut start = state.coordinates.clone();
+                    follower.add_free(&mut start, &kick);
+                    start
+                })
+                .collect();
+            let alone: Vec<(Option<DVector<f64>>, usize)> = starts
+                .iter()
+                .map(|start| {
+                    let mut single = PathFollower::new(&model, 1e-9);
+                    let landing = single.settle(start.clone(), length).map(|landing| landing.coordinates);
+                    (landing, single.newton_iterations)
+                })
+                .collect();
+            let before = follower.newton_iterations;
+            let side_by_side = follower.settle_each(starts, length);
+            let landed = alone.iter().filter(|(landing, _)| landing.is_some()).count();
+            assert!(landed >= 2, "{solver}: {landed} of the 3 descents land");
+            let iterations: Vec<usize> = alone.iter().map(|(_, iterations)| *iterations).collect();
+            assert!(
+                iterations.windows(2).any(|pair| pair[0] != pair[1]),
+                "{solver}: the descents differ: {iterations:?}"
+            );
+            for (k, ((alone, _), beside)) in alone.iter().zip(&side_by_side).enumerate() {
+                let beside = beside.as_ref().map(|landing| &landing.coordinates);
+                let apart = alone.as_ref().zip(beside).map(|(alone, beside)| (alone - beside).amax());
+                assert!(alone.as_ref() == beside, "{solver}: start {k} lands apart by {apart:?} mm");
+            }
+            assert_eq!(follower.newton_iterations - before, iterations.iter().sum::<usize>(), "{solver}");
+        }
     }
 
     #[test]

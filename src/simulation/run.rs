@@ -615,9 +615,10 @@ fn next_state(
         // where it ended plus the work of that step at its force (N·mm).
         let energy_before = last.energy() + solver.force(&last) * (failed_at - solver.length(&last));
         let rigid = coordinates_of(&uniform_positions(model, cell, failed_at));
-        let landing = [last.coordinates.clone(), rigid]
+        let landing = solver
+            .settle_each(vec![last.coordinates.clone(), rigid], failed_at)
             .into_iter()
-            .filter_map(|start| solver.settle(start, failed_at))
+            .flatten()
             .filter(|landing| landing.energy() < energy_before)
             .min_by(|a, b| a.energy().total_cmp(&b.energy()));
         // At a branch point of stiff panels the descent from where the branch ended comes back
