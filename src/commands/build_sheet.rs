@@ -42,6 +42,8 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
     let base = if cutting || folding { Some(sheet_base(design)?) } else { None };
     let mut files = Vec::new();
     let mut cut_summary = String::new();
+    // The layers cut, for the viewer page.
+    let mut cut_layers = None;
     if let Some(base) = base.as_ref().filter(|_| cutting) {
         let cell = MorphCell::of(design.pattern());
         let layers = sheet_layers(&cell, &pattern, design.fabrication(), &base.anchors)?;
@@ -75,6 +77,7 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
             files.push(OutputFile::new(format!("{}-assembly.pdf", design.name()), "pdf", "guide", bytes));
         }
         cut_summary = cut_report(base, &layers, &sheets, design.fabrication());
+        cut_layers = Some(layers);
     }
     if let Some(base) = base.as_ref().filter(|_| folding) {
         let bytes = write_sheet_fold(design.name(), &model, &analysis);
@@ -85,7 +88,8 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
     }
     if options.formats.contains(&Format::Html) {
         let name = format!("{}-viewer.html", design.name());
-        files.push(super::view::sheet_viewer_file(design, &model, &analysis, &name)?);
+        let cut = base.as_ref().zip(cut_layers.as_ref()).map(|(base, layers)| (&base.anchors, layers));
+        files.push(super::view::sheet_viewer_file(design, &model, &analysis, cut, &name)?);
     }
     let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(design.name()));
     write_output(&dir, OutputKind::Build, design.name(), &files)?;

@@ -10,7 +10,7 @@ use crate::export::viewer::{
     write_viewer,
 };
 use crate::export::{OutputFile, OutputKind, write_output};
-use crate::layers::{AsBuilt, sheet_anchors, sheet_layers};
+use crate::layers::{AnchorPlan, AsBuilt, SheetLayers, sheet_anchors, sheet_layers};
 use crate::mechanics::{AnalysisSettings, SheetAnalysis, SheetModel, Stability};
 use crate::pattern::Tessellation;
 use crate::simulation::{SimulationRun, SimulationSpec};
@@ -35,11 +35,13 @@ pub(super) fn cell_viewer_file(
     viewer_file(&scene, name)
 }
 
-/// The page of a sheet in the rigid model.
+/// The page of a sheet in the rigid model, with the anchor holes and layers `build` has `cut`
+/// already, or cut here.
 pub(super) fn sheet_viewer_file(
     design: &Design,
     model: &SheetModel,
     analysis: &SheetAnalysis,
+    cut: Option<(&AnchorPlan, &SheetLayers)>,
     name: &str,
 ) -> Result<OutputFile, Error> {
     let [rows, columns] = model.shape();
@@ -52,10 +54,18 @@ pub(super) fn sheet_viewer_file(
     }
     // The covers and decorative paper as `build` cuts them; the panels bare where it cannot.
     let fab = design.fabrication();
-    let anchors = sheet_anchors(design);
-    let layers = anchors
-        .clone()
-        .and_then(|anchors| sheet_layers(model.cell(), &Tessellation::sheet(rows, columns), fab, &anchors));
+    let cut_here;
+    let (anchors, layers) = match cut {
+        Some((anchors, layers)) => (Ok(anchors), Ok(layers)),
+        None => {
+            let anchors = sheet_anchors(design);
+            let layers = anchors
+                .clone()
+                .and_then(|anchors| sheet_layers(model.cell(), &Tessellation::sheet(rows, columns), fab, &anchors));
+            cut_here = (anchors, layers);
+            (cut_here.0.as_ref(), cut_here.1.as_ref())
+        }
+    };
     match &layers {
         Ok(_) => summary.push("covers (outer face) and decorative paper (inner face) as build cuts them".into()),
         Err(err) => summary.push(format!("panels drawn bare: the covers and decorative paper cannot be cut ({err})")),
@@ -65,7 +75,7 @@ pub(super) fn sheet_viewer_file(
         Err(err) => summary.push(format!("strings drawn between the far corners: the holes cannot be cut ({err})")),
     }
     let title = format!("{}: {rows} x {columns} Morph origami-string sheet", design.name());
-    let built = SheetBuilt { anchors: anchors.as_ref().ok(), layers: layers.as_ref().ok().map(|layers| (layers, fab)) };
+    let built = SheetBuilt { anchors: anchors.ok(), layers: layers.ok().map(|layers| (layers, fab)) };
     let scene = sheet_scene(title, summary, model, analysis, built);
     viewer_file(&scene, name)
 }
@@ -147,7 +157,7 @@ pub fn view(
     let file = if design.tessellation().is_sheet() {
         let model = SheetModel::of(design);
         let analysis = model.analyze();
-        sheet_viewer_file(design, &model, &analysis, name)?
+        sheet_viewer_file(design, &model, &analysis, None, name)?
     } else {
         let Assessment { stability, built, .. } = assess(design, settings);
         let (as_built, built_check) = built?;

@@ -249,6 +249,25 @@ fn the_sheet_page_draws_every_panels_cover_and_decorative_paper() {
     }
 }
 
+/// A sheet `build` that cuts the layers hands them to its page, which is the page `view` writes,
+/// where they are cut again.
+#[test]
+fn a_sheet_builds_page_with_its_cut_files_is_views_page() {
+    let dir = scratch("sheet-build-and-view");
+    let template = format!("{}/templates/sheets/programmed-4x3.toml", env!("CARGO_MANIFEST_DIR"));
+    let built = dir.join("built");
+    let output = morphcut(&["build", "--format", "svg,html", "--out", built.to_str().unwrap(), &template]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(built.join("programmed-4x3-base-1.svg").exists(), "the cut files are written beside the page");
+    let viewed = dir.join("viewed.html");
+    let output = morphcut(&["view", "--out", viewed.to_str().unwrap(), &template]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let from_build = embedded(&std::fs::read_to_string(built.join("programmed-4x3-viewer.html")).unwrap());
+    let from_view = embedded(&std::fs::read_to_string(&viewed).unwrap());
+    assert!(from_build["faces"][0]["cover"].is_array(), "the page carries the cut covers");
+    assert_eq!(from_build, from_view);
+}
+
 /// A sheet's strings run through the anchor holes as `build` cuts them: in every frame each hole
 /// lies in its panel, as far from both far edges as the plan's inset, and each string spans its
 /// span factor times the far corners' distance, as the mechanics has it.
