@@ -116,6 +116,8 @@ fn main() {
         "| sheet | layer | pieces | laser sheets | laser sheets (MaxRects on the tightest boxes, best of 5 rules) | material used |\n\
          |---|---|---:|---:|---:|---:|\n",
     );
+    // Each sheet's base sheets against MaxRects'.
+    let mut against_max_rects: Vec<(String, std::cmp::Ordering)> = Vec::new();
     for (name, design) in &designs {
         let mut times = Vec::new();
         let mut result = None;
@@ -155,22 +157,32 @@ fn main() {
             let on: Vec<&Sheet> = all_sheets.iter().filter(|s| s.material == material).collect();
             let area: f64 = on.iter().flat_map(|s| &s.pieces).map(Piece::area).sum();
             let used: f64 = on.iter().map(|s| s.size[0] * s.size[1]).sum();
+            let max_rects = max_rects_sheets(&all_sheets, material, design);
             writeln!(
                 packing,
-                "| {name} | {} | {} | {} | {} | {:.0} % |",
+                "| {name} | {} | {} | {} | {max_rects} | {:.0} % |",
                 material.key(),
                 on.iter().map(|s| s.pieces.len()).sum::<usize>(),
                 on.len(),
-                max_rects_sheets(&all_sheets, material, design),
                 100.0 * area / used
             )
             .expect("writing to a string");
+            if material == Material::Base {
+                against_max_rects.push((name.clone(), on.len().cmp(&max_rects)));
+            }
         }
         if name == "uniform-4x3" {
             let svg = write_svg(base_sheets[0]);
             std::fs::write(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/sheet-net.svg"), svg).expect("docs/ is writable");
         }
     }
+    let listed = |order: std::cmp::Ordering| {
+        let names: Vec<&str> =
+            against_max_rects.iter().filter(|(_, o)| *o == order).map(|(name, _)| name.as_str()).collect();
+        if names.is_empty() { "none".to_string() } else { names.join(", ") }
+    };
+    let (fewer, as_many, more) =
+        (listed(std::cmp::Ordering::Less), listed(std::cmp::Ordering::Equal), listed(std::cmp::Ordering::Greater));
     let doc = format!(
         "# Sheets unfolded into base pieces\n\n\
          Written by `cargo run --release --example sheet_nets` (release build, this machine, the median of {RUNS} runs \
@@ -188,8 +200,10 @@ fn main() {
          MaxRects, its five placement rules, on the pieces' tightest boxes in the same area) is the comparison: a strong \
          packing of the same boxes.\n\n\
          {packing}\n\
-         On the base, nesting takes fewer sheets than MaxRects packs the tightest boxes into, from 4 x 4 on. On the other \
-         layers, covers, decorative paper and adhesive cut to the panels, MaxRects saves at most a sheet of adhesive on the \
+         On the base, nesting takes fewer sheets than MaxRects packs the tightest boxes into on {fewer}, as \
+         many on {as_many}, and more on {more}. Each sheet cuts the net that costs least, a laser sheet counted as \
+         `fabrication.seams_per_sheet` seams, 10 by default (`src/layers/sheet_base.rs`). On the other layers, \
+         covers, decorative paper and adhesive cut to the panels, MaxRects saves at most a sheet of adhesive on the \
          largest sheet, so they keep their shelves and the layout no packing crate. Of the Rust crates for nesting, \
          jagua-rs is a collision-detection engine that leaves the optimiser to its user, and u-nesting a 0.x crate of \
          many recent releases; morphcut nests on its own grid.\n\n\

@@ -120,6 +120,18 @@ fn cut_report(base: &SheetBase, layers: &SheetLayers, sheets: &[Sheet], fab: &Fa
         if base_sheets.len() == 1 { "" } else { "s" },
         100.0 * piece_area / sheet_area
     );
+    // A net's seams are its creases less the panels' tree joints: a piece more is a seam more.
+    if let Some(passed_over) = base.passed_over {
+        let more = match base.net.pieces.len().saturating_sub(passed_over.pieces) {
+            0 => "as many pieces and seams".to_string(),
+            1 => "1 piece and 1 seam more".to_string(),
+            more => format!("{more} pieces and {more} seams more"),
+        };
+        text += &format!(
+            "  base: the net of fewest pieces, {}, would take {} sheets; this one has {more}\n",
+            passed_over.pieces, passed_over.sheets
+        );
+    }
     for standoff in layers.standoffs.iter().filter(|s| s.set_by_clearance) {
         let place = if standoff.within { "the cells' own" } else { "the creases between cells parallel to" };
         text += &format!(

@@ -104,6 +104,9 @@ pub struct FabricationTable {
     /// The clearance between covers across a hinge below which the build warns: what a
     /// laser-cut sheet and a hand-glued stack can be trusted to hold.
     pub min_clearance: f64,
+    /// How many seams to glue a laser sheet saved is worth, in choosing a sheet's net: a piece
+    /// more is a seam more. 0 cuts the net of fewest pieces, whatever the sheets it takes.
+    pub seams_per_sheet: f64,
     /// Mass per area of each layer's stock (g/m²), for the simulation's `gravity`.
     pub areal_density: ArealDensityTable,
 }
@@ -156,6 +159,7 @@ impl Default for FabricationTable {
             band_flat_length: 55.0,
             min_web: 1.0,
             min_clearance: 0.5,
+            seams_per_sheet: 10.0,
             areal_density: ArealDensityTable::default(),
         }
     }

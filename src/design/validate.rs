@@ -168,6 +168,8 @@ pub mod range {
     pub const MIN_WEB: [f64; 2] = [0.0, 10.0];
     /// `fabrication.min_clearance` (mm).
     pub const MIN_CLEARANCE: [f64; 2] = [0.0, 10.0];
+    /// `fabrication.seams_per_sheet` (seams a laser sheet is worth).
+    pub const SEAMS_PER_SHEET: [f64; 2] = [0.0, 10_000.0];
     /// `fabrication.hinge_length` (mm).
     pub const HINGE_LENGTH: [f64; 2] = [0.1, 10_000.0];
     /// `fabrication.areal_density.*` (g/m²): from tissue paper to 10 mm of steel.
@@ -435,6 +437,7 @@ fn check_fabrication(f: &super::FabricationTable, findings: &mut Findings) {
         findings.within(field, value, bounds, " mm");
     }
     findings.within("fabrication.cover_scale", f.cover_scale, range::COVER_SCALE, "");
+    findings.within("fabrication.seams_per_sheet", f.seams_per_sheet, range::SEAMS_PER_SHEET, " seams");
     let densities = &f.areal_density;
     for (field, value) in [
         ("fabrication.areal_density.base", Some(densities.base)),

@@ -3,7 +3,7 @@
 use super::label_fit::fit_label;
 use super::nesting::nest;
 use super::polygon::{P2, bounds, is_simple, offset_polygon, rotate};
-use super::{FabricationError, Label, Material, Piece};
+use super::{FabricationError, Face, Label, Material, Piece};
 use crate::design::FabricationSpec;
 use nalgebra::Vector2;
 
@@ -138,26 +138,9 @@ pub fn layout(pieces: &[Piece], fab: &FabricationSpec) -> Result<Vec<Sheet>, Fab
             ),
         });
     }
-    let usable = usable(fab);
     let mut sheets = Vec::new();
     for material in Material::ALL {
-        let compensated: Vec<Piece> =
-            pieces.iter().filter(|p| p.material == material).map(|p| compensate_kerf(p, fab.kerf)).collect();
-        let placed = compensated
-            .iter()
-            .map(|piece| shelf_turn(piece, usable, fab).map(fit_labels))
-            .collect::<Result<Vec<_>, _>>()?;
-        let shelved = shelves(placed, fab);
-        // A sheet's base pieces are nets whose boxes are mostly empty: nested by their outlines
-        // they take fewer laser sheets. The shelves stay where nesting saves none. The other
-        // layers are cut to the panels: nested too, the 12 x 12 sheet's adhesive, covers and
-        // decorative paper took as many sheets as on their shelves, and the build two minutes.
-        let laid = match material {
-            Material::Base if shelved.len() > 1 => {
-                nested(&compensated, usable, fab).filter(|n| n.len() < shelved.len()).unwrap_or(shelved)
-            }
-            _ => shelved,
-        };
+        let laid = arranged(pieces, material, fab, usize::MAX)?.expect("no bound on the sheets");
         for (k, pieces) in laid.into_iter().enumerate() {
             sheets.push(Sheet { pieces, ..empty_sheet(material, k + 1, fab) });
         }
@@ -166,6 +149,60 @@ pub fn layout(pieces: &[Piece], fab: &FabricationSpec) -> Result<Vec<Sheet>, Fab
         check_drawable(sheet)?;
     }
     Ok(sheets)
+}
+
+/// How many laser sheets [`layout`] takes for pieces of `material` with these outlines, or `None`
+/// where that is more than `at_most`: the count a sheet's nets are chosen by, found without
+/// finishing a nesting that has already opened more sheets. Only a piece's outline decides
+/// where it goes.
+pub(super) fn sheet_count(
+    outlines: Vec<Vec<P2>>,
+    material: Material,
+    fab: &FabricationSpec,
+    at_most: usize,
+) -> Result<Option<usize>, FabricationError> {
+    let bare = |(k, outline): (usize, Vec<P2>)| Piece {
+        name: format!("piece {}", k + 1),
+        material,
+        panels: Vec::new(),
+        face: Face::Inner,
+        outline,
+        holes: Vec::new(),
+        engraved: Vec::new(),
+        labels: Vec::new(),
+    };
+    let pieces: Vec<Piece> = outlines.into_iter().enumerate().map(bare).collect();
+    Ok(arranged(&pieces, material, fab, at_most)?.map(|sheets| sheets.len()))
+}
+
+/// The pieces of `material` among `pieces`, kerf compensated, placed on sheets: in shelves from
+/// the top edge down to the reference rectangle along the bottom ([`shelves`]), or, for base
+/// pieces where it saves sheets, nested by their outlines ([`nested`]); `None` where that takes
+/// more than `at_most` sheets.
+fn arranged(
+    pieces: &[Piece],
+    material: Material,
+    fab: &FabricationSpec,
+    at_most: usize,
+) -> Result<Option<Vec<Vec<Piece>>>, FabricationError> {
+    let usable = usable(fab);
+    let compensated: Vec<Piece> =
+        pieces.iter().filter(|p| p.material == material).map(|p| compensate_kerf(p, fab.kerf)).collect();
+    let placed = compensated
+        .iter()
+        .map(|piece| shelf_turn(piece, usable, fab).map(fit_labels))
+        .collect::<Result<Vec<_>, _>>()?;
+    let shelved = shelves(placed, fab);
+    let shelves_fit = shelved.len() <= at_most;
+    // A sheet's base pieces are nets whose boxes are mostly empty: nested by their outlines they
+    // take fewer laser sheets. The shelves stay where nesting saves none. The other layers are
+    // cut to the panels: nested too, the 12 x 12 sheet's adhesive, covers and decorative paper
+    // took as many sheets as on their shelves, and the build two minutes.
+    let nested = match material {
+        Material::Base if shelved.len() > 1 => nested(&compensated, usable, fab, at_most.min(shelved.len() - 1)),
+        _ => None,
+    };
+    Ok(nested.or(shelves_fit.then_some(shelved)))
 }
 
 /// `piece` turned for the shelves: to its tightest box, and a quarter turn more when that lies
@@ -227,9 +264,10 @@ fn shelves(mut placed: Vec<Placed>, fab: &FabricationSpec) -> Vec<Vec<Piece>> {
     sheets
 }
 
-/// The pieces nested by their outlines ([`nest`]), each tried at [`NESTING_TURNS`] turns from its
-/// tightest box and as many from the way it was drawn; `None` if one fits no way.
-fn nested(pieces: &[Piece], usable: [f64; 2], fab: &FabricationSpec) -> Option<Vec<Vec<Piece>>> {
+/// The pieces nested by their outlines ([`nest`]) onto at most `at_most` sheets, each tried at
+/// [`NESTING_TURNS`] turns from its tightest box and as many from the way it was drawn; `None` if
+/// one fits no way or they take more sheets.
+fn nested(pieces: &[Piece], usable: [f64; 2], fab: &FabricationSpec, at_most: usize) -> Option<Vec<Vec<Piece>>> {
     use std::f64::consts::TAU;
     let ways: Vec<Vec<Placed>> = pieces
         .iter()
@@ -244,7 +282,7 @@ fn nested(pieces: &[Piece], usable: [f64; 2], fab: &FabricationSpec) -> Option<V
         .collect();
     let outlines: Vec<Vec<(&[P2], [f64; 2])>> =
         ways.iter().map(|turns| turns.iter().map(|way| (way.piece.outline.as_slice(), way.size)).collect()).collect();
-    let placements = nest(&outlines, usable, fab.spacing)?;
+    let placements = nest(&outlines, usable, fab.spacing, at_most)?;
     let mut sheets = vec![Vec::new(); placements.iter().map(|at| at.sheet + 1).max().unwrap_or(0)];
     let corner = Vector2::new(fab.spacing, reserved_height(fab));
     for at in placements {
@@ -329,10 +367,7 @@ mod tests {
 
     #[test]
     fn a_large_sheets_base_is_nested_onto_fewer_sheets_than_its_shelves_take() {
-        let text = include_str!("../../templates/sheets/uniform-4x3.toml")
-            .replace("rows = 4 ", "rows = 8 ")
-            .replace("columns = 3 ", "columns = 8 ");
-        let design = Design::from_toml(&text, "uniform 8 x 8").expect("a valid sheet");
+        let design = crate::layers::uniform_sheet(8, 8);
         let fab = design.fabrication();
         let base = crate::layers::sheet_base(&design).expect("the sheet unfolds");
         let usable = usable(fab);
@@ -341,7 +376,7 @@ mod tests {
         let turned: Vec<Placed> =
             compensated.iter().map(|p| shelf_turn(p, usable, fab).map(fit_labels).expect("fits")).collect();
         let shelved = shelves(turned, fab).len();
-        let nested = nested(&compensated, usable, fab).expect("every piece fits").len();
+        let nested = nested(&compensated, usable, fab, usize::MAX).expect("every piece fits").len();
         assert!(nested < shelved, "nested onto {nested} sheets, shelved onto {shelved}");
         let laid = layout(&base.pieces, fab).expect("laid out");
         assert_eq!(laid.iter().filter(|s| s.material == Material::Base).count(), nested);

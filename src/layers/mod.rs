@@ -41,7 +41,7 @@ pub use panel_piece::PanelLayers;
 pub use piece::{Face, Hole, Label, Piece};
 pub use piece_list::{PieceLine, piece_lines};
 pub use sheet_bands::{RowBands, SheetBands, sheet_bands};
-pub use sheet_base::{SheetBase, sheet_anchors, sheet_base};
+pub use sheet_base::{PassedOver, SheetBase, sheet_anchors, sheet_base};
 pub use sheet_bom::sheet_bom_csv;
 pub use sheet_layers::{CoverStandoff, SheetLayers, sheet_layers};
 
@@ -169,4 +169,13 @@ pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
     pieces.extend(adhesive);
     pieces.extend(decor);
     Ok(Fabrication { pieces, anchors, warnings, cover_gaps, fans: base.fans, panel_layers })
+}
+
+/// The uniform template's cell and fabrication on a sheet of `rows` × `columns` cells, for tests.
+#[cfg(test)]
+pub(crate) fn uniform_sheet(rows: usize, columns: usize) -> Design {
+    let text = include_str!("../../templates/sheets/uniform-4x3.toml")
+        .replace("rows = 4 ", &format!("rows = {rows} "))
+        .replace("columns = 3 ", &format!("columns = {columns} "));
+    Design::from_toml(&text, &format!("uniform {rows} x {columns}")).expect("a valid sheet")
 }

@@ -42,20 +42,35 @@ impl Footprint {
         let edges: Vec<(P2, P2)> = (0..n).map(|i| (outline[i], outline[(i + 1) % n])).collect();
         let row_of = |y: f64| (y / CELL - 0.5).floor() as i64;
         let (first, last) = (row_of(-reach), row_of(size[1] + reach) + 1);
-        // The edges near each row's centre line.
-        let mut near: Vec<Vec<usize>> = vec![Vec::new(); (last - first + 1) as usize];
-        for (k, (a, b)) in edges.iter().enumerate() {
+        // The edges near each row's centre line: row r's are `near[start[r]..start[r + 1]]`.
+        let rows_of = |(a, b): &(P2, P2)| {
             let (lo, hi) = (a.y.min(b.y) - reach, a.y.max(b.y) + reach);
-            for row in row_of(lo).max(first)..=(row_of(hi) + 1).min(last) {
-                near[(row - first) as usize].push(k);
+            row_of(lo).max(first)..=(row_of(hi) + 1).min(last)
+        };
+        let mut start = vec![0; (last - first + 2) as usize];
+        for row in edges.iter().flat_map(rows_of) {
+            start[(row - first + 1) as usize] += 1;
+        }
+        for r in 1..start.len() {
+            start[r] += start[r - 1];
+        }
+        let mut filled = start.clone();
+        let mut near = vec![0; start[start.len() - 1]];
+        for (k, edge) in edges.iter().enumerate() {
+            for row in rows_of(edge) {
+                let slot = &mut filled[(row - first) as usize];
+                near[*slot] = k;
+                *slot += 1;
             }
         }
         let mut rows = Vec::new();
+        let (mut spans, mut crossings): (Vec<(f64, f64)>, Vec<f64>) = (Vec::new(), Vec::new());
         for row in (first..=last).rev() {
             let y = (row as f64 + 0.5) * CELL;
-            let mut spans: Vec<(f64, f64)> = Vec::new();
-            let mut crossings = Vec::new();
-            for &k in &near[(row - first) as usize] {
+            spans.clear();
+            crossings.clear();
+            let r = (row - first) as usize;
+            for &k in &near[start[r]..start[r + 1]] {
                 let (a, b) = edges[k];
                 spans.extend(capsule_span(&a, &b, reach, y));
                 if (a.y > y) != (b.y > y) {
@@ -64,7 +79,7 @@ impl Footprint {
             }
             crossings.sort_by(f64::total_cmp);
             spans.extend(crossings.chunks_exact(2).map(|pair| (pair[0], pair[1])));
-            let runs = cell_runs(spans);
+            let runs = cell_runs(&mut spans);
             if !runs.is_empty() {
                 rows.push((row, runs));
             }
@@ -124,10 +139,10 @@ fn capsule_span(a: &P2, b: &P2, reach: f64, y: f64) -> Option<(f64, f64)> {
 }
 
 /// The runs of cell columns whose centres lie in the union of `spans` (mm along the row).
-fn cell_runs(mut spans: Vec<(f64, f64)>) -> Vec<(i64, i64)> {
-    spans.sort_by(|p, q| p.0.total_cmp(&q.0));
+fn cell_runs(spans: &mut [(f64, f64)]) -> Vec<(i64, i64)> {
+    spans.sort_unstable_by(|p, q| p.0.total_cmp(&q.0));
     let mut runs: Vec<(i64, i64)> = Vec::new();
-    for (x0, x1) in spans {
+    for &mut (x0, x1) in spans {
         let (from, to) = ((x0 / CELL - 0.5).ceil() as i64, (x1 / CELL - 0.5).floor() as i64);
         if from > to {
             continue;
@@ -167,21 +182,27 @@ impl Grid {
     pub(super) fn place(&self, footprint: &Footprint) -> Option<[i64; 2]> {
         let last = |axis: usize| ((self.size[axis] - footprint.size[axis]) / CELL + FIT_SLACK).floor() as i64;
         let (last_column, last_row) = (last(0), last(1));
+        let runs: Vec<(i64, i64, i64)> =
+            footprint.rows.iter().flat_map(|(dy, runs)| runs.iter().map(move |&(a, b)| (*dy, a, b))).collect();
+        // The run that met a taken cell last is tried first: the next place along is likeliest
+        // to fail on it too. Which run fails first changes how far a failure skips, never
+        // which place is found.
+        let mut first = 0;
         for row in (0..=last_row).rev() {
             let mut column = 0;
             'columns: while column <= last_column {
-                for (dy, runs) in &footprint.rows {
+                for k in (first..runs.len()).chain(0..first) {
+                    let (dy, a, b) = runs[k];
                     let y = row + dy;
                     if !(0..self.rows).contains(&y) {
                         continue;
                     }
-                    for &(a, b) in runs {
-                        let (from, to) = ((column + a).max(0), (column + b).min(self.columns - 1));
-                        if let Some(taken) = self.last_taken(y, from, to) {
-                            // No place further left than past this cell can hold this run.
-                            column = taken - a + 1;
-                            continue 'columns;
-                        }
+                    let (from, to) = ((column + a).max(0), (column + b).min(self.columns - 1));
+                    if let Some(taken) = self.last_taken(y, from, to) {
+                        // No place further left than past this cell can hold this run.
+                        column = taken - a + 1;
+                        first = k;
+                        continue 'columns;
                     }
                 }
                 return Some([column, row]);
@@ -255,8 +276,14 @@ pub(super) struct Nested {
 /// Nests pieces onto as many usable areas of `usable` (mm) as it takes, `spacing` apart: each
 /// piece is given as the ways it may lie, `(outline, box size)` with the box's lower left corner
 /// at the origin, each fitting the area. The largest pieces go first. `None` if a piece has no
-/// way that fits an empty area.
-pub(super) fn nest(ways: &[Vec<(&[P2], [f64; 2])>], usable: [f64; 2], spacing: f64) -> Option<Vec<Nested>> {
+/// way that fits an empty area, or once they need more than `at_most` areas: a piece never
+/// leaves an area it was put on, so the count only grows.
+pub(super) fn nest(
+    ways: &[Vec<(&[P2], [f64; 2])>],
+    usable: [f64; 2],
+    spacing: f64,
+    at_most: usize,
+) -> Option<Vec<Nested>> {
     let footprints: Vec<Vec<Footprint>> = ways
         .par_iter()
         .map(|turns| turns.iter().map(|&(outline, size)| Footprint::of(outline, size, spacing)).collect())
@@ -284,6 +311,7 @@ pub(super) fn nest(ways: &[Vec<(&[P2], [f64; 2])>], usable: [f64; 2], spacing: f
             .find_map(|(sheet, grid)| best_on(grid).map(|place| (sheet, place)));
         let (sheet, (turn, at)) = match found {
             Some(found) => found,
+            None if grids.len() == at_most => return None,
             None => {
                 let grid = Grid::new(usable);
                 let place = best_on(&grid)?;
@@ -306,16 +334,21 @@ mod tests {
         vec![P2::new(0.0, 0.0), P2::new(side, 0.0), P2::new(side, side), P2::new(0.0, side)]
     }
 
+    /// An L `width` wide and `height` tall, its arms `thickness` thick, its corner at the origin.
+    fn ell(width: f64, height: f64, thickness: f64) -> Vec<P2> {
+        vec![
+            P2::new(0.0, 0.0),
+            P2::new(width, 0.0),
+            P2::new(width, thickness),
+            P2::new(thickness, thickness),
+            P2::new(thickness, height),
+            P2::new(0.0, height),
+        ]
+    }
+
     #[test]
     fn a_footprint_holds_every_cell_near_its_outline_and_no_cell_far_from_it() {
-        let outline = vec![
-            P2::new(0.0, 0.0),
-            P2::new(30.0, 0.0),
-            P2::new(30.0, 5.0),
-            P2::new(5.0, 5.0),
-            P2::new(5.0, 20.0),
-            P2::new(0.0, 20.0),
-        ];
+        let outline = ell(30.0, 20.0, 5.0);
         let spacing = 3.0;
         let footprint = Footprint::of(&outline, [30.0, 20.0], spacing);
         let reach = 0.5 * spacing + CELL * std::f64::consts::FRAC_1_SQRT_2;
@@ -339,14 +372,7 @@ mod tests {
     fn two_ls_interlock_where_their_boxes_could_not_and_keep_their_spacing() {
         // An L 60 mm wide and tall with arms 10 mm thick, and the same L turned half a turn: their
         // boxes cannot share an area 75 mm square, but the Ls fit into each other.
-        let l = vec![
-            P2::new(0.0, 0.0),
-            P2::new(60.0, 0.0),
-            P2::new(60.0, 10.0),
-            P2::new(10.0, 10.0),
-            P2::new(10.0, 60.0),
-            P2::new(0.0, 60.0),
-        ];
+        let l = ell(60.0, 60.0, 10.0);
         let turned: Vec<P2> = l.iter().map(|p| P2::new(60.0 - p.x, 60.0 - p.y)).collect();
         let spacing = 3.0;
         let mut grid = Grid::new([75.0, 75.0]);
@@ -403,5 +429,54 @@ mod tests {
         // Taking the same cells again frees none and takes none.
         grid.take(&footprint, at);
         assert_eq!(grid.free, 40 * 30 - on_grid);
+    }
+
+    /// Whether `footprint` placed at `at` covers only free cells, cell by cell.
+    fn fits_at(grid: &Grid, footprint: &Footprint, at: [i64; 2]) -> bool {
+        footprint.rows.iter().all(|(dy, runs)| {
+            let y = at[1] + dy;
+            !(0..grid.rows).contains(&y)
+                || runs.iter().all(|&(a, b)| {
+                    ((at[0] + a).max(0)..=(at[0] + b).min(grid.columns - 1))
+                        .all(|x| grid.taken[y as usize][(x / 64) as usize] & (1 << (x % 64)) == 0)
+                })
+        })
+    }
+
+    #[test]
+    fn a_place_is_the_first_free_one_a_cell_by_cell_search_finds_from_the_top_left() {
+        // An L whose arms catch on what is taken at different rows, on a grid cluttered with
+        // squares and Ls: the search that skips past a taken cell, from whichever run met one
+        // last, finds the place that trying every grid point in turn finds.
+        let l = ell(24.0, 18.0, 4.0);
+        let shapes = [(square(7.0), [7.0, 7.0]), (l, [24.0, 18.0]), (square(3.0), [3.0, 3.0])];
+        let footprints: Vec<Footprint> = shapes.iter().map(|(o, size)| Footprint::of(o, *size, 2.0)).collect();
+        let mut grid = Grid::new([90.0, 70.0]);
+        let mut placed = 0;
+        for k in 0..40 {
+            let footprint = &footprints[k % 3];
+            let last = |axis: usize| ((grid.size[axis] - footprint.size[axis]) / CELL).floor() as i64;
+            let searched = (0..=last(1))
+                .rev()
+                .flat_map(|row| (0..=last(0)).map(move |column| [column, row]))
+                .find(|&at| fits_at(&grid, footprint, at));
+            assert_eq!(grid.place(footprint), searched, "piece {k}");
+            let Some(at) = searched else { continue };
+            grid.take(footprint, at);
+            placed += 1;
+        }
+        assert!((10..40).contains(&placed), "{placed} of 40 pieces placed: the grid filled up");
+    }
+
+    #[test]
+    fn nesting_gives_up_once_it_needs_more_areas_than_allowed() {
+        // Three squares of which no two fit one area.
+        let outline = square(30.0);
+        let ways: Vec<Vec<(&[P2], [f64; 2])>> = vec![vec![(outline.as_slice(), [30.0, 30.0])]; 3];
+        assert!(nest(&ways, [50.0, 40.0], 2.0, 2).is_none());
+        let nested = nest(&ways, [50.0, 40.0], 2.0, 3).expect("one area each");
+        let mut sheets: Vec<usize> = nested.iter().map(|at| at.sheet).collect();
+        sheets.sort_unstable();
+        assert_eq!(sheets, [0, 1, 2]);
     }
 }

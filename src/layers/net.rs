@@ -14,11 +14,13 @@
 //! (two parts meeting at a point or along a stretch would be cut apart by the laser), keeps
 //! `spacing` from the rest, and leaves the piece, with room for its tabs, on the laser sheet. A
 //! piece closes when no panel passes. Fewer pieces means fewer seams too: a forest of P pieces on
-//! N panels keeps N − P creases. The net kept is the one with fewest pieces, then fewest seams,
-//! of the three ordered growths and of random ones: on small sheets a random order often finds a
-//! piece fewer (2 instead of 3 on the 4 × 3 templates), on large ones the ordered growths win, so
-//! the random orders are many where panels are few ([`SHUFFLED_PANEL_BUDGET`]). [`NetBounds`]
-//! says how far from the best that can land.
+//! N panels keeps N − P creases. The nets of the three ordered growths and of random ones are
+//! ranked by fewest pieces, then fewest seams: on small sheets a random order often finds a piece
+//! fewer (2 instead of 3 on the 4 × 3 templates), on large ones the ordered growths win, so the
+//! random orders are many where panels are few ([`SHUFFLED_PANEL_BUDGET`]). [`NetBounds`] says how
+//! far from the best that can land. The net cut is the one that costs least in laser sheets and
+//! seams, the first of those in this ranking ([`super::sheet_base()`]): a strip that winds
+//! across a whole sheet leaves it mostly empty, and a piece more can save many sheets.
 //!
 //! A crease whose two sides land on the same segment (where the curvatures of the vertices a loop
 //! of hinges encloses cancel) is engraved as a hinge as well. Each seam's tab goes on the side
@@ -460,8 +462,8 @@ impl Growth {
 }
 
 /// Unfolds `pattern` (panels shaped as `cell`'s) into pieces that fit `fab`'s laser sheet, and
-/// gives every cut crease a tab: one net per growth, fewest pieces then fewest seams first (the
-/// first is the one to cut; the others are there for when its bands cannot keep their webs).
+/// gives every cut crease a tab: one net per growth, fewest pieces then fewest seams first, for
+/// [`super::sheet_base()`] to choose from.
 pub fn unfoldings(
     cell: &MorphCell,
     pattern: &Tessellation,

@@ -4,6 +4,7 @@
 
 use super::band::{Band, Shortening, fit_bands};
 use super::base::FlatPanel;
+use super::layout::sheet_count;
 use super::net::{Net, NetBounds, NetPiece, Seam, bounds_for, unfoldings};
 use super::polygon::{P2, boundary_distance, bounds, offset_polygon, signed_area};
 use super::{AnchorPlan, FabricationError, Face, Label, Material, Piece, strands_per_string};
@@ -38,6 +39,18 @@ pub struct SheetBase {
     /// What the maker should know: the holes, the hinge bands shortened to keep `min_web`, roots
     /// to score by hand.
     pub notes: Vec<String>,
+    /// The net of fewest pieces, where the net cut has more pieces and takes fewer laser sheets.
+    pub passed_over: Option<PassedOver>,
+}
+
+/// A net passed over for one on fewer laser sheets (`fabrication.seams_per_sheet`): its pieces
+/// and the sheets they take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PassedOver {
+    /// Its base pieces.
+    pub pieces: usize,
+    /// The laser sheets its base takes.
+    pub sheets: usize,
 }
 
 /// The anchor holes of `design`'s sheet: one size for every panel, the one that passes the
@@ -56,19 +69,67 @@ pub fn sheet_base(design: &Design) -> Result<SheetBase, FabricationError> {
     let spec = design.tessellation();
     let pattern = Tessellation::sheet(spec.rows, spec.columns);
     let anchors = sheet_anchors(design)?;
-    // The net with fewest pieces whose bands all keep their webs.
+    let nets = unfoldings(&cell, &pattern, fab)?;
+    let bounds = bounds_for(&cell, &pattern, fab);
+    // The net that costs least in laser sheets and seams whose bands all keep their webs; where
+    // they cannot, the others in the order of `unfoldings`.
+    let (cheapest, first_sheets) = cheapest_net(&nets, fab, bounds.pieces)?;
     let mut refusal = None;
-    for net in unfoldings(&cell, &pattern, fab)? {
-        match base_pieces(&cell, &pattern, &net, fab, &anchors) {
+    for k in std::iter::once(cheapest).chain((0..nets.len()).filter(|&k| k != cheapest)) {
+        let net = &nets[k];
+        match base_pieces(&cell, &pattern, net, fab, &anchors) {
             Ok((pieces, notes)) => {
-                let bounds = bounds_for(&cell, &pattern, fab);
                 let notes = anchors.notes.iter().cloned().chain(notes).collect();
-                return Ok(SheetBase { pieces, net, bounds, anchors, notes });
+                let passed_over =
+                    (k == cheapest && k > 0).then(|| PassedOver { pieces: nets[0].pieces.len(), sheets: first_sheets });
+                return Ok(SheetBase { pieces, net: net.clone(), bounds, anchors, notes, passed_over });
             }
             Err(error) => refusal = Some(error),
         }
     }
     Err(refusal.expect("at least one net"))
+}
+
+/// Which of `nets` costs a maker least, the first of those in their order (fewest pieces, then
+/// fewest seams), counting a laser sheet as `fab.seams_per_sheet` seams and each piece as one
+/// seam (a net's seams are its creases less its panels' tree joints, so a piece more is a seam
+/// more). Also the sheets the first net takes. Each net after the first is laid out only until it
+/// takes as many sheets as would cost as much as the cheapest so far, and the search ends where
+/// even the sheets the panels' area fills, `floor`, would cost as much with the next net's
+/// pieces. Laying out two nets at a time on the two cores saved nothing measurable: the nesting
+/// already spreads each piece's turns over them.
+///
+/// The default, 10 seams a sheet: a seam is a tab glued and pressed, a minute or so, and a
+/// 300 × 200 mm sheet of the laminate is material and a laser run of several minutes. On the
+/// uniform 10 × 10 sheet the net of fewest pieces, 22, takes 15 sheets and one of 23 takes 6; on
+/// the largest sheet, 12 × 64, the net of one piece per cell takes 52 sheets against 53 for 608
+/// seams more, and on a 6 × 40 one 17 against 19 for 162.
+fn cheapest_net(nets: &[Net], fab: &FabricationSpec, floor: usize) -> Result<(usize, usize), FabricationError> {
+    let cost = |pieces: usize, sheets: usize| pieces as f64 + fab.seams_per_sheet * sheets as f64;
+    let mut cheapest: Option<(usize, f64)> = None;
+    let mut first_sheets = 0;
+    for (k, net) in nets.iter().enumerate() {
+        let pieces = net.pieces.len();
+        // The most sheets that cost less than the cheapest so far: fewer than `room`, which is
+        // positive past the test before it (and `seams_per_sheet` with it).
+        let at_most = match cheapest {
+            None => usize::MAX,
+            Some((_, least)) if least <= cost(pieces, floor) => break,
+            Some((_, least)) => {
+                let room = (least - pieces as f64) / fab.seams_per_sheet;
+                (room.ceil() as usize).saturating_sub(1)
+            }
+        };
+        let outlines =
+            (0..pieces).map(|index| tabbed_outline(&net.pieces[index].outline, &tabs_of(net, index))).collect();
+        if let Some(sheets) = sheet_count(outlines, Material::Base, fab, at_most)? {
+            if k == 0 {
+                first_sheets = sheets;
+            }
+            cheapest = Some((k, cost(pieces, sheets)));
+        }
+    }
+    Ok((cheapest.map_or(0, |(k, _)| k), first_sheets))
 }
 
 /// The net's base pieces (with their tabs), then the tabs' adhesive, and the notes on them.
@@ -117,6 +178,26 @@ fn base_pieces(
     Ok((pieces, notes))
 }
 
+/// The seams of `net` whose tabs are on piece `index`, with the tabs' shapes.
+fn tabs_of(net: &Net, index: usize) -> Vec<(&Seam, &Vec<P2>)> {
+    net.seams.iter().filter(|s| s.tab.piece == index).filter_map(|s| Some((s, s.tab_shape.as_ref()?))).collect()
+}
+
+/// A piece's outline, counter-clockwise, with the tabs on its edges spliced in.
+fn tabbed_outline(piece: &[P2], tabbed: &[(&Seam, &Vec<P2>)]) -> Vec<P2> {
+    let n = piece.len();
+    let mut outline = Vec::new();
+    for k in 0..n {
+        let (a, b) = (piece[k], piece[(k + 1) % n]);
+        outline.push(a);
+        let same = |p: &P2, q: &P2| (p - q).norm() < 1e-6;
+        if let Some((_, shape)) = tabbed.iter().find(|(s, _)| same(&s.tab.edge[0], &a) && same(&s.tab.edge[1], &b)) {
+            outline.extend(shape.iter().copied());
+        }
+    }
+    outline
+}
+
 /// Base piece `index` of `net`: its outline with tabs, bands, holes and labels; the bands
 /// shortened to keep their webs, and the notes for the maker.
 fn base_piece(
@@ -128,18 +209,8 @@ fn base_piece(
     fab: &FabricationSpec,
     anchors: &AnchorPlan,
 ) -> Result<(Piece, Vec<Shortening>, Vec<String>), FabricationError> {
-    let mut outline = Vec::new();
-    let tabbed: Vec<(&Seam, &Vec<P2>)> =
-        net.seams.iter().filter(|s| s.tab.piece == index).filter_map(|s| Some((s, s.tab_shape.as_ref()?))).collect();
-    let n = piece.outline.len();
-    for k in 0..n {
-        let (a, b) = (piece.outline[k], piece.outline[(k + 1) % n]);
-        outline.push(a);
-        let same = |p: &P2, q: &P2| (p - q).norm() < 1e-6;
-        if let Some((_, shape)) = tabbed.iter().find(|(s, _)| same(&s.tab.edge[0], &a) && same(&s.tab.edge[1], &b)) {
-            outline.extend(shape.iter().copied());
-        }
-    }
+    let tabbed = tabs_of(net, index);
+    let outline = tabbed_outline(&piece.outline, &tabbed);
     let mut bands = Vec::new();
     let mut labels = Vec::new();
     let mut holes = Vec::new();
@@ -271,4 +342,85 @@ fn base_piece(
         labels,
     };
     Ok((piece, shortened, scored))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layers::layout;
+
+    fn base_sheets(pieces: &[Piece], fab: &FabricationSpec) -> usize {
+        layout(pieces, fab).expect("the pieces fit").iter().filter(|sheet| sheet.material == Material::Base).count()
+    }
+
+    #[test]
+    fn the_net_cut_costs_least_in_sheets_and_seams_and_every_net_before_it_more() {
+        let text = include_str!("../../templates/sheets/uniform-4x3.toml");
+        let design = Design::from_toml(text, "uniform-4x3").expect("the template is valid");
+        let fab = design.fabrication();
+        let base = sheet_base(&design).expect("the sheet unfolds");
+        let kept = base_sheets(&base.pieces, fab);
+        assert!(kept >= base.bounds.pieces, "{kept} sheets, under the area bound");
+        let (cell, spec) = (MorphCell::of(design.pattern()), design.tessellation());
+        let pattern = Tessellation::sheet(spec.rows, spec.columns);
+        let nets = unfoldings(&cell, &pattern, fab).expect("the sheet unfolds");
+        let position = nets.iter().position(|net| *net == base.net).expect("the net cut is one of them");
+        // Here the nets of fewest pieces take more sheets: the choice saves material, and says so.
+        assert!(position > 0, "the net of fewest pieces is cut");
+        assert!(base.net.pieces.len() > nets[0].pieces.len());
+        let (first, _) = base_pieces(&cell, &pattern, &nets[0], fab, &base.anchors).expect("the bands keep their webs");
+        let passed_over = PassedOver { pieces: nets[0].pieces.len(), sheets: base_sheets(&first, fab) };
+        assert_eq!(base.passed_over, Some(passed_over));
+        assert!(passed_over.sheets > kept);
+        // Laid out in full, with bands, holes and labels, as the build lays them.
+        let cost = |net: &Net, sheets: usize| net.pieces.len() as f64 + fab.seams_per_sheet * sheets as f64;
+        let least = cost(&base.net, kept);
+        for (k, net) in nets.iter().enumerate().take(position + 8) {
+            let (pieces, _) = base_pieces(&cell, &pattern, net, fab, &base.anchors).expect("the bands keep their webs");
+            let sheets = base_sheets(&pieces, fab);
+            let (pieces, at) = (net.pieces.len(), cost(net, sheets));
+            if k < position {
+                assert!(at > least, "net {k}: {pieces} pieces on {sheets} sheets cost {at}, no more than {least}");
+            } else {
+                assert!(at >= least, "net {k}: {pieces} pieces on {sheets} sheets cost {at}, less than {least}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_laser_sheet_saved_is_not_worth_hundreds_of_seams() {
+        // 6 rows of 40 cells: the net of one piece per cell nests onto fewer sheets than the net
+        // cut, for far more seams than the sheets it saves are worth.
+        let design = crate::layers::uniform_sheet(6, 40);
+        let fab = design.fabrication();
+        let base = sheet_base(&design).expect("the sheet unfolds");
+        let (cell, spec) = (MorphCell::of(design.pattern()), design.tessellation());
+        let pattern = Tessellation::sheet(spec.rows, spec.columns);
+        let nets = unfoldings(&cell, &pattern, fab).expect("the sheet unfolds");
+        let most = nets.last().expect("a net");
+        assert_eq!(most.pieces.len(), spec.rows * spec.columns, "one piece per cell");
+        let (pieces, _) = base_pieces(&cell, &pattern, most, fab, &base.anchors).expect("the bands keep their webs");
+        let (kept, theirs) = (base_sheets(&base.pieces, fab), base_sheets(&pieces, fab));
+        assert!(theirs < kept, "one piece per cell takes {theirs} sheets, the net cut {kept}");
+        let cost = |net: &Net, sheets: usize| net.pieces.len() as f64 + fab.seams_per_sheet * sheets as f64;
+        assert!(cost(&base.net, kept) < cost(most, theirs));
+        assert!(base.net.pieces.len() < most.pieces.len());
+    }
+
+    #[test]
+    fn a_maker_who_counts_no_sheet_gets_the_net_of_fewest_pieces() {
+        let text = format!(
+            "{}\n[fabrication]\nseams_per_sheet = 0\n",
+            include_str!("../../templates/sheets/uniform-4x3.toml")
+        );
+        let design = Design::from_toml(&text, "uniform-4x3").expect("a valid sheet");
+        let base = sheet_base(&design).expect("the sheet unfolds");
+        let (cell, spec) = (MorphCell::of(design.pattern()), design.tessellation());
+        let nets = unfoldings(&cell, &Tessellation::sheet(spec.rows, spec.columns), design.fabrication())
+            .expect("the sheet unfolds");
+        assert_eq!(base.net, nets[0]);
+        assert_eq!(base.passed_over, None);
+        // With sheets counted, the template cuts another net (the test above).
+        assert_ne!(sheet_base(&crate::layers::uniform_sheet(4, 3)).expect("the sheet unfolds").net, nets[0]);
+    }
 }

@@ -484,6 +484,9 @@ fn issue_11_item_14_impossible_geometry_is_refused() {
         ("hinge30", "hinge_width = 30", "fabrication.hinge_width"),
         ("cover_tiny", "cover_scale = 1e-300", "fabrication.cover_scale"),
         ("sheet_huge", "sheet = [1e300, 1e300]", "fabrication.sheet"),
+        ("seams_negative", "seams_per_sheet = -1", "fabrication.seams_per_sheet"),
+        ("seams_nan", "seams_per_sheet = nan", "fabrication.seams_per_sheet"),
+        ("seams_huge", "seams_per_sheet = 1e9", "fabrication.seams_per_sheet"),
     ] {
         let path = design(&dir, name, &format!("[fabrication]\n{extra}\n"));
         let out = dir.join(format!("{name}-out"));

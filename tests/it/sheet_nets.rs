@@ -490,6 +490,18 @@ fn issue_16_a_sheet_builds_its_base_in_svg_dxf_and_pdf() {
     assert!(!stdout.contains("hinge band is shortened"), "no line per band: {stdout}");
     assert!(stdout.lines().count() < 30, "a summary a person reads: {stdout}");
     let sheets = base_sheets(&dir);
+    // The net cut takes fewer laser sheets than the net of fewest pieces would, and the summary
+    // says what that costs.
+    let passed_over =
+        stdout.lines().find(|line| line.contains("the net of fewest pieces")).expect("the net passed over");
+    let would_take: usize = passed_over
+        .split("would take ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|count| count.parse().ok())
+        .unwrap_or_else(|| panic!("a count of sheets: {passed_over}"));
+    assert!(would_take > sheets.len(), "{would_take} sheets passed over for {}: {stdout}", sheets.len());
+    assert!(passed_over.ends_with("this one has 1 piece and 1 seam more"), "{passed_over}");
     for (k, sheet) in sheets.iter().enumerate() {
         let stem = dir.join(format!("uniform-4x3-base-{}", k + 1));
         for extension in ["pdf", "dxf"] {
