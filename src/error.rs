@@ -9,7 +9,7 @@ pub enum Error {
     /// The design file is invalid.
     #[error("{path}: {source}")]
     Design {
-        /// Where the design came from (a path, or "<embedded default>").
+        /// Where the design came from (a path, or `"<embedded default>"`).
         path: String,
         /// What is wrong with it.
         source: DesignError,

@@ -1,6 +1,6 @@
 //! The simulation scene as written: which physical effects `morphcut simulate` models, how it
 //! loads the cell and what it writes. A `[simulation]` table in a design file, or its own file
-//! naming a design. It is validated against the design's cell in [`crate::simulation::scene`].
+//! naming a design. It is validated against the design's cell in [`crate::simulation::SimulationSpec::from_table`].
 
 use serde::{Deserialize, Serialize};
 

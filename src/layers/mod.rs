@@ -5,7 +5,7 @@
 //! clear of the hinges; decorative paper; and the string anchors, holes through every layer
 //! they cross. The base is laid out as seen from the cell's inner (concave at rest) face, which
 //! takes the decorative paper. The covers go on the outer face, where no crease folds shut
-//! (see [`clearance`]), so they and their adhesive are mirrored.
+//! (see [`mod@clearance`]), so they and their adhesive are mirrored.
 
 mod anchors;
 mod as_built;

@@ -113,7 +113,7 @@ pub struct NetBounds {
     pub pieces: usize,
 }
 
-/// The usable part of a laser sheet (mm), as [`super::layout`] leaves it.
+/// The usable part of a laser sheet (mm), as [`fn@super::layout`] leaves it.
 pub fn usable_area(fab: &FabricationSpec) -> [f64; 2] {
     super::layout::usable(fab)
 }

@@ -42,7 +42,7 @@ fn corners([u0, u1]: [f64; 2], [v0, v1]: [f64; 2]) -> [[f64; 2]; 4] {
 /// crease pulled back to clear the hinge band, with a warning for every edge pulled back.
 ///
 /// Covers go on the cell's outer face: on the inner face the c creases close to a few degrees
-/// in the reverted state and rigid covers there would collide (see [`super::clearance`]). The
+/// in the reverted state and rigid covers there would collide (see [`mod@super::clearance`]). The
 /// piece is therefore mirrored, as it is seen from the other side of the base.
 pub fn cover(flat: &FlatPanel, fab: &FabricationSpec, anchors: &AnchorPlan) -> Cover {
     let name = flat.panel.name();

@@ -5,11 +5,11 @@
 //!
 //! On one cell only two edges of a panel are creases. On a sheet every edge inside the sheet is
 //! one, and a crease between cells folds to 2π − γ of its parallel crease
-//! ([`crate::pattern::sheet`]): where the c creases close on the inner face (to 16° on the
+//! ([`crate::pattern::sheet_positions`]): where the c creases close on the inner face (to 16° on the
 //! templates), the creases between rows close as far on the outer face, where the covers are.
 //! So every cover edge on a crease stands back from it by the larger of half the hinge band and
 //! the stand-off at which the two covers across it keep `min_clearance` at the tightest opening
-//! of that kind of crease along the whole path ([`super::clearance`]'s cross-section); the
+//! of that kind of crease along the whole path ([`mod@super::clearance`]'s cross-section); the
 //! cover is otherwise `cover_scale` of its panel, as on the cell. Each row runs the whole path
 //! on one branch or the other, so the tightest opening of a kind of crease is one minimum over
 //! the cell's path; where even that is π or more, the covers sit on the convex side of the

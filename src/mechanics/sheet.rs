@@ -4,7 +4,7 @@
 //! ## Purpose and design
 //!
 //! Rows share W, so the sheet's state is one `t = |s|` and a branch per row (expanded, s > 0,
-//! or reverted, s < 0): a pattern σ, with row i at s_i = σ_i t ([`crate::pattern::sheet`]).
+//! or reverted, s < 0): a pattern σ, with row i at s_i = σ_i t ([`crate::pattern::sheet_positions`]).
 //! Its energy is every crease, counted once, plus every string segment:
 //!
 //! - each cell's own four creases and two strings: the cell's model, with the row's strings;
@@ -13,7 +13,7 @@
 //!
 //! A crease between cells is a translate of the parallel crease of the upper of its cells' rows
 //! with the opposite mountain/valley: it folds to 2π − γ where that crease folds to γ (proved on
-//! every pattern of random sheets in [`crate::pattern::sheet`]'s tests). Every crease springs back
+//! every pattern of random sheets in `pattern::sheet`'s tests). Every crease springs back
 //! to its angle in the rest state, all rows expanded at s0, so each stores what its parallel cell
 //! crease stores: the whole sheet costs two cell states, s = ±t, however many cells it has. The
 //! creases between two rows depend on the upper row's branch only, so a pattern's energy depends

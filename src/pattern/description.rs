@@ -12,7 +12,7 @@
 //! cell's in the order O, the crease ends (X, c1, Y, c2), the far corners (A1, B1, B2, A2): a
 //! 1 × 1 sheet is numbered as the cell always was. The FOLD writer and the bar-and-hinge mesh
 //! read this description, so they share one numbering. It is topology only: where the vertices
-//! are in a folded state comes from the geometry ([`super::sheet::SheetGeometry`]).
+//! are in a folded state comes from the geometry ([`super::sheet_positions`]).
 
 use super::{Crease, MorphCell, Panel, PathPoint, StringPair};
 use nalgebra::Point3;

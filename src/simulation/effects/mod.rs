@@ -3,7 +3,7 @@
 //!
 //! A new effect is a new file building its elements (a type implementing [`EffectElements`], or
 //! hinges under a [`HingeLaw`](crate::simulation::HingeLaw) in [`springs::HingeElements`]), its
-//! variant in [`Effect`](crate::design::Effect), and its line in [`build`].
+//! variant in [`crate::design::Effect`], and its line in [`build`].
 
 mod bars;
 mod cover_contact;
