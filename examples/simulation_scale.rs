@@ -6,9 +6,9 @@
 //! time of one Newton iteration (assembly, factorization, solve) with the dense and the sparse
 //! solver, the time per increment of a stiff sheet's loading, and the process's peak memory; the
 //! fitted growth of the sparse iteration's time with the coordinates; square sheets up to
-//! 32 × 32 cells, past a design's rows, without strings; a 10 × 10 sheet's loading in 55
-//! increments beside MERLIN2's time for a 10 × 10 Miura sheet; and the uniform template's whole
-//! loading at 10 × 10 cells in 120 increments.
+//! 32 × 32 cells, past a design's rows, without strings, and the largest one's whole loading; a
+//! 10 × 10 sheet's loading in 55 increments beside MERLIN2's time for a 10 × 10 Miura sheet; and
+//! the uniform template's whole loading at 10 × 10 cells in 120 increments.
 
 use morphcut::design::MAX_ROWS;
 use morphcut::design::{Design, SimulationTable};
@@ -35,6 +35,8 @@ const SHEETS: [([usize; 2], usize); 6] =
 const SQUARE_SHEETS: [usize; 4] = [4, 8, 16, 32];
 /// See [`SQUARE_SHEETS`].
 const SQUARE_INCREMENTS: usize = 10;
+/// Increments of the largest square sheet's whole loading, the issue's.
+const WHOLE_LOADING_INCREMENTS: usize = 120;
 /// Largest sheet the dense solver is timed on: its factorization grows as the cube.
 const DENSE_UP_TO_DOFS: usize = 2500;
 /// The crossover is searched on sheets this small.
@@ -263,6 +265,19 @@ fn main() {
         growth_exponent(&square_growth)
     )
     .unwrap();
+    // The issue's target is the whole loading, whose increments cost unlike its first ones.
+    let side = SQUARE_SHEETS[SQUARE_SHEETS.len() - 1];
+    let largest = stringless_sheet(&cell_design, side);
+    let (_, per_increment, iterations) = loading(&largest, side, WHOLE_LOADING_INCREMENTS);
+    let seconds = per_increment * WHOLE_LOADING_INCREMENTS as f64;
+    writeln!(
+        out,
+        "The {side} × {side} sheet's whole loading, {WHOLE_LOADING_INCREMENTS} increments as above: {iterations} Newton \
+         iterations, {seconds:.1} s, against the 30 s aimed at; the process peaked at {}.\n",
+        peak_memory_mib().map_or("—".to_string(), |m| format!("{m:.0} MiB"))
+    )
+    .unwrap();
+    println!("{side}x{side} without strings, {WHOLE_LOADING_INCREMENTS} increments: {seconds:.1} s");
 
     writeln!(out, "## A 10 × 10 sheet in 55 increments\n").unwrap();
     let design = design(10, 10);
