@@ -116,18 +116,49 @@ const UNSTABLE_MODE_KICK: f64 = 1e-2;
 /// Most unstable modes an unstable state is left along: each costs two descents.
 const MAX_UNSTABLE_MODES: usize = 8;
 
-/// Equilibria the fallback predictor extrapolates from: two, for the secant. Measured on the
-/// uniform template at 10 × 10 cells, K_b/K_f = 100, 120 increments, before steps were checked
-/// against the work ([`BRANCH_WORK_FRACTION`]): the tangent alone took
-/// 2,757 Newton iterations and lost the path three times; the tangent, then the secant where it
-/// fails, 1,049 and never; the secant first, 1,270; a parabola through three first, 3,480 (the
-/// rows' partings are kinks in the path). On the cell the tangent alone is the fastest, and the
-/// fallback leaves its loading as it was.
+/// Equilibria the predictors extrapolate from: two, for the tangent's bend ([`bend`]) and the
+/// fallback secant. Measured on the uniform template at 10 × 10 cells, K_b/K_f = 100, 120
+/// increments, before steps were checked against the work ([`BRANCH_WORK_FRACTION`]): the
+/// tangent alone took 2,757 Newton iterations and lost the path three times; the tangent, then
+/// the secant where it fails, 1,049 and never; the secant first, 1,270; a parabola through three
+/// first, 3,480 (the rows' partings are kinks in the path). On the cell the tangent alone is the
+/// fastest, and the fallback leaves its loading as it was.
 const TRAIL_LENGTH: usize = 2;
 
 /// The secant through the equilibria `older` and `newer` (each with its length, mm), at `length`.
 fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64) -> DVector<f64> {
     newer + (newer - older) * ((length - at) / (at - before))
+}
+
+/// Where the last equilibrium may lie off the tangent's line through the next, as a fraction of
+/// the tangent's move back to it (or of the step, where larger), for [`bend`] to take the
+/// difference for curvature: farther off, the path bends too sharply for a parabola, as it does
+/// next to a branch point or a kink (a row parting, a jump). Measured (Newton iterations, below):
+/// at 1 and at 0.1 the 32 × 32 sheet took 594 and 580, but Newton's method converged past the
+/// stiff 4 × 3 sheet's branch point at 70.97 mm, where the tangent's fails, and the sheet
+/// reported its jump at 70.76 mm instead; at 0.01 it took 759.
+const MAX_BEND_FRACTION: f64 = 0.03;
+
+/// The tangent prediction's second-order term for a step of `step` (mm of the driven ends) from
+/// an equilibrium, on its free coordinates: the parabola with the tangent there that passes
+/// through the equilibrium before it, reached by a step of `step_back`, which lies `off` the
+/// tangent's line, `linear_back` being the tangent's own move over that step. `None` where `off`
+/// is larger than [`MAX_BEND_FRACTION`] of that move.
+///
+/// The path's curvature is what Newton's method otherwise spends its corrections on: on a
+/// sheet, each correction along the soft modes stretches the stiff panel bars, and the next
+/// undoes that. Measured with `morphcut simulate` and `examples/simulation_scale.rs` (Newton
+/// iterations without and with the bend, 2026-12-24): the 32 × 32 sheet without strings over
+/// 120 increments 826 and 658; the template cell 428 and 420; the uniform 4 × 3 template at
+/// K_b/K_f = 1000 1,025 and 995, at 10⁵ 1,148 and 1,119, at 10⁷ (E_p = 10⁸ MPa, 60 increments)
+/// 3,142 and 2,842; the 5 × 5 and 6 × 6 sheets with bands of 16 mm 2,316 and 2,314, 5,574 and
+/// 5,509; the stiff 4 × 3 sheet 1,589 and 1,565; the uniform template at 10 × 10 3,655 and
+/// 3,625. Their CSVs are the same number for number, or to 2e-7 of the largest (the cell, the
+/// stiff sheet), except at 10⁷, whose rows part in another of the patterns of equal energy
+/// after its third jump.
+fn bend(off: &DVector<f64>, linear_back: &DVector<f64>, step_back: f64, step: f64) -> Option<DVector<f64>> {
+    let on_one_curve = off.amax() <= MAX_BEND_FRACTION * linear_back.amax().max(step_back.abs());
+    (on_one_curve && step_back != 0.0).then(|| off * (step / step_back).powi(2))
 }
 
 /// Equilibria whose tangents are kept: a step's two ends.
@@ -492,10 +523,10 @@ impl<'a> PathFollower<'a> {
     }
 
     /// One Newton solve at `length` from the equilibrium `from`, predicted by the tangent
-    /// `K_ff δ_f = −K_fd Δd`; where that fails, with `retry_on_secant` and where the trail ends at
-    /// `from`, predicted again along the secant of the last two equilibria, which follows the
-    /// path's curvature where the tangent's linear response stretches the stiff panel bars far
-    /// out of equilibrium.
+    /// `K_ff δ_f = −K_fd Δd`, bent where the trail ends at `from` ([`bend`]); where that fails,
+    /// with `retry_on_secant` and where the trail ends at `from`, predicted again along the secant
+    /// of the last two equilibria, which follows the path's curvature where the tangent's linear
+    /// response stretches the stiff panel bars far out of equilibrium.
     fn solve_at(
         &mut self,
         from: &Equilibrium,
@@ -503,8 +534,24 @@ impl<'a> PathFollower<'a> {
         retry_on_secant: bool,
         budget: Budget,
     ) -> Option<Equilibrium> {
-        let step = (self.origin - length) - from.coordinates[self.driven[0].0];
-        let predictor = &self.tangent(from)?.free_motion * step;
+        let origin = self.origin;
+        let driven_at = |length: f64| origin - length;
+        let step = driven_at(length) - from.coordinates[self.driven[0].0];
+        let free_motion = self.tangent(from)?.free_motion.clone();
+        let mut predictor = &free_motion * step;
+        if let [(older_length, older), (_, newer)] = &self.trail[..]
+            && *newer == from.coordinates
+        {
+            let step_back = driven_at(*older_length) - from.coordinates[self.driven[0].0];
+            let linear_back = &free_motion * step_back;
+            let off = DVector::from_iterator(
+                linear_back.len(),
+                self.free().iter().zip(linear_back.iter()).map(|(&dof, linear)| older[dof] - newer[dof] - linear),
+            );
+            if let Some(bent) = bend(&off, &linear_back, step_back, step) {
+                predictor += bent;
+            }
+        }
         let mut coordinates = from.coordinates.clone();
         self.driven.iter().for_each(|&(dof, _)| coordinates[dof] += step);
         self.add_free(&mut coordinates, &predictor);
@@ -784,6 +831,26 @@ mod tests {
             }
             assert_eq!(follower.newton_iterations - before, iterations.iter().sum::<usize>(), "{solver}");
         }
+    }
+
+    #[test]
+    fn the_bend_extends_a_parabolic_path_exactly_and_leaves_a_kink_alone() {
+        // A path x(d) = a + b d + c d² of the driven ends' displacement d, at an equilibrium at
+        // d = 1.5 reached by a step of 0.5 from the one before it.
+        let path = |d: f64| DVector::from_vec(vec![1.0 + 2.0 * d - 0.007 * d * d, -0.5 * d + 0.003 * d * d, 3.0]);
+        let tangent = DVector::from_vec(vec![2.0 - 0.014 * 1.5, -0.5 + 0.006 * 1.5, 0.0]);
+        let (at, step_back) = (1.5, -0.5);
+        let linear_back = &tangent * step_back;
+        let off = path(at + step_back) - path(at) - &linear_back;
+        for step in [0.5, 0.25, 1.0, -0.5] {
+            let bent = bend(&off, &linear_back, step_back, step).expect("a smooth path");
+            let predicted = path(at) + &tangent * step + bent;
+            assert!((predicted - path(at + step)).amax() < 1e-12, "a step of {step} mm");
+        }
+        // The last equilibrium farther off the tangent's line than MAX_BEND_FRACTION of the
+        // tangent's move: a kink.
+        let kinked = DVector::from_vec(vec![0.0, 1.01 * MAX_BEND_FRACTION * linear_back.amax(), 0.0]);
+        assert!(bend(&kinked, &linear_back, step_back, 0.5).is_none());
     }
 
     #[test]
