@@ -136,7 +136,9 @@ fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64
 /// next to a branch point or a kink (a row parting, a jump). Measured (Newton iterations, below):
 /// at 1 and at 0.1 the 32 × 32 sheet took 594 and 580, but Newton's method converged past the
 /// stiff 4 × 3 sheet's branch point at 70.97 mm, where the tangent's fails, and the sheet
-/// reported its jump at 70.76 mm instead; at 0.01 it took 759.
+/// reported its jump at 70.76 mm instead, as it already does at 0.05; at 0.01 it took 759. So
+/// the margin is less than two: the branch-point test
+/// (`at_a_stiff_sheets_branch_point_the_sheet_leaves_along_its_lowest_modes`) guards it.
 const MAX_BEND_FRACTION: f64 = 0.03;
 
 /// The tangent prediction's second-order term for a step of `step` (mm of the driven ends) from
