@@ -541,9 +541,7 @@ impl<'a> PathFollower<'a> {
         let step = driven_at(length) - from.coordinates[self.driven[0].0];
         let free_motion = self.tangent(from)?.free_motion.clone();
         let mut predictor = &free_motion * step;
-        if let [(older_length, older), (_, newer)] = &self.trail[..]
-            && *newer == from.coordinates
-        {
+        if let Some([(older_length, older), (_, newer)]) = self.trail_to(from) {
             let step_back = driven_at(*older_length) - from.coordinates[self.driven[0].0];
             let linear_back = &free_motion * step_back;
             let off = DVector::from_iterator(
@@ -560,15 +558,23 @@ impl<'a> PathFollower<'a> {
         if let Some(next) = self.newton(coordinates, budget) {
             return Some(next);
         }
-        if let [older, newer] = &self.trail[..]
+        if let Some(trail) = self.trail_to(from)
             && retry_on_secant
-            && newer.1 == from.coordinates
         {
-            let mut coordinates = secant([older, newer], length);
-            self.driven.iter().for_each(|&(dof, offset)| coordinates[dof] = self.origin - length + offset);
+            let mut coordinates = secant(trail, length);
+            self.driven.iter().for_each(|&(dof, offset)| coordinates[dof] = driven_at(length) + offset);
             return self.newton(coordinates, budget);
         }
         None
+    }
+
+    /// The trail's two equilibria, the older first, where it ends at `from`: the predictors
+    /// extrapolate only along the path they come from.
+    fn trail_to(&self, from: &Equilibrium) -> Option<[&(f64, DVector<f64>); 2]> {
+        match &self.trail[..] {
+            [older, newer] if newer.1 == from.coordinates => Some([older, newer]),
+            _ => None,
+        }
     }
 
     /// Where the cell lands when it jumps with L held at `length`, starting from `coordinates`: a
