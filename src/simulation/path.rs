@@ -138,7 +138,9 @@ fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64
 /// stiff 4 × 3 sheet's branch point at 70.97 mm, where the tangent's fails, and the sheet
 /// reported its jump at 70.76 mm instead, as it already does at 0.05; at 0.01 it took 759. So
 /// the margin is less than two: the branch-point test
-/// (`at_a_stiff_sheets_branch_point_the_sheet_leaves_along_its_lowest_modes`) guards it.
+/// (`at_a_stiff_sheets_branch_point_the_sheet_leaves_along_its_lowest_modes`) guards it. The
+/// branch ends there at a fold (`the_stiff_sheets_branch_ends_at_a_fold`): the states Newton's
+/// method reached past it are another branch's, reached without a jump.
 const MAX_BEND_FRACTION: f64 = 0.03;
 
 /// The tangent prediction's second-order term for a step of `step` (mm of the driven ends) from
@@ -839,6 +841,68 @@ mod tests {
             }
             assert_eq!(follower.newton_iterations - before, iterations.iter().sum::<usize>(), "{solver}");
         }
+    }
+
+    /// The stiff 4 × 3 sheet's branch ends at L = 70.97 mm at a fold, where the branch turns back,
+    /// and not where Newton's method merely fails: the lowest eigenvalue of its stiffness vanishes
+    /// as the square root of the distance to where the finest step fails, λ ∝ (L − L_end)^½, as at
+    /// a limit point, where no state of the branch lies beyond. A bifurcation's would vanish as
+    /// (L − L_end)¹, and a branch that went on would keep it off zero. The jump reported there is
+    /// the sheet's own, and a predictor that carries Newton's method past it lands on another
+    /// branch without a jump ([`MAX_BEND_FRACTION`]).
+    #[test]
+    fn the_stiff_sheets_branch_ends_at_a_fold() {
+        let template =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml"))
+                .expect("the uniform template");
+        let design = crate::design::Design::from_toml(&template, "uniform-4x3").expect("the template reads");
+        let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                    bending_ratio = 1e8\npanel_modulus = 1e9";
+        let table: crate::design::SimulationTable = toml::from_str(keys).expect("the scene reads");
+        let scene = crate::simulation::SimulationSpec::from_table(&table, &design).expect("a valid scene");
+        let model = BarHingeModel::of_sheet(&design, &scene);
+        let mut solver = PathFollower::new(&model, 1e-9);
+        let mut state = solver.rest();
+        let mut length = solver.length(&state);
+        // In 0.5 mm steps to 71 mm, then in steps of 2e-3 mm to where the branch ends.
+        const APPROACH_TO: f64 = 71.0;
+        const FINE_STEP: f64 = 2e-3;
+        while length > APPROACH_TO {
+            length = (length - 0.5).max(APPROACH_TO);
+            state = solver.advance(state, length).expect("the branch goes on to 71 mm");
+        }
+        // (L, the lowest eigenvalue) at each fine step (mm, N/mm).
+        let mut lowest = Vec::new();
+        let end = loop {
+            match solver.follow(state, length - FINE_STEP) {
+                Followed::Reached(next) => {
+                    length -= FINE_STEP;
+                    let modes = solver.system.lowest_modes(&next.assembled.hessian, 1, SHIFT_START, MAX_SHIFTS);
+                    let (eigenvalue, _) = modes.expect("a stable state's modes")[0].clone();
+                    assert!(next.stable && eigenvalue > 0.0, "at {length} mm: {eigenvalue} N/mm");
+                    lowest.push((length, eigenvalue));
+                    state = next;
+                }
+                Followed::Ended { failed_at, .. } => break failed_at,
+            }
+            assert!(length > 70.9, "the branch goes on past 70.9 mm");
+        };
+        assert!((70.9..71.0).contains(&end), "the branch ends at {end} mm");
+        // The exponent of λ against L − L_end, fitted in logarithms over the steps 1e-3 to
+        // 2e-2 mm from the end.
+        let points: Vec<(f64, f64)> = lowest
+            .iter()
+            .filter(|(at, _)| (1e-3..2e-2).contains(&(at - end)))
+            .map(|(at, eigenvalue)| ((at - end).ln(), eigenvalue.ln()))
+            .collect();
+        assert!(points.len() >= 6, "{lowest:?}");
+        let count = points.len() as f64;
+        let (mean_x, mean_y) = points.iter().fold((0.0, 0.0), |(x, y), p| (x + p.0 / count, y + p.1 / count));
+        let (covariance, variance) = points
+            .iter()
+            .fold((0.0, 0.0), |(c, v), p| (c + (p.0 - mean_x) * (p.1 - mean_y), v + (p.0 - mean_x).powi(2)));
+        let exponent = covariance / variance;
+        assert!((exponent - 0.5).abs() < 0.05, "λ ∝ (L − L_end)^{exponent}: {lowest:?}, the end {end} mm");
     }
 
     #[test]
