@@ -10,8 +10,9 @@
 //! first; the descents of one jump run side by side ([`PathFollower::settle_each`]). Newton's
 //! method alone could land on another branch without a word: a step counts only
 //! where the energy changed by the force's work ([`BRANCH_WORK_FRACTION`], and tighter where the
-//! state landed far from the tangent's prediction: [`OFF_PREDICTION_WORK_FRACTION`]), so that the
-//! branch is followed to its end and every jump is found and reported there.
+//! state landed far from the tangent's prediction: [`OFF_PREDICTION_WORK_FRACTION`]), and a step
+//! the stiffness foretells a fold in is halved before it is solved ([`PathFollower::fold_ahead`]),
+//! so that the branch is followed to its end and every jump is found and reported there.
 //!
 //! Boundary conditions: the far end of X is fixed; the far end of Y moves along the line through
 //! it (its y and z are fixed, its x is driven); O stays in the symmetry plane y = 0. That removes
@@ -165,6 +166,28 @@ fn bend(off: &DVector<f64>, linear_back: &DVector<f64>, step_back: f64, step: f6
     (on_one_curve && step_back != 0.0).then(|| off * (step / step_back).powi(2))
 }
 
+/// Inverse iterations for the free stiffness's eigenvalue nearest zero at each tangent, from the
+/// mode of the tangent before: the iteration goes on along the path, where the mode changes
+/// little from one equilibrium to the next. Measured (Newton iterations of the template cell's
+/// loading, whose stiffness dips near 17.9 mm without vanishing): 423, 429, 482 and 517 with 1
+/// to 4 iterations, against 420 without the fold check, the closer estimates of the dip
+/// foretelling folds that are not there; the stiff 4 × 3 sheet finds its fold with any of them
+/// in each of 50, 90, 110, 150, 170 and 300 increments.
+const NEAREST_EIGENVALUE_ITERATIONS: usize = 2;
+
+/// The eigenvalue nearest zero (N/mm) of the matrix `factor` factors, and its unit mode: inverse
+/// iteration from `start`, the Rayleigh quotient of the inverse.
+fn nearest_eigenpair(factor: &super::linear_solver::Factor, start: DVector<f64>) -> Option<(f64, DVector<f64>)> {
+    let mut mode = start.normalize();
+    let mut eigenvalue = f64::NAN;
+    for _ in 0..NEAREST_EIGENVALUE_ITERATIONS {
+        let image = factor.solve(&mode)?;
+        eigenvalue = 1.0 / mode.dot(&image);
+        mode = image.normalize();
+    }
+    (eigenvalue.is_finite() && mode.iter().all(|v| v.is_finite())).then_some((eigenvalue, mode))
+}
+
 /// Equilibria whose tangents are kept: a step's two ends.
 const TANGENTS_KEPT: usize = 2;
 
@@ -216,6 +239,10 @@ struct Tangent {
     /// The equilibrium's coordinates (mm), flat: which one it is.
     coordinates: DVector<f64>,
     free_motion: DVector<f64>,
+    /// The eigenvalue of the free stiffness nearest zero (N/mm), estimated
+    /// ([`nearest_eigenpair`]), and its mode, unit: where it heads for zero, a fold is ahead
+    /// ([`PathFollower::fold_ahead`]).
+    nearest: (f64, DVector<f64>),
 }
 
 /// A converged equilibrium, or the rest state, which need not be one.
@@ -370,6 +397,8 @@ pub struct PathFollower<'a> {
     pub newton_iterations: usize,
     /// Steps halved since construction.
     pub halvings: usize,
+    /// Steps not solved since construction, a fold foretold in them ([`PathFollower::fold_ahead`]).
+    pub folds_foretold: usize,
 }
 
 impl<'a> PathFollower<'a> {
@@ -387,6 +416,7 @@ impl<'a> PathFollower<'a> {
             tangents: Vec::new(),
             newton_iterations: 0,
             halvings: 0,
+            folds_foretold: 0,
         }
     }
 
@@ -403,6 +433,7 @@ impl<'a> PathFollower<'a> {
             tangents: Vec::new(),
             newton_iterations: 0,
             halvings: 0,
+            folds_foretold: 0,
         }
     }
 
@@ -455,7 +486,13 @@ impl<'a> PathFollower<'a> {
             let retry_on_secant = pieces.count() < BISECT_FROM_PIECES;
             let iterations = if pieces.bisecting() { BISECTING_NEWTON_ITERATIONS } else { MAX_NEWTON_ITERATIONS };
             let on_stall = if pieces.are_finest() { OnStall::GoOn } else { OnStall::GiveUp };
-            let solved = self.solve_at(&current, target, retry_on_secant, Budget { iterations, on_stall });
+            // Above the finest pieces, a step the stiffness foretells a fold in is halved unsolved.
+            let solved = if !pieces.are_finest() && self.fold_ahead(&current, target) {
+                self.folds_foretold += 1;
+                None
+            } else {
+                self.solve_at(&current, target, retry_on_secant, Budget { iterations, on_stall })
+            };
             match solved.filter(|next| self.on_one_branch(&current, next)) {
                 Some(next) => {
                     self.extend_trail(target, &next.coordinates);
@@ -507,8 +544,9 @@ impl<'a> PathFollower<'a> {
         mismatch <= BRANCH_WORK_FRACTION * largest_work && off_prediction <= predicted.amax().max(step.abs())
     }
 
-    /// The path's tangent at the equilibrium `state`, from the factor of its stiffness (the one
-    /// Newton's method kept, where it converged there); `None` where that is singular.
+    /// The path's tangent at the equilibrium `state`, and its stiffness's eigenvalue nearest
+    /// zero, from the factor of its stiffness (the one Newton's method kept, where it converged
+    /// there); `None` where that is singular.
     fn tangent(&mut self, state: &Equilibrium) -> Option<&Tangent> {
         if let Some(index) = self.tangents.iter().position(|tangent| tangent.coordinates == state.coordinates) {
             return Some(&self.tangents[index]);
@@ -518,11 +556,18 @@ impl<'a> PathFollower<'a> {
             self.free().len(),
             self.free().iter().map(|&free| self.driven.iter().map(|&(dof, _)| hessian.get(free, dof)).sum::<f64>()),
         );
-        let free_motion = self.system.factor(hessian, 0.0)?.solve(&(-coupling))?;
+        let factor = self.system.factor(hessian, 0.0)?;
+        let free_motion = factor.solve(&(-coupling))?;
+        let start = match self.tangents.last() {
+            Some(last) => last.nearest.1.clone(),
+            None => DVector::from_fn(free_motion.len(), |k, _| (0.7 * k as f64).sin() + 0.5),
+        };
+        let nearest = nearest_eigenpair(&factor, start)?;
+        drop(factor);
         if self.tangents.len() == TANGENTS_KEPT {
             self.tangents.remove(0);
         }
-        self.tangents.push(Tangent { coordinates: state.coordinates.clone(), free_motion });
+        self.tangents.push(Tangent { coordinates: state.coordinates.clone(), free_motion, nearest });
         self.tangents.last()
     }
 
@@ -568,6 +613,31 @@ impl<'a> PathFollower<'a> {
             return self.newton(coordinates, budget);
         }
         None
+    }
+
+    /// Whether the stiffness foretells a fold of the path, or a bifurcation, between the
+    /// equilibrium `from` and `length` (mm): its eigenvalue nearest zero fell from the trail's
+    /// older equilibrium to `from`, and its square, extrapolated linearly, vanishes before
+    /// `length`. At a fold the eigenvalue vanishes as the square root of the distance to it
+    /// (`the_stiff_sheets_branch_ends_at_a_fold`), so its square falls linearly there and faster
+    /// than linearly farther off: the extrapolation foretells the fold early, never late, and
+    /// the steps shrink towards it until the finest pieces meet it. Newton's method alone could
+    /// converge past it, on another branch, with no jump reported: the stiff 4 × 3 sheet,
+    /// squeezed in 90, 110, 150, 170 or 300 increments, jumped first at 70.76, 70.89 or 70.60 mm
+    /// instead of at its fold, 70.97 mm.
+    fn fold_ahead(&mut self, from: &Equilibrium, length: f64) -> bool {
+        let Some([(older_length, older), (newer_length, _)]) = self.trail_to(from) else { return false };
+        let (older_length, newer_length) = (*older_length, *newer_length);
+        let older_tangent = self.tangents.iter().find(|tangent| tangent.coordinates == *older);
+        let Some(older_eigenvalue) = older_tangent.map(|tangent| tangent.nearest.0) else { return false };
+        let Some(newer_eigenvalue) = self.tangent(from).map(|tangent| tangent.nearest.0) else { return false };
+        let falling = newer_eigenvalue.abs() < older_eigenvalue.abs() && newer_eigenvalue * older_eigenvalue > 0.0;
+        if !falling {
+            return false;
+        }
+        let (older_square, newer_square) = (older_eigenvalue.powi(2), newer_eigenvalue.powi(2));
+        let fold = newer_length + (newer_length - older_length) * newer_square / (older_square - newer_square);
+        (length - fold) * (newer_length - fold) < 0.0
     }
 
     /// The trail's two equilibria, the older first, where it ends at `from`: the predictors
@@ -903,6 +973,40 @@ mod tests {
             .fold((0.0, 0.0), |(c, v), p| (c + (p.0 - mean_x) * (p.1 - mean_y), v + (p.0 - mean_x).powi(2)));
         let exponent = covariance / variance;
         assert!((exponent - 0.5).abs() < 0.05, "λ ∝ (L − L_end)^{exponent}: {lowest:?}, the end {end} mm");
+    }
+
+    /// The inverse iteration of [`nearest_eigenpair`], carried on, reaches the lowest eigenvalue
+    /// of a stable 2 × 2 sheet's stiffness as the subspace iteration of
+    /// [`ReducedSystem::lowest_modes`] finds it, from a start that mixes every mode; and two
+    /// iterations from the mode of an equilibrium 0.1 mm before already estimate it to 1 %.
+    #[test]
+    fn inverse_iteration_finds_the_eigenvalue_nearest_zero() {
+        let model = test_sheet(
+            2,
+            2,
+            "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100",
+        );
+        let mut solver = PathFollower::new(&model, 1e-10);
+        let rest = solver.rest();
+        let length = solver.length(&rest) - 5.0;
+        let before = solver.advance(rest, length + 0.1).expect("the sheet follows its branch");
+        let before_hessian = before.assembled.hessian.clone();
+        let state = solver.advance(before, length).expect("and on 0.1 mm");
+        let lowest = |hessian: &super::super::stiffness::Stiffness| {
+            let modes = solver.system.lowest_modes(hessian, 1, SHIFT_START, MAX_SHIFTS);
+            modes.expect("a stable state's modes")[0].clone()
+        };
+        let (eigenvalue, _) = lowest(&state.assembled.hessian);
+        let (_, mode_before) = lowest(&before_hessian);
+        let factor = solver.system.factor(&state.assembled.hessian, 0.0).expect("a stable state factors");
+        let mut estimate = (f64::NAN, DVector::from_fn(solver.free().len(), |k, _| (0.7 * k as f64).sin() + 0.5));
+        for _ in 0..20 {
+            estimate = nearest_eigenpair(&factor, estimate.1).expect("an estimate");
+        }
+        assert!(eigenvalue > 0.0);
+        assert!((estimate.0 - eigenvalue).abs() <= 1e-9 * eigenvalue, "{} against {eigenvalue} N/mm", estimate.0);
+        let (warm, _) = nearest_eigenpair(&factor, mode_before).expect("an estimate");
+        assert!((warm - eigenvalue).abs() <= 1e-2 * eigenvalue, "{warm} against {eigenvalue} N/mm");
     }
 
     #[test]

@@ -219,6 +219,27 @@ fn a_coarse_loading_of_a_stiff_sheet_finds_its_branch_point() {
     }
 }
 
+/// However the loading is cut, the stiff sheet's branch ends at its fold, 70.97 mm, and the sheet
+/// jumps there: steps the stiffness foretells the fold in are halved before Newton's method can
+/// carry them past it onto another branch. From 72 to 70 mm in 3 and in 8 increments, and from
+/// rest in 90, the sheet used to jump first at 70.00, 70.75 and 70.76 mm, with no jump reported
+/// at the fold.
+#[test]
+fn however_the_loading_is_cut_the_stiff_sheet_jumps_at_its_fold() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
+    let design = Design::from_toml(&text, "uniform-4x3").unwrap();
+    for range in
+        ["from = 72.0\nto = 70.0\nincrements = 3\n", "from = 72.0\nto = 70.0\nincrements = 8\n", "increments = 90\n"]
+    {
+        let run = simulate(&design, &spec(&design, &format!("{STIFF}{range}")), &mut unwatched)
+            .expect("the stiff sheet runs to the end");
+        let jumps: Vec<_> = run.increments.iter().flat_map(|step| step.jumps.iter()).collect();
+        let first = jumps.first().expect("the sheet jumps");
+        assert!((70.97..70.975).contains(&first.length), "{range}: {jumps:?}");
+    }
+}
+
 /// A step that lands far from the tangent's prediction has its energy held to the work more
 /// tightly, so a hop onto another branch is found where the branch ends, as a finer loading finds
 /// it. The 5 × 5 sheet with bands of 16 mm in 120 increments used to report its first two jumps at
