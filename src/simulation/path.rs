@@ -241,8 +241,8 @@ struct Tangent {
     free_motion: DVector<f64>,
     /// The eigenvalue of the free stiffness nearest zero (N/mm), estimated
     /// ([`nearest_eigenpair`]), and its mode, unit: where it heads for zero, a fold is ahead
-    /// ([`PathFollower::fold_ahead`]).
-    nearest: (f64, DVector<f64>),
+    /// ([`PathFollower::fold_ahead`]). `None` where the estimate is not finite.
+    nearest: Option<(f64, DVector<f64>)>,
 }
 
 /// A converged equilibrium, or the rest state, which need not be one.
@@ -558,11 +558,12 @@ impl<'a> PathFollower<'a> {
         );
         let factor = self.system.factor(hessian, 0.0)?;
         let free_motion = factor.solve(&(-coupling))?;
-        let start = match self.tangents.last() {
-            Some(last) => last.nearest.1.clone(),
+        let start = match self.tangents.last().and_then(|last| last.nearest.as_ref()) {
+            Some((_, mode)) => mode.clone(),
+            // A start that mixes every mode.
             None => DVector::from_fn(free_motion.len(), |k, _| (0.7 * k as f64).sin() + 0.5),
         };
-        let nearest = nearest_eigenpair(&factor, start)?;
+        let nearest = nearest_eigenpair(&factor, start);
         drop(factor);
         if self.tangents.len() == TANGENTS_KEPT {
             self.tangents.remove(0);
@@ -623,14 +624,19 @@ impl<'a> PathFollower<'a> {
     /// than linearly farther off: the extrapolation foretells the fold early, never late, and
     /// the steps shrink towards it until the finest pieces meet it. Newton's method alone could
     /// converge past it, on another branch, with no jump reported: the stiff 4 × 3 sheet,
-    /// squeezed in 90, 110, 150, 170 or 300 increments, jumped first at 70.76, 70.89 or 70.60 mm
-    /// instead of at its fold, 70.97 mm.
+    /// squeezed in 50, 90, 110, 150, 170 or 300 increments, jumped first at 70.76, 70.89 or
+    /// 70.60 mm instead of at its fold, 70.97 mm.
     fn fold_ahead(&mut self, from: &Equilibrium, length: f64) -> bool {
         let Some([(older_length, older), (newer_length, _)]) = self.trail_to(from) else { return false };
         let (older_length, newer_length) = (*older_length, *newer_length);
         let older_tangent = self.tangents.iter().find(|tangent| tangent.coordinates == *older);
-        let Some(older_eigenvalue) = older_tangent.map(|tangent| tangent.nearest.0) else { return false };
-        let Some(newer_eigenvalue) = self.tangent(from).map(|tangent| tangent.nearest.0) else { return false };
+        let Some(older_eigenvalue) = older_tangent.and_then(|tangent| tangent.nearest.as_ref()).map(|n| n.0) else {
+            return false;
+        };
+        let Some(newer_eigenvalue) = self.tangent(from).and_then(|tangent| tangent.nearest.as_ref()).map(|n| n.0)
+        else {
+            return false;
+        };
         let falling = newer_eigenvalue.abs() < older_eigenvalue.abs() && newer_eigenvalue * older_eigenvalue > 0.0;
         if !falling {
             return false;
