@@ -111,6 +111,20 @@ const ENERGY_ROUND_OFF: f64 = 1e-12;
 const ARMIJO: f64 = 1e-4;
 /// Smallest line-search step, as a fraction of the Newton step, before the descent gives up.
 const MIN_STEP_FRACTION: f64 = 1e-12;
+/// Most doublings of a full descent step on a shifted Hessian, each taken while the energy still
+/// falls. At a saddle, or just past a fold, the shifted step moves along the unstable mode by a
+/// small fraction of what the energy allows: the descents crept there for up to 150 steps and
+/// gave up ([`STUCK_ITERATIONS`]), and the stiff 4 × 3 sheet squeezed from 72 to 70 mm in 2 or 4
+/// increments lost its path at its fold, 70.9718 mm, both descents stuck and no landing found.
+/// Doubled, they land where finer loadings do. Measured (Newton iterations without and with the
+/// doublings, 2026-12-24): the 10 × 10 template 3,642 and 3,418 (5.97 and 5.60 s, two runs each,
+/// alternating), the 6 × 6 sheet with bands of 16 mm 5,432 and 4,615 (6.82 and 5.69 s), the
+/// 4 × 3 template at K_b/K_f = 10⁷ (E_p = 10⁸ MPa, 60 increments) 2,805 and 2,204; the cell
+/// 429, as before. The cell's CSV, and those of the uniform 4 × 3 template at 1000 and 10⁵ and
+/// of the 10 × 10 template, are the same byte for byte, the stiff sheet's to 3e-10. The 5 × 5
+/// and 6 × 6 sheets land elsewhere from their third and seventh jumps on (their later snaps are
+/// one of many sequences the model allows), and the 10⁷ sheet's two jumps at 71.414 mm are one.
+const ESCAPE_DOUBLINGS: usize = 20;
 /// How far (mm, over the free coordinates' unit mode) an unstable state is pushed along its most
 /// unstable mode before it settles.
 const UNSTABLE_MODE_KICK: f64 = 1e-2;
@@ -687,8 +701,21 @@ impl<'a> PathFollower<'a> {
                 self.add_free(&mut trial, &(&step * fraction));
                 let reached = energy(&trial);
                 if reached <= start + ARMIJO * fraction * slope {
-                    coordinates = trial;
-                    break reached;
+                    let (mut best, mut lowest) = (trial, reached);
+                    if fraction == 1.0 && shift > 0.0 {
+                        let mut multiple = 2.0;
+                        for _ in 0..ESCAPE_DOUBLINGS {
+                            let mut longer = coordinates.clone();
+                            self.add_free(&mut longer, &(&step * multiple));
+                            let energy = energy(&longer);
+                            if energy >= lowest {
+                                break;
+                            }
+                            (best, lowest, multiple) = (longer, energy, 2.0 * multiple);
+                        }
+                    }
+                    coordinates = best;
+                    break lowest;
                 }
                 fraction *= 0.5;
                 if fraction < MIN_STEP_FRACTION {

@@ -223,15 +223,16 @@ fn a_coarse_loading_of_a_stiff_sheet_finds_its_branch_point() {
 /// jumps there: steps the stiffness foretells the fold in are halved before Newton's method can
 /// carry them past it onto another branch. From 72 to 70 mm in 3 and in 8 increments, and from
 /// rest in 90, the sheet used to jump first at 70.00, 70.75 and 70.76 mm, with no jump reported
-/// at the fold.
+/// at the fold; in 2 and 4 it jumped at 70.50 mm, and then, once the fold was foretold, lost its
+/// path there, its descents stuck just past the fold until their steps doubled
+/// (`ESCAPE_DOUBLINGS` in `path.rs`).
 #[test]
 fn however_the_loading_is_cut_the_stiff_sheet_jumps_at_its_fold() {
     let text =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
     let design = Design::from_toml(&text, "uniform-4x3").unwrap();
-    for range in
-        ["from = 72.0\nto = 70.0\nincrements = 3\n", "from = 72.0\nto = 70.0\nincrements = 8\n", "increments = 90\n"]
-    {
+    let from_72_mm = [2, 3, 4, 8].map(|increments| format!("from = 72.0\nto = 70.0\nincrements = {increments}\n"));
+    for range in from_72_mm.into_iter().chain([String::from("increments = 90\n")]) {
         let run = simulate(&design, &spec(&design, &format!("{STIFF}{range}")), &mut unwatched)
             .expect("the stiff sheet runs to the end");
         let jumps: Vec<_> = run.increments.iter().flat_map(|step| step.jumps.iter()).collect();
