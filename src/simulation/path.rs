@@ -191,7 +191,7 @@ const NEAREST_EIGENVALUE_ITERATIONS: usize = 2;
 
 /// The eigenvalue nearest zero (N/mm) of the matrix `factor` factors, and its unit mode: inverse
 /// iteration from `start`, the Rayleigh quotient of the inverse.
-fn nearest_eigenpair(factor: &super::linear_solver::Factor, start: DVector<f64>) -> Option<(f64, DVector<f64>)> {
+fn nearest_eigenpair(factor: &super::linear_solver::Factor, start: &DVector<f64>) -> Option<(f64, DVector<f64>)> {
     let mut mode = start.normalize();
     let mut eigenvalue = f64::NAN;
     for _ in 0..NEAREST_EIGENVALUE_ITERATIONS {
@@ -572,12 +572,13 @@ impl<'a> PathFollower<'a> {
         );
         let factor = self.system.factor(hessian, 0.0)?;
         let free_motion = factor.solve(&(-coupling))?;
-        let start = match self.tangents.last().and_then(|last| last.nearest.as_ref()) {
-            Some((_, mode)) => mode.clone(),
+        let nearest = match self.tangents.last().and_then(|last| last.nearest.as_ref()) {
+            Some((_, mode)) => nearest_eigenpair(&factor, mode),
             // A start that mixes every mode.
-            None => DVector::from_fn(free_motion.len(), |k, _| (0.7 * k as f64).sin() + 0.5),
+            None => {
+                nearest_eigenpair(&factor, &DVector::from_fn(free_motion.len(), |k, _| (0.7 * k as f64).sin() + 0.5))
+            }
         };
-        let nearest = nearest_eigenpair(&factor, start);
         drop(factor);
         if self.tangents.len() == TANGENTS_KEPT {
             self.tangents.remove(0);
@@ -708,7 +709,8 @@ impl<'a> PathFollower<'a> {
                             let mut longer = coordinates.clone();
                             self.add_free(&mut longer, &(&step * multiple));
                             let energy = energy(&longer);
-                            if energy >= lowest {
+                            // A longer step counts only where its energy is a number, and lower.
+                            if energy.is_nan() || energy >= lowest {
                                 break;
                             }
                             (best, lowest, multiple) = (longer, energy, 2.0 * multiple);
@@ -1034,11 +1036,11 @@ mod tests {
         let factor = solver.system.factor(&state.assembled.hessian, 0.0).expect("a stable state factors");
         let mut estimate = (f64::NAN, DVector::from_fn(solver.free().len(), |k, _| (0.7 * k as f64).sin() + 0.5));
         for _ in 0..20 {
-            estimate = nearest_eigenpair(&factor, estimate.1).expect("an estimate");
+            estimate = nearest_eigenpair(&factor, &estimate.1).expect("an estimate");
         }
         assert!(eigenvalue > 0.0);
         assert!((estimate.0 - eigenvalue).abs() <= 1e-9 * eigenvalue, "{} against {eigenvalue} N/mm", estimate.0);
-        let (warm, _) = nearest_eigenpair(&factor, mode_before).expect("an estimate");
+        let (warm, _) = nearest_eigenpair(&factor, &mode_before).expect("an estimate");
         assert!((warm - eigenvalue).abs() <= 1e-2 * eigenvalue, "{warm} against {eigenvalue} N/mm");
     }
 
