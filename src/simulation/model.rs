@@ -9,6 +9,7 @@ use super::stiffness::{BlockPattern, ElementBlocks, Stiffness};
 use crate::design::{Design, Effect, Solver};
 use crate::pattern::{MorphCell, Tessellation, sheet_positions};
 use nalgebra::{DVector, Vector3};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 /// Under `solver = "auto"`, models with at least this many coordinates assemble a sparse
@@ -24,6 +25,18 @@ pub const SPARSE_FROM_DOFS: usize = 250;
 /// thread's start costs some tens of microseconds, which a sheet of this size (5 × 5 cells)
 /// repays; the crossover itself is not measured.
 const TWO_THREADS_FROM_ENTRIES: usize = 100_000;
+
+/// The threads an assembly may take: two where the model is large and sparse
+/// ([`TWO_THREADS_FROM_ENTRIES`]), or one. On one thread a large sparse model sums the two
+/// threads' shares one after the other, into sums of their own, and adds them as the two threads
+/// do: the same numbers to the bit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum AssemblyThreads {
+    /// Two, where the model is large enough.
+    Two,
+    /// One, whatever the model.
+    One,
+}
 
 /// Energy per effect (N·mm), indexed by [`Effect`]; unlisted effects hold 0.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -71,9 +84,13 @@ pub struct BarHingeModel {
     /// When a sparse model assembles on two threads: the indices in `effects` of each thread's
     /// effects.
     threads: Option<[Vec<usize>; 2]>,
-    /// The second thread's sum, kept from one assembly to the next: allocating it afresh in the
-    /// thread at every assembly cost about as much as the thread saved.
-    second_sum: Mutex<Option<Accumulator>>,
+    /// The second threads' sums, kept from one assembly to the next: allocating one afresh in the
+    /// thread at every assembly cost about as much as the thread saved. One per assembly at a
+    /// time, so that assemblies on other threads (a descent run beside the path) do not wait
+    /// for each other.
+    second_sums: Mutex<Vec<Accumulator>>,
+    /// Assemblies running now, on any thread.
+    assemblies: AtomicUsize,
 }
 
 /// Where a sparse model's elements add: the stiffness's pattern, every element's blocks in it,
@@ -167,7 +184,15 @@ impl BarHingeModel {
         };
         let sparse = factored_sparse.then(|| SparseLayout::of(mesh.node_count, &effects));
         let threads = sparse.as_ref().and_then(|_| shared_between_threads(&effects));
-        BarHingeModel { mesh, rest_positions, effects, sparse, threads, second_sum: Mutex::new(None) }
+        BarHingeModel {
+            mesh,
+            rest_positions,
+            effects,
+            sparse,
+            threads,
+            second_sums: Mutex::new(Vec::new()),
+            assemblies: AtomicUsize::new(0),
+        }
     }
 
     /// The mesh.
@@ -200,20 +225,38 @@ impl BarHingeModel {
     }
 
     /// Energy per effect, gradient and Hessian at positions `x`: on two threads when the model
-    /// is large and sparse, each summing its effects, their sums added at the end.
+    /// is large and sparse, each summing its effects, their sums added at the end; on one where
+    /// another assembly of the model runs meanwhile (a descent beside the path), each on a core
+    /// of its own. The numbers are the same to the bit either way ([`AssemblyThreads`]).
     pub fn assemble(&self, x: &[Vector3<f64>]) -> Assembled {
+        let others = self.assemblies.fetch_add(1, Ordering::Relaxed);
+        let threads = if others == 0 { AssemblyThreads::Two } else { AssemblyThreads::One };
+        let assembled = self.assemble_on(x, threads);
+        self.assemblies.fetch_sub(1, Ordering::Relaxed);
+        assembled
+    }
+
+    /// [`BarHingeModel::assemble`] on the threads `threads` allows.
+    fn assemble_on(&self, x: &[Vector3<f64>], threads: AssemblyThreads) -> Assembled {
         let mut sum = self.zeros();
         let energies = match &self.threads {
             Some([first, second]) => {
-                let mut kept = self.second_sum.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-                let other = kept.get_or_insert_with(|| self.zeros());
+                let kept = self.second_sums.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).pop();
+                let mut other = kept.unwrap_or_else(|| self.zeros());
                 other.clear();
-                let (mut energies, other_energies) = std::thread::scope(|scope| {
-                    let second = scope.spawn(|| self.add_effects(second.iter().copied(), x, other));
-                    let first = self.add_effects(first.iter().copied(), x, &mut sum);
-                    (first, second.join().expect("an assembly thread panicked"))
-                });
-                sum.absorb(other);
+                let (mut energies, other_energies) = match threads {
+                    AssemblyThreads::Two => std::thread::scope(|scope| {
+                        let second = scope.spawn(|| self.add_effects(second.iter().copied(), x, &mut other));
+                        let first = self.add_effects(first.iter().copied(), x, &mut sum);
+                        (first, second.join().expect("an assembly thread panicked"))
+                    }),
+                    AssemblyThreads::One => (
+                        self.add_effects(first.iter().copied(), x, &mut sum),
+                        self.add_effects(second.iter().copied(), x, &mut other),
+                    ),
+                };
+                sum.absorb(&other);
+                self.second_sums.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).push(other);
                 for effect in Effect::ALL {
                     energies[effect] += other_energies[effect];
                 }
@@ -390,7 +433,7 @@ bending_ratio = 10"#,
 
     /// A large sparse sheet assembles on two threads, and gets what one thread gets: the same
     /// energy of each effect, and the gradient and Hessian to round-off (only the order of the
-    /// sums differs).
+    /// sums differs); on one thread with its shares summed apart, the same to the bit.
     #[test]
     fn two_threads_assemble_what_one_does() {
         let model = test_sheet(
@@ -405,6 +448,11 @@ bending_ratio = 10"#,
             *p += Vector3::new((0.7 * n as f64).sin(), (1.3 * n as f64).cos(), 0.0) * 0.2;
         }
         let two = model.assemble(&x);
+        // On one thread the shares are summed apart and added as on two: the same bits.
+        let on_one = model.assemble_on(&x, AssemblyThreads::One);
+        assert_eq!(on_one.energies, two.energies);
+        assert_eq!(on_one.gradient, two.gradient);
+        assert_eq!(on_one.hessian.dense(), two.hessian.dense());
         // The second thread's kept sum starts from zero at every assembly.
         assert_eq!(model.assemble(&x).gradient, two.gradient);
         let mut one = model.zeros();

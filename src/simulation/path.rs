@@ -27,6 +27,8 @@ use super::pieces::{BISECT_FROM_PIECES, Pieces};
 use crate::pattern::{CellVertex, Crease, Tessellation};
 use nalgebra::{DVector, Vector3};
 use rayon::prelude::*;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 /// Newton iterations allowed in one (sub)increment before it is halved.
 const MAX_NEWTON_ITERATIONS: usize = 25;
@@ -107,6 +109,13 @@ const MAX_SHIFTS: usize = 30;
 /// A promised energy decrease below this fraction of the energy is round-off to the line search
 /// (the energy sums thousands of terms, each to about 1e-16 of itself).
 const ENERGY_ROUND_OFF: f64 = 1e-12;
+
+/// Whether `energy` lies below `than` (N·mm) by more than their round-off
+/// ([`ENERGY_ROUND_OFF`]): two descents that land on one state reach energies that differ in
+/// their last bits (by up to 1.4e-15 of them on the 10 × 10 template), either way.
+pub(super) fn lower_beyond_round_off(energy: f64, than: f64) -> bool {
+    energy < than - ENERGY_ROUND_OFF * energy.abs().max(than.abs())
+}
 /// Sufficient-decrease constant of the line search.
 const ARMIJO: f64 = 1e-4;
 /// Smallest line-search step, as a fraction of the Newton step, before the descent gives up.
@@ -202,6 +211,28 @@ fn nearest_eigenpair(factor: &super::linear_solver::Factor, start: &DVector<f64>
     (eigenvalue.is_finite() && mode.iter().all(|v| v.is_finite())).then_some((eigenvalue, mode))
 }
 
+/// What a descent on another thread shares with the thread that waits for it.
+#[derive(Debug)]
+pub struct DescentWatch {
+    /// Set once its landing is no longer wanted: the descent then gives up.
+    pub stop: AtomicBool,
+    /// The energy it has descended to (N·mm), as [`f64::to_bits`]; NaN before its first step.
+    energy: AtomicU64,
+}
+
+impl DescentWatch {
+    /// A watch on a descent that has not started.
+    pub fn new() -> DescentWatch {
+        DescentWatch { stop: AtomicBool::new(false), energy: AtomicU64::new(f64::NAN.to_bits()) }
+    }
+
+    /// The energy the descent has reached (N·mm): it only falls from there. NaN before its first
+    /// step.
+    pub fn energy(&self) -> f64 {
+        f64::from_bits(self.energy.load(Ordering::Relaxed))
+    }
+}
+
 /// Equilibria whose tangents are kept: a step's two ends.
 const TANGENTS_KEPT: usize = 2;
 
@@ -249,6 +280,7 @@ enum OnStall {
 
 /// The path's tangent at one equilibrium: how far its free coordinates move (mm) per mm the
 /// driven ends move, −K_ff⁻¹ K_fd 1.
+#[derive(Clone)]
 struct Tangent {
     /// The equilibrium's coordinates (mm), flat: which one it is.
     coordinates: DVector<f64>,
@@ -413,6 +445,9 @@ pub struct PathFollower<'a> {
     pub halvings: usize,
     /// Steps not solved since construction, a fold foretold in them ([`PathFollower::fold_ahead`]).
     pub folds_foretold: usize,
+    /// Set by another thread once this follower's descent is no longer wanted
+    /// ([`PathFollower::watched_fork`]), and told the energy its descent reached.
+    watch: Option<Arc<DescentWatch>>,
 }
 
 impl<'a> PathFollower<'a> {
@@ -431,6 +466,7 @@ impl<'a> PathFollower<'a> {
             newton_iterations: 0,
             halvings: 0,
             folds_foretold: 0,
+            watch: None,
         }
     }
 
@@ -448,6 +484,27 @@ impl<'a> PathFollower<'a> {
             newton_iterations: 0,
             halvings: 0,
             folds_foretold: 0,
+            watch: None,
+        }
+    }
+
+    /// A fork ([`PathFollower::fork`]) for a descent on a thread of its own, which tells `watch`
+    /// the energy it reaches and gives up once told to stop.
+    pub fn watched_fork(&self, watch: Arc<DescentWatch>) -> PathFollower<'a> {
+        PathFollower { watch: Some(watch), ..self.fork() }
+    }
+
+    /// Where this follower stands, to go back to: what its predictors extrapolate from, and its
+    /// counts of work. From there it follows the path as it did, state for state: its system
+    /// keeps no factor, and factors again what it needs, to the same numbers.
+    pub fn bookmark(&self) -> PathFollower<'a> {
+        PathFollower {
+            trail: self.trail.clone(),
+            tangents: self.tangents.clone(),
+            newton_iterations: self.newton_iterations,
+            halvings: self.halvings,
+            folds_foretold: self.folds_foretold,
+            ..self.fork()
         }
     }
 
@@ -680,6 +737,9 @@ impl<'a> PathFollower<'a> {
         let mut rung = 0;
         let mut stuck = 0;
         for _ in 0..MAX_SETTLE_ITERATIONS {
+            if self.watch.as_ref().is_some_and(|watch| watch.stop.load(Ordering::Relaxed)) {
+                return None;
+            }
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));
             let gradient =
@@ -724,6 +784,9 @@ impl<'a> PathFollower<'a> {
                     return None;
                 }
             };
+            if let Some(watch) = &self.watch {
+                watch.energy.store(reached.to_bits(), Ordering::Relaxed);
+            }
             stuck = if shift > 0.0 && start - reached < STUCK_DECREASE * start.abs() { stuck + 1 } else { 0 };
             if stuck == STUCK_ITERATIONS {
                 return None;

@@ -11,13 +11,15 @@ use super::effects::nodal_weights;
 use super::limit_points::{LimitPoint, limit_points};
 use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies, coordinates_of};
-use super::path::{Equilibrium, Followed, PathFollower, fixed_node};
+use super::path::{DescentWatch, Equilibrium, Followed, PathFollower, fixed_node, lower_beyond_round_off};
 use super::rigid::RigidModel;
 use super::scene::step_count;
 use crate::design::{Design, Effect, Loading, Mesh};
 use crate::pattern::{Crease, MorphCell, sheet_positions};
 use nalgebra::{DVector, Vector3};
 use std::ops::ControlFlow;
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
 
 /// Force, as a fraction of the largest along the loading, below which the cell counts as at
 /// rest. Round-off in stiff panel bars is of the order of their stiffness times machine epsilon:
@@ -153,8 +155,13 @@ pub struct SimulationRun {
     /// The increments written as FOLD frames: the scene's frames (under force control, the
     /// steps nearest their scheduled lengths).
     pub frames: Vec<usize>,
-    /// Newton iterations over the whole loading (0 for the rigid model).
+    /// Newton iterations over the whole loading (0 for the rigid model): those of the states it
+    /// reports, the descents of its jumps included, and not those of a path followed from a
+    /// landing it went back from ([`SimulationRun::jumps_gone_back`]).
     pub newton_iterations: usize,
+    /// Jumps the loading went back to, the descent from the rigid shape having landed lower than
+    /// the other one, from whose landing the path had run on meanwhile (for cost reports).
+    pub jumps_gone_back: usize,
     /// Under force control, where the applied force passes an extreme (empty under displacement
     /// control).
     pub limit_points: Vec<LimitPoint>,
@@ -390,6 +397,7 @@ fn rigid(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<Simula
         increments,
         frames,
         newton_iterations: 0,
+        jumps_gone_back: 0,
         limit_points,
         self_weight,
         cover_approaches,
@@ -427,6 +435,16 @@ fn uniform_positions(model: &BarHingeModel, cell: &MorphCell, length: f64) -> Ve
 }
 
 fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<SimulationRun, SimulationError> {
+    bar_and_hinge_with(design, scene, watch, RigidShapeDescents::BehindUnlessTheyLandLower)
+}
+
+/// [`bar_and_hinge`], each jump's descent from the rigid shape run as `descents` says.
+fn bar_and_hinge_with(
+    design: &Design,
+    scene: &SimulationSpec,
+    watch: Watch,
+    descents: RigidShapeDescents,
+) -> Result<SimulationRun, SimulationError> {
     let model = model_of(design, scene);
     let mut solver = PathFollower::new(&model, scene.tolerance);
     let lengths = schedule(scene);
@@ -442,29 +460,21 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
     for length in equal_steps(rest_length, lengths[0], lead_in) {
         state = advance(&mut solver, state, length, 0)?;
     }
-    let mut increments = Vec::with_capacity(lengths.len());
     let cell = MorphCell::of(design.pattern());
-    for (n, &length) in lengths.iter().enumerate() {
-        let mut jumps = Vec::new();
-        if n > 0 {
-            for to in equal_steps(lengths[n - 1], length, scene.steps_per_increment()) {
-                let more;
-                (state, more) = next_state(&mut solver, &model, &cell, state, to, n)?;
-                jumps.extend(more);
-            }
-        }
-        let positions = state.positions();
-        increments.push(Increment {
-            length,
-            energies: state.assembled.energies,
-            force: solver.force(&state),
-            stable: state.stable,
-            jumps,
-            reverted: model.mesh().reverted_cells(&positions),
-            positions,
-        });
-        report(watch, n, scene.increments, state.energy())?;
-    }
+    let rigid_shape = |length: f64| coordinates_of(&uniform_positions(&model, &cell, length));
+    let (increments, jumps_gone_back) = std::thread::scope(|scope| {
+        let mut loading = DisplacementLoading {
+            model: &model,
+            solver: &mut solver,
+            rigid_shape: &rigid_shape,
+            scope,
+            descents,
+            behind: None,
+            behind_next: descents.behind_at_first(),
+            gone_back: 0,
+        };
+        loading.run(scene, &lengths, state, watch).map(|increments| (increments, loading.gone_back))
+    })?;
     let newton_iterations = solver.newton_iterations;
     Ok(SimulationRun {
         kind: ModelKind::BarAndHinge(scene.mesh),
@@ -473,6 +483,7 @@ fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Resul
         increments,
         frames: scene.frames.clone(),
         newton_iterations,
+        jumps_gone_back,
         limit_points: Vec::new(),
         self_weight,
         snap: None,
@@ -572,6 +583,7 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         increments,
         frames,
         newton_iterations: lead.newton_iterations + solver.newton_iterations,
+        jumps_gone_back: 0,
         limit_points,
         self_weight,
         snap,
@@ -583,64 +595,343 @@ fn equal_steps(start: f64, end: f64, count: usize) -> impl Iterator<Item = f64> 
     (1..=count).map(move |k| if k == count { end } else { start + (end - start) * k as f64 / count as f64 })
 }
 
-/// The state at the end of the step to `length` within increment `increment`, and the cell's
-/// jumps on the way, in order.
+/// The displacement-controlled loading of the bar-and-hinge model, increment by increment, and
+/// the jumps on the way.
 ///
-/// Where the branch ends within the step, the cell jumps there, at the length the smallest
-/// halving could not reach, to a stable state of less energy (settling from where the branch
-/// ended or from the rigid cell; where neither lands lower, leaving the last state along each of
-/// its lowest modes), and the new branch is followed on to the step's end. Its
-/// energy, not the branch's at the step's end, is what a landing must undercut: a landing
-/// branch may pull harder than the one the cell left.
-fn next_state(
-    solver: &mut PathFollower,
-    model: &BarHingeModel,
-    cell: &MorphCell,
-    state: Equilibrium,
-    length: f64,
-    increment: usize,
-) -> Result<(Equilibrium, Vec<Jump>), SimulationError> {
-    let mut current = state;
-    let mut jumps = Vec::new();
-    let state = loop {
-        let (last, failed_at, smallest_step) = match solver.follow(current, length) {
-            Followed::Reached(next) => break next,
-            Followed::Ended { last, failed_at, smallest_step } => (last, failed_at, smallest_step),
-        };
-        let lost = SimulationError::LostPath { length: failed_at, increment, smallest_step };
-        if jumps.len() == MAX_JUMPS_PER_STEP {
-            return Err(lost);
+/// Each jump's landing is sought by two descents, from where the branch ended and from the rigid
+/// cell's shape, and the lower landing is kept. The one from the rigid shape takes several times
+/// longer (on the 10 × 10 template 193 to 294 steps against 19 to 110) and lands lower only now
+/// and then, so it can run behind the path, on a thread of its own, while the loading goes on
+/// from the other's landing ([`JumpBehind`]). Where it lands lower, the loading goes back to that
+/// jump and on from its landing. Either way the increments are those of the two descents run
+/// side by side, state for state. One descent runs behind the path at a time; the jumps met
+/// meanwhile run both of theirs side by side.
+struct DisplacementLoading<'run, 'scope, 'env, 'model> {
+    model: &'model BarHingeModel,
+    solver: &'run mut PathFollower<'model>,
+    /// The rigid cell's (or uniform sheet's) coordinates at a length (mm).
+    rigid_shape: &'env (dyn Fn(f64) -> DVector<f64> + Sync),
+    scope: &'scope std::thread::Scope<'scope, 'env>,
+    descents: RigidShapeDescents,
+    behind: Option<JumpBehind<'scope, 'model>>,
+    /// Whether the next jump's descent from the rigid shape runs behind the path.
+    behind_next: bool,
+    /// Jumps gone back to.
+    gone_back: usize,
+}
+
+/// Where a jump's descent from the rigid shape runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum RigidShapeDescents {
+    /// Behind the path, but beside the other descent at the first jump and after a jump where
+    /// it landed lower, as it does at most jumps on some sheets (3 of the 4 of the 5 × 5 sheet
+    /// with bands of 16 mm): going back to those would cost more than it saves.
+    BehindUnlessTheyLandLower,
+    /// Beside the other descent at every jump: what the loading's states must match.
+    #[cfg(test)]
+    Beside,
+    /// Behind the path at every jump where no other runs behind it, waited for once the
+    /// increment it jumped in is recorded: going back past an increment wherever it lands lower,
+    /// whatever the threads' speed.
+    #[cfg(test)]
+    AlwaysBehind,
+}
+
+impl RigidShapeDescents {
+    /// Whether the descent from the rigid shape runs behind the path at the first jump.
+    fn behind_at_first(self) -> bool {
+        match self {
+            RigidShapeDescents::BehindUnlessTheyLandLower => false,
+            #[cfg(test)]
+            RigidShapeDescents::Beside => false,
+            #[cfg(test)]
+            RigidShapeDescents::AlwaysBehind => true,
         }
-        // The branch's energy at `failed_at`, to first order in the smallest step: its energy
-        // where it ended plus the work of that step at its force (N·mm).
-        let energy_before = last.energy() + solver.force(&last) * (failed_at - solver.length(&last));
-        let rigid = coordinates_of(&uniform_positions(model, cell, failed_at));
-        let landing = solver
-            .settle_each(vec![last.coordinates.clone(), rigid], failed_at)
-            .into_iter()
-            .flatten()
-            .filter(|landing| landing.energy() < energy_before)
-            .min_by(|a, b| a.energy().total_cmp(&b.energy()));
-        // At a branch point of stiff panels the descent from where the branch ended comes back
-        // to it, and the rigid sheet's lies higher: the sheet leaves along its lowest modes.
-        current = match landing {
-            Some(landing) => landing,
-            None => solver.leave_unstable(&last).filter(|landing| landing.energy() < energy_before).ok_or(lost)?,
-        };
-        jumps.push(Jump { length: failed_at, energy_before, energy_after: current.energy() });
-    };
-    // Past a bifurcation the path goes on unstable; a real cell leaves it.
-    if !state.stable
-        && let Some(landing) = solver.leave_unstable(&state)
-    {
-        jumps.push(Jump {
-            length: solver.length(&state),
-            energy_before: state.energy(),
-            energy_after: landing.energy(),
-        });
-        return Ok((landing, jumps));
     }
-    Ok((state, jumps))
+
+    /// Whether it runs behind the path at the jump after one where it did land lower, or not.
+    fn behind_after(self, landed_lower: bool) -> bool {
+        match self {
+            RigidShapeDescents::BehindUnlessTheyLandLower => !landed_lower,
+            #[cfg(test)]
+            RigidShapeDescents::Beside => false,
+            #[cfg(test)]
+            RigidShapeDescents::AlwaysBehind => true,
+        }
+    }
+
+    /// Whether the loading looks after every step whether the descent behind the path is done,
+    /// or else waits for it at the end of every increment.
+    fn looks_in(self) -> bool {
+        match self {
+            RigidShapeDescents::BehindUnlessTheyLandLower => true,
+            #[cfg(test)]
+            RigidShapeDescents::Beside => true,
+            #[cfg(test)]
+            RigidShapeDescents::AlwaysBehind => false,
+        }
+    }
+}
+
+/// A jump whose descent from the rigid shape still runs, and where the loading goes back to
+/// should that one land lower than the landing it went on from.
+struct JumpBehind<'scope, 'model> {
+    descent: std::thread::ScopedJoinHandle<'scope, (Option<Equilibrium>, usize)>,
+    /// What the descent tells and is told.
+    watch: Arc<DescentWatch>,
+    /// The energy of the landing the loading went on from (N·mm), which it has to undercut.
+    energy_to_beat: f64,
+    /// The jump, its landing still open.
+    jump: Jump,
+    /// The jumps before it in its step.
+    jumps_before: Vec<Jump>,
+    /// Where the loading stood.
+    place: Place,
+    /// The path follower as it stood after the jump.
+    bookmark: PathFollower<'model>,
+}
+
+impl JumpBehind<'_, '_> {
+    /// Whether its descent has ended, or fallen below the landing the loading went on from: it
+    /// then lands lower, or fails, and the path need not run on meanwhile.
+    fn decided(&self) -> bool {
+        self.descent.is_finished() || lower_beyond_round_off(self.watch.energy(), self.energy_to_beat)
+    }
+}
+
+/// Where the loading goes back to: a jump's landing, lower than the one it went on from, and the
+/// jumps of its step up to it.
+struct GoBack<'model> {
+    landing: Equilibrium,
+    jumps: Vec<Jump>,
+    place: Place,
+    bookmark: PathFollower<'model>,
+}
+
+/// Where the loading stands at one of its steps: which step, the increments recorded before it
+/// and the jumps of its increment before it.
+#[derive(Debug, Clone)]
+struct Place {
+    step: usize,
+    increments: usize,
+    increment_jumps: Vec<Jump>,
+}
+
+/// One step of the loading: to `to` (mm), within increment `increment`, its last step when
+/// `closes`.
+#[derive(Debug, Clone, Copy)]
+struct LoadingStep {
+    to: f64,
+    increment: usize,
+    closes: bool,
+}
+
+impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model> {
+    /// The increments at `lengths` (mm), from `state` at the first, each told to `watch`.
+    fn run(
+        &mut self,
+        scene: &SimulationSpec,
+        lengths: &[f64],
+        state: Equilibrium,
+        watch: Watch,
+    ) -> Result<Vec<Increment>, SimulationError> {
+        let steps: Vec<LoadingStep> = (1..lengths.len())
+            .flat_map(|n| {
+                let count = scene.steps_per_increment();
+                equal_steps(lengths[n - 1], lengths[n], count).enumerate().map(move |(k, to)| LoadingStep {
+                    to,
+                    increment: n,
+                    closes: k + 1 == count,
+                })
+            })
+            .collect();
+        let mut increments = Vec::with_capacity(lengths.len());
+        increments.push(self.record(lengths[0], &state, Vec::new()));
+        report(watch, 0, scene.increments, state.energy()).inspect_err(|_| self.abandon())?;
+        let (mut state, mut step, mut jumps, mut increment_jumps) = (state, 0, Vec::new(), Vec::new());
+        loop {
+            let mut back = None;
+            while step < steps.len() {
+                let LoadingStep { increment, closes, .. } = steps[step];
+                let place = || Place { step, increments: increments.len(), increment_jumps: increment_jumps.clone() };
+                match self.next_state(state, std::mem::take(&mut jumps), steps[step], place) {
+                    Ok((next, more)) => {
+                        state = next;
+                        increment_jumps.extend(more);
+                    }
+                    Err(lost) => match self.wait_behind() {
+                        Some(to_go_back) => {
+                            back = Some(to_go_back);
+                            break;
+                        }
+                        None => return Err(lost),
+                    },
+                }
+                if closes {
+                    increments.push(self.record(lengths[increment], &state, std::mem::take(&mut increment_jumps)));
+                    report(watch, increment, scene.increments, state.energy()).inspect_err(|_| self.abandon())?;
+                }
+                let due = if self.descents.looks_in() {
+                    self.behind.as_ref().is_some_and(JumpBehind::decided)
+                } else {
+                    closes
+                };
+                if due && let Some(to_go_back) = self.wait_behind() {
+                    back = Some(to_go_back);
+                    break;
+                }
+                step += 1;
+            }
+            let Some(GoBack { landing, jumps: before, place, bookmark }) = back.or_else(|| self.wait_behind()) else {
+                return Ok(increments);
+            };
+            *self.solver = bookmark;
+            increments.truncate(place.increments);
+            (state, step, jumps, increment_jumps) = (landing, place.step, before, place.increment_jumps);
+            self.gone_back += 1;
+        }
+    }
+
+    /// The increment at `length` (mm) reached in `state`, with its `jumps`.
+    fn record(&self, length: f64, state: &Equilibrium, jumps: Vec<Jump>) -> Increment {
+        let positions = state.positions();
+        Increment {
+            length,
+            energies: state.assembled.energies,
+            force: self.solver.force(state),
+            stable: state.stable,
+            jumps,
+            reverted: self.model.mesh().reverted_cells(&positions),
+            positions,
+        }
+    }
+
+    /// Waits for the descent behind the path, if one runs: where the loading goes back to, where
+    /// it landed lower. Its Newton iterations count where the loading goes on.
+    fn wait_behind(&mut self) -> Option<GoBack<'model>> {
+        let behind = self.behind.take()?;
+        let (landing, iterations) = behind.descent.join().expect("a descent does not panic");
+        let Some(landing) = landing.filter(|landing| lower_beyond_round_off(landing.energy(), behind.energy_to_beat))
+        else {
+            self.solver.newton_iterations += iterations;
+            return None;
+        };
+        // The jumps met since are gone with the path from the other landing.
+        self.behind_next = self.descents.behind_after(true);
+        let mut bookmark = behind.bookmark;
+        bookmark.newton_iterations += iterations;
+        let mut jumps = behind.jumps_before;
+        jumps.push(Jump { energy_after: landing.energy(), ..behind.jump });
+        Some(GoBack { landing, jumps, place: behind.place, bookmark })
+    }
+
+    /// Stops the descent behind the path, if one runs, and waits for it to give up.
+    fn abandon(&mut self) {
+        if let Some(behind) = self.behind.take() {
+            behind.watch.stop.store(true, Ordering::Relaxed);
+            // Its landing is not wanted, nor is a panic's message.
+            behind.descent.join().ok();
+        }
+    }
+
+    /// The state at the end of the loading's step `to`, from `state` after the step's `jumps` so
+    /// far, and the step's jumps, in order; `place` tells where the loading stands.
+    ///
+    /// Where the branch ends within the step, the cell jumps there, at the length the smallest
+    /// halving could not reach, to a stable state of less energy (settling from where the branch
+    /// ended or from the rigid cell; where neither lands lower, leaving the last state along each
+    /// of its lowest modes), and the new branch is followed on to the step's end. Its energy, not
+    /// the branch's at the step's end, is what a landing must undercut: a landing branch may pull
+    /// harder than the one the cell left.
+    fn next_state(
+        &mut self,
+        state: Equilibrium,
+        mut jumps: Vec<Jump>,
+        to: LoadingStep,
+        place: impl Fn() -> Place,
+    ) -> Result<(Equilibrium, Vec<Jump>), SimulationError> {
+        let (length, increment) = (to.to, to.increment);
+        let mut current = state;
+        let state = loop {
+            let (last, failed_at, smallest_step) = match self.solver.follow(current, length) {
+                Followed::Reached(next) => break next,
+                Followed::Ended { last, failed_at, smallest_step } => (last, failed_at, smallest_step),
+            };
+            let lost = SimulationError::LostPath { length: failed_at, increment, smallest_step };
+            if jumps.len() == MAX_JUMPS_PER_STEP {
+                return Err(lost);
+            }
+            // The branch's energy at `failed_at`, to first order in the smallest step: its energy
+            // where it ended plus the work of that step at its force (N·mm).
+            let energy_before = last.energy() + self.solver.force(&last) * (failed_at - self.solver.length(&last));
+            let jump = Jump { length: failed_at, energy_before, energy_after: f64::NAN };
+            let rigid = (self.rigid_shape)(failed_at);
+            let landing = if self.behind.is_none() && self.behind_next {
+                let watch = Arc::new(DescentWatch::new());
+                let mut fork = self.solver.watched_fork(Arc::clone(&watch));
+                let descent = self.scope.spawn(move || {
+                    let landing = fork.settle(rigid, failed_at);
+                    (landing, fork.newton_iterations)
+                });
+                let near = self.solver.settle_each(vec![last.coordinates.clone()], failed_at).pop().flatten();
+                match near.filter(|landing| landing.energy() < energy_before) {
+                    Some(near) => {
+                        self.behind = Some(JumpBehind {
+                            descent,
+                            watch,
+                            energy_to_beat: near.energy(),
+                            jump,
+                            jumps_before: jumps.clone(),
+                            place: place(),
+                            bookmark: self.solver.bookmark(),
+                        });
+                        Some(near)
+                    }
+                    None => {
+                        let (landing, iterations) = descent.join().expect("a descent does not panic");
+                        self.solver.newton_iterations += iterations;
+                        let landing = landing.filter(|landing| landing.energy() < energy_before);
+                        self.behind_next = self.descents.behind_after(landing.is_some());
+                        landing
+                    }
+                }
+            } else {
+                let mut landings =
+                    self.solver.settle_each(vec![last.coordinates.clone(), rigid], failed_at).into_iter();
+                let (near, far) = (landings.next().flatten(), landings.next().flatten());
+                let lower = |landing: &Equilibrium| landing.energy() < energy_before;
+                let (near, far) = (near.filter(lower), far.filter(lower));
+                let far_lower = match (&near, &far) {
+                    (Some(near), Some(far)) => lower_beyond_round_off(far.energy(), near.energy()),
+                    (None, far) => far.is_some(),
+                    (Some(_), None) => false,
+                };
+                self.behind_next = self.descents.behind_after(far_lower);
+                if far_lower { far } else { near }
+            };
+            // At a branch point of stiff panels the descent from where the branch ended comes back
+            // to it, and the rigid sheet's lies higher: the sheet leaves along its lowest modes.
+            current = match landing {
+                Some(landing) => landing,
+                None => {
+                    self.solver.leave_unstable(&last).filter(|landing| landing.energy() < energy_before).ok_or(lost)?
+                }
+            };
+            jumps.push(Jump { energy_after: current.energy(), ..jump });
+        };
+        // Past a bifurcation the path goes on unstable; a real cell leaves it.
+        if !state.stable
+            && let Some(landing) = self.solver.leave_unstable(&state)
+        {
+            jumps.push(Jump {
+                length: self.solver.length(&state),
+                energy_before: state.energy(),
+                energy_after: landing.energy(),
+            });
+            return Ok((landing, jumps));
+        }
+        Ok((state, jumps))
+    }
 }
 
 /// The equilibrium at the rest length `rest_length` (mm), from the rest state `rest`. The rest
@@ -687,4 +978,48 @@ fn advance(
         increment,
         smallest_step: failure.smallest_step,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::SimulationTable;
+
+    /// The uniform 4 × 3 template at `bending_ratio`, squeezed from rest in `increments`, its
+    /// jumps' descents from the rigid shape run as `descents` says.
+    fn squeezed_template(bending_ratio: &str, increments: usize, descents: RigidShapeDescents) -> SimulationRun {
+        let design = Design::from_toml(include_str!("../../templates/sheets/uniform-4x3.toml"), "uniform-4x3").unwrap();
+        let keys = format!(
+            "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+             bending_ratio = {bending_ratio}\nincrements = {increments}\n"
+        );
+        let table: SimulationTable = toml::from_str(&keys).unwrap();
+        let scene = SimulationSpec::from_table(&table, &design).unwrap();
+        bar_and_hinge_with(&design, &scene, &mut unwatched, descents).expect("the sheet runs to the end")
+    }
+
+    /// A loading whose descents from the rigid shape run behind the path reaches the states,
+    /// jumps and Newton iterations of one whose descents run side by side, to the bit, though it
+    /// goes back to the jumps where that descent lands lower, past the increments recorded since:
+    /// on the uniform 4 × 3 template at K_b/K_f = 1000 in 120 increments (it lands lower at 2 of
+    /// 3 jumps), and at 10⁵ in 10, where increments hold several jumps.
+    #[test]
+    fn descents_behind_the_path_give_the_loading_of_descents_side_by_side() {
+        for (bending_ratio, increments) in [("1000", 120), ("1e5", 10)] {
+            let beside = squeezed_template(bending_ratio, increments, RigidShapeDescents::Beside);
+            assert_eq!(beside.jumps_gone_back, 0);
+            assert!(beside.increments.iter().any(|step| step.jumped()), "K_b/K_f = {bending_ratio}: no jump");
+            for descents in [RigidShapeDescents::AlwaysBehind, RigidShapeDescents::BehindUnlessTheyLandLower] {
+                let behind = squeezed_template(bending_ratio, increments, descents);
+                assert_eq!(behind.increments, beside.increments, "K_b/K_f = {bending_ratio}, {descents:?}");
+                assert_eq!(
+                    behind.newton_iterations, beside.newton_iterations,
+                    "K_b/K_f = {bending_ratio}, {descents:?}"
+                );
+                if descents == RigidShapeDescents::AlwaysBehind {
+                    assert!(behind.jumps_gone_back >= 1, "K_b/K_f = {bending_ratio}: never went back");
+                }
+            }
+        }
+    }
 }
