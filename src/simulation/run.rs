@@ -988,6 +988,17 @@ mod tests {
     /// The uniform 4 × 3 template at `bending_ratio`, squeezed from rest in `increments`, its
     /// jumps' descents from the rigid shape run as `descents` says.
     fn squeezed_template(bending_ratio: &str, increments: usize, descents: RigidShapeDescents) -> SimulationRun {
+        squeezed_template_watched(bending_ratio, increments, descents, &mut unwatched)
+            .expect("the sheet runs to the end")
+    }
+
+    /// [`squeezed_template`], told to `watch`.
+    fn squeezed_template_watched(
+        bending_ratio: &str,
+        increments: usize,
+        descents: RigidShapeDescents,
+        watch: Watch,
+    ) -> Result<SimulationRun, SimulationError> {
         let design = Design::from_toml(include_str!("../../templates/sheets/uniform-4x3.toml"), "uniform-4x3").unwrap();
         let keys = format!(
             "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
@@ -995,7 +1006,20 @@ mod tests {
         );
         let table: SimulationTable = toml::from_str(&keys).unwrap();
         let scene = SimulationSpec::from_table(&table, &design).unwrap();
-        bar_and_hinge_with(&design, &scene, &mut unwatched, descents).expect("the sheet runs to the end")
+        bar_and_hinge_with(&design, &scene, watch, descents)
+    }
+
+    /// Stopped (Ctrl-C) at the increment of a jump whose descent from the rigid shape still runs
+    /// behind the path, the run ends there, interrupted.
+    #[test]
+    fn a_run_stopped_while_a_descent_runs_behind_the_path_ends_interrupted() {
+        let beside = squeezed_template("1000", 120, RigidShapeDescents::Beside);
+        let first_jump = beside.increments.iter().position(Increment::jumped).expect("a jump");
+        let mut stop_there = |progress: RunProgress| {
+            if progress.done == first_jump { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+        };
+        let stopped = squeezed_template_watched("1000", 120, RigidShapeDescents::AlwaysBehind, &mut stop_there);
+        assert_eq!(stopped.err(), Some(SimulationError::Interrupted { increment: first_jump, total: 120 }));
     }
 
     /// A loading whose descents from the rigid shape run behind the path reaches the states,
