@@ -116,6 +116,7 @@ const ENERGY_ROUND_OFF: f64 = 1e-12;
 pub(super) fn lower_beyond_round_off(energy: f64, than: f64) -> bool {
     energy < than - ENERGY_ROUND_OFF * energy.abs().max(than.abs())
 }
+
 /// Sufficient-decrease constant of the line search.
 const ARMIJO: f64 = 1e-4;
 /// Smallest line-search step, as a fraction of the Newton step, before the descent gives up.

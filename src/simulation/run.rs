@@ -681,8 +681,9 @@ struct JumpBehind<'scope, 'model> {
     watch: Arc<DescentWatch>,
     /// The energy of the landing the loading went on from (N·mm), which it has to undercut.
     energy_to_beat: f64,
-    /// The jump, its landing still open.
-    jump: Jump,
+    /// Where the jump is (mm), and the energy it left (N·mm), as in [`Jump`].
+    length: f64,
+    energy_before: f64,
     /// The jumps before it in its step.
     jumps_before: Vec<Jump>,
     /// Where the loading stood.
@@ -821,7 +822,7 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
         let mut bookmark = behind.bookmark;
         bookmark.newton_iterations += iterations;
         let mut jumps = behind.jumps_before;
-        jumps.push(Jump { energy_after: landing.energy(), ..behind.jump });
+        jumps.push(Jump { length: behind.length, energy_before: behind.energy_before, energy_after: landing.energy() });
         Some(GoBack { landing, jumps, place: behind.place, bookmark })
     }
 
@@ -864,7 +865,6 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
             // The branch's energy at `failed_at`, to first order in the smallest step: its energy
             // where it ended plus the work of that step at its force (N·mm).
             let energy_before = last.energy() + self.solver.force(&last) * (failed_at - self.solver.length(&last));
-            let jump = Jump { length: failed_at, energy_before, energy_after: f64::NAN };
             let rigid = (self.rigid_shape)(failed_at);
             let landing = if self.behind.is_none() && self.behind_next {
                 let watch = Arc::new(DescentWatch::new());
@@ -880,7 +880,8 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                             descent,
                             watch,
                             energy_to_beat: near.energy(),
-                            jump,
+                            length: failed_at,
+                            energy_before,
                             jumps_before: jumps.clone(),
                             place: place(),
                             bookmark: self.solver.bookmark(),
@@ -917,7 +918,7 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                     self.solver.leave_unstable(&last).filter(|landing| landing.energy() < energy_before).ok_or(lost)?
                 }
             };
-            jumps.push(Jump { energy_after: current.energy(), ..jump });
+            jumps.push(Jump { length: failed_at, energy_before, energy_after: current.energy() });
         };
         // Past a bifurcation the path goes on unstable; a real cell leaves it.
         if !state.stable
