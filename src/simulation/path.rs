@@ -165,7 +165,10 @@ fn secant([(before, older), (at, newer)]: [&(f64, DVector<f64>); 2], length: f64
 /// the margin is less than two: the branch-point test
 /// (`at_a_stiff_sheets_branch_point_the_sheet_leaves_along_its_lowest_modes`) guards it. The
 /// branch ends there at a fold (`the_stiff_sheets_branch_ends_at_a_fold`): the states Newton's
-/// method reached past it are another branch's, reached without a jump.
+/// method reached past it are another branch's, reached without a jump. Those figures predate
+/// the fold check ([`PathFollower::fold_ahead`]); with it, 0.1 and 1 keep the stiff sheet's fold
+/// but move the later snaps of the 4 × 3 template at K_b/K_f = 10⁷, and leave the 10 × 10
+/// template's iterations as they are (docs/sheet-solver.md, "a looser bend").
 const MAX_BEND_FRACTION: f64 = 0.03;
 
 /// The tangent prediction's second-order term for a step of `step` (mm of the driven ends) from

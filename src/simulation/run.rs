@@ -610,7 +610,7 @@ struct DisplacementLoading<'run, 'scope, 'env, 'model> {
     model: &'model BarHingeModel,
     solver: &'run mut PathFollower<'model>,
     /// The rigid cell's (or uniform sheet's) coordinates at a length (mm).
-    rigid_shape: &'env (dyn Fn(f64) -> DVector<f64> + Sync),
+    rigid_shape: &'env dyn Fn(f64) -> DVector<f64>,
     scope: &'scope std::thread::Scope<'scope, 'env>,
     descents: RigidShapeDescents,
     behind: Option<JumpBehind<'scope, 'model>>,
@@ -729,6 +729,11 @@ struct LoadingStep {
 
 impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model> {
     /// The increments at `lengths` (mm), from `state` at the first, each told to `watch`.
+    ///
+    /// It ends: it goes back only to a jump whose descent runs behind the path, and such a jump
+    /// is only met after the last one gone back to, later in its step or in a later step. A step
+    /// makes at most [`MAX_JUMPS_PER_STEP`] jumps, so the loading goes back at most that many
+    /// times a step.
     fn run(
         &mut self,
         scene: &SimulationSpec,
