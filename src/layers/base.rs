@@ -197,7 +197,7 @@ fn build_fans(
         let name = format!("base {} inner", names.join("-"));
         let mut outline = vec![P2::origin()];
         let mut bands = Vec::new();
-        let mut labels = Vec::new();
+        let mut panel_labels = Vec::new();
         let mut holes = Vec::new();
         for (k, flat) in flats.iter().enumerate() {
             outline.push(flat.point(flat.lengths[0], 0.0));
@@ -206,7 +206,7 @@ fn build_fans(
                 bands.push(hinge_band(fab, flat.panel.creases()[0], flat.dirs[0], flat.lengths[0]));
             }
             let centre = flat.point(0.45 * flat.lengths[0], 0.45 * flat.lengths[1]);
-            labels.push(Label {
+            panel_labels.push(Label {
                 at: centre,
                 height: flat.label_height(),
                 text: format!("{} {}", flat.panel.name(), Face::Inner.name()),
@@ -226,12 +226,15 @@ fn build_fans(
         notes.extend(fit_bands(&outline, &mut bands, fab.min_web)?.iter().map(ToString::to_string));
         let engraved = bands.iter().map(Band::polygon).collect();
         let tab_centre = super::piece::centroid(&tab_shape);
-        labels.push(Label {
+        // The seams' labels stay by their edges (the partner edge's is put first below); the
+        // panels' give way to them.
+        let mut labels = vec![Label {
             at: tab_centre,
             height: 0.3 * fab.tab_depth.clamp(3.0, 10.0),
             text: seam_label.clone(),
             within: None,
-        });
+        }];
+        labels.extend(panel_labels);
         tabs.push(Piece::labelled(
             &format!("tab {seam_label} inner"),
             Material::Base,
@@ -263,7 +266,7 @@ fn build_fans(
         let inward = Vector2::new(-opening.dirs[0].y, opening.dirs[0].x);
         // Towards the edge's far end, away from the panel's own label in the middle.
         let at = opening.point(SEAM_LABEL_ALONG * opening.lengths[0], 0.0) + inward * (0.5 * fab.hinge_width + 2.5);
-        pieces[index].labels.push(Label { at, height: 2.5, text: seam_label, within: None });
+        pieces[index].labels.insert(0, Label { at, height: 2.5, text: seam_label, within: None });
     }
     let panels = panels.into_iter().map(|p| p.expect("every panel placed")).collect();
     Ok(BaseLayout { pieces, panels, fans: fan_panels, tabs, notes })

@@ -94,15 +94,17 @@ fn settle(piece: &Piece, angle: f64) -> Placed {
 }
 
 /// `placed` with its labels fitted to the piece as it lies on the sheet, where they stay
-/// horizontal. Fitted only once the piece is turned for good: a label broken into stacked lines
-/// and then turned a quarter would put its lines side by side, over each other.
+/// horizontal, in the order the piece lists them, each clear of those fitted before it.
+/// Fitted only once the piece is turned for good: a label broken into stacked lines and then
+/// turned a quarter would put its lines side by side, over each other.
 fn fit_labels(mut placed: Placed) -> Placed {
     let piece = &mut placed.piece;
-    piece.labels = piece
-        .labels
-        .iter()
-        .flat_map(|label| fit_label(label, label.within.as_deref().unwrap_or(&piece.outline)))
-        .collect();
+    let mut fitted: Vec<Label> = Vec::with_capacity(piece.labels.len());
+    for label in &piece.labels {
+        let lines = fit_label(label, label.within.as_deref().unwrap_or(&piece.outline), &fitted);
+        fitted.extend(lines);
+    }
+    piece.labels = fitted;
     placed
 }
 

@@ -34,7 +34,7 @@ pub use base::FlatPanel;
 pub use bom::{BandLine, BandPurchase, BillOfMaterials, MaterialLine};
 pub use clearance::{Clearance, CoverSection, HingeClearance, clearance, section_gap, standoff_for_clearance};
 pub use join_order::{JoinPlan, JoinStep, join_plan};
-pub use label_fit::MIN_LABEL_HEIGHT;
+pub use label_fit::{LABEL_GAP, MIN_LABEL_HEIGHT};
 pub use layout::{REFERENCE_SIZE, Sheet, layout};
 pub use material::Material;
 pub use panel_piece::PanelLayers;

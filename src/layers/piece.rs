@@ -66,7 +66,8 @@ pub struct Piece {
     pub holes: Vec<Hole>,
     /// Areas to engrave (hinge bands), counter-clockwise.
     pub engraved: Vec<Vec<P2>>,
-    /// Labels.
+    /// Labels, in the order they are fitted on a sheet, each clear of those before it: the
+    /// ones that must stay by their edge (seams, tabs) come first.
     pub labels: Vec<Label>,
 }
 

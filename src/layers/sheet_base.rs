@@ -212,7 +212,7 @@ fn base_piece(
     let tabbed = tabs_of(net, index);
     let outline = tabbed_outline(&piece.outline, &tabbed);
     let mut bands = Vec::new();
-    let mut labels = Vec::new();
+    let mut panel_labels = Vec::new();
     let mut holes = Vec::new();
     let mut panels = Vec::new();
     for laid in &piece.panels {
@@ -222,7 +222,7 @@ fn base_piece(
         let name = CellPanel { cell: face.cell, panel: face.panel };
         // Fitted to the panel less the strip along each edge a seam's label may take.
         let room = offset_polygon(&flat.outline(), -(SEAM_LABEL_INSET + 0.5 * SEAM_LABEL_HEIGHT));
-        labels.push(Label {
+        panel_labels.push(Label {
             at: flat.point(0.5 * flat.lengths[0], 0.5 * flat.lengths[1]),
             height: flat.label_height(),
             text: name.label(true),
@@ -240,6 +240,8 @@ fn base_piece(
         let name = format!("crease R{}C{} {}", cell_of[0] + 1, cell_of[1] + 1, edge.crease.name());
         bands.push(Band::hinge(fab, name, edge.vertices.map(at)));
     }
+    // The seams' labels stay by their edges; the panels' give way to them.
+    let mut labels = Vec::new();
     let mut scored = Vec::new();
     for &(seam, shape) in &tabbed {
         let [a, b] = seam.tab.edge;
@@ -300,6 +302,7 @@ fn base_piece(
             within: Some(panel.corners.to_vec()),
         });
     }
+    labels.extend(panel_labels);
     let shortened = fit_bands(&outline, &mut bands, fab.min_web)?;
     let rectangles: Vec<(Vec<P2>, (P2, P2))> = bands
         .iter()

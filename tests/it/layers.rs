@@ -2,7 +2,7 @@
 
 use morphcut::design::Design;
 use morphcut::layers::polygon::{bounds, convex_overlap, inside_convex, signed_area};
-use morphcut::layers::{Material, fabricate, layout};
+use morphcut::layers::{LABEL_GAP, Material, fabricate, layout};
 use morphcut::pattern::MorphCell;
 
 /// Agreement of measured lengths (mm).
@@ -195,14 +195,13 @@ fn label_box(label: &morphcut::layers::Label) -> [f64; 4] {
 }
 
 #[test]
-fn no_two_labels_of_a_piece_are_printed_over_each_other() {
-    let cell = Design::default_design();
-    let sheet_text =
-        std::fs::read_to_string(format!("{}/templates/sheets/programmed-4x3.toml", env!("CARGO_MANIFEST_DIR")))
-            .unwrap();
-    let sheet = Design::from_toml(&sheet_text, "programmed-4x3").unwrap();
-    let sheet_pieces = {
-        let base = morphcut::layers::sheet_base(&sheet).unwrap();
+fn the_labels_of_a_piece_stand_apart_so_that_none_reads_into_another() {
+    let template = |path: &str| {
+        let text = std::fs::read_to_string(format!("{}/templates/{path}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        Design::from_toml(&text, path).unwrap()
+    };
+    let sheet_pieces = |sheet: &Design| {
+        let base = morphcut::layers::sheet_base(sheet).unwrap();
         let pattern = morphcut::pattern::Tessellation::sheet(sheet.tessellation().rows, sheet.tessellation().columns);
         let layers = morphcut::layers::sheet_layers(
             &MorphCell::of(sheet.pattern()),
@@ -213,17 +212,27 @@ fn no_two_labels_of_a_piece_are_printed_over_each_other() {
         .unwrap();
         [base.pieces, layers.pieces].concat()
     };
-    for (name, design, pieces) in [
-        ("the default cell", &cell, fabricate(&cell).unwrap().pieces),
-        ("the programmed 4 x 3 sheet", &sheet, sheet_pieces),
-    ] {
+    let cells = [Design::default_design(), template("large-panels.toml")];
+    let sheets = [template("sheets/programmed-4x3.toml"), template("sheets/uniform-4x3.toml")];
+    let designs = cells
+        .iter()
+        .map(|cell| (cell, fabricate(cell).unwrap().pieces))
+        .chain(sheets.iter().map(|sheet| (sheet, sheet_pieces(sheet))));
+    for (design, pieces) in designs {
+        let name = design.name();
         let sheets = layout(&pieces, design.fabrication()).unwrap();
         for piece in sheets.iter().flat_map(|sheet| &sheet.pieces) {
             for (i, a) in piece.labels.iter().enumerate() {
                 for b in &piece.labels[i + 1..] {
                     let ([a0, a1, a2, a3], [b0, b1, b2, b3]) = (label_box(a), label_box(b));
-                    let apart = a1 <= b0 || b1 <= a0 || a3 <= b2 || b3 <= a2;
-                    assert!(apart, "{name}: '{}' and '{}' of piece '{}' overlap", a.text, b.text, piece.name);
+                    // Apart by the gap, less round-off, along one axis or the other.
+                    let gap = LABEL_GAP - 1e-9;
+                    let apart = a1 + gap <= b0 || b1 + gap <= a0 || a3 + gap <= b2 || b3 + gap <= a2;
+                    assert!(
+                        apart,
+                        "{name}: '{}' and '{}' of piece '{}' are not {LABEL_GAP} mm apart",
+                        a.text, b.text, piece.name
+                    );
                 }
             }
         }
