@@ -17,6 +17,7 @@ use super::scene::step_count;
 use crate::design::{Design, Effect, Loading, Mesh};
 use crate::pattern::{Crease, MorphCell, sheet_positions};
 use nalgebra::{DVector, Vector3};
+use std::collections::VecDeque;
 use std::ops::ControlFlow;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
@@ -469,7 +470,7 @@ fn bar_and_hinge_with(
             rigid_shape: &rigid_shape,
             scope,
             descents,
-            behind: None,
+            behind: VecDeque::new(),
             behind_next: descents.behind_at_first(),
             gone_back: 0,
         };
@@ -604,8 +605,9 @@ fn equal_steps(start: f64, end: f64, count: usize) -> impl Iterator<Item = f64> 
 /// and then, so it can run behind the path, on a thread of its own, while the loading goes on
 /// from the other's landing ([`JumpBehind`]). Where it lands lower, the loading goes back to that
 /// jump and on from its landing. Either way the increments are those of the two descents run
-/// side by side, state for state. One descent runs behind the path at a time; the jumps met
-/// meanwhile run both of theirs side by side.
+/// side by side, state for state. Jumps met while descents run behind the path queue theirs
+/// behind them: their verdicts are taken in the order of the jumps, and where one lands lower,
+/// the later ones are abandoned with the path they came from.
 struct DisplacementLoading<'run, 'scope, 'env, 'model> {
     model: &'model BarHingeModel,
     solver: &'run mut PathFollower<'model>,
@@ -613,11 +615,21 @@ struct DisplacementLoading<'run, 'scope, 'env, 'model> {
     rigid_shape: &'env dyn Fn(f64) -> DVector<f64>,
     scope: &'scope std::thread::Scope<'scope, 'env>,
     descents: RigidShapeDescents,
-    behind: Option<JumpBehind<'scope, 'model>>,
+    /// The jumps whose descents from the rigid shape run behind the path, the earliest first.
+    behind: VecDeque<JumpBehind<'scope, 'model>>,
     /// Whether the next jump's descent from the rigid shape runs behind the path.
     behind_next: bool,
     /// Jumps gone back to.
     gone_back: usize,
+}
+
+/// Which verdicts of the descents behind the path the loading waits for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Waiting {
+    /// Those already decided ([`JumpBehind::decided`]), up to the first that is not.
+    ForTheDecided,
+    /// All of them.
+    ForAll,
 }
 
 /// Where a jump's descent from the rigid shape runs.
@@ -630,9 +642,9 @@ enum RigidShapeDescents {
     /// Beside the other descent at every jump: what the loading's states must match.
     #[cfg(test)]
     Beside,
-    /// Behind the path at every jump where no other runs behind it, waited for once the
-    /// increment it jumped in is recorded: going back past an increment wherever it lands lower,
-    /// whatever the threads' speed.
+    /// Behind the path at every jump, waited for only at the loading's end: going back past
+    /// increments, and past the jumps met since, wherever it lands lower, whatever the threads'
+    /// speed.
     #[cfg(test)]
     AlwaysBehind,
 }
@@ -660,8 +672,8 @@ impl RigidShapeDescents {
         }
     }
 
-    /// Whether the loading looks after every step whether the descent behind the path is done,
-    /// or else waits for it at the end of every increment.
+    /// Whether the loading looks after every step whether the earliest descent behind the path
+    /// is done, or else waits for them all at the loading's end.
     fn looks_in(self) -> bool {
         match self {
             RigidShapeDescents::BehindUnlessTheyLandLower => true,
@@ -765,7 +777,7 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                         state = next;
                         increment_jumps.extend(more);
                     }
-                    Err(lost) => match self.wait_behind() {
+                    Err(lost) => match self.wait_behind(Waiting::ForAll) {
                         Some(to_go_back) => {
                             back = Some(to_go_back);
                             break;
@@ -777,18 +789,17 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                     increments.push(self.record(lengths[increment], &state, std::mem::take(&mut increment_jumps)));
                     report(watch, increment, scene.increments, state.energy()).inspect_err(|_| self.abandon())?;
                 }
-                let due = if self.descents.looks_in() {
-                    self.behind.as_ref().is_some_and(JumpBehind::decided)
-                } else {
-                    closes
-                };
-                if due && let Some(to_go_back) = self.wait_behind() {
+                if self.descents.looks_in()
+                    && let Some(to_go_back) = self.wait_behind(Waiting::ForTheDecided)
+                {
                     back = Some(to_go_back);
                     break;
                 }
                 step += 1;
             }
-            let Some(GoBack { landing, jumps: before, place, bookmark }) = back.or_else(|| self.wait_behind()) else {
+            let Some(GoBack { landing, jumps: before, place, bookmark }) =
+                back.or_else(|| self.wait_behind(Waiting::ForAll))
+            else {
                 return Ok(increments);
             };
             *self.solver = bookmark;
@@ -812,30 +823,48 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
         }
     }
 
-    /// Waits for the descent behind the path, if one runs: where the loading goes back to, where
-    /// it landed lower. Its Newton iterations count where the loading goes on.
-    fn wait_behind(&mut self) -> Option<GoBack<'model>> {
-        let behind = self.behind.take()?;
-        let (landing, iterations) = behind.descent.join().expect("a descent does not panic");
-        let Some(landing) = landing.filter(|landing| lower_beyond_round_off(landing.energy(), behind.energy_to_beat))
-        else {
-            self.solver.newton_iterations += iterations;
-            return None;
-        };
-        // The jumps met since are gone with the path from the other landing.
-        self.behind_next = self.descents.behind_after(true);
-        let mut bookmark = behind.bookmark;
-        bookmark.newton_iterations += iterations;
-        let mut jumps = behind.jumps_before;
-        jumps.push(Jump { length: behind.length, energy_before: behind.energy_before, energy_after: landing.energy() });
-        Some(GoBack { landing, jumps, place: behind.place, bookmark })
+    /// Takes the verdicts of the descents behind the path, the earliest jump's first, as long
+    /// as `waiting` allows: where the loading goes back to, at the first that landed lower, the
+    /// later ones then abandoned. The Newton iterations of those that did not land lower count
+    /// where the loading goes on.
+    fn wait_behind(&mut self, waiting: Waiting) -> Option<GoBack<'model>> {
+        while let Some(behind) = self.behind.pop_front() {
+            if waiting == Waiting::ForTheDecided && !behind.decided() {
+                self.behind.push_front(behind);
+                return None;
+            }
+            let (landing, iterations) = behind.descent.join().expect("a descent does not panic");
+            let Some(landing) =
+                landing.filter(|landing| lower_beyond_round_off(landing.energy(), behind.energy_to_beat))
+            else {
+                // Counted where the loading stands, and where it would go back to at a later jump.
+                self.solver.newton_iterations += iterations;
+                self.behind.iter_mut().for_each(|later| later.bookmark.newton_iterations += iterations);
+                continue;
+            };
+            // The jumps met since are gone with the path from the other landing.
+            self.abandon();
+            self.behind_next = self.descents.behind_after(true);
+            let mut bookmark = behind.bookmark;
+            bookmark.newton_iterations += iterations;
+            let mut jumps = behind.jumps_before;
+            jumps.push(Jump {
+                length: behind.length,
+                energy_before: behind.energy_before,
+                energy_after: landing.energy(),
+            });
+            return Some(GoBack { landing, jumps, place: behind.place, bookmark });
+        }
+        None
     }
 
-    /// Stops the descent behind the path, if one runs, and waits for it to give up.
+    /// Stops the descents behind the path and waits for them to give up.
     fn abandon(&mut self) {
-        if let Some(behind) = self.behind.take() {
+        for behind in &self.behind {
             behind.watch.stop.store(true, Ordering::Relaxed);
-            // Its landing is not wanted, nor is a panic's message.
+        }
+        for behind in self.behind.drain(..) {
+            // Their landings are not wanted, nor is a panic's message.
             behind.descent.join().ok();
         }
     }
@@ -871,7 +900,7 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
             // where it ended plus the work of that step at its force (N·mm).
             let energy_before = last.energy() + self.solver.force(&last) * (failed_at - self.solver.length(&last));
             let rigid = (self.rigid_shape)(failed_at);
-            let landing = if self.behind.is_none() && self.behind_next {
+            let landing = if self.behind_next {
                 let watch = Arc::new(DescentWatch::new());
                 let mut fork = self.solver.watched_fork(Arc::clone(&watch));
                 let descent = self.scope.spawn(move || {
@@ -881,7 +910,7 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                 let near = self.solver.settle_each(vec![last.coordinates.clone()], failed_at).pop().flatten();
                 match near.filter(|landing| landing.energy() < energy_before) {
                     Some(near) => {
-                        self.behind = Some(JumpBehind {
+                        self.behind.push_back(JumpBehind {
                             descent,
                             watch,
                             energy_to_beat: near.energy(),
