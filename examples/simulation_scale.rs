@@ -312,10 +312,12 @@ fn main() {
         out,
         "The uniform template (`templates/sheets/uniform-4x3.toml`) at 10 rows and 10 columns, {} coordinates, \
          squeezed from rest to the length of every row reverted in 120 increments as `simulate` runs it ({jumps} jumps; \
-         the loading went back to {} of them, where the descent from the rigid shape behind the path landed lower), \
-         {} Newton iterations: {seconds:.2} s, against the 1 s aimed at.",
+         the loading went back to {} of them, where the descent from the rigid shape behind the path landed lower; \
+         at most {} such descents behind the path at once), {} Newton iterations: {seconds:.2} s, against the 1 s \
+         aimed at.",
         3 * run.mesh.node_count,
         run.jumps_gone_back,
+        run.descents_behind_at_most,
         run.newton_iterations
     )
     .unwrap();

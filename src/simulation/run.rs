@@ -163,6 +163,9 @@ pub struct SimulationRun {
     /// Jumps the loading went back to, the descent from the rigid shape having landed lower than
     /// the other one, from whose landing the path had run on meanwhile (for cost reports).
     pub jumps_gone_back: usize,
+    /// The most descents from the rigid shape that ran behind the path at once (for cost
+    /// reports).
+    pub descents_behind_at_most: usize,
     /// Under force control, where the applied force passes an extreme (empty under displacement
     /// control).
     pub limit_points: Vec<LimitPoint>,
@@ -399,6 +402,7 @@ fn rigid(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<Simula
         frames,
         newton_iterations: 0,
         jumps_gone_back: 0,
+        descents_behind_at_most: 0,
         limit_points,
         self_weight,
         cover_approaches,
@@ -463,7 +467,7 @@ fn bar_and_hinge_with(
     }
     let cell = MorphCell::of(design.pattern());
     let rigid_shape = |length: f64| coordinates_of(&uniform_positions(&model, &cell, length));
-    let (increments, jumps_gone_back) = std::thread::scope(|scope| {
+    let (increments, jumps_gone_back, descents_behind_at_most) = std::thread::scope(|scope| {
         let mut loading = DisplacementLoading {
             model: &model,
             solver: &mut solver,
@@ -473,8 +477,11 @@ fn bar_and_hinge_with(
             behind: VecDeque::new(),
             behind_next: descents.behind_at_first(),
             gone_back: 0,
+            most_behind: 0,
         };
-        loading.run(scene, &lengths, state, watch).map(|increments| (increments, loading.gone_back))
+        loading
+            .run(scene, &lengths, state, watch)
+            .map(|increments| (increments, loading.gone_back, loading.most_behind))
     })?;
     let newton_iterations = solver.newton_iterations;
     Ok(SimulationRun {
@@ -485,6 +492,7 @@ fn bar_and_hinge_with(
         frames: scene.frames.clone(),
         newton_iterations,
         jumps_gone_back,
+        descents_behind_at_most,
         limit_points: Vec::new(),
         self_weight,
         snap: None,
@@ -585,6 +593,7 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         frames,
         newton_iterations: lead.newton_iterations + solver.newton_iterations,
         jumps_gone_back: 0,
+        descents_behind_at_most: 0,
         limit_points,
         self_weight,
         snap,
@@ -621,7 +630,15 @@ struct DisplacementLoading<'run, 'scope, 'env, 'model> {
     behind_next: bool,
     /// Jumps gone back to.
     gone_back: usize,
+    /// The most descents that ran behind the path at once.
+    most_behind: usize,
 }
+
+/// Descents from the rigid shape that run behind the path at once, at most. Each holds a
+/// factor's storage of its own, and more threads than twice this machine's two cores would only
+/// share them. The 6 × 6 sheet with bands of 16 mm reaches four, the 10 × 10 template two; at
+/// most two was slower on both (`docs/sheet-solver.md`).
+const MAX_DESCENTS_BEHIND: usize = 4;
 
 /// Which verdicts of the descents behind the path the loading waits for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -642,11 +659,11 @@ enum RigidShapeDescents {
     /// Beside the other descent at every jump: what the loading's states must match.
     #[cfg(test)]
     Beside,
-    /// Behind the path at every jump, waited for only at the loading's end: going back past
-    /// increments, and past the jumps met since, wherever it lands lower, whatever the threads'
-    /// speed.
+    /// Behind the path at every jump met with fewer than `at_most` behind it, waited for only
+    /// at the loading's end: going back past increments, and past the jumps met since, wherever
+    /// it lands lower, whatever the threads' speed.
     #[cfg(test)]
-    AlwaysBehind,
+    AlwaysBehind { at_most: usize },
 }
 
 impl RigidShapeDescents {
@@ -657,7 +674,7 @@ impl RigidShapeDescents {
             #[cfg(test)]
             RigidShapeDescents::Beside => false,
             #[cfg(test)]
-            RigidShapeDescents::AlwaysBehind => true,
+            RigidShapeDescents::AlwaysBehind { .. } => true,
         }
     }
 
@@ -668,7 +685,7 @@ impl RigidShapeDescents {
             #[cfg(test)]
             RigidShapeDescents::Beside => false,
             #[cfg(test)]
-            RigidShapeDescents::AlwaysBehind => true,
+            RigidShapeDescents::AlwaysBehind { .. } => true,
         }
     }
 
@@ -680,7 +697,19 @@ impl RigidShapeDescents {
             #[cfg(test)]
             RigidShapeDescents::Beside => true,
             #[cfg(test)]
-            RigidShapeDescents::AlwaysBehind => false,
+            RigidShapeDescents::AlwaysBehind { .. } => false,
+        }
+    }
+
+    /// The most descents that run behind the path at once: a jump met with as many behind runs
+    /// both of its descents side by side.
+    fn at_most_behind(self) -> usize {
+        match self {
+            RigidShapeDescents::BehindUnlessTheyLandLower => MAX_DESCENTS_BEHIND,
+            #[cfg(test)]
+            RigidShapeDescents::Beside => 0,
+            #[cfg(test)]
+            RigidShapeDescents::AlwaysBehind { at_most } => at_most,
         }
     }
 }
@@ -900,7 +929,7 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
             // where it ended plus the work of that step at its force (N·mm).
             let energy_before = last.energy() + self.solver.force(&last) * (failed_at - self.solver.length(&last));
             let rigid = (self.rigid_shape)(failed_at);
-            let landing = if self.behind_next {
+            let landing = if self.behind_next && self.behind.len() < self.descents.at_most_behind() {
                 let watch = Arc::new(DescentWatch::new());
                 let mut fork = self.solver.watched_fork(Arc::clone(&watch));
                 let descent = self.scope.spawn(move || {
@@ -920,6 +949,7 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                             place: place(),
                             bookmark: self.solver.bookmark(),
                         });
+                        self.most_behind = self.most_behind.max(self.behind.len());
                         Some(near)
                     }
                     None => {
@@ -1053,7 +1083,8 @@ mod tests {
         let mut stop_there = |progress: RunProgress| {
             if progress.done == first_jump { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
         };
-        let stopped = squeezed_template_watched("1000", 120, RigidShapeDescents::AlwaysBehind, &mut stop_there);
+        let always_behind = RigidShapeDescents::AlwaysBehind { at_most: MAX_DESCENTS_BEHIND };
+        let stopped = squeezed_template_watched("1000", 120, always_behind, &mut stop_there);
         assert_eq!(stopped.err(), Some(SimulationError::Interrupted { increment: first_jump, total: 120 }));
     }
 
@@ -1061,22 +1092,35 @@ mod tests {
     /// jumps and Newton iterations of one whose descents run side by side, to the bit, though it
     /// goes back to the jumps where that descent lands lower, past the increments recorded since:
     /// on the uniform 4 × 3 template at K_b/K_f = 1000 in 120 increments (it lands lower at 2 of
-    /// 3 jumps), and at 10⁵ in 10, where increments hold several jumps.
+    /// 3 jumps), and at 10⁵ in 10, where increments hold several jumps; with at most two or four
+    /// descents behind the path at once.
     #[test]
     fn descents_behind_the_path_give_the_loading_of_descents_side_by_side() {
         for (bending_ratio, increments) in [("1000", 120), ("1e5", 10)] {
             let beside = squeezed_template(bending_ratio, increments, RigidShapeDescents::Beside);
             assert_eq!(beside.jumps_gone_back, 0);
             assert!(beside.increments.iter().any(|step| step.jumped()), "K_b/K_f = {bending_ratio}: no jump");
-            for descents in [RigidShapeDescents::AlwaysBehind, RigidShapeDescents::BehindUnlessTheyLandLower] {
+            let policies = [
+                RigidShapeDescents::AlwaysBehind { at_most: MAX_DESCENTS_BEHIND },
+                RigidShapeDescents::AlwaysBehind { at_most: 2 },
+                RigidShapeDescents::BehindUnlessTheyLandLower,
+            ];
+            for descents in policies {
                 let behind = squeezed_template(bending_ratio, increments, descents);
                 assert_eq!(behind.increments, beside.increments, "K_b/K_f = {bending_ratio}, {descents:?}");
                 assert_eq!(
                     behind.newton_iterations, beside.newton_iterations,
                     "K_b/K_f = {bending_ratio}, {descents:?}"
                 );
-                if descents == RigidShapeDescents::AlwaysBehind {
-                    assert!(behind.jumps_gone_back >= 1, "K_b/K_f = {bending_ratio}: never went back");
+                assert!(behind.descents_behind_at_most <= descents.at_most_behind(), "{descents:?}");
+                if let RigidShapeDescents::AlwaysBehind { at_most } = descents {
+                    // With every descent behind the path, both loadings reach four behind it at
+                    // once: a cap of two holds them back, and one of four is met.
+                    assert_eq!(behind.descents_behind_at_most, at_most, "K_b/K_f = {bending_ratio}");
+                    // Under the cap of four they go back past increments and queued jumps.
+                    if at_most == MAX_DESCENTS_BEHIND {
+                        assert!(behind.jumps_gone_back >= 1, "K_b/K_f = {bending_ratio}: never went back");
+                    }
                 }
             }
         }
