@@ -636,8 +636,9 @@ struct DisplacementLoading<'run, 'scope, 'env, 'model> {
 
 /// Descents from the rigid shape that run behind the path at once, at most. Each holds a
 /// factor's storage of its own, and more threads than twice this machine's two cores would only
-/// share them. The 6 × 6 sheet with bands of 16 mm reaches four, the 10 × 10 template two; at
-/// most two was slower on both (`docs/sheet-solver.md`).
+/// share them. How many run at once depends on the threads' speed: runs of the 6 × 6 sheet with
+/// bands of 16 mm have reached four, of the 10 × 10 template three; at most two was slower on
+/// both (`docs/sheet-solver.md`).
 const MAX_DESCENTS_BEHIND: usize = 4;
 
 /// Which verdicts of the descents behind the path the loading waits for.
