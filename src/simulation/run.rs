@@ -615,8 +615,9 @@ fn equal_steps(start: f64, end: f64, count: usize) -> impl Iterator<Item = f64> 
 /// from the other's landing ([`JumpBehind`]). Where it lands lower, the loading goes back to that
 /// jump and on from its landing. Either way the increments are those of the two descents run
 /// side by side, state for state. Jumps met while descents run behind the path queue theirs
-/// behind them: their verdicts are taken in the order of the jumps, and where one lands lower,
-/// the later ones are abandoned with the path they came from.
+/// behind them, up to [`MAX_DESCENTS_BEHIND`] at once: their verdicts are taken in the order of
+/// the jumps, and where one lands lower, the later ones are abandoned with the path they came
+/// from.
 struct DisplacementLoading<'run, 'scope, 'env, 'model> {
     model: &'model BarHingeModel,
     solver: &'run mut PathFollower<'model>,
