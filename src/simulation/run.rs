@@ -859,11 +859,11 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
     /// later ones then abandoned. The Newton iterations of those that did not land lower count
     /// where the loading goes on.
     fn wait_behind(&mut self, waiting: Waiting) -> Option<GoBack<'model>> {
-        while let Some(behind) = self.behind.pop_front() {
-            if waiting == Waiting::ForTheDecided && !behind.decided() {
-                self.behind.push_front(behind);
+        while let Some(earliest) = self.behind.front() {
+            if waiting == Waiting::ForTheDecided && !earliest.decided() {
                 return None;
             }
+            let behind = self.behind.pop_front().expect("the earliest is there");
             let (landing, iterations) = behind.descent.join().expect("a descent does not panic");
             let Some(landing) =
                 landing.filter(|landing| lower_beyond_round_off(landing.energy(), behind.energy_to_beat))
