@@ -105,6 +105,16 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
     Ok(dir)
 }
 
+/// What the laser sheets' area says of a net of `pieces`: no net can have fewer than `bound`,
+/// the panels' area over one sheet's. A bound of one says nothing a maker can use.
+fn area_bound(pieces: usize, bound: usize) -> String {
+    match bound {
+        0 | 1 => String::new(),
+        bound if bound == pieces => " (the fewest the laser sheets' area allows)".to_string(),
+        bound => format!(" (the laser sheets' area allows no fewer than {bound})"),
+    }
+}
+
 /// What the layers came to: base pieces against the bound, seams, laser sheets and material use,
 /// and the covers' stand-offs where the clearance sets them.
 fn cut_report(base: &SheetBase, layers: &SheetLayers, sheets: &[Sheet], fab: &FabricationSpec) -> String {
@@ -112,9 +122,10 @@ fn cut_report(base: &SheetBase, layers: &SheetLayers, sheets: &[Sheet], fab: &Fa
     let piece_area: f64 = base_sheets.iter().flat_map(|s| &s.pieces).map(Piece::area).sum();
     let sheet_area: f64 = base_sheets.iter().map(|s| s.size[0] * s.size[1]).sum();
     let mut text = format!(
-        "  base: {} pieces (no net on these sheets can have fewer than {}), {} seams with tabs, on {} sheet{} ({:.0} % of the material used)\n",
+        "  base: {} piece{}{}, {} seams with tabs, on {} sheet{} ({:.0} % of the material used)\n",
         base.net.pieces.len(),
-        base.bounds.pieces,
+        if base.net.pieces.len() == 1 { "" } else { "s" },
+        area_bound(base.net.pieces.len(), base.bounds.pieces),
         base.net.seams.len(),
         base_sheets.len(),
         if base_sheets.len() == 1 { "" } else { "s" },
@@ -147,4 +158,16 @@ fn cut_report(base: &SheetBase, layers: &SheetLayers, sheets: &[Sheet], fab: &Fa
         text += &format!("  note: {note}\n");
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::area_bound;
+
+    #[test]
+    fn the_area_bound_is_reported_only_where_it_bounds_more_than_one_piece() {
+        assert_eq!(area_bound(3, 1), "", "every net has a piece");
+        assert_eq!(area_bound(3, 3), " (the fewest the laser sheets' area allows)");
+        assert_eq!(area_bound(23, 3), " (the laser sheets' area allows no fewer than 3)");
+    }
 }
