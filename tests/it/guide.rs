@@ -110,7 +110,7 @@ fn base_counts(stdout: &str) -> (usize, usize) {
     let base_line = stdout.lines().find(|l| l.trim_start().starts_with("base:")).expect("the base's summary");
     let words: Vec<&str> = base_line.split_whitespace().collect();
     let count_of = |noun: &str| -> usize {
-        let at = words.iter().position(|w| *w == noun).expect("a count in the summary");
+        let at = words.iter().position(|w| w.trim_end_matches(',') == noun).expect("a count in the summary");
         words[at - 1].parse().unwrap()
     };
     (count_of("pieces"), count_of("seams"))
