@@ -33,7 +33,7 @@ impl Findings {
             self.add(
                 field,
                 format!("{}{unit}", readable(value)),
-                format!("must lie in [{lo}, {hi}]{unit}, the range morphcut models"),
+                format!("must lie in [{}, {}]{unit}, the range morphcut models", readable(lo), readable(hi)),
             );
             false
         } else {

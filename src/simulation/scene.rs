@@ -12,6 +12,17 @@ use crate::units::{deg_to_rad, rad_to_deg};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
+/// `simulation.bending_ratio`, K_b / K_f: the paper uses 1 to 1000, and the tests stand in for
+/// rigid panels with 10⁸; the template cell still follows its loading at 10¹² (with
+/// `panel_modulus` at 10¹² MPa), and far beyond, the panels' stiffness drowns the creases' in
+/// round-off.
+const BENDING_RATIO: [f64; 2] = [1e-3, 1e12];
+/// `simulation.panel_modulus`, E_p (MPa): the paper's bars take 1000, the tests' rigid panels
+/// 10⁹.
+const PANEL_MODULUS: [f64; 2] = [1e-3, 1e12];
+/// `simulation.bar_area`, A_p (mm²): the paper's bars take 15.
+const BAR_AREA: [f64; 2] = [1e-3, 1e6];
+
 /// A validated scene. Angles in radians, lengths in mm, moduli in MPa.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationSpec {
@@ -97,8 +108,8 @@ impl SimulationSpec {
         let mut findings = Findings::default();
         let effects = check_effects(table, &mut findings);
         let bending_ratio = check_bending_ratio(table, effects.contains(&Effect::PanelBending), &mut findings);
-        findings.positive("simulation.panel_modulus", table.panel_modulus, " MPa");
-        findings.positive("simulation.bar_area", table.bar_area, " mm^2");
+        findings.within("simulation.panel_modulus", table.panel_modulus, PANEL_MODULUS, " MPa");
+        findings.within("simulation.bar_area", table.bar_area, BAR_AREA, " mm^2");
         let cell = MorphCell::of(design.pattern());
         let contact_angle = check_contact_angle(table, &cell, &mut findings);
         let rows = design.tessellation().rows;
@@ -241,7 +252,7 @@ fn check_effects(table: &SimulationTable, findings: &mut Findings) -> Vec<Effect
 fn check_bending_ratio(table: &SimulationTable, bending: bool, findings: &mut Findings) -> f64 {
     match (table.bending_ratio, bending) {
         (Some(ratio), _) => {
-            findings.positive("simulation.bending_ratio", ratio, "");
+            findings.within("simulation.bending_ratio", ratio, BENDING_RATIO, "");
             ratio
         }
         (None, true) => {
@@ -678,5 +689,43 @@ mod tests {
         let found = problems("from = 1e300");
         assert_eq!(found.len(), 1, "{found:?}");
         assert_eq!((found[0].field.as_str(), found[0].value.as_str()), ("simulation.from", "1e300 mm"));
+    }
+
+    /// Panels stiffer than double precision can balance against the creases, or softer than
+    /// anything that holds a shape, are refused with the field and its range, not run until the
+    /// path is lost: K_b/K_f = 1e300 used to lose it in the first increment with the advice
+    /// that the panels may be too soft.
+    #[test]
+    fn panel_stiffness_outside_the_modelled_range_is_refused() {
+        for good in ["panel_modulus = 1e12\nbar_area = 1e6", "panel_modulus = 1e-3\nbar_area = 1e-3"] {
+            assert_eq!(problems(good), Vec::new(), "{good}");
+        }
+        for (bad, field) in [
+            ("panel_modulus = 1e300", "simulation.panel_modulus"),
+            ("panel_modulus = 1e-30", "simulation.panel_modulus"),
+            ("bar_area = 1e7", "simulation.bar_area"),
+        ] {
+            let found = problems(bad);
+            assert_eq!(found.len(), 1, "{bad}: {found:?}");
+            assert_eq!(found[0].field, field);
+            assert!(found[0].reason.contains("the range morphcut models"), "{bad}: {}", found[0].reason);
+        }
+        let design =
+            Design::from_toml("[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n", "cell").unwrap();
+        for (ratio, accepted) in [("1e12", true), ("1e-3", true), ("1e300", false), ("1e-9", false)] {
+            let text = format!(
+                "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = {ratio}\n"
+            );
+            let table: SimulationTable = toml::from_str(&text).unwrap();
+            match SimulationSpec::from_table(&table, &design) {
+                Ok(_) => assert!(accepted, "K_b/K_f = {ratio} passed"),
+                Err(DesignError::Invalid(found)) => {
+                    assert!(!accepted, "K_b/K_f = {ratio}: {found:?}");
+                    assert_eq!(found.len(), 1, "{found:?}");
+                    assert_eq!(found[0].field, "simulation.bending_ratio");
+                }
+                Err(other) => panic!("{other}"),
+            }
+        }
     }
 }
