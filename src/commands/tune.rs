@@ -4,7 +4,7 @@
 //! one row's bands or every row's.
 
 use crate::Error;
-use crate::design::{Design, DesignError, DesignFile, FieldError};
+use crate::design::{Design, DesignError, DesignFile, FieldError, readable};
 use crate::mechanics::{AnalysisSettings, EnergyModel, SheetModel, analyze};
 use crate::numerics::{find_root, minimize_sampled};
 use std::io::Write;
@@ -335,7 +335,7 @@ pub fn tune(
             path: "--target".into(),
             source: DesignError::Invalid(vec![FieldError {
                 field: "--target".into(),
-                value: format!("{target}"),
+                value: readable(target),
                 reason: "must be a positive number (N*mm for barriers, N for the snap force)".into(),
             }]),
         });
@@ -347,10 +347,15 @@ pub fn tune(
         Adjust::Area => "mm^2",
     };
     let key = request.key();
-    let what = if request.state.is_some() { "the sheet has that stable state" } else { "the cell bistable" };
+    // What the tuned value must keep, said after "makes" and after "while".
+    let (makes, keeping) = if request.state.is_some() {
+        ("the sheet have that stable state", "keeping that stable state of the sheet")
+    } else {
+        ("the cell bistable", "keeping the cell bistable")
+    };
     let Some(result) = solve(design, source, request, settings)? else {
         return Err(Error::TargetUnreachable(format!(
-            "no value of {key} in the range tuned makes {what}, so no {} can be set; see `morphcut check`",
+            "no value of {key} in the range tuned makes {makes}, so no {} can be set; see `morphcut check`",
             kind.name()
         )));
     };
@@ -359,9 +364,10 @@ pub fn tune(
         None => String::new(),
     };
     let mut text = format!(
-        "morphcut tune: {}\n  target   {}{state} = {target} {unit}\n  {key} = {:.6} {key_unit} gives {:.6} {unit}\n",
+        "morphcut tune: {}\n  target   {}{state} = {} {unit}\n  {key} = {:.6} {key_unit} gives {:.6} {unit}\n",
         design.name(),
         kind.name(),
+        readable(target),
         result.value,
         result.achieved
     );
@@ -374,7 +380,9 @@ pub fn tune(
         let achieved = metric(&written, request, settings);
         if !achieved.is_some_and(|value| (value - target).abs() <= TARGET_REL_TOL * target) {
             return Err(Error::TargetUnreachable(format!(
-                "the tuned design, written out, gives {achieved:?} {unit} instead of {target} {unit}; nothing written"
+                "the tuned design, written out, gives {} instead of {} {unit}; nothing written",
+                achieved.map_or("no value".to_string(), |value| format!("{value:.6} {unit}")),
+                readable(target)
             )));
         }
         crate::safe_fs::write_new_file(path, edited.as_bytes()).map_err(|source| {
@@ -391,8 +399,10 @@ pub fn tune(
         Ok(result)
     } else {
         Err(Error::TargetUnreachable(format!(
-            "the target {target} {unit} cannot be reached by adjusting {key} while {what}; the closest is {:.6} {unit} at {key} = {:.6} {key_unit}",
-            result.achieved, result.value
+            "the target {} {unit} cannot be reached by adjusting {key} while {keeping}; the closest is {:.6} {unit} at {key} = {:.6} {key_unit}",
+            readable(target),
+            result.achieved,
+            result.value
         )))
     }
 }

@@ -68,6 +68,17 @@ fn an_unreachable_target_exits_3_with_the_closest_value() {
         String::from_utf8_lossy(&output.stderr)
     );
     assert!(!out.exists(), "nothing written");
+    // A target far out of reach is said in a number a person can read, not in 301 digits.
+    let output = morphcut(&["tune", "--target", "barrier=1e300"]);
+    assert_eq!(output.status.code(), Some(3));
+    let (stdout, stderr) = (String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr));
+    assert!(stdout.contains("target   barrier = 1e300 N*mm"), "{stdout}");
+    assert!(
+        stderr.contains(
+            "the target 1e300 N*mm cannot be reached by adjusting strings.rest_length while keeping the cell bistable"
+        ),
+        "{stderr}"
+    );
 }
 
 #[test]
