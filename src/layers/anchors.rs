@@ -105,8 +105,9 @@ impl AnchorPlan {
                 field: "fabrication.anchor_inset".into(),
                 value: format!("{} mm", fab.anchor_inset),
                 reason: format!(
-                    "puts the anchor holes ({diameter:.2} mm across) {:.2} mm back along the panel edges, past the middle of the shortest edge ({shortest:.2} mm); use a smaller inset, a smaller hole or fewer strands",
-                    edge_inset[0].max(edge_inset[1])
+                    "puts the anchor holes ({diameter:.2} mm across) {:.2} mm back along the panel edges, past the middle of the shortest edge, {:.2} mm along its {shortest:.2} mm; use a smaller inset, a smaller hole or fewer strands",
+                    edge_inset[0].max(edge_inset[1]),
+                    0.5 * shortest
                 ),
             });
         }
@@ -141,5 +142,19 @@ mod tests {
         assert!((needed - (4.81f64.sqrt() + 0.2)).abs() < 1e-12);
         assert!(needed > 1.2);
         assert_eq!(strands_per_string(3.0, [2.0, 0.3]), 3, "1.5 mm^2 per string of 0.6 mm^2 strands, rounded");
+    }
+
+    /// A hole set back past the middle of the shortest edge is refused, saying where the middle
+    /// is: it once printed the edge's length where the middle's distance was meant.
+    #[test]
+    fn a_hole_past_the_middle_of_the_shortest_edge_says_where_the_middle_is() {
+        let text = "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[fabrication]\nanchor_inset = 9\n";
+        let design = crate::design::Design::from_toml(text, "cell").expect("a valid design");
+        let cell = MorphCell::of(design.pattern());
+        let error = AnchorPlan::new(&cell, design.fabrication(), 3).expect_err("a 9 mm inset on 17.68 mm creases");
+        assert_eq!((error.field.as_str(), error.value.as_str()), ("fabrication.anchor_inset", "9 mm"));
+        let shortest = cell.a().min(cell.b()).min(cell.c());
+        let said = format!("past the middle of the shortest edge, {:.2} mm along its {shortest:.2} mm", 0.5 * shortest);
+        assert!(error.reason.contains(&said), "{}", error.reason);
     }
 }
