@@ -100,13 +100,20 @@ impl AnchorPlan {
             edge_inset[k] = insets[k] / sector.sin();
         }
         let shortest = cell.a().min(cell.b()).min(cell.c());
-        if edge_inset.iter().any(|&delta| delta >= 0.5 * shortest) {
+        let deepest = if edge_inset[0] >= edge_inset[1] { 0 } else { 1 };
+        if edge_inset[deepest] >= 0.5 * shortest {
+            // Where the webs set the hole's place, a smaller anchor_inset changes nothing.
+            let remedy = if insets[deepest] > fab.anchor_inset {
+                "a smaller hole, fewer strands, a smaller fabrication.min_web or decor_margin, or covers nearer their panels' size (cover_scale)"
+            } else {
+                "a smaller inset, a smaller hole or fewer strands"
+            };
             return Err(FabricationError {
                 field: "fabrication.anchor_inset".into(),
                 value: format!("{} mm", fab.anchor_inset),
                 reason: format!(
-                    "puts the anchor holes ({diameter:.2} mm across) {:.2} mm back along the panel edges, past the middle of the shortest edge, {:.2} mm along its {shortest:.2} mm; use a smaller inset, a smaller hole or fewer strands",
-                    edge_inset[0].max(edge_inset[1]),
+                    "puts the anchor holes ({diameter:.2} mm across) {:.2} mm back along the panel edges, past the middle of the shortest edge, {:.2} mm along its {shortest:.2} mm; use {remedy}",
+                    edge_inset[deepest],
                     0.5 * shortest
                 ),
             });
@@ -156,5 +163,20 @@ mod tests {
         let shortest = cell.a().min(cell.b()).min(cell.c());
         let said = format!("past the middle of the shortest edge, {:.2} mm along its {shortest:.2} mm", 0.5 * shortest);
         assert!(error.reason.contains(&said), "{}", error.reason);
+        assert!(error.reason.ends_with("use a smaller inset, a smaller hole or fewer strands"), "{}", error.reason);
+    }
+
+    /// Where the webs around the hole set it back, not `anchor_inset`, the remedy says so: a
+    /// narrow sector's far corner is sharp, and the hole must sit far back to keep its webs.
+    #[test]
+    fn a_hole_the_webs_set_back_too_far_names_the_webs_not_the_inset() {
+        let text = "[pattern]\nalpha = 77\nbeta = 15.5\na = 75\nc = 45\nrest_psi = 20\n";
+        let design = crate::design::Design::from_toml(text, "narrow").expect("a valid design");
+        let cell = MorphCell::of(design.pattern());
+        let fab = design.fabrication();
+        let error = AnchorPlan::new(&cell, fab, 3).expect_err("a 15.5 degree corner");
+        assert_eq!(error.field, "fabrication.anchor_inset");
+        assert!(error.reason.contains("a smaller fabrication.min_web or decor_margin"), "{}", error.reason);
+        assert!(!error.reason.contains("a smaller inset"), "{}", error.reason);
     }
 }
