@@ -302,9 +302,9 @@ fn summary(
     let [rows, columns] = run.mesh.pattern.shape;
     let what = if rows * columns > 1 { "sheet" } else { "cell" };
     for (n, step) in run.increments.iter().enumerate() {
-        for &Jump { length, energy_before, energy_after } in &step.jumps {
+        for &Jump { length, energy_before, energy_after, force_before, force_after } in &step.jumps {
             text += &format!(
-                "  the {what} jumps in increment {n}, at L = {length:.3} mm: its branch ends or turns unstable; energy {energy_before:.4} -> {energy_after:.4} N*mm\n"
+                "  the {what} jumps in increment {n}, at L = {length:.3} mm: its branch ends or turns unstable; energy {energy_before:.4} -> {energy_after:.4} N*mm, force {force_before:.4} -> {force_after:.4} N\n"
             );
         }
     }

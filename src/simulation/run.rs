@@ -94,6 +94,12 @@ pub struct Jump {
     pub energy_before: f64,
     /// The energy of the state it landed on, at the same length (N·mm).
     pub energy_after: f64,
+    /// The reaction force of the state it left (N); at a branch's end, where the branch ended,
+    /// within the smallest step.
+    pub force_before: f64,
+    /// The reaction force of the state it landed on (N): with the length held, the force drop
+    /// of the snap is `force_after − force_before`.
+    pub force_after: f64,
 }
 
 impl Increment {
@@ -724,9 +730,10 @@ struct JumpBehind<'scope, 'model> {
     watch: Arc<DescentWatch>,
     /// The energy of the landing the loading went on from (N·mm), which it has to undercut.
     energy_to_beat: f64,
-    /// Where the jump is (mm), and the energy it left (N·mm), as in [`Jump`].
+    /// Where the jump is (mm), and the energy (N·mm) and force (N) it left, as in [`Jump`].
     length: f64,
     energy_before: f64,
+    force_before: f64,
     /// The jumps before it in its step.
     jumps_before: Vec<Jump>,
     /// Where the loading stood.
@@ -883,6 +890,8 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                 length: behind.length,
                 energy_before: behind.energy_before,
                 energy_after: landing.energy(),
+                force_before: behind.force_before,
+                force_after: self.solver.force(&landing),
             });
             return Some(GoBack { landing, jumps, place: behind.place, bookmark });
         }
@@ -929,7 +938,8 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
             }
             // The branch's energy at `failed_at`, to first order in the smallest step: its energy
             // where it ended plus the work of that step at its force (N·mm).
-            let energy_before = last.energy() + self.solver.force(&last) * (failed_at - self.solver.length(&last));
+            let force_before = self.solver.force(&last);
+            let energy_before = last.energy() + force_before * (failed_at - self.solver.length(&last));
             let rigid = (self.rigid_shape)(failed_at);
             let landing = if self.behind_next && self.behind.len() < self.descents.at_most_behind() {
                 let watch = Arc::new(DescentWatch::new());
@@ -947,6 +957,7 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                             energy_to_beat: near.energy(),
                             length: failed_at,
                             energy_before,
+                            force_before,
                             jumps_before: jumps.clone(),
                             place: place(),
                             bookmark: self.solver.bookmark(),
@@ -984,7 +995,13 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                     self.solver.leave_unstable(&last).filter(|landing| landing.energy() < energy_before).ok_or(lost)?
                 }
             };
-            jumps.push(Jump { length: failed_at, energy_before, energy_after: current.energy() });
+            jumps.push(Jump {
+                length: failed_at,
+                energy_before,
+                energy_after: current.energy(),
+                force_before,
+                force_after: self.solver.force(&current),
+            });
         };
         // Past a bifurcation the path goes on unstable; a real cell leaves it.
         if !state.stable
@@ -994,6 +1011,8 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                 length: self.solver.length(&state),
                 energy_before: state.energy(),
                 energy_after: landing.energy(),
+                force_before: self.solver.force(&state),
+                force_after: self.solver.force(&landing),
             });
             return Ok((landing, jumps));
         }

@@ -723,3 +723,25 @@ fn a_sheet_with_gravity_has_no_rigid_reference_and_says_so() {
     let csv = std::fs::read_to_string(out.join("gravity-simulation.csv")).unwrap();
     assert!(csv.lines().skip(1).all(|line| line.contains(",,")), "{csv}");
 }
+
+/// A jump reports the force of the state it lands on: with the length held, the energy along
+/// the branch landed on changes by the force's work, so from the landing to the increment's end
+/// the energy changes by the trapezoid of the landing's force and the end's, to the rule's
+/// error. The uniform 4 × 3 template at K_b/K_f = 10⁵ in 120 increments: within 0.12 % at its
+/// five jumps; the force the sheet left would be off by 30 to 350 %.
+#[test]
+fn a_jump_reports_the_force_of_the_state_it_lands_on() {
+    let run = squeezed_uniform_template(120);
+    let mut checked = 0;
+    for after in run.increments.iter().filter(|step| step.jumps.len() == 1) {
+        let jump = after.jumps[0];
+        assert!(jump.force_before.is_finite() && jump.force_after.is_finite(), "{jump:?}");
+        let step = after.length - jump.length;
+        let work = 0.5 * (jump.force_after + after.force) * step;
+        let largest_work = jump.force_after.abs().max(after.force.abs()) * step.abs();
+        let change = after.energy() - jump.energy_after;
+        assert!((change - work).abs() <= 0.01 * largest_work, "{jump:?}: {change} N*mm against the work {work} N*mm");
+        checked += 1;
+    }
+    assert!(checked >= 4, "{checked} increments with one jump");
+}
