@@ -4,7 +4,7 @@
 //! row alike, and `programmed-4x3`, each row with its own bands) from rest to every row
 //! reverted on the bar-and-hinge model, N5B8 panels with K_b/K_f = 100, 1000 and 10⁵, and writes
 //! `docs/sheet-snaps.md`: at which lengths which rows change branch, with the force before and
-//! after, and `docs/sheet-snaps.svg`: the force and energy against the sheet's length, with the
+//! after, and each jump with its own force drop, and `docs/sheet-snaps.svg`: the force and energy against the sheet's length, with the
 //! uniform sheet's frames at K_b/K_f = 10⁵, at rest and after each of its snaps.
 
 use morphcut::design::{Design, SimulationTable};
@@ -63,6 +63,23 @@ fn describe(run: &SimulationRun) -> (String, String) {
     (events.join("<br>"), how)
 }
 
+/// The table's cell of a run's jumps: where each branch ends, the energy and the reaction force
+/// just before and just after, at that length.
+fn jumps(run: &SimulationRun) -> String {
+    let jumps: Vec<String> = run
+        .increments
+        .iter()
+        .flat_map(|step| &step.jumps)
+        .map(|jump| {
+            format!(
+                "L = {:.2} mm: F {:.2} → {:.2} N, U {:.1} → {:.1} N·mm",
+                jump.length, jump.force_before, jump.force_after, jump.energy_before, jump.energy_after
+            )
+        })
+        .collect();
+    jumps.join("<br>")
+}
+
 fn main() {
     let mut out = String::new();
     writeln!(out, "# Do the rows of a compliant sheet snap one at a time?\n").unwrap();
@@ -73,7 +90,9 @@ fn main() {
          in {INCREMENTS} increments of its length; a row counts as reverted when its cells' creases Y have turned \
          past flat. Each change of the rows' branches between two increments is listed with the reaction force \
          (negative: the sheet pushes back) and the energy at both; with the length prescribed, a drop of \
-         the energy is a snap.\n\n\
+         the energy is a snap. Each jump is listed at its own length, where the branch ended, with the \
+         force and the energy just before and just after it: the snap's own force drop, which the \
+         increments' ends blur by the loading over the rest of the increment.\n\n\
          The sheet is pressed as between two plates: the X ends of its last row held in x (the first \
          cell's also in y and z), the Y ends of its first row driven in x together (the first cell's \
          held in y and z), the first cell's O in the symmetry plane. The snaps are found by the loading \
@@ -84,10 +103,10 @@ fn main() {
     .unwrap();
     writeln!(
         out,
-        "| template | K_b/K_f | changes of the rows' branches | how the rows snap | rows at the end | time |"
+        "| template | K_b/K_f | changes of the rows' branches | jumps | how the rows snap | rows at the end | time |"
     )
     .unwrap();
-    writeln!(out, "|---|---|---|---|---|---|").unwrap();
+    writeln!(out, "|---|---|---|---|---|---|---|").unwrap();
     let mut curves = Vec::new();
     let mut frames: Vec<Picture> = Vec::new();
     for name in TEMPLATES {
@@ -104,8 +123,13 @@ fn main() {
                         .iter()
                         .map(RowBranch::to_string)
                         .collect();
-                    writeln!(out, "| {name} | {ratio} | {events} | {how} | {} | {seconds:.1} s |", end.join(", "))
-                        .unwrap();
+                    let jumps = jumps(&run);
+                    writeln!(
+                        out,
+                        "| {name} | {ratio} | {events} | {jumps} | {how} | {} | {seconds:.1} s |",
+                        end.join(", ")
+                    )
+                    .unwrap();
                     println!("{name} at {ratio}: {how} ({seconds:.1} s)");
                     if name == "uniform-4x3" && ratio == FRAMES_RATIO {
                         let snapped = run.row_snaps().into_iter().map(|snap| snap.increment);
@@ -124,7 +148,8 @@ fn main() {
                     }
                 }
                 Err(err) => {
-                    writeln!(out, "| {name} | {ratio} | the run stopped: {err} | — | — | {seconds:.1} s |").unwrap();
+                    writeln!(out, "| {name} | {ratio} | the run stopped: {err} | — | — | — | {seconds:.1} s |")
+                        .unwrap();
                     println!("{name} at {ratio}: {err}");
                 }
             }
