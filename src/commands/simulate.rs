@@ -117,6 +117,21 @@ fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[Option<(f64, f6
     out
 }
 
+/// One row per jump, in the loading's order: the increment it happened in, its length, and the
+/// energy and reaction force just before and just after it.
+fn jumps_csv(run: &SimulationRun) -> String {
+    let mut out = String::from("increment,L_mm,energy_before_Nmm,energy_after_Nmm,force_before_N,force_after_N\n");
+    for (n, step) in run.increments.iter().enumerate() {
+        for jump in &step.jumps {
+            out += &format!(
+                "{n},{:.9},{:.9e},{:.9e},{:.9e},{:.9e}\n",
+                jump.length, jump.energy_before, jump.energy_after, jump.force_before, jump.force_after
+            );
+        }
+    }
+    out
+}
+
 /// The snap's samples: time, L, and the energy balance's terms.
 fn snap_csv(snap: &Snap) -> String {
     let mut out = String::from("time_s,L_mm,kinetic_Nmm,potential_Nmm,dissipated_Nmm,balance_Nmm\n");
@@ -157,6 +172,7 @@ pub fn simulate(
             "simulation",
             csv(scene, &run, &reference).into_bytes(),
         ));
+        files.push(OutputFile::new(format!("{name}-jumps.csv"), "csv", "simulation", jumps_csv(&run).into_bytes()));
     }
     if scene.writes(SimulationOutput::Plot) {
         let mut curves = vec![LoadCurve {

@@ -628,6 +628,21 @@ fn simulate_runs_a_sheet_and_says_which_rows_snap() {
     assert!(header.ends_with(",row0_reverted_cells,row1_reverted_cells"), "{header}");
     let last = csv.lines().last().unwrap();
     assert!(last.ends_with(",2,2"), "every cell reverted at the end: {last}");
+    // Each jump the summary lists is a row of the jumps' CSV, at the same length and energies.
+    let jumps = std::fs::read_to_string(out.join("two-by-two-jumps.csv")).unwrap();
+    let mut rows = jumps.lines();
+    assert_eq!(rows.next(), Some("increment,L_mm,energy_before_Nmm,energy_after_Nmm,force_before_N,force_after_N"));
+    let rows: Vec<Vec<f64>> = rows.map(|row| row.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    let listed: Vec<&str> = stdout.lines().filter(|line| line.contains("the sheet jumps in increment")).collect();
+    assert!(!rows.is_empty() && rows.len() == listed.len(), "{jumps}{stdout}");
+    for (row, line) in rows.iter().zip(&listed) {
+        let said = format!(
+            "jumps in increment {}, at L = {:.3} mm: its branch ends or turns unstable; energy {:.4} -> {:.4} N*mm, force {:.4} -> {:.4} N",
+            row[0], row[1], row[2], row[3], row[4], row[5]
+        );
+        assert!(line.ends_with(&said), "{line} against {said}");
+        assert!(row[3] < row[2], "a jump releases energy: {row:?}");
+    }
     for name in ["two-by-two-simulation.svg", "two-by-two-simulation.fold", "two-by-two-simulation-viewer.html"] {
         assert!(out.join(name).is_file(), "{name}");
     }

@@ -416,7 +416,11 @@ fn simulate_into_a_build_folder_keeps_every_file_of_the_build() {
     for file in &before {
         assert!(after.contains(file), "{:?} is untouched", file.0);
     }
-    assert_eq!(after.len(), before.len() + 4, "the simulation's CSV, plot, FOLD and viewer beside the build");
+    assert_eq!(
+        after.len(),
+        before.len() + 5,
+        "the simulation's CSV, jumps' CSV, plot, FOLD and viewer beside the build"
+    );
     // Building again replaces the build's files and leaves the simulation's alone.
     assert!(morphcut(&["build", "--format", "svg", "--out", dir.to_str().unwrap()]).status.success());
     assert_eq!(contents(&dir), after);
