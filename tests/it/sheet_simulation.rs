@@ -643,6 +643,12 @@ fn simulate_runs_a_sheet_and_says_which_rows_snap() {
         assert!(line.ends_with(&said), "{line} against {said}");
         assert!(row[3] < row[2], "a jump releases energy: {row:?}");
     }
+    // The viewer marks each jump with its length and its force drop.
+    let page = std::fs::read_to_string(out.join("two-by-two-simulation-viewer.html")).unwrap();
+    for row in &rows {
+        let mark = format!("jump at L = {:.3} mm, force {:.2} N to {:.2} N", row[1], row[4], row[5]);
+        assert!(page.contains(&mark), "{mark}");
+    }
     for name in ["two-by-two-simulation.svg", "two-by-two-simulation.fold", "two-by-two-simulation-viewer.html"] {
         assert!(out.join(name).is_file(), "{name}");
     }

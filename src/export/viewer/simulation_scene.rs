@@ -90,7 +90,9 @@ pub fn simulation_scene(input: &SimulationViewInput) -> ViewerScene {
     for (n, jump) in
         run.increments.iter().enumerate().flat_map(|(n, step)| step.jumps.iter().map(move |jump| (n, jump)))
     {
-        marks.push(Mark { label: format!("jump at L = {:.3} mm", jump.length), kind: "jump", at: n });
+        let label =
+            format!("jump at L = {:.3} mm, force {:.2} N to {:.2} N", jump.length, jump.force_before, jump.force_after);
+        marks.push(Mark { label, kind: "jump", at: n });
     }
     marks.sort_by_key(|mark| mark.at);
 
