@@ -92,6 +92,9 @@ impl PointResult {
     }
 }
 
+/// The design's keys that take whole numbers only: a sheet's size.
+const WHOLE_NUMBER_KEYS: [&str; 2] = ["tessellation.rows", "tessellation.columns"];
+
 /// Sets the dotted `key` of a parsed design table to `value`.
 fn set_key(table: &mut toml::Table, key: &str, value: f64) -> Result<(), String> {
     let mut parts = key.split('.').peekable();
@@ -120,11 +123,33 @@ pub fn sweep_grid(
     })?;
     // A misspelt key fails on every point: catch it once, up front.
     for axis in axes {
+        if WHOLE_NUMBER_KEYS.contains(&axis.key.as_str()) {
+            return Err(Error::Usage(format!(
+                "--vary {}: takes whole numbers, and a sweep steps evenly through real ones; check each size \
+                 with `morphcut check`",
+                axis.key
+            )));
+        }
         let mut probe = base.clone();
         set_key(&mut probe, &axis.key, axis.values[0]).map_err(|err| Error::Usage(format!("--vary {err}")))?;
-        let file: Result<DesignFile, _> = toml::Value::Table(probe).try_into();
-        if let Err(err) = file {
-            return Err(Error::Usage(format!("--vary {}: not a numeric design key: {}", axis.key, err.message())));
+        let file: DesignFile = toml::Value::Table(probe).try_into().map_err(|err: toml::de::Error| {
+            Error::Usage(format!("--vary {}: not a numeric design key: {}", axis.key, err.message()))
+        })?;
+        // A key every row overrides varies nothing: each point would be the same design.
+        let rows = &file.tessellation.strings;
+        let overridden = match axis.key.as_str() {
+            "strings.rest_length" => rows.rest_length.is_some(),
+            "strings.modulus" => rows.modulus.is_some(),
+            "strings.area" => rows.area.is_some(),
+            _ => false,
+        };
+        if overridden {
+            return Err(Error::Usage(format!(
+                "--vary {0}: tessellation.strings.{1} gives every row its own value, so {0} changes nothing; \
+                 sweep a design without the per-row list, or tune one row (`morphcut tune --row`)",
+                axis.key,
+                axis.key.trim_start_matches("strings.")
+            )));
         }
     }
     let count: usize = axes.iter().map(|a| a.values.len()).product();

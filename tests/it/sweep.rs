@@ -85,3 +85,34 @@ fn a_misspelt_key_is_an_error() {
     assert!(String::from_utf8_lossy(&output.stderr).contains("modulu"));
     assert_eq!(morphcut(&["sweep", "--vary", "strings.modulus=1:2"]).status.code(), Some(2));
 }
+
+/// A key the design overrides row by row varies nothing: the programmed template's
+/// `tessellation.strings.modulus` gave every point of a `strings.modulus` sweep the same
+/// barriers (923.103 N·mm), as if the bands' stiffness did not matter. Such a sweep, and one of a
+/// sheet's size, which takes whole numbers, are refused with the key and the reason; a key the
+/// rows share still sweeps.
+#[test]
+fn a_key_that_varies_nothing_or_takes_whole_numbers_is_refused() {
+    let programmed = concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/programmed-4x3.toml");
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sweep").join("overridden");
+    let run = |vary: &str| {
+        let _ = std::fs::remove_dir_all(&dir);
+        morphcut(&["sweep", programmed, "--vary", vary, "--out", dir.to_str().unwrap()])
+    };
+    for (vary, reason) in [
+        ("strings.modulus=1:30:5", "tessellation.strings.modulus gives every row its own value"),
+        ("strings.rest_length=18:24:3", "tessellation.strings.rest_length gives every row its own value"),
+        ("tessellation.rows=1:3:3", "takes whole numbers"),
+    ] {
+        let output = run(vary);
+        assert_eq!(output.status.code(), Some(2), "{vary}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains(reason), "{vary}: {stderr}");
+        assert!(!dir.exists(), "{vary}: nothing written");
+    }
+    let output = run("strings.area=1:5:3");
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let barriers: Vec<&str> = csv.lines().skip(1).map(|row| row.split(',').nth(3).unwrap()).collect();
+    assert!(barriers.windows(2).all(|pair| pair[0] != pair[1]), "the area changes the barrier: {barriers:?}");
+}
