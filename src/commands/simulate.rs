@@ -327,8 +327,16 @@ fn summary(
     if rows * columns > 1 {
         text += &rows_summary(run);
     }
-    let peak = run.increments.iter().map(|s| s.energy()).fold(f64::MIN, f64::max);
-    let (f_min, f_max) = run.increments.iter().fold((0.0f64, 0.0f64), |(a, b), s| (a.min(s.force), b.max(s.force)));
+    // The states a jump leaves and lands on are held too, between the increments' ends: the
+    // energy just before a snap is often the loading's highest.
+    let jumps = run.increments.iter().flat_map(|step| &step.jumps);
+    let states =
+        run.increments.iter().map(|s| (s.energy(), s.force)).chain(
+            jumps.flat_map(|jump| [(jump.energy_before, jump.force_before), (jump.energy_after, jump.force_after)]),
+        );
+    let (peak, f_min, f_max) = states.fold((f64::MIN, 0.0f64, 0.0f64), |(peak, low, high), (energy, force)| {
+        (peak.max(energy), low.min(force), high.max(force))
+    });
     text += &format!("  peak energy {peak:.4} N*mm; force from {f_min:.4} N to {f_max:.4} N\n");
     let compared = reference.iter().flatten().count();
     if run.kind != ModelKind::Rigid && compared == 0 {

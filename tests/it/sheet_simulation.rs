@@ -766,3 +766,37 @@ fn a_jump_reports_the_force_of_the_state_it_lands_on() {
     }
     assert!(checked >= 4, "{checked} increments with one jump");
 }
+
+/// The summary's peak energy is the loading's highest, the states just before its jumps
+/// included: the uniform 4 × 3 template at K_b/K_f = 10⁵ holds 1178.1 N·mm just before its last
+/// snap, at 57.33 mm, between two increments' ends, and the summary said 1073.5 N·mm, the highest
+/// of those ends.
+#[test]
+fn the_peak_energy_counts_the_states_just_before_the_jumps() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
+    let scene = scene_file(
+        "uniform-stiff-panels.toml",
+        &format!(
+            "{text}\n[simulation]\neffects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+             bending_ratio = 1e5\noutputs = [\"csv\"]\n"
+        ),
+    );
+    let (output, out) = simulate_into(&scene, "uniform-stiff-panels-out");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+    let column = |file: &str, name: &str| -> Vec<f64> {
+        let csv = std::fs::read_to_string(out.join(file)).unwrap();
+        let mut lines = csv.lines();
+        let at = lines.next().unwrap().split(',').position(|h| h == name).expect(name);
+        lines.map(|line| line.split(',').nth(at).unwrap().parse().unwrap()).collect()
+    };
+    let held = column("uniform-4x3-simulation.csv", "energy_Nmm");
+    let before_jumps = column("uniform-4x3-jumps.csv", "energy_before_Nmm");
+    let highest_end = held.iter().copied().fold(f64::MIN, f64::max);
+    let highest = before_jumps.iter().copied().fold(highest_end, f64::max);
+    assert!(highest > highest_end, "a state before a jump is the highest here: {highest} against {highest_end}");
+    let said = stdout.lines().find_map(|line| line.trim().strip_prefix("peak energy ")).expect("the peak energy");
+    let said: f64 = said.split_whitespace().next().unwrap().parse().unwrap();
+    assert!((said - highest).abs() < 1e-4, "peak energy {said} N*mm against {highest} N*mm");
+}
