@@ -77,11 +77,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 reference: true,
             });
         }
-        curves.push(LoadCurve {
-            label: format!("K_b/K_f = {ratio}"),
-            points: run.increments.iter().map(|s| (s.length, s.energy(), s.force)).collect(),
-            reference: false,
-        });
+        curves.push(LoadCurve { label: format!("K_b/K_f = {ratio}"), points: run.load_points(), reference: false });
     }
     std::fs::create_dir_all("docs")?;
     let title = "Fig. 4 B-C reproduced: default design, N5B8, E_p = 1000 MPa, A_p = 15 mm^2";

@@ -142,7 +142,7 @@ fn main() {
                     if name == "uniform-4x3" {
                         curves.push(LoadCurve {
                             label: format!("{name}, K_b/K_f = {ratio}"),
-                            points: run.increments.iter().map(|s| (s.length, s.energy(), s.force)).collect(),
+                            points: run.load_points(),
                             reference: false,
                         });
                     }

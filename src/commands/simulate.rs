@@ -188,7 +188,7 @@ pub fn simulate(
         if run.kind != ModelKind::Rigid {
             curves.push(LoadCurve {
                 label: format!("bar-and-hinge, K_b/K_f = {}", scene.bending_ratio),
-                points: run.increments.iter().map(|s| (s.length, s.energy(), s.force)).collect(),
+                points: run.load_points(),
                 reference: false,
             });
         }

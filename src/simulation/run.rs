@@ -229,6 +229,21 @@ fn largest_displacement(state: &Equilibrium, rest: &[Vector3<f64>]) -> f64 {
 }
 
 impl SimulationRun {
+    /// The loading's states in order as (L in mm, energy in N·mm, force in N): each increment's
+    /// end, after the states each of its jumps leaves and lands on, so that a curve through them
+    /// drops at a snap's own length instead of cutting across the increment.
+    pub fn load_points(&self) -> Vec<(f64, f64, f64)> {
+        let mut points = Vec::with_capacity(self.increments.len());
+        for step in &self.increments {
+            for jump in &step.jumps {
+                points.push((jump.length, jump.energy_before, jump.force_before));
+                points.push((jump.length, jump.energy_after, jump.force_after));
+            }
+            points.push((step.length, step.energy(), step.force));
+        }
+        points
+    }
+
     /// The branch of every row at `step`.
     pub fn row_branches(&self, step: &Increment) -> Vec<RowBranch> {
         step.reverted

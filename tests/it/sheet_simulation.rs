@@ -800,3 +800,21 @@ fn the_peak_energy_counts_the_states_just_before_the_jumps() {
     let said: f64 = said.split_whitespace().next().unwrap().parse().unwrap();
     assert!((said - highest).abs() < 1e-4, "peak energy {said} N*mm against {highest} N*mm");
 }
+
+/// The load curves pass through each jump's states, so that a plotted curve drops at the snap's
+/// own length: squeezed, the lengths never grow along them, and each jump is a vertical step
+/// from the energy it left to the one it landed on.
+#[test]
+fn the_load_curve_drops_at_each_jumps_own_length() {
+    let run = squeezed_uniform_template(120);
+    let points = run.load_points();
+    let jumps: Vec<_> = run.increments.iter().flat_map(|step| &step.jumps).collect();
+    assert!(jumps.len() >= 4, "{jumps:?}");
+    assert_eq!(points.len(), run.increments.len() + 2 * jumps.len());
+    assert!(points.windows(2).all(|pair| pair[1].0 <= pair[0].0), "squeezed: the length never grows");
+    for jump in jumps {
+        let at = points.iter().position(|p| p.0 == jump.length && p.1 == jump.energy_before).expect("the state left");
+        assert_eq!(points[at + 1], (jump.length, jump.energy_after, jump.force_after));
+        assert_eq!(points[at].2, jump.force_before);
+    }
+}
