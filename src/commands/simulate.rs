@@ -362,7 +362,8 @@ fn summary(
     text
 }
 
-/// A sheet's lines of the summary: which rows change branch, where, and the force across it.
+/// A sheet's lines of the summary: which rows change branch, where, and the force and energy
+/// at the ends of the increment it happens in (each jump's own are on the jump's line).
 fn rows_summary(run: &SimulationRun) -> String {
     let snaps = run.row_snaps();
     let mut text = String::new();
@@ -372,7 +373,7 @@ fn rows_summary(run: &SimulationRun) -> String {
     for snap in &snaps {
         let rows: Vec<String> = snap.rows.iter().map(|(row, branch)| format!("row {} {branch}", row + 1)).collect();
         text += &format!(
-            "  rows: at increment {} (L = {:.3} mm) {}; the force goes from {:.4} N to {:.4} N, the energy from {:.4} to {:.4} N*mm\n",
+            "  rows: at increment {} (L = {:.3} mm) {}; from the increment before, the force goes from {:.4} N to {:.4} N, the energy from {:.4} to {:.4} N*mm\n",
             snap.increment,
             snap.length,
             rows.join(", "),
