@@ -136,19 +136,13 @@ pub fn sweep_grid(
             Error::Usage(format!("--vary {}: not a numeric design key: {}", axis.key, err.message()))
         })?;
         // A key every row overrides varies nothing: each point would be the same design.
-        let rows = &file.tessellation.strings;
-        let overridden = match axis.key.as_str() {
-            "strings.rest_length" => rows.rest_length.is_some(),
-            "strings.modulus" => rows.modulus.is_some(),
-            "strings.area" => rows.area.is_some(),
-            _ => false,
-        };
-        if overridden {
+        if let Some(key) = axis.key.strip_prefix("strings.")
+            && file.tessellation.strings.sets(key)
+        {
             return Err(Error::Usage(format!(
-                "--vary {0}: tessellation.strings.{1} gives every row its own value, so {0} changes nothing; \
+                "--vary {0}: tessellation.strings.{key} gives every row its own value, so {0} changes nothing; \
                  sweep a design without the per-row list, or tune one row (`morphcut tune --row`)",
-                axis.key,
-                axis.key.trim_start_matches("strings.")
+                axis.key
             )));
         }
     }

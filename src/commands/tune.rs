@@ -193,13 +193,7 @@ pub fn solve(
         path: design.name().to_string(),
         source: DesignError::Syntax(err.to_string()),
     })?;
-    let overrides = &file.tessellation.strings;
-    let overridden = match adjust {
-        Adjust::RestLength => overrides.rest_length.is_some(),
-        Adjust::Modulus => overrides.modulus.is_some(),
-        Adjust::Area => overrides.area.is_some(),
-    };
-    if request.row.is_none() && overridden {
+    if request.row.is_none() && file.tessellation.strings.sets(adjust.key()) {
         return Err(Error::Usage(format!(
             "tessellation.strings.{0} gives every row its own value, so strings.{0} changes nothing: choose a row with --row",
             adjust.key()

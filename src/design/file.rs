@@ -63,6 +63,19 @@ pub struct RowStringsTable {
     pub area: Option<Vec<f64>>,
 }
 
+impl RowStringsTable {
+    /// Whether every row sets its own `key` (`rest_length`, `modulus` or `area`), so that the
+    /// same key of `[strings]` changes nothing.
+    pub fn sets(&self, key: &str) -> bool {
+        match key {
+            "rest_length" => self.rest_length.is_some(),
+            "modulus" => self.modulus.is_some(),
+            "area" => self.area.is_some(),
+            _ => false,
+        }
+    }
+}
+
 /// `[fabrication]`. Every length in mm.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
