@@ -825,10 +825,12 @@ impl<'a> PathFollower<'a> {
     }
 
     /// A stable state near the unstable equilibrium `state`: the cell leaves it along each of
-    /// its unstable modes, either way, and settles; the landing of least energy wins. Past the
-    /// bifurcation of a sheet's rows several modes can be unstable at once, one per way the
-    /// rows can snap.
-    pub fn leave_unstable(&mut self, state: &Equilibrium) -> Option<Equilibrium> {
+    /// its unstable modes, either way, and settles with L held at `length` (mm); the landing of
+    /// least energy wins. Past the bifurcation of a sheet's rows several modes can be unstable
+    /// at once, one per way the rows can snap. Where a branch ends, `state` is its last
+    /// equilibrium and `length` the one it could not reach: a landing held at the state's own
+    /// length would be the branch itself, a step short of the jump.
+    pub fn leave_unstable(&mut self, state: &Equilibrium, length: f64) -> Option<Equilibrium> {
         let modes = self.unstable_modes(&state.assembled)?;
         let starts = modes.iter().flat_map(|mode| [1.0, -1.0].map(|sign| mode * (sign * UNSTABLE_MODE_KICK)));
         let starts = starts.map(|kick| {
@@ -837,7 +839,7 @@ impl<'a> PathFollower<'a> {
             start
         });
         let starts = starts.collect();
-        let landings = self.settle_each(starts, self.length(state));
+        let landings = self.settle_each(starts, length);
         // The first of the least energy.
         let mut best: Option<Equilibrium> = None;
         for landing in landings.into_iter().flatten() {

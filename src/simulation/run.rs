@@ -1006,9 +1006,11 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
             // to it, and the rigid sheet's lies higher: the sheet leaves along its lowest modes.
             current = match landing {
                 Some(landing) => landing,
-                None => {
-                    self.solver.leave_unstable(&last).filter(|landing| landing.energy() < energy_before).ok_or(lost)?
-                }
+                None => self
+                    .solver
+                    .leave_unstable(&last, failed_at)
+                    .filter(|landing| landing.energy() < energy_before)
+                    .ok_or(lost)?,
             };
             jumps.push(Jump {
                 length: failed_at,
@@ -1020,7 +1022,7 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
         };
         // Past a bifurcation the path goes on unstable; a real cell leaves it.
         if !state.stable
-            && let Some(landing) = self.solver.leave_unstable(&state)
+            && let Some(landing) = self.solver.leave_unstable(&state, self.solver.length(&state))
         {
             jumps.push(Jump {
                 length: self.solver.length(&state),
@@ -1059,7 +1061,7 @@ fn equilibrium_at_rest(
         return Ok(settled);
     }
     match newton {
-        Ok(unstable) => Ok(solver.leave_unstable(&unstable).unwrap_or(unstable)),
+        Ok(unstable) => Ok(solver.leave_unstable(&unstable, rest_length).unwrap_or(unstable)),
         Err(failure) => Err(SimulationError::LostPath {
             length: failure.length,
             increment: 0,

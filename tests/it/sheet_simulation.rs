@@ -199,6 +199,46 @@ fn at_a_stiff_sheets_branch_point_the_sheet_leaves_along_its_lowest_modes() {
     assert!(run.increments.iter().all(|step| step.stable));
 }
 
+/// A 2 × 1 sheet of a random design (found among random scenes) whose branch ends in its third
+/// increment, at 38.778 mm, where neither descent lands lower.
+fn random_two_by_one_sheet() -> (Design, SimulationSpec) {
+    let text = "[pattern]\nalpha = 58.00630143718034\nbeta = 36.81341074983679\na = 18.612130188143308\n\
+                c = 39.30745676079164\nrest_psi = 47.18690172424354\n\
+                [strings]\nmodulus = 44.637873445937736\narea = 3.227383966561083\n\
+                [tessellation]\nrows = 2\ncolumns = 1\n";
+    let design = Design::from_toml(text, "random-2x1").unwrap();
+    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                mesh = \"N5B8\"\nbending_ratio = 17.30630768510546\nincrements = 17\n";
+    let scene = spec(&design, keys);
+    (design, scene)
+}
+
+/// Where a branch ends and neither descent lands lower, the sheet leaves the branch's last state
+/// along its lowest modes, held at the length the branch could not reach. It used to be held at
+/// the last state's own length, a smallest step short, and landed on the branch itself: lower
+/// than the branch's energy at the failed length by the force's work over that step, so
+/// `simulate` reported it as a jump that changed nothing. This sheet "jumped" at 38.778 mm from
+/// 37.4117 to 37.4107 N·mm with its force, −24.3782 N, unchanged.
+#[test]
+fn leaving_a_branchs_end_lands_at_the_length_it_could_not_reach() {
+    let (design, scene) = random_two_by_one_sheet();
+    let model = BarHingeModel::of_sheet(&design, &scene);
+    let mut solver = PathFollower::new(&model, 1e-9);
+    let rest = solver.rest();
+    let held = solver.length(&rest) - 0.05;
+    let landing = solver.leave_unstable(&rest, held).expect("a landing next to rest");
+    assert!((solver.length(&landing) - held).abs() < 1e-12, "lands at {} mm, not {held} mm", solver.length(&landing));
+    match simulate(&design, &scene, &mut unwatched) {
+        Ok(run) => {
+            for jump in run.increments.iter().flat_map(|step| &step.jumps) {
+                let change = (jump.force_after - jump.force_before).abs();
+                assert!(change > 1e-6 * jump.force_before.abs(), "a jump onto its own branch: {jump:?}");
+            }
+        }
+        Err(failure) => assert!(matches!(failure, morphcut::simulation::SimulationError::LostPath { .. }), "{failure}"),
+    }
+}
+
 /// A Newton solve that stalls gives up, and the step is halved, instead of running on to its cap
 /// and converging, as it sometimes did, on another branch within the work check's allowance. The
 /// stiff sheet squeezed from 72 to 70 mm in 6 increments used to report two jumps, at the ends
