@@ -140,6 +140,12 @@ const ESCAPE_DOUBLINGS: usize = 20;
 const UNSTABLE_MODE_KICK: f64 = 1e-2;
 /// Most unstable modes an unstable state is left along: each costs two descents.
 const MAX_UNSTABLE_MODES: usize = 8;
+/// Saddles a descent may leave along their lowest mode ([`PathFollower::off_saddle`]) before
+/// it gives up. There the gradient vanishes, and a step on the Hessian shifted to positive
+/// definite has no part along the negative eigenvalue's mode: found among random scenes, a
+/// 3 × 1 sheet's descents sat for 150 steps each, 0.53 N/mm shifted, on a saddle 929 N·mm below
+/// where its branch ended, each step 7e-8 mm, and the run stopped with the path lost.
+const MAX_SADDLE_ESCAPES: usize = 4;
 
 /// Equilibria the predictors extrapolate from: two, for the tangent's bend ([`bend`]) and the
 /// fallback secant. Measured on the uniform template at 10 × 10 cells, K_b/K_f = 100, 120
@@ -733,13 +739,16 @@ impl<'a> PathFollower<'a> {
 
     /// Where the cell lands when it jumps with L held at `length`, starting from `coordinates`: a
     /// stable equilibrium reached by descending the energy (Newton steps on a Hessian shifted
-    /// until positive definite, with a backtracking line search), as a damped jump would.
+    /// until positive definite, with a backtracking line search), as a damped jump would. Where
+    /// a shifted step promises no decrease beyond round-off, the descent sits on a saddle and
+    /// leaves it along the lowest mode ([`PathFollower::off_saddle`]).
     pub fn settle(&mut self, mut coordinates: DVector<f64>, length: f64) -> Option<Equilibrium> {
         self.driven.iter().for_each(|&(dof, offset)| coordinates[dof] = self.origin - length + offset);
         let energy = |x: &DVector<f64>| self.model.energies(&positions_of(x)).total();
         // The last iteration's rung on the ladder of shifts, where the next one's search starts.
         let mut rung = 0;
         let mut stuck = 0;
+        let mut saddles_left = MAX_SADDLE_ESCAPES;
         for _ in 0..MAX_SETTLE_ITERATIONS {
             if self.watch.as_ref().is_some_and(|watch| watch.stop.load(Ordering::Relaxed)) {
                 return None;
@@ -754,11 +763,23 @@ impl<'a> PathFollower<'a> {
             let step = -factor.solve(&gradient)?;
             drop(factor);
             let (start, slope) = (assembled.energies.total(), gradient.dot(&step));
-            // Close to a minimum the decrease a step promises drowns in the energy's round-off
-            // and the line search would creep; Newton's method finishes from there.
-            if shift == 0.0 && (step.amax() < self.tolerance || -slope <= ENERGY_ROUND_OFF * start.abs()) {
-                let budget = Budget { iterations: MAX_NEWTON_ITERATIONS, on_stall: OnStall::GoOn };
-                return self.newton(coordinates, budget).filter(|state| state.stable);
+            // Close to a stationary point the decrease a step promises drowns in the energy's
+            // round-off and the line search would creep. At a minimum Newton's method finishes
+            // from there; at a saddle, where the Hessian had to be shifted, the descent leaves
+            // along the lowest mode, which shifted steps cannot follow from where the gradient
+            // vanishes.
+            if step.amax() < self.tolerance || -slope <= ENERGY_ROUND_OFF * start.abs() {
+                if shift == 0.0 {
+                    let budget = Budget { iterations: MAX_NEWTON_ITERATIONS, on_stall: OnStall::GoOn };
+                    return self.newton(coordinates, budget).filter(|state| state.stable);
+                }
+                if saddles_left == 0 {
+                    return None;
+                }
+                saddles_left -= 1;
+                coordinates = self.off_saddle(coordinates, &assembled, start)?;
+                stuck = 0;
+                continue;
             }
             let mut fraction = 1.0;
             let reached = loop {
@@ -797,6 +818,41 @@ impl<'a> PathFollower<'a> {
             }
         }
         None
+    }
+
+    /// Where a descent goes on from the saddle at `coordinates` (its assembly `assembled`, its
+    /// energy `energy`, N·mm): along the Hessian's lowest mode, whichever way lowers the energy
+    /// more, the kick doubled while the energy still falls. `None` where neither way lowers it.
+    fn off_saddle(&self, coordinates: DVector<f64>, assembled: &Assembled, energy: f64) -> Option<DVector<f64>> {
+        let modes = self.system.lowest_modes(&assembled.hessian, 1, SHIFT_START, MAX_SHIFTS)?;
+        let mode = &modes.first()?.1;
+        let energy_at = |kick: f64| {
+            let mut moved = coordinates.clone();
+            self.add_free(&mut moved, &(mode * kick));
+            let reached = self.model.energies(&positions_of(&moved)).total();
+            (moved, reached)
+        };
+        let mut best: Option<(DVector<f64>, f64)> = None;
+        for sign in [1.0, -1.0] {
+            let mut kick = sign * UNSTABLE_MODE_KICK;
+            let (mut moved, mut lowest) = energy_at(kick);
+            if !lower_beyond_round_off(lowest, energy) {
+                continue;
+            }
+            for _ in 0..ESCAPE_DOUBLINGS {
+                kick *= 2.0;
+                let (farther, reached) = energy_at(kick);
+                // A longer kick counts only where its energy is a number, and lower.
+                if reached.is_nan() || reached >= lowest {
+                    break;
+                }
+                (moved, lowest) = (farther, reached);
+            }
+            if best.as_ref().is_none_or(|(_, best)| lowest < *best) {
+                best = Some((moved, lowest));
+            }
+        }
+        best.map(|(moved, _)| moved)
     }
 
     /// Where the cell lands from each of `starts` with L held at `length`

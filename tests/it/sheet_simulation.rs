@@ -239,6 +239,32 @@ fn leaving_a_branchs_end_lands_at_the_length_it_could_not_reach() {
     }
 }
 
+/// A descent that comes to rest on a saddle, where the gradient vanishes and a step on the
+/// shifted Hessian cannot leave, goes on along the Hessian's lowest mode. Both descents of this
+/// 3 × 1 sheet of a random design (found among random scenes) stopped on a saddle 929 N·mm below
+/// where its branch ended at 70.291 mm, and the run stopped there with the path lost; it now
+/// lands 929 N·mm lower and runs to the end.
+#[test]
+fn a_descent_goes_on_from_a_saddle_along_its_lowest_mode() {
+    let text = "[pattern]\nalpha = 70.97101849844091\nbeta = 53.27063638011673\na = 20.843883235811088\n\
+                c = 23.002836637960716\nrest_psi = 48.1778517782006\n\
+                [strings]\nmodulus = 13.307402317385785\narea = 3.1166224788683032\n\
+                [tessellation]\nrows = 3\ncolumns = 1\n";
+    let design = Design::from_toml(text, "random-3x1").unwrap();
+    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                mesh = \"N5B8\"\nbending_ratio = 6802.208708643956\nincrements = 22\n";
+    let run = simulate(&design, &spec(&design, keys), &mut unwatched).expect("the sheet runs to the end");
+    assert_eq!(run.increments.len(), 23);
+    let jumps: Vec<_> = run.increments.iter().flat_map(|step| &step.jumps).collect();
+    let first = jumps.first().expect("the sheet jumps");
+    assert!((first.length - 70.291).abs() < 1e-3, "{jumps:?}");
+    assert!(first.energy_before - first.energy_after > 900.0, "{first:?}");
+    for jump in jumps {
+        assert!(jump.energy_after < jump.energy_before, "{jump:?}");
+    }
+    assert!(run.increments.iter().all(|step| step.stable));
+}
+
 /// A Newton solve that stalls gives up, and the step is halved, instead of running on to its cap
 /// and converging, as it sometimes did, on another branch within the work check's allowance. The
 /// stiff sheet squeezed from 72 to 70 mm in 6 increments used to report two jumps, at the ends
