@@ -140,6 +140,12 @@ const ESCAPE_DOUBLINGS: usize = 20;
 const UNSTABLE_MODE_KICK: f64 = 1e-2;
 /// Most unstable modes an unstable state is left along: each costs two descents.
 const MAX_UNSTABLE_MODES: usize = 8;
+/// How many times farther than the last the descent of [`PathFollower::land_from_beyond`] is
+/// held past a branch's end at each try, from the smallest step, and the tries: the fourth is
+/// 4,096 smallest steps, an increment where it was halved [`MAX_HALVINGS`] times. The cell of
+/// `a_cell_jumps_where_its_fold_is_too_flat_to_leave` lands from 8 smallest steps beyond.
+const BEYOND_GROWTH: f64 = 8.0;
+const BEYOND_TRIES: usize = 4;
 /// Saddles a descent may leave along their lowest mode ([`PathFollower::off_saddle`]) before
 /// it gives up. There the gradient vanishes, and a step on the Hessian shifted to positive
 /// definite has no part along the negative eigenvalue's mode: found among random scenes, a
@@ -853,6 +859,38 @@ impl<'a> PathFollower<'a> {
             }
         }
         best.map(|(moved, _)| moved)
+    }
+
+    /// Where the cell lands after its branch ended at a fold, when no descent at `failed_at` (mm)
+    /// found a lower state: so close to the fold the energy's valley along the fold's mode is
+    /// flat (a cubic), and the descents creep there or stop on the fold's point. From the
+    /// branch's last equilibrium `last`, the descent is held farther on towards `towards`, by
+    /// the smallest step (`smallest_step`, mm) grown [`BEYOND_GROWTH`] times at each try, where
+    /// the valley falls steeply; a landing there is followed back to `failed_at` and taken where
+    /// it is stable there and its energy below `undercut` (N·mm), the branch's at `failed_at`.
+    pub fn land_from_beyond(
+        &mut self,
+        last: &Equilibrium,
+        failed_at: f64,
+        towards: f64,
+        smallest_step: f64,
+        undercut: f64,
+    ) -> Option<Equilibrium> {
+        let direction = (towards - self.length(last)).signum();
+        let mut beyond = smallest_step;
+        for _ in 0..BEYOND_TRIES {
+            beyond *= BEYOND_GROWTH;
+            let Some(landing) = self.settle(last.coordinates.clone(), failed_at + direction * beyond) else {
+                continue;
+            };
+            if let Followed::Reached(back) = self.follow(landing, failed_at)
+                && back.stable
+                && back.energy() < undercut
+            {
+                return Some(back);
+            }
+        }
+        None
     }
 
     /// Where the cell lands from each of `starts` with L held at `length`

@@ -324,8 +324,8 @@ pub enum SimulationError {
     /// The solver found no way on.
     #[error(
         "the bar-and-hinge solver lost the equilibrium path at L = {length:.4} mm (increment {increment}), even with steps of \
-         {smallest_step:.2e} mm, and found no stable state of lower energy to jump to, from there, from the rigid cell's shape or \
-         along its lowest modes; the panels may be too soft for this cell (raise simulation.bending_ratio or \
+         {smallest_step:.2e} mm, and found no stable state of lower energy to jump to, from there, from the rigid cell's shape, \
+         along its lowest modes or from farther on; the panels may be too soft for this cell (raise simulation.bending_ratio or \
          simulation.panel_modulus), or so much stiffer than its creases that double precision cannot balance them (lower \
          them), or simulate up to this L"
     )]
@@ -930,7 +930,8 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
     /// Where the branch ends within the step, the cell jumps there, at the length the smallest
     /// halving could not reach, to a stable state of less energy (settling from where the branch
     /// ended or from the rigid cell; where neither lands lower, leaving the last state along each
-    /// of its lowest modes), and the new branch is followed on to the step's end. Its energy, not
+    /// of its lowest modes; where that does not either, from farther on, followed back
+    /// ([`PathFollower::land_from_beyond`])), and the new branch is followed on to the step's end. Its energy, not
     /// the branch's at the step's end, is what a landing must undercut: a landing branch may pull
     /// harder than the one the cell left.
     fn next_state(
@@ -1004,13 +1005,17 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
             };
             // At a branch point of stiff panels the descent from where the branch ended comes back
             // to it, and the rigid sheet's lies higher: the sheet leaves along its lowest modes.
+            // Where that finds nothing lower either, the fold's valley is too flat at `failed_at`.
+            let lower = |landing: &Equilibrium| landing.energy() < energy_before;
             current = match landing {
                 Some(landing) => landing,
-                None => self
-                    .solver
-                    .leave_unstable(&last, failed_at)
-                    .filter(|landing| landing.energy() < energy_before)
-                    .ok_or(lost)?,
+                None => match self.solver.leave_unstable(&last, failed_at).filter(lower) {
+                    Some(landing) => landing,
+                    None => self
+                        .solver
+                        .land_from_beyond(&last, failed_at, length, smallest_step, energy_before)
+                        .ok_or(lost)?,
+                },
             };
             jumps.push(Jump {
                 length: failed_at,

@@ -199,17 +199,44 @@ fn at_a_stiff_sheets_branch_point_the_sheet_leaves_along_its_lowest_modes() {
     assert!(run.increments.iter().all(|step| step.stable));
 }
 
-/// A 2 × 1 sheet of a random design (found among random scenes) whose branch ends in its third
-/// increment, at 38.778 mm, where neither descent lands lower.
+/// A random design found among random scenes: the pattern's `alpha`, `beta`, `a`, `c` and
+/// `rest_psi`, the bands' `modulus` and `area`, and the sheet's rows and columns.
+struct RandomDesign {
+    pattern: [f64; 5],
+    bands: [f64; 2],
+    sheet: [usize; 2],
+}
+
+impl RandomDesign {
+    fn design(&self) -> Design {
+        let ([alpha, beta, a, c, rest_psi], [modulus, area], [rows, columns]) = (self.pattern, self.bands, self.sheet);
+        let text = format!(
+            "[pattern]\nalpha = {alpha}\nbeta = {beta}\na = {a}\nc = {c}\nrest_psi = {rest_psi}\n\
+             [strings]\nmodulus = {modulus}\narea = {area}\n[tessellation]\nrows = {rows}\ncolumns = {columns}\n"
+        );
+        Design::from_toml(&text, "random").unwrap()
+    }
+}
+
+/// A scene of every effect on `mesh` panels at K_b/K_f = `bending_ratio`, in `increments`.
+fn every_effect(design: &Design, mesh: &str, bending_ratio: f64, increments: usize) -> SimulationSpec {
+    let keys = format!(
+        "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+         mesh = \"{mesh}\"\nbending_ratio = {bending_ratio}\nincrements = {increments}\n"
+    );
+    spec(design, &keys)
+}
+
+/// A 2 × 1 sheet whose branch ends in its third increment, at 38.778 mm, where neither descent
+/// lands lower.
 fn random_two_by_one_sheet() -> (Design, SimulationSpec) {
-    let text = "[pattern]\nalpha = 58.00630143718034\nbeta = 36.81341074983679\na = 18.612130188143308\n\
-                c = 39.30745676079164\nrest_psi = 47.18690172424354\n\
-                [strings]\nmodulus = 44.637873445937736\narea = 3.227383966561083\n\
-                [tessellation]\nrows = 2\ncolumns = 1\n";
-    let design = Design::from_toml(text, "random-2x1").unwrap();
-    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
-                mesh = \"N5B8\"\nbending_ratio = 17.30630768510546\nincrements = 17\n";
-    let scene = spec(&design, keys);
+    let design = RandomDesign {
+        pattern: [58.00630143718034, 36.81341074983679, 18.612130188143308, 39.30745676079164, 47.18690172424354],
+        bands: [44.637873445937736, 3.227383966561083],
+        sheet: [2, 1],
+    }
+    .design();
+    let scene = every_effect(&design, "N5B8", 17.30630768510546, 17);
     (design, scene)
 }
 
@@ -228,15 +255,46 @@ fn leaving_a_branchs_end_lands_at_the_length_it_could_not_reach() {
     let held = solver.length(&rest) - 0.05;
     let landing = solver.leave_unstable(&rest, held).expect("a landing next to rest");
     assert!((solver.length(&landing) - held).abs() < 1e-12, "lands at {} mm, not {held} mm", solver.length(&landing));
-    match simulate(&design, &scene, &mut unwatched) {
-        Ok(run) => {
-            for jump in run.increments.iter().flat_map(|step| &step.jumps) {
-                let change = (jump.force_after - jump.force_before).abs();
-                assert!(change > 1e-6 * jump.force_before.abs(), "a jump onto its own branch: {jump:?}");
-            }
-        }
-        Err(failure) => assert!(matches!(failure, morphcut::simulation::SimulationError::LostPath { .. }), "{failure}"),
+    let run = simulate(&design, &scene, &mut unwatched).expect("the sheet runs to the end");
+    let jumps: Vec<_> = run.increments.iter().flat_map(|step| &step.jumps).collect();
+    assert!(jumps.iter().any(|jump| (jump.length - 38.778).abs() < 1e-3), "{jumps:?}");
+    for jump in jumps {
+        let change = (jump.force_after - jump.force_before).abs();
+        assert!(change > 1e-6 * jump.force_before.abs(), "a jump onto its own branch: {jump:?}");
+        assert!(jump.energy_after < jump.energy_before, "{jump:?}");
     }
+}
+
+/// Where a branch ends so close to its fold that the energy's valley along the fold's mode is
+/// flat, and no descent held there finds a lower state, the cell is held farther on, lands, and
+/// its landing is followed back. This cell of a random design (found among random scenes, N4B5
+/// panels at K_b/K_f = 276) lost its path at 15.670 mm in 20 and in 480 increments, its descents
+/// stopped on the fold's point, while in 120 it jumped at 15.664 mm from 1216.6 to 19.1 N·mm. In
+/// 20 it now lands on the branch 120 land on: their energies differ by the branch's work
+/// between the two lengths.
+#[test]
+fn a_cell_jumps_where_its_fold_is_too_flat_to_leave() {
+    let design = RandomDesign {
+        pattern: [73.40421492287943, 53.31681923661619, 22.256809445414035, 33.682778636216945, 21.825482603348274],
+        bands: [41.69649728826189, 1.1142650883995664],
+        sheet: [1, 1],
+    }
+    .design();
+    let largest_jump = |increments: usize| {
+        let scene = every_effect(&design, "N4B5", 275.9776587761192, increments);
+        let run = simulate(&design, &scene, &mut unwatched).expect("the cell runs to the end");
+        let jumps = run.increments.into_iter().flat_map(|step| step.jumps);
+        jumps.max_by(|a, b| (a.energy_before - a.energy_after).total_cmp(&(b.energy_before - b.energy_after)))
+    };
+    let coarse = largest_jump(20).expect("the cell jumps in 20 increments");
+    let fine = largest_jump(120).expect("the cell jumps in 120 increments");
+    assert!((coarse.length - 15.670).abs() < 1e-3 && coarse.energy_after < 20.0, "{coarse:?}");
+    let work = coarse.force_after * (coarse.length - fine.length);
+    assert!(
+        ((coarse.energy_after - fine.energy_after) - work).abs() < 1e-3,
+        "{coarse:?} against {fine:?}: the landings are {} N·mm apart, the work between them {work} N·mm",
+        coarse.energy_after - fine.energy_after
+    );
 }
 
 /// A descent that comes to rest on a saddle, where the gradient vanishes and a step on the
@@ -246,14 +304,14 @@ fn leaving_a_branchs_end_lands_at_the_length_it_could_not_reach() {
 /// lands 929 N·mm lower and runs to the end.
 #[test]
 fn a_descent_goes_on_from_a_saddle_along_its_lowest_mode() {
-    let text = "[pattern]\nalpha = 70.97101849844091\nbeta = 53.27063638011673\na = 20.843883235811088\n\
-                c = 23.002836637960716\nrest_psi = 48.1778517782006\n\
-                [strings]\nmodulus = 13.307402317385785\narea = 3.1166224788683032\n\
-                [tessellation]\nrows = 3\ncolumns = 1\n";
-    let design = Design::from_toml(text, "random-3x1").unwrap();
-    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
-                mesh = \"N5B8\"\nbending_ratio = 6802.208708643956\nincrements = 22\n";
-    let run = simulate(&design, &spec(&design, keys), &mut unwatched).expect("the sheet runs to the end");
+    let design = RandomDesign {
+        pattern: [70.97101849844091, 53.27063638011673, 20.843883235811088, 23.002836637960716, 48.1778517782006],
+        bands: [13.307402317385785, 3.1166224788683032],
+        sheet: [3, 1],
+    }
+    .design();
+    let scene = every_effect(&design, "N5B8", 6802.208708643956, 22);
+    let run = simulate(&design, &scene, &mut unwatched).expect("the sheet runs to the end");
     assert_eq!(run.increments.len(), 23);
     let jumps: Vec<_> = run.increments.iter().flat_map(|step| &step.jumps).collect();
     let first = jumps.first().expect("the sheet jumps");
