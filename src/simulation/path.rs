@@ -864,10 +864,11 @@ impl<'a> PathFollower<'a> {
     /// Where the cell lands after its branch ended at a fold, when no descent at `failed_at` (mm)
     /// found a lower state: so close to the fold the energy's valley along the fold's mode is
     /// flat (a cubic), and the descents creep there or stop on the fold's point. From the
-    /// branch's last equilibrium `last`, the descent is held farther on towards `towards`, by
-    /// the smallest step (`smallest_step`, mm) grown [`BEYOND_GROWTH`] times at each try, where
-    /// the valley falls steeply; a landing there is followed back to `failed_at` and taken where
-    /// it is stable there and its energy below `undercut` (N·mm), the branch's at `failed_at`.
+    /// branch's last equilibrium `last`, the descent is held farther on, the way the loading goes
+    /// to `towards` (mm), by the smallest step (`smallest_step`, mm) grown [`BEYOND_GROWTH`]
+    /// times at each try (the last try an increment on, which may pass `towards`), where the
+    /// valley falls steeply; a landing there is followed back to `failed_at` and taken where it
+    /// is stable there and its energy below `undercut` (N·mm), the branch's at `failed_at`.
     pub fn land_from_beyond(
         &mut self,
         last: &Equilibrium,

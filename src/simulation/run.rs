@@ -931,9 +931,9 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
     /// halving could not reach, to a stable state of less energy (settling from where the branch
     /// ended or from the rigid cell; where neither lands lower, leaving the last state along each
     /// of its lowest modes; where that does not either, from farther on, followed back
-    /// ([`PathFollower::land_from_beyond`])), and the new branch is followed on to the step's end. Its energy, not
-    /// the branch's at the step's end, is what a landing must undercut: a landing branch may pull
-    /// harder than the one the cell left.
+    /// ([`PathFollower::land_from_beyond`])), and the new branch is followed on to the step's
+    /// end. Its energy, not the branch's at the step's end, is what a landing must undercut: a
+    /// landing branch may pull harder than the one the cell left.
     fn next_state(
         &mut self,
         state: Equilibrium,
