@@ -793,20 +793,11 @@ impl<'a> PathFollower<'a> {
                 self.add_free(&mut trial, &(&step * fraction));
                 let reached = energy(&trial);
                 if reached <= start + ARMIJO * fraction * slope {
-                    let (mut best, mut lowest) = (trial, reached);
-                    if fraction == 1.0 && shift > 0.0 {
-                        let mut multiple = 2.0;
-                        for _ in 0..ESCAPE_DOUBLINGS {
-                            let mut longer = coordinates.clone();
-                            self.add_free(&mut longer, &(&step * multiple));
-                            let energy = energy(&longer);
-                            // A longer step counts only where its energy is a number, and lower.
-                            if energy.is_nan() || energy >= lowest {
-                                break;
-                            }
-                            (best, lowest, multiple) = (longer, energy, 2.0 * multiple);
-                        }
-                    }
+                    let (best, lowest) = if fraction == 1.0 && shift > 0.0 {
+                        self.doubled_while_falling(&coordinates, &step, 1.0, (trial, reached))
+                    } else {
+                        (trial, reached)
+                    };
                     coordinates = best;
                     break lowest;
                 }
@@ -832,33 +823,51 @@ impl<'a> PathFollower<'a> {
     fn off_saddle(&self, coordinates: DVector<f64>, assembled: &Assembled, energy: f64) -> Option<DVector<f64>> {
         let modes = self.system.lowest_modes(&assembled.hessian, 1, SHIFT_START, MAX_SHIFTS)?;
         let mode = &modes.first()?.1;
-        let energy_at = |kick: f64| {
-            let mut moved = coordinates.clone();
-            self.add_free(&mut moved, &(mode * kick));
-            let reached = self.model.energies(&positions_of(&moved)).total();
-            (moved, reached)
-        };
         let mut best: Option<(DVector<f64>, f64)> = None;
         for sign in [1.0, -1.0] {
-            let mut kick = sign * UNSTABLE_MODE_KICK;
-            let (mut moved, mut lowest) = energy_at(kick);
-            if !lower_beyond_round_off(lowest, energy) {
+            let kick = sign * UNSTABLE_MODE_KICK;
+            let kicked = self.moved(&coordinates, mode, kick);
+            if !lower_beyond_round_off(kicked.1, energy) {
                 continue;
             }
-            for _ in 0..ESCAPE_DOUBLINGS {
-                kick *= 2.0;
-                let (farther, reached) = energy_at(kick);
-                // A longer kick counts only where its energy is a number, and lower.
-                if reached.is_nan() || reached >= lowest {
-                    break;
-                }
-                (moved, lowest) = (farther, reached);
-            }
+            let (moved, lowest) = self.doubled_while_falling(&coordinates, mode, kick, kicked);
             if best.as_ref().is_none_or(|(_, best)| lowest < *best) {
                 best = Some((moved, lowest));
             }
         }
         best.map(|(moved, _)| moved)
+    }
+
+    /// `coordinates` moved by `direction` times `multiple` on the free coordinates, and the
+    /// energy there (N·mm).
+    fn moved(&self, coordinates: &DVector<f64>, direction: &DVector<f64>, multiple: f64) -> (DVector<f64>, f64) {
+        let mut moved = coordinates.clone();
+        self.add_free(&mut moved, &(direction * multiple));
+        let energy = self.model.energies(&positions_of(&moved)).total();
+        (moved, energy)
+    }
+
+    /// From `reached`, `coordinates` moved by `direction` times `multiple` and its energy, the
+    /// move doubled while the energy still falls, at most [`ESCAPE_DOUBLINGS`] times: the
+    /// farthest such point and its energy (N·mm).
+    fn doubled_while_falling(
+        &self,
+        coordinates: &DVector<f64>,
+        direction: &DVector<f64>,
+        mut multiple: f64,
+        reached: (DVector<f64>, f64),
+    ) -> (DVector<f64>, f64) {
+        let (mut best, mut lowest) = reached;
+        for _ in 0..ESCAPE_DOUBLINGS {
+            multiple *= 2.0;
+            let (longer, energy) = self.moved(coordinates, direction, multiple);
+            // A longer move counts only where its energy is a number, and lower.
+            if energy.is_nan() || energy >= lowest {
+                break;
+            }
+            (best, lowest) = (longer, energy);
+        }
+        (best, lowest)
     }
 
     /// Where the cell lands after its branch ended at a fold, when no descent at `failed_at` (mm)
