@@ -6,7 +6,9 @@
 //! block's lower triangle is ordered once, by approximate minimum degree or by nested dissection
 //! of the mesh ([`super::ordering`]), whichever factorization takes less work, stored in that
 //! order in a fixed compressed-column pattern with its symbolic factorization, and factored
-//! numerically at every iteration. The factor of the last stability check, dense or sparse, is
+//! numerically at every iteration; from [`HALVES_FROM_DOFS`] free coordinates, a block ordered
+//! by nested dissection is factored as two halves side by side and the separator between them
+//! ([`super::separated_halves`]). The factor of the last stability check, dense or sparse, is
 //! kept for the same stiffness, which the path follower's next predictor factors again, and
 //! every sparse factorization reuses one scratch buffer and the storage of the factors dropped
 //! before it. A fork of a system shares its ordered block and symbolic factorization and has
@@ -17,6 +19,7 @@
 //! through a C library) for its own AMD, its supernodal kernels and its upkeep.
 
 use super::ordering::nested_dissection;
+use super::separated_halves::SeparatedHalves;
 use super::stiffness::{BlockPattern, SparseStiffness, Stiffness};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
@@ -83,6 +86,44 @@ struct OrderedBlock {
     /// Where each free coordinate comes in the ordering.
     position: Vec<usize>,
     symbolic: SymbolicCholesky<usize>,
+    /// Where the block is factored as two halves side by side ([`HALVES_FROM_DOFS`]), its
+    /// halves and their separator; `symbolic` then only sizes the work.
+    halves: Option<SeparatedHalves>,
+}
+
+impl OrderedBlock {
+    /// The free block of `n` coordinates stored under `ordering`, its lower triangle given by
+    /// `entries` with each free coordinate at its position, `position[k]` for the k-th
+    /// ([`free_lower_triangle`]); in halves ([`SeparatedHalves`]) at the sizes of `first_cut`
+    /// where given, and where they part it.
+    fn under(
+        n: usize,
+        entries: &dyn Fn(&[usize]) -> Triples,
+        ordering: &SymbolicCholesky<usize>,
+        first_cut: Option<[usize; 3]>,
+    ) -> OrderedBlock {
+        // position[k]: where free coordinate k comes in the ordering.
+        let position: Vec<usize> = match ordering.perm() {
+            Some(perm) => perm.arrays().1.to_vec(),
+            None => (0..n).collect(),
+        };
+        let (col_ptr, row_idx, source) = compressed_columns(n, &entries(&position));
+        let diagonal =
+            (0..n).map(|j| col_ptr[j] + row_idx[col_ptr[j]..col_ptr[j + 1]].partition_point(|&r| r < j)).collect();
+        let symbolic = symbolic_in_order(n, &col_ptr, &row_idx);
+        debug_assert_eq!(symbolic.len_val(), ordering.len_val(), "the stored order is the ordering");
+        let block = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let halves = first_cut.and_then(|first_cut| SeparatedHalves::new(&block, first_cut, symbolic_in_order));
+        OrderedBlock { block, source, diagonal, position, symbolic, halves }
+    }
+
+    /// The multiply-adds of one factorization on the longer of its threads.
+    fn work(&self) -> f64 {
+        match &self.halves {
+            Some(halves) => halves.work(factorization_work),
+            None => factorization_work(&self.symbolic),
+        }
+    }
 }
 
 /// The scratch memory of faer's numeric factorization and solve, and the storage of factors
@@ -93,6 +134,8 @@ struct OrderedBlock {
 #[derive(Default)]
 struct Workspace {
     scratch: Option<MemBuffer>,
+    /// The halves' and their separator's, where the block is factored in halves.
+    halves_scratch: Option<[MemBuffer; 3]>,
     spare_values: Vec<Vec<f64>>,
 }
 
@@ -101,6 +144,15 @@ impl std::fmt::Debug for Workspace {
         f.debug_struct("Workspace").field("spare_values", &self.spare_values.len()).finish_non_exhaustive()
     }
 }
+
+/// Free coordinates from which a block ordered by nested dissection is factored as two halves
+/// side by side ([`SeparatedHalves`]). Measured on the square sheets without strings of
+/// `examples/simulation_scale.rs` (2026-12-24, one run each): the 16 × 16 sheet (6,302 free
+/// coordinates), the smallest the dissection orders, took 1.62 s in halves against 2.20 s whole
+/// over its first 40 increments. The 12 × 12 and 14 × 14 sheets, which AMD orders, forced into
+/// halves took 1.26 and 1.03 s against 1.27 and 0.95 s, and 2.21 and 2.15 s against 1.70 and
+/// 2.73 s, alternating: no gain to tell.
+const HALVES_FROM_DOFS: usize = 6_000;
 
 /// Factors' storages kept for reuse: the path follower holds at most two factors at once.
 const SPARE_FACTORS: usize = 2;
@@ -139,6 +191,9 @@ fn compressed_columns(n: usize, entries: &[(usize, usize, usize)]) -> (Vec<usize
     (col_ptr, entries.iter().map(|e| e.1).collect(), entries.iter().map(|e| e.2).collect())
 }
 
+/// Stored entries as (column, row, slot), sorted by column, then row.
+type Triples = Vec<(usize, usize, usize)>;
+
 /// The lower triangle of `pattern`'s block on the free coordinates `free` (each one's index in
 /// `free` at `reduced_index[dof]`, `usize::MAX` for the others), as (column, row, slot) sorted,
 /// each free coordinate at `position` of its index.
@@ -147,7 +202,7 @@ fn free_lower_triangle(
     free: &[usize],
     reduced_index: &[usize],
     position: &dyn Fn(usize) -> usize,
-) -> Vec<(usize, usize, usize)> {
+) -> Triples {
     let mut lower: Vec<(usize, usize, usize)> = Vec::new();
     for &dof in free {
         let column = position(reduced_index[dof]);
@@ -166,26 +221,43 @@ fn free_lower_triangle(
 
 /// The symbolic factorization, under the nested-dissection order of `pattern`'s nodes at
 /// `positions` (mm), of the free block whose lower triangle, in the free coordinates' own order,
-/// is `lower` (column pointers, row indices). A node's free coordinates stay together, in its
-/// order.
+/// is `lower` (column pointers, row indices), with how many free coordinates the order's first
+/// cut puts in each of its parts ([`super::ordering::Dissection::first_cut`]). A node's free
+/// coordinates stay together, in its order.
 fn dissection_ordering(
     pattern: &BlockPattern,
     positions: &[Vector3<f64>],
     free: &[usize],
     reduced_index: &[usize],
     lower: (&[usize], &[usize]),
-) -> SymbolicCholesky<usize> {
+) -> (SymbolicCholesky<usize>, [usize; 3]) {
     let mut nodes: Vec<usize> = free.iter().map(|&dof| dof / 3).collect();
     nodes.dedup();
-    let forward: Vec<usize> = nested_dissection(&nodes, positions, pattern.neighbours())
-        .into_iter()
-        .flat_map(|node| (3 * node..3 * node + 3).map(|dof| reduced_index[dof]))
-        .filter(|&k| k != usize::MAX)
-        .collect();
+    let dissection = nested_dissection(&nodes, positions, pattern.neighbours());
+    let free_of = |node: usize| (3 * node..3 * node + 3).map(|dof| reduced_index[dof]).filter(|&k| k != usize::MAX);
+    let forward: Vec<usize> = dissection.order.iter().flat_map(|&node| free_of(node)).collect();
+    let [lower_nodes, upper_nodes, _] = dissection.first_cut;
+    let count = |nodes: &[usize]| nodes.iter().map(|&node| free_of(node).count()).sum::<usize>();
+    let lower_part = count(&dissection.order[..lower_nodes]);
+    let upper_part = count(&dissection.order[lower_nodes..lower_nodes + upper_nodes]);
+    let first_cut = [lower_part, upper_part, forward.len() - lower_part - upper_part];
     let mut inverse = vec![0; forward.len()];
     forward.iter().enumerate().for_each(|(place, &k)| inverse[k] = place);
     let ordering = SymmetricOrdering::Custom(PermRef::new_checked(&forward, &inverse, free.len()));
-    symbolic_factorization(free.len(), lower, Side::Lower, ordering)
+    (symbolic_factorization(free.len(), lower, Side::Lower, ordering), first_cut)
+}
+
+/// The symbolic factorization of the `n` × `n` lower triangle (column pointers, row indices)
+/// in the order it is stored. Without an ordering, faer's symbolic factorization reads the upper
+/// triangle whatever side it is told: it is given the lower one transposed.
+fn symbolic_in_order(n: usize, col_ptr: &[usize], row_idx: &[usize]) -> SymbolicCholesky<usize> {
+    let mut upper: Vec<(usize, usize, usize)> = (0..n)
+        .flat_map(|j| (col_ptr[j]..col_ptr[j + 1]).map(move |k| (j, k)))
+        .map(|(j, k)| (row_idx[k], j, k))
+        .collect();
+    upper.sort_unstable();
+    let (upper_col_ptr, upper_row_idx, _) = compressed_columns(n, &upper);
+    symbolic_factorization(n, (&upper_col_ptr, &upper_row_idx), Side::Upper, SymmetricOrdering::Identity)
 }
 
 /// The multiply-adds a numeric factorization under `symbolic` takes, to leading order: the
@@ -243,9 +315,21 @@ impl ReducedSystem {
     /// The system on coordinates `free` of a model whose stiffness is dense, or sparse in
     /// `pattern`: then its ordering and symbolic factorization, the ordering by nested
     /// dissection where the nodes' `positions` (mm) are given and its factorization takes less
-    /// work than under AMD.
+    /// work than under AMD, and then from [`HALVES_FROM_DOFS`] free coordinates factored in two
+    /// halves side by side.
     pub fn new(pattern: Option<&BlockPattern>, positions: Option<&[Vector3<f64>]>, free: Vec<usize>) -> ReducedSystem {
-        let sparse = pattern.map(|pattern| SparsePlan::new(pattern, positions, &free));
+        ReducedSystem::halved_from(pattern, positions, free, HALVES_FROM_DOFS)
+    }
+
+    /// [`ReducedSystem::new`], a block ordered by nested dissection factored in halves from
+    /// `halves_from` free coordinates.
+    fn halved_from(
+        pattern: Option<&BlockPattern>,
+        positions: Option<&[Vector3<f64>]>,
+        free: Vec<usize>,
+        halves_from: usize,
+    ) -> ReducedSystem {
+        let sparse = pattern.map(|pattern| SparsePlan::new(pattern, positions, &free, halves_from));
         let mut free_runs: Vec<std::ops::Range<usize>> = Vec::new();
         for &dof in &free {
             match free_runs.last_mut() {
@@ -602,46 +686,37 @@ impl SparsePlan {
     /// The plan of the free block of `pattern` on `free`: ordered by AMD or, with the nodes'
     /// `positions` (mm), by nested dissection where that takes less work ([`nested_dissection`]),
     /// then stored in that order, so that each numeric factorization starts from the ordered
-    /// block instead of permuting it again.
-    fn new(pattern: &BlockPattern, positions: Option<&[Vector3<f64>]>, free: &[usize]) -> SparsePlan {
+    /// block instead of permuting it again. From `halves_from` free coordinates on, the nested
+    /// dissection's block is factored in halves ([`SeparatedHalves`]), and its work counted on
+    /// the longer of their threads.
+    fn new(
+        pattern: &BlockPattern,
+        positions: Option<&[Vector3<f64>]>,
+        free: &[usize],
+        halves_from: usize,
+    ) -> SparsePlan {
         let mut reduced_index = vec![usize::MAX; pattern.dofs()];
         for (k, &dof) in free.iter().enumerate() {
             reduced_index[dof] = k;
         }
         let n = free.len();
-        let entries = |position: &dyn Fn(usize) -> usize| free_lower_triangle(pattern, free, &reduced_index, position);
-        let (col_ptr, row_idx, _) = compressed_columns(n, &entries(&|k| k));
+        let entries = |position: &[usize]| free_lower_triangle(pattern, free, &reduced_index, &|k| position[k]);
+        let (col_ptr, row_idx, _) = compressed_columns(n, &free_lower_triangle(pattern, free, &reduced_index, &|k| k));
         let amd = symbolic_factorization(n, (&col_ptr, &row_idx), Side::Lower, SymmetricOrdering::Amd);
-        // The nested dissection where its factorization takes less work than AMD's (on large
-        // sheets).
-        let ordering = match positions {
+        // The nested dissection, in halves on large sheets, where its factorization takes less
+        // work than AMD's on the longer of its threads.
+        let by_amd = || OrderedBlock::under(n, &entries, &amd, None);
+        let ordered = match positions {
             Some(positions) => {
-                let dissection = dissection_ordering(pattern, positions, free, &reduced_index, (&col_ptr, &row_idx));
-                if factorization_work(&dissection) < factorization_work(&amd) { dissection } else { amd }
+                let (dissection, first_cut) =
+                    dissection_ordering(pattern, positions, free, &reduced_index, (&col_ptr, &row_idx));
+                let halved = Some(first_cut).filter(|_| n >= halves_from);
+                let by_dissection = OrderedBlock::under(n, &entries, &dissection, halved);
+                if by_dissection.work() < factorization_work(&amd) { by_dissection } else { by_amd() }
             }
-            None => amd,
+            None => by_amd(),
         };
-        // position[k]: where free coordinate k comes in the ordering.
-        let position: Vec<usize> = match ordering.perm() {
-            Some(perm) => perm.arrays().1.to_vec(),
-            None => (0..n).collect(),
-        };
-        let (col_ptr, row_idx, source) = compressed_columns(n, &entries(&|k| position[k]));
-        let diagonal =
-            (0..n).map(|j| col_ptr[j] + row_idx[col_ptr[j]..col_ptr[j + 1]].partition_point(|&r| r < j)).collect();
-        // Without an ordering, faer's symbolic factorization reads the upper triangle whatever
-        // side it is told: the lower one transposed.
-        let mut upper: Vec<(usize, usize, usize)> = (0..n)
-            .flat_map(|j| (col_ptr[j]..col_ptr[j + 1]).map(move |k| (j, k)))
-            .map(|(j, k)| (row_idx[k], j, k))
-            .collect();
-        upper.sort_unstable();
-        let (upper_col_ptr, upper_row_idx, _) = compressed_columns(n, &upper);
-        let symbolic =
-            symbolic_factorization(n, (&upper_col_ptr, &upper_row_idx), Side::Upper, SymmetricOrdering::Identity);
-        debug_assert_eq!(symbolic.len_val(), ordering.len_val(), "the stored order is the ordering");
-        let block = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        let ordered = Arc::new(OrderedBlock { block, source, diagonal, position, symbolic });
+        let ordered = Arc::new(ordered);
         SparsePlan { ordered, kept: RefCell::new(None), workspace: RefCell::new(Workspace::default()) }
     }
 
@@ -703,6 +778,19 @@ impl SparsePlan {
         let mut workspace = self.workspace.borrow_mut();
         // faer fills the storage before it factors.
         let spare = workspace.spare_values.pop();
+        if let Some(halves) = &self.ordered.halves {
+            let mut values = spare.unwrap_or_else(|| vec![0.0; halves.value_count()]);
+            let scratch = workspace.halves_scratch.get_or_insert_with(|| halves.scratch());
+            let negative_pivots = halves.factor(block, &mut values, scratch);
+            drop(workspace);
+            return match negative_pivots {
+                Some(negative_pivots) => Some((values, negative_pivots)),
+                None => {
+                    self.recycle(values);
+                    None
+                }
+            };
+        }
         let mut l_values = spare.unwrap_or_else(|| vec![0.0; self.ordered.symbolic.len_val()]);
         let scratch = self.scratch(&mut workspace);
         let factored = self
@@ -759,6 +847,14 @@ impl SparsePlan {
     /// The solution of the free block's system for `rhs`, in the free coordinates' order: the
     /// factor works in the ordering's.
     fn solve(&self, l_values: &[f64], rhs: &DVector<f64>) -> DVector<f64> {
+        if let Some(halves) = &self.ordered.halves {
+            let mut x = vec![0.0; rhs.len()];
+            for (k, &at) in self.ordered.position.iter().enumerate() {
+                x[at] = rhs[k];
+            }
+            halves.solve(l_values, &mut x);
+            return DVector::from_iterator(rhs.len(), self.ordered.position.iter().map(|&at| x[at]));
+        }
         let mut x = Mat::zeros(rhs.len(), 1);
         for (k, &at) in self.ordered.position.iter().enumerate() {
             x[(at, 0)] = rhs[k];
@@ -849,13 +945,9 @@ mod tests {
             free.iter().enumerate().for_each(|(k, &dof)| reduced_index[dof] = k);
             let lower = free_lower_triangle(pattern, &free, &reduced_index, &|k| k);
             let (col_ptr, row_idx, _) = compressed_columns(free.len(), &lower);
-            let dissection = factorization_work(&dissection_ordering(
-                pattern,
-                &positions,
-                &free,
-                &reduced_index,
-                (&col_ptr, &row_idx),
-            ));
+            let dissection = factorization_work(
+                &dissection_ordering(pattern, &positions, &free, &reduced_index, (&col_ptr, &row_idx)).0,
+            );
             assert_eq!(dissection < work(&amd), dissection_wins, "{side} × {side} nodes");
             let chosen = ReducedSystem::new(Some(pattern), Some(&positions), free.clone());
             assert_eq!(work(&chosen), work(&amd).min(dissection), "{side} × {side} nodes");
@@ -930,6 +1022,48 @@ mod tests {
             let reused = sparse_system.factor(&stiffer, 0.0).unwrap().solve(&rhs);
             assert_eq!(reused, fresh.factor(&stiffer, 0.0).unwrap().solve(&rhs));
         }
+    }
+
+    /// A block ordered by nested dissection and factored as two halves side by side solves as
+    /// the whole block's factor does and counts as many negative eigenvalues, whether the block
+    /// is definite or not, and its factor is kept and reused as the whole one's is.
+    #[test]
+    fn the_halves_solve_as_the_whole_block_and_count_its_negative_eigenvalues() {
+        let (stiffness, positions, free) = grid(40);
+        let pattern = pattern_of(&stiffness).expect("sparse");
+        let whole = ReducedSystem::halved_from(Some(pattern), Some(&positions), free.clone(), usize::MAX);
+        let halved = ReducedSystem::halved_from(Some(pattern), Some(&positions), free.clone(), 0);
+        let halves = |system: &ReducedSystem| system.sparse.as_ref().expect("sparse").ordered.halves.is_some();
+        assert!(halves(&halved) && !halves(&whole));
+        // Each half's last supernode, measured, reaches into the separator: it is solved column
+        // by column, the others by faer's dense kernels.
+        let rhs = DVector::from_fn(free.len(), |i, _| ((i * 37) % 11) as f64 - 5.0);
+        let mut negatives = Vec::new();
+        // Shifts that make none, a few and many of the grid's eigenvalues negative, where LDLᵀ
+        // without pivoting still solves it (checked below; at −14.5 it does not, whole or in
+        // halves).
+        for shift in [0.0, -6.0, -9.0, -12.5] {
+            let (whole_factor, halved_factor) = (
+                whole.factor(&stiffness, shift).expect("nonsingular"),
+                halved.factor(&stiffness, shift).expect("nonsingular"),
+            );
+            assert_eq!(halved_factor.negative_eigenvalues(), whole_factor.negative_eigenvalues(), "shift {shift}");
+            negatives.push(halved_factor.negative_eigenvalues().expect("sparse"));
+            let (x, y) = (halved_factor.solve(&rhs).expect("finite"), whole_factor.solve(&rhs).expect("finite"));
+            let residual = |x: &DVector<f64>| (halved.product(&stiffness, x) + x * shift - &rhs).amax();
+            assert!(residual(&y) <= 1e-12 * rhs.amax(), "shift {shift}: the whole factor's residual {}", residual(&y));
+            assert!(residual(&x) <= 1e-12 * rhs.amax(), "shift {shift}: the halves' residual {}", residual(&x));
+            assert!((&x - &y).amax() <= 1e-12 * y.amax(), "shift {shift}");
+        }
+        assert_eq!(negatives[0], 0);
+        assert!(negatives.windows(2).all(|pair| pair[0] < pair[1]), "{negatives:?}");
+        // A stability check keeps its factor for the same stiffness; a dropped one's storage is
+        // factored in again, to the same numbers.
+        let first = halved.factor(&stiffness, 0.0).expect("nonsingular").solve(&rhs);
+        assert!(halved.is_positive_definite(&stiffness));
+        assert_eq!(halved.factor(&stiffness, 0.0).expect("kept").solve(&rhs), first);
+        assert!(!halved.sparse.as_ref().expect("sparse").workspace.borrow().spare_values.is_empty());
+        assert_eq!(halved.factor(&stiffness, 0.0).expect("nonsingular").solve(&rhs), first);
     }
 
     /// faer's dense Cholesky with nalgebra's substitutions solves as nalgebra's Cholesky, fails

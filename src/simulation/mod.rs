@@ -25,6 +25,7 @@ mod rigid;
 mod rotational_spring;
 mod run;
 mod scene;
+mod separated_halves;
 mod stiffness;
 
 pub use crate::pattern::{FoldAngle, HingeMatrix, fold_angle, fold_angle_hessian};

@@ -26,19 +26,30 @@ use nalgebra::Vector3;
 /// left as it comes.
 pub(super) const LEAF_NODES: usize = 8;
 
+/// A nested-dissection order of a set of nodes, and its first cut.
+pub(super) struct Dissection {
+    /// The nodes, each once.
+    pub order: Vec<usize>,
+    /// How many nodes come in the first cut's lower part, its upper part and their separator,
+    /// in that order at the head of `order`: no node of the lower part couples to one of the
+    /// upper part. A set of [`LEAF_NODES`] or fewer is not cut: all its nodes are counted in
+    /// the first.
+    pub first_cut: [usize; 3],
+}
+
 /// The nodes `nodes` in nested-dissection order, by their `positions` (mm) and the nodes each
 /// couples to, `neighbours[node]`. Each set is split at its median node along the axis of its
 /// largest extent; the nodes of the upper part that couple to the lower part are its separator,
 /// numbered after both parts.
-pub(super) fn nested_dissection(nodes: &[usize], positions: &[Vector3<f64>], neighbours: &[Vec<usize>]) -> Vec<usize> {
+pub(super) fn nested_dissection(nodes: &[usize], positions: &[Vector3<f64>], neighbours: &[Vec<usize>]) -> Dissection {
     let mut order = Vec::with_capacity(nodes.len());
     let mut lower = vec![false; positions.len()];
-    dissect(nodes.to_vec(), positions, neighbours, &mut lower, &mut order);
-    order
+    let first_cut = dissect(nodes.to_vec(), positions, neighbours, &mut lower, &mut order);
+    Dissection { order, first_cut }
 }
 
-/// Appends `set`'s nodes to `order`, cut as [`nested_dissection`] says. `lower` is all false
-/// on entry and on return. Each call recurses on sets strictly smaller than its own (the lower
+/// Appends `set`'s nodes to `order`, cut as [`nested_dissection`] says, and returns the sizes
+/// of its cut's parts ([`Dissection::first_cut`]). `lower` is all false on entry and on return. Each call recurses on sets strictly smaller than its own (the lower
 /// part holds half of it, the upper part less than all), so the recursion ends.
 fn dissect(
     mut set: Vec<usize>,
@@ -46,10 +57,11 @@ fn dissect(
     neighbours: &[Vec<usize>],
     lower: &mut [bool],
     order: &mut Vec<usize>,
-) {
+) -> [usize; 3] {
     if set.len() <= LEAF_NODES {
+        let size = set.len();
         order.extend(set);
-        return;
+        return [size, 0, 0];
     }
     let extent = |axis: usize| {
         let (low, high) = set.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), &n| {
@@ -65,9 +77,11 @@ fn dissect(
     let (separator, rest): (Vec<usize>, Vec<usize>) =
         upper.into_iter().partition(|&n| neighbours[n].iter().any(|&m| lower[m]));
     set.iter().for_each(|&n| lower[n] = false);
+    let sizes = [set.len(), rest.len(), separator.len()];
     dissect(set, positions, neighbours, lower, order);
     dissect(rest, positions, neighbours, lower, order);
     order.extend(separator);
+    sizes
 }
 
 #[cfg(test)]
@@ -97,7 +111,7 @@ mod tests {
     fn every_node_is_ordered_once() {
         let (positions, neighbours) = grid(20, 20);
         let nodes: Vec<usize> = (0..400).filter(|n| n % 7 != 3).collect();
-        let mut order = nested_dissection(&nodes, &positions, &neighbours);
+        let mut order = nested_dissection(&nodes, &positions, &neighbours).order;
         order.sort_unstable();
         assert_eq!(order, nodes);
     }
@@ -109,7 +123,8 @@ mod tests {
         // comes between them.
         let (positions, neighbours) = grid(20, 10);
         let nodes: Vec<usize> = (0..200).collect();
-        let order = nested_dissection(&nodes, &positions, &neighbours);
+        let Dissection { order, first_cut } = nested_dissection(&nodes, &positions, &neighbours);
+        assert_eq!(first_cut, [100, 90, 10]);
         let column = |n: usize| n % 20;
         assert!(order[..100].iter().all(|&n| column(n) < 10));
         assert!(order[100..190].iter().all(|&n| column(n) > 10));
@@ -124,12 +139,13 @@ mod tests {
     fn sets_of_a_leaf_or_less_keep_their_order_and_coincident_nodes_still_split() {
         let (positions, neighbours) = grid(3, 3);
         let few: Vec<usize> = (0..LEAF_NODES).rev().collect();
-        assert_eq!(nested_dissection(&few, &positions, &neighbours), few);
+        let leaf = nested_dissection(&few, &positions, &neighbours);
+        assert_eq!((leaf.order, leaf.first_cut), (few.clone(), [LEAF_NODES, 0, 0]));
         // Nodes all at one point, each coupled to every other: every cut is by node number,
         // and the recursion still ends.
         let positions = vec![Vector3::zeros(); 40];
         let neighbours: Vec<Vec<usize>> = (0..40).map(|_| (0..40).collect()).collect();
-        let mut order = nested_dissection(&(0..40).collect::<Vec<_>>(), &positions, &neighbours);
+        let mut order = nested_dissection(&(0..40).collect::<Vec<_>>(), &positions, &neighbours).order;
         order.sort_unstable();
         assert_eq!(order, (0..40).collect::<Vec<_>>());
     }
