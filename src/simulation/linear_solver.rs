@@ -151,7 +151,9 @@ impl std::fmt::Debug for Workspace {
 /// coordinates), the smallest the dissection orders, took 1.62 s in halves against 2.20 s whole
 /// over its first 40 increments. The 12 × 12 and 14 × 14 sheets, which AMD orders, forced into
 /// halves took 1.26 and 1.03 s against 1.27 and 0.95 s, and 2.21 and 2.15 s against 1.70 and
-/// 2.73 s, alternating: no gain to tell.
+/// 2.73 s, alternating: no gain to tell. The uniform template at 10 × 10 cells (2,498 free
+/// coordinates), whose descents run beside its path, in halves from 2,000: `morphcut simulate`
+/// 6.50 and 6.59 s against 5.11 and 5.20 s whole under AMD, alternating.
 const HALVES_FROM_DOFS: usize = 6_000;
 
 /// Factors' storages kept for reuse: the path follower holds at most two factors at once.
