@@ -292,8 +292,9 @@ impl SeparatedHalves {
 
 impl Half {
     /// Factors the bordered half, its separator's diagonal `c`, into `values`: its negative
-    /// interior pivots, and its separator's trailing block `cI − B A⁻¹ Bᵀ` multiplied out (lower
-    /// triangle and diagonal).
+    /// interior pivots, and its separator's trailing block `cI − B A⁻¹ Bᵀ`, multiplied out of
+    /// the trailing columns' L and D as L D Lᵀ (the whole square; the Schur complement reads its
+    /// lower triangle). `None` where a pivot vanishes or is not finite.
     fn factor(
         &self,
         ordered: &[f64],
