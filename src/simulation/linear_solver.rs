@@ -182,7 +182,10 @@ fn symbolic_factorization(
 
 /// Compressed columns of `n` columns from (column, row, slot) triples sorted by column, then
 /// row: the column pointers, the row indices and the slots.
-fn compressed_columns(n: usize, entries: &[(usize, usize, usize)]) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
+pub(super) fn compressed_columns<Slot: Copy>(
+    n: usize,
+    entries: &[(usize, usize, Slot)],
+) -> (Vec<usize>, Vec<usize>, Vec<Slot>) {
     let mut col_ptr = vec![0; n + 1];
     for &(column, _, _) in entries {
         col_ptr[column + 1] += 1;
@@ -713,8 +716,11 @@ impl SparsePlan {
                 let (dissection, first_cut) =
                     dissection_ordering(pattern, positions, free, &reduced_index, (&col_ptr, &row_idx));
                 let halved = Some(first_cut).filter(|_| n >= halves_from);
-                let by_dissection = OrderedBlock::under(n, &entries, &dissection, halved);
-                if by_dissection.work() < factorization_work(&amd) { by_dissection } else { by_amd() }
+                let amd_work = factorization_work(&amd);
+                // Whole, the dissection's work is known before its block is stored.
+                let worth_storing = halved.is_some() || factorization_work(&dissection) < amd_work;
+                let by_dissection = worth_storing.then(|| OrderedBlock::under(n, &entries, &dissection, halved));
+                by_dissection.filter(|block| block.work() < amd_work).unwrap_or_else(by_amd)
             }
             None => by_amd(),
         };

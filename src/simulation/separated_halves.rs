@@ -22,6 +22,7 @@
 //! conditioned. One factorization of the whole block runs on one core; the two halves hold
 //! about as much work between them and run on two.
 
+use super::linear_solver::compressed_columns;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
 use faer::linalg::matmul::matmul;
@@ -167,13 +168,9 @@ impl SeparatedHalves {
             let interior = interiors[half];
             stored.extend((0..separator).map(|k| (interior + k, interior + k, None)));
             let n = interior + separator;
-            let mut col_ptr = vec![0; n + 1];
-            stored.iter().for_each(|&(column, _, _)| col_ptr[column + 1] += 1);
-            (0..n).for_each(|j| col_ptr[j + 1] += col_ptr[j]);
-            let rows: Vec<usize> = stored.iter().map(|e| e.1).collect();
+            let (col_ptr, rows, source) = compressed_columns(n, &stored);
             let symbolic = symbolic_of(n, &col_ptr, &rows);
             let block = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, rows);
-            let source = stored.iter().map(|e| e.2).collect();
             Half { offset: offsets[half], interior, block, source, symbolic }
         });
         let supernodal_halves =
