@@ -4,7 +4,8 @@
 //! sheets of 1 × 1 to 12 × 64 cells on the N5B8 mesh (a design has at most 12 rows, for `check`'s
 //! 2^rows patterns, so 12 × 21 stands for 16 × 16 and 12 × 64 is the largest sheet there is), their coordinates and stored entries, the
 //! time of one Newton iteration (assembly, factorization, solve) with the dense and the sparse
-//! solver, the time per increment of a stiff sheet's loading, and the process's peak memory; the
+//! solver, the time per increment of a stiff sheet's loading, how many of its states are unstable,
+//! and the process's peak memory; the
 //! fitted growth of the sparse iteration's time with the coordinates; square sheets up to
 //! 32 × 32 cells, past a design's rows, without strings, and the largest one's whole loading; a
 //! 10 × 10 sheet's loading in 55 increments beside MERLIN2's time for a 10 × 10 Miura sheet; and
@@ -84,20 +85,38 @@ fn timed_simulation(design: &Design, keys: &str) -> (SimulationRun, f64, usize) 
     (run, seconds, jumps)
 }
 
-/// Seconds per Newton iteration and per increment over `increments` increments of the loading,
-/// with the Newton iterations they took.
-fn loading(model: &BarHingeModel, rows: usize, increments: usize) -> (f64, f64, usize) {
+/// A loading's cost and how many of its states are unstable.
+struct Timed {
+    /// Seconds per Newton iteration.
+    per_iteration: f64,
+    /// Seconds per increment.
+    per_increment: f64,
+    iterations: usize,
+    /// States reached at the increments' ends that the stiffness calls unstable: the path the
+    /// time is of has left the sheet's stable branch there.
+    unstable: usize,
+}
+
+/// The cost of `increments` increments of the loading, from rest, and its states' stability.
+fn loading(model: &BarHingeModel, rows: usize, increments: usize) -> Timed {
     let mut solver = PathFollower::new(model, 1e-9);
     let mut state = solver.rest();
     let rest = solver.length(&state);
+    let mut unstable = 0;
     let start = Instant::now();
     for k in 1..=increments {
         let length = rest - STEP_PER_ROW * rows as f64 * k as f64;
         state = solver.advance(state, length).expect("the stiff sheet follows the loading");
+        unstable += usize::from(!state.stable);
     }
     let seconds = start.elapsed().as_secs_f64();
     let iterations = solver.newton_iterations.max(1);
-    (seconds / iterations as f64, seconds / increments as f64, iterations)
+    Timed {
+        per_iteration: seconds / iterations as f64,
+        per_increment: seconds / increments as f64,
+        iterations,
+        unstable,
+    }
 }
 
 /// A sparse sheet's size and the cost of its first `increments` increments, with the process's
@@ -108,18 +127,20 @@ struct SheetTiming {
     per_iteration: f64,
     per_increment: f64,
     iterations_per_increment: f64,
+    unstable: usize,
     memory: String,
 }
 
 impl SheetTiming {
     fn of(model: &BarHingeModel, rows: usize, increments: usize) -> SheetTiming {
-        let (per_iteration, per_increment, iterations) = loading(model, rows, increments);
+        let Timed { per_iteration, per_increment, iterations, unstable } = loading(model, rows, increments);
         SheetTiming {
             dofs: 3 * model.mesh().node_count,
             entries: model.pattern().map_or(0, |p| p.entries()),
             per_iteration,
             per_increment,
             iterations_per_increment: iterations as f64 / increments as f64,
+            unstable,
             memory: peak_memory_mib().map_or("—".to_string(), |m| format!("{m:.0} MiB")),
         }
     }
@@ -166,7 +187,9 @@ fn main() {
         let (dense, sparse) = (model(&design, "dense"), model(&design, "sparse"));
         let dofs = 3 * dense.mesh().node_count;
         // Best of five, 20 increments each.
-        let best = |model: &BarHingeModel| (0..5).map(|_| loading(model, rows, 20).0).fold(f64::INFINITY, f64::min);
+        let best = |model: &BarHingeModel| {
+            (0..5).map(|_| loading(model, rows, 20).per_iteration).fold(f64::INFINITY, f64::min)
+        };
         let (d, s) = (best(&dense), best(&sparse));
         if s < d && crossover.is_none() {
             crossover = Some(dofs);
@@ -187,28 +210,27 @@ fn main() {
     writeln!(out, "## Sheets\n").unwrap();
     writeln!(
         out,
-        "| sheet | coordinates | stored entries | dense, per iteration | sparse, per iteration | sparse, per increment | iterations per increment | sparse, 120 increments (estimated) | peak memory |"
+        "| sheet | coordinates | stored entries | dense, per iteration | sparse, per iteration | sparse, per increment | iterations per increment | unstable states | sparse, 120 increments (estimated) | peak memory |"
     )
     .unwrap();
-    writeln!(out, "|---|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(out, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
     let mut growth = Vec::new();
     for ([rows, columns], increments) in SHEETS {
         let design = design(rows, columns);
         let sparse = model(&design, "sparse");
         let dense = if 3 * sparse.mesh().node_count <= DENSE_UP_TO_DOFS {
-            let (per_iteration, ..) = loading(&model(&design, "dense"), rows, 2);
-            format!("{:.3} ms", per_iteration * 1e3)
+            format!("{:.3} ms", loading(&model(&design, "dense"), rows, 2).per_iteration * 1e3)
         } else {
             "—".to_string()
         };
-        let SheetTiming { dofs, entries, per_iteration, per_increment, iterations_per_increment, memory } =
+        let SheetTiming { dofs, entries, per_iteration, per_increment, iterations_per_increment, unstable, memory } =
             SheetTiming::of(&sparse, rows, increments);
         if rows >= 4 {
             growth.push((dofs as f64, per_iteration));
         }
         writeln!(
             out,
-            "| {rows} × {columns} | {dofs} | {entries} | {dense} | {:.3} ms | {:.3} ms | {iterations_per_increment:.1} | {:.2} s | {memory} |",
+            "| {rows} × {columns} | {dofs} | {entries} | {dense} | {:.3} ms | {:.3} ms | {iterations_per_increment:.1} | {unstable} of {increments} | {:.2} s | {memory} |",
             per_iteration * 1e3,
             per_increment * 1e3,
             per_increment * 120.0
@@ -223,6 +245,9 @@ fn main() {
     writeln!(
         out,
         "\nPeak memory is the process's (VmHWM), measured after each sheet, so it holds the largest sheet so far. \
+         A state is counted unstable where its stiffness has a negative eigenvalue: the loading here goes on from \
+         it along its branch, where `morphcut simulate` would jump, so a sheet's iterations per increment there \
+         are those of a path `simulate` does not follow, and its time per iteration is the sheet's all the same. \
          The sparse iteration's time grows as DOF^{:.2} from 4 × 4 to 12 × 64 (least squares on ln t against ln DOF).\n",
         growth_exponent(&growth)
     )
@@ -239,20 +264,20 @@ fn main() {
     .unwrap();
     writeln!(
         out,
-        "| sheet | coordinates | stored entries | sparse, per iteration | sparse, per increment | iterations per increment | peak memory |"
+        "| sheet | coordinates | stored entries | sparse, per iteration | sparse, per increment | iterations per increment | unstable states | peak memory |"
     )
     .unwrap();
-    writeln!(out, "|---|---|---|---|---|---|---|").unwrap();
+    writeln!(out, "|---|---|---|---|---|---|---|---|").unwrap();
     let cell_design = design(1, 1);
     let mut square_growth = Vec::new();
     for side in SQUARE_SHEETS {
         let model = stringless_sheet(&cell_design, side);
-        let SheetTiming { dofs, entries, per_iteration, per_increment, iterations_per_increment, memory } =
+        let SheetTiming { dofs, entries, per_iteration, per_increment, iterations_per_increment, unstable, memory } =
             SheetTiming::of(&model, side, SQUARE_INCREMENTS);
         square_growth.push((dofs as f64, per_iteration));
         writeln!(
             out,
-            "| {side} × {side} | {dofs} | {entries} | {:.3} ms | {:.3} ms | {iterations_per_increment:.1} | {memory} |",
+            "| {side} × {side} | {dofs} | {entries} | {:.3} ms | {:.3} ms | {iterations_per_increment:.1} | {unstable} of {SQUARE_INCREMENTS} | {memory} |",
             per_iteration * 1e3,
             per_increment * 1e3
         )
@@ -268,12 +293,13 @@ fn main() {
     // The issue's target is the whole loading, whose increments cost unlike its first ones.
     let side = SQUARE_SHEETS[SQUARE_SHEETS.len() - 1];
     let largest = stringless_sheet(&cell_design, side);
-    let (_, per_increment, iterations) = loading(&largest, side, WHOLE_LOADING_INCREMENTS);
+    let Timed { per_increment, iterations, unstable, .. } = loading(&largest, side, WHOLE_LOADING_INCREMENTS);
     let seconds = per_increment * WHOLE_LOADING_INCREMENTS as f64;
     writeln!(
         out,
         "The {side} × {side} sheet's whole loading, {WHOLE_LOADING_INCREMENTS} increments as above: {iterations} Newton \
-         iterations, {seconds:.1} s, against the 30 s aimed at; the process peaked at {}.\n",
+         iterations, {seconds:.1} s, against the 30 s aimed at, {unstable} of its states unstable; the process peaked \
+         at {}.\n",
         peak_memory_mib().map_or("—".to_string(), |m| format!("{m:.0} MiB"))
     )
     .unwrap();

@@ -7,10 +7,10 @@
 use morphcut::commands::rigid_reference;
 use morphcut::design::{Design, SimulationTable};
 use morphcut::mechanics::SheetModel;
-use morphcut::pattern::MorphCell;
+use morphcut::pattern::{MorphCell, Tessellation, sheet_positions};
 use morphcut::simulation::{
-    BarHingeModel, Equilibrium, Followed, PathFollower, RowBranch, SimulationRun, SimulationSpec, positions_of,
-    simulate, unwatched,
+    BarHingeModel, CellMesh, Equilibrium, Followed, PathFollower, RowBranch, SimulationRun, SimulationSpec,
+    positions_of, simulate, unwatched,
 };
 use std::path::PathBuf;
 use std::process::Command;
@@ -363,6 +363,38 @@ fn however_the_loading_is_cut_the_stiff_sheet_jumps_at_its_fold() {
         let first = jumps.first().expect("the sheet jumps");
         assert!((70.97..70.975).contains(&first.length), "{range}: {jumps:?}");
     }
+}
+
+/// A wide sheet without strings, squeezed between the plates, buckles at about 1 % of its
+/// length: the eigenvalue of its stiffness nearest zero, a near mechanism's (1e-8 to 1e-6 N/mm),
+/// dips there. The steps that dip foretells a fold in are halved (`PathFollower::fold_ahead`), and
+/// the path keeps to the stable, buckled branch. Without that, Newton's method took the 8 × 24
+/// sheet from its sixth increment on to states past the buckling, unstable and higher in energy
+/// (1.3380 against 1.3320 N·mm at the sixth), and the 32 × 32 sheet of
+/// `examples/simulation_scale.rs` from its fourth (117 of its 120 states unstable).
+#[test]
+fn a_wide_sheet_without_strings_is_followed_on_its_stable_branch_where_it_buckles() {
+    let (rows, columns) = (8, 24);
+    let cell_design = sheet_design(1, 1, "");
+    let keys = "effects = [\"fold_hinges\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\n";
+    let scene = spec(&cell_design, keys);
+    let cell = MorphCell::of(cell_design.pattern());
+    let pattern = Tessellation::sheet(rows, columns);
+    let (vertices, _) = sheet_positions(&cell, &pattern, &vec![cell.at(cell.rest_s()); rows], &vec![1.0; rows]);
+    let mesh = CellMesh::of(pattern, &vertices, scene.mesh);
+    let positions = mesh.node_positions(&vertices);
+    let model = BarHingeModel::on_mesh(&cell_design, &scene, mesh, positions);
+    let mut solver = PathFollower::new(&model, scene.tolerance);
+    let mut state = solver.rest();
+    let rest = solver.length(&state);
+    // 0.05 mm a row and an increment, as the example loads its sheets: the buckling comes in
+    // the sixth.
+    for increment in 1..=8 {
+        let length = rest - 0.05 * rows as f64 * increment as f64;
+        state = solver.advance(state, length).expect("the sheet follows its loading");
+        assert!(state.stable, "increment {increment}, L = {length:.3} mm, energy {} N*mm", state.energy());
+    }
+    assert!(solver.folds_foretold > 0, "the dip foretells a fold");
 }
 
 /// A step that lands far from the tangent's prediction has its energy held to the work more
