@@ -1,11 +1,11 @@
 //! What the bar-and-hinge model costs at sheet scale, dense against sparse.
 //!
 //! `cargo run --release --example simulation_scale` writes `docs/simulation-scale.md`: for
-//! sheets of 1 × 1 to 12 × 64 cells on the N5B8 mesh (a design has at most 12 rows, for `check`'s
-//! 2^rows patterns, so 12 × 21 stands for 16 × 16 and 12 × 64 is the largest sheet there is), their coordinates and stored entries, the
-//! time of one Newton iteration (assembly, factorization, solve) with the dense and the sparse
-//! solver, the time per increment of a stiff sheet's loading, how many of its states are unstable,
-//! and the process's peak memory; the
+//! sheets of 1 × 1 to 12 × 64 cells on the N5B8 mesh (a design has at most 12 rows, for
+//! `check`'s 2^rows patterns, so 12 × 21 stands for 16 × 16 and 12 × 64 is the largest sheet
+//! there is), their coordinates and stored entries, the time of one Newton iteration (assembly,
+//! factorization, solve) with the dense and the sparse solver, the time per increment of a stiff
+//! sheet's loading, how many of its states are unstable, and the process's peak memory; the
 //! fitted growth of the sparse iteration's time with the coordinates; square sheets up to
 //! 32 × 32 cells, past a design's rows, without strings, and the largest one's whole loading; a
 //! 10 × 10 sheet's loading in 55 increments beside MERLIN2's time for a 10 × 10 Miura sheet; and
