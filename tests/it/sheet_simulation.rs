@@ -366,9 +366,9 @@ fn however_the_loading_is_cut_the_stiff_sheet_jumps_at_its_fold() {
 }
 
 /// A wide sheet without strings, squeezed between the plates, buckles at about 1 % of its
-/// length: the eigenvalue of its stiffness nearest zero, a near mechanism's (1e-8 to 1e-6 N/mm),
-/// dips there. The steps that dip foretells a fold in are halved (`PathFollower::fold_ahead`), and
-/// the path keeps to the stable, buckled branch. Without that, Newton's method took the 8 × 24
+/// length: the eigenvalue of its stiffness nearest zero, a near mechanism's, dips there. The
+/// steps that dip foretells a fold in are halved (`PathFollower::fold_ahead`), and the path
+/// keeps to the stable, buckled branch. Without that, Newton's method took the 8 × 24
 /// sheet from its sixth increment on to states past the buckling, unstable and higher in energy
 /// (1.3380 against 1.3320 N·mm at the sixth), and the 32 × 32 sheet of
 /// `examples/simulation_scale.rs` from its fourth (117 of its 120 states unstable).
