@@ -18,6 +18,7 @@ use crate::design::{Design, Effect, Loading, Mesh};
 use crate::pattern::{Crease, MorphCell, sheet_positions};
 use nalgebra::{DVector, Vector3};
 use std::collections::VecDeque;
+use std::num::NonZeroUsize;
 use std::ops::ControlFlow;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
@@ -31,8 +32,11 @@ const MAX_ARC_STEPS_PER_INCREMENT: usize = 8;
 /// Times an arc-length step may be halved before the solver gives up.
 const MAX_ARC_HALVINGS: u32 = 12;
 /// Jumps allowed within one step of the loading: each lands on a branch of less energy, and the
-/// new branch may end again before the step does.
-const MAX_JUMPS_PER_STEP: usize = 4;
+/// new branch may end again before the step does. Past them the run stops with
+/// [`SimulationError::TooManyJumps`]. Among random scenes an 11 × 18 sheet at K_b/K_f = 33 (its
+/// bands 6.3 MPa, its cells resting at ψ = 20°) jumped four times within its second step of
+/// 1.87 mm, from 336.12 to 335.54 mm, as its cells snapped one after another.
+const MAX_JUMPS_PER_STEP: NonZeroUsize = NonZeroUsize::new(4).unwrap();
 
 /// Which model answered the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -337,6 +341,27 @@ pub enum SimulationError {
         /// The smallest step tried (mm).
         smallest_step: f64,
     },
+    /// The sheet's branches ended more often within one step of the loading than the run
+    /// follows: its cells snap one after another faster than the steps resolve.
+    #[error(
+        "the sheet jumped {jumps} times within one step of the loading (increment {increment}), from L = {first:.4} to \
+         {last:.4} mm, the most morphcut follows in one step, and its branch ended again at L = {length:.4} mm: its cells \
+         snap one after another faster than the loading's steps resolve; shorten the steps (raise simulation.increments \
+         above 120: a step is one increment, or 1/120 of the range from rest to reverted where that is shorter), stiffen \
+         the panels (raise simulation.bending_ratio or simulation.panel_modulus), or simulate up to this L"
+    )]
+    TooManyJumps {
+        /// The jumps made within the step.
+        jumps: usize,
+        /// Where the first of them was (mm).
+        first: f64,
+        /// Where the last of them was (mm).
+        last: f64,
+        /// Where the branch ended once more (mm).
+        length: f64,
+        /// The increment the step belongs to.
+        increment: usize,
+    },
     /// The watcher stopped the run (Ctrl-C).
     #[error("interrupted after increment {increment} of {total}; nothing was written")]
     Interrupted {
@@ -461,15 +486,17 @@ fn uniform_positions(model: &BarHingeModel, cell: &MorphCell, length: f64) -> Ve
 }
 
 fn bar_and_hinge(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<SimulationRun, SimulationError> {
-    bar_and_hinge_with(design, scene, watch, RigidShapeDescents::BehindUnlessTheyLandLower)
+    bar_and_hinge_with(design, scene, watch, RigidShapeDescents::BehindUnlessTheyLandLower, MAX_JUMPS_PER_STEP)
 }
 
-/// [`bar_and_hinge`], each jump's descent from the rigid shape run as `descents` says.
+/// [`bar_and_hinge`], each jump's descent from the rigid shape run as `descents` says, at most
+/// `most_jumps_per_step` jumps a step.
 fn bar_and_hinge_with(
     design: &Design,
     scene: &SimulationSpec,
     watch: Watch,
     descents: RigidShapeDescents,
+    most_jumps_per_step: NonZeroUsize,
 ) -> Result<SimulationRun, SimulationError> {
     let model = model_of(design, scene);
     let mut solver = PathFollower::new(&model, scene.tolerance);
@@ -499,6 +526,7 @@ fn bar_and_hinge_with(
             behind_next: descents.behind_at_first(),
             gone_back: 0,
             most_behind: 0,
+            most_jumps_per_step,
         };
         loading
             .run(scene, &lengths, state, watch)
@@ -654,6 +682,8 @@ struct DisplacementLoading<'run, 'scope, 'env, 'model> {
     gone_back: usize,
     /// The most descents that ran behind the path at once.
     most_behind: usize,
+    /// Jumps allowed within one step ([`MAX_JUMPS_PER_STEP`] but in tests).
+    most_jumps_per_step: NonZeroUsize,
 }
 
 /// Descents from the rigid shape that run behind the path at once, at most. Each holds a
@@ -948,10 +978,19 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                 Followed::Reached(next) => break next,
                 Followed::Ended { last, failed_at, smallest_step } => (last, failed_at, smallest_step),
             };
-            let lost = SimulationError::LostPath { length: failed_at, increment, smallest_step };
-            if jumps.len() == MAX_JUMPS_PER_STEP {
-                return Err(lost);
+            if let (Some(first), Some(last)) = (jumps.first(), jumps.last())
+                && jumps.len() >= self.most_jumps_per_step.get()
+            {
+                let (first, last) = (first.length, last.length);
+                return Err(SimulationError::TooManyJumps {
+                    jumps: jumps.len(),
+                    first,
+                    last,
+                    length: failed_at,
+                    increment,
+                });
             }
+            let lost = SimulationError::LostPath { length: failed_at, increment, smallest_step };
             // The branch's energy at `failed_at`, to first order in the smallest step: its energy
             // where it ended plus the work of that step at its force (N·mm).
             let force_before = self.solver.force(&last);
@@ -1114,7 +1153,32 @@ mod tests {
         );
         let table: SimulationTable = toml::from_str(&keys).unwrap();
         let scene = SimulationSpec::from_table(&table, &design).unwrap();
-        bar_and_hinge_with(&design, &scene, watch, descents)
+        bar_and_hinge_with(&design, &scene, watch, descents, MAX_JUMPS_PER_STEP)
+    }
+
+    /// A step whose branches end more often than the run follows stops it with an error that
+    /// says so, with the jumps' lengths and the branch's end after them, not as a path lost with
+    /// no state to land on: the 6 × 6 sheet with bands of 16 mm jumps twice within its 39th
+    /// increment, at 144.17 and 143.93 mm, and, allowed one jump a step, stops at the second.
+    #[test]
+    fn a_step_with_more_jumps_than_the_run_follows_stops_it_saying_so() {
+        let text = "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n[tessellation]\nrows = 6\n\
+                    columns = 6\n[strings]\nmodulus = 12.0\narea = 3.0\nrest_length = 16.0\n";
+        let design = Design::from_toml(text, "6 x 6, bands of 16 mm").unwrap();
+        let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                    bending_ratio = 100\nincrements = 120\n";
+        let scene = SimulationSpec::from_table(&toml::from_str::<SimulationTable>(keys).unwrap(), &design).unwrap();
+        let one_a_step = NonZeroUsize::new(1).unwrap();
+        let descents = RigidShapeDescents::BehindUnlessTheyLandLower;
+        let error = bar_and_hinge_with(&design, &scene, &mut unwatched, descents, one_a_step).expect_err("it stops");
+        let SimulationError::TooManyJumps { jumps, first, last, length, increment } = error else {
+            panic!("{error}");
+        };
+        assert_eq!((jumps, increment), (1, 39), "{error}");
+        assert!((144.16..144.17).contains(&first) && first == last, "{error}");
+        assert!((143.92..143.93).contains(&length), "{error}");
+        let message = error.to_string();
+        assert!(message.contains("jumped 1 times within one step") && message.contains("simulation.increments"));
     }
 
     /// Stopped (Ctrl-C) at the increment of a jump whose descent from the rigid shape still runs
