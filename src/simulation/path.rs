@@ -83,8 +83,14 @@ const BRANCH_ENERGY_FLOOR: f64 = 1e-9;
 /// micronewton, far below any band's pull. A converged state is balanced whatever its residual
 /// ([`Equilibrium::balanced`]).
 const BALANCED_FORCE: f64 = 1e-6;
-/// Descent steps allowed when the cell settles after a jump.
-const MAX_SETTLE_ITERATIONS: usize = 500;
+/// Descent steps allowed when the cell settles after a jump. Soft sheets of many cells crawl
+/// down their energy: among random scenes, an 11 × 6 sheet at K_b/K_f = 33 (bands of 6.3 MPa,
+/// its cells resting at ψ = 20.1°) took up to 681 steps over its loading and a 3 × 18 sheet of
+/// the same cells 1,134. With 500 allowed the 11 × 6 one lost its path at 261.60 mm, every
+/// descent there stopped at the cap (`a_soft_sheets_descents_land_where_they_need_more_than_500_steps`).
+/// The eight scenes of docs/sheet-solver.md's tables stop no descent at 500, and their CSVs and
+/// Newton iterations are the same with either cap.
+const MAX_SETTLE_ITERATIONS: usize = 2000;
 /// A descent has stuck at a saddle once this many steps in a row, each on a shifted Hessian,
 /// lowered the energy by less than [`STUCK_DECREASE`] of itself: it gives up, and the jump is
 /// sought from the rigid sheet or along the unstable modes. Measured on the 10 × 10 template,

@@ -9,9 +9,10 @@ use morphcut::design::{Design, SimulationTable};
 use morphcut::mechanics::SheetModel;
 use morphcut::pattern::{MorphCell, Tessellation, sheet_positions};
 use morphcut::simulation::{
-    BarHingeModel, CellMesh, Equilibrium, Followed, PathFollower, RowBranch, SimulationRun, SimulationSpec,
-    positions_of, simulate, unwatched,
+    BarHingeModel, CellMesh, Equilibrium, Followed, PathFollower, RowBranch, RunProgress, SimulationError,
+    SimulationRun, SimulationSpec, positions_of, simulate, unwatched,
 };
+use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -395,6 +396,26 @@ fn a_wide_sheet_without_strings_is_followed_on_its_stable_branch_where_it_buckle
         assert!(state.stable, "increment {increment}, L = {length:.3} mm, energy {} N*mm", state.energy());
     }
     assert!(solver.folds_foretold > 0, "the dip foretells a fold");
+}
+
+/// Soft sheets of many cells crawl down their energy after a jump. An 11 × 6 sheet found among
+/// random scenes (K_b/K_f = 33, bands of 6.3 MPa, its cells resting at ψ = 20.1°) needs up to
+/// 681 descent steps over its loading; with 500 allowed, every descent stopped at the cap at
+/// 261.60 mm, in its fifth increment, and the path was lost there. It jumps there now, from
+/// 910.58 to 122.38 N·mm. The loading is stopped after its fifth increment, as Ctrl-C would.
+#[test]
+fn a_soft_sheets_descents_land_where_they_need_more_than_500_steps() {
+    let cell = "alpha = 60.49294018753987\nbeta = 44.058738950670744\na = 25.66114497227624\nc = 26.022274817385963\n\
+                rest_psi = 20.11186824233667\n[strings]\nmodulus = 6.342214842868731\narea = 4.578422447147538\n";
+    let design =
+        Design::from_toml(&format!("[pattern]\n{cell}[tessellation]\nrows = 11\ncolumns = 6\n"), "soft").unwrap();
+    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                bending_ratio = 33.24799623995249\nincrements = 10\n";
+    let mut after_five = |progress: RunProgress| {
+        if progress.done == 5 { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+    };
+    let stopped = simulate(&design, &spec(&design, keys), &mut after_five).map(|_| ());
+    assert_eq!(stopped, Err(SimulationError::Interrupted { increment: 5, total: 10 }));
 }
 
 /// A step that lands far from the tangent's prediction has its energy held to the work more
