@@ -7,10 +7,10 @@
 use morphcut::commands::rigid_reference;
 use morphcut::design::{Design, SimulationTable};
 use morphcut::mechanics::SheetModel;
-use morphcut::pattern::{MorphCell, Tessellation, sheet_positions};
+use morphcut::pattern::MorphCell;
 use morphcut::simulation::{
-    BarHingeModel, CellMesh, Equilibrium, Followed, PathFollower, RowBranch, RunProgress, SimulationError,
-    SimulationRun, SimulationSpec, positions_of, simulate, unwatched,
+    BarHingeModel, Equilibrium, Followed, PathFollower, RowBranch, RunProgress, SimulationError, SimulationRun,
+    SimulationSpec, positions_of, simulate, unwatched,
 };
 use std::ops::ControlFlow;
 use std::path::PathBuf;
@@ -375,16 +375,10 @@ fn however_the_loading_is_cut_the_stiff_sheet_jumps_at_its_fold() {
 /// `examples/simulation_scale.rs` from its fourth (117 of its 120 states unstable).
 #[test]
 fn a_wide_sheet_without_strings_is_followed_on_its_stable_branch_where_it_buckles() {
-    let (rows, columns) = (8, 24);
-    let cell_design = sheet_design(1, 1, "");
+    let rows = 8;
+    let design = sheet_design(rows, 24, "");
     let keys = "effects = [\"fold_hinges\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\n";
-    let scene = spec(&cell_design, keys);
-    let cell = MorphCell::of(cell_design.pattern());
-    let pattern = Tessellation::sheet(rows, columns);
-    let (vertices, _) = sheet_positions(&cell, &pattern, &vec![cell.at(cell.rest_s()); rows], &vec![1.0; rows]);
-    let mesh = CellMesh::of(pattern, &vertices, scene.mesh);
-    let positions = mesh.node_positions(&vertices);
-    let model = BarHingeModel::on_mesh(&cell_design, &scene, mesh, positions);
+    let (model, scene) = (sheet_model(&design, keys), spec(&design, keys));
     let mut solver = PathFollower::new(&model, scene.tolerance);
     let mut state = solver.rest();
     let rest = solver.length(&state);
