@@ -12,7 +12,8 @@
 //! where the energy changed by the force's work ([`BRANCH_WORK_FRACTION`], and tighter where the
 //! state landed far from the tangent's prediction: [`OFF_PREDICTION_WORK_FRACTION`]), and a step
 //! the stiffness foretells a fold in is halved before it is solved ([`PathFollower::fold_ahead`]),
-//! so that the branch is followed to its end and every jump is found and reported there.
+//! and a step from a stable state to an unstable one is bisected, so that the branch is followed
+//! to where it ends or turns unstable and every jump is found and reported there.
 //!
 //! Boundary conditions: the far end of X is fixed; the far end of Y moves along the line through
 //! it (its y and z are fixed, its x is driven); O stays in the symmetry plane y = 0. That removes
@@ -367,6 +368,18 @@ pub enum Followed {
         /// That step (mm).
         smallest_step: f64,
     },
+    /// The path turns unstable (a bifurcation) at this equilibrium, its first unstable state,
+    /// within the smallest step of the stable one before it.
+    TurnedUnstable(Equilibrium),
+}
+
+/// What [`PathFollower::follow_past`] does where a stable path turns unstable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum WhereUnstable {
+    /// Go on along the unstable branch, as the loading of a model without jumps does.
+    GoOn,
+    /// Stop at the branch's first unstable state, located by bisection, where the cell leaves it.
+    Stop,
 }
 
 /// Fig. 4A's supports on a model's coordinates.
@@ -555,18 +568,24 @@ impl<'a> PathFollower<'a> {
         -self.driven.iter().map(|&(dof, _)| state.assembled.gradient[dof]).sum::<f64>()
     }
 
-    /// The equilibrium at cell length `length`, from `state`; an increment that fails is halved
-    /// ([`Pieces`]).
+    /// The equilibrium at cell length `length`, from `state`, on the branch of `state` wherever
+    /// it goes, unstable states included; an increment that fails is halved ([`Pieces`]).
     pub fn advance(&mut self, state: Equilibrium, length: f64) -> Result<Equilibrium, NoConvergence> {
-        match self.follow(state, length) {
+        match self.follow_past(state, length, WhereUnstable::GoOn) {
             Followed::Reached(next) => Ok(next),
             Followed::Ended { failed_at, smallest_step, .. } => Err(NoConvergence { length: failed_at, smallest_step }),
+            Followed::TurnedUnstable(_) => unreachable!("the path goes on where it turns unstable"),
         }
     }
 
-    /// [`PathFollower::advance`], and where the branch ends on the way, the last equilibrium
-    /// reached on it: the cell's state just before it jumps.
+    /// [`PathFollower::advance`], stopping where the cell would jump: where the branch ends on
+    /// the way, at the last equilibrium reached on it, and where a stable branch turns unstable,
+    /// at its first unstable state, each located to the smallest step.
     pub fn follow(&mut self, state: Equilibrium, length: f64) -> Followed {
+        self.follow_past(state, length, WhereUnstable::Stop)
+    }
+
+    fn follow_past(&mut self, state: Equilibrium, length: f64, where_unstable: WhereUnstable) -> Followed {
         let start = self.length(&state);
         // The trail predicts only from where it ends.
         if self.trail.last().is_none_or(|(_, end)| *end != state.coordinates) {
@@ -587,6 +606,14 @@ impl<'a> PathFollower<'a> {
                 self.solve_at(&current, target, retry_on_secant, Budget { iterations, on_stall })
             };
             match solved.filter(|next| self.on_one_branch(&current, next)) {
+                Some(next)
+                    if where_unstable == WhereUnstable::Stop && current.balanced && current.stable && !next.stable =>
+                {
+                    if !pieces.turned_unstable() {
+                        self.halvings += pieces.halvings();
+                        return Followed::TurnedUnstable(next);
+                    }
+                }
                 Some(next) => {
                     self.extend_trail(target, &next.coordinates);
                     current = next;
@@ -899,7 +926,7 @@ impl<'a> PathFollower<'a> {
             let Some(landing) = self.settle(last.coordinates.clone(), failed_at + direction * beyond) else {
                 continue;
             };
-            if let Followed::Reached(back) = self.follow(landing, failed_at)
+            if let Followed::Reached(back) = self.follow_past(landing, failed_at, WhereUnstable::GoOn)
                 && back.stable
                 && back.energy() < undercut
             {
@@ -907,6 +934,18 @@ impl<'a> PathFollower<'a> {
             }
         }
         None
+    }
+
+    /// The branch of its last equilibrium `last` at `failed_at` (mm), where Newton's method lost
+    /// it but it goes on: the descent from `last` with L held there lands on a stable state
+    /// whose energy changed by the force's work over the step ([`PathFollower::on_one_branch`]).
+    /// The stiff 4 × 3 sheet (K_b/K_f = 10⁸, E_p = 10⁹ MPa) squeezed in 240 increments jams at
+    /// 61.2374 mm, its force rising from −277 to −386 N over the smallest step; the descent there
+    /// lands 4.4e-3 N·mm above the branch's energy at the step's force, to first order, and the
+    /// trapezoidal work matches its energy.
+    pub fn settle_on_branch(&mut self, last: &Equilibrium, failed_at: f64) -> Option<Equilibrium> {
+        let landing = self.settle(last.coordinates.clone(), failed_at)?;
+        (landing.stable && self.on_one_branch(last, &landing)).then_some(landing)
     }
 
     /// Where the cell lands from each of `starts` with L held at `length`
@@ -1168,6 +1207,9 @@ mod tests {
                     state = next;
                 }
                 Followed::Ended { failed_at, .. } => break failed_at,
+                Followed::TurnedUnstable(unstable) => {
+                    panic!("the branch turns unstable at {} mm instead of ending", solver.length(&unstable))
+                }
             }
             assert!(length > 70.9, "the branch goes on past 70.9 mm");
         };

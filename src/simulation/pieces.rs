@@ -12,6 +12,10 @@
 //! [`super::path`]), since its failure only narrows the bracket. Once a failed length is passed,
 //! each piece reached doubles the next, back to the increment's first size.
 //!
+//! Where a piece reaches a state past which the path turns unstable (a bifurcation: the
+//! stiffness loses its positive definiteness), the halvings bisect between the last stable state
+//! and it at once, as towards a branch's end, so that the turn is located to the finest piece.
+//!
 //! An increment ends: each piece reached advances it by at least one of its finest pieces (at
 //! most 4,096 of them), and between two pieces reached at most as many solves fail as the
 //! pieces can be halved, and once more where they are the finest and its branch ends.
@@ -134,6 +138,19 @@ impl Pieces {
         true
     }
 
+    /// The piece [`Pieces::next_end`] gave was reached, but on a state past where the path turns
+    /// unstable: the pieces bisect towards its end from here on without trying it again, since
+    /// the path does not change from a nearer start, unless they are the finest already (false).
+    pub fn turned_unstable(&mut self) -> bool {
+        if self.count >= self.finest {
+            return false;
+        }
+        self.bisecting = true;
+        self.failed_end = Some(self.done + 1);
+        self.halve();
+        true
+    }
+
     /// The length of one piece of the increment `span` (mm) long.
     pub fn step(&self, span: f64) -> f64 {
         span / f64::from(self.count)
@@ -204,6 +221,34 @@ mod tests {
         let tried_twice: Vec<f64> = failures.windows(2).filter(|w| w[0] == w[1]).map(|w| w[0]).collect();
         assert_eq!(tried_twice, vec![0.5], "{failures:?}");
         assert_eq!(failures.len(), 9, "{failures:?}");
+    }
+
+    #[test]
+    fn a_turn_to_instability_is_bisected_to_the_finest_piece_trying_no_length_twice() {
+        let (turn, finest) = (0.3, 4096);
+        let mut pieces = Pieces::new(finest);
+        let (mut stable_up_to, mut tried) = (0.0, Vec::new());
+        let first_unstable = loop {
+            let end = pieces.next_end(0.0, 1.0).expect("the bisection ends on an unstable state");
+            tried.push(end);
+            if end <= turn {
+                stable_up_to = end;
+                pieces.reached();
+            } else if !pieces.turned_unstable() {
+                break end;
+            }
+        };
+        assert_eq!(pieces.count(), finest);
+        assert!(stable_up_to <= turn && turn < first_unstable, "{stable_up_to} .. {first_unstable}");
+        assert_eq!(first_unstable - stable_up_to, 1.0 / f64::from(finest), "the finest step");
+        // One solve at each of the 13 counts of pieces, 1 to 4,096, and at most one more in the
+        // finest, where the piece before the turn is reached first. Tried again at every
+        // halving, as a failed length is, it would take two a halving.
+        assert!((13..=14).contains(&tried.len()), "{tried:?}");
+        let mut distinct = tried.clone();
+        distinct.sort_by(f64::total_cmp);
+        distinct.dedup();
+        assert_eq!(distinct.len(), tried.len(), "no length tried twice: {tried:?}");
     }
 
     #[test]

@@ -87,11 +87,13 @@ impl Increment {
 }
 
 /// A jump at a fixed L, from an equilibrium the cell cannot keep to a stable one of less energy:
-/// from an unstable state at the increment's L, or from the end of a branch within the
-/// increment, after which the cell follows the branch it landed on to the increment's L.
+/// from the first unstable state where a stable branch turns unstable, or from the end of a
+/// branch, within the increment, after which the cell follows the branch it landed on to the
+/// increment's L.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Jump {
-    /// The length it jumped at (mm): where the branch ended, to within the smallest step.
+    /// The length it jumped at (mm): where the branch ended or turned unstable, to within the
+    /// smallest step.
     pub length: f64,
     /// The energy of the state it left (N·mm); at a branch's end, the branch's energy where it
     /// ended plus the work of the smallest step at its force.
@@ -963,7 +965,9 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
     /// of its lowest modes; where that does not either, from farther on, followed back
     /// ([`PathFollower::land_from_beyond`])), and the new branch is followed on to the step's
     /// end. Its energy, not the branch's at the step's end, is what a landing must undercut: a
-    /// landing branch may pull harder than the one the cell left.
+    /// landing branch may pull harder than the one the cell left. Where a stable branch turns
+    /// unstable within the step, the cell leaves its first unstable state along its unstable
+    /// modes ([`PathFollower::leave_unstable`]) and follows the branch it lands on.
     fn next_state(
         &mut self,
         state: Equilibrium,
@@ -977,19 +981,22 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
             let (last, failed_at, smallest_step) = match self.solver.follow(current, length) {
                 Followed::Reached(next) => break next,
                 Followed::Ended { last, failed_at, smallest_step } => (last, failed_at, smallest_step),
+                // Past a bifurcation a real cell leaves the branch where it turned unstable;
+                // where no descent leaves it, the path goes on along it.
+                Followed::TurnedUnstable(unstable) => {
+                    let at = self.solver.length(&unstable);
+                    self.within_jumps_per_step(&jumps, at, increment)?;
+                    current = match self.solver.leave_unstable(&unstable, at) {
+                        Some(landing) => {
+                            jumps.push(self.jump_from_unstable(&unstable, &landing));
+                            landing
+                        }
+                        None => unstable,
+                    };
+                    continue;
+                }
             };
-            if let (Some(first), Some(last)) = (jumps.first(), jumps.last())
-                && jumps.len() >= self.most_jumps_per_step.get()
-            {
-                let (first, last) = (first.length, last.length);
-                return Err(SimulationError::TooManyJumps {
-                    jumps: jumps.len(),
-                    first,
-                    last,
-                    length: failed_at,
-                    increment,
-                });
-            }
+            self.within_jumps_per_step(&jumps, failed_at, increment)?;
             let lost = SimulationError::LostPath { length: failed_at, increment, smallest_step };
             // The branch's energy at `failed_at`, to first order in the smallest step: its energy
             // where it ended plus the work of that step at its force (N·mm).
@@ -1044,16 +1051,22 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
             };
             // At a branch point of stiff panels the descent from where the branch ended comes back
             // to it, and the rigid sheet's lies higher: the sheet leaves along its lowest modes.
-            // Where that finds nothing lower either, the fold's valley is too flat at `failed_at`.
+            // Where that finds nothing lower either, the fold's valley is too flat at `failed_at`,
+            // or the branch goes on and only Newton's method lost it.
             let lower = |landing: &Equilibrium| landing.energy() < energy_before;
             current = match landing {
                 Some(landing) => landing,
                 None => match self.solver.leave_unstable(&last, failed_at).filter(lower) {
                     Some(landing) => landing,
-                    None => self
-                        .solver
-                        .land_from_beyond(&last, failed_at, length, smallest_step, energy_before)
-                        .ok_or(lost)?,
+                    None => {
+                        match self.solver.land_from_beyond(&last, failed_at, length, smallest_step, energy_before) {
+                            Some(landing) => landing,
+                            None => {
+                                current = self.solver.settle_on_branch(&last, failed_at).ok_or(lost)?;
+                                continue;
+                            }
+                        }
+                    }
                 },
             };
             jumps.push(Jump {
@@ -1064,20 +1077,43 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                 force_after: self.solver.force(&current),
             });
         };
-        // Past a bifurcation the path goes on unstable; a real cell leaves it.
+        // A step that starts unstable (the loading's first, or one no descent left) goes on
+        // unstable; a real cell leaves it.
         if !state.stable
             && let Some(landing) = self.solver.leave_unstable(&state, self.solver.length(&state))
         {
-            jumps.push(Jump {
-                length: self.solver.length(&state),
-                energy_before: state.energy(),
-                energy_after: landing.energy(),
-                force_before: self.solver.force(&state),
-                force_after: self.solver.force(&landing),
-            });
+            jumps.push(self.jump_from_unstable(&state, &landing));
             return Ok((landing, jumps));
         }
         Ok((state, jumps))
+    }
+
+    /// The jump from the unstable equilibrium `unstable` to `landing`, at its length.
+    fn jump_from_unstable(&self, unstable: &Equilibrium, landing: &Equilibrium) -> Jump {
+        Jump {
+            length: self.solver.length(unstable),
+            energy_before: unstable.energy(),
+            energy_after: landing.energy(),
+            force_before: self.solver.force(unstable),
+            force_after: self.solver.force(landing),
+        }
+    }
+
+    /// [`SimulationError::TooManyJumps`] where the step's `jumps` so far are as many as a step
+    /// may make and the cell would jump once more, at `length` (mm).
+    fn within_jumps_per_step(&self, jumps: &[Jump], length: f64, increment: usize) -> Result<(), SimulationError> {
+        match (jumps.first(), jumps.last()) {
+            (Some(first), Some(last)) if jumps.len() >= self.most_jumps_per_step.get() => {
+                Err(SimulationError::TooManyJumps {
+                    jumps: jumps.len(),
+                    first: first.length,
+                    last: last.length,
+                    length,
+                    increment,
+                })
+            }
+            _ => Ok(()),
+        }
     }
 }
 

@@ -366,6 +366,31 @@ fn however_the_loading_is_cut_the_stiff_sheet_jumps_at_its_fold() {
     }
 }
 
+/// Past its fold the stiff sheet lands on a branch that turns unstable at 70.756 mm, where its
+/// rows go on snapping, the last at 70.593 mm; however the loading is cut, it leaves each branch
+/// where it turns unstable, located by halving the step as a branch's end is. Before, the path
+/// went on along the unstable branch to the step's end and jumped there: from 71.2 to 70 mm in
+/// 2 increments at 70.600 mm, from 71.443 to 70.083 mm (the 76th and 77th of 120 from rest) at
+/// 70.083 mm, where 6, 8, 10 and 12 increments from 72 mm jump at 70.756 mm.
+#[test]
+fn however_the_loading_is_cut_the_stiff_sheets_rows_snap_where_their_branches_turn_unstable() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
+    let design = Design::from_toml(&text, "uniform-4x3").unwrap();
+    for (from, to, increments) in [(71.2, 70.0, 2), (71.4434508, 70.082623196, 2)] {
+        let range = format!("from = {from}\nto = {to}\nincrements = {increments}\n");
+        let run = simulate(&design, &spec(&design, &format!("{STIFF}{range}")), &mut unwatched)
+            .expect("the stiff sheet runs to the end");
+        let jumps: Vec<f64> =
+            run.increments.iter().flat_map(|step| step.jumps.iter().map(|jump| jump.length)).collect();
+        let [fold, turn, .., last] = jumps[..] else { panic!("{range}: jumps at {jumps:?} mm") };
+        assert!((70.97..70.975).contains(&fold), "{range}: jumps at {jumps:?} mm");
+        assert!((70.755..70.757).contains(&turn), "{range}: jumps at {jumps:?} mm");
+        assert!((70.593..70.595).contains(&last), "{range}: jumps at {jumps:?} mm");
+        assert!(run.increments.iter().all(|step| step.stable), "{range}: every increment ends stable");
+    }
+}
+
 /// A wide sheet without strings, squeezed between the plates, buckles at about 1 % of its
 /// length: the eigenvalue of its stiffness nearest zero, a near mechanism's, dips there. The
 /// steps that dip foretells a fold in are halved (`PathFollower::fold_ahead`), and the path
@@ -527,7 +552,9 @@ fn a_step_below_the_tolerance_fails_once_and_is_not_halved() {
     let length = solver.length(&rest);
     match solver.follow(rest, length) {
         Followed::Ended { failed_at, smallest_step, .. } => assert_eq!((failed_at, smallest_step), (length, 0.0)),
-        Followed::Reached(state) => panic!("Newton's method reached a state at rest, of energy {}", state.energy()),
+        Followed::Reached(state) | Followed::TurnedUnstable(state) => {
+            panic!("Newton's method reached a state at rest, of energy {}", state.energy())
+        }
     }
     // One solve: at most 25 Newton iterations (MAX_NEWTON_ITERATIONS), no secant without a trail.
     assert!(solver.newton_iterations <= 25, "{} Newton iterations", solver.newton_iterations);
@@ -709,11 +736,17 @@ fn stiff_panels_follow_the_rigid_sheet_through_the_whole_loading() {
 /// [`STIFF`] does so at L = 70.76 mm, where it lands from a jump: rows 0 and 1 reverted at
 /// |s| ≈ 0.154 and 0.147, rows 2 and 3 expanded at 0.136 and 0.129, 4.6 % below the rigid sheet
 /// (whose one state there is at t = 0.039). That is the panels' compliance, not an error of
-/// either model: the deviation shrinks as the panels stiffen (measured 4.6 %, 0.67 %, 3e-5 of
-/// the largest energy). At ten times softer than [`STIFF`], 60 increments now snap first where
-/// 480 do, at 71.41 and 70.76 mm (landing at 1,154.41 N·mm). Before Newton's solves gave up
-/// once they stalled, the loading stepped over the fold at 71.41 mm and landed at 1,146.09 N·mm,
-/// 1.37 % below the rigid sheet, and the deviations measured 2.4 %, 1.37 % and 3e-5.
+/// either model: the deviation shrinks as the panels stiffen, faster than the panels' compliance
+/// (measured 4.6 %, 1.38 % and 1.06e-4 of the largest energy, at K_b/K_f = 10⁶, 10⁷ and 10⁸).
+/// At ten times softer than [`STIFF`], 60 increments snap where 120, 240 and 480 do, at 71.41,
+/// 70.85 and 70.37 mm, landing at 1,137.68 N·mm from the second, 2.7 % lower. On [`STIFF`]
+/// panels the rows part as (reverted, reverted, reverted, expanded), and the sheet lies 1.06e-4
+/// of the largest energy below the rigid one at 62.60 mm, nearing that pattern's jam at
+/// 61.24 mm. Until a turn to instability within a step was bisected, 60 and 120 increments
+/// carried the path past the second snap onto unstable states, jumped at 70.76 and 70.51 mm
+/// and parted the stiffest sheet's rows otherwise, 3e-5 below the rigid sheet, and the test
+/// asked that of it; before Newton's solves gave up once they stalled, the loading stepped over
+/// the fold at 71.41 mm.
 #[test]
 fn next_to_the_branch_point_finite_panels_part_their_rows_at_different_s() {
     let design = sheet_design(4, 3, "");
@@ -751,7 +784,8 @@ fn next_to_the_branch_point_finite_panels_part_their_rows_at_different_s() {
         deviations.push(energy);
     }
     assert!(deviations.windows(2).all(|pair| pair[1] < pair[0]), "the deviation shrinks: {deviations:?}");
-    assert!(deviations[0] > STIFF_PANEL_TOL && deviations[2] < 0.01 * STIFF_PANEL_TOL, "{deviations:?}");
+    // Ten times stiffer panels, ten times less compliance: the deviation at least as much less.
+    assert!(deviations[0] > STIFF_PANEL_TOL && 10.0 * deviations[2] < deviations[1], "{deviations:?}");
 }
 
 fn scene_file(name: &str, text: &str) -> PathBuf {
