@@ -298,6 +298,26 @@ fn a_cell_jumps_where_its_fold_is_too_flat_to_leave() {
     );
 }
 
+/// A cell of a random design (found among random scenes, N5B8 panels at K_b/K_f = 98.56) turns
+/// unstable twice on its way, at 24.786 and 15.798 mm, and leaves each time along its unstable
+/// modes, however the loading is cut: a step that turns unstable is bisected to the smallest
+/// step. Such steps used to be taken whole and the jump reported at their ends: at 24.736 and
+/// 15.760 mm in 10 increments, at 24.724 and 15.698 mm in 13.
+#[test]
+fn a_cell_jumps_where_its_path_turns_unstable_however_the_loading_is_cut() {
+    let design =
+        RandomDesign { pattern: [65.475, 44.928, 25.317, 30.545, 43.280], bands: [37.32, 1.723], sheet: [1, 1] }
+            .design();
+    for increments in [10, 13] {
+        let scene = every_effect(&design, "N5B8", 98.56, increments);
+        let run = simulate(&design, &scene, &mut unwatched).expect("the cell runs to the end");
+        let jumps: Vec<_> = run.increments.iter().flat_map(|step| step.jumps.iter()).collect();
+        let at = |length: f64| jumps.iter().any(|jump| (jump.length - length).abs() < 1e-3);
+        assert!(at(24.786) && at(15.798), "{increments} increments: {jumps:?}");
+        assert!(jumps.iter().all(|jump| jump.energy_after < jump.energy_before), "{jumps:?}");
+    }
+}
+
 /// A descent that comes to rest on a saddle, where the gradient vanishes and a step on the
 /// shifted Hessian cannot leave, goes on along the Hessian's lowest mode. Both descents of this
 /// 3 × 1 sheet of a random design (found among random scenes) stopped on a saddle 929 N·mm below
