@@ -38,6 +38,12 @@ const MAX_ARC_HALVINGS: u32 = 12;
 /// 1.87 mm, from 336.12 to 335.54 mm, as its cells snapped one after another.
 const MAX_JUMPS_PER_STEP: NonZeroUsize = NonZeroUsize::new(4).unwrap();
 
+/// Times within one step of the loading a branch that Newton's method lost, but that goes on,
+/// is taken up again ([`PathFollower::settle_on_branch`]); past them the run stops with the path
+/// lost. Each one moves the step's start on by at least the tolerance; the stiff 4 × 3 sheet in
+/// 240 increments needs one, at its jam at 61.24 mm.
+const MAX_RESUMES_PER_STEP: usize = 4;
+
 /// Which model answered the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModelKind {
@@ -977,6 +983,8 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
     ) -> Result<(Equilibrium, Vec<Jump>), SimulationError> {
         let (length, increment) = (to.to, to.increment);
         let mut current = state;
+        // Times the branch was taken up again where only Newton's method lost it.
+        let mut resumed = 0;
         let state = loop {
             let (last, failed_at, smallest_step) = match self.solver.follow(current, length) {
                 Followed::Reached(next) => break next,
@@ -1054,20 +1062,17 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
             // Where that finds nothing lower either, the fold's valley is too flat at `failed_at`,
             // or the branch goes on and only Newton's method lost it.
             let lower = |landing: &Equilibrium| landing.energy() < energy_before;
+            let landing = landing
+                .or_else(|| self.solver.leave_unstable(&last, failed_at).filter(lower))
+                .or_else(|| self.solver.land_from_beyond(&last, failed_at, length, smallest_step, energy_before));
             current = match landing {
                 Some(landing) => landing,
-                None => match self.solver.leave_unstable(&last, failed_at).filter(lower) {
-                    Some(landing) => landing,
-                    None => {
-                        match self.solver.land_from_beyond(&last, failed_at, length, smallest_step, energy_before) {
-                            Some(landing) => landing,
-                            None => {
-                                current = self.solver.settle_on_branch(&last, failed_at).ok_or(lost)?;
-                                continue;
-                            }
-                        }
-                    }
-                },
+                None if resumed < MAX_RESUMES_PER_STEP => {
+                    resumed += 1;
+                    current = self.solver.settle_on_branch(&last, failed_at).ok_or(lost)?;
+                    continue;
+                }
+                None => return Err(lost),
             };
             jumps.push(Jump {
                 length: failed_at,
