@@ -1,6 +1,7 @@
-//! `check` on sheets of cells (issue 14): the `tessellation` object, validation naming the field
-//! and the row, a 1 x 1 sheet that is the cell bit for bit, and commands that do not yet handle
-//! sheets refusing rather than answering for one cell.
+//! The commands on sheets of cells (issue 14): `check` (the `tessellation` object, validation
+//! naming the field and the row, a 1 x 1 sheet that is the cell bit for bit), `plot`, `tune`,
+//! `sweep` and the FOLD file of `build`, and `simulate` refusing a sheet without compliant
+//! panels rather than answering for rigid ones.
 
 use serde_json::Value;
 use std::path::PathBuf;
