@@ -9,7 +9,7 @@ use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold,
 use crate::mechanics::SheetModel;
 use crate::simulation::SimulationSpec;
 use crate::simulation::{Jump, MAX_STEPS_PER_NOMINAL, Snap};
-use crate::simulation::{ModelKind, RigidModel, RowBranch, SimulationRun, Watch, simulate as run_scene};
+use crate::simulation::{LeadIn, ModelKind, RigidModel, RowBranch, SimulationRun, Watch, simulate as run_scene};
 use std::path::Path;
 
 /// The analytical (rigid) energy and force at each increment's L, for the same effects: the
@@ -264,6 +264,12 @@ fn summary(
         run.newton_iterations,
         elapsed.as_secs_f64() * 1e3
     );
+    if let LeadIn::SetDown { lost_at } = run.lead_in {
+        text += &format!(
+            "  start: driven from rest, the path was lost at L = {lost_at:.4} mm, where the cell would snap on the way; it was \
+             set down in its rigid shape at L = {from:.3} mm instead and settled there\n"
+        );
+    }
     let minima = run.energy_minima();
     let states: Vec<String> = minima.iter().map(|length| format!("L = {length:.3} mm")).collect();
     text += &format!(

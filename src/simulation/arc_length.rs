@@ -58,6 +58,12 @@ impl<'a> ForceFollower<'a> {
         self.origin - state.coordinates[self.driven]
     }
 
+    /// How far the unknowns move between the coordinates `from` and `to` (mm), the measure of an
+    /// arc-length step.
+    pub fn displacement(&self, from: &DVector<f64>, to: &DVector<f64>) -> f64 {
+        self.system.free().iter().map(|&dof| (to[dof] - from[dof]).powi(2)).sum::<f64>().sqrt()
+    }
+
     /// The load vector q on the unknowns: −1 on the loaded end's x.
     fn load(&self) -> DVector<f64> {
         let mut q = DVector::zeros(self.system.free().len());
@@ -73,20 +79,22 @@ impl<'a> ForceFollower<'a> {
     }
 
     /// One arc-length step of length `arc` (mm of displacement) from `state`, continuing along
-    /// `previous` (the last step's increment of the unknowns) or, at the start, towards shorter
-    /// L. Returns the new state and its increment, or `None` when the corrector fails.
+    /// `previous` (the last step's increment of the unknowns) or, at the start, the way the
+    /// loading goes: towards shorter L where `towards` is negative, longer where positive.
+    /// Returns the new state and its increment, or `None` when the corrector fails.
     pub fn step(
         &mut self,
         state: &LoadedState,
         arc: f64,
         previous: Option<&DVector<f64>>,
+        towards: f64,
     ) -> Option<(LoadedState, DVector<f64>)> {
         let q = self.load();
         let tangent = self.factor(&state.equilibrium.assembled.hessian)?.solve(&q)?;
         let direction = match previous {
             Some(previous) => tangent.dot(previous),
-            // Towards shorter L: the end's x grows.
-            None => tangent[self.system.free().len() - 1],
+            // L shrinks as the end's x grows.
+            None => -towards * tangent[self.system.free().len() - 1],
         };
         let load_step = direction.signum() * arc / tangent.norm();
         if !load_step.is_finite() {

@@ -40,8 +40,8 @@ pub use path::{Equilibrium, Followed, NoConvergence, PathFollower};
 pub use rigid::RigidModel;
 pub use rotational_spring::{Hinge, HingeLaw, HingeState, HingeVector, RotationalSpring};
 pub use run::{
-    Increment, Jump, ModelKind, RowBranch, RowSnap, RunProgress, SelfWeight, SimulationError, SimulationRun, Watch,
-    schedule, simulate, unwatched,
+    Increment, Jump, LeadIn, ModelKind, RowBranch, RowSnap, RunProgress, SelfWeight, SimulationError, SimulationRun,
+    Watch, schedule, simulate, unwatched,
 };
 pub use scene::{DynamicsSpec, SimulationSpec};
 pub use stiffness::{BlockPattern, SparseStiffness, Stiffness};

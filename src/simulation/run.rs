@@ -193,6 +193,8 @@ pub struct SimulationRun {
     pub cover_approaches: Vec<CoverApproach>,
     /// With `dynamics`: the snap in time from the first limit point, if the loading has one.
     pub snap: Option<Snap>,
+    /// How the loading reached its start from rest.
+    pub lead_in: LeadIn,
 }
 
 /// What gravity does to the cell at rest.
@@ -335,16 +337,17 @@ impl SimulationRun {
 pub enum SimulationError {
     /// The solver found no way on.
     #[error(
-        "the bar-and-hinge solver lost the equilibrium path at L = {length:.4} mm (increment {increment}), even with steps of \
+        "the bar-and-hinge solver lost the equilibrium path at L = {length:.4} mm ({}), even with steps of \
          {smallest_step:.2e} mm, and found no stable state of lower energy to jump to, from there, from the rigid cell's shape, \
          along its lowest modes or from farther on; the panels may be too soft for this cell (raise simulation.bending_ratio or \
          simulation.panel_modulus), or so much stiffer than its creases that double precision cannot balance them (lower \
-         them), or simulate up to this L"
+         them), or simulate up to this L",
+        which_increment(*.increment)
     )]
     LostPath {
         /// Where it stopped (mm).
         length: f64,
-        /// The increment it was solving.
+        /// The increment it was solving; 0 at rest and on the way from it to the loading's start.
         increment: usize,
         /// The smallest step tried (mm).
         smallest_step: f64,
@@ -461,6 +464,7 @@ fn rigid(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<Simula
         self_weight,
         cover_approaches,
         snap: None,
+        lead_in: LeadIn::Driven,
     })
 }
 
@@ -511,18 +515,16 @@ fn bar_and_hinge_with(
     let lengths = schedule(scene);
     let rest = solver.rest();
     let rest_length = solver.length(&rest);
-    let mut state = equilibrium_at_rest(&mut solver, rest, rest_length)?;
+    let rest = equilibrium_at_rest(&mut solver, rest, rest_length)?;
     let self_weight = layers_weight(scene, model.mesh(), model.rest_positions())
-        .map(|weight| SelfWeight { weight, sag: Some(largest_displacement(&state, model.rest_positions())) });
+        .map(|weight| SelfWeight { weight, sag: Some(largest_displacement(&rest, model.rest_positions())) });
+    let cell = MorphCell::of(design.pattern());
+    let rigid_shape = |length: f64| coordinates_of(&uniform_positions(&model, &cell, length));
     // A loading that does not start at rest is first driven there from rest, in steps no
     // larger than its own.
     let step = (lengths[1] - lengths[0]).abs();
-    let lead_in = step_count(rest_length, lengths[0], scene.longest_step.min(step));
-    for length in equal_steps(rest_length, lengths[0], lead_in) {
-        state = advance(&mut solver, state, length, 0)?;
-    }
-    let cell = MorphCell::of(design.pattern());
-    let rigid_shape = |length: f64| coordinates_of(&uniform_positions(&model, &cell, length));
+    let lead_in_steps = step_count(rest_length, lengths[0], scene.longest_step.min(step));
+    let (state, lead_in) = lead_in(&mut solver, rest, lengths[0], lead_in_steps, &rigid_shape)?;
     let (increments, jumps_gone_back, descents_behind_at_most) = std::thread::scope(|scope| {
         let mut loading = DisplacementLoading {
             model: &model,
@@ -553,6 +555,7 @@ fn bar_and_hinge_with(
         limit_points: Vec::new(),
         self_weight,
         snap: None,
+        lead_in,
     })
 }
 
@@ -569,7 +572,9 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     let rest = equilibrium_at_rest(&mut lead, rest, rest_length)?;
     let self_weight = layers_weight(scene, model.mesh(), model.rest_positions())
         .map(|weight| SelfWeight { weight, sag: Some(largest_displacement(&rest, model.rest_positions())) });
-    let start = advance(&mut lead, rest, lengths[0], 0)?;
+    let cell = MorphCell::of(design.pattern());
+    let rigid_shape = |length: f64| coordinates_of(&uniform_positions(&model, &cell, length));
+    let (start, lead_in) = lead_in(&mut lead, rest, lengths[0], 1, &rigid_shape)?;
     let mut solver = ForceFollower::new(&model, scene.tolerance);
     let mut state = solver.loaded(start);
     let [from, to] = scene.lengths;
@@ -594,7 +599,7 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     for _ in 0..MAX_ARC_STEPS_PER_INCREMENT * scene.increments {
         let mut halvings = 0;
         let (next, increment) = loop {
-            match solver.step(&state, arc, previous.as_ref()) {
+            match solver.step(&state, arc, previous.as_ref(), towards) {
                 Some(found) => break found,
                 None if halvings < MAX_ARC_HALVINGS => {
                     arc *= 0.5;
@@ -610,8 +615,22 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
             }
         };
         let length = solver.length(&next.equilibrium);
-        // Past the loading's end, or back past its start: the loading is done.
-        if (length - to) * towards > 0.0 || (length - from) * towards < 0.0 {
+        // Past the loading's end the loading ends there: the part of the step up to it is taken
+        // under displacement control, on the same branch, so that a stable state at the end (as
+        // rest, for a loading from the reverted state) is one the loading holds. Where that
+        // fails, it ends at the last step before.
+        if (length - to) * towards > 0.0 {
+            let before = state.equilibrium.coordinates.clone();
+            if let Ok(end) = lead.advance(state.equilibrium, to) {
+                let end = solver.loaded(end);
+                let moved = solver.displacement(&before, &end.equilibrium.coordinates);
+                arcs.push(arcs.last().copied().unwrap_or(0.0) + moved);
+                increments.push(record(&solver, &end));
+            }
+            break;
+        }
+        // Back past its start: the loading is done.
+        if (length - from) * towards < 0.0 {
             break;
         }
         state = next;
@@ -654,6 +673,7 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         limit_points,
         self_weight,
         snap,
+        lead_in,
     })
 }
 
@@ -1153,6 +1173,60 @@ fn equilibrium_at_rest(
             smallest_step: failure.smallest_step,
         }),
     }
+}
+
+/// The increment `increment` in a message: 0 is the rest state and the way from it to the
+/// loading's start.
+fn which_increment(increment: usize) -> String {
+    match increment {
+        0 => "before the loading's start: at rest or on the way from it".to_string(),
+        n => format!("increment {n}"),
+    }
+}
+
+/// How a loading reached the length it starts at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LeadIn {
+    /// It starts at rest, or was driven there from rest along the path.
+    Driven,
+    /// Driven from rest, the path was lost at `lost_at` (mm), where the cell would snap on the
+    /// way; it was set down in its rigid shape at the start instead, and settled there.
+    SetDown {
+        /// Where the path from rest was lost (mm).
+        lost_at: f64,
+    },
+}
+
+/// The state a loading starts from at `start` (mm): the settled rest state `rest` driven there in
+/// `steps` equal steps, as a hand presses the cell without letting it snap. Where that path is
+/// lost, as where the cell would snap on the way, the cell is set down in its rigid shape there
+/// (`rigid_shape`, the free coordinates at a length) and settled, as a cell snapped there by hand
+/// and let go; only where that finds no stable state either is the lost path the error. A cell
+/// of ψ0 = 21.8° with bands at its rest width (K_b/K_f = 65, and 1000), driven from rest to its
+/// reverted state, lost its path 0.22 mm (and 7.75 mm) short of it, where the descent from its
+/// rigid reverted shape lands on its reverted state.
+fn lead_in(
+    solver: &mut PathFollower,
+    rest: Equilibrium,
+    start: f64,
+    steps: usize,
+    rigid_shape: &dyn Fn(f64) -> DVector<f64>,
+) -> Result<(Equilibrium, LeadIn), SimulationError> {
+    let rest_length = solver.length(&rest);
+    let mut state = rest;
+    for length in equal_steps(rest_length, start, steps) {
+        match advance(solver, state, length, 0) {
+            Ok(next) => state = next,
+            Err(lost) => {
+                let SimulationError::LostPath { length: lost_at, .. } = lost else { return Err(lost) };
+                return match solver.settle(rigid_shape(start), start) {
+                    Some(set_down) => Ok((set_down, LeadIn::SetDown { lost_at })),
+                    None => Err(lost),
+                };
+            }
+        }
+    }
+    Ok((state, LeadIn::Driven))
 }
 
 fn advance(

@@ -6,7 +6,7 @@ use crate::common;
 use morphcut::design::{Design, Effect, SimulationTable};
 use morphcut::mechanics::EnergyModel;
 use morphcut::simulation::SimulationSpec;
-use morphcut::simulation::{BarHingeModel, ModelKind, PathFollower, SimulationRun, simulate};
+use morphcut::simulation::{BarHingeModel, LeadIn, ModelKind, PathFollower, SimulationRun, simulate};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -128,6 +128,73 @@ fn the_rigid_scene_finds_the_stable_states_check_reports() {
     let step = (run.increments[1].length - run.increments[0].length).abs();
     for (found, wanted) in minima.iter().zip(&expected) {
         assert!((found - wanted).abs() < 0.1 * step, "{found} vs {wanted}");
+    }
+}
+
+/// A loading from the reverted state is driven there from rest. Where the cell would snap on
+/// the way, that path is lost, and the loading starts from the cell set down in its rigid
+/// reverted shape and settled there, on its compliant reverted state. This steep cell (ψ0 = 21.8°,
+/// bands at its rest width) lost its path 0.22 mm short of its reverted state with K_b/K_f = 65,
+/// and `simulate` stopped there; with stiff panels the drive from rest gets there.
+#[test]
+fn a_loading_from_the_reverted_state_starts_there_where_the_drive_from_rest_would_snap() {
+    let design = Design::from_toml(
+        "[pattern]\nalpha = 63.771\nbeta = 53.438\na = 22.791\nc = 19.719\nrest_psi = 21.801\n\
+         [strings]\nmodulus = 5.25\narea = 1.216\n",
+        "steep",
+    )
+    .unwrap();
+    let model = EnergyModel::of(&design);
+    let cell = model.cell();
+    let (rest_length, reverted_length) = (cell.length_at(cell.rest_s()), cell.length_at(cell.reverted_s()));
+    let rigid_reverted = model.at(cell.reverted_s()).energy;
+    for (bending_ratio, set_down) in [(64.9, true), (1e5, false)] {
+        let keys = format!(
+            "effects = {ALL_EFFECTS}\nbending_ratio = {bending_ratio}\nincrements = 40\nfrom = \"reverted\"\nto = \"rest\""
+        );
+        let run = run(&design, &keys);
+        match run.lead_in {
+            LeadIn::SetDown { lost_at } => {
+                assert!(set_down, "K_b/K_f = {bending_ratio}: the drive from rest lost its path at {lost_at} mm");
+                assert!(reverted_length < lost_at && lost_at < rest_length, "lost at {lost_at} mm");
+            }
+            LeadIn::Driven => assert!(!set_down, "K_b/K_f = {bending_ratio}: driven from rest all the way"),
+        }
+        let start = &run.increments[0];
+        assert!((start.length - reverted_length).abs() < 1e-9, "starts at {} mm", start.length);
+        assert!(start.stable && start.reverted == [true], "K_b/K_f = {bending_ratio}: {:?}", start.reverted);
+        // The compliant reverted state: lower than the rigid one, by its panels' give, and close.
+        let energy = start.energies.total();
+        assert!(energy < rigid_reverted && energy > 0.98 * rigid_reverted, "{energy} against {rigid_reverted} N*mm");
+    }
+}
+
+/// Force control from the reverted state pulls the cell back to rest, through its snap back
+/// (a pull it cannot hold beyond) and the push it snaps through at, and ends at rest: both of its
+/// stable states lie on the loading. Its first arc-length step used to go towards shorter L
+/// whichever way the loading went, so that the loading ended at once, with no step, at exit 0;
+/// and a force-controlled loading ended at its last step before its end, short of rest.
+#[test]
+fn force_control_from_the_reverted_state_pulls_the_cell_back_to_rest() {
+    let design = Design::default_design();
+    let model = EnergyModel::of(&design);
+    let cell = model.cell();
+    let (rest_length, reverted_length) = (cell.length_at(cell.rest_s()), cell.length_at(cell.reverted_s()));
+    let keys = format!("effects = {ALL_EFFECTS}\nbending_ratio = 100\nloading = \"force\"");
+    for (from, to, start, end) in
+        [("reverted", "rest", reverted_length, rest_length), ("rest", "reverted", rest_length, reverted_length)]
+    {
+        let run = run(&design, &format!("{keys}\nfrom = \"{from}\"\nto = \"{to}\""));
+        let lengths: Vec<f64> = run.increments.iter().map(|s| s.length).collect();
+        assert!(lengths.len() > 100, "from {from}: {} states", lengths.len());
+        assert!((lengths[0] - start).abs() < 1e-9 && (lengths[lengths.len() - 1] - end).abs() < 1e-9, "from {from}");
+        assert!((lengths[1] - lengths[0]) * (end - start) > 0.0, "from {from}: the first step goes the loading's way");
+        // A pull the cell cannot hold beyond, and a push.
+        assert!(run.limit_points.iter().any(|point| point.force > 0.0), "from {from}: {:?}", run.limit_points);
+        assert!(run.limit_points.iter().any(|point| point.force < 0.0), "from {from}: {:?}", run.limit_points);
+        let minima = run.energy_minima();
+        assert_eq!(minima.len(), 2, "from {from}: {minima:?}");
+        assert!(minima.iter().any(|&length| (length - rest_length).abs() < 1e-6), "from {from}: {minima:?}");
     }
 }
 
