@@ -139,6 +139,7 @@ impl SimulationSpec {
         }
         if design.tessellation().is_sheet() {
             check_sheet_scene(table, &effects, &mut findings);
+            check_dense_size(design, table, &mut findings);
             if loading_valid {
                 check_sheet_cost(design, table.mesh, increments, steps, &mut findings);
             }
@@ -511,9 +512,7 @@ fn check_sheet_cost(
     findings: &mut Findings,
 ) {
     let sheet = design.tessellation();
-    let pattern = Tessellation::sheet(sheet.rows, sheet.columns);
-    let centres = if mesh == Mesh::N5B8 { pattern.panels.len() } else { 0 };
-    let coordinates = 3 * (pattern.vertex_count + centres);
+    let coordinates = sheet_coordinates(design, mesh);
     if coordinates * steps(increments) <= MAX_COORDINATE_STEPS {
         return;
     }
@@ -538,6 +537,41 @@ fn check_sheet_cost(
             sheet.columns,
         ),
     );
+}
+
+/// The coordinates of a sheet's mesh: three per vertex, and per panel centre on N5B8.
+fn sheet_coordinates(design: &Design, mesh: Mesh) -> usize {
+    let sheet = design.tessellation();
+    let pattern = Tessellation::sheet(sheet.rows, sheet.columns);
+    let centres = if mesh == Mesh::N5B8 { pattern.panels.len() } else { 0 };
+    3 * (pattern.vertex_count + centres)
+}
+
+/// The most coordinates a scene may ask the dense solver for. It is there to check the sparse
+/// one on models both solve quickly: on the 8 × 8 sheet's 1,635 coordinates a dense iteration
+/// took 39 ms against the sparse one's 1.1 ms (docs/simulation-scale.md), and the dense
+/// matrix grows as the square of the coordinates and its factorization as the cube. A 12 × 64
+/// sheet's 18,891 took more than 8 GB within a minute.
+const DENSE_UP_TO_COORDINATES: usize = 2_000;
+
+/// A sheet's scene that asks for the dense solver within [`DENSE_UP_TO_COORDINATES`].
+fn check_dense_size(design: &Design, table: &SimulationTable, findings: &mut Findings) {
+    let coordinates = sheet_coordinates(design, table.mesh);
+    if table.solver == Solver::Dense && coordinates > DENSE_UP_TO_COORDINATES {
+        let sheet = design.tessellation();
+        findings.add(
+            "simulation.solver",
+            "\"dense\"",
+            format!(
+                "a {} x {} sheet has {coordinates} coordinates, more than the {DENSE_UP_TO_COORDINATES} the dense \
+                 solver is for (its matrix alone would take {:.0} MB, each factorization far longer than the \
+                 sparse one's); use \"auto\" or \"sparse\"",
+                sheet.rows,
+                sheet.columns,
+                (coordinates * coordinates * 8) as f64 / 1e6,
+            ),
+        );
+    }
 }
 
 /// The loading's ends as lengths (mm): named states or lengths on the path, not equal. On a

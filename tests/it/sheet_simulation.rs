@@ -948,6 +948,36 @@ fn a_large_sheet_cannot_ask_for_hours_of_increments() {
     assert!(SimulationSpec::from_table(&few(367.0, 200.0), &large).is_ok(), "a shorter loading of it fits");
 }
 
+/// The dense solver is for checking the sparse one on small models: a sheet beyond its
+/// coordinates is refused, naming the field, the size and what to use, rather than run for
+/// hours on gigabytes (a 12 x 64 sheet's dense run took 8 GB within its first minute).
+#[test]
+fn a_large_sheet_cannot_ask_for_the_dense_solver() {
+    let keys = |solver: &str, mesh: &str| -> SimulationTable {
+        toml::from_str(&format!(
+            "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+             bending_ratio = 100\nincrements = 10\nsolver = \"{solver}\"\nmesh = \"{mesh}\"\n"
+        ))
+        .unwrap()
+    };
+    // 8 x 8 on N5B8 has 1,635 coordinates and 10 x 10 2,523 (docs/simulation-scale.md).
+    assert!(SimulationSpec::from_table(&keys("dense", "N5B8"), &sheet_design(8, 8, "")).is_ok());
+    let ten = sheet_design(10, 10, "");
+    let err = SimulationSpec::from_table(&keys("dense", "N5B8"), &ten).expect_err("too large for dense").to_string();
+    assert!(err.contains("simulation.solver = \"dense\"") && err.contains("2523 coordinates"), "{err}");
+    assert!(err.contains("use \"auto\" or \"sparse\""), "{err}");
+    for fits in [keys("sparse", "N5B8"), keys("auto", "N5B8")] {
+        assert!(SimulationSpec::from_table(&fits, &ten).is_ok());
+    }
+    // Without panel centres (N4B5) the same sheet has 1,323 coordinates, within the bound; at
+    // 12 x 12 it has 1,875, and 13 rows are refused as too many anyway.
+    assert!(SimulationSpec::from_table(&keys("dense", "N4B5"), &ten).is_ok());
+    assert!(SimulationSpec::from_table(&keys("dense", "N4B5"), &sheet_design(12, 12, "")).is_ok());
+    let wide = sheet_design(12, 20, "");
+    let err = SimulationSpec::from_table(&keys("dense", "N4B5"), &wide).expect_err("12 x 20 on N4B5").to_string();
+    assert!(err.contains("a 12 x 20 sheet has"), "{err}");
+}
+
 /// A sheet's scene with an effect the rigid sheet has not (gravity) is not compared with it: the
 /// summary says so rather than print a deviation of nothing, and the CSV's rigid columns are
 /// empty.
