@@ -479,6 +479,12 @@ fn rigid_positions(mesh: &CellMesh, cell: &MorphCell, length: f64) -> Vec<Vector
     positions
 }
 
+/// [`uniform_positions`] as the model's coordinates: where a jump's landing is first sought,
+/// and where a loading's start is set down when the way there from rest is lost.
+fn rigid_coordinates(model: &BarHingeModel, cell: &MorphCell, length: f64) -> DVector<f64> {
+    coordinates_of(&uniform_positions(model, cell, length))
+}
+
 /// Where a jump's landing is first sought at length `length` (mm): the rigid cell, or the rigid
 /// sheet with every row in the same state, its fixed end where it is at rest.
 fn uniform_positions(model: &BarHingeModel, cell: &MorphCell, length: f64) -> Vec<Vector3<f64>> {
@@ -519,7 +525,7 @@ fn bar_and_hinge_with(
     let self_weight = layers_weight(scene, model.mesh(), model.rest_positions())
         .map(|weight| SelfWeight { weight, sag: Some(largest_displacement(&rest, model.rest_positions())) });
     let cell = MorphCell::of(design.pattern());
-    let rigid_shape = |length: f64| coordinates_of(&uniform_positions(&model, &cell, length));
+    let rigid_shape = |length: f64| rigid_coordinates(&model, &cell, length);
     // A loading that does not start at rest is first driven there from rest, in steps no
     // larger than its own.
     let step = (lengths[1] - lengths[0]).abs();
@@ -573,7 +579,7 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     let self_weight = layers_weight(scene, model.mesh(), model.rest_positions())
         .map(|weight| SelfWeight { weight, sag: Some(largest_displacement(&rest, model.rest_positions())) });
     let cell = MorphCell::of(design.pattern());
-    let rigid_shape = |length: f64| coordinates_of(&uniform_positions(&model, &cell, length));
+    let rigid_shape = |length: f64| rigid_coordinates(&model, &cell, length);
     let (start, lead_in) = lead_in(&mut lead, rest, lengths[0], 1, &rigid_shape)?;
     let mut solver = ForceFollower::new(&model, scene.tolerance);
     let mut state = solver.loaded(start);

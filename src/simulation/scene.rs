@@ -139,9 +139,10 @@ impl SimulationSpec {
         }
         if design.tessellation().is_sheet() {
             check_sheet_scene(table, &effects, &mut findings);
-            check_dense_size(design, table, &mut findings);
+            let coordinates = sheet_coordinates(design, table.mesh);
+            check_dense_size(design, coordinates, table.solver, &mut findings);
             if loading_valid {
-                check_sheet_cost(design, table.mesh, increments, steps, &mut findings);
+                check_sheet_cost(design, coordinates, increments, steps, &mut findings);
             }
         }
         if table.outputs.is_empty() {
@@ -502,17 +503,16 @@ fn check_loading_steps(steps: usize, longest: f64, findings: &mut Findings) {
 /// for that sheet's whole loading from rest to reverted.
 const MAX_COORDINATE_STEPS: usize = 2_500_000;
 
-/// A sheet's scene within [`MAX_COORDINATE_STEPS`], with `steps` the steps of the loading in a
-/// number of increments.
+/// A sheet's scene within [`MAX_COORDINATE_STEPS`] for its mesh's `coordinates`, with `steps`
+/// the steps of the loading in a number of increments.
 fn check_sheet_cost(
     design: &Design,
-    mesh: Mesh,
+    coordinates: usize,
     increments: usize,
     steps: impl Fn(usize) -> usize,
     findings: &mut Findings,
 ) {
     let sheet = design.tessellation();
-    let coordinates = sheet_coordinates(design, mesh);
     if coordinates * steps(increments) <= MAX_COORDINATE_STEPS {
         return;
     }
@@ -554,10 +554,10 @@ fn sheet_coordinates(design: &Design, mesh: Mesh) -> usize {
 /// sheet's 18,891 took more than 8 GB within a minute.
 const DENSE_UP_TO_COORDINATES: usize = 2_000;
 
-/// A sheet's scene that asks for the dense solver within [`DENSE_UP_TO_COORDINATES`].
-fn check_dense_size(design: &Design, table: &SimulationTable, findings: &mut Findings) {
-    let coordinates = sheet_coordinates(design, table.mesh);
-    if table.solver == Solver::Dense && coordinates > DENSE_UP_TO_COORDINATES {
+/// A sheet's scene that asks for the dense `solver` within [`DENSE_UP_TO_COORDINATES`], for its
+/// mesh's `coordinates`.
+fn check_dense_size(design: &Design, coordinates: usize, solver: Solver, findings: &mut Findings) {
+    if solver == Solver::Dense && coordinates > DENSE_UP_TO_COORDINATES {
         let sheet = design.tessellation();
         findings.add(
             "simulation.solver",
