@@ -10,6 +10,7 @@ use crate::mechanics::SheetModel;
 use crate::simulation::SimulationSpec;
 use crate::simulation::{Jump, MAX_STEPS_PER_NOMINAL, Snap};
 use crate::simulation::{LeadIn, ModelKind, RigidModel, RowBranch, SimulationRun, Watch, simulate as run_scene};
+use crate::units::rad_to_deg;
 use std::path::Path;
 
 /// The analytical (rigid) energy and force at each increment's L, for the same effects: the
@@ -74,30 +75,39 @@ fn sheet_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun)
 }
 
 /// The largest deviation of the run from `reference` where it has one, relative to the
-/// reference's largest magnitude: (energy, force).
+/// reference's largest magnitude: (energy, force). Where that magnitude is zero (a scene of
+/// panel effects only, which the rigid model holds at no energy), see [`absolute_deviation`].
 pub fn deviation(run: &SimulationRun, reference: &[Option<(f64, f64)>]) -> (f64, f64) {
+    let [(du, u_scale), (df, f_scale)] = absolute_deviation(run, reference);
+    (du / u_scale, df / f_scale)
+}
+
+/// The largest deviation of the run's energy (N·mm) and force (N) from `reference` where it has
+/// one, each with the reference's largest magnitude.
+fn absolute_deviation(run: &SimulationRun, reference: &[Option<(f64, f64)>]) -> [(f64, f64); 2] {
     let known = || run.increments.iter().zip(reference).filter_map(|(step, r)| Some((step, (*r)?)));
     let (u_scale, f_scale) = known().fold((0.0f64, 0.0f64), |(u, f), (_, r)| (u.max(r.0.abs()), f.max(r.1.abs())));
-    known().fold((0.0f64, 0.0f64), |(du, df), (step, r)| {
-        (du.max((step.energy() - r.0).abs() / u_scale), df.max((step.force - r.1).abs() / f_scale))
-    })
+    let (du, df) = known().fold((0.0f64, 0.0f64), |(du, df), (step, r)| {
+        (du.max((step.energy() - r.0).abs()), df.max((step.force - r.1).abs()))
+    });
+    [(du, u_scale), (df, f_scale)]
 }
 
 /// One row per increment; a sheet's adds, per row, how many of its cells are reverted. A rigid
 /// reference the sheet has not (a row parted) is left empty.
-fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[Option<(f64, f64)>]) -> String {
+fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[Option<(f64, f64)>], folded_flat: &[usize]) -> String {
     let [rows, columns] = run.mesh.pattern.shape;
     let sheet = rows * columns > 1;
     let mut out = String::from("increment,L_mm,energy_Nmm");
     for effect in &scene.effects {
         out += &format!(",{}_Nmm", effect.name());
     }
-    out += ",force_N,stable,jumps,rigid_energy_Nmm,rigid_force_N";
+    out += ",force_N,stable,jumps,rigid_energy_Nmm,rigid_force_N,creases_folded_flat";
     if sheet {
         (0..rows).for_each(|row| out += &format!(",row{row}_reverted_cells"));
     }
     out += "\n";
-    for (n, (step, reference)) in run.increments.iter().zip(reference).enumerate() {
+    for (n, ((step, reference), flat)) in run.increments.iter().zip(reference).zip(folded_flat).enumerate() {
         out += &format!("{n},{:.9},{:.9e}", step.length, step.energy());
         for &effect in &scene.effects {
             out += &format!(",{:.9e}", step.energies[effect]);
@@ -107,6 +117,7 @@ fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[Option<(f64, f6
             Some((u, f)) => format!(",{u:.9e},{f:.9e}"),
             None => ",,".to_string(),
         };
+        out += &format!(",{flat}");
         if sheet {
             for cells in step.reverted.chunks(columns) {
                 out += &format!(",{}", cells.iter().filter(|&&reverted| reverted).count());
@@ -162,6 +173,8 @@ pub fn simulate(
     let run = run_scene(design, scene, watch)?;
     let elapsed = start.elapsed();
     let reference = rigid_reference(design, scene, &run);
+    let folded_flat: Vec<usize> =
+        run.increments.iter().map(|step| run.mesh.creases_folded_flat(&step.positions, scene.contact_angle)).collect();
 
     let name = design.name();
     let mut files: Vec<OutputFile> = Vec::new();
@@ -170,7 +183,7 @@ pub fn simulate(
             format!("{name}-simulation.csv"),
             "csv",
             "simulation",
-            csv(scene, &run, &reference).into_bytes(),
+            csv(scene, &run, &reference, &folded_flat).into_bytes(),
         ));
         files.push(OutputFile::new(format!("{name}-jumps.csv"), "csv", "simulation", jumps_csv(&run).into_bytes()));
     }
@@ -227,7 +240,7 @@ pub fn simulate(
         files.push(super::view::simulation_viewer_file(design, scene, &run, &page)?);
     }
     write_output(dir, OutputKind::Simulate, name, &files)?;
-    out.write_all(summary(scene, &run, &reference, elapsed, dir, &files).as_bytes())
+    out.write_all(summary(scene, &run, &reference, &folded_flat, elapsed, dir, &files).as_bytes())
         .map_err(|source| Error::Io { path: "<stdout>".into(), source })?;
     Ok(run)
 }
@@ -236,6 +249,7 @@ fn summary(
     scene: &SimulationSpec,
     run: &SimulationRun,
     reference: &[Option<(f64, f64)>],
+    folded_flat: &[usize],
     elapsed: std::time::Duration,
     dir: &Path,
     files: &[OutputFile],
@@ -333,6 +347,7 @@ fn summary(
     if rows * columns > 1 {
         text += &rows_summary(run);
     }
+    text += &folded_flat_summary(scene, run, folded_flat);
     // The states a jump leaves and lands on are held too, between the increments' ends: the
     // energy just before a snap is often the loading's highest.
     let jumps = run.increments.iter().flat_map(|step| &step.jumps);
@@ -348,19 +363,27 @@ fn summary(
     if run.kind != ModelKind::Rigid && compared == 0 {
         text += "  against the rigid model: no rigid state to compare; the rigid sheet has fold hinges and strings only, and a state only where each row's cells are on one branch\n";
     } else if run.kind != ModelKind::Rigid {
-        let (du, df) = deviation(run, reference);
+        let [energy, force] = absolute_deviation(run, reference);
         let at = if compared < reference.len() {
             format!(
-                ", at the {compared} of {} increments the rigid sheet reaches in the rows' pattern",
+                "; at the {compared} of {} increments the rigid sheet reaches in the rows' pattern",
                 reference.len()
             )
         } else {
             String::new()
         };
+        // Relative to the rigid model's largest magnitude, unless it has none (panel effects only).
+        let within = |(deviation, scale): (f64, f64), unit: &str| {
+            if scale > 0.0 {
+                format!("{:.2} % (of its largest magnitude)", 100.0 * deviation / scale)
+            } else {
+                format!("{deviation:.4} {unit} (the rigid model's is zero throughout)")
+            }
+        };
         text += &format!(
-            "  against the rigid model: energy within {:.2} %, force within {:.2} % (of their largest magnitudes{at})\n",
-            du * 100.0,
-            df * 100.0
+            "  against the rigid model: energy within {}, force within {}{at}\n",
+            within(energy, "N*mm"),
+            within(force, "N")
         );
     }
     let names: Vec<&str> = files.iter().map(|file| file.name.as_str()).collect();
@@ -394,6 +417,41 @@ fn rows_summary(run: &SimulationRun) -> String {
         text += &format!("  rows at the end, row 1 first: {}\n", end.join(", "));
     }
     text
+}
+
+/// The summary's line on states with creases folded flat (`folded_flat`, per increment), if
+/// any: their panels lie on each other, held apart by nothing the design sets.
+fn folded_flat_summary(scene: &SimulationSpec, run: &SimulationRun, folded_flat: &[usize]) -> String {
+    let flat: Vec<usize> = (0..folded_flat.len()).filter(|&n| folded_flat[n] > 0).collect();
+    let (Some(&first), Some(&last)) = (flat.first(), flat.last()) else {
+        return String::new();
+    };
+    let most = flat.iter().map(|&n| folded_flat[n]).max().unwrap_or(0);
+    let held = if run.kind == ModelKind::Rigid {
+        "the rigid model has no contact between panels, so they would pass through each other"
+    } else if scene.has(Effect::FoldHinges) {
+        "only the fold hinges' stiffening within the contact angle holds them apart, so those states rest on that \
+         contact law, not on the design's stiffnesses"
+    } else {
+        "nothing in the scene holds them apart (the hinges' contact law comes with fold_hinges), so they may pass \
+         through each other"
+    };
+    let span = if first == last {
+        format!("at increment {first} (L = {:.3} mm)", run.increments[first].length)
+    } else {
+        format!(
+            "at {} of the increments from {first} (L = {:.3} mm) to {last} (L = {:.3} mm)",
+            flat.len(),
+            run.increments[first].length,
+            run.increments[last].length
+        )
+    };
+    format!(
+        "  creases folded flat: {span}, up to {most} of {} creases are within {:.2}° (contact_angle) of folding flat, \
+         their panels on each other; {held} (column creases_folded_flat)\n",
+        run.mesh.crease_hinges().count(),
+        rad_to_deg(scene.contact_angle)
+    )
 }
 
 /// The snap's lines of the summary.

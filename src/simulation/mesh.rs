@@ -6,7 +6,7 @@ use crate::design::Mesh;
 use crate::pattern::{Crease, CreasePlace, MorphCell, Panel, PathPoint, Tessellation, fold_angle};
 use nalgebra::{Point3, Vector3};
 use std::collections::BTreeMap;
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 
 /// What a mesh edge is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -161,6 +161,23 @@ impl CellMesh {
     pub fn reverted_cells(&self, positions: &[Vector3<f64>]) -> Vec<bool> {
         self.y_dihedrals(positions).into_iter().map(|dihedral| dihedral > PI).collect()
     }
+
+    /// How many creases are within `within` (rad) of folding flat at `positions` (θ within it of
+    /// 0 or 2π): their panels lie on each other, where only a contact law keeps them apart.
+    pub fn creases_folded_flat(&self, positions: &[Vector3<f64>], within: f64) -> usize {
+        self.crease_hinges()
+            .filter(|hinge| {
+                let [i, j, k, l] = hinge.nodes.map(|node| &positions[node]);
+                let angle = fold_angle(i, j, k, l).angle;
+                angle.min(TAU - angle) < within
+            })
+            .count()
+    }
+
+    /// The hinges on creases, between two panels.
+    pub fn crease_hinges(&self) -> impl Iterator<Item = &MeshHinge> {
+        self.hinges.iter().filter(|hinge| matches!(hinge.kind, EdgeKind::Crease(_)))
+    }
 }
 
 #[cfg(test)]
@@ -232,6 +249,39 @@ mod tests {
                         _ => assert!((angle - std::f64::consts::PI).abs() < 1e-12, "panels stay flat"),
                     }
                 }
+            }
+        }
+    }
+
+    /// A crease folded to within the angle of flat, either way, is counted; one short of it is
+    /// not, nor is any crease of the cell at rest. The crease's wing node `l` (a panel centre of
+    /// N5B8, which no other crease hinge on that panel's side shares as `l`) is turned about the
+    /// axis to `i`'s side.
+    #[test]
+    fn creases_folded_flat_are_those_within_the_angle_of_folding_flat() {
+        use nalgebra::{Rotation3, Unit};
+        let cell = MorphCell::of(Design::default_design().pattern());
+        let mesh = CellMesh::new(&cell, Mesh::N5B8);
+        let rest = mesh.rigid_positions(&cell, &cell.at(cell.rest_s()));
+        let within = 5f64.to_radians();
+        assert_eq!(mesh.creases_folded_flat(&rest, within), 0);
+        assert_eq!(mesh.crease_hinges().count(), 4);
+        for hinge in mesh.crease_hinges() {
+            let [i, j, k, l] = hinge.nodes;
+            let axis = Unit::new_normalize(rest[k] - rest[j]);
+            let folded = |angle: f64| {
+                let mut x = rest.clone();
+                x[l] = rest[j] + Rotation3::from_axis_angle(&axis, angle) * (rest[i] - rest[j]);
+                let theta = fold_angle(&x[i], &x[j], &x[k], &x[l]).angle;
+                (theta.min(TAU - theta), mesh.creases_folded_flat(&x, within))
+            };
+            for side in [1.0, -1.0] {
+                let (near, count) = folded(side * 4f64.to_radians());
+                assert!((near - 4f64.to_radians()).abs() < 1e-9, "{near}");
+                assert_eq!(count, 1, "{hinge:?} folded to 4° of flat");
+                let (near, count) = folded(side * 6f64.to_radians());
+                assert!((near - 6f64.to_radians()).abs() < 1e-9, "{near}");
+                assert_eq!(count, 0, "{hinge:?} folded to 6° of flat");
             }
         }
     }

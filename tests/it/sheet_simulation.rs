@@ -818,6 +818,13 @@ fn scene_file(name: &str, text: &str) -> PathBuf {
 
 const SHEET_PATTERN: &str = "[pattern]\nalpha = 60\nbeta = 45\na = 25\nc = 20\nrest_psi = 60\n";
 
+/// The values of the column `name` of `csv`, row by row.
+fn csv_column(csv: &str, name: &str) -> Vec<f64> {
+    let mut lines = csv.lines();
+    let at = lines.next().unwrap().split(',').position(|h| h == name).expect(name);
+    lines.map(|line| line.split(',').nth(at).unwrap().parse().unwrap()).collect()
+}
+
 /// `morphcut simulate SCENE --out DIR` into a fresh folder `name`: its output and the folder.
 fn simulate_into(scene: &std::path::Path, name: &str) -> (std::process::Output, PathBuf) {
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheet-simulation").join(name);
@@ -827,6 +834,54 @@ fn simulate_into(scene: &std::path::Path, name: &str) -> (std::process::Output, 
         .output()
         .unwrap();
     (output, out)
+}
+
+/// States with creases folded flat, their panels on each other, are reported: the summary says
+/// where and how many, and the CSV's column counts them at each increment as the FOLD frames'
+/// crease angles do (within the 5° contact angle of ±180°). This 2 × 2 sheet (a random scene's),
+/// from every row reverted back to its rest length, starts folded nearly flat (its rigid reverted
+/// state folds creases to 3.8° of flat, where `check` says its covers would touch), jumps at
+/// 47.1 and 48.4 mm, and ends at its rest length with creases pressed flat: 45.9 N·mm in its
+/// hinges where the rigid sheet has none, a state the hinges' contact law holds.
+#[test]
+fn states_with_creases_folded_flat_are_reported() {
+    let scene = scene_file(
+        "folded-flat.toml",
+        "[pattern]\nalpha = 53.094\nbeta = 43.941\na = 27.160\nc = 22.605\nrest_psi = 23.995\n\
+         [strings]\nmodulus = 11.25\narea = 1.747\n[tessellation]\nrows = 2\ncolumns = 2\n[simulation]\n\
+         effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+         outputs = [\"csv\", \"fold\"]\nbending_ratio = 12741.6\nincrements = 120\nfrom = \"reverted\"\nto = \"rest\"\n",
+    );
+    let (output, out) = simulate_into(&scene, "folded-flat-out");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+    let said = stdout.lines().find(|line| line.contains("creases folded flat:")).expect("the summary says so");
+    assert!(said.contains("of 24 creases are within 5.00° (contact_angle) of folding flat"), "{said}");
+    assert!(said.contains("holds them apart"), "{said}");
+    let csv = std::fs::read_to_string(out.join("folded-flat-simulation.csv")).unwrap();
+    let counts = csv_column(&csv, "creases_folded_flat");
+    assert_eq!(counts.len(), 121);
+    assert!(counts[0] > 0.0 && counts[120] > 0.0, "{counts:?}");
+    let fold: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("folded-flat-simulation.fold")).unwrap()).unwrap();
+    let assignments = fold["edges_assignment"].as_array().unwrap().clone();
+    let frames = std::iter::once(&fold).chain(fold["file_frames"].as_array().unwrap());
+    let mut compared = 0;
+    for frame in frames {
+        let increment = frame["morphcut:increment"].as_u64().unwrap() as usize;
+        let flat = frame["edges_foldAngle"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(&assignments)
+            .filter(|(angle, kind)| {
+                ["M", "V"].contains(&kind.as_str().unwrap()) && angle.as_f64().unwrap().abs() > 175.0
+            })
+            .count();
+        assert_eq!(flat as f64, counts[increment], "increment {increment}");
+        compared += 1;
+    }
+    assert_eq!(compared, 5);
 }
 
 /// `morphcut simulate` of a 2 x 2 sheet writes its files, a column per row of reverted cells,
@@ -853,6 +908,9 @@ fn simulate_runs_a_sheet_and_says_which_rows_snap() {
     assert!(header.ends_with(",row0_reverted_cells,row1_reverted_cells"), "{header}");
     let last = csv.lines().last().unwrap();
     assert!(last.ends_with(",2,2"), "every cell reverted at the end: {last}");
+    // No crease of these stiff panels comes near folding flat.
+    assert!(csv_column(&csv, "creases_folded_flat").iter().all(|&count| count == 0.0), "{csv}");
+    assert!(!stdout.contains("creases folded flat"), "{stdout}");
     // Each jump the summary lists is a row of the jumps' CSV, at the same length and energies.
     let jumps = std::fs::read_to_string(out.join("two-by-two-jumps.csv")).unwrap();
     let mut rows = jumps.lines();
@@ -1040,12 +1098,7 @@ fn the_peak_energy_counts_the_states_just_before_the_jumps() {
     let (output, out) = simulate_into(&scene, "uniform-stiff-panels-out");
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
-    let column = |file: &str, name: &str| -> Vec<f64> {
-        let csv = std::fs::read_to_string(out.join(file)).unwrap();
-        let mut lines = csv.lines();
-        let at = lines.next().unwrap().split(',').position(|h| h == name).expect(name);
-        lines.map(|line| line.split(',').nth(at).unwrap().parse().unwrap()).collect()
-    };
+    let column = |file: &str, name: &str| csv_column(&std::fs::read_to_string(out.join(file)).unwrap(), name);
     let held = column("uniform-4x3-simulation.csv", "energy_Nmm");
     let before_jumps = column("uniform-4x3-jumps.csv", "energy_before_Nmm");
     let highest_end = held.iter().copied().fold(f64::MIN, f64::max);

@@ -375,6 +375,7 @@ fn simulate_on_the_template_scene_writes_csv_plot_and_fold_frames() {
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
     assert!(stdout.contains("bar-and-hinge model, N5B8") && stdout.contains("(bistable)"), "{stdout}");
+    assert!(!stdout.contains("creases folded flat"), "the prototype's creases stay clear of folding flat: {stdout}");
 
     let csv = std::fs::read_to_string(out.join("prototype-simulation.csv")).unwrap();
     let mut lines = csv.lines();
@@ -405,6 +406,42 @@ fn simulate_on_the_template_scene_writes_csv_plot_and_fold_frames() {
     assert_eq!(fold["faces_vertices"].as_array().unwrap().len(), 16);
     if let Some(report) = common::npm_fold_report(&out.join("prototype-simulation.fold")) {
         assert!(report.contains(r#""frames":5"#), "{report}");
+    }
+}
+
+/// A cell whose reverted state folds two creases to 3.8° of flat (its covers would touch
+/// there, `check` says): the rigid model's summary says where, and that nothing in it keeps the
+/// panels apart, and the CSV counts them. A scene of panel effects only, which the rigid model
+/// holds at no energy and no force, is compared with it in N·mm and N: relative to its largest
+/// magnitude, the comparison read "within inf %".
+#[test]
+fn creases_folded_flat_and_a_rigid_model_without_energy_are_reported_in_finite_terms() {
+    let dir = temp_dir("folded-flat");
+    let pattern = "[pattern]\nalpha = 53.094\nbeta = 43.941\na = 27.160\nc = 22.605\nrest_psi = 23.995\n\
+                   [strings]\nmodulus = 11.25\narea = 1.747\n[simulation]\noutputs = [\"csv\"]\nincrements = 40\n";
+    for (name, effects, says) in [
+        ("rigid", r#"["fold_hinges", "strings"]"#, "the rigid model has no contact between panels"),
+        ("panels", r#"["panel_bending", "panel_stretching"]"#, "nothing in the scene holds them apart"),
+    ] {
+        let design = dir.join(format!("{name}.toml"));
+        std::fs::write(&design, format!("{pattern}effects = {effects}\nbending_ratio = 100\n")).unwrap();
+        let out = dir.join(format!("{name}-out"));
+        let output = morphcut(&["simulate", design.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        let stdout = String::from_utf8_lossy(&output.stdout);
+        assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+        let line = stdout.lines().find(|line| line.contains("creases folded flat:")).expect(&stdout);
+        assert!(line.contains("at increment 40 (L = 6.109 mm)") && line.contains(says), "{name}: {line}");
+        for word in ["inf", "NaN"] {
+            assert!(!stdout.split(|c: char| !c.is_alphanumeric()).any(|token| token == word), "{name}: {stdout}");
+        }
+        let csv = std::fs::read_to_string(out.join(format!("{name}-simulation.csv"))).unwrap();
+        let mut lines = csv.lines();
+        let at = lines.next().unwrap().split(',').position(|h| h == "creases_folded_flat").expect("the column");
+        let counts: Vec<usize> = lines.map(|line| line.split(',').nth(at).unwrap().parse().unwrap()).collect();
+        assert!(counts[0] == 0 && counts[40] > 0, "{name}: {counts:?}");
+        if name == "panels" {
+            assert!(stdout.contains("(the rigid model's is zero throughout)"), "{stdout}");
+        }
     }
 }
 
