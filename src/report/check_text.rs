@@ -76,7 +76,17 @@ pub fn render_text(report: &CheckReport) -> String {
     let _ = writeln!(out);
     let _ = writeln!(out, "verdict    {}", report.verdict);
     if report.as_built.as_ref().is_some_and(|b| !b.bistable) {
-        let _ = writeln!(out, "           but as built the cell does NOT snap (see above): `build` will refuse it");
+        let _ = if report.tessellation.is_some() {
+            // A sheet's build sets its covers back from the creases instead (build_sheet.rs).
+            writeln!(
+                out,
+                "           but one cell as built alone does NOT snap (see above); `build` writes the sheet all the \
+                 same: it checks the rigid sheet's states, sets the covers back from the creases to keep \
+                 min_clearance, and has no as-built model of a sheet yet"
+            )
+        } else {
+            writeln!(out, "           but as built the cell does NOT snap (see above): `build` will refuse it")
+        };
     }
     out
 }

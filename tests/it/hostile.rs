@@ -467,6 +467,18 @@ fn issue_11_item_13_colliding_covers_are_not_bistable() {
     assert_eq!(morphcut(&["build", thick.to_str().unwrap(), "--out", out.to_str().unwrap()]).status.code(), Some(3));
     assert!(!out.exists(), "build refuses it");
     assert!(morphcut(&["build", thick.to_str().unwrap(), "--out", out.to_str().unwrap(), "--force"]).status.success());
+    // As a sheet, whose build sets the covers back from the creases instead, check says so
+    // rather than that build refuses it, and build writes it.
+    let sheet =
+        design(&dir, "thick-sheet", "[fabrication]\ncover_thickness = 1.0\n[tessellation]\nrows = 2\ncolumns = 2\n");
+    let check = morphcut(&["check", sheet.to_str().unwrap()]);
+    let said = String::from_utf8_lossy(&check.stdout);
+    assert_eq!(check.status.code(), Some(3), "the exit code stays the cell's verdict: {said}");
+    assert!(said.contains("one cell as built alone does NOT snap") && !said.contains("will refuse"), "{said}");
+    let out = dir.join("sheet-out");
+    let build = morphcut(&["build", sheet.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(build.status.success(), "{}", stderr(&build));
+    assert!(String::from_utf8_lossy(&build.stdout).contains("to keep min_clearance"), "the covers set back");
     let absurd = design(&dir, "absurd", "[fabrication]\ncover_thickness = 1e100\n");
     let output = morphcut(&["check", absurd.to_str().unwrap()]);
     assert_eq!(output.status.code(), Some(2));
