@@ -579,6 +579,8 @@ fn check_dense_size(design: &Design, coordinates: usize, solver: Solver, finding
 /// every row's.
 fn check_loading(table: &SimulationTable, cell: &MorphCell, rows: usize, findings: &mut Findings) -> [f64; 2] {
     let (low, high) = cell.path_bounds();
+    let folds_flat =
+        if rows > 1 { "the sheet's length, where its rows fold flat" } else { "where the cell folds flat" };
     let rows = rows as f64;
     let (shortest, longest) = (rows * cell.length_at(low), rows * cell.length_at(high));
     let mut resolve = |field: &str, end: &LengthEnd| -> f64 {
@@ -594,7 +596,7 @@ fn check_loading(table: &SimulationTable, cell: &MorphCell, rows: usize, finding
                     findings.add(
                         field,
                         format!("{} mm", readable(*length)),
-                        format!("must lie between {shortest:.3} mm and {longest:.3} mm, where the cell folds flat"),
+                        format!("must lie between {shortest:.3} mm and {longest:.3} mm, {folds_flat}"),
                     );
                 }
                 *length

@@ -1036,6 +1036,27 @@ fn a_large_sheet_cannot_ask_for_the_dense_solver() {
     assert!(err.contains("a 12 x 20 sheet has"), "{err}");
 }
 
+/// A sheet's loading ends are its length, the sum of its rows' L: a length beyond the range its
+/// rows fold flat at either end of is refused with the sheet's range, named as the sheet's.
+#[test]
+fn a_sheet_loading_end_beyond_its_range_is_refused_with_the_sheets_range() {
+    let design = sheet_design(3, 2, "");
+    let cell = MorphCell::of(design.pattern());
+    let (low, high) = cell.path_bounds();
+    let (shortest, longest) = (3.0 * cell.length_at(low), 3.0 * cell.length_at(high));
+    let keys = |from: f64| -> SimulationTable {
+        toml::from_str(&format!("{SOFT_PANELS}increments = 10\nfrom = {from}\nto = \"reverted\"\n")).unwrap()
+    };
+    // A length inside one cell's range but short of the sheet's.
+    let short = shortest - 1.0;
+    assert!(short > cell.length_at(low) && short < cell.length_at(high));
+    let err = SimulationSpec::from_table(&keys(short), &design).expect_err("short of the sheet's range").to_string();
+    let range =
+        format!("must lie between {shortest:.3} mm and {longest:.3} mm, the sheet's length, where its rows fold flat");
+    assert!(err.contains("simulation.from") && err.contains(&range), "{err}");
+    assert!(SimulationSpec::from_table(&keys(0.5 * (shortest + longest)), &design).is_ok());
+}
+
 /// A sheet's scene with an effect the rigid sheet has not (gravity) is not compared with it: the
 /// summary says so rather than print a deviation of nothing, and the CSV's rigid columns are
 /// empty.
