@@ -2,7 +2,7 @@
 
 use super::{Fabrication, FabricationError, Material, Piece};
 use crate::design::{Design, FabricationSpec};
-use crate::pattern::StringPair;
+use crate::pattern::{MorphCell, StringPair};
 
 /// One material: how much, in how many pieces.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,8 +39,10 @@ pub struct BandLine {
     pub strands: usize,
     /// Cross-section of one strand (mm²).
     pub strand_area: f64,
-    /// Length between the anchors at rest (mm): the anchor span times W_s / W.
+    /// Length between the knots, unstretched (mm): the anchor span times W_s / W.
     pub rest_length: f64,
+    /// The anchor holes' distance with the cell at rest (mm), which the strand spans once tied.
+    pub hole_spacing: f64,
     /// Length to cut one strand, with the tying allowance at both ends (mm).
     pub cut_length: f64,
 }
@@ -110,6 +112,8 @@ impl BillOfMaterials {
         let fab = design.fabrication();
         let strand_area = fab.band_section[0] * fab.band_section[1];
         let strands = super::strands_per_string(design.strings().area, fab.band_section);
+        let cell = MorphCell::of(design.pattern());
+        let rest_width = cell.at(cell.rest_s()).width;
         let bands: Vec<BandLine> = StringPair::ALL
             .into_iter()
             .zip(fabrication.anchors.span_factors)
@@ -120,6 +124,7 @@ impl BillOfMaterials {
                     strands,
                     strand_area,
                     rest_length: rest,
+                    hole_spacing: kappa * rest_width,
                     cut_length: rest + 2.0 * fab.tie_allowance,
                 }
             })

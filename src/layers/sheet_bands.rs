@@ -21,8 +21,10 @@ pub struct RowBands {
     pub strings: usize,
     /// Strands in each string.
     pub strands: usize,
-    /// Length between the anchor holes at rest (mm).
+    /// Length between the knots, unstretched (mm): κ·W_s.
     pub rest_length: f64,
+    /// The anchor holes' distance with the sheet at rest, as assembled (mm): κ·W0.
+    pub hole_spacing: f64,
     /// Length to cut one strand, with the tying allowance at both ends (mm).
     pub cut_length: f64,
 }
@@ -55,6 +57,7 @@ pub fn sheet_bands(design: &Design, anchors: &AnchorPlan) -> Result<SheetBands, 
                 strings: spec.columns,
                 strands: strands_per_string(strings.area, fab.band_section),
                 rest_length: kappa * rest,
+                hole_spacing: kappa * rest_width,
                 cut_length: kappa * rest + 2.0 * fab.tie_allowance,
             });
         }
@@ -68,21 +71,23 @@ pub fn sheet_bands(design: &Design, anchors: &AnchorPlan) -> Result<SheetBands, 
 impl SheetBands {
     /// The list as CSV: a line per row and position, then the bands to buy.
     pub fn to_csv(&self) -> String {
-        let mut out = String::from("row,string,strings,strands_each,rest_length_mm,cut_length_mm\n");
+        let mut out =
+            String::from("row,string,strings,strands_each,rest_length_mm,cut_length_mm,hole_spacing_at_rest_mm\n");
         for line in &self.rows {
             out += &format!(
-                "{},{},{},{},{:.3},{:.3}\n",
+                "{},{},{},{},{:.3},{:.3},{:.3}\n",
                 line.row + 1,
                 line.position.name(),
                 line.strings,
                 line.strands,
                 line.rest_length,
-                line.cut_length
+                line.cut_length,
+                line.hole_spacing
             );
         }
         let buy = &self.purchase;
         out += &format!(
-            "bands to buy,Mobilon Band {0:.0} ({0:.0} mm flat; cut open each gives {1} strands; cut lengths include {2:.1} mm per end for tying),{3},,,\n",
+            "bands to buy,Mobilon Band {0:.0} ({0:.0} mm flat; cut open each gives {1} strands; cut lengths include {2:.1} mm per end for tying),{3},,,,\n",
             buy.flat_length, buy.strands_per_band, self.tie_allowance, buy.bands
         );
         out

@@ -219,6 +219,64 @@ fn issue_16_a_sheet_has_an_assembly_guide_with_its_join_order() {
                 "{name}: row {row}'s bands"
             );
         }
+        // How each row's strings sit as tied: the uniform sheet's at the rest width are straight;
+        // the programmed one's rows 2 to 4, W_s of 20.5, 21 and 21.5 mm against W0 = 20 mm, slack.
+        let slack = joined.matches("slack by").count();
+        assert!(joined.contains("as tied") && joined.contains("just straight"), "{name}: {joined}");
+        assert_eq!(slack, if name == "programmed-4x3" { 6 } else { 0 }, "{name}: front and rear of rows 2 to 4");
+    }
+}
+
+/// The cell's guide says how its strings sit as tied: just straight at the rest width, and
+/// stretched by the difference at the holes' spacing where the bands are shorter (W_s = 18 mm
+/// against W0 = 20 mm, each string spanning its holes' share of it).
+#[test]
+fn the_cells_guide_says_how_its_strings_sit_as_tied() {
+    if !tools_present() {
+        eprintln!("skipping: qpdf and poppler-utils not installed");
+        return;
+    }
+    let text = |extra: &str, name: &str| -> String {
+        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("guide").join(name);
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let template = std::fs::read_to_string(format!("{}/templates/prototype.toml", env!("CARGO_MANIFEST_DIR")));
+        let design = dir.join("design.toml");
+        std::fs::write(&design, template.unwrap().replacen("\nmodulus = 12.0", &format!("\n{extra}modulus = 12.0"), 1))
+            .unwrap();
+        let out = dir.join("out");
+        let output = Command::new(env!("CARGO_BIN_EXE_morphcut"))
+            .args(["build", design.to_str().unwrap(), "--format", "pdf", "--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        let pdf = out.join("prototype-assembly.pdf");
+        let words: Vec<String> = words(&pdf).into_iter().map(|w| w.text).collect();
+        words.join(" ")
+    };
+    let straight = text("", "strings-straight");
+    assert!(straight.contains("The strings should then be just straight, not stretched."), "{straight}");
+    let short = text("rest_length = 18.0\n", "strings-short");
+    assert!(!short.contains("just straight"), "{short}");
+    let stretched: Vec<f64> = short
+        .split("stretched by ")
+        .skip(1)
+        .map(|rest| rest.split_whitespace().next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(stretched.len(), 2, "front and rear: {short}");
+    let spacing: Vec<f64> = short
+        .split("The holes are ")
+        .nth(1)
+        .unwrap()
+        .split(" mm")
+        .take(2)
+        .map(|number| number.trim_start_matches(" and ").trim().parse().unwrap())
+        .collect();
+    for (by, holes) in stretched.iter().zip(&spacing) {
+        // A string spans κ·W0 between its holes and is κ·W_s long: stretched by κ·(W0 − W_s).
+        let kappa = holes / 20.0;
+        // The guide rounds the spacing to 0.1 mm and the stretch to 0.01 mm.
+        assert!((by - kappa * 2.0).abs() < 0.011, "stretched by {by} mm at holes {holes} mm apart");
     }
 }
 

@@ -667,7 +667,8 @@ fn issue_16_the_nets_fold_file_is_the_cut_sheet() {
 
 /// `NAME-bands.csv` cuts each row's strands from that row's own W_s (the programmed template's
 /// `[tessellation.strings] rest_length`), at the same span factor in every row, one string per
-/// cell and position, and buys enough bands for all of them.
+/// cell and position, gives the holes' spacing at rest each spans, and buys enough bands for
+/// all of them.
 #[test]
 fn issue_16_the_band_cut_list_follows_each_rows_rest_length() {
     let dir = build_svg("programmed-4x3", "bands");
@@ -684,6 +685,9 @@ fn issue_16_the_band_cut_list_follows_each_rows_rest_length() {
         assert!((cut - rest - 20.0).abs() < 2e-3, "10 mm per end to tie");
         let factor = rest / rest_lengths[row - 1];
         assert!(factor > 0.5 && factor < 1.0, "holes inset from the corners shorten the span: {factor}");
+        // The holes are the same span factor of the rest width W0 = 20 mm apart in every row.
+        let holes: f64 = line[6].parse().unwrap();
+        assert!((holes - factor * 20.0).abs() < 2e-3, "row {row} {}: holes {holes} mm apart", line[1]);
         let known = *kappa.entry(line[1].to_string()).or_insert(factor);
         assert!((known - factor).abs() < 1e-4, "row {row} {}: the same span factor in every row", line[1]);
         strands += count * each;

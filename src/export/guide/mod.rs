@@ -17,7 +17,7 @@ use crate::export::pdf_backend::draw_on_page;
 use crate::export::pdf_canvas::pdf_bytes;
 use crate::layers::AsBuilt;
 use crate::layers::polygon::P2;
-use crate::layers::{Material, Sheet};
+use crate::layers::{BandFit, Material, Sheet};
 use crate::mechanics::{EnergyModel, Stability};
 use crate::report::CheckReport;
 use crate::units::rad_to_deg;
@@ -361,10 +361,24 @@ fn steps_bands_and_test(flow: &mut Flow, input: &GuideInput) {
     let fabrication = &input.built.fabrication;
     flow.heading("Step 5. Fit the bands", 100.0);
     let bands = &input.built.bom.bands;
+    let fits = [0, 1].map(|k| BandFit::of(bands[k].rest_length, bands[k].hole_spacing));
+    let sit = if fits.iter().all(|fit| *fit == BandFit::Straight) {
+        "The strings should then be just straight, not stretched.".to_string()
+    } else {
+        format!(
+            "The holes are {} mm and {} mm apart at rest, so as tied the front string is {} and the rear one {}: a \
+             string shorter than its holes' spacing then pulls the cell in, a longer one hangs slack until the cell is \
+             pressed.",
+            fmt(bands[0].hole_spacing, 1),
+            fmt(bands[1].hole_spacing, 1),
+            fits[0],
+            fits[1]
+        )
+    };
     flow.paragraph(&format!(
         "With the cell in its rest state (unpressed), tie the front string ({} strands) between the holes of A1 and A2 and \
-         the rear string ({} strands) between B1 and B2, each at its rest length between the holes: front {} mm, rear {} mm \
-         (cut {} mm and {} mm). The strings should be just straight, not stretched.",
+         the rear string ({} strands) between B1 and B2, each at its rest length between the knots (mark it on the strand \
+         unstretched): front {} mm, rear {} mm (cut {} mm and {} mm). {sit}",
         bands[0].strands,
         bands[1].strands,
         fmt(bands[0].rest_length, 1),

@@ -8,7 +8,7 @@ use super::{Paper, cut_sheets, fmt, stack_layers};
 use crate::design::Design;
 use crate::export::OutputFile;
 use crate::export::pdf_canvas::pdf_bytes;
-use crate::layers::{JoinPlan, Material, Piece, Sheet, SheetBands, SheetBase, SheetLayers, join_plan};
+use crate::layers::{BandFit, JoinPlan, Material, Piece, Sheet, SheetBands, SheetBase, SheetLayers, join_plan};
 use crate::mechanics::{SheetAnalysis, SheetModel};
 use crate::pattern::Tessellation;
 
@@ -297,8 +297,10 @@ fn band_and_test_steps(flow: &mut Flow, input: &SheetGuideInput) {
     let bands = input.bands;
     flow.paragraph(&format!(
         "With the sheet at rest (unpressed), tie each cell's front string between the holes of its A1 and A2 panels and \
-         its rear string between B1 and B2, at the rest length between the holes. The cut length adds {} mm at each end \
-         for the knot. The strings should be just straight, not stretched.",
+         its rear string between B1 and B2: mark the rest length on the strand unstretched and knot it at the marks. The \
+         cut length adds {} mm at each end for the knot. The last column says how each string sits as tied, the sheet \
+         still at rest: a string shorter than its holes' spacing is stretched and then draws the sheet in, a longer one \
+         hangs slack until the sheet is pressed.",
         fmt(bands.tie_allowance, 1)
     ));
     let rows: Vec<Vec<String>> = bands
@@ -312,14 +314,16 @@ fn band_and_test_steps(flow: &mut Flow, input: &SheetGuideInput) {
                 b.strands.to_string(),
                 fmt(b.rest_length, 2),
                 fmt(b.cut_length, 2),
+                fmt(b.hole_spacing, 2),
+                BandFit::of(b.rest_length, b.hole_spacing).to_string(),
             ]
         })
         .collect();
     let w = flow.width();
     flow.table(
-        &["row", "string", "how many", "strands", "rest length mm", "cut length mm"],
+        &["row", "string", "how many", "strands", "rest length mm", "cut length mm", "holes at rest mm", "as tied"],
         &rows,
-        &[w * 0.1, w * 0.16, w * 0.16, w * 0.14, w * 0.22, w * 0.22],
+        &[w * 0.06, w * 0.09, w * 0.11, w * 0.09, w * 0.14, w * 0.14, w * 0.16, w * 0.21],
     );
     flow.heading("Step 6. Test the rows", 60.0);
     let analysis = input.analysis;
