@@ -146,11 +146,11 @@ impl BillOfMaterials {
     /// The bill as CSV: one row per material, then one per string.
     pub fn to_csv(&self) -> String {
         let mut out = String::from(
-            "item,description,thickness_mm,pieces,area_mm2,strands,strand_section_mm2,rest_length_mm,cut_length_mm\n",
+            "item,description,thickness_mm,pieces,area_mm2,strands,strand_section_mm2,rest_length_mm,cut_length_mm,hole_spacing_at_rest_mm\n",
         );
         for line in &self.materials {
             out += &format!(
-                "{},{},{:.2},{},{:.1},,,,\n",
+                "{},{},{:.2},{},{:.1},,,,,\n",
                 line.material.key(),
                 line.material.description(),
                 line.thickness,
@@ -160,18 +160,19 @@ impl BillOfMaterials {
         }
         for band in &self.bands {
             out += &format!(
-                "band {},latex band strands (cut length includes {:.1} mm per end for tying),,,,{},{:.3},{:.3},{:.3}\n",
+                "band {},latex band strands (cut length includes {:.1} mm per end for tying),,,,{},{:.3},{:.3},{:.3},{:.3}\n",
                 band.position.name(),
                 self.tie_allowance,
                 band.strands,
                 band.strand_area,
                 band.rest_length,
-                band.cut_length
+                band.cut_length,
+                band.hole_spacing
             );
         }
         let buy = &self.purchase;
         out += &format!(
-            "bands to buy,Mobilon Band {0:.0} latex bands ({0:.0} mm flat; cut open each gives {1} strands),,{2},,,,,\n",
+            "bands to buy,Mobilon Band {0:.0} latex bands ({0:.0} mm flat; cut open each gives {1} strands),,{2},,,,,,\n",
             buy.flat_length, buy.strands_per_band, buy.bands
         );
         out

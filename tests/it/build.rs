@@ -83,6 +83,14 @@ fn builds_every_layer_as_svg_and_dxf_listed_in_the_manifest() {
     assert!(summary.contains("strands"), "{summary}");
     let bom = std::fs::read_to_string(dir.join("prototype-bom.csv")).unwrap();
     assert!(bom.lines().count() == 8, "4 materials, 2 strings and the bands to buy: {bom}");
+    let columns = bom.lines().next().unwrap().split(',').count();
+    assert!(bom.lines().all(|line| line.split(',').count() == columns), "{bom}");
+    // Bands at the rest width span their holes' spacing at rest exactly: just straight as tied.
+    for line in bom.lines().filter(|line| line.starts_with("band ")) {
+        let fields: Vec<&str> = line.split(',').collect();
+        let (rest, holes): (f64, f64) = (fields[7].parse().unwrap(), fields[9].parse().unwrap());
+        assert!(holes > 10.0 && (rest - holes).abs() < 1e-3, "{line}");
+    }
 }
 
 #[test]
