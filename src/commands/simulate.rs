@@ -93,8 +93,9 @@ fn absolute_deviation(run: &SimulationRun, reference: &[Option<(f64, f64)>]) -> 
     [(du, u_scale), (df, f_scale)]
 }
 
-/// One row per increment; a sheet's adds, per row, how many of its cells are reverted. A rigid
-/// reference the sheet has not (a row parted) is left empty.
+/// One row per increment, with how many creases are folded flat there (`folded_flat`); a
+/// sheet's adds, per row, how many of its cells are reverted. A rigid reference the sheet has
+/// not (a row parted) is left empty.
 fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[Option<(f64, f64)>], folded_flat: &[usize]) -> String {
     let [rows, columns] = run.mesh.pattern.shape;
     let sheet = rows * columns > 1;
