@@ -174,8 +174,7 @@ pub fn simulate(
     let run = run_scene(design, scene, watch)?;
     let elapsed = start.elapsed();
     let reference = rigid_reference(design, scene, &run);
-    let folded_flat: Vec<usize> =
-        run.increments.iter().map(|step| run.mesh.creases_folded_flat(&step.positions, scene.contact_angle)).collect();
+    let folded_flat = run.creases_folded_flat(scene.contact_angle);
 
     let name = design.name();
     let mut files: Vec<OutputFile> = Vec::new();

@@ -99,6 +99,14 @@ pub(super) fn simulation_viewer_file(
     ];
     let minima: Vec<String> = run.energy_minima().iter().map(|l| format!("{l:.3}")).collect();
     summary.push(format!("energy minima at L = {} mm", minima.join(", ")));
+    let folded_flat = run.creases_folded_flat(scene.contact_angle);
+    if let Some(first) = folded_flat.iter().position(|&count| count > 0) {
+        summary.push(format!(
+            "creases folded flat, panels on each other: at {} increments, from L = {:.3} mm (the simulation's CSV counts them)",
+            folded_flat.iter().filter(|&&count| count > 0).count(),
+            run.increments[first].length
+        ));
+    }
     let page = simulation_scene(&SimulationViewInput {
         title: format!("{}: {}", design.name(), run.kind.describe()),
         summary,

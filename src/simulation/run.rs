@@ -270,6 +270,12 @@ impl SimulationRun {
             .collect()
     }
 
+    /// How many creases are within `within` (rad) of folding flat at each increment
+    /// ([`CellMesh::creases_folded_flat`]).
+    pub fn creases_folded_flat(&self, within: f64) -> Vec<usize> {
+        self.increments.iter().map(|step| self.mesh.creases_folded_flat(&step.positions, within)).collect()
+    }
+
     /// Every change of the rows' branches along the loading, in order.
     pub fn row_snaps(&self) -> Vec<RowSnap> {
         let branches: Vec<Vec<RowBranch>> = self.increments.iter().map(|step| self.row_branches(step)).collect();

@@ -838,11 +838,12 @@ fn simulate_into(scene: &std::path::Path, name: &str) -> (std::process::Output, 
 
 /// States with creases folded flat, their panels on each other, are reported: the summary says
 /// where and how many, and the CSV's column counts them at each increment as the FOLD frames'
-/// crease angles do (within the 5° contact angle of ±180°). This 2 × 2 sheet (a random scene's),
-/// from every row reverted back to its rest length, starts folded nearly flat (its rigid reverted
-/// state folds creases to 3.8° of flat, where `check` says its covers would touch), jumps at
-/// 47.1 and 48.4 mm, and ends at its rest length with creases pressed flat: 45.9 N·mm in its
-/// hinges where the rigid sheet has none, a state the hinges' contact law holds.
+/// crease angles do (within the 5° contact angle of ±180°), and the viewer's page says so too.
+/// This 2 × 2 sheet (a random scene's), from every row reverted back to its rest length, starts
+/// folded nearly flat (its rigid reverted state folds creases to 3.8° of flat, where `check`
+/// says its covers would touch), jumps at 47.1 and 48.4 mm, and ends at its rest length with
+/// creases pressed flat: 45.9 N·mm in its hinges where the rigid sheet has none, a state the
+/// hinges' contact law holds.
 #[test]
 fn states_with_creases_folded_flat_are_reported() {
     let scene = scene_file(
@@ -850,7 +851,7 @@ fn states_with_creases_folded_flat_are_reported() {
         "[pattern]\nalpha = 53.094\nbeta = 43.941\na = 27.160\nc = 22.605\nrest_psi = 23.995\n\
          [strings]\nmodulus = 11.25\narea = 1.747\n[tessellation]\nrows = 2\ncolumns = 2\n[simulation]\n\
          effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
-         outputs = [\"csv\", \"fold\"]\nbending_ratio = 12741.6\nincrements = 120\nfrom = \"reverted\"\nto = \"rest\"\n",
+         outputs = [\"csv\", \"fold\", \"viewer\"]\nbending_ratio = 12741.6\nincrements = 120\nfrom = \"reverted\"\nto = \"rest\"\n",
     );
     let (output, out) = simulate_into(&scene, "folded-flat-out");
     let stdout = String::from_utf8_lossy(&output.stdout);
@@ -882,6 +883,12 @@ fn states_with_creases_folded_flat_are_reported() {
         compared += 1;
     }
     assert_eq!(compared, 5);
+    let page = std::fs::read_to_string(out.join("folded-flat-simulation-viewer.html")).unwrap();
+    let flat = counts.iter().filter(|&&count| count > 0.0).count();
+    assert!(
+        page.contains(&format!("creases folded flat, panels on each other: at {flat} increments")),
+        "the viewer says so"
+    );
 }
 
 /// `morphcut simulate` of a 2 x 2 sheet writes its files, a column per row of reverted cells,
