@@ -347,8 +347,9 @@ pub enum SimulationError {
          {smallest_step:.2e} mm, and found no stable state of lower energy to jump to, from there, from the rigid cell's shape, \
          along its lowest modes or from farther on; the panels may be too soft for this cell (raise simulation.bending_ratio or \
          simulation.panel_modulus), or so much stiffer than its creases that double precision cannot balance them (lower \
-         them), or simulate up to this L",
-        which_increment(*.increment)
+         them), or simulate up to this L{}",
+        which_increment(*.increment),
+        free_creases_hint(*.creases_free)
     )]
     LostPath {
         /// Where it stopped (mm).
@@ -357,6 +358,8 @@ pub enum SimulationError {
         increment: usize,
         /// The smallest step tried (mm).
         smallest_step: f64,
+        /// Whether the scene leaves the creases free (no `fold_hinges`); [`simulate`] sets it.
+        creases_free: bool,
     },
     /// The sheet's branches ended more often within one step of the loading than the run
     /// follows: its cells snap one after another faster than the steps resolve.
@@ -425,13 +428,19 @@ pub fn schedule(scene: &SimulationSpec) -> Vec<f64> {
 
 /// Runs `scene` on `design`, telling `watch` of each increment.
 pub fn simulate(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<SimulationRun, SimulationError> {
-    if scene.needs_bar_and_hinge() && scene.loading == Loading::Force {
+    let run = if scene.needs_bar_and_hinge() && scene.loading == Loading::Force {
         force_controlled(design, scene, watch)
     } else if scene.needs_bar_and_hinge() {
         bar_and_hinge(design, scene, watch)
     } else {
         rigid(design, scene, watch)
-    }
+    };
+    run.map_err(|err| match err {
+        SimulationError::LostPath { length, increment, smallest_step, .. } => {
+            SimulationError::LostPath { length, increment, smallest_step, creases_free: !scene.has(Effect::FoldHinges) }
+        }
+        other => other,
+    })
 }
 
 fn rigid(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<SimulationRun, SimulationError> {
@@ -622,6 +631,7 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
                         length: solver.length(&state.equilibrium),
                         increment: increments.len(),
                         smallest_step: arc,
+                        creases_free: false,
                     });
                 }
             }
@@ -1037,7 +1047,7 @@ impl<'scope, 'env, 'model: 'scope> DisplacementLoading<'_, 'scope, 'env, 'model>
                 }
             };
             self.within_jumps_per_step(&jumps, failed_at, increment)?;
-            let lost = SimulationError::LostPath { length: failed_at, increment, smallest_step };
+            let lost = SimulationError::LostPath { length: failed_at, increment, smallest_step, creases_free: false };
             // The branch's energy at `failed_at`, to first order in the smallest step: its energy
             // where it ended plus the work of that step at its force (N·mm).
             let force_before = self.solver.force(&last);
@@ -1183,12 +1193,23 @@ fn equilibrium_at_rest(
             length: failure.length,
             increment: 0,
             smallest_step: failure.smallest_step,
+            creases_free: false,
         }),
     }
 }
 
 /// The increment `increment` in a message: 0 is the rest state and the way from it to the
 /// loading's start.
+/// The lost path's hint where the scene lists no fold hinges.
+fn free_creases_hint(creases_free: bool) -> &'static str {
+    if creases_free {
+        ". The scene lists no fold_hinges, so nothing keeps its creases from folding the panels flat onto each other, \
+         as a sheet's rows can at no energy; add fold_hinges"
+    } else {
+        ""
+    }
+}
+
 fn which_increment(increment: usize) -> String {
     match increment {
         0 => "before the loading's start: at rest or on the way from it".to_string(),
@@ -1251,6 +1272,7 @@ fn advance(
         length: failure.length,
         increment,
         smallest_step: failure.smallest_step,
+        creases_free: false,
     })
 }
 

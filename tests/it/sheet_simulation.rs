@@ -1043,6 +1043,26 @@ fn a_large_sheet_cannot_ask_for_the_dense_solver() {
     assert!(err.contains("a 12 x 20 sheet has"), "{err}");
 }
 
+/// Without fold hinges nothing keeps a sheet's creases from folding its panels flat onto each
+/// other: two rows squeezed with strings and panels only fold so at no energy (1.7e-25 N·mm at
+/// 43.2 mm, 4 of its 10 creases flat) and the path is lost soon after. The error says the hinges
+/// are missing, beside the panels' stiffness it names for any lost path; with them the same
+/// sheet runs to its end.
+#[test]
+fn a_sheet_without_fold_hinges_that_loses_its_path_says_they_are_missing() {
+    let design = sheet_design(2, 1, "");
+    let keys = |effects: &str| {
+        format!(
+            "effects = [{effects}\"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 1000\nincrements = 20\n"
+        )
+    };
+    let err = simulate(&design, &spec(&design, &keys("")), &mut unwatched).expect_err("the path is lost");
+    assert!(matches!(err, SimulationError::LostPath { creases_free: true, .. }), "{err:?}");
+    assert!(err.to_string().ends_with("The scene lists no fold_hinges, so nothing keeps its creases from folding the panels flat onto each other, as a sheet's rows can at no energy; add fold_hinges"), "{err}");
+    let run = simulate(&design, &spec(&design, &keys("\"fold_hinges\", ")), &mut unwatched).expect("with fold hinges");
+    assert_eq!(run.increments.len(), 21);
+}
+
 /// A sheet's loading ends are its length, the sum of its rows' L: a length beyond the range its
 /// rows fold flat at either end of is refused with the sheet's range, named as the sheet's.
 #[test]
