@@ -31,7 +31,7 @@ mod sheet_layers;
 
 pub use anchors::{AnchorPlan, HOLE_CLEARANCE, hole_for_strands, strands_per_string};
 pub use as_built::{AsBuilt, as_built};
-pub use band_fit::{BandFit, STRAIGHT_WITHIN_MM};
+pub use band_fit::BandFit;
 pub use base::FlatPanel;
 pub use bom::{BandLine, BandPurchase, BillOfMaterials, MaterialLine};
 pub use clearance::{Clearance, CoverSection, HingeClearance, clearance, section_gap, standoff_for_clearance};
