@@ -428,7 +428,7 @@ fn folded_flat_summary(scene: &SimulationSpec, run: &SimulationRun, folded_flat:
     };
     let most = flat.iter().map(|&n| folded_flat[n]).max().unwrap_or(0);
     let held = if run.kind == ModelKind::Rigid {
-        "the rigid model has no contact between panels, so they would pass through each other"
+        "the rigid model has no contact between panels, so nothing in it keeps them from passing through each other"
     } else if scene.has(Effect::FoldHinges) {
         "only the fold hinges' stiffening within the contact angle holds them apart, so those states rest on that \
          contact law, not on the design's stiffnesses"
