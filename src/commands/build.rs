@@ -8,7 +8,7 @@ use crate::export::{
     OutputFile, OutputKind, write_dxf_r12, write_dxf_r2000, write_fold, write_output, write_pdf_sheet, write_pdf_tiles,
     write_svg,
 };
-use crate::layers::{AsBuilt, BillOfMaterials, Fabrication, Sheet, layout};
+use crate::layers::{AsBuilt, BandFit, BillOfMaterials, Fabrication, Sheet, layout};
 use crate::mechanics::{AnalysisSettings, Stability};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -199,12 +199,15 @@ fn materials_and_bands(fabrication: &Fabrication, bom: &BillOfMaterials) -> Stri
     summary += &format!("\n  bands (cut length includes {} mm per end for tying)\n", bom.tie_allowance);
     for band in &bom.bands {
         summary += &format!(
-            "  {:<5} {} strands of {:.2} mm^2, rest length {:.2} mm between anchors, cut {:.2} mm\n",
+            "  {:<5} {} strands of {:.2} mm^2, rest length {:.2} mm between the knots, cut {:.2} mm; its holes {:.2} mm \
+             apart at rest, so as tied it is {}\n",
             band.position.name(),
             band.strands,
             band.strand_area,
             band.rest_length,
-            band.cut_length
+            band.cut_length,
+            band.hole_spacing,
+            BandFit::of(band.rest_length, band.hole_spacing)
         );
     }
     let buy = &bom.purchase;

@@ -81,6 +81,7 @@ fn builds_every_layer_as_svg_and_dxf_listed_in_the_manifest() {
     let summary = String::from_utf8(output.stdout).unwrap();
     assert!(summary.contains("as built"), "{summary}");
     assert!(summary.contains("strands"), "{summary}");
+    assert_eq!(summary.matches("apart at rest, so as tied it is just straight").count(), 2, "{summary}");
     let bom = std::fs::read_to_string(dir.join("prototype-bom.csv")).unwrap();
     assert!(bom.lines().count() == 8, "4 materials, 2 strings and the bands to buy: {bom}");
     let columns = bom.lines().next().unwrap().split(',').count();
