@@ -237,7 +237,7 @@ pub fn simulate(
     }
     if scene.writes(SimulationOutput::Viewer) {
         let page = format!("{name}-simulation-viewer.html");
-        files.push(super::view::simulation_viewer_file(design, scene, &run, &page)?);
+        files.push(super::view::simulation_viewer_file(design, scene, &run, &folded_flat, &page)?);
     }
     write_output(dir, OutputKind::Simulate, name, &files)?;
     out.write_all(summary(scene, &run, &reference, &folded_flat, elapsed, dir, &files).as_bytes())

@@ -80,11 +80,13 @@ pub(super) fn sheet_viewer_file(
     viewer_file(&scene, name)
 }
 
-/// The page of a simulation `run` of `scene`.
+/// The page of a simulation `run` of `scene`, with how many creases are folded flat at each of
+/// its increments (`folded_flat`, [`SimulationRun::creases_folded_flat`]).
 pub(super) fn simulation_viewer_file(
     design: &Design,
     scene: &SimulationSpec,
     run: &SimulationRun,
+    folded_flat: &[usize],
     name: &str,
 ) -> Result<OutputFile, Error> {
     let strings = scene.has(Effect::Strings).then(|| {
@@ -99,7 +101,6 @@ pub(super) fn simulation_viewer_file(
     ];
     let minima: Vec<String> = run.energy_minima().iter().map(|l| format!("{l:.3}")).collect();
     summary.push(format!("energy minima at L = {} mm", minima.join(", ")));
-    let folded_flat = run.creases_folded_flat(scene.contact_angle);
     if let Some(first) = folded_flat.iter().position(|&count| count > 0) {
         summary.push(format!(
             "creases folded flat, panels on each other: at {} increments, from L = {:.3} mm (the simulation's CSV counts them)",
@@ -151,7 +152,8 @@ pub fn view_simulation(
 ) -> Result<(), Error> {
     let name = page_name(path)?;
     let run = crate::simulation::simulate(design, scene, &mut crate::simulation::unwatched)?;
-    write_page(design, path, simulation_viewer_file(design, scene, &run, name)?, out)
+    let folded_flat = run.creases_folded_flat(scene.contact_angle);
+    write_page(design, path, simulation_viewer_file(design, scene, &run, &folded_flat, name)?, out)
 }
 
 /// Writes the viewer page of `design` alone to `path` (`.html`).

@@ -11,7 +11,9 @@ use super::effects::nodal_weights;
 use super::limit_points::{LimitPoint, limit_points};
 use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies, coordinates_of};
-use super::path::{DescentWatch, Equilibrium, Followed, PathFollower, fixed_node, lower_beyond_round_off};
+use super::path::{
+    DescentWatch, Equilibrium, Followed, NoConvergence, PathFollower, fixed_node, lower_beyond_round_off,
+};
 use super::rigid::RigidModel;
 use super::scene::step_count;
 use crate::design::{Design, Effect, Loading, Mesh};
@@ -1189,17 +1191,10 @@ fn equilibrium_at_rest(
     }
     match newton {
         Ok(unstable) => Ok(solver.leave_unstable(&unstable, rest_length).unwrap_or(unstable)),
-        Err(failure) => Err(SimulationError::LostPath {
-            length: failure.length,
-            increment: 0,
-            smallest_step: failure.smallest_step,
-            creases_free: false,
-        }),
+        Err(failure) => Err(lost_path(failure, 0)),
     }
 }
 
-/// The increment `increment` in a message: 0 is the rest state and the way from it to the
-/// loading's start.
 /// The lost path's hint where the scene lists no fold hinges.
 fn free_creases_hint(creases_free: bool) -> &'static str {
     if creases_free {
@@ -1210,6 +1205,8 @@ fn free_creases_hint(creases_free: bool) -> &'static str {
     }
 }
 
+/// The increment `increment` in a message: 0 is the rest state and the way from it to the
+/// loading's start.
 fn which_increment(increment: usize) -> String {
     match increment {
         0 => "before the loading's start: at rest or on the way from it".to_string(),
@@ -1268,12 +1265,18 @@ fn advance(
     length: f64,
     increment: usize,
 ) -> Result<Equilibrium, SimulationError> {
-    solver.advance(state, length).map_err(|failure| SimulationError::LostPath {
+    solver.advance(state, length).map_err(|failure| lost_path(failure, increment))
+}
+
+/// The lost path of a Newton `failure` in `increment`; [`simulate`] says whether the creases
+/// are free.
+fn lost_path(failure: NoConvergence, increment: usize) -> SimulationError {
+    SimulationError::LostPath {
         length: failure.length,
         increment,
         smallest_step: failure.smallest_step,
         creases_free: false,
-    })
+    }
 }
 
 #[cfg(test)]

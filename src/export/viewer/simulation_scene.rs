@@ -8,7 +8,7 @@ use super::scene::{
 use crate::design::Effect;
 use crate::export::fold_angle;
 use crate::pattern::Panel;
-use crate::simulation::{EdgeKind, SimulationRun, fold_angle as dihedral_of};
+use crate::simulation::{SimulationRun, fold_angle as dihedral_of};
 use nalgebra::Point3;
 
 /// What the simulation page shows.
@@ -37,9 +37,8 @@ pub fn simulation_scene(input: &SimulationViewInput) -> ViewerScene {
         .iter()
         .map(|crease| {
             let [a, b] = crease.vertices;
-            mesh.hinges
-                .iter()
-                .find(|h| matches!(h.kind, EdgeKind::Crease(_)) && (h.nodes[1..3] == [a, b] || h.nodes[1..3] == [b, a]))
+            mesh.crease_hinges()
+                .find(|h| h.nodes[1..3] == [a, b] || h.nodes[1..3] == [b, a])
                 .expect("every crease is a hinge of the mesh")
                 .nodes
         })
