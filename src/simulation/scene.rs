@@ -623,7 +623,8 @@ const MAX_FRAMES: usize = 1_000;
 /// The increments, and the frames to write (ascending, each once, each an increment).
 fn check_increments_and_frames(table: &SimulationTable, findings: &mut Findings) -> (usize, Vec<usize>) {
     let increments = table.increments;
-    if !(1..=MAX_INCREMENTS).contains(&increments) {
+    let increments_valid = (1..=MAX_INCREMENTS).contains(&increments);
+    if !increments_valid {
         findings.add("simulation.increments", increments.to_string(), format!("must lie in 1..={MAX_INCREMENTS}"));
     }
     let increments = increments.clamp(1, MAX_INCREMENTS) as usize;
@@ -633,11 +634,14 @@ fn check_increments_and_frames(table: &SimulationTable, findings: &mut Findings)
             if frames.len() > MAX_FRAMES {
                 findings.add(
                     "simulation.frames",
-                    format!("({} increments)", frames.len()),
+                    format!("({} frames)", frames.len()),
                     format!("lists more than {MAX_FRAMES} frames; write fewer"),
                 );
             }
-            for &frame in frames.iter().take(MAX_FRAMES + 1) {
+            // Frames are judged against a valid loading only: against an invalid one they would
+            // be refused for the increments' fault, with a range the scene does not have.
+            let judged = if increments_valid { MAX_FRAMES + 1 } else { 0 };
+            for &frame in frames.iter().take(judged) {
                 if frame < 0 || frame as usize > increments {
                     findings.add(
                         "simulation.frames",
@@ -695,6 +699,26 @@ mod tests {
             Err(DesignError::Invalid(problems)) => problems,
             Err(other) => panic!("{other}"),
         }
+    }
+
+    /// Frames are checked against the loading's increments; where those are invalid, only the
+    /// increments are refused, not every frame with a range the scene does not have.
+    #[test]
+    fn frames_outside_the_loading_are_refused_and_an_invalid_loading_refuses_only_its_increments() {
+        let found = problems("increments = 10\nframes = [0, 10, 11, -1]");
+        let refused: Vec<(&str, &str)> = found.iter().map(|p| (p.field.as_str(), p.value.as_str())).collect();
+        assert_eq!(refused, [("simulation.frames", "11"), ("simulation.frames", "-1")], "{found:?}");
+        assert!(found[0].reason.contains("(0 to 10)"), "{}", found[0].reason);
+        for bad in ["0", "-1", "10001"] {
+            let found = problems(&format!("increments = {bad}\nframes = [0, 30, 120]"));
+            let fields: Vec<&str> = found.iter().map(|p| p.field.as_str()).collect();
+            assert_eq!(fields, ["simulation.increments"], "increments = {bad}: {found:?}");
+            assert_eq!(found[0].value, bad);
+        }
+        let many = format!("frames = [{}]", vec!["0"; MAX_FRAMES + 1].join(", "));
+        let found = problems(&many);
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!((found[0].field.as_str(), found[0].value.as_str()), ("simulation.frames", "(1001 frames)"));
     }
 
     /// A tolerance below the coordinates' round-off never converges, and one near a step of L
