@@ -221,7 +221,7 @@ fn check_rest_length(field: &str, rest_length: f64, p: &super::PatternTable, fin
     } else if !(bounds[0]..=bounds[1]).contains(&rest_length) {
         findings.add(
             field,
-            format!("{rest_length} mm"),
+            format!("{} mm", readable(rest_length)),
             format!(
                 "must lie in [{:.4}, {:.4}] mm: the bands stretch at most {}x, to the cell's widest W1 = {widest:.4} mm",
                 bounds[0],
@@ -254,6 +254,8 @@ fn check_tessellation(
             findings.add(field, value.to_string(), format!("must lie in 1..={max}, the largest sheet morphcut checks"));
         }
     }
+    // Per-row lists are counted against a valid row count only; their values are checked either way.
+    let rows_valid = (1..=MAX_ROWS).contains(&t.rows);
     let rows = t.rows.clamp(1, MAX_ROWS) as usize;
     let columns = t.columns.clamp(1, MAX_COLUMNS) as usize;
     let mut row_strings = vec![
@@ -273,8 +275,12 @@ fn check_tessellation(
     for (key, values, bounds, unit) in per_row {
         let Some(values) = values else { continue };
         let field = format!("tessellation.strings.{key}");
-        if values.len() != rows {
-            findings.add(&field, format!("({} values)", values.len()), format!("must give one value per row: {rows}"));
+        if rows_valid && values.len() != rows {
+            let given = match values.len() {
+                1 => "(1 value)".to_string(),
+                count => format!("({count} values)"),
+            };
+            findings.add(&field, given, format!("must give one value per row: {rows}"));
             continue;
         }
         for (row, &value) in values.iter().enumerate() {
@@ -287,7 +293,7 @@ fn check_tessellation(
                     findings.0.len() == before
                 }
             };
-            if ok {
+            if ok && row < rows {
                 match key {
                     "rest_length" => row_strings[row].rest_length = Some(value),
                     "modulus" => row_strings[row].modulus = value,
@@ -338,35 +344,36 @@ fn check_pattern(p: &super::PatternTable, findings: &mut Findings) {
         return;
     }
     let (alpha, beta) = (p.alpha, p.beta);
+    let shown_beta = readable(beta);
     let cos_product = deg_to_rad(alpha).cos() * deg_to_rad(beta).cos();
     if alpha == beta {
         findings.add(
             "pattern.alpha",
-            format!("{alpha}°"),
-            format!("equals pattern.beta = {beta}°: with alpha = beta the reverted branch collapses (phi stays 0), so the cell cannot snap; make alpha larger than beta"),
+            format!("{}°", readable(alpha)),
+            format!("equals pattern.beta = {shown_beta}°: with alpha = beta the reverted branch collapses (phi stays 0), so the cell cannot snap; make alpha larger than beta"),
         );
         return;
     }
     if alpha < beta {
         findings.add(
             "pattern.alpha",
-            format!("{alpha}°"),
-            format!("is smaller than pattern.beta = {beta}°: alpha (the a-c panels) must be the larger angle, or crease X goes flat first; swap the two values"),
+            format!("{}°", readable(alpha)),
+            format!("is smaller than pattern.beta = {shown_beta}°: alpha (the a-c panels) must be the larger angle, or crease X goes flat first; swap the two values"),
         );
         return;
     }
     if cos_product <= 0.0 {
         findings.add(
             "pattern.alpha",
-            format!("{alpha}°"),
-            format!("with pattern.beta = {beta}° gives cos(alpha)*cos(beta) = {cos_product:.4} <= 0: no orthorhombic cell exists (b = a*cos(alpha)/cos(beta) would not be positive); keep alpha below 90°"),
+            format!("{}°", readable(alpha)),
+            format!("with pattern.beta = {shown_beta}° gives cos(alpha)*cos(beta) = {cos_product:.4} <= 0: no orthorhombic cell exists (b = a*cos(alpha)/cos(beta) would not be positive); keep alpha below 90°"),
         );
         return;
     }
     if alpha >= 90.0 {
         findings.add(
             "pattern.alpha",
-            format!("{alpha}°"),
+            format!("{}°", readable(alpha)),
             "must be below 90°: morphcut models cells with 0 < beta < alpha < 90°",
         );
         return;
@@ -374,9 +381,9 @@ fn check_pattern(p: &super::PatternTable, findings: &mut Findings) {
     if alpha - beta < range::MIN_ALPHA_MINUS_BETA {
         findings.add(
             "pattern.alpha",
-            format!("{alpha}°"),
+            format!("{}°", readable(alpha)),
             format!(
-                "is within {}° of pattern.beta = {beta}°: the reverted branch all but collapses there; widen the gap",
+                "is within {}° of pattern.beta = {shown_beta}°: the reverted branch all but collapses there; widen the gap",
                 range::MIN_ALPHA_MINUS_BETA
             ),
         );
@@ -386,10 +393,10 @@ fn check_pattern(p: &super::PatternTable, findings: &mut Findings) {
     if lengths_ok && b < range::MIN_B {
         findings.add(
             "pattern.alpha",
-            format!("{alpha}°"),
+            format!("{}°", readable(alpha)),
             format!(
-                "with pattern.beta = {beta}° and pattern.a = {} mm gives crease Y a length b = a*cos(alpha)/cos(beta) = {b:.3e} mm, below {} mm; use a smaller alpha or a longer a",
-                p.a,
+                "with pattern.beta = {shown_beta}° and pattern.a = {} mm gives crease Y a length b = a*cos(alpha)/cos(beta) = {b:.3e} mm, below {} mm; use a smaller alpha or a longer a",
+                readable(p.a),
                 range::MIN_B
             ),
         );

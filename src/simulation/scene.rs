@@ -370,7 +370,7 @@ fn check_dynamics(
     if ok && d.duration * d.frame_rate > MAX_DYNAMIC_SAMPLES {
         findings.add(
             "simulation.dynamics.frame_rate",
-            format!("{} Hz", d.frame_rate),
+            format!("{} Hz", readable(d.frame_rate)),
             format!("writes more than {MAX_DYNAMIC_SAMPLES} frames over {} s; use a lower rate", d.duration),
         );
     }
@@ -379,7 +379,11 @@ fn check_dynamics(
         ("simulation.dynamics.stiffness_damping", d.stiffness_damping, " s"),
     ] {
         if !(value.is_finite() && value >= 0.0) {
-            findings.add(field, format!("{value}{unit}"), "must be a finite number, 0 or more (0: no damping)");
+            findings.add(
+                field,
+                format!("{}{unit}", readable(value)),
+                "must be a finite number, 0 or more (0: no damping)",
+            );
         }
     }
     DynamicsSpec {

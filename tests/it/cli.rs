@@ -89,6 +89,8 @@ fn invalid_designs_exit_2_naming_the_field_and_reason() {
         ("rest_beyond_psi_max", pattern("60", "45", "95"), &["pattern.rest_psi = 95°", "psi_max = 2*beta = 90°"]),
         ("rest_at_psi_max", pattern("60", "45", "90"), &["pattern.rest_psi = 90°"]),
         ("no_orthorhombic_cell", pattern("100", "30", "30"), &["pattern.alpha = 100°", "cos(alpha)*cos(beta)"]),
+        ("huge_alpha_readable", pattern("1e300", "30", "30"), &["pattern.alpha = 1e300°", "keep alpha below 90°"]),
+        ("huge_beta_readable", pattern("60", "1e300", "30"), &["pattern.beta = 1e300°", "swap"]),
         (
             "negative_length",
             valid_pattern().replace("a = 25.0", "a = -3.0"),

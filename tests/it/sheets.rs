@@ -74,6 +74,14 @@ fn invalid_sheets_name_the_field_and_the_row() {
             format!("{PATTERN}[tessellation]\nrows = 2\n[tessellation.strings]\nmodulus = [12.0, -1.0]\n"),
             vec!["tessellation.strings.modulus[1] = -1 MPa"],
         ),
+        (
+            format!("{PATTERN}[tessellation]\nrows = 2\n[tessellation.strings]\nrest_length = [20.0, 1e300]\n"),
+            vec!["tessellation.strings.rest_length[1] = 1e300 mm"],
+        ),
+        (
+            format!("{PATTERN}[tessellation]\nrows = 2\n[tessellation.strings]\nrest_length = [20.0]\n"),
+            vec!["tessellation.strings.rest_length = (1 value): must give one value per row: 2"],
+        ),
     ] {
         let path = file("invalid.toml", &text);
         let output = morphcut(&["check", path.to_str().unwrap()]);
@@ -82,6 +90,25 @@ fn invalid_sheets_name_the_field_and_the_row() {
         for needle in needles {
             assert!(stderr.contains(needle), "{needle:?} in {stderr}");
         }
+    }
+}
+
+/// A row count out of range is refused alone: the per-row lists are not counted against a
+/// number of rows the file does not give, though their values are still checked.
+#[test]
+fn an_invalid_row_count_is_refused_without_miscounting_the_per_row_lists() {
+    for rows in ["0", "-2", "13"] {
+        let text = format!(
+            "{PATTERN}[tessellation]\nrows = {rows}\n[tessellation.strings]\nrest_length = [20.0, 21.0]\nmodulus = [12.0, -1.0]\n"
+        );
+        let path = file("invalid-rows.toml", &text);
+        let output = morphcut(&["check", path.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(&format!("tessellation.rows = {rows}: must lie in 1..=12")), "{stderr}");
+        assert!(stderr.contains("tessellation.strings.modulus[1] = -1 MPa"), "{stderr}");
+        assert!(!stderr.contains("one value per row"), "{stderr}");
+        assert!(stderr.contains("(2 problems)"), "{stderr}");
     }
 }
 
