@@ -382,6 +382,11 @@ pub fn tune(
         crate::safe_fs::write_new_file(path, edited.as_bytes()).map_err(|source| {
             if source.kind() == std::io::ErrorKind::AlreadyExists {
                 Error::Output(format!("{} exists; refusing to replace it: choose another --out", path.display()))
+            } else if source.kind() == std::io::ErrorKind::NotFound {
+                Error::Output(format!(
+                    "{}: its folder does not exist; morphcut creates no folders for --out: create it or choose another",
+                    path.display()
+                ))
             } else {
                 Error::Io { path: path.into(), source }
             }

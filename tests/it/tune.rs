@@ -88,6 +88,12 @@ fn tune_never_replaces_a_file_and_checks_its_target() {
     let output = morphcut(&["tune", "--target", "barrier=40", "--out", out.to_str().unwrap()]);
     assert_eq!(output.status.code(), Some(1));
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "mine");
+    let orphan = out.with_file_name("no-such-folder").join("tuned.toml");
+    let output = morphcut(&["tune", "--target", "barrier=40", "--out", orphan.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("tuned.toml: its folder does not exist"), "{stderr}");
+    assert!(!orphan.parent().unwrap().exists(), "no folder created");
     assert_eq!(morphcut(&["tune", "--target", "barrier=-4"]).status.code(), Some(2));
     assert_eq!(morphcut(&["tune", "--target", "stiffness=4"]).status.code(), Some(2));
 }
