@@ -158,8 +158,11 @@ pub mod range {
     pub const ANCHOR_INSET: [f64; 2] = [0.05, 100.0];
     /// `fabrication.band_section` sides (mm).
     pub const BAND_SECTION: [f64; 2] = [0.01, 20.0];
-    /// `fabrication.hinge_end_clearance`, `fabrication.decor_margin` (mm).
-    pub const MARGIN: [f64; 2] = [0.0, 100.0];
+    /// `fabrication.hinge_end_clearance` (mm): the tabs' roots keep it from the panels' corners
+    /// too, and at 0 a tab starts on its corner and the base's outline touches itself there.
+    pub const HINGE_END_CLEARANCE: [f64; 2] = [0.01, 100.0];
+    /// `fabrication.decor_margin` (mm).
+    pub const DECOR_MARGIN: [f64; 2] = [0.0, 100.0];
     /// `fabrication.tie_allowance` (mm).
     pub const TIE_ALLOWANCE: [f64; 2] = [0.0, 1000.0];
     /// `fabrication.band_flat_length` (mm).
@@ -429,10 +432,10 @@ fn check_fabrication(f: &super::FabricationTable, findings: &mut Findings) {
         ("fabrication.spacing", f.spacing, range::SPACING),
         ("fabrication.kerf", f.kerf, range::KERF),
         ("fabrication.hinge_width", f.hinge_width, range::HINGE_WIDTH),
-        ("fabrication.hinge_end_clearance", f.hinge_end_clearance, range::MARGIN),
+        ("fabrication.hinge_end_clearance", f.hinge_end_clearance, range::HINGE_END_CLEARANCE),
         ("fabrication.tab_depth", f.tab_depth, range::TAB_DEPTH),
         ("fabrication.cover_thickness", f.cover_thickness, range::COVER_THICKNESS),
-        ("fabrication.decor_margin", f.decor_margin, range::MARGIN),
+        ("fabrication.decor_margin", f.decor_margin, range::DECOR_MARGIN),
         ("fabrication.anchor_inset", f.anchor_inset, range::ANCHOR_INSET),
         ("fabrication.band_section[0]", f.band_section[0], range::BAND_SECTION),
         ("fabrication.band_section[1]", f.band_section[1], range::BAND_SECTION),

@@ -3,7 +3,7 @@
 use super::band::{Band, fit_bands};
 use super::polygon::{P2, convex_overlap};
 use super::{AnchorPlan, FabricationError, Face, Hole, Label, Material, Piece};
-use crate::design::FabricationSpec;
+use crate::design::{FabricationSpec, readable};
 use crate::pattern::{CellPanel, Crease, MorphCell, Panel};
 use nalgebra::Vector2;
 
@@ -110,22 +110,32 @@ fn hinge_band(fab: &FabricationSpec, crease: Crease, dir: Vector2<f64>, crease_l
     Band::hinge(fab, format!("crease {}", crease.name()), [P2::origin(), P2::origin() + dir * crease_length])
 }
 
-fn check_hinge_lengths(cell: &MorphCell, fab: &FabricationSpec) -> Result<(), FabricationError> {
+/// Refuses a hinge length, or an end clearance, that leaves no band on the shortest crease: a
+/// sheet's creases are its cells', so this holds for both.
+pub(super) fn check_hinge_lengths(cell: &MorphCell, fab: &FabricationSpec) -> Result<(), FabricationError> {
     let shortest = Crease::ALL.iter().map(|&c| cell.crease_length(c)).fold(f64::INFINITY, f64::min);
-    let (field, value, length) = match fab.hinge_length {
-        Some(length) => ("fabrication.hinge_length", length, length),
-        None => ("fabrication.hinge_end_clearance", fab.hinge_end_clearance, shortest - 2.0 * fab.hinge_end_clearance),
-    };
-    if length <= 0.0 || length > shortest {
-        return Err(FabricationError {
-            field: field.into(),
-            value: format!("{value} mm"),
-            reason: format!(
-                "leaves a hinge band of {length:.2} mm on the shortest crease ({shortest:.2} mm); it must be between 0 and the crease length"
+    let refusal = match fab.hinge_length {
+        Some(length) if length > shortest => Some((
+            "fabrication.hinge_length",
+            length,
+            format!("is longer than the shortest crease ({shortest:.2} mm); use at most that, or omit it"),
+        )),
+        None if 2.0 * fab.hinge_end_clearance >= shortest => Some((
+            "fabrication.hinge_end_clearance",
+            fab.hinge_end_clearance,
+            format!(
+                "at both ends leaves no hinge band on the shortest crease ({shortest:.2} mm); use less than {:.2} mm",
+                0.5 * shortest
             ),
-        });
+        )),
+        _ => None,
+    };
+    match refusal {
+        Some((field, value, reason)) => {
+            Err(FabricationError { field: field.into(), value: format!("{} mm", readable(value)), reason })
+        }
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// The glue tab of seam `seam` on the edge from the origin along `dir` (length `length`), on its

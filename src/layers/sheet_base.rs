@@ -3,7 +3,7 @@
 //! name, each seam's number on its tab and on its partner edge.
 
 use super::band::{Band, Shortening, fit_bands};
-use super::base::FlatPanel;
+use super::base::{FlatPanel, check_hinge_lengths};
 use super::layout::sheet_count;
 use super::net::{Net, NetBounds, NetPiece, Seam, bounds_for, unfoldings};
 use super::polygon::{P2, boundary_distance, bounds, offset_polygon, signed_area};
@@ -68,6 +68,7 @@ pub fn sheet_base(design: &Design) -> Result<SheetBase, FabricationError> {
     let fab = design.fabrication();
     let spec = design.tessellation();
     let pattern = Tessellation::sheet(spec.rows, spec.columns);
+    check_hinge_lengths(&cell, fab)?;
     let anchors = sheet_anchors(design)?;
     let nets = unfoldings(&cell, &pattern, fab)?;
     let bounds = bounds_for(&cell, &pattern, fab);
