@@ -214,7 +214,7 @@ impl Layer {
                 field: field.into(),
                 value,
                 reason: format!(
-                    "leaves nothing of {} once it clears the hinge bands, the covers across its creases and its anchor hole; use thinner covers, a smaller margin or narrower hinges",
+                    "leaves nothing of {} once it clears the hinge bands, the covers across its creases and its anchor hole; use thinner covers, a smaller fabrication.min_clearance, a smaller margin or narrower hinges",
                     self.name
                 ),
             });
