@@ -325,14 +325,10 @@ pub fn tune(
     check_request(design, request)?;
     let (kind, target, adjust) = (request.kind, request.target, request.adjust);
     if !(target.is_finite() && target > 0.0) {
-        return Err(Error::Design {
-            path: "--target".into(),
-            source: DesignError::Invalid(vec![FieldError {
-                field: "--target".into(),
-                value: readable(target),
-                reason: "must be a positive number (N*mm for barriers, N for the snap force)".into(),
-            }]),
-        });
+        return Err(Error::Usage(format!(
+            "--target = {}: must be a positive number (N*mm for barriers, N for the snap force)",
+            readable(target)
+        )));
     }
     let unit = if kind == TargetKind::SnapForce { "N" } else { "N*mm" };
     let key_unit = match adjust {

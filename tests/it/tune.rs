@@ -94,6 +94,9 @@ fn tune_never_replaces_a_file_and_checks_its_target() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("tuned.toml: its folder does not exist"), "{stderr}");
     assert!(!orphan.parent().unwrap().exists(), "no folder created");
-    assert_eq!(morphcut(&["tune", "--target", "barrier=-4"]).status.code(), Some(2));
+    let negative = morphcut(&["tune", "--target", "barrier=-4"]);
+    assert_eq!(negative.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&negative.stderr);
+    assert!(stderr.contains("--target = -4: must be a positive number") && !stderr.contains("design"), "{stderr}");
     assert_eq!(morphcut(&["tune", "--target", "stiffness=4"]).status.code(), Some(2));
 }
