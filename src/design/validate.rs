@@ -70,7 +70,7 @@ impl Design {
         if !(h.poisson > -1.0 && h.poisson <= 0.5) {
             findings.add(
                 "hinges.poisson",
-                format!("{}", h.poisson),
+                readable(h.poisson),
                 "must lie in (-1, 0.5] for an isotropic panel material",
             );
         }
@@ -407,17 +407,17 @@ fn check_pattern(p: &super::PatternTable, findings: &mut Findings) {
     if psi_ok && p.rest_psi < range::MIN_REST_PSI {
         findings.add(
             "pattern.rest_psi",
-            format!("{}°", p.rest_psi),
+            format!("{}°", readable(p.rest_psi)),
             format!("must be at least {}°: the cell is folded flat at 0", range::MIN_REST_PSI),
         );
     }
     if psi_ok && p.rest_psi >= 2.0 * beta {
         findings.add(
             "pattern.rest_psi",
-            format!("{}°", p.rest_psi),
+            format!("{}°", readable(p.rest_psi)),
             format!(
                 "must be below psi_max = 2*beta = {}°, where crease Y goes flat; the rest state lies before it",
-                2.0 * beta
+                readable(2.0 * beta)
             ),
         );
     }

@@ -360,10 +360,10 @@ fn check_dynamics(
     if ok && d.duration / d.time_step > MAX_DYNAMIC_STEPS {
         findings.add(
             "simulation.dynamics.time_step",
-            format!("{} s", d.time_step),
+            format!("{} s", readable(d.time_step)),
             format!(
                 "takes more than {MAX_DYNAMIC_STEPS} steps over the duration of {} s; use a longer step",
-                d.duration
+                readable(d.duration)
             ),
         );
     }
@@ -371,7 +371,7 @@ fn check_dynamics(
         findings.add(
             "simulation.dynamics.frame_rate",
             format!("{} Hz", readable(d.frame_rate)),
-            format!("writes more than {MAX_DYNAMIC_SAMPLES} frames over {} s; use a lower rate", d.duration),
+            format!("writes more than {MAX_DYNAMIC_SAMPLES} frames over {} s; use a lower rate", readable(d.duration)),
         );
     }
     for (field, value, unit) in [

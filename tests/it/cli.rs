@@ -91,6 +91,12 @@ fn invalid_designs_exit_2_naming_the_field_and_reason() {
         ("no_orthorhombic_cell", pattern("100", "30", "30"), &["pattern.alpha = 100°", "cos(alpha)*cos(beta)"]),
         ("huge_alpha_readable", pattern("1e300", "30", "30"), &["pattern.alpha = 1e300°", "keep alpha below 90°"]),
         ("huge_beta_readable", pattern("60", "1e300", "30"), &["pattern.beta = 1e300°", "swap"]),
+        ("huge_rest_psi_readable", pattern("60", "45", "1e300"), &["pattern.rest_psi = 1e300°", "psi_max"]),
+        (
+            "huge_poisson_readable",
+            format!("{}[hinges]\npoisson = 1e300\n", valid_pattern()),
+            &["hinges.poisson = 1e300: must lie in (-1, 0.5]"],
+        ),
         (
             "negative_length",
             valid_pattern().replace("a = 25.0", "a = -3.0"),

@@ -102,8 +102,10 @@ fn dynamics_needs_force_control_on_compliant_panels_and_bounded_steps() {
     let message = invalid("effects = [\"strings\"]\n[dynamics]\n");
     assert!(message.contains("simulation.dynamics") && message.contains("loading = \"force\""), "{message}");
     let message = invalid(&format!("{}[dynamics]\ntime_step = 1e-9\nmass_damping = -1", fig4("force")));
-    assert!(message.contains("simulation.dynamics.time_step = 0.000000001 s"), "{message}");
+    assert!(message.contains("simulation.dynamics.time_step = 1e-9 s"), "said as written, not in zeros: {message}");
     assert!(message.contains("simulation.dynamics.mass_damping = -1 1/s"), "{message}");
+    let message = invalid(&format!("{}[dynamics]\nduration = 1e-3\ntime_step = 1e-300", fig4("force")));
+    assert!(message.contains("simulation.dynamics.time_step = 1e-300 s: takes more than"), "{message}");
     let message = invalid(&format!("{}[dynamics]\nduration = 1.0\nframe_rate = 1e4", fig4("force")));
     assert!(message.contains("simulation.dynamics.frame_rate") && message.contains("more than 1000"), "{message}");
 }
