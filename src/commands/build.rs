@@ -8,7 +8,7 @@ use crate::export::{
     OutputFile, OutputKind, write_dxf_r12, write_dxf_r2000, write_fold, write_output, write_pdf_sheet, write_pdf_tiles,
     write_svg,
 };
-use crate::layers::{AsBuilt, BandFit, BillOfMaterials, Fabrication, Sheet, layout};
+use crate::layers::{AsBuilt, BillOfMaterials, Fabrication, Sheet, layout};
 use crate::mechanics::{AnalysisSettings, Stability};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -207,7 +207,7 @@ fn materials_and_bands(fabrication: &Fabrication, bom: &BillOfMaterials) -> Stri
             band.rest_length,
             band.cut_length,
             band.hole_spacing,
-            BandFit::of(band.rest_length, band.hole_spacing)
+            band.fit()
         );
     }
     let buy = &bom.purchase;

@@ -422,11 +422,11 @@ fn rows_summary(run: &SimulationRun) -> String {
 /// The summary's line on states with creases folded flat (`folded_flat`, per increment), if
 /// any: their panels lie on each other, held apart by nothing the design sets.
 fn folded_flat_summary(scene: &SimulationSpec, run: &SimulationRun, folded_flat: &[usize]) -> String {
-    let flat: Vec<usize> = (0..folded_flat.len()).filter(|&n| folded_flat[n] > 0).collect();
+    let flat: Vec<usize> = folded_flat.iter().enumerate().filter(|&(_, &count)| count > 0).map(|(n, _)| n).collect();
     let (Some(&first), Some(&last)) = (flat.first(), flat.last()) else {
         return String::new();
     };
-    let most = flat.iter().map(|&n| folded_flat[n]).max().unwrap_or(0);
+    let most = folded_flat.iter().max().copied().unwrap_or(0);
     let held = if run.kind == ModelKind::Rigid {
         "the rigid model has no contact between panels, so nothing in it keeps them from passing through each other"
     } else if scene.has(Effect::FoldHinges) {

@@ -1,6 +1,6 @@
 //! The bill of materials and the band cut list.
 
-use super::{Fabrication, FabricationError, Material, Piece};
+use super::{BandFit, Fabrication, FabricationError, Material, Piece};
 use crate::design::{Design, FabricationSpec};
 use crate::pattern::{MorphCell, StringPair};
 
@@ -45,6 +45,13 @@ pub struct BandLine {
     pub hole_spacing: f64,
     /// Length to cut one strand, with the tying allowance at both ends (mm).
     pub cut_length: f64,
+}
+
+impl BandLine {
+    /// How the strand sits once tied, the cell at rest.
+    pub fn fit(&self) -> BandFit {
+        BandFit::of(self.rest_length, self.hole_spacing)
+    }
 }
 
 /// How many bands to buy: each, cut open, is a strip twice its flat length, from which whole

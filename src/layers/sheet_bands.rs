@@ -6,7 +6,7 @@
 //! factor), so its stretch stays W/W_s with the holes inset from the corners.
 
 use super::bom::BandPurchase;
-use super::{AnchorPlan, FabricationError, strands_per_string};
+use super::{AnchorPlan, BandFit, FabricationError, strands_per_string};
 use crate::design::Design;
 use crate::pattern::{MorphCell, StringPair};
 
@@ -27,6 +27,13 @@ pub struct RowBands {
     pub hole_spacing: f64,
     /// Length to cut one strand, with the tying allowance at both ends (mm).
     pub cut_length: f64,
+}
+
+impl RowBands {
+    /// How each strand sits once tied, the sheet at rest.
+    pub fn fit(&self) -> BandFit {
+        BandFit::of(self.rest_length, self.hole_spacing)
+    }
 }
 
 /// Every row's strings and the bands to buy for them.

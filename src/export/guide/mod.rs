@@ -361,7 +361,7 @@ fn steps_bands_and_test(flow: &mut Flow, input: &GuideInput) {
     let fabrication = &input.built.fabrication;
     flow.heading("Step 5. Fit the bands", 100.0);
     let bands = &input.built.bom.bands;
-    let fits = [0, 1].map(|k| BandFit::of(bands[k].rest_length, bands[k].hole_spacing));
+    let fits = [0, 1].map(|k| bands[k].fit());
     let sit = if fits.iter().all(|fit| *fit == BandFit::Straight) {
         "The strings should then be just straight, not stretched.".to_string()
     } else {

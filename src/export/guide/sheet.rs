@@ -8,7 +8,7 @@ use super::{Paper, cut_sheets, fmt, stack_layers};
 use crate::design::Design;
 use crate::export::OutputFile;
 use crate::export::pdf_canvas::pdf_bytes;
-use crate::layers::{BandFit, JoinPlan, Material, Piece, Sheet, SheetBands, SheetBase, SheetLayers, join_plan};
+use crate::layers::{JoinPlan, Material, Piece, Sheet, SheetBands, SheetBase, SheetLayers, join_plan};
 use crate::mechanics::{SheetAnalysis, SheetModel};
 use crate::pattern::Tessellation;
 
@@ -315,7 +315,7 @@ fn band_and_test_steps(flow: &mut Flow, input: &SheetGuideInput) {
                 fmt(b.rest_length, 2),
                 fmt(b.cut_length, 2),
                 fmt(b.hole_spacing, 2),
-                BandFit::of(b.rest_length, b.hole_spacing).to_string(),
+                b.fit().to_string(),
             ]
         })
         .collect();
