@@ -14,6 +14,14 @@ pub enum Error {
         /// What is wrong with it.
         source: DesignError,
     },
+    /// The scene (a scene file, or a design's `[simulation]` table) is invalid.
+    #[error("{path}: {}", source.headed("scene"))]
+    Scene {
+        /// Where the scene came from (a path, or `"<embedded default scene>"`).
+        path: String,
+        /// What is wrong with it.
+        source: DesignError,
+    },
     /// The analysis gave a number that is not finite: the design lies outside what morphcut
     /// models, and nothing is reported as if it were an answer.
     #[error(
@@ -54,12 +62,16 @@ pub enum Error {
 }
 
 impl Error {
-    /// The process exit code: 2 for an invalid design or usage, 3 for a valid design that does
+    /// The process exit code: 2 for an invalid design, scene or usage, 3 for a valid design that does
     /// not snap, or whose `tune` target cannot be reached, 130 for a run stopped by Ctrl-C (as a
     /// shell reports SIGINT), 1 for anything else.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Error::Design { .. } | Error::Fabrication(_) | Error::Usage(_) | Error::NonFinite { .. } => 2,
+            Error::Design { .. }
+            | Error::Scene { .. }
+            | Error::Fabrication(_)
+            | Error::Usage(_)
+            | Error::NonFinite { .. } => 2,
             Error::NotBistable(_) | Error::TargetUnreachable(_) => 3,
             Error::Simulation(crate::simulation::SimulationError::Interrupted { .. }) => 130,
             Error::Io { .. } | Error::Output(_) | Error::Simulation(_) => 1,

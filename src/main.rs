@@ -138,7 +138,7 @@ struct Cli {
 enum Command {
     /// Check that the cell snaps: stable states, barrier, snap forces and band limits.
     ///
-    /// Exit codes: 0 bistable, 3 valid but not bistable, 2 invalid design or usage, 1 other.
+    /// Exit codes: 0 bistable, 3 valid but not bistable, 2 invalid design, scene or usage, 1 other.
     Check {
         /// Design file (TOML); the embedded default (the paper's prototype) when omitted.
         design: Option<PathBuf>,

@@ -41,7 +41,7 @@ pub fn load_scene(path: Option<&Path>) -> Result<(Design, SimulationSpec), Error
         None => (DEFAULT_SCENE.to_string(), "<embedded default scene>".to_string()),
         Some(path) => (read_input(path)?, path.display().to_string()),
     };
-    let invalid = |source: DesignError| Error::Design { path: origin.clone(), source };
+    let invalid = |source: DesignError| Error::Scene { path: origin.clone(), source };
     let table: toml::Table = toml::from_str(&source).map_err(|err| invalid(DesignError::Syntax(err.to_string())))?;
     if !table.contains_key("design") {
         let (design, _) = load_design_source(path)?;

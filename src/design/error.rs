@@ -10,8 +10,18 @@ pub enum DesignError {
     #[error("{}", quoted_lines_cut(.0))]
     Syntax(String),
     /// The file parsed, but values are out of range; one entry per problem.
-    #[error("{}", list(.0))]
+    #[error("{}", list("design", .0))]
     Invalid(Vec<FieldError>),
+}
+
+impl DesignError {
+    /// The message headed for the kind of file refused: `"design"` or `"scene"`.
+    pub fn headed(&self, file_kind: &str) -> String {
+        match self {
+            DesignError::Syntax(message) => quoted_lines_cut(message),
+            DesignError::Invalid(errors) => list(file_kind, errors),
+        }
+    }
 }
 
 /// One invalid value: which key, what it was, and why it cannot be used.
@@ -48,10 +58,10 @@ fn quoted_lines_cut(message: &str) -> String {
     lines.join("\n")
 }
 
-fn list(errors: &[FieldError]) -> String {
+fn list(file_kind: &str, errors: &[FieldError]) -> String {
     let lines: Vec<String> = errors.iter().map(|e| format!("  {e}")).collect();
     format!(
-        "invalid design ({} problem{}):\n{}",
+        "invalid {file_kind} ({} problem{}):\n{}",
         errors.len(),
         if errors.len() == 1 { "" } else { "s" },
         lines.join("\n")

@@ -465,10 +465,18 @@ fn a_design_with_its_own_simulation_table_is_a_scene_and_rigid_scenes_say_so() {
 #[test]
 fn bad_scenes_exit_2_naming_the_field_and_write_nothing() {
     let dir = temp_dir("bad");
+    std::fs::write(
+        dir.join("flat.toml"),
+        "[pattern]\nalpha = 60.0\nbeta = 45.0\na = -25.0\nc = 20.0\nrest_psi = 60.0\n",
+    )
+    .unwrap();
+    // (file, text, the error's heading, what it names): a scene's own mistakes are headed as
+    // the scene's, and a mistake in the design it names as the design's.
     let cases = [
         (
             "missing-design.toml",
             "design = \"nowhere.toml\"\n[simulation]\neffects = [\"strings\"]\n",
+            "missing-design.toml: invalid scene (1 problem)",
             "design = \"nowhere.toml\"",
         ),
         (
@@ -478,21 +486,30 @@ fn bad_scenes_exit_2_naming_the_field_and_write_nothing() {
                 template("prototype.toml").replace('\\', "/")
             )
             .leak(),
+            "bending-alone.toml: invalid scene (1 problem)",
             "add panel_stretching",
         ),
         (
             "no-table.toml",
             "[pattern]\nalpha = 60.0\nbeta = 45.0\na = 25.0\nc = 20.0\nrest_psi = 60.0\n",
+            "no-table.toml: invalid scene (1 problem)",
             "simulation = (missing)",
         ),
+        (
+            "bad-design.toml",
+            "design = \"flat.toml\"\n[simulation]\neffects = [\"strings\"]\n",
+            "flat.toml: invalid design",
+            "pattern.a = -25",
+        ),
     ];
-    for (file, text, expected) in cases {
+    for (file, text, heading, expected) in cases {
         let path = dir.join(file);
         std::fs::write(&path, text).unwrap();
         let out = dir.join(format!("{file}-out"));
         let output = morphcut(&["simulate", path.to_str().unwrap(), "--out", out.to_str().unwrap()]);
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert_eq!(output.status.code(), Some(2), "{file}: {stderr}");
+        assert!(stderr.contains(heading), "{file}: {stderr}");
         assert!(stderr.contains(expected), "{file}: {stderr}");
         assert!(!out.exists(), "{file}: nothing written");
     }
