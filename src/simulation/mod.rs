@@ -12,6 +12,7 @@ mod arc_length;
 mod bar;
 mod convergence;
 mod cover_approach;
+mod displacement_loading;
 mod dynamics;
 mod effects;
 mod limit_points;
