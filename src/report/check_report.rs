@@ -1,5 +1,6 @@
 //! The check report: geometry, stable states, barrier, forces, limits and verdict.
 
+use super::precision::decimals_to_tell_apart;
 use crate::design::Design;
 use crate::layers::AsBuilt;
 use crate::layers::Clearance;
@@ -332,14 +333,16 @@ fn verdict(bistable: bool, rest_length: f64, modulus: f64, limits: &Limits) -> S
     }
     let mut reasons = Vec::new();
     if let Some(max) = limits.max_rest_length.filter(|&max| rest_length > max) {
+        let decimals = decimals_to_tell_apart(rest_length, max, 3);
         reasons.push(format!(
-            "strings.rest_length = {rest_length:.3} mm is {:.3} mm longer than the longest band that still snaps ({max:.3} mm)",
+            "strings.rest_length = {rest_length:.decimals$} mm is {:.decimals$} mm longer than the longest band that still snaps ({max:.decimals$} mm)",
             rest_length - max
         ));
     }
     if let Some(min) = limits.min_modulus.filter(|&min| modulus < min) {
+        let decimals = decimals_to_tell_apart(modulus, min, 3);
         reasons.push(format!(
-            "strings.modulus = {modulus:.3} MPa is {:.3} MPa softer than the softest band that still snaps ({min:.3} MPa)",
+            "strings.modulus = {modulus:.decimals$} MPa is {:.decimals$} MPa softer than the softest band that still snaps ({min:.decimals$} MPa)",
             min - modulus
         ));
     }
@@ -363,5 +366,28 @@ fn clearance_report(clearance: &Clearance) -> ClearanceReport {
             .map(|h| CreaseClearance { crease: h.crease.name().into(), clearance: h.clearance, L: h.length })
             .collect(),
         warning: clearance.warning(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A band a hair too long or too soft reads as such, not as "0.000 mm longer" than a limit
+    /// that prints as its own value.
+    #[test]
+    fn a_verdict_a_hair_past_a_limit_prints_the_digits_that_show_it() {
+        let limits = Limits { max_rest_length: Some(27.041_82), min_modulus: Some(12.000_04) };
+        let said = verdict(false, 27.041_85, 12.0, &limits);
+        assert!(
+            said.contains("strings.rest_length = 27.04185 mm is 0.00003 mm longer than the longest band that still snaps (27.04182 mm)"),
+            "{said}"
+        );
+        assert!(
+            said.contains("strings.modulus = 12.00000 MPa is 0.00004 MPa softer than the softest band that still snaps (12.00004 MPa)"),
+            "{said}"
+        );
+        let far = verdict(false, 27.05, 11.0, &limits);
+        assert!(far.contains("27.050 mm is 0.008 mm longer") && far.contains("(12.000 MPa)"), "{far}");
     }
 }

@@ -1,5 +1,6 @@
 //! The human-readable form of a [`CheckReport`]: short, aligned, with units.
 
+use super::precision::decimals_to_tell_apart;
 use super::{CheckReport, LandscapeReport};
 use std::fmt::Write;
 
@@ -32,21 +33,24 @@ pub fn render_text(report: &CheckReport) -> String {
     let _ = writeln!(out);
     let _ = writeln!(out, "stable states (from rest along the folding path)");
     render_landscape(&mut out, &report.landscape);
-    let limit = |value: Option<f64>, unit: &str| match value {
-        Some(v) => format!("{v:.4} {unit}"),
+    // A limit prints to four decimals, or as many more as tell it from the design's value.
+    let decimals = |value: Option<f64>, design: f64| value.map_or(4, |v| decimals_to_tell_apart(design, v, 4));
+    let limit = |value: Option<f64>, decimals: usize, unit: &str| match value {
+        Some(v) => format!("{v:.decimals$} {unit}"),
         None => "none found".to_string(),
     };
     let l = &report.limits;
+    let length_decimals = decimals(l.max_string_rest_length, s.rest_length);
     let _ = writeln!(
         out,
-        "limits     longest band that snaps  W_s <= {}  (design {:.4} mm)",
-        limit(l.max_string_rest_length, "mm"),
+        "limits     longest band that snaps  W_s <= {}  (design {:.length_decimals$} mm)",
+        limit(l.max_string_rest_length, length_decimals, "mm"),
         s.rest_length
     );
     let _ = writeln!(
         out,
         "           softest band that snaps  E_s >= {}  (design {} MPa)",
-        limit(l.min_string_modulus, "MPa"),
+        limit(l.min_string_modulus, decimals(l.min_string_modulus, s.modulus), "MPa"),
         s.modulus
     );
     let _ = writeln!(out);

@@ -3,6 +3,7 @@
 mod check_report;
 mod check_text;
 mod finite;
+mod precision;
 mod sheet_report;
 
 pub use check_report::{
@@ -11,6 +12,7 @@ pub use check_report::{
 };
 pub use check_text::render_text;
 pub use finite::first_non_finite;
+pub use precision::decimals_to_tell_apart;
 pub use sheet_report::{
     LoadingBranchReport, LoadingReport, RowLimitReport, SheetBarrierReport, SheetStateReport, TessellationReport,
     reverted_rows_label,

@@ -19,7 +19,7 @@ use crate::layers::AsBuilt;
 use crate::layers::polygon::P2;
 use crate::layers::{BandFit, Material, Sheet};
 use crate::mechanics::{EnergyModel, Stability};
-use crate::report::CheckReport;
+use crate::report::{CheckReport, decimals_to_tell_apart};
 use crate::units::rad_to_deg;
 use drawing::{draw_cell, draw_layer_stack, draw_pieces};
 use flow::{Area, Flow};
@@ -166,13 +166,18 @@ fn summary(flow: &mut Flow, input: &GuideInput) {
     let third = (flow.width() - 62.0) / 2.0;
     flow.table(&["", "paper's model", "as built"], &rows, &[62.0, third, third]);
     let l = &report.limits;
-    let limit = |v: Option<f64>, unit: &str| v.map_or("none found".to_string(), |v| format!("{} {unit}", fmt(v, 3)));
+    // A limit prints to three decimals, or as many more as tell it from the design's value.
+    let decimals = |v: Option<f64>, design: f64| v.map_or(3, |v| decimals_to_tell_apart(design, v, 3));
+    let limit = |v: Option<f64>, decimals: usize, unit: &str| {
+        v.map_or("none found".to_string(), |v| format!("{} {unit}", fmt(v, decimals)))
+    };
+    let length_decimals = decimals(l.max_string_rest_length, s.rest_length);
     flow.paragraph(&format!(
         "Limits: the longest band that still snaps is W_s = {} (this design {} mm); the softest is E_s = {} (this design {} MPa). \
          'As built' ties the bands at the anchor holes and uses whole strands; that is the cell you will make.",
-        limit(l.max_string_rest_length, "mm"),
-        fmt(s.rest_length, 3),
-        limit(l.min_string_modulus, "MPa"),
+        limit(l.max_string_rest_length, length_decimals, "mm"),
+        fmt(s.rest_length, length_decimals),
+        limit(l.min_string_modulus, decimals(l.min_string_modulus, s.modulus), "MPa"),
         s.modulus
     ));
     if let Some(b) = &report.as_built {
