@@ -49,8 +49,23 @@ pub fn parse_axis(text: &str) -> Result<Axis, String> {
         Ok(count) if (2..=MAX_AXIS_POINTS as u64).contains(&count) => count as usize,
         _ => return Err(format!("'{count}': COUNT must be a whole number from 2 to {MAX_AXIS_POINTS}")),
     };
-    let values = (0..count).map(|k| from + (to - from) * k as f64 / (count - 1) as f64).collect();
+    let values = (0..count).map(|k| grid_value(from, to, k as f64 / (count - 1) as f64)).collect();
     Ok(Axis { key: key.trim().to_string(), values })
+}
+
+/// Significant digits a sweep's inner values keep: the step 0.025 from 26.9 gives 26.925, not
+/// 26.924999999999997, in the CSV and in the design analysed.
+const GRID_SIGNIFICANT_DIGITS: usize = 12;
+
+/// The value a fraction `t` of the way from `from` to `to`: the ends exactly, the values between
+/// to [`GRID_SIGNIFICANT_DIGITS`]. Weighing the ends, not adding a difference, keeps every value
+/// finite between finite ends of opposite sign near the largest `f64`.
+fn grid_value(from: f64, to: f64, t: f64) -> f64 {
+    if t == 0.0 || t == 1.0 {
+        return if t == 0.0 { from } else { to };
+    }
+    let value = from * (1.0 - t) + to * t;
+    format!("{value:.*e}", GRID_SIGNIFICANT_DIGITS - 1).parse().unwrap_or(value)
 }
 
 /// One grid point's result; `None` where the design is invalid there.
@@ -325,4 +340,25 @@ pub fn sweep(
         dir.display()
     );
     out.write_all(text.as_bytes()).map_err(|source| Error::Io { path: "<stdout>".into(), source })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_axis_reads_as_its_steps_and_ends_where_it_was_told() {
+        let axis = parse_axis("strings.rest_length=26.9:27.1:9").unwrap();
+        let printed: Vec<String> = axis.values.iter().map(|v| v.to_string()).collect();
+        assert_eq!(printed, ["26.9", "26.925", "26.95", "26.975", "27", "27.025", "27.05", "27.075", "27.1"]);
+        let axis = parse_axis("strings.modulus=0.1:0.3:2").unwrap();
+        assert_eq!(axis.values, [0.1, 0.3], "0.1 + (0.3 - 0.1) would end at 0.30000000000000004");
+    }
+
+    #[test]
+    fn an_axis_between_the_largest_numbers_stays_finite() {
+        let axis = parse_axis("strings.modulus=-1.7e308:1.7e308:5").unwrap();
+        assert!(axis.values.iter().all(|v| v.is_finite()), "{:?}", axis.values);
+        assert_eq!(axis.values[2], 0.0);
+    }
 }

@@ -45,6 +45,11 @@ fn the_swept_boundary_is_checks_limit() {
         ["strings.rest_length", "bistable", "barrier_forward", "barrier_reverse", "force_min", "force_max"]
     );
     assert_eq!(rows.len(), 802);
+    // The grid's values read as typed steps of 0.0025 mm, not with the round-off of adding them.
+    let values: Vec<&str> = rows[1..].iter().map(|row| row[0].as_str()).collect();
+    assert_eq!(values[..4], ["26", "26.0025", "26.005", "26.0075"]);
+    assert_eq!(values[800], "28");
+    assert!(values.iter().all(|value| value.len() <= 7), "{values:?}");
     let found = boundary(&rows);
     assert!((found - max_rest).abs() < BOUNDARY_TOL * max_rest, "sweep {found}, check {max_rest}");
     let (_, rows) = sweep("modulus", &["strings.modulus=0.3:0.4:801"]);
