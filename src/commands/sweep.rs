@@ -75,9 +75,9 @@ pub struct PointResult {
     pub bistable: bool,
     /// How many stable states.
     pub states: usize,
-    /// Forward and reverse barrier heights (N*mm), 0 when monostable; for a sheet, those of the
-    /// state the expanded sheet reaches first.
-    pub barrier: [f64; 2],
+    /// Forward and reverse barrier heights (N*mm), `None` when there is no barrier (one stable
+    /// state); for a sheet, those of the state the expanded sheet reaches first.
+    pub barrier: Option<[f64; 2]>,
     /// Force extremes min and max (N); 0 for a sheet, whose CSV has no force columns.
     pub force: [f64; 2],
 }
@@ -89,7 +89,7 @@ impl PointResult {
         PointResult {
             bistable: stability.is_bistable(),
             states: stability.stable_states.len(),
-            barrier: stability.barrier.map_or([0.0, 0.0], |b| [b.forward, b.reverse]),
+            barrier: stability.barrier.map(|b| [b.forward, b.reverse]),
             force: [stability.force_min.value, stability.force_max.value],
         }
     }
@@ -101,7 +101,7 @@ impl PointResult {
         PointResult {
             bistable: analysis.states.len() > 1,
             states: analysis.states.len(),
-            barrier: first.map_or([0.0, 0.0], |b| [b.forward, b.reverse]),
+            barrier: first.map(|b| [b.forward, b.reverse]),
             force: [0.0, 0.0],
         }
     }
@@ -185,7 +185,7 @@ pub fn sweep_grid(
                     }
                 })
                 // A point whose analysis is not finite lies outside the model: an empty row.
-                .filter(|r| r.barrier.iter().chain(&r.force).all(|v| v.is_finite()));
+                .filter(|r| r.barrier.iter().flatten().chain(&r.force).all(|v| v.is_finite()));
             progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, count);
             result
         })
@@ -195,7 +195,8 @@ pub fn sweep_grid(
 
 /// The grid as CSV: a column per varied key, then the verdict, barriers and force extremes (for a
 /// `sheet`, whether it is multistable, its count of states and the barriers to the state reached
-/// first); invalid points have empty result columns.
+/// first); invalid points have empty result columns, and points with no barrier empty barrier
+/// columns.
 pub fn to_csv(axes: &[Axis], results: &[Option<PointResult>], sheet: bool) -> String {
     let mut out = axes.iter().map(|a| a.key.clone()).collect::<Vec<_>>().join(",");
     out += if sheet {
@@ -211,11 +212,11 @@ pub fn to_csv(axes: &[Axis], results: &[Option<PointResult>], sheet: bool) -> St
             rest /= axis.values.len();
         }
         let keys: Vec<String> = coords.iter().map(|v| format!("{v}")).collect();
+        // No barrier, no number: empty barrier columns, not a height of zero.
+        let barriers = |r: &PointResult| r.barrier.map_or(",".to_string(), |[f, b]| format!("{f:.9},{b:.9}"));
         let tail = match result {
-            Some(r) if sheet => format!("{},{},{:.9},{:.9}", r.bistable, r.states, r.barrier[0], r.barrier[1]),
-            Some(r) => {
-                format!("{},{:.9},{:.9},{:.9},{:.9}", r.bistable, r.barrier[0], r.barrier[1], r.force[0], r.force[1])
-            }
+            Some(r) if sheet => format!("{},{},{}", r.bistable, r.states, barriers(r)),
+            Some(r) => format!("{},{},{:.9},{:.9}", r.bistable, barriers(r), r.force[0], r.force[1]),
             None if sheet => ",,,".to_string(),
             None => ",,,,".to_string(),
         };
@@ -256,7 +257,7 @@ pub fn phase_map(
         .iter()
         .map(|result| match result {
             None => MapCell::Invalid,
-            Some(r) if r.bistable => MapCell::Bistable(r.barrier[0]),
+            Some(r) if r.bistable => MapCell::Bistable(r.barrier.map_or(0.0, |[forward, _]| forward)),
             Some(_) => MapCell::Monostable,
         })
         .collect();

@@ -50,6 +50,12 @@ fn the_swept_boundary_is_checks_limit() {
     assert_eq!(values[..4], ["26", "26.0025", "26.005", "26.0075"]);
     assert_eq!(values[800], "28");
     assert!(values.iter().all(|value| value.len() <= 7), "{values:?}");
+    // A monostable point has no barrier, and says so with empty columns, not a height of zero.
+    for row in &rows[1..] {
+        let barriers_given = !row[2].is_empty() && !row[3].is_empty();
+        assert_eq!(row[1] == "true", barriers_given, "{row:?}");
+        assert!(row[4].parse::<f64>().is_ok() && row[5].parse::<f64>().is_ok(), "{row:?}");
+    }
     let found = boundary(&rows);
     assert!((found - max_rest).abs() < BOUNDARY_TOL * max_rest, "sweep {found}, check {max_rest}");
     let (_, rows) = sweep("modulus", &["strings.modulus=0.3:0.4:801"]);
