@@ -80,6 +80,20 @@ fn jumps(run: &SimulationRun) -> String {
     jumps.join("<br>")
 }
 
+/// From which length on panels that share no crease pass through each other, which the model
+/// does not prevent, and the most pairs of their triangles that cross; "none" where none do.
+fn crossings(run: &SimulationRun) -> String {
+    let crossings = run.panel_crossings();
+    match crossings.iter().position(|&count| count > 0) {
+        Some(first) => format!(
+            "from L = {:.2} mm on (up to {} triangle pairs): not physical past there",
+            run.increments[first].length,
+            crossings.iter().max().copied().unwrap_or(0)
+        ),
+        None => "none".to_string(),
+    }
+}
+
 fn main() {
     let mut out = String::new();
     writeln!(out, "# Do the rows of a compliant sheet snap one at a time?\n").unwrap();
@@ -98,15 +112,17 @@ fn main() {
          held in y and z), the first cell's O in the symmetry plane. The snaps are found by the loading \
          itself: where a branch ends or turns unstable, the sheet jumps to the stable state of least \
          energy it reaches by descending the energy, from where it was, from the rigid sheet, or along \
-         each of its unstable modes.\n"
+         each of its unstable modes. The model has no contact between panels that share no crease: the \
+         column of crossing panels says from which length on their mid-surfaces pass through each other, \
+         states no real sheet reaches.\n"
     )
     .unwrap();
     writeln!(
         out,
-        "| template | K_b/K_f | changes of the rows' branches | jumps | how the rows snap | rows at the end | time |"
+        "| template | K_b/K_f | changes of the rows' branches | jumps | how the rows snap | rows at the end | panels crossing | time |"
     )
     .unwrap();
-    writeln!(out, "|---|---|---|---|---|---|---|").unwrap();
+    writeln!(out, "|---|---|---|---|---|---|---|---|").unwrap();
     let mut curves = Vec::new();
     let mut frames: Vec<Picture> = Vec::new();
     for name in TEMPLATES {
@@ -126,8 +142,9 @@ fn main() {
                     let jumps = jumps(&run);
                     writeln!(
                         out,
-                        "| {name} | {ratio} | {events} | {jumps} | {how} | {} | {seconds:.1} s |",
-                        end.join(", ")
+                        "| {name} | {ratio} | {events} | {jumps} | {how} | {} | {} | {seconds:.1} s |",
+                        end.join(", "),
+                        crossings(&run)
                     )
                     .unwrap();
                     println!("{name} at {ratio}: {how} ({seconds:.1} s)");
@@ -148,7 +165,7 @@ fn main() {
                     }
                 }
                 Err(err) => {
-                    writeln!(out, "| {name} | {ratio} | the run stopped: {err} | — | — | — | {seconds:.1} s |")
+                    writeln!(out, "| {name} | {ratio} | the run stopped: {err} | — | — | — | — | {seconds:.1} s |")
                         .unwrap();
                     println!("{name} at {ratio}: {err}");
                 }

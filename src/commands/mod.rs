@@ -6,6 +6,7 @@ mod build;
 mod build_sheet;
 mod check;
 mod load;
+mod panel_contacts;
 mod plot;
 mod simulate;
 mod sweep;

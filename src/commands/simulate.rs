@@ -1,6 +1,7 @@
 //! `morphcut simulate`: runs a scene and writes the energy, each effect's share, the reaction
 //! force (CSV), the curves over the analytical ones (SVG) and FOLD frames of the deformed cell.
 
+use super::panel_contacts::PanelContacts;
 use crate::Error;
 use crate::design::{Design, Effect, Loading, SimulationOutput};
 use crate::export::mesh_view::plot_frames;
@@ -93,22 +94,30 @@ fn absolute_deviation(run: &SimulationRun, reference: &[Option<(f64, f64)>]) -> 
     [(du, u_scale), (df, f_scale)]
 }
 
-/// One row per increment, with how many creases are folded flat there (`folded_flat`); a
-/// sheet's adds, per row, how many of its cells are reverted. A rigid reference the sheet has
-/// not (a row parted) is left empty.
-fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[Option<(f64, f64)>], folded_flat: &[usize]) -> String {
+/// One row per increment, with how many creases are folded flat there and how many pairs of
+/// panel triangles cross (`contacts`); a sheet's adds, per row, how many of its cells are
+/// reverted. A rigid reference the sheet has not (a row parted) is left empty.
+fn csv(
+    scene: &SimulationSpec,
+    run: &SimulationRun,
+    reference: &[Option<(f64, f64)>],
+    contacts: &PanelContacts,
+) -> String {
     let [rows, columns] = run.mesh.pattern.shape;
     let sheet = rows * columns > 1;
     let mut out = String::from("increment,L_mm,energy_Nmm");
     for effect in &scene.effects {
         out += &format!(",{}_Nmm", effect.name());
     }
-    out += ",force_N,stable,jumps,rigid_energy_Nmm,rigid_force_N,creases_folded_flat";
+    out += ",force_N,stable,jumps,rigid_energy_Nmm,rigid_force_N,creases_folded_flat,panel_crossings";
     if sheet {
         (0..rows).for_each(|row| out += &format!(",row{row}_reverted_cells"));
     }
     out += "\n";
-    for (n, ((step, reference), flat)) in run.increments.iter().zip(reference).zip(folded_flat).enumerate() {
+    let each_contact = contacts.folded_flat.iter().zip(&contacts.crossings);
+    for (n, ((step, reference), (flat, crossings))) in
+        run.increments.iter().zip(reference).zip(each_contact).enumerate()
+    {
         out += &format!("{n},{:.9},{:.9e}", step.length, step.energy());
         for &effect in &scene.effects {
             out += &format!(",{:.9e}", step.energies[effect]);
@@ -118,7 +127,7 @@ fn csv(scene: &SimulationSpec, run: &SimulationRun, reference: &[Option<(f64, f6
             Some((u, f)) => format!(",{u:.9e},{f:.9e}"),
             None => ",,".to_string(),
         };
-        out += &format!(",{flat}");
+        out += &format!(",{flat},{crossings}");
         if sheet {
             for cells in step.reverted.chunks(columns) {
                 out += &format!(",{}", cells.iter().filter(|&&reverted| reverted).count());
@@ -174,7 +183,7 @@ pub fn simulate(
     let run = run_scene(design, scene, watch)?;
     let elapsed = start.elapsed();
     let reference = rigid_reference(design, scene, &run);
-    let folded_flat = run.creases_folded_flat(scene.contact_angle);
+    let contacts = PanelContacts::of(&run, scene);
 
     let name = design.name();
     let mut files: Vec<OutputFile> = Vec::new();
@@ -183,7 +192,7 @@ pub fn simulate(
             format!("{name}-simulation.csv"),
             "csv",
             "simulation",
-            csv(scene, &run, &reference, &folded_flat).into_bytes(),
+            csv(scene, &run, &reference, &contacts).into_bytes(),
         ));
         files.push(OutputFile::new(format!("{name}-jumps.csv"), "csv", "simulation", jumps_csv(&run).into_bytes()));
     }
@@ -237,10 +246,10 @@ pub fn simulate(
     }
     if scene.writes(SimulationOutput::Viewer) {
         let page = format!("{name}-simulation-viewer.html");
-        files.push(super::view::simulation_viewer_file(design, scene, &run, &folded_flat, &page)?);
+        files.push(super::view::simulation_viewer_file(design, scene, &run, &contacts, &page)?);
     }
     write_output(dir, OutputKind::Simulate, name, &files)?;
-    out.write_all(summary(scene, &run, &reference, &folded_flat, elapsed, dir, &files).as_bytes())
+    out.write_all(summary(scene, &run, &reference, &contacts, elapsed, dir, &files).as_bytes())
         .map_err(|source| Error::Io { path: "<stdout>".into(), source })?;
     Ok(run)
 }
@@ -249,7 +258,7 @@ fn summary(
     scene: &SimulationSpec,
     run: &SimulationRun,
     reference: &[Option<(f64, f64)>],
-    folded_flat: &[usize],
+    contacts: &PanelContacts,
     elapsed: std::time::Duration,
     dir: &Path,
     files: &[OutputFile],
@@ -347,7 +356,8 @@ fn summary(
     if rows * columns > 1 {
         text += &rows_summary(run);
     }
-    text += &folded_flat_summary(scene, run, folded_flat);
+    text += &folded_flat_summary(scene, run, &contacts.folded_flat);
+    text += &crossings_summary(run, &contacts.crossings);
     // The states a jump leaves and lands on are held too, between the increments' ends: the
     // energy just before a snap is often the loading's highest.
     let jumps = run.increments.iter().flat_map(|step| &step.jumps);
@@ -417,6 +427,25 @@ fn rows_summary(run: &SimulationRun) -> String {
         text += &format!("  rows at the end, row 1 first: {}\n", end.join(", "));
     }
     text
+}
+
+/// The summary's warning on states where panels that share no crease cross (`crossings`, per
+/// increment), if any: nothing in the model keeps them apart, and no real sheet reaches them.
+fn crossings_summary(run: &SimulationRun, crossings: &[usize]) -> String {
+    let crossed: Vec<usize> = crossings.iter().enumerate().filter(|&(_, &count)| count > 0).map(|(n, _)| n).collect();
+    let (Some(&first), Some(&last)) = (crossed.first(), crossed.last()) else {
+        return String::new();
+    };
+    format!(
+        "  WARNING: panels that share no crease pass through each other at {} of the increments from {first} \
+         (L = {:.3} mm) to {last} (L = {:.3} mm), up to {} pairs of their triangles: the model has no contact between \
+         them, so those states are not ones the real {} reaches (column panel_crossings)\n",
+        crossed.len(),
+        run.increments[first].length,
+        run.increments[last].length,
+        crossings.iter().max().copied().unwrap_or(0),
+        if run.mesh.pattern.shape == [1, 1] { "cell" } else { "sheet" }
+    )
 }
 
 /// The summary's line on states with creases folded flat (`folded_flat`, per increment), if

@@ -2,6 +2,7 @@
 //! 3D along its folding path (see [`crate::export::viewer`]).
 
 use super::assess::{Assessment, assess};
+use super::panel_contacts::PanelContacts;
 use crate::Error;
 use crate::design::Design;
 use crate::design::Effect;
@@ -80,13 +81,13 @@ pub(super) fn sheet_viewer_file(
     viewer_file(&scene, name)
 }
 
-/// The page of a simulation `run` of `scene`, with how many creases are folded flat at each of
-/// its increments (`folded_flat`, [`SimulationRun::creases_folded_flat`]).
+/// The page of a simulation `run` of `scene`, with where its panels meet (`contacts`): creases
+/// folded flat, and panels that share no crease passing through each other.
 pub(super) fn simulation_viewer_file(
     design: &Design,
     scene: &SimulationSpec,
     run: &SimulationRun,
-    folded_flat: &[usize],
+    contacts: &PanelContacts,
     name: &str,
 ) -> Result<OutputFile, Error> {
     let strings = scene.has(Effect::Strings).then(|| {
@@ -101,10 +102,20 @@ pub(super) fn simulation_viewer_file(
     ];
     let minima: Vec<String> = run.energy_minima().iter().map(|l| format!("{l:.3}")).collect();
     summary.push(format!("energy minima at L = {} mm", minima.join(", ")));
+    let folded_flat = &contacts.folded_flat;
     if let Some(first) = folded_flat.iter().position(|&count| count > 0) {
         summary.push(format!(
             "creases folded flat, panels on each other: at {} increments, from L = {:.3} mm (the simulation's CSV counts them)",
             folded_flat.iter().filter(|&&count| count > 0).count(),
+            run.increments[first].length
+        ));
+    }
+    let crossings = &contacts.crossings;
+    if let Some(first) = crossings.iter().position(|&count| count > 0) {
+        summary.push(format!(
+            "WARNING: panels that share no crease pass through each other at {} increments, from L = {:.3} mm: \
+             the model has no contact between them, so those states are not physical (the simulation's CSV counts them)",
+            crossings.iter().filter(|&&count| count > 0).count(),
             run.increments[first].length
         ));
     }
@@ -152,8 +163,8 @@ pub fn view_simulation(
 ) -> Result<(), Error> {
     let name = page_name(path)?;
     let run = crate::simulation::simulate(design, scene, &mut crate::simulation::unwatched)?;
-    let folded_flat = run.creases_folded_flat(scene.contact_angle);
-    write_page(design, path, simulation_viewer_file(design, scene, &run, &folded_flat, name)?, out)
+    let contacts = PanelContacts::of(&run, scene);
+    write_page(design, path, simulation_viewer_file(design, scene, &run, &contacts, name)?, out)
 }
 
 /// Writes the viewer page of `design` alone to `path` (`.html`).

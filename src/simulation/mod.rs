@@ -20,6 +20,7 @@ mod linear_solver;
 mod mesh;
 mod model;
 mod ordering;
+mod panel_crossings;
 mod path;
 mod pieces;
 mod rigid;

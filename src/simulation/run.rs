@@ -12,6 +12,7 @@ use super::effects::nodal_weights;
 use super::limit_points::{LimitPoint, limit_points};
 use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies, coordinates_of};
+use super::panel_crossings::panel_crossings;
 use super::path::{Equilibrium, NoConvergence, PathFollower, fixed_node};
 use super::rigid::RigidModel;
 use super::scene::step_count;
@@ -260,6 +261,13 @@ impl SimulationRun {
     /// ([`CellMesh::creases_folded_flat`]).
     pub fn creases_folded_flat(&self, within: f64) -> Vec<usize> {
         self.increments.iter().map(|step| self.mesh.creases_folded_flat(&step.positions, within)).collect()
+    }
+
+    /// How many pairs of triangles, of panels that share no crease, cross each other at each
+    /// increment ([`panel_crossings`]): states the model reaches only because it has no contact
+    /// between them.
+    pub fn panel_crossings(&self) -> Vec<usize> {
+        self.increments.iter().map(|step| panel_crossings(&self.mesh, &step.positions)).collect()
     }
 
     /// Every change of the rows' branches along the loading, in order.

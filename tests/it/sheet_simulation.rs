@@ -836,6 +836,44 @@ fn simulate_into(scene: &std::path::Path, name: &str) -> (std::process::Output, 
     (output, out)
 }
 
+/// States where panels that share no crease pass through each other are reported, since the
+/// model has no contact between them: the uniform 4 × 3 template pressed with panels a hundred
+/// times stiffer than its hinges in bending bends until, past L = 74 mm, cells' panels cross
+/// those of other rows (by 8 mm at its end, measured from its FOLD frames); with panels 10⁵
+/// times stiffer it snaps instead, and nothing crosses.
+#[test]
+fn states_with_panels_passing_through_each_other_are_reported() {
+    let template = concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml").replace('\\', "/");
+    for (ratio, crosses) in [(100.0, true), (1e5, false)] {
+        let scene = scene_file(
+            &format!("crossing-{ratio}.toml"),
+            &format!(
+                "design = \"{template}\"\n[simulation]\n\
+                 effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+                 bending_ratio = {ratio}\nincrements = 120\noutputs = [\"csv\"]\n"
+            ),
+        );
+        let (output, out) = simulate_into(&scene, &format!("crossing-{ratio}-out"));
+        let stdout = String::from_utf8_lossy(&output.stdout);
+        assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+        let warned = stdout.lines().find(|line| line.contains("WARNING: panels that share no crease pass through"));
+        let csv = std::fs::read_to_string(out.join("uniform-4x3-simulation.csv")).unwrap();
+        let crossings = csv_column(&csv, "panel_crossings");
+        assert_eq!(crossings.len(), 121);
+        assert_eq!(crossings[0], 0.0, "nothing crosses at rest");
+        if crosses {
+            let warned = warned.expect("the summary warns");
+            assert!(warned.contains("the model has no contact between them"), "{warned}");
+            assert!(crossings[120] > 0.0, "{crossings:?}");
+            let first = crossings.iter().position(|&count| count > 0.0).unwrap();
+            assert!(warned.contains(&format!("from {first} (L = ")), "{warned}");
+        } else {
+            assert!(warned.is_none(), "{stdout}");
+            assert!(crossings.iter().all(|&count| count == 0.0), "{crossings:?}");
+        }
+    }
+}
+
 /// States with creases folded flat, their panels on each other, are reported: the summary says
 /// where and how many, and the CSV's column counts them at each increment as the FOLD frames'
 /// crease angles do (within the 5° contact angle of ±180°), and the viewer's page says so too.
