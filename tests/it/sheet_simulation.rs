@@ -850,7 +850,7 @@ fn states_with_panels_passing_through_each_other_are_reported() {
             &format!(
                 "design = \"{template}\"\n[simulation]\n\
                  effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
-                 bending_ratio = {ratio}\nincrements = 120\noutputs = [\"csv\"]\n"
+                 bending_ratio = {ratio}\nincrements = 120\noutputs = [\"csv\", \"viewer\"]\n"
             ),
         );
         let (output, out) = simulate_into(&scene, &format!("crossing-{ratio}-out"));
@@ -865,6 +865,11 @@ fn states_with_panels_passing_through_each_other_are_reported() {
             let warned = warned.expect("the summary warns");
             assert!(warned.contains("the model has no contact between them"), "{warned}");
             assert!(crossings[120] > 0.0, "{crossings:?}");
+            let page = std::fs::read_to_string(out.join("uniform-4x3-simulation-viewer.html")).unwrap();
+            assert!(
+                page.contains("WARNING: panels that share no crease pass through each other"),
+                "the page says so too"
+            );
             let first = crossings.iter().position(|&count| count > 0.0).unwrap();
             assert!(warned.contains(&format!("from {first} (L = ")), "{warned}");
         } else {
