@@ -139,7 +139,8 @@ fn segment_pierces(p: Vector3<f64>, q: Vector3<f64>, [a, b, c]: [Vector3<f64>; 3
 mod tests {
     use super::*;
     use crate::design::{Design, Mesh};
-    use crate::pattern::MorphCell;
+    use crate::pattern::{MorphCell, Tessellation, sheet_positions};
+    use crate::units::deg_to_rad;
 
     fn at(points: &[[f64; 3]]) -> Vec<Vector3<f64>> {
         points.iter().map(|&[x, y, z]| Vector3::new(x, y, z)).collect()
@@ -234,5 +235,31 @@ mod tests {
         beside[far_corner] = inside + normal * 2.0 * height;
         beside[centre] = inside + normal * height;
         assert_eq!(panel_crossings(&mesh, &beside), 0);
+    }
+
+    /// Rows on either branch meet without crossing: every branch pattern of rigid 3 × 2 sheets
+    /// of three cells (the default; α = 75°, β = 30°, resting at 20°; and one resting at 89°,
+    /// next to ψmax), at every |s| from ψmax (s = 0) to the rest state's, each row on its
+    /// branch.
+    #[test]
+    fn a_rigid_sheet_crosses_nothing_in_any_branch_pattern() {
+        let cells = [(60.0, 45.0, 25.0, 20.0, 60.0), (75.0, 30.0, 10.0, 40.0, 20.0), (45.5, 45.0, 25.0, 20.0, 89.0)]
+            .map(|(alpha, beta, a, c, psi)| MorphCell::new(deg_to_rad(alpha), deg_to_rad(beta), a, c, deg_to_rad(psi)));
+        let rows = 3;
+        let pattern = Tessellation::sheet(rows, 2);
+        for cell in cells {
+            let at_rest: Vec<_> = (0..rows).map(|_| cell.at(cell.rest_s())).collect();
+            let (rest, _) = sheet_positions(&cell, &pattern, &at_rest, &vec![1.0; rows]);
+            let mesh = CellMesh::of(pattern.clone(), &rest, Mesh::N5B8);
+            for bits in 0..1usize << rows {
+                let signs: Vec<f64> = (0..rows).map(|i| if bits >> i & 1 == 1 { -1.0 } else { 1.0 }).collect();
+                for k in 0..=20 {
+                    let t = cell.rest_s() * k as f64 / 20.0;
+                    let points: Vec<_> = signs.iter().map(|&sign| cell.at(sign * t)).collect();
+                    let (x, _) = sheet_positions(&cell, &pattern, &points, &signs);
+                    assert_eq!(panel_crossings(&mesh, &mesh.node_positions(&x)), 0, "{signs:?} at |s| = {t}");
+                }
+            }
+        }
     }
 }
