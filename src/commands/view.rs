@@ -125,6 +125,7 @@ pub(super) fn simulation_viewer_file(
         run,
         effects: &scene.effects,
         string_rest_lengths: strings,
+        first_crossing: crossings.iter().position(|&count| count > 0),
     });
     viewer_file(&page, name)
 }

@@ -872,6 +872,9 @@ fn states_with_panels_passing_through_each_other_are_reported() {
             );
             let first = crossings.iter().position(|&count| count > 0.0).unwrap();
             assert!(warned.contains(&format!("from {first} (L = ")), "{warned}");
+            let marked =
+                format!("panels pass through each other from L = {:.3} mm on", csv_column(&csv, "L_mm")[first]);
+            assert!(page.contains(&marked), "the path marks where: {marked}");
         } else {
             assert!(warned.is_none(), "{stdout}");
             assert!(crossings.iter().all(|&count| count == 0.0), "{crossings:?}");

@@ -24,6 +24,9 @@ pub struct SimulationViewInput<'a> {
     /// Each string segment's rest length W_s (mm), in the pattern's order, when the scene lists
     /// the strings: a sheet's rows may have bands of their own.
     pub string_rest_lengths: Option<Vec<f64>>,
+    /// The first increment where panels that share no crease pass through each other, if any:
+    /// marked on the path, since no state from there on is physical.
+    pub first_crossing: Option<usize>,
 }
 
 /// The simulation's viewer data.
@@ -92,6 +95,13 @@ pub fn simulation_scene(input: &SimulationViewInput) -> ViewerScene {
         let label =
             format!("jump at L = {:.3} mm, force {:.2} N to {:.2} N", jump.length, jump.force_before, jump.force_after);
         marks.push(Mark { label, kind: "jump", at: n });
+    }
+    if let Some(at) = input.first_crossing {
+        let label = format!(
+            "panels pass through each other from L = {:.3} mm on: not physical past here",
+            run.increments[at].length
+        );
+        marks.push(Mark { label, kind: "crossing", at });
     }
     marks.sort_by_key(|mark| mark.at);
 

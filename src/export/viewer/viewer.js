@@ -21,7 +21,7 @@
   const FLAT = "#888888";
   const SLACK = "#9a9a9a";
   const LIGHT = normalize([0.35, -0.45, 0.82]);
-  const MARK_COLOR = { stable: "#1a7f37", barrier: "#b35900", psi_max: "#555555", jump: "#7a2fb0" };
+  const MARK_COLOR = { stable: "#1a7f37", barrier: "#b35900", psi_max: "#555555", jump: "#7a2fb0", crossing: "#c62828" };
   const PLAY_MS_PER_FRAME = 12; // up to the barrier
   const SNAP_MS_PER_FRAME = 3; // past it: the snap
   const DEFAULT_CAMERA = { yaw: -0.65, pitch: 0.95, zoom: 1, pan: [0, 0] };
