@@ -352,8 +352,8 @@ mod tests {
         let axis = parse_axis("strings.rest_length=26.9:27.1:9").unwrap();
         let printed: Vec<String> = axis.values.iter().map(|v| v.to_string()).collect();
         assert_eq!(printed, ["26.9", "26.925", "26.95", "26.975", "27", "27.025", "27.05", "27.075", "27.1"]);
-        let axis = parse_axis("strings.modulus=0.1:0.3:2").unwrap();
-        assert_eq!(axis.values, [0.1, 0.3], "0.1 + (0.3 - 0.1) would end at 0.30000000000000004");
+        let axis = parse_axis("strings.rest_length=27.1:-9.55:2").unwrap();
+        assert_eq!(axis.values, [27.1, -9.55], "27.1 + (-9.55 - 27.1) ends at -9.550000000000004");
     }
 
     #[test]
