@@ -432,29 +432,38 @@ fn rows_summary(run: &SimulationRun) -> String {
 /// The summary's warning on states where panels that share no crease cross (`crossings`, per
 /// increment), if any: nothing in the model keeps them apart, and no real sheet reaches them.
 fn crossings_summary(run: &SimulationRun, crossings: &[usize]) -> String {
-    let crossed: Vec<usize> = crossings.iter().enumerate().filter(|&(_, &count)| count > 0).map(|(n, _)| n).collect();
-    let (Some(&first), Some(&last)) = (crossed.first(), crossed.last()) else {
-        return String::new();
-    };
+    let Some(span) = counted_span(run, crossings) else { return String::new() };
     format!(
-        "  WARNING: panels that share no crease pass through each other at {} of the increments from {first} \
-         (L = {:.3} mm) to {last} (L = {:.3} mm), up to {} pairs of their triangles: the model has no contact between \
-         them, so those states are not ones the real {} reaches (column panel_crossings)\n",
-        crossed.len(),
-        run.increments[first].length,
-        run.increments[last].length,
+        "  WARNING: panels that share no crease pass through each other {span}, up to {} pairs of their triangles: \
+         the model has no contact between them, so those states are not ones the real {} reaches (column \
+         panel_crossings)\n",
         crossings.iter().max().copied().unwrap_or(0),
         if run.mesh.pattern.shape == [1, 1] { "cell" } else { "sheet" }
     )
 }
 
+/// Where along `run` the per-increment `counts` are not zero: "at increment n (L = … mm)", or
+/// "at k of the increments from n (L = … mm) to m (L = … mm)"; `None` where they all are.
+fn counted_span(run: &SimulationRun, counts: &[usize]) -> Option<String> {
+    let counted: Vec<usize> = counts.iter().enumerate().filter(|&(_, &count)| count > 0).map(|(n, _)| n).collect();
+    let (&first, &last) = (counted.first()?, counted.last()?);
+    let length = |n: usize| run.increments[n].length;
+    Some(if first == last {
+        format!("at increment {first} (L = {:.3} mm)", length(first))
+    } else {
+        format!(
+            "at {} of the increments from {first} (L = {:.3} mm) to {last} (L = {:.3} mm)",
+            counted.len(),
+            length(first),
+            length(last)
+        )
+    })
+}
+
 /// The summary's line on states with creases folded flat (`folded_flat`, per increment), if
 /// any: their panels lie on each other, held apart by nothing the design sets.
 fn folded_flat_summary(scene: &SimulationSpec, run: &SimulationRun, folded_flat: &[usize]) -> String {
-    let flat: Vec<usize> = folded_flat.iter().enumerate().filter(|&(_, &count)| count > 0).map(|(n, _)| n).collect();
-    let (Some(&first), Some(&last)) = (flat.first(), flat.last()) else {
-        return String::new();
-    };
+    let Some(span) = counted_span(run, folded_flat) else { return String::new() };
     let most = folded_flat.iter().max().copied().unwrap_or(0);
     let held = if run.kind == ModelKind::Rigid {
         "the rigid model has no contact between panels, so nothing in it keeps them from passing through each other"
@@ -464,16 +473,6 @@ fn folded_flat_summary(scene: &SimulationSpec, run: &SimulationRun, folded_flat:
     } else {
         "nothing in the scene holds them apart (the hinges' contact law comes with fold_hinges), so they may pass \
          through each other"
-    };
-    let span = if first == last {
-        format!("at increment {first} (L = {:.3} mm)", run.increments[first].length)
-    } else {
-        format!(
-            "at {} of the increments from {first} (L = {:.3} mm) to {last} (L = {:.3} mm)",
-            flat.len(),
-            run.increments[first].length,
-            run.increments[last].length
-        )
     };
     format!(
         "  creases folded flat: {span}, up to {most} of {} creases are within {:.2}° (contact_angle) of folding flat, \

@@ -61,8 +61,11 @@ const GRID_SIGNIFICANT_DIGITS: usize = 12;
 /// to [`GRID_SIGNIFICANT_DIGITS`]. Weighing the ends, not adding a difference, keeps every value
 /// finite between finite ends of opposite sign near the largest `f64`.
 fn grid_value(from: f64, to: f64, t: f64) -> f64 {
-    if t == 0.0 || t == 1.0 {
-        return if t == 0.0 { from } else { to };
+    if t == 0.0 {
+        return from;
+    }
+    if t == 1.0 {
+        return to;
     }
     let value = from * (1.0 - t) + to * t;
     format!("{value:.*e}", GRID_SIGNIFICANT_DIGITS - 1).parse().unwrap_or(value)

@@ -2,16 +2,21 @@
 
 use std::fmt;
 
-/// A design that cannot be used, with everything wrong in it.
+/// A design that cannot be used, with everything wrong in it. It displays headed as a
+/// design's ([`DesignError::headed`]).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DesignError {
     /// The file is not valid TOML, has an unknown key or a value of the wrong type. The message
     /// is the TOML reader's, with the line and column.
-    #[error("{}", quoted_lines_cut(.0))]
     Syntax(String),
     /// The file parsed, but values are out of range; one entry per problem.
-    #[error("{}", list("design", .0))]
     Invalid(Vec<FieldError>),
+}
+
+impl fmt::Display for DesignError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.headed("design"))
+    }
 }
 
 impl DesignError {

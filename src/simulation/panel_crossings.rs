@@ -93,20 +93,21 @@ fn bounding_box(triangle: &[usize; 3], positions: &[Vector3<f64>]) -> ([f64; 3],
 /// Whether triangles `first` and `second` (node indices into `positions`, sharing at most one
 /// node) cross beyond a shared node, signed volumes below `round_off` (mm³) counting as zero.
 fn triangles_cross(first: [usize; 3], second: [usize; 3], positions: &[Vector3<f64>], round_off: f64) -> bool {
-    let shared: Vec<usize> = first.iter().copied().filter(|node| second.contains(node)).collect();
-    let edges_to_test = |triangle: [usize; 3]| -> Vec<[usize; 2]> {
-        let edges = [[triangle[0], triangle[1]], [triangle[1], triangle[2]], [triangle[2], triangle[0]]];
-        match shared.as_slice() {
-            [] => edges.to_vec(),
-            [v] => edges.into_iter().filter(|edge| !edge.contains(v)).collect(),
-            _ => Vec::new(),
-        }
-    };
+    let mut shared = first.iter().copied().filter(|node| second.contains(node));
+    let shared_node = shared.next();
+    if shared.next().is_some() {
+        return false;
+    }
     let at = |nodes: [usize; 3]| nodes.map(|node| positions[node]);
-    let pierces = |edges: Vec<[usize; 2]>, triangle: [usize; 3]| {
-        edges.iter().any(|&[p, q]| segment_pierces(positions[p], positions[q], at(triangle), round_off))
+    // An edge of `edges_of` through `triangle`, but for the edges from the shared node.
+    let pierces = |edges_of: [usize; 3], triangle: [usize; 3]| {
+        let [a, b, c] = edges_of;
+        [[a, b], [b, c], [c, a]]
+            .into_iter()
+            .filter(|edge| shared_node.is_none_or(|node| !edge.contains(&node)))
+            .any(|[p, q]| segment_pierces(positions[p], positions[q], at(triangle), round_off))
     };
-    pierces(edges_to_test(first), second) || pierces(edges_to_test(second), first)
+    pierces(first, second) || pierces(second, first)
 }
 
 /// Six times the signed volume of the tetrahedron (a, b, c, d) (mm³).
