@@ -260,7 +260,7 @@ pub fn phase_map(
         .iter()
         .map(|result| match result {
             None => MapCell::Invalid,
-            Some(r) if r.bistable => MapCell::Bistable(r.barrier.map_or(0.0, |[forward, _]| forward)),
+            Some(r) if r.bistable => MapCell::Bistable(r.barrier.map(|[forward, _]| forward)),
             Some(_) => MapCell::Monostable,
         })
         .collect();
@@ -270,9 +270,9 @@ pub fn phase_map(
         cells,
         design_point: design_point.map(<[f64]>::to_vec),
         labels: if sheet {
-            ["multistable: first barrier".into(), "one state".into()]
+            ["multistable: first barrier".into(), "one state".into(), "expanded not stable".into()]
         } else {
-            ["bistable: forward barrier".into(), "monostable".into()]
+            ["bistable: forward barrier".into(), "monostable".into(), "no barrier".into()]
         },
     };
     phase_map_svg(&map).map_err(Error::Output)
