@@ -344,6 +344,10 @@ impl SheetModel {
         for model in &self.row_models {
             nodes.extend(model.taut_switch_points().into_iter().filter(|&s| s > 0.0));
         }
+        // A node beyond the outermost, so that a state on it (the rest state near the flat
+        // fold) is read from both sides.
+        let last = nodes.iter().copied().fold(0.0, f64::max);
+        nodes.push(0.5 * (last + end));
         nodes.sort_by(f64::total_cmp);
         nodes.dedup_by(|p, q| (*p - *q).abs() < SAME_STATE_TOL);
         nodes

@@ -84,7 +84,13 @@ impl Stability {
     }
 }
 
-/// The sample nodes of the path for `model`: an even grid plus every special point, ascending.
+/// The sample nodes of the path for `model`: an even grid plus every special point, ascending,
+/// and one more halfway from the outermost to each end of the path.
+///
+/// The path's ends, where the cell folds flat, are not nodes (the slope is infinite there). A
+/// special point can lie beyond the grid's outermost node: the rest state at ψ = 5° sits 1e-3
+/// rad from the end, past the last node 6e-3 rad from it, and with nothing beyond it its minimum
+/// was read as an inflection, the expanded state lost.
 pub(super) fn path_nodes(model: &EnergyModel, settings: &AnalysisSettings) -> Vec<f64> {
     let (lo, hi) = model.cell().path_bounds();
     let n = settings.samples.max(8);
@@ -92,6 +98,8 @@ pub(super) fn path_nodes(model: &EnergyModel, settings: &AnalysisSettings) -> Ve
     let rest = model.cell().rest_s();
     nodes.extend([rest, -rest, 0.0]);
     nodes.extend(model.taut_switch_points());
+    let (first, last) = nodes.iter().fold((hi, lo), |(first, last), &s| (first.min(s), last.max(s)));
+    nodes.extend([0.5 * (lo + first), 0.5 * (last + hi)]);
     nodes.sort_by(f64::total_cmp);
     nodes.dedup_by(|p, q| (*p - *q).abs() <= NODE_MERGE_TOL);
     nodes

@@ -2,6 +2,10 @@
 
 use crate::numerics::{find_root, minimize};
 
+/// Where the slope is exactly zero at a node, its sign on either side is read this fraction of
+/// the way to the neighbouring node (dimensionless).
+const ZERO_NODE_PROBE: f64 = 1e-6;
+
 /// What kind of stationary point of U(s) a root of dU/ds is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StationaryKind {
@@ -32,6 +36,18 @@ pub struct Stationary {
 /// barrier almost merge, still have both found.
 pub fn stationary_points(slope: impl Fn(f64) -> f64, nodes: &[f64], tolerance: f64) -> Vec<Stationary> {
     let values: Vec<f64> = nodes.iter().map(|&s| slope(s)).collect();
+    // A node where the slope is exactly zero (the rest state of bands exactly taut there, ψmax)
+    // takes its sign on each side from a probe beside it, not from the neighbouring node, where
+    // the slope may already have turned again.
+    let beside = |i: usize, towards: usize| {
+        if values[i] != 0.0 {
+            return (nodes[i], values[i]);
+        }
+        let s = nodes[i] + ZERO_NODE_PROBE * (nodes[towards] - nodes[i]);
+        (s, slope(s))
+    };
+    let right_of: Vec<(f64, f64)> = (0..nodes.len().saturating_sub(1)).map(|i| beside(i, i + 1)).collect();
+    let left_of: Vec<(f64, f64)> = (1..nodes.len()).map(|i| beside(i, i - 1)).collect();
     let mut found = Vec::new();
     let kind_between = |left: f64, right: f64| match (left < 0.0, right > 0.0, left > 0.0, right < 0.0) {
         (true, true, _, _) => StationaryKind::Minimum,
@@ -41,16 +57,17 @@ pub fn stationary_points(slope: impl Fn(f64) -> f64, nodes: &[f64], tolerance: f
     for i in 0..nodes.len() {
         let g = values[i];
         if g == 0.0 {
-            let left = if i > 0 { values[i - 1] } else { 0.0 };
-            let right = values.get(i + 1).copied().unwrap_or(0.0);
+            // With no node on one side, that side's sign is unknown: an inflection at most.
+            let left = if i > 0 { left_of[i - 1].1 } else { 0.0 };
+            let right = right_of.get(i).map_or(0.0, |&(_, g)| g);
             found.push(Stationary { s: nodes[i], kind: kind_between(left, right) });
-            continue;
         }
-        if let Some(&g_next) = values.get(i + 1)
-            && g * g_next < 0.0
-        {
-            let s = find_root(&slope, nodes[i], nodes[i + 1], g, g_next, tolerance);
-            found.push(Stationary { s, kind: kind_between(g, g_next) });
+        if i + 1 < nodes.len() {
+            let ((a, g_a), (b, g_b)) = (right_of[i], left_of[i]);
+            if g_a * g_b < 0.0 {
+                let s = find_root(&slope, a, b, g_a, g_b, tolerance);
+                found.push(Stationary { s, kind: kind_between(g_a, g_b) });
+            }
         }
         if i > 0 && i + 1 < nodes.len() {
             let (left, right) = (values[i - 1], values[i + 1]);
@@ -125,5 +142,20 @@ mod tests {
     fn a_root_exactly_on_a_node_is_classified_by_its_neighbours() {
         let points = stationary_points(|s| s - 0.5, &grid(0.0, 1.0, 5), 0.0);
         assert_eq!(points, [Stationary { s: 0.5, kind: StationaryKind::Minimum }]);
+    }
+
+    /// A minimum exactly on a node whose neighbour lies past the next turn: dU/ds = s(1 − 4s)
+    /// turns at 0 and 0.25, and the nodes 0 and 0.5 both see it negative. Read from the
+    /// neighbours, the minimum at 0 was an inflection and the maximum at 0.25 was never found.
+    #[test]
+    fn a_root_on_a_node_is_classified_by_the_slope_beside_it() {
+        let points = stationary_points(|s| s * (1.0 - 4.0 * s), &[-0.5, 0.0, 0.5], 0.0);
+        let kinds: Vec<_> = points.iter().map(|p| p.kind).collect();
+        assert_eq!(kinds, [StationaryKind::Minimum, StationaryKind::Maximum], "{points:?}");
+        assert_eq!(points[0].s, 0.0);
+        assert!((points[1].s - 0.25).abs() < 1e-12, "{points:?}");
+        // A root on the last node has no side beyond it to read.
+        let points = stationary_points(|s| s, &[-0.5, 0.0], 0.0);
+        assert_eq!(points, [Stationary { s: 0.0, kind: StationaryKind::Inflection }]);
     }
 }
