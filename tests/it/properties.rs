@@ -2,10 +2,13 @@
 
 use morphcut::design::Design;
 use morphcut::layers::fabricate;
-use morphcut::mechanics::EnergyModel;
+use morphcut::mechanics::{AnalysisSettings, EnergyModel, analyze};
 use morphcut::pattern::MorphCell;
 use proptest::prelude::*;
 
+/// The energy of the rest state as the path computes it: zero but for the round-off of its
+/// dihedral angles and width (N·mm; seen up to 3e-30).
+const REST_ENERGY_ROUND_OFF: f64 = 1e-20;
 /// Central-difference step on the path parameter (rad).
 const FD_STEP: f64 = 1e-6;
 /// Agreement of analytic rates with central differences, relative to the scale of the rate.
@@ -26,6 +29,18 @@ fn toml(alpha: f64, beta: f64, psi: f64, a: f64, c: f64, strings: &str) -> Strin
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// With its bands exactly taut at rest (the default rest length W0), the cell's energy is zero
+    /// at rest and nowhere below, so the rest state is always its first stable state, wherever it
+    /// lies on the path: a rest state near the flat fold was once read as an inflection.
+    #[test]
+    fn the_rest_state_is_the_first_stable_state((alpha, beta, psi, a, c, _, _, _) in design_and_point()) {
+        let design = Design::from_toml(&toml(alpha, beta, psi, a, c, ""), "random").unwrap();
+        let stability = analyze(&EnergyModel::of(&design), &AnalysisSettings::default());
+        let first = stability.stable_states.first().expect("a stable state");
+        prop_assert!((first.point.psi - psi.to_radians()).abs() <= 1e-9, "first state at {:?}, rest at {psi} deg", first.point);
+        prop_assert!(first.energy.abs() <= REST_ENERGY_ROUND_OFF, "{:?}", first);
+    }
 
     #[test]
     fn the_path_is_finite_symmetric_and_invertible((alpha, beta, psi, a, c, t, _, _) in design_and_point()) {
