@@ -206,8 +206,30 @@ fn check_strings(s: &super::StringsTable, p: &super::PatternTable, findings: &mu
             ),
         );
     }
-    if let Some(rest_length) = s.rest_length {
-        check_rest_length("strings.rest_length", rest_length, p, findings);
+    match s.rest_length {
+        Some(rest_length) => check_rest_length("strings.rest_length", rest_length, p, findings),
+        None => check_default_rest_length(p, findings),
+    }
+}
+
+/// The bands' default rest length, the rest width W0, within the same stretch as one given: a
+/// cell resting nearly flat would otherwise stretch them past breaking on its way to W1. Left
+/// to `check_pattern` where the rest angle is itself out of range.
+fn check_default_rest_length(p: &super::PatternTable, findings: &mut Findings) {
+    let (psi, beta) = (deg_to_rad(p.rest_psi), deg_to_rad(p.beta));
+    let (rest, widest) = (crate::geometry::width(p.c, psi), crate::geometry::max_width(p.c, beta));
+    let sane = rest.is_finite() && widest.is_finite() && rest > 0.0 && p.rest_psi < 2.0 * p.beta;
+    if sane && widest / rest > range::MAX_STRETCH {
+        findings.add(
+            "strings.rest_length",
+            format!("not set, so the rest width W0 = {rest:.4} mm at pattern.rest_psi = {}°", readable(p.rest_psi)),
+            format!(
+                "the bands would stretch {:.1}x to the cell's widest W1 = {widest:.4} mm, more than {}x: set strings.rest_length to at least {:.4} mm, or rest the cell wider",
+                widest / rest,
+                range::MAX_STRETCH,
+                widest / range::MAX_STRETCH
+            ),
+        );
     }
 }
 

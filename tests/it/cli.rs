@@ -120,6 +120,11 @@ fn invalid_designs_exit_2_naming_the_field_and_reason() {
             format!("{}[strings]\nrest_length = -1.0\n", valid_pattern()),
             &["strings.rest_length"],
         ),
+        (
+            "default_band_stretched_past_breaking",
+            valid_pattern().replace("rest_psi = 60.0", "rest_psi = 5.0"),
+            &["strings.rest_length = not set", "W0 = 1.7448 mm", "stretch 16.2x", "at least 2.8284 mm"],
+        ),
         ("unknown_key", valid_pattern().replace("alpha", "alph"), &["unknown field `alph`"]),
         ("syntax_error", format!("{}[strings\nmodulus = 3\n", valid_pattern()), &["line 7"]),
         ("wrong_type", valid_pattern().replace("a = 25.0", "a = \"long\""), &["invalid type", "line 4"]),

@@ -135,17 +135,18 @@ fn the_state_exactly_at_psi_max_is_finite_and_smooth() {
     assert!((fd - at.slope).abs() < 1e-6 * at.slope.abs().max(1.0), "{fd} vs {}", at.slope);
 }
 
-/// Resting within ten degrees of flat, the rest state lies beyond the last node of the even
-/// grid (at ψ = 5°, 1e-3 rad from the path's end, the grid's last node 6e-3 rad from it): its
-/// minimum, exactly on a node with none beyond, was read as an inflection, and `check` called the
-/// cell monostable, its band limit the design's own rest length.
+/// Resting near the flat fold, the rest state lies beyond the last node of the even grid (at
+/// β = 45°, ψ = 10°, 4e-3 rad from the path's end, the last node 6e-3 rad from it; at β = 80°,
+/// ψ = 12°, 1.0e-3 and 1.1e-2 rad): its minimum, exactly on a node with none beyond, was read as
+/// an inflection, and `check` called the cell monostable, its band limit the design's own rest
+/// length.
 #[test]
 fn a_rest_state_near_the_flat_fold_is_a_stable_state() {
-    for rest_psi in [5.0, 8.0, 10.0] {
-        let stability = check_stable(&design(60.0, 45.0, rest_psi, ""));
+    for (alpha, beta, rest_psi) in [(60.0, 45.0, 9.0), (60.0, 45.0, 10.0), (85.0, 80.0, 12.0)] {
+        let stability = check_stable(&design(alpha, beta, rest_psi, ""));
         assert!(stability.is_bistable(), "rest_psi = {rest_psi}");
         let expanded = &stability.stable_states[0];
         assert!((expanded.point.psi.to_degrees() - rest_psi).abs() < 1e-9, "{expanded:?}");
-        assert_eq!(expanded.energy, 0.0, "at rest, the bands exactly taut");
+        assert!(expanded.energy.abs() < 1e-20, "at rest, the bands exactly taut: {expanded:?}");
     }
 }

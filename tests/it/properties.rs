@@ -23,6 +23,12 @@ fn design_and_point() -> impl Strategy<Value = (f64, f64, f64, f64, f64, f64, f6
         })
 }
 
+/// How far the default band, as long as the rest width W0, stretches to the widest W1:
+/// W1 / W0 = sin β / sin(ψ0/2), angles in degrees.
+fn default_band_stretch(beta: f64, psi: f64) -> f64 {
+    beta.to_radians().sin() / (0.5 * psi).to_radians().sin()
+}
+
 fn toml(alpha: f64, beta: f64, psi: f64, a: f64, c: f64, strings: &str) -> String {
     format!("[pattern]\nalpha = {alpha}\nbeta = {beta}\na = {a}\nc = {c}\nrest_psi = {psi}\n[strings]\n{strings}\n")
 }
@@ -35,7 +41,13 @@ proptest! {
     /// lies on the path: a rest state near the flat fold was once read as an inflection.
     #[test]
     fn the_rest_state_is_the_first_stable_state((alpha, beta, psi, a, c, _, _, _) in design_and_point()) {
-        let design = Design::from_toml(&toml(alpha, beta, psi, a, c, ""), "random").unwrap();
+        let parsed = Design::from_toml(&toml(alpha, beta, psi, a, c, ""), "random");
+        if default_band_stretch(beta, psi) > morphcut::design::range::MAX_STRETCH {
+            let refused = parsed.expect_err("a default band stretched past the limit").to_string();
+            prop_assert!(refused.contains("strings.rest_length = not set"), "{refused}");
+            return Ok(());
+        }
+        let design = parsed.unwrap();
         let stability = analyze(&EnergyModel::of(&design), &AnalysisSettings::default());
         let first = stability.stable_states.first().expect("a stable state");
         prop_assert!((first.point.psi - psi.to_radians()).abs() <= 1e-9, "first state at {:?}, rest at {psi} deg", first.point);
@@ -99,6 +111,7 @@ proptest! {
 
     #[test]
     fn exported_base_panels_have_the_models_shape((alpha, beta, psi, a, c, _, _, _) in design_and_point()) {
+        prop_assume!(default_band_stretch(beta, psi) <= morphcut::design::range::MAX_STRETCH);
         let design = Design::from_toml(&toml(alpha, beta, psi, a, c, ""), "p").expect("valid");
         // Tiny panels cannot hold the default anchor holes: a fabrication error, not a shape.
         let Ok(fabrication) = fabricate(&design) else { return Ok(()) };
