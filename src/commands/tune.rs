@@ -14,6 +14,9 @@ use std::path::Path;
 const SCAN_SAMPLES: usize = 80;
 /// Relative tolerance on the adjusted parameter: the target is then met to far better than 1e-6.
 const PARAMETER_REL_TOL: f64 = 1e-13;
+/// Most bisections towards the edge of the bistable range inside one scan step: 2^-44 of the
+/// step is below the parameter's tolerance.
+const MAX_EDGE_BISECTIONS: usize = 44;
 
 /// What to aim at.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -224,11 +227,24 @@ pub fn solve(
     let meets = |achieved: f64| (achieved - target).abs() <= TARGET_REL_TOL * target;
     let mut roots = Vec::new();
     for k in 0..SCAN_SAMPLES {
-        let (g0, g1) = (gaps[k], gaps[k + 1]);
-        if !(g0.is_finite() && g1.is_finite()) || g0 * g1 > 0.0 {
+        // Where the scan steps out of the bistable range, its edge between the two samples is
+        // where the reverse barrier vanishes: a target below the last sample's lies beyond it.
+        let (a, g_a, b, g_b) = match (gaps[k].is_finite(), gaps[k + 1].is_finite()) {
+            (true, true) => (ts[k], gaps[k], ts[k + 1], gaps[k + 1]),
+            (true, false) => {
+                let (edge, g_edge) = edge_of_valid(gap, ts[k], gaps[k], ts[k + 1]);
+                (ts[k], gaps[k], edge, g_edge)
+            }
+            (false, true) => {
+                let (edge, g_edge) = edge_of_valid(gap, ts[k + 1], gaps[k + 1], ts[k]);
+                (edge, g_edge, ts[k + 1], gaps[k + 1])
+            }
+            (false, false) => continue,
+        };
+        if g_a * g_b > 0.0 {
             continue;
         }
-        let t = if g0 == 0.0 { ts[k] } else { find_root(gap, ts[k], ts[k + 1], g0, g1, PARAMETER_REL_TOL) };
+        let t = if g_a == 0.0 { a } else { find_root(gap, a, b, g_a, g_b, PARAMETER_REL_TOL) };
         if let Some(achieved) = achieved_at(t).filter(|&achieved| meets(achieved)) {
             roots.push(TuneResult { value: to_value(t), achieved, reached: true });
         }
@@ -242,6 +258,22 @@ pub fn solve(
         return Ok(None);
     };
     Ok(achieved_at(t).map(|achieved| TuneResult { value: to_value(t), achieved, reached: meets(achieved) }))
+}
+
+/// The valid point nearest the edge between a scan sample `inside`, where `gap` is finite
+/// (`g_inside`), and one `outside`, where it is not, by bisection, with its gap.
+fn edge_of_valid(gap: impl Fn(f64) -> f64, mut inside: f64, mut g_inside: f64, mut outside: f64) -> (f64, f64) {
+    for _ in 0..MAX_EDGE_BISECTIONS {
+        let middle = 0.5 * (inside + outside);
+        if (outside - inside).abs() <= PARAMETER_REL_TOL {
+            break;
+        }
+        match gap(middle) {
+            g if g.is_finite() => (inside, g_inside) = (middle, g),
+            _ => outside = middle,
+        }
+    }
+    (inside, g_inside)
 }
 
 /// `design`'s TOML `source` with the adjusted key set to `value`, comments and key order kept:
@@ -353,8 +385,10 @@ pub fn tune(
         Some(rows) => format!(" of the state with {}", crate::report::reverted_rows_label(rows)),
         None => String::new(),
     };
+    // A value that misses the target prints with the decimals that show it missing.
+    let decimals = if result.reached { 6 } else { crate::report::decimals_to_tell_apart(result.achieved, target, 6) };
     let mut text = format!(
-        "morphcut tune: {}\n  target   {}{state} = {} {unit}\n  {key} = {:.6} {key_unit} gives {:.6} {unit}\n",
+        "morphcut tune: {}\n  target   {}{state} = {} {unit}\n  {key} = {:.6} {key_unit} gives {:.decimals$} {unit}\n",
         design.name(),
         kind.name(),
         readable(target),
@@ -394,7 +428,7 @@ pub fn tune(
         Ok(result)
     } else {
         Err(Error::TargetUnreachable(format!(
-            "the target {} {unit} cannot be reached by adjusting {key} while {keeping}; the closest is {:.6} {unit} at {key} = {:.6} {key_unit}",
+            "the target {} {unit} cannot be reached by adjusting {key} while {keeping}; the closest is {:.decimals$} {unit} at {key} = {:.6} {key_unit}",
             readable(target),
             result.achieved,
             result.value

@@ -57,6 +57,22 @@ fn snap_force_and_reverse_barrier_targets_through_other_keys() {
     }
 }
 
+/// A reverse barrier near nothing lies between the last bistable sample of the scan and the
+/// edge of the bistable range, where it vanishes: 0.001 N·mm by the band's length (27.0342 mm,
+/// the edge at 27.0418 mm and the scan's samples 0.29 mm apart) was called unreachable, the
+/// "closest" printed as 0.001000 N*mm.
+#[test]
+fn a_reverse_barrier_near_the_edge_of_bistability_is_reached() {
+    for (adjust, target) in [("strings.rest_length", 1e-3), ("strings.modulus", 1e-6)] {
+        let out = scratch(&format!("edge-{adjust}.toml"));
+        let request = format!("reverse_barrier={target}");
+        let output = morphcut(&["tune", "--target", &request, "--adjust", adjust, "--out", out.to_str().unwrap()]);
+        assert_eq!(output.status.code(), Some(0), "{adjust}: {}", String::from_utf8_lossy(&output.stderr));
+        let reverse = checked(&out)["barrier"]["reverse"].as_f64().unwrap();
+        assert!((reverse - target).abs() < TARGET_TOL * target, "{adjust}: reverse barrier {reverse}");
+    }
+}
+
 #[test]
 fn an_unreachable_target_exits_3_with_the_closest_value() {
     let out = scratch("unreachable.toml");
