@@ -93,10 +93,11 @@ impl BarrierScale {
     /// The legend's words at the ramp's bottom and top.
     fn ends(self) -> [String; 2] {
         match self {
-            BarrierScale::Linear { max } => ["0 N*mm".into(), format!("{max:.1} N*mm")],
-            BarrierScale::Log { min, max, floored } => {
-                [format!("{}{min:.3} N*mm", if floored { "<= " } else { "" }), format!("{max:.1} N*mm")]
-            }
+            BarrierScale::Linear { max } => ["0 N*mm".into(), format!("{} N*mm", legend_figure(max))],
+            BarrierScale::Log { min, max, floored } => [
+                format!("{}{} N*mm", if floored { "<= " } else { "" }, legend_figure(min)),
+                format!("{} N*mm", legend_figure(max)),
+            ],
         }
     }
 
@@ -114,6 +115,17 @@ fn ramp(t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0);
     let channel = |a: f64, b: f64| (a + t * (b - a)) as u8;
     RGBColor(channel(68.0, 253.0), channel(1.0, 231.0), channel(84.0, 37.0))
+}
+
+/// Significant digits of the legend's barriers.
+const LEGEND_DIGITS: i32 = 4;
+
+/// A barrier (N·mm) to [`LEGEND_DIGITS`] significant digits, in plain decimals: 256318, 25.63,
+/// 0.00001234; a floor far below 1 N·mm must not print as 0.
+fn legend_figure(value: f64) -> String {
+    let magnitude = if value > 0.0 { value.log10().floor() as i32 } else { 0 };
+    let decimals = (LEGEND_DIGITS - 1 - magnitude).max(0) as usize;
+    format!("{value:.decimals$}")
 }
 
 /// The map as an SVG document.
@@ -221,6 +233,10 @@ mod tests {
         assert_relative_eq!(scale.position(75.0), 0.5);
         assert_eq!(scale.note(), None);
         assert_eq!(scale.ends(), ["0 N*mm".to_string(), "150.0 N*mm".to_string()]);
+        assert_eq!(
+            [legend_figure(256_317.6), legend_figure(25.632), legend_figure(1.234e-5)],
+            ["256318", "25.63", "0.00001234"]
+        );
         // No barriers at all: a ramp that divides by no zero.
         assert!(BarrierScale::of(&[]).position(0.0).is_finite());
     }
@@ -236,7 +252,7 @@ mod tests {
         let scale = BarrierScale::of(&[1e-9, 10.0, 1e5]);
         assert_eq!(scale, BarrierScale::Log { min: 10.0, max: 1e5, floored: true });
         assert_eq!(scale.position(1e-9), 0.0);
-        assert!(scale.ends()[0].starts_with("<= 10.000"), "{:?}", scale.ends());
+        assert_eq!(scale.ends(), ["<= 10.00 N*mm".to_string(), "100000 N*mm".to_string()]);
     }
 
     fn map(cells: Vec<MapCell>) -> PhaseMap {

@@ -88,9 +88,9 @@ impl Stability {
 /// and one more halfway from the outermost to each end of the path.
 ///
 /// The path's ends, where the cell folds flat, are not nodes (the slope is infinite there). A
-/// special point can lie beyond the grid's outermost node: the rest state at ψ = 5° sits 1e-3
-/// rad from the end, past the last node 6e-3 rad from it, and with nothing beyond it its minimum
-/// was read as an inflection, the expanded state lost.
+/// special point can lie beyond the grid's outermost node: the rest state at ψ = 10° (β = 45°)
+/// sits 4e-3 rad from the end, past the last node 6e-3 rad from it, and with nothing beyond it
+/// its minimum was read as an inflection, the expanded state lost.
 pub(super) fn path_nodes(model: &EnergyModel, settings: &AnalysisSettings) -> Vec<f64> {
     let (lo, hi) = model.cell().path_bounds();
     let n = settings.samples.max(8);
