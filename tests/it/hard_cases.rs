@@ -135,14 +135,15 @@ fn the_state_exactly_at_psi_max_is_finite_and_smooth() {
     assert!((fd - at.slope).abs() < 1e-6 * at.slope.abs().max(1.0), "{fd} vs {}", at.slope);
 }
 
-/// Resting near the flat fold, the rest state lies beyond the last node of the even grid (at
+/// Resting towards the flat fold, the rest state lies beyond the last node of the even grid (at
 /// β = 45°, ψ = 10°, 4e-3 rad from the path's end, the last node 6e-3 rad from it; at β = 80°,
 /// ψ = 12°, 1.0e-3 and 1.1e-2 rad): its minimum, exactly on a node with none beyond, was read as
 /// an inflection, and `check` called the cell monostable, its band limit the design's own rest
-/// length.
+/// length. So it did for every rest angle below 12.6° at β = 45° and below 39.3° at β = 80°.
 #[test]
 fn a_rest_state_near_the_flat_fold_is_a_stable_state() {
-    for (alpha, beta, rest_psi) in [(60.0, 45.0, 9.0), (60.0, 45.0, 10.0), (85.0, 80.0, 12.0)] {
+    let cases = [(60.0, 45.0, 9.0), (60.0, 45.0, 10.0), (60.0, 45.0, 12.5), (85.0, 80.0, 12.0), (85.0, 80.0, 39.0)];
+    for (alpha, beta, rest_psi) in cases {
         let stability = check_stable(&design(alpha, beta, rest_psi, ""));
         assert!(stability.is_bistable(), "rest_psi = {rest_psi}");
         let expanded = &stability.stable_states[0];
