@@ -51,6 +51,30 @@ fn check_reports_every_branch_pattern_of_a_sheet() {
     }
 }
 
+/// A sheet of cells resting towards their flat fold keeps its expanded state: at β = 80°, a
+/// 3 × 2 sheet resting at ψ = 15° or 20° had 7 stable states, the expanded one missing (its rest
+/// state lay beyond the analysis' last sample node), and so no barrier from it.
+#[test]
+fn a_sheet_resting_towards_its_flat_fold_keeps_its_expanded_state() {
+    for rest_psi in [15, 20] {
+        let text = format!(
+            "[pattern]\nalpha = 85\nbeta = 80\na = 25\nc = 20\nrest_psi = {rest_psi}\n[tessellation]\nrows = 3\ncolumns = 2\n"
+        );
+        let path = file(&format!("towards-flat-{rest_psi}.toml"), &text);
+        let output = morphcut(&["check", "--json", path.to_str().unwrap()]);
+        let json: Value = serde_json::from_slice(&output.stdout).unwrap();
+        let sheet = &json["tessellation"];
+        assert_eq!(sheet["stable_states"].as_array().unwrap().len(), 8, "ψ = {rest_psi}°: a state on every pattern");
+        let expanded = sheet["expanded"].as_u64().expect("the expanded state") as usize;
+        let state = &sheet["stable_states"][expanded];
+        assert!(
+            state["reverted_rows"].as_array().unwrap().is_empty() && state["energy"].as_f64() == Some(0.0),
+            "{state}"
+        );
+        assert_eq!(sheet["barriers"].as_array().unwrap().len(), 7, "a barrier to every other state");
+    }
+}
+
 #[test]
 fn a_one_by_one_sheet_is_the_cell_bit_for_bit() {
     let cell = morphcut(&["check", "--json"]);
