@@ -31,7 +31,8 @@ pub struct Limits {
     /// of the design's makes the cell bistable.
     pub max_rest_length: Option<f64>,
     /// Softest string modulus that still snaps (MPa), `None` when even a million times the
-    /// design's modulus does not make the cell bistable.
+    /// design's modulus does not make the cell bistable; exactly 0 where the creases alone hold
+    /// both states, so any band snaps the cell.
     pub min_modulus: Option<f64>,
 }
 
@@ -76,7 +77,9 @@ pub fn programmability_limits(model: &EnergyModel, settings: &AnalysisSettings) 
                 .unwrap_or_else(|| bisect(good, longest_taut, settings.tolerance, bistable_with_rest_length))
         })
     };
-    let min_modulus = {
+    let min_modulus = if bistable_with_modulus(0.0) {
+        Some(0.0)
+    } else {
         let ceiling = MODULUS_SEARCH_CEILING * strings.law.modulus;
         let mut good = strings.law.modulus;
         while good < ceiling && !bistable_with_modulus(good) {
@@ -86,7 +89,8 @@ pub fn programmability_limits(model: &EnergyModel, settings: &AnalysisSettings) 
             let folds = folds(&nodes, tolerance, |s| stationary_modulus(model, s));
             confirmed_fold(&folds, good, 0.0, bistable_with_modulus).unwrap_or_else(|| {
                 let mut bad = good / BRACKET_STEP;
-                // A string of no stiffness cannot snap the cell, so this ends; the cap is for safety.
+                // A string of no stiffness does not snap this cell (above), so this ends; the cap
+                // is for safety.
                 for _ in 0..MAX_BRACKET_STEPS {
                     if !bistable_with_modulus(bad) {
                         break;

@@ -47,12 +47,11 @@ pub fn render_text(report: &CheckReport) -> String {
         limit(l.max_string_rest_length, length_decimals, "mm"),
         s.rest_length
     );
-    let _ = writeln!(
-        out,
-        "           softest band that snaps  E_s >= {}  (design {} MPa)",
-        limit(l.min_string_modulus, decimals(l.min_string_modulus, s.modulus), "MPa"),
-        s.modulus
-    );
+    let softest = match l.min_string_modulus {
+        Some(0.0) => "any: the creases alone hold both states".to_string(),
+        min => format!("E_s >= {}", limit(min, decimals(min, s.modulus), "MPa")),
+    };
+    let _ = writeln!(out, "           softest band that snaps  {softest}  (design {} MPa)", s.modulus);
     let _ = writeln!(out);
     if let Some(b) = &report.as_built {
         let _ = writeln!(

@@ -189,3 +189,33 @@ fn check_warns_when_thick_covers_would_collide() {
     assert_eq!(default["as_built"]["clearance"]["blocks_folding"], false);
     assert!(default["as_built"]["clearance"]["min"].as_f64().unwrap() > 0.0);
 }
+
+/// A cell whose creases alone hold two states (α = 89.5°, β = 81.4°: hinges only, a barrier of
+/// hundreds of N·mm) snaps with bands of any stiffness. Its softest band was printed as
+/// "E_s >= 0.0000 MPa", reached by halving the modulus down to zero; it is now said in words, and
+/// the JSON's limit is exactly 0.
+#[test]
+fn a_cell_its_creases_alone_snap_takes_bands_of_any_stiffness() {
+    let path = design_file(
+        "creases_alone",
+        "[pattern]\nalpha = 89.509\nbeta = 81.361\na = 25\nc = 11.033\nrest_psi = 34.199\n[strings]\nmodulus = 1.4813\n",
+    );
+    let output = morphcut(&["check", path.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        text.contains("softest band that snaps  any: the creases alone hold both states  (design 1.4813 MPa)"),
+        "{text}"
+    );
+    let output = morphcut(&["check", "--json", path.to_str().unwrap()]);
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(json["limits"]["min_string_modulus"].as_f64(), Some(0.0));
+    // With no band stiffness at all the analysis agrees: still bistable.
+    let bare = design_file(
+        "creases_alone_bare",
+        "[pattern]\nalpha = 89.509\nbeta = 81.361\na = 25\nc = 11.033\nrest_psi = 34.199\n[strings]\nmodulus = 0.001\n",
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&morphcut(&["check", "--json", bare.to_str().unwrap()]).stdout).unwrap();
+    assert_eq!(json["bistable"].as_bool(), Some(true), "{json}");
+}

@@ -172,12 +172,15 @@ fn summary(flow: &mut Flow, input: &GuideInput) {
         v.map_or("none found".to_string(), |v| format!("{} {unit}", fmt(v, decimals)))
     };
     let length_decimals = decimals(l.max_string_rest_length, s.rest_length);
+    let softest = match l.min_string_modulus {
+        Some(0.0) => "any stiffness snaps it, the creases alone holding both states".to_string(),
+        min => format!("the softest is E_s = {}", limit(min, decimals(min, s.modulus), "MPa")),
+    };
     flow.paragraph(&format!(
-        "Limits: the longest band that still snaps is W_s = {} (this design {} mm); the softest is E_s = {} (this design {} MPa). \
+        "Limits: the longest band that still snaps is W_s = {} (this design {} mm); {softest} (this design {} MPa). \
          'As built' ties the bands at the anchor holes and uses whole strands; that is the cell you will make.",
         limit(l.max_string_rest_length, length_decimals, "mm"),
         fmt(s.rest_length, length_decimals),
-        limit(l.min_string_modulus, decimals(l.min_string_modulus, s.modulus), "MPa"),
         s.modulus
     ));
     if let Some(b) = &report.as_built {
