@@ -6,7 +6,7 @@
 use crate::Error;
 use crate::design::{Design, DesignError, DesignFile, FieldError, readable};
 use crate::mechanics::{AnalysisSettings, EnergyModel, SheetModel, analyze};
-use crate::numerics::{find_root, minimize_sampled};
+use crate::numerics::{bisect, find_root, minimize_sampled};
 use std::io::Write;
 use std::path::Path;
 
@@ -14,9 +14,6 @@ use std::path::Path;
 const SCAN_SAMPLES: usize = 80;
 /// Relative tolerance on the adjusted parameter: the target is then met to far better than 1e-6.
 const PARAMETER_REL_TOL: f64 = 1e-13;
-/// Most bisections towards the edge of the bistable range inside one scan step: 2^-44 of the
-/// step is below the parameter's tolerance.
-const MAX_EDGE_BISECTIONS: usize = 44;
 
 /// What to aim at.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -232,12 +229,12 @@ pub fn solve(
         let (a, g_a, b, g_b) = match (gaps[k].is_finite(), gaps[k + 1].is_finite()) {
             (true, true) => (ts[k], gaps[k], ts[k + 1], gaps[k + 1]),
             (true, false) => {
-                let (edge, g_edge) = edge_of_valid(gap, ts[k], gaps[k], ts[k + 1]);
-                (ts[k], gaps[k], edge, g_edge)
+                let edge = bisect(ts[k], ts[k + 1], PARAMETER_REL_TOL, |t| gap(t).is_finite());
+                (ts[k], gaps[k], edge, gap(edge))
             }
             (false, true) => {
-                let (edge, g_edge) = edge_of_valid(gap, ts[k + 1], gaps[k + 1], ts[k]);
-                (edge, g_edge, ts[k + 1], gaps[k + 1])
+                let edge = bisect(ts[k + 1], ts[k], PARAMETER_REL_TOL, |t| gap(t).is_finite());
+                (edge, gap(edge), ts[k + 1], gaps[k + 1])
             }
             (false, false) => continue,
         };
@@ -258,22 +255,6 @@ pub fn solve(
         return Ok(None);
     };
     Ok(achieved_at(t).map(|achieved| TuneResult { value: to_value(t), achieved, reached: meets(achieved) }))
-}
-
-/// The valid point nearest the edge between a scan sample `inside`, where `gap` is finite
-/// (`g_inside`), and one `outside`, where it is not, by bisection, with its gap.
-fn edge_of_valid(gap: impl Fn(f64) -> f64, mut inside: f64, mut g_inside: f64, mut outside: f64) -> (f64, f64) {
-    for _ in 0..MAX_EDGE_BISECTIONS {
-        let middle = 0.5 * (inside + outside);
-        if (outside - inside).abs() <= PARAMETER_REL_TOL {
-            break;
-        }
-        match gap(middle) {
-            g if g.is_finite() => (inside, g_inside) = (middle, g),
-            _ => outside = middle,
-        }
-    }
-    (inside, g_inside)
 }
 
 /// `design`'s TOML `source` with the adjusted key set to `value`, comments and key order kept:

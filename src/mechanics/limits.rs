@@ -2,10 +2,7 @@
 
 use super::stability::path_nodes;
 use super::{AnalysisSettings, EnergyModel, StringSet, is_bistable};
-use crate::numerics::{find_root, minimize};
-
-/// The tightest relative bracket a limit is bisected to, whatever the settings ask: a few ε.
-const LIMIT_REL_FLOOR: f64 = 4.0 * f64::EPSILON;
+use crate::numerics::{bisect, find_root, minimize};
 
 /// How far below the design's own value the search for a bistable rest length goes, as a
 /// fraction of it; and how far up the search for a bistable modulus goes, as a factor.
@@ -227,23 +224,6 @@ pub(crate) fn confirmed_fold(folds: &[Fold], good: f64, bad: f64, bistable: impl
     ahead
         .into_iter()
         .find(|&f| bistable(f * (1.0 - toward * FOLD_PROBE_REL)) && !bistable(f * (1.0 + toward * FOLD_PROBE_REL)))
-}
-
-/// The boundary between `good` (predicate true) and `bad` (false), to `tolerance` relative (at
-/// least [`LIMIT_REL_FLOOR`]); returns the last value known good.
-pub(crate) fn bisect(mut good: f64, mut bad: f64, tolerance: f64, predicate: impl Fn(f64) -> bool) -> f64 {
-    while (bad - good).abs() > tolerance.max(LIMIT_REL_FLOOR) * good.abs() {
-        let mid = 0.5 * (good + bad);
-        if mid == good || mid == bad {
-            break;
-        }
-        if predicate(mid) {
-            good = mid;
-        } else {
-            bad = mid;
-        }
-    }
-    good
 }
 
 #[cfg(test)]

@@ -46,8 +46,6 @@ pub fn stationary_points(slope: impl Fn(f64) -> f64, nodes: &[f64], tolerance: f
         let s = nodes[i] + ZERO_NODE_PROBE * (nodes[towards] - nodes[i]);
         (s, slope(s))
     };
-    let right_of: Vec<(f64, f64)> = (0..nodes.len().saturating_sub(1)).map(|i| beside(i, i + 1)).collect();
-    let left_of: Vec<(f64, f64)> = (1..nodes.len()).map(|i| beside(i, i - 1)).collect();
     let mut found = Vec::new();
     let kind_between = |left: f64, right: f64| match (left < 0.0, right > 0.0, left > 0.0, right < 0.0) {
         (true, true, _, _) => StationaryKind::Minimum,
@@ -58,12 +56,12 @@ pub fn stationary_points(slope: impl Fn(f64) -> f64, nodes: &[f64], tolerance: f
         let g = values[i];
         if g == 0.0 {
             // With no node on one side, that side's sign is unknown: an inflection at most.
-            let left = if i > 0 { left_of[i - 1].1 } else { 0.0 };
-            let right = right_of.get(i).map_or(0.0, |&(_, g)| g);
+            let left = if i > 0 { beside(i, i - 1).1 } else { 0.0 };
+            let right = if i + 1 < nodes.len() { beside(i, i + 1).1 } else { 0.0 };
             found.push(Stationary { s: nodes[i], kind: kind_between(left, right) });
         }
         if i + 1 < nodes.len() {
-            let ((a, g_a), (b, g_b)) = (right_of[i], left_of[i]);
+            let ((a, g_a), (b, g_b)) = (beside(i, i + 1), beside(i + 1, i));
             if g_a * g_b < 0.0 {
                 let s = find_root(&slope, a, b, g_a, g_b, tolerance);
                 found.push(Stationary { s, kind: kind_between(g_a, g_b) });

@@ -10,7 +10,8 @@
 
 use super::{SHEET_T_TOL, Samples, SheetModel, class_of};
 use crate::mechanics::StringSet;
-use crate::mechanics::limits::{BandAt, bisect, confirmed_fold, folds};
+use crate::mechanics::limits::{BandAt, confirmed_fold, folds};
+use crate::numerics::bisect;
 
 /// Relative tolerance of a limit found by bisection, where no fold confirms.
 const ROW_LIMIT_REL_TOL: f64 = 1e-12;
