@@ -8,7 +8,7 @@ use crate::export::{
     OutputFile, OutputKind, write_dxf_r12, write_dxf_r2000, write_fold, write_output, write_pdf_sheet, write_pdf_tiles,
     write_svg,
 };
-use crate::layers::{AsBuilt, BillOfMaterials, Fabrication, Sheet, layout};
+use crate::layers::{AsBuilt, BillOfMaterials, Fabrication, Sheet, layout, strands};
 use crate::mechanics::{AnalysisSettings, Stability};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -199,10 +199,10 @@ fn materials_and_bands(fabrication: &Fabrication, bom: &BillOfMaterials) -> Stri
     summary += &format!("\n  bands (cut length includes {} mm per end for tying)\n", bom.tie_allowance);
     for band in &bom.bands {
         summary += &format!(
-            "  {:<5} {} strands of {:.2} mm^2, rest length {:.2} mm between the knots, cut {:.2} mm; its holes {:.2} mm \
+            "  {:<5} {} of {:.2} mm^2, rest length {:.2} mm between the knots, cut {:.2} mm; its holes {:.2} mm \
              apart at rest, so as tied it is {}\n",
             band.position.name(),
-            band.strands,
+            strands(band.strands),
             band.strand_area,
             band.rest_length,
             band.cut_length,
@@ -212,8 +212,11 @@ fn materials_and_bands(fabrication: &Fabrication, bom: &BillOfMaterials) -> Stri
     }
     let buy = &bom.purchase;
     summary += &format!(
-        "  buy {} Mobilon Band {:.0} latex bands ({:.0} mm flat; cut open, each gives {} strands)\n",
-        buy.bands, buy.flat_length, buy.flat_length, buy.strands_per_band
+        "  buy {} Mobilon Band {:.0} latex bands ({:.0} mm flat; cut open, each gives {})\n",
+        buy.bands,
+        buy.flat_length,
+        buy.flat_length,
+        strands(buy.strands_per_band)
     );
     summary
 }

@@ -62,7 +62,8 @@ impl AnchorPlan {
                     field: "fabrication.anchor_hole".into(),
                     value: format!("{hole} mm"),
                     reason: format!(
-                        "cannot pass its {strands} strands of {width} x {thickness} mm: stacked, they need a hole of {needed:.2} mm ({HOLE_CLEARANCE} mm of it to thread them); leave the key out to size the hole from the strands"
+                        "cannot pass its {} of {width} x {thickness} mm: stacked, they need a hole of {needed:.2} mm ({HOLE_CLEARANCE} mm of it to thread them); leave the key out to size the hole from the strands",
+                        super::strands(strands)
                     ),
                 });
             }
@@ -73,7 +74,8 @@ impl AnchorPlan {
         let mut notes = Vec::new();
         if fab.anchor_hole.is_none() {
             notes.push(format!(
-                "anchor holes are {diameter:.1} mm across, sized for {strands} strands of {width} x {thickness} mm per string"
+                "anchor holes are {diameter:.1} mm across, sized for {} of {width} x {thickness} mm per string",
+                super::strands(strands)
             ));
         }
         // The far edges of the cover (cover_scale about the panel centre) and of the decorative

@@ -30,6 +30,11 @@ impl MaterialLine {
     }
 }
 
+/// `count` strands, in words: "1 strand", "3 strands".
+pub fn strands(count: usize) -> String {
+    format!("{count} strand{}", if count == 1 { "" } else { "s" })
+}
+
 /// One string of the cell, made of strands of the chosen band.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandLine {
@@ -179,8 +184,10 @@ impl BillOfMaterials {
         }
         let buy = &self.purchase;
         out += &format!(
-            "bands to buy,Mobilon Band {0:.0} latex bands ({0:.0} mm flat; cut open each gives {1} strands),,{2},,,,,,\n",
-            buy.flat_length, buy.strands_per_band, buy.bands
+            "bands to buy,Mobilon Band {0:.0} latex bands ({0:.0} mm flat; cut open each gives {1}),,{2},,,,,,\n",
+            buy.flat_length,
+            strands(buy.strands_per_band),
+            buy.bands
         );
         out
     }

@@ -33,7 +33,7 @@ pub use anchors::{AnchorPlan, HOLE_CLEARANCE, hole_for_strands, strands_per_stri
 pub use as_built::{AsBuilt, as_built};
 pub use band_fit::BandFit;
 pub use base::FlatPanel;
-pub use bom::{BandLine, BandPurchase, BillOfMaterials, MaterialLine};
+pub use bom::{BandLine, BandPurchase, BillOfMaterials, MaterialLine, strands};
 pub use clearance::{Clearance, CoverSection, HingeClearance, clearance, section_gap, standoff_for_clearance};
 pub use join_order::{JoinPlan, JoinStep, join_plan};
 pub use label_fit::{LABEL_GAP, MIN_LABEL_HEIGHT};

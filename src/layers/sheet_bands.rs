@@ -94,8 +94,11 @@ impl SheetBands {
         }
         let buy = &self.purchase;
         out += &format!(
-            "bands to buy,Mobilon Band {0:.0} ({0:.0} mm flat; cut open each gives {1} strands; cut lengths include {2:.1} mm per end for tying),{3},,,,\n",
-            buy.flat_length, buy.strands_per_band, self.tie_allowance, buy.bands
+            "bands to buy,Mobilon Band {0:.0} ({0:.0} mm flat; cut open each gives {1}; cut lengths include {2:.1} mm per end for tying),{3},,,,\n",
+            buy.flat_length,
+            super::strands(buy.strands_per_band),
+            self.tie_allowance,
+            buy.bands
         );
         out
     }

@@ -32,8 +32,10 @@ pub fn sheet_bom_csv(sheets: &[Sheet], fab: &FabricationSpec, bands: &SheetBands
     );
     let buy = &bands.purchase;
     out += &format!(
-        "bands to buy,Mobilon Band {0:.0} latex bands ({0:.0} mm flat; cut open each gives {1} strands),,,{2},,,,,,,,\n",
-        buy.flat_length, buy.strands_per_band, buy.bands
+        "bands to buy,Mobilon Band {0:.0} latex bands ({0:.0} mm flat; cut open each gives {1}),,,{2},,,,,,,,\n",
+        buy.flat_length,
+        super::strands(buy.strands_per_band),
+        buy.bands
     );
     for line in pieces {
         out += &format!(

@@ -258,6 +258,29 @@ fn issue_12_item_3_holes_pass_their_strands_and_the_bom_says_what_to_buy() {
     assert!(stderr.contains("fabrication.anchor_hole = 1.2 mm") && stderr.contains("3 strands"), "{stderr}");
 }
 
+/// A band that gives one strand, and a string of one strand, are said in the singular: the
+/// summary, the BOM and the guide are read by a person buying and cutting bands.
+#[test]
+fn one_strand_is_said_in_the_singular() {
+    // Strands cut to about 61 mm from a 110 mm strip: one each; A_s = 0.6 mm^2 is one strand.
+    let design = scratch("one-strand").with_extension("toml");
+    std::fs::write(
+        &design,
+        "name = \"one-strand\"\n[pattern]\nalpha = 81.698\nbeta = 74.913\na = 42.702\nc = 56.341\n\
+         rest_psi = 34.467\n[strings]\nrest_length = 50.018\narea = 0.6\n[fabrication]\ncover_scale = 0.8\n",
+    )
+    .unwrap();
+    let out = scratch("one-strand-out");
+    let output = morphcut(&["build", design.to_str().unwrap(), "--out", out.to_str().unwrap(), "--format", "svg,pdf"]);
+    let summary = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(output.status.code(), Some(0), "{summary}{}", String::from_utf8_lossy(&output.stderr));
+    assert!(summary.contains("each gives 1 strand)") && summary.contains("front 1 strand of"), "{summary}");
+    assert!(summary.contains("sized for 1 strand of"), "{summary}");
+    assert!(!summary.contains("1 strands"), "{summary}");
+    let bom = std::fs::read_to_string(out.join("one-strand-bom.csv")).unwrap();
+    assert!(bom.contains("each gives 1 strand)") && !bom.contains("1 strands"), "{bom}");
+}
+
 #[test]
 fn issue_12_item_4_operations_are_inkscape_layers_in_cutting_order() {
     let dir = build("prototype", "layers", &["--format", "svg"]);

@@ -17,7 +17,7 @@ use crate::export::pdf_backend::draw_on_page;
 use crate::export::pdf_canvas::pdf_bytes;
 use crate::layers::AsBuilt;
 use crate::layers::polygon::P2;
-use crate::layers::{BandFit, Material, Sheet};
+use crate::layers::{BandFit, Material, Sheet, strands};
 use crate::mechanics::{EnergyModel, Stability};
 use crate::report::{CheckReport, decimals_to_tell_apart};
 use crate::units::rad_to_deg;
@@ -258,7 +258,7 @@ fn materials(flow: &mut Flow, input: &GuideInput) {
     flow.paragraph(&format!(
         "Each strand is a piece of latex band ({} x {} mm section). The rest length is measured between the anchor holes \
          with the cell at rest; the cut length adds {} mm at each end for the knot. Buy {} Mobilon Band {} bands ({} mm \
-         flat): cut open, each gives {} strands. The anchor holes are {} mm across, wide enough for a string's strands \
+         flat): cut open, each gives {}. The anchor holes are {} mm across, wide enough for a string's strands \
          stacked flat.",
         input.design.fabrication().band_section[0],
         input.design.fabrication().band_section[1],
@@ -266,7 +266,7 @@ fn materials(flow: &mut Flow, input: &GuideInput) {
         buy.bands,
         fmt(buy.flat_length, 0),
         fmt(buy.flat_length, 0),
-        buy.strands_per_band,
+        strands(buy.strands_per_band),
         fmt(2.0 * input.built.fabrication.anchors.radius, 1)
     ));
 }
@@ -384,11 +384,11 @@ fn steps_bands_and_test(flow: &mut Flow, input: &GuideInput) {
         )
     };
     flow.paragraph(&format!(
-        "With the cell in its rest state (unpressed), tie the front string ({} strands) between the holes of A1 and A2 and \
-         the rear string ({} strands) between B1 and B2, each at its rest length between the knots (mark it on the strand \
+        "With the cell in its rest state (unpressed), tie the front string ({}) between the holes of A1 and A2 and \
+         the rear string ({}) between B1 and B2, each at its rest length between the knots (mark it on the strand \
          unstretched): front {} mm, rear {} mm (cut {} mm and {} mm). {sit}",
-        bands[0].strands,
-        bands[1].strands,
+        strands(bands[0].strands),
+        strands(bands[1].strands),
         fmt(bands[0].rest_length, 1),
         fmt(bands[1].rest_length, 1),
         fmt(bands[0].cut_length, 1),

@@ -8,7 +8,7 @@ use super::{Paper, cut_sheets, fmt, stack_layers};
 use crate::design::Design;
 use crate::export::OutputFile;
 use crate::export::pdf_canvas::pdf_bytes;
-use crate::layers::{JoinPlan, Material, Piece, Sheet, SheetBands, SheetBase, SheetLayers, join_plan};
+use crate::layers::{JoinPlan, Material, Piece, Sheet, SheetBands, SheetBase, SheetLayers, join_plan, strands};
 use crate::mechanics::{SheetAnalysis, SheetModel};
 use crate::pattern::Tessellation;
 
@@ -187,11 +187,11 @@ fn materials(flow: &mut Flow, input: &SheetGuideInput) {
     flow.table(&["layer", "material", "mm", "sheets", "pieces"], &rows, &[24.0, w - 24.0 - 48.0, 16.0, 16.0, 16.0]);
     let buy = &input.bands.purchase;
     flow.paragraph(&format!(
-        "Bands: {} Mobilon Band bands ({} mm flat; cut open, each gives {} strands of {} x {} mm), for the cut list in \
+        "Bands: {} Mobilon Band bands ({} mm flat; cut open, each gives {} of {} x {} mm), for the cut list in \
          step 5.",
         buy.bands,
         fmt(buy.flat_length, 0),
-        buy.strands_per_band,
+        strands(buy.strands_per_band),
         fab.band_section[0],
         fab.band_section[1]
     ));
