@@ -174,11 +174,11 @@ enum Command {
         #[arg(long, value_enum, default_value_t)]
         accuracy: Accuracy,
     },
-    /// Draw the energy landscape, force, Poisson's ratio and key frames of the cell.
+    /// Draw the energy landscape, force, Poisson's ratio and key frames of the cell (a sheet: its energy and force, a curve per class of branch patterns).
     Plot {
         /// Design file (TOML); the embedded default when omitted.
         design: Option<PathBuf>,
-        /// Output picture; the format follows the extension (.svg) [default: morphcut-out/<name>-landscape.svg].
+        /// Output picture; the format follows the extension (.svg or .png) [default: morphcut-out/<name>-landscape.svg].
         #[arg(long)]
         out: Option<PathBuf>,
         /// How hard the analysis works (see docs/accuracy.md).
