@@ -146,7 +146,7 @@ impl SimulationSpec {
             }
         }
         if table.outputs.is_empty() {
-            findings.add("simulation.outputs", "[]", "lists nothing to write; name some of csv, plot, fold");
+            findings.add("simulation.outputs", "[]", "lists nothing to write; name some of csv, plot, fold, viewer");
         }
         let mut outputs = table.outputs.clone();
         outputs.sort_by_key(|output| *output as u8);
