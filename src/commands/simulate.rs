@@ -8,6 +8,7 @@ use crate::export::mesh_view::plot_frames;
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold, write_snap_fold};
 use crate::mechanics::SheetModel;
+use crate::pattern::CreasePlace;
 use crate::simulation::SimulationSpec;
 use crate::simulation::{Jump, MAX_STEPS_PER_NOMINAL, Snap};
 use crate::simulation::{LeadIn, ModelKind, RigidModel, RowBranch, SimulationRun, Watch, simulate as run_scene};
@@ -317,14 +318,22 @@ fn summary(
         text += &format!("  gravity: the layers weigh {:.3} mN; {sag}\n", 1e3 * weight.weight);
     }
     for approach in &run.cover_approaches {
-        let crease = approach.crease.name();
+        let name = approach.crease.name();
+        let crease = match approach.place {
+            CreasePlace::Within if run.mesh.pattern.shape == [1, 1] => name.to_string(),
+            CreasePlace::Within => format!("the cells' own {name} creases"),
+            CreasePlace::BetweenColumns | CreasePlace::BetweenRows => {
+                format!("the creases between cells parallel to {name}")
+            }
+        };
+        let stops = if run.mesh.pattern.shape == [1, 1] { "the cell jams there" } else { "they stop each other" };
         text += &match approach.touches_at {
             None => format!(
                 "  cover contact across {crease}: closest approach {:.6} mm at L = {:.4} mm\n",
                 approach.clearance, approach.length
             ),
             Some(length) => format!(
-                "  cover contact across {crease}: the covers touch at L = {length:.4} mm (interpolated between increments) and the cell jams there; \
+                "  cover contact across {crease}: the covers touch at L = {length:.4} mm (interpolated between increments) and {stops}; \
                  past it they are pressed up to {:.6} mm into each other\n",
                 -approach.clearance
             ),

@@ -18,7 +18,7 @@ use super::polygon::{P2, convex_distance};
 use crate::design::FabricationSpec;
 use crate::layers::Material;
 use crate::numerics::{find_root, minimize_sampled};
-use crate::pattern::{Crease, MorphCell, Panel};
+use crate::pattern::{Crease, CreaseEdge, MorphCell, Panel, Tessellation};
 use nalgebra::Vector2;
 use std::f64::consts::{PI, TAU};
 
@@ -162,6 +162,27 @@ impl CoverSection {
         let gaps = [fabrication.cover_gaps[i][0], fabrication.cover_gaps[Panel::ALL[(i + 3) % 4].index()][1]];
         let offset = 0.5 * Material::Base.thickness(fab) + Material::Adhesive.thickness(fab);
         CoverSection { crease, gaps, offset, thickness: Material::Cover.thickness(fab) }
+    }
+
+    /// The section across the sheet crease `edge` of `pattern`, whose panels' covers stand
+    /// `cover_edges` from their edges ([`super::SheetLayers::cover_edges`]). The covers are on
+    /// the outer face there too, so their side opens to 2π − γ of the crease's dihedral
+    /// ([`Tessellation::hinge`]).
+    pub fn across_sheet_crease(
+        pattern: &Tessellation,
+        edge: &CreaseEdge,
+        cover_edges: &[[f64; 4]],
+        fab: &FabricationSpec,
+    ) -> CoverSection {
+        let gaps = edge.panels.map(|p| {
+            let v = pattern.panels[p].vertices;
+            let k = (0..4)
+                .find(|&k| [v[k], v[(k + 1) % 4]] == edge.vertices || [v[(k + 1) % 4], v[k]] == edge.vertices)
+                .expect("a crease is an edge of both its panels");
+            cover_edges[p][k]
+        });
+        let offset = 0.5 * Material::Base.thickness(fab) + Material::Adhesive.thickness(fab);
+        CoverSection { crease: edge.crease, gaps, offset, thickness: Material::Cover.thickness(fab) }
     }
 
     /// The gap between the covers (mm) at the crease's dihedral `dihedral` (rad): the covers'

@@ -62,6 +62,9 @@ pub struct SheetLayers {
     /// The covers' stand-off from each kind of crease: within cells, then between them, each in
     /// [`Crease::ALL`] order.
     pub standoffs: Vec<CoverStandoff>,
+    /// Each panel's cover: its distance from each edge of its panel, in the panel's plane, edge k
+    /// running from the panel's vertex k to vertex k + 1 (mm); panels in the pattern's order.
+    pub cover_edges: Vec<[f64; 4]>,
     /// Layers cut back to clear an anchor hole, once per layer and kind of panel.
     pub notes: Vec<String>,
 }
@@ -109,6 +112,7 @@ pub fn sheet_layers(
         standoffs.iter().find(|s| s.crease == crease && s.within == within).expect("every kind").standoff
     };
     let mut covers = Vec::new();
+    let mut cover_edges = Vec::new();
     let mut decor = Vec::new();
     let mut trimmed = BTreeMap::new();
     for face in &pattern.panels {
@@ -138,6 +142,9 @@ pub fn sheet_layers(
         let label = name.label(true);
         let cover = Layer { name: format!("cover {label} outer"), material: Material::Cover, face: Face::Outer };
         let cover = cover.cut(&flat, name, cover_from, anchors, fab, &mut trimmed)?;
+        // Edges O → first end (v = 0), first end → far (u = end), far → second end (v = end),
+        // second end → O (u = 0).
+        cover_edges.push([cover_from[2], cover_from[1], cover_from[3], cover_from[0]]);
         let paper = Layer { name: format!("decor {label} inner"), material: Material::Decorative, face: Face::Inner };
         decor.push(paper.cut(&flat, name, decor_from, anchors, fab, &mut trimmed)?);
         covers.push(mirror(cover));
@@ -162,7 +169,7 @@ pub fn sheet_layers(
             })
         })
         .collect();
-    Ok(SheetLayers { pieces, standoffs, notes })
+    Ok(SheetLayers { pieces, standoffs, cover_edges, notes })
 }
 
 /// One panel's layer: what it is, before it is cut to the panel.

@@ -178,6 +178,13 @@ impl CellMesh {
     pub fn crease_hinges(&self) -> impl Iterator<Item = &MeshHinge> {
         self.hinges.iter().filter(|hinge| matches!(hinge.kind, EdgeKind::Crease(_)))
     }
+
+    /// The index in the pattern's [`Tessellation::creases`] of the crease `hinge` lies on, if it
+    /// lies on one. Pattern vertices are the mesh's first nodes.
+    pub fn pattern_crease(&self, hinge: &MeshHinge) -> Option<usize> {
+        let [_, j, k, _] = hinge.nodes;
+        self.pattern.creases.iter().position(|edge| edge.vertices == [j, k] || edge.vertices == [k, j])
+    }
 }
 
 #[cfg(test)]
@@ -248,6 +255,43 @@ mod tests {
                         }
                         _ => assert!((angle - std::f64::consts::PI).abs() < 1e-12, "panels stay flat"),
                     }
+                }
+            }
+        }
+    }
+
+    /// On a sheet every crease hinge lies on one crease of the pattern, each crease carries one
+    /// hinge, and the hinge measures the crease's dihedral as [`Tessellation::hinge`] reads it,
+    /// in every branch pattern (what the covers' stops and approaches rely on); a cell's creases
+    /// are in [`Crease::ALL`] order, as its scene's cover sections.
+    #[test]
+    fn a_sheets_crease_hinges_measure_their_creases_as_the_pattern_reads_them() {
+        let cell = MorphCell::of(Design::default_design().pattern());
+        let cell_kinds: Vec<Crease> = Tessellation::cell().creases.iter().map(|edge| edge.crease).collect();
+        assert_eq!(cell_kinds, Crease::ALL);
+        let pattern = Tessellation::sheet(3, 2);
+        for scheme in [Mesh::N5B8, Mesh::N4B5] {
+            let rest = vec![cell.at(cell.rest_s()); 3];
+            let (at_rest, _) = crate::pattern::sheet_positions(&cell, &pattern, &rest, &[1.0; 3]);
+            let mesh = CellMesh::of(pattern.clone(), &at_rest, scheme);
+            let mut hinges_on = vec![0; pattern.creases.len()];
+            for hinge in mesh.crease_hinges() {
+                hinges_on[mesh.pattern_crease(hinge).expect("a crease hinge is on a crease")] += 1;
+            }
+            assert!(hinges_on.iter().all(|&n| n == 1), "{scheme:?}: {hinges_on:?}");
+            for signs in [[1.0, 1.0, 1.0], [-1.0, 1.0, -1.0], [1.0, -1.0, -1.0]] {
+                let rows: Vec<PathPoint> = signs.iter().map(|sign| cell.at(sign * 0.3)).collect();
+                let (vertices, _) = crate::pattern::sheet_positions(&cell, &pattern, &rows, &signs);
+                let x = mesh.node_positions(&vertices);
+                for hinge in mesh.crease_hinges() {
+                    let edge = &pattern.creases[mesh.pattern_crease(hinge).unwrap()];
+                    let [i, j, k, l] = hinge.nodes.map(|node| &x[node]);
+                    let [pi, pj, pk, pl] = pattern.hinge(edge).map(|vertex| &x[vertex]);
+                    let (mesh_angle, pattern_angle) = (fold_angle(i, j, k, l).angle, fold_angle(pi, pj, pk, pl).angle);
+                    assert!(
+                        (mesh_angle - pattern_angle).abs() < 1e-12,
+                        "{scheme:?} {signs:?} {edge:?}: {mesh_angle} against {pattern_angle}"
+                    );
                 }
             }
         }

@@ -6,7 +6,7 @@ use crate::design::{
     Design, DesignError, Effect, Findings, LengthEnd, Loading, Mesh, SimulationOutput, SimulationTable, Solver,
     readable,
 };
-use crate::layers::{CoverSection, fabricate};
+use crate::layers::{CoverSection, FabricationError, fabricate, sheet_anchors, sheet_layers};
 use crate::pattern::{Crease, MorphCell, Tessellation};
 use crate::units::{deg_to_rad, rad_to_deg};
 use nalgebra::Vector3;
@@ -42,7 +42,9 @@ pub struct SimulationSpec {
     pub gravity_direction: Vector3<f64>,
     /// The layers' pieces and their weights, with `gravity` or `dynamics` (empty without).
     pub self_weight: Vec<LayerPatch>,
-    /// The covers' section across each crease, with `cover_contact` (empty without it).
+    /// The covers' section across each crease of the pattern, in the order of its
+    /// [`Tessellation::creases`] (a cell's in [`Crease::ALL`] order), as `build` cuts them, with
+    /// `cover_contact` (empty without it).
     pub cover_sections: Vec<CoverSection>,
     /// Prescribed length or applied force.
     pub loading: Loading,
@@ -299,8 +301,9 @@ fn check_contact_angle(table: &SimulationTable, cell: &MorphCell, findings: &mut
 }
 
 /// What the effects that read the prototype's layers need of them: the layers' weights for
-/// `gravity` and the masses of `dynamics`, the covers' sections for `cover_contact`; an error
-/// naming the fabrication key when the prototype cannot be laid out.
+/// `gravity` and the masses of `dynamics`, the covers' sections for `cover_contact` (a sheet's
+/// from the sheet's own covers); an error naming the fabrication key when the prototype cannot
+/// be laid out.
 fn check_layers(
     design: &Design,
     effects: &[Effect],
@@ -309,18 +312,21 @@ fn check_layers(
 ) -> (Vec<LayerPatch>, Vec<CoverSection>) {
     let gravity = effects.contains(&Effect::Gravity) || dynamics;
     let contact = effects.contains(&Effect::CoverContact);
-    if !(gravity || contact) {
-        return (Vec::new(), Vec::new());
-    }
-    match fabricate(design) {
-        Ok(fabrication) => (
-            if gravity { layer_patches(design, &fabrication) } else { Vec::new() },
-            if contact {
-                Crease::ALL.map(|crease| CoverSection::across(crease, &fabrication, design.fabrication())).to_vec()
-            } else {
-                Vec::new()
-            },
-        ),
+    let sheet = design.tessellation().is_sheet();
+    let laid_out = || -> Result<(Vec<LayerPatch>, Vec<CoverSection>), FabricationError> {
+        let weights = if gravity { layer_patches(design, &fabricate(design)?) } else { Vec::new() };
+        let sections = if !contact {
+            Vec::new()
+        } else if sheet {
+            sheet_cover_sections(design)?
+        } else {
+            let fabrication = fabricate(design)?;
+            Crease::ALL.map(|crease| CoverSection::across(crease, &fabrication, design.fabrication())).to_vec()
+        };
+        Ok((weights, sections))
+    };
+    match laid_out() {
+        Ok(layers) => layers,
         Err(problem) => {
             findings.add(
                 &problem.field,
@@ -330,6 +336,20 @@ fn check_layers(
             (Vec::new(), Vec::new())
         }
     }
+}
+
+/// The covers' section across every crease of `design`'s sheet, in the pattern's order, as
+/// `build` cuts the sheet's covers.
+fn sheet_cover_sections(design: &Design) -> Result<Vec<CoverSection>, FabricationError> {
+    let spec = design.tessellation();
+    let pattern = Tessellation::sheet(spec.rows, spec.columns);
+    let layers =
+        sheet_layers(&MorphCell::of(design.pattern()), &pattern, design.fabrication(), &sheet_anchors(design)?)?;
+    Ok(pattern
+        .creases
+        .iter()
+        .map(|edge| CoverSection::across_sheet_crease(&pattern, edge, &layers.cover_edges, design.fabrication()))
+        .collect())
 }
 
 /// Most time steps one snap may take, halvings included: a bound that keeps it to minutes.
@@ -411,22 +431,15 @@ fn check_gravity_direction(table: &SimulationTable, findings: &mut Findings) -> 
 }
 
 /// What a sheet's scene may ask for so far: the bar-and-hinge model (the rigid sheet is
-/// `morphcut check`'s) under a prescribed length, without force control, the covers' contact
-/// and the snap in time, which are modelled on one cell only.
+/// `morphcut check`'s) under a prescribed length, without force control and the snap in time,
+/// which are modelled on one cell only.
 fn check_sheet_scene(table: &SimulationTable, effects: &[Effect], findings: &mut Findings) {
     let listed = format!("{:?}", effects.iter().map(|effect| effect.name()).collect::<Vec<_>>());
     if !effects.iter().any(|effect| effect.is_panel_compliance()) {
         findings.add(
             "simulation.effects",
-            listed.clone(),
-            "a sheet is simulated with compliant panels; add panel_bending and panel_stretching (`morphcut check` analyses the rigid sheet)",
-        );
-    }
-    if effects.contains(&Effect::CoverContact) {
-        findings.add(
-            "simulation.effects",
             listed,
-            "cover_contact is modelled on one cell only so far; leave it out for a sheet",
+            "a sheet is simulated with compliant panels; add panel_bending and panel_stretching (`morphcut check` analyses the rigid sheet)",
         );
     }
     if table.loading == Loading::Force {

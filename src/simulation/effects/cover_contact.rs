@@ -6,14 +6,15 @@
 //! `½ k (γ − γ_t)²`, zero before it, with k = [`PENALTY_RATIO`] × K_f per length of crease: the
 //! covers push back as a stiff rotational stop, and a cell whose covers meet stops there
 //! instead of folding through them. The penalty is C¹ in γ: its moment is continuous, its
-//! stiffness jumps from 0 to k at γ_t.
+//! stiffness jumps from 0 to k at γ_t. On a sheet every crease, inside and between cells, has
+//! its stop, from the sheet's covers as `build` cuts them (`SimulationSpec::cover_sections`,
+//! one per crease of the pattern).
 
 use super::ModelContext;
 use super::springs::HingeElements;
 use crate::design::Effect;
 use crate::layers::CoverSection;
 use crate::mechanics::hinge_stiffness;
-use crate::simulation::mesh::EdgeKind;
 use crate::simulation::{Hinge, HingeLaw};
 
 /// The penalty's stiffness per length of crease over the creases' own, K_f: stiff enough that
@@ -50,21 +51,18 @@ pub fn cover_stop(section: &CoverSection, length: f64, creases_modulus: f64) -> 
     CoverStop { stiffness: PENALTY_RATIO * creases_modulus * length, touching: section.touching_dihedral() }
 }
 
-/// A stop on every crease hinge, from the scene's cover sections.
+/// A stop on every crease hinge of the cell or sheet, from the scene's cover section of its
+/// crease.
 pub fn cover_contact(context: &ModelContext) -> HingeElements<CoverStop> {
     let modulus = hinge_stiffness(context.design);
     let x = context.rest;
     let hinges = context
         .mesh
-        .hinges
-        .iter()
-        .filter_map(|hinge| match hinge.kind {
-            EdgeKind::Crease(crease) => {
-                let section = context.scene.cover_sections.iter().find(|s| s.crease == crease)?;
-                let [_, j, k, _] = hinge.nodes;
-                Some(Hinge { nodes: hinge.nodes, spring: cover_stop(section, (x[k] - x[j]).norm(), modulus) })
-            }
-            _ => None,
+        .crease_hinges()
+        .filter_map(|hinge| {
+            let section = context.scene.cover_sections.get(context.mesh.pattern_crease(hinge)?)?;
+            let [_, j, k, _] = hinge.nodes;
+            Some(Hinge { nodes: hinge.nodes, spring: cover_stop(section, (x[k] - x[j]).norm(), modulus) })
         })
         .collect();
     HingeElements { effect: Effect::CoverContact, hinges }
