@@ -10,11 +10,11 @@ use morphcut::commands::deviation;
 use morphcut::design::Mesh;
 use morphcut::design::{Design, Effect, SimulationTable};
 use morphcut::export::simulation_plot::{LoadCurve, load_curves_svg};
-use morphcut::layers::fabricate;
+use morphcut::layers::{sheet_anchors, sheet_layers};
 use morphcut::mechanics::{EnergyModel, SheetModel};
 use morphcut::pattern::{CellVertex, Crease, MorphCell, Tessellation, sheet_positions};
 use morphcut::simulation::{
-    BarHingeModel, CellMesh, SimulationRun, SimulationSpec, layer_patches, nodal_weights, simulate,
+    BarHingeModel, CellMesh, SimulationRun, SimulationSpec, nodal_weights, sheet_layer_patches, simulate,
 };
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -272,8 +272,9 @@ fn sheet_barrier_under_gravity(large_text: &str) -> String {
     let rest_vertices = positions(&expanded, cell.rest_s());
     let mesh = CellMesh::of(pattern.clone(), &rest_vertices, Mesh::N5B8);
     let rest = mesh.node_positions(&rest_vertices);
-    let fabrication = fabricate(&design).expect("the large panels can be made");
-    let weights = nodal_weights(&mesh, &rest, &layer_patches(&design, &fabrication));
+    let anchors = sheet_anchors(&design).expect("the large panels' holes fit");
+    let layers = sheet_layers(&cell, &pattern, design.fabrication(), &anchors).expect("the sheet can be made");
+    let weights = nodal_weights(&mesh, &rest, &sheet_layer_patches(&design, &layers));
     let x_end = CellVertex::ALL.iter().position(|v| *v == CellVertex::End(Crease::X)).expect("one of the nine");
     let fixed = pattern.cell_vertices[(rows - 1) * columns][x_end];
     // −Σ f·x with f = (0, 0, −w): Σ w z, the sheet shifted so that its fixed end stays put.

@@ -312,7 +312,10 @@ fn summary(
     }
     if let Some(weight) = run.self_weight {
         let sag = match weight.sag {
-            Some(sag) => format!("at rest the cell sags {sag:.4} mm under it (its largest node displacement)"),
+            Some(sag) => {
+                let what = if run.mesh.pattern.shape == [1, 1] { "cell" } else { "sheet" };
+                format!("at rest the {what} sags {sag:.4} mm under it (its largest node displacement)")
+            }
             None => "rigid panels do not sag; it adds its potential to the energy".to_string(),
         };
         text += &format!("  gravity: the layers weigh {:.3} mN; {sag}\n", 1e3 * weight.weight);

@@ -52,6 +52,14 @@ impl FlatPanel {
         self.origin + self.dirs[0] * u + self.dirs[1] * v
     }
 
+    /// The oblique coordinates `[u, v]` of `p`, the inverse of [`FlatPanel::point`].
+    pub fn oblique(&self, p: &P2) -> [f64; 2] {
+        let d = p - self.origin;
+        let [e, f] = self.dirs;
+        let det = e.x * f.y - e.y * f.x;
+        [(d.x * f.y - d.y * f.x) / det, (e.x * d.y - e.y * d.x) / det]
+    }
+
     /// The parallelogram `[u0, u1] × [v0, v1]`, counter-clockwise.
     pub fn quad(&self, [u0, u1]: [f64; 2], [v0, v1]: [f64; 2]) -> Vec<P2> {
         vec![self.point(u0, v0), self.point(u1, v0), self.point(u1, v1), self.point(u0, v1)]

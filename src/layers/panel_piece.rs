@@ -27,10 +27,10 @@ pub struct PanelLayers {
     pub panel: Panel,
     /// The panel's two crease lengths (mm): u runs to the first, v to the second.
     pub lengths: [f64; 2],
-    /// The cover, on the outer face.
-    pub cover: [[f64; 2]; 4],
-    /// The decorative paper, on the inner face.
-    pub decor: [[f64; 2]; 4],
+    /// The cover, on the outer face: a convex outline of (u, v) corners, counter-clockwise.
+    pub cover: Vec<[f64; 2]>,
+    /// The decorative paper, on the inner face, likewise.
+    pub decor: Vec<[f64; 2]>,
 }
 
 /// The corners of `[u0, u1] × [v0, v1]` as (u, v), counter-clockwise like [`FlatPanel::quad`].
@@ -103,7 +103,12 @@ fn decor_ranges(flat: &FlatPanel, fab: &FabricationSpec) -> [[f64; 2]; 2] {
 /// Where the cover and the decorative paper of `flat` sit on it.
 pub fn panel_layers(flat: &FlatPanel, cover: &Cover, fab: &FabricationSpec) -> PanelLayers {
     let [u, v] = decor_ranges(flat, fab);
-    PanelLayers { panel: flat.panel, lengths: flat.lengths, cover: cover.on_panel, decor: corners(u, v) }
+    PanelLayers {
+        panel: flat.panel,
+        lengths: flat.lengths,
+        cover: cover.on_panel.to_vec(),
+        decor: corners(u, v).to_vec(),
+    }
 }
 
 /// Punches the panel's anchor hole through `piece`, since the band passes through every layer

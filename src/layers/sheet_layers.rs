@@ -22,7 +22,7 @@
 
 use super::base::FlatPanel;
 use super::clearance::standoff_for_clearance;
-use super::panel_piece::mirror;
+use super::panel_piece::{PanelLayers, mirror};
 use super::polygon::{P2, clip_half_plane, contains, inside_convex, point_segment, signed_area};
 use super::{AnchorPlan, FabricationError, Face, Material, Piece};
 use crate::design::FabricationSpec;
@@ -65,6 +65,10 @@ pub struct SheetLayers {
     /// Each panel's cover: its distance from each edge of its panel, in the panel's plane, edge k
     /// running from the panel's vertex k to vertex k + 1 (mm); panels in the pattern's order.
     pub cover_edges: Vec<[f64; 4]>,
+    /// Where each panel's cover and decorative paper sit on it, in its (u, v) as a cell's
+    /// [`super::Fabrication::panel_layers`], as cut (a corner cut off for an anchor hole
+    /// included); panels in the pattern's order.
+    pub panel_layers: Vec<PanelLayers>,
     /// Layers cut back to clear an anchor hole, once per layer and kind of panel.
     pub notes: Vec<String>,
 }
@@ -113,6 +117,7 @@ pub fn sheet_layers(
     };
     let mut covers = Vec::new();
     let mut cover_edges = Vec::new();
+    let mut panel_layers = Vec::new();
     let mut decor = Vec::new();
     let mut trimmed = BTreeMap::new();
     for face in &pattern.panels {
@@ -146,7 +151,16 @@ pub fn sheet_layers(
         // second end → O (u = 0).
         cover_edges.push([cover_from[2], cover_from[1], cover_from[3], cover_from[0]]);
         let paper = Layer { name: format!("decor {label} inner"), material: Material::Decorative, face: Face::Inner };
-        decor.push(paper.cut(&flat, name, decor_from, anchors, fab, &mut trimmed)?);
+        let paper = paper.cut(&flat, name, decor_from, anchors, fab, &mut trimmed)?;
+        // The pieces as cut, corners off for the holes included, in the panel's (u, v).
+        let on_panel = |piece: &Piece| piece.outline.iter().map(|p| flat.oblique(p)).collect();
+        panel_layers.push(PanelLayers {
+            panel: face.panel,
+            lengths: flat.lengths,
+            cover: on_panel(&cover),
+            decor: on_panel(&paper),
+        });
+        decor.push(paper);
         covers.push(mirror(cover));
     }
     let adhesive: Vec<Piece> = covers.iter().chain(&decor).map(|piece| piece.as_adhesive(&piece.name)).collect();
@@ -169,7 +183,7 @@ pub fn sheet_layers(
             })
         })
         .collect();
-    Ok(SheetLayers { pieces, standoffs, cover_edges, notes })
+    Ok(SheetLayers { pieces, standoffs, cover_edges, panel_layers, notes })
 }
 
 /// One panel's layer: what it is, before it is cut to the panel.

@@ -34,7 +34,7 @@ pub use crate::pattern::{FoldAngle, HingeMatrix, fold_angle, fold_angle_hessian}
 pub use bar::{Bar, BarLaw, LinearGreenLagrange};
 pub use cover_approach::CoverApproach;
 pub use dynamics::{MAX_STEPS_PER_NOMINAL, RELEASE_OVERLOAD, Snap, SnapSample};
-pub use effects::{LayerPatch, layer_patches, nodal_weights};
+pub use effects::{LayerPatch, layer_patches, nodal_weights, sheet_layer_patches};
 pub use limit_points::LimitPoint;
 pub use mesh::{CellMesh, EdgeKind, MeshEdge, MeshHinge};
 pub use model::{Assembled, BarHingeModel, EffectEnergies, SPARSE_FROM_DOFS, positions_of};

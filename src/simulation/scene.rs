@@ -1,12 +1,12 @@
 //! A scene validated against its design's cell: the effects, the mesh, the loading and the
 //! outputs of `morphcut simulate`, in radians and mm.
 
-use super::effects::{LayerPatch, layer_patches};
+use super::effects::{LayerPatch, layer_patches, sheet_layer_patches};
 use crate::design::{
     Design, DesignError, Effect, Findings, LengthEnd, Loading, Mesh, SimulationOutput, SimulationTable, Solver,
     readable,
 };
-use crate::layers::{CoverSection, FabricationError, fabricate, sheet_anchors, sheet_layers};
+use crate::layers::{CoverSection, FabricationError, SheetLayers, fabricate, sheet_anchors, sheet_layers};
 use crate::pattern::{Crease, MorphCell, Tessellation};
 use crate::units::{deg_to_rad, rad_to_deg};
 use nalgebra::Vector3;
@@ -312,16 +312,26 @@ fn check_layers(
 ) -> (Vec<LayerPatch>, Vec<CoverSection>) {
     let gravity = effects.contains(&Effect::Gravity) || dynamics;
     let contact = effects.contains(&Effect::CoverContact);
+    if !(gravity || contact) {
+        return (Vec::new(), Vec::new());
+    }
     let sheet = design.tessellation().is_sheet();
     let laid_out = || -> Result<(Vec<LayerPatch>, Vec<CoverSection>), FabricationError> {
-        let weights = if gravity { layer_patches(design, &fabricate(design)?) } else { Vec::new() };
-        let sections = if !contact {
-            Vec::new()
-        } else if sheet {
-            sheet_cover_sections(design)?
-        } else {
-            let fabrication = fabricate(design)?;
+        if sheet {
+            let spec = design.tessellation();
+            let pattern = Tessellation::sheet(spec.rows, spec.columns);
+            let cell = MorphCell::of(design.pattern());
+            let layers = sheet_layers(&cell, &pattern, design.fabrication(), &sheet_anchors(design)?)?;
+            let weights = if gravity { sheet_layer_patches(design, &layers) } else { Vec::new() };
+            let sections = if contact { sheet_cover_sections(design, &pattern, &layers) } else { Vec::new() };
+            return Ok((weights, sections));
+        }
+        let fabrication = fabricate(design)?;
+        let weights = if gravity { layer_patches(design, &fabrication) } else { Vec::new() };
+        let sections = if contact {
             Crease::ALL.map(|crease| CoverSection::across(crease, &fabrication, design.fabrication())).to_vec()
+        } else {
+            Vec::new()
         };
         Ok((weights, sections))
     };
@@ -338,18 +348,15 @@ fn check_layers(
     }
 }
 
-/// The covers' section across every crease of `design`'s sheet, in the pattern's order, as
-/// `build` cuts the sheet's covers.
-fn sheet_cover_sections(design: &Design) -> Result<Vec<CoverSection>, FabricationError> {
-    let spec = design.tessellation();
-    let pattern = Tessellation::sheet(spec.rows, spec.columns);
-    let layers =
-        sheet_layers(&MorphCell::of(design.pattern()), &pattern, design.fabrication(), &sheet_anchors(design)?)?;
-    Ok(pattern
+/// The covers' section across every crease of `pattern`, `design`'s sheet, in its order, from
+/// the covers `build` cuts for it (`layers`).
+fn sheet_cover_sections(design: &Design, pattern: &Tessellation, layers: &SheetLayers) -> Vec<CoverSection> {
+    let fab = design.fabrication();
+    pattern
         .creases
         .iter()
-        .map(|edge| CoverSection::across_sheet_crease(&pattern, edge, &layers.cover_edges, design.fabrication()))
-        .collect())
+        .map(|edge| CoverSection::across_sheet_crease(pattern, edge, &layers.cover_edges, fab))
+        .collect()
 }
 
 /// Most time steps one snap may take, halvings included: a bound that keeps it to minutes.

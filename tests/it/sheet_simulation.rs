@@ -637,10 +637,14 @@ fn stiff_panels_follow_the_rigid_sheet_up_to_the_branch_point() {
     }
 }
 
-/// Gravity on a sheet: every cell carries its layers, so a 4 x 3 sheet of the large-panel design
-/// weighs twelve of its cells; held as a cell is, it sags under that weight at rest.
+/// Gravity on a sheet: the sheet carries the layers `build` cuts for it, so a 4 x 3 sheet of the
+/// large-panel design weighs its base panels, covers and papers with their adhesive, less than
+/// twelve cells (its covers stand back further from the creases between cells); held as a cell
+/// is, it sags under that weight at rest.
 #[test]
-fn a_large_panel_sheet_weighs_twelve_cells_and_sags_at_rest() {
+fn a_large_panel_sheet_weighs_the_layers_cut_for_it_and_sags_at_rest() {
+    use morphcut::layers::polygon::P2;
+    use morphcut::layers::{FlatPanel, Material, sheet_anchors, sheet_layers};
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/large-panels.toml")).unwrap();
     let single = Design::from_toml(&text, "large-panels").unwrap();
     let sheet = Design::from_toml(&format!("{text}\n[tessellation]\nrows = 4\ncolumns = 3\n"), "large-panels").unwrap();
@@ -653,12 +657,38 @@ fn a_large_panel_sheet_weighs_twelve_cells_and_sags_at_rest() {
             .self_weight
             .unwrap()
             .weight;
+    // The sheet's layers by hand: the large-panel design's grammages (g/m^2) times g, over each
+    // piece's outline as cut (its anchor hole counted, as the lumped loads count it).
+    let g = 9.806_65e-9;
+    let cell = MorphCell::of(sheet.pattern());
+    let pattern = morphcut::pattern::Tessellation::sheet(4, 3);
+    let layers = sheet_layers(&cell, &pattern, sheet.fabrication(), &sheet_anchors(&sheet).unwrap()).unwrap();
+    assert!(layers.notes.iter().any(|note| note.contains("far corner cut off")), "cut corners are weighed as cut");
+    let base: f64 = pattern
+        .panels
+        .iter()
+        .map(|face| {
+            let flat = FlatPanel::laid(&cell, face.panel, P2::origin(), 0.0);
+            flat.lengths[0] * flat.lengths[1] * flat.sector.sin()
+        })
+        .sum();
+    let outlines = |material: Material| -> f64 {
+        let pieces = layers.pieces.iter().filter(|piece| piece.material == material);
+        pieces
+            .map(|piece| {
+                piece.area() + piece.holes.iter().map(|h| std::f64::consts::PI * h.radius * h.radius).sum::<f64>()
+            })
+            .sum()
+    };
+    let by_hand = g
+        * (200.0 * base + (690.0 + 94.0) * outlines(Material::Cover) + (130.0 + 94.0) * outlines(Material::Decorative));
     let model = sheet_model(&sheet, keys);
     let gravity = model.assemble(model.rest_positions()).gradient;
     // At rest every other effect is stress-free (the strings just taut, W_s = W0), so the
     // gradient is gravity's: −f, the weight along +z for gravity along −z.
     let sheet_weight: f64 = gravity.as_slice().chunks_exact(3).map(|g| g[2]).sum();
-    assert!((sheet_weight / cell_weight - 12.0).abs() < 1e-9, "{sheet_weight} N against 12 x {cell_weight} N");
+    assert!((sheet_weight - by_hand).abs() < 1e-9 * by_hand, "{sheet_weight} N against {by_hand} N by hand");
+    assert!(sheet_weight < 12.0 * cell_weight, "{sheet_weight} N against 12 x {cell_weight} N");
     let mut solver = PathFollower::new(&model, 1e-9);
     let rest = solver.rest();
     let length = solver.length(&rest);

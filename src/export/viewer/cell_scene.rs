@@ -99,15 +99,15 @@ pub fn cell_scene(input: &CellViewInput) -> ViewerScene {
         .iter()
         .map(|face| {
             let layers = &fabrication.panel_layers[face.panel.index()];
-            let fraction = |corners: [[f64; 2]; 4]| {
-                corners.map(|[u, v]| [value(u / layers.lengths[0]), value(v / layers.lengths[1])]).to_vec()
+            let fraction = |corners: &[[f64; 2]]| {
+                corners.iter().map(|&[u, v]| [value(u / layers.lengths[0]), value(v / layers.lengths[1])]).collect()
             };
             ViewFace {
                 vertices: face.vertices.to_vec(),
                 name: face.panel.name().into(),
                 family: u8::from(matches!(face.panel, Panel::B1 | Panel::B2)),
-                cover: Some(fraction(layers.cover)),
-                decor: Some(fraction(layers.decor)),
+                cover: Some(fraction(&layers.cover)),
+                decor: Some(fraction(&layers.decor)),
             }
         })
         .collect();

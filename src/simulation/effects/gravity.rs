@@ -6,14 +6,16 @@
 //! triangles with the triangles' linear shape functions, integrated exactly: the polygon is
 //! clipped to each triangle, and a linear function integrates to its value at the centroid
 //! times the area. So the lumped loads keep the layers' total weight and their centre of
-//! gravity in the panel's plane. Not counted: the anchor holes, the engraved hinge bands, the
-//! glue tabs and the layers' offsets off the mid-plane.
+//! gravity in the panel's plane. A sheet carries its own layers face by face, as `build` cuts
+//! them for the sheet (its covers stand back further from the creases between cells than a
+//! cell's, and some have a corner cut off to clear an anchor hole). Not counted: the anchor
+//! holes, the engraved hinge bands, the glue tabs and the layers' offsets off the mid-plane.
 //!
 //! The potential is −Σ f_i · x_i: its gradient is constant and its Hessian zero.
 
 use super::{Accumulator, EffectElements, ModelContext};
 use crate::design::{Design, Effect};
-use crate::layers::{Fabrication, Material};
+use crate::layers::{Fabrication, Material, PanelLayers, SheetLayers};
 use crate::pattern::Panel;
 use crate::simulation::mesh::CellMesh;
 use crate::units::grammage_to_weight_per_area;
@@ -25,6 +27,9 @@ use nalgebra::{Vector2, Vector3};
 pub struct LayerPatch {
     /// The panel it lies on.
     pub panel: Panel,
+    /// The face of the pattern it lies on, a sheet's own; `None` for a cell's layers, which lie
+    /// on that panel of every cell.
+    pub face: Option<usize>,
     /// A convex outline, as (u, v) corners.
     pub outline: Vec<[f64; 2]>,
     /// Weight per area (N/mm²).
@@ -75,39 +80,56 @@ impl EffectElements for Gravity {
     fn element_nodes(&self, _each: &mut dyn FnMut(&[usize])) {}
 }
 
-/// Every layer's piece on every panel of `fabrication`, the prototype of `design`.
+/// Every layer's piece on every panel of `fabrication`, the prototype of `design`'s cell.
 pub fn layer_patches(design: &Design, fabrication: &Fabrication) -> Vec<LayerPatch> {
+    patches(design, &fabrication.panel_layers, false)
+}
+
+/// Every layer's piece on every face of `layers`, the sheet `build` cuts for `design`.
+pub fn sheet_layer_patches(design: &Design, layers: &SheetLayers) -> Vec<LayerPatch> {
+    patches(design, &layers.panel_layers, true)
+}
+
+/// The base, cover and decorative paper of each of `panel_layers`, the last two with their
+/// adhesive; on `faces` of a sheet, one each, in the pattern's order.
+fn patches(design: &Design, panel_layers: &[PanelLayers], faces: bool) -> Vec<LayerPatch> {
     let fab = design.fabrication();
     let weight = |material: Material| grammage_to_weight_per_area(material.areal_density(fab));
     let bonded = |material: Material| weight(material) + weight(Material::Adhesive);
-    fabrication
-        .panel_layers
+    panel_layers
         .iter()
-        .flat_map(|layers| {
+        .enumerate()
+        .flat_map(|(k, layers)| {
+            let face = faces.then_some(k);
             let [first, second] = layers.lengths;
             let whole = vec![[0.0, 0.0], [first, 0.0], [first, second], [0.0, second]];
             [
                 (whole, weight(Material::Base)),
-                (layers.cover.to_vec(), bonded(Material::Cover)),
-                (layers.decor.to_vec(), bonded(Material::Decorative)),
+                (layers.cover.clone(), bonded(Material::Cover)),
+                (layers.decor.clone(), bonded(Material::Decorative)),
             ]
-            .map(|(outline, weight_per_area)| LayerPatch { panel: layers.panel, outline, weight_per_area })
+            .map(|(outline, weight_per_area)| LayerPatch {
+                panel: layers.panel,
+                face,
+                outline,
+                weight_per_area,
+            })
         })
         .collect()
 }
 
 /// The weight (N) each mesh node carries from `patches`, lumped on the triangles of the mesh at
-/// positions `rest` (where every panel is flat), on every cell of a sheet.
+/// positions `rest` (where every panel is flat): a patch of a face on that face, a cell's patch
+/// on its panel of every cell.
 pub fn nodal_weights(mesh: &CellMesh, rest: &[Vector3<f64>], patches: &[LayerPatch]) -> Vec<f64> {
     let mut weights = vec![0.0; mesh.node_count];
-    // Every cell of a sheet carries the same layers: a patch lies on each face of its panel.
     let per_face = mesh.triangles.len() / mesh.pattern.panels.len();
     for (k, face) in mesh.pattern.panels.iter().enumerate() {
         let frame = PanelFrame::new(rest, face.vertices);
         let triangles: Vec<&[usize; 3]> =
             mesh.triangles[k * per_face..(k + 1) * per_face].iter().map(|(t, _)| t).collect();
         debug_assert!(triangles.iter().all(|triangle| on_face(mesh, k, triangle)), "triangles come face by face");
-        for patch in patches.iter().filter(|patch| patch.panel == face.panel) {
+        for patch in patches.iter().filter(|patch| patch.panel == face.panel && patch.face.is_none_or(|on| on == k)) {
             let outline: Vec<Vector2<f64>> = patch.outline.iter().map(|&[u, v]| frame.oblique(u, v)).collect();
             for triangle in &triangles {
                 let corners = triangle.map(|node| frame.project(&rest[node]));

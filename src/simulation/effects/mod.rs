@@ -15,7 +15,7 @@ mod springs;
 mod strings;
 
 pub use cover_contact::{CoverStop, cover_stop};
-pub use gravity::{LayerPatch, layer_patches, nodal_weights};
+pub use gravity::{LayerPatch, layer_patches, nodal_weights, sheet_layer_patches};
 
 use super::SimulationSpec;
 use super::mesh::CellMesh;
