@@ -8,7 +8,7 @@ use crate::export::mesh_view::plot_frames;
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold, write_snap_fold};
 use crate::mechanics::SheetModel;
-use crate::pattern::CreasePlace;
+use crate::pattern::{CreasePlace, fold_angle, sheet_positions};
 use crate::simulation::SimulationSpec;
 use crate::simulation::{Jump, MAX_STEPS_PER_NOMINAL, Snap};
 use crate::simulation::{LeadIn, ModelKind, RigidModel, RowBranch, SimulationRun, Watch, simulate as run_scene};
@@ -19,7 +19,8 @@ use std::path::Path;
 /// run itself when the rigid model answered it. On a sheet, the rigid sheet in the pattern of
 /// the rows' branches, at the t of that length nearest the cells' own (read from their
 /// creases Y); `None` where a row's cells are not all on one branch, and everywhere when the
-/// scene's effects are not the rigid sheet's (fold hinges and strings, with the panels').
+/// scene's effects are not the rigid sheet's (fold hinges and strings, with the panels' and the
+/// covers' stops).
 pub fn rigid_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun) -> Vec<Option<(f64, f64)>> {
     if run.kind == ModelKind::Rigid {
         return run.increments.iter().map(|step| Some((step.energy(), step.force))).collect();
@@ -37,17 +38,29 @@ pub fn rigid_reference(design: &Design, scene: &SimulationSpec, run: &Simulation
         .collect()
 }
 
-/// See [`rigid_reference`].
+/// See [`rigid_reference`]. With `cover_contact`, the rigid state where its covers keep apart
+/// across every crease, its stops unloaded (as `build` stands them back to keep along the path).
 fn sheet_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun) -> Vec<Option<(f64, f64)>> {
-    let rigid_effects = scene
-        .effects
-        .iter()
-        .all(|effect| effect.is_panel_compliance() || matches!(effect, Effect::FoldHinges | Effect::Strings));
+    let rigid_effects = scene.effects.iter().all(|effect| {
+        effect.is_panel_compliance() || matches!(effect, Effect::FoldHinges | Effect::Strings | Effect::CoverContact)
+    });
     if !(rigid_effects && scene.has(Effect::FoldHinges) && scene.has(Effect::Strings)) {
         return vec![None; run.increments.len()];
     }
     let model = SheetModel::of(design);
     let cell = model.cell();
+    let pattern = &run.mesh.pattern;
+    let covers_apart = |signs: &[f64], t: f64| {
+        if scene.cover_sections.is_empty() {
+            return true;
+        }
+        let rows: Vec<_> = signs.iter().map(|&sign| cell.at(sign * t)).collect();
+        let (x, _) = sheet_positions(cell, pattern, &rows, signs);
+        pattern.creases.iter().zip(&scene.cover_sections).all(|(edge, section)| {
+            let [i, j, k, l] = pattern.hinge(edge).map(|vertex| x[vertex].coords);
+            section.gap(fold_angle(&i, &j, &k, &l).angle) >= 0.0
+        })
+    };
     run.increments
         .iter()
         .map(|step| {
@@ -71,7 +84,7 @@ fn sheet_reference(design: &Design, scene: &SimulationSpec, run: &SimulationRun)
             let t = model.t_at_length(&signs, step.length, near)?;
             let (energy, slope) = model.energy(&signs, t);
             let force = slope / model.length(&signs, t).1;
-            (energy.is_finite() && force.is_finite()).then_some((energy, force))
+            (energy.is_finite() && force.is_finite() && covers_apart(&signs, t)).then_some((energy, force))
         })
         .collect()
 }
@@ -383,7 +396,7 @@ fn summary(
     text += &format!("  peak energy {peak:.4} N*mm; force from {f_min:.4} N to {f_max:.4} N\n");
     let compared = reference.iter().flatten().count();
     if run.kind != ModelKind::Rigid && compared == 0 {
-        text += "  against the rigid model: no rigid state to compare; the rigid sheet has fold hinges and strings only, and a state only where each row's cells are on one branch\n";
+        text += "  against the rigid model: no rigid state to compare; the rigid sheet has fold hinges and strings only (and covers kept apart), and a state only where each row's cells are on one branch\n";
     } else if run.kind != ModelKind::Rigid {
         let [energy, force] = absolute_deviation(run, reference);
         let at = if compared < reference.len() {

@@ -741,11 +741,15 @@ fn spec(design: &Design, keys: &str) -> SimulationSpec {
 /// rigid, a hair away in t, has a force far from it while its energy is not. A sheet with every
 /// row on one branch always has its rigid state; past the shortest length of a parted pattern
 /// the rigid sheet has none, and the compliant one is pressed until its expanded rows snap.
+/// With the covers' stops the same holds: `build` stands the covers back to keep apart along the
+/// rigid path, so the rigid sheet's stops are unloaded, and the stiff sheet's too.
 #[test]
 fn stiff_panels_follow_the_rigid_sheet_through_the_whole_loading() {
-    for (rows, columns) in [(2, 2), (4, 3)] {
+    let with_stops = STIFF.replace("\"panel_stretching\"]", "\"panel_stretching\", \"cover_contact\"]");
+    for (rows, columns, effects) in [(2, 2, STIFF), (4, 3, STIFF), (4, 3, with_stops.as_str())] {
         let design = sheet_design(rows, columns, "");
-        let scene = spec(&design, &format!("{STIFF}increments = 60\n"));
+        let scene = spec(&design, &format!("{effects}increments = 60\n"));
+        assert_eq!(scene.has(morphcut::design::Effect::CoverContact), effects != STIFF);
         let run = simulate(&design, &scene, &mut unwatched).expect("the stiff sheet runs");
         let reference = rigid_reference(&design, &scene, &run);
         let branches: Vec<Vec<RowBranch>> = run.increments.iter().map(|step| run.row_branches(step)).collect();
