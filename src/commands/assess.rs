@@ -3,7 +3,7 @@
 
 use crate::Error;
 use crate::design::Design;
-use crate::layers::{AsBuilt, as_built};
+use crate::layers::{AsBuilt, as_built, sheet_as_built};
 use crate::mechanics::{AnalysisSettings, EnergyModel, SheetModel, Stability, analyze, programmability_limits};
 use crate::report::CheckReport;
 
@@ -46,7 +46,13 @@ pub struct Assessment {
 /// beside the cell's, which it does not depend on.
 pub fn assess(design: &Design, settings: &AnalysisSettings) -> Assessment {
     let model = EnergyModel::of(design);
-    let sheet_analysis = || SheetModel::of(design).analyze_with_row_limits();
+    let sheet_analysis = || {
+        let sheet = SheetModel::of(design);
+        let (analysis, row_limits) = sheet.analyze_with_row_limits();
+        // Where its anchor holes cannot be laid out, the cell's fabrication problem says why.
+        let built = sheet_as_built(design, &sheet).ok().map(|built| built.analyze());
+        (analysis, row_limits, built)
+    };
     let cell_analysis = || {
         let stability = analyze(&model, settings);
         let limits = programmability_limits(&model, settings);
@@ -66,7 +72,8 @@ pub fn assess(design: &Design, settings: &AnalysisSettings) -> Assessment {
         (cell_analysis(), None)
     };
     let built_view = built.as_ref().map(|(b, s)| (b, s)).map_err(|err| err.to_string());
-    let sheet_view = sheet.as_ref().map(|(analysis, row_limits)| (analysis, row_limits.as_slice()));
+    let sheet_view =
+        sheet.as_ref().map(|(analysis, row_limits, built)| (analysis, row_limits.as_slice(), built.as_ref()));
     let report = CheckReport::new(design, &model, &stability, &limits, built_view, sheet_view);
     Assessment { model, stability, built, report }
 }

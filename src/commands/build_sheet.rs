@@ -13,8 +13,8 @@ use crate::export::{
     OutputFile, OutputKind, PlacedPiece, rest_fold_angles, write_net_fold, write_output, write_sheet_fold,
 };
 use crate::layers::{
-    Material, Piece, PieceLine, Sheet, SheetBase, SheetLayers, layout, piece_lines, sheet_bands, sheet_base,
-    sheet_bom_csv, sheet_layers,
+    Material, Piece, PieceLine, Sheet, SheetBase, SheetLayers, layout, piece_lines, sheet_as_built, sheet_bands,
+    sheet_base, sheet_bom_csv, sheet_layers,
 };
 use crate::mechanics::SheetModel;
 use crate::pattern::{MorphCell, Tessellation};
@@ -34,6 +34,12 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
     if analysis.states.len() < 2 && !options.force {
         return Err(Error::NotBistable(
             "the sheet has a single stable state in the rigid model (see `morphcut check`); nothing written. Use --force to write the file anyway".into(),
+        ));
+    }
+    let built = sheet_as_built(design, &model)?.analyze();
+    if built.states.len() < 2 && !options.force {
+        return Err(Error::NotBistable(
+            "as built, its strings at the anchor holes and of whole strands, the sheet has a single stable state (see `morphcut check`); nothing written. Use --force to write the file anyway".into(),
         ));
     }
     let cutting = options.formats.iter().any(|f| matches!(f, Format::Svg | Format::Dxf | Format::Pdf));
@@ -94,11 +100,12 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
     let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(design.name()));
     write_output(&dir, OutputKind::Build, design.name(), &files)?;
     let summary = format!(
-        "morphcut build: {} ({} rows x {} columns)\n  {} stable states in the rigid model\n{cut_summary}{}",
+        "morphcut build: {} ({} rows x {} columns)\n  {} stable states in the rigid model, {} as built\n{cut_summary}{}",
         design.name(),
         sheet.rows,
         sheet.columns,
         analysis.states.len(),
+        built.states.len(),
         super::build::written(&files, &dir)
     );
     out.write_all(summary.as_bytes()).map_err(|source| Error::Io { path: "<stdout>".into(), source })?;

@@ -1,9 +1,11 @@
-//! The cell as it will be built: the fabricated pieces, the bill of materials, and the energy
-//! model with the strings at the anchor holes and made of whole band strands.
+//! The cell or sheet as it will be built: the fabricated pieces, the bill of materials, and the
+//! energy model with the strings at the anchor holes and made of whole band strands.
 
-use super::{BillOfMaterials, Clearance, Fabrication, FabricationError, clearance, fabricate};
+use super::{
+    BillOfMaterials, Clearance, Fabrication, FabricationError, clearance, fabricate, sheet_anchors, strands_per_string,
+};
 use crate::design::Design;
-use crate::mechanics::{EnergyModel, StringSet};
+use crate::mechanics::{EnergyModel, SheetModel, StringSet};
 
 /// The fabricated cell and its mechanics.
 pub struct AsBuilt {
@@ -30,4 +32,22 @@ pub fn as_built(design: &Design, ideal: &EnergyModel) -> Result<AsBuilt, Fabrica
     let model = ideal.with_strings(built);
     let clearance = clearance(ideal.cell(), &fabrication, design.fabrication());
     Ok(AsBuilt { fabrication, bom, model, clearance })
+}
+
+/// The rigid model of `design`'s sheet (`ideal`, strings at the panel corners) as built: each
+/// row's strings at the sheet's anchor holes and made of whole strands of the band, as
+/// [`super::sheet_bands()`] cuts them, their span and area as on a cell built alone.
+pub fn sheet_as_built(design: &Design, ideal: &SheetModel) -> Result<SheetModel, FabricationError> {
+    let anchors = sheet_anchors(design)?;
+    let [width, thickness] = design.fabrication().band_section;
+    let strings = (0..ideal.shape()[0])
+        .map(|row| {
+            let strings = ideal.row_strings(row);
+            let strands = strands_per_string(strings.total_area(), [width, thickness]);
+            // Two strings a cell, each of `strands` strands.
+            let area = 2.0 * strands as f64 * width * thickness;
+            StringSet::anchored(strings.law, area, strings.rest_length, anchors.span_factors)
+        })
+        .collect();
+    Ok(ideal.with_strings_of_rows(strings))
 }

@@ -30,7 +30,7 @@ mod sheet_bom;
 mod sheet_layers;
 
 pub use anchors::{AnchorPlan, HOLE_CLEARANCE, hole_for_strands, strands_per_string};
-pub use as_built::{AsBuilt, as_built};
+pub use as_built::{AsBuilt, as_built, sheet_as_built};
 pub use band_fit::BandFit;
 pub use base::FlatPanel;
 pub use bom::{BandLine, BandPurchase, BillOfMaterials, MaterialLine, strands};

@@ -213,6 +213,16 @@ impl SheetModel {
         SheetModel { cell, rows: spec.rows, columns: spec.columns, row_models, distinct_strings }
     }
 
+    /// This sheet with row i's strings `strings[i]` (one set per row): the sheet as built, its
+    /// strings at the anchor holes.
+    pub fn with_strings_of_rows(&self, strings: Vec<StringSet>) -> SheetModel {
+        assert_eq!(strings.len(), self.rows, "one set of strings per row");
+        let row_models: Vec<EnergyModel> =
+            self.row_models.iter().zip(strings).map(|(model, strings)| model.with_strings(strings)).collect();
+        let distinct_strings = distinct_strings(&row_models);
+        SheetModel { row_models, distinct_strings, ..self.clone() }
+    }
+
     /// Rows and columns.
     pub fn shape(&self) -> [usize; 2] {
         [self.rows, self.columns]

@@ -222,7 +222,7 @@ impl CheckReport {
         stability: &Stability,
         limits: &Limits,
         built: Result<(&AsBuilt, &Stability), String>,
-        sheet: Option<(&SheetAnalysis, &[RowLimit])>,
+        sheet: Option<(&SheetAnalysis, &[RowLimit], Option<&SheetAnalysis>)>,
     ) -> Self {
         let cell = model.cell();
         let rest = cell.at(cell.rest_s());
@@ -273,7 +273,8 @@ impl CheckReport {
                 landscape: LandscapeReport::new(built_stability),
             }),
             fabrication_problem: built.err(),
-            tessellation: sheet.map(|(analysis, row_limits)| super::TessellationReport::new(analysis, row_limits)),
+            tessellation: sheet
+                .map(|(analysis, row_limits, built)| super::TessellationReport::new(analysis, row_limits, built)),
         }
     }
 }

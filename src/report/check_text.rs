@@ -84,12 +84,24 @@ pub fn render_text(report: &CheckReport) -> String {
             writeln!(
                 out,
                 "           but one cell as built alone does NOT snap (see above); `build` writes the sheet all the \
-                 same: it checks the rigid sheet's states, sets the covers back from the creases to keep \
-                 min_clearance, and has no as-built model of a sheet yet"
+                 same: it checks the rigid sheet's states, as designed and as built (the `as built` line under \
+                 them), and sets the covers back from the creases to keep min_clearance"
             )
         } else {
             writeln!(out, "           but as built the cell does NOT snap (see above): `build` will refuse it")
         };
+    }
+    if let Some(sheet) = &report.tessellation {
+        let single = if !sheet.multistable {
+            Some("the sheet has a single stable state in the rigid model")
+        } else if sheet.as_built.as_ref().is_some_and(|built| !built.multistable) {
+            Some("the sheet as built has a single stable state (the `as built` line above)")
+        } else {
+            None
+        };
+        if let Some(single) = single {
+            let _ = writeln!(out, "           but {single}: `build` will refuse it");
+        }
     }
     out
 }
@@ -158,6 +170,22 @@ fn render_sheet(out: &mut String, sheet: &super::TessellationReport) {
             "not multistable: the sheet has a single stable state in the rigid model".to_string()
         }
     );
+    if let Some(built) = &sheet.as_built {
+        let states = built.stable_states.len();
+        let expanded = if built.expanded.is_some() { "" } else { "; the expanded sheet is NOT one of them" };
+        let reached = match (built.first_reached, built.lowest_barrier) {
+            (Some(to), Some(barrier)) => format!(
+                "; over the lowest barrier, {barrier:.4} N*mm, the expanded sheet reaches {}",
+                super::reverted_rows_label(&built.stable_states[to].reverted_rows)
+            ),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            out,
+            "as built   {states} stable state{} with the strings at the anchor holes, of whole strands{expanded}{reached}",
+            if states == 1 { "" } else { "s" }
+        );
+    }
 }
 
 /// The most sheet states `check` lists one by one; more are shown a line per energy level.

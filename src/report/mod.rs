@@ -14,6 +14,6 @@ pub use check_text::render_text;
 pub use finite::first_non_finite;
 pub use precision::decimals_to_tell_apart;
 pub use sheet_report::{
-    LoadingBranchReport, LoadingReport, RowLimitReport, SheetBarrierReport, SheetStateReport, TessellationReport,
-    reverted_rows_label,
+    LoadingBranchReport, LoadingReport, RowLimitReport, SheetAsBuiltReport, SheetBarrierReport, SheetStateReport,
+    TessellationReport, reverted_rows_label,
 };

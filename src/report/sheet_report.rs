@@ -44,6 +44,24 @@ pub struct TessellationReport {
     /// Each row's bands: how long and how soft they may be while the sheet holds that row
     /// reverted alone.
     pub row_limits: Vec<RowLimitReport>,
+    /// The sheet as built (each row's strings at the anchor holes, of whole strands); `null`
+    /// where its anchor holes cannot be laid out.
+    pub as_built: Option<SheetAsBuiltReport>,
+}
+
+/// The rigid sheet as built: its strings at the anchor holes and of whole strands.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SheetAsBuiltReport {
+    /// Whether it has more than one stable state.
+    pub multistable: bool,
+    /// Every local minimum over every branch pattern, by energy.
+    pub stable_states: Vec<SheetStateReport>,
+    /// Index (in `stable_states`) of the expanded sheet, every row at rest.
+    pub expanded: Option<usize>,
+    /// Index of the state the expanded sheet reaches over the lowest barrier.
+    pub first_reached: Option<usize>,
+    /// That barrier's height above the expanded sheet (N·mm).
+    pub lowest_barrier: Option<f64>,
 }
 
 /// The limits of one row's bands, all else as designed.
@@ -115,23 +133,14 @@ pub struct LoadingBranchReport {
 }
 
 impl TessellationReport {
-    /// The report of `analysis`.
-    pub fn new(analysis: &SheetAnalysis, row_limits: &[RowLimit]) -> TessellationReport {
+    /// The report of `analysis`, with its `row_limits` and the analysis of the sheet as `built`.
+    pub fn new(analysis: &SheetAnalysis, row_limits: &[RowLimit], built: Option<&SheetAnalysis>) -> TessellationReport {
         let [rows, columns] = analysis.shape;
         TessellationReport {
             rows,
             columns,
             multistable: analysis.states.len() > 1,
-            stable_states: analysis
-                .states
-                .iter()
-                .map(|state| SheetStateReport {
-                    reverted_rows: state.reverted_rows.clone(),
-                    W: state.width,
-                    length: state.length,
-                    energy: state.energy,
-                })
-                .collect(),
+            stable_states: state_reports(analysis),
             expanded: analysis.expanded,
             barriers: analysis
                 .barriers
@@ -167,6 +176,30 @@ impl TessellationReport {
                     min_string_modulus: limit.min_modulus,
                 })
                 .collect(),
+            as_built: built.map(|built| SheetAsBuiltReport {
+                multistable: built.states.len() > 1,
+                stable_states: state_reports(built),
+                expanded: built.expanded,
+                first_reached: built.first_reached,
+                lowest_barrier: built
+                    .first_reached
+                    .and_then(|to| built.barriers.iter().find(|barrier| barrier.to == to))
+                    .map(|barrier| barrier.forward),
+            }),
         }
     }
+}
+
+/// Every stable state of `analysis`, by energy.
+fn state_reports(analysis: &SheetAnalysis) -> Vec<SheetStateReport> {
+    analysis
+        .states
+        .iter()
+        .map(|state| SheetStateReport {
+            reverted_rows: state.reverted_rows.clone(),
+            W: state.width,
+            length: state.length,
+            energy: state.energy,
+        })
+        .collect()
 }

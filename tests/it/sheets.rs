@@ -472,3 +472,64 @@ fn check_reports_each_rows_band_limits() {
         assert!(limit["max_string_rest_length"].is_null() && limit["min_string_modulus"].is_null(), "{limit}");
     }
 }
+
+/// The sheet as built has each row's strings as `build` cuts them: on the uniform template, the
+/// strings of one cell as built alone (at the anchor holes, of whole strands), row by row; on
+/// the programmed one each row keeps its own band, its area rounded to whole strands.
+#[test]
+fn the_sheet_as_built_strings_its_rows_as_a_cell_is_built() {
+    use morphcut::design::Design;
+    use morphcut::layers::{as_built, sheet_as_built, strands_per_string};
+    use morphcut::mechanics::{EnergyModel, SheetModel};
+    let load = |name: &str| Design::from_toml(&std::fs::read_to_string(template(name)).unwrap(), name).unwrap();
+    let uniform = load("uniform-4x3");
+    let cell = as_built(&uniform, &EnergyModel::of(&uniform)).unwrap();
+    let sheet = sheet_as_built(&uniform, &SheetModel::of(&uniform)).unwrap();
+    for row in 0..4 {
+        assert_eq!(sheet.row_strings(row), cell.model.strings(), "row {}", row + 1);
+    }
+    let programmed = load("programmed-4x3");
+    let ideal = SheetModel::of(&programmed);
+    let built = sheet_as_built(&programmed, &ideal).unwrap();
+    let section = programmed.fabrication().band_section;
+    for row in 0..4 {
+        let (designed, strung) = (ideal.row_strings(row), built.row_strings(row));
+        assert_eq!((strung.rest_length, strung.law), (designed.rest_length, designed.law), "row {}", row + 1);
+        let strands = strands_per_string(designed.total_area(), section) as f64;
+        assert!((strung.total_area() - 2.0 * strands * section[0] * section[1]).abs() < 1e-12, "row {}", row + 1);
+        assert!(strung.strands.iter().all(|strand| strand.span_factor < 1.0), "the holes are inside the corners");
+    }
+}
+
+/// A sheet whose rigid model has two stable states but, its strings at the anchor holes and of
+/// whole strands (1 strand where A_s = 1.79 mm^2 asks for 1.49), only one: `check` reports both
+/// and says `build` will refuse it, and `build` does (exit 3, nothing written) unless --force.
+/// Its one cell as built alone still snaps, so `check`'s exit code, the cell's verdict, is 0.
+#[test]
+fn a_sheet_with_one_stable_state_as_built_is_refused() {
+    let design = file(
+        "one-state-as-built.toml",
+        &format!(
+            "name = \"one-state-as-built\"\n{PATTERN}[strings]\nmodulus = 1.2\narea = 1.79\n[tessellation]\nrows = 1\ncolumns = 2\n"
+        ),
+    );
+    let json = morphcut(&["check", design.to_str().unwrap(), "--json"]);
+    assert_eq!(json.status.code(), Some(0), "{}", String::from_utf8_lossy(&json.stderr));
+    let report: Value = serde_json::from_slice(&json.stdout).unwrap();
+    let sheet = &report["tessellation"];
+    assert_eq!(sheet["stable_states"].as_array().unwrap().len(), 2);
+    assert_eq!(sheet["as_built"]["stable_states"].as_array().unwrap().len(), 1);
+    assert_eq!(sheet["as_built"]["multistable"], false);
+    let text = String::from_utf8_lossy(&morphcut(&["check", design.to_str().unwrap()]).stdout).to_string();
+    assert!(text.contains("as built   1 stable state with the strings at the anchor holes"), "{text}");
+    assert!(text.contains("but the sheet as built has a single stable state"), "{text}");
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sheets").join("one-state-as-built-out");
+    let _ = std::fs::remove_dir_all(&out);
+    let refused = morphcut(&["build", design.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(refused.status.code(), Some(3));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("as built, its strings at the anchor holes"));
+    assert!(!out.exists(), "nothing written");
+    let forced = morphcut(&["build", design.to_str().unwrap(), "--out", out.to_str().unwrap(), "--force"]);
+    assert!(forced.status.success(), "{}", String::from_utf8_lossy(&forced.stderr));
+    assert!(String::from_utf8_lossy(&forced.stdout).contains("2 stable states in the rigid model, 1 as built"));
+}
