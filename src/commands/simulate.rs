@@ -323,10 +323,11 @@ fn summary(
         text +=
             &format!("  {unstable} increments are unstable {held} (column `stable` = 0): a real cell jumps there\n");
     }
+    let one_cell = run.mesh.pattern.shape == [1, 1];
     if let Some(weight) = run.self_weight {
         let sag = match weight.sag {
             Some(sag) => {
-                let what = if run.mesh.pattern.shape == [1, 1] { "cell" } else { "sheet" };
+                let what = if one_cell { "cell" } else { "sheet" };
                 format!("at rest the {what} sags {sag:.4} mm under it (its largest node displacement)")
             }
             None => "rigid panels do not sag; it adds its potential to the energy".to_string(),
@@ -336,13 +337,13 @@ fn summary(
     for approach in &run.cover_approaches {
         let name = approach.crease.name();
         let crease = match approach.place {
-            CreasePlace::Within if run.mesh.pattern.shape == [1, 1] => name.to_string(),
+            CreasePlace::Within if one_cell => name.to_string(),
             CreasePlace::Within => format!("the cells' own {name} creases"),
             CreasePlace::BetweenColumns | CreasePlace::BetweenRows => {
                 format!("the creases between cells parallel to {name}")
             }
         };
-        let stops = if run.mesh.pattern.shape == [1, 1] { "the cell jams there" } else { "they stop each other" };
+        let stops = if one_cell { "the cell jams there" } else { "they stop each other" };
         text += &match approach.touches_at {
             None => format!(
                 "  cover contact across {crease}: closest approach {:.6} mm at L = {:.4} mm\n",
