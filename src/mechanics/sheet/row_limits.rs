@@ -37,10 +37,9 @@ pub struct RowLimit {
 impl SheetModel {
     /// The same sheet with row `row`'s strings replaced by `strings`.
     fn with_row_strings(&self, row: usize, strings: StringSet) -> SheetModel {
-        let mut model = self.clone();
-        model.row_models[row] = model.row_models[row].with_strings(strings);
-        model.distinct_strings = super::distinct_strings(&model.row_models);
-        model
+        let mut every_row: Vec<StringSet> = (0..self.rows).map(|r| self.row_strings(r).clone()).collect();
+        every_row[row] = strings;
+        self.with_strings_of_rows(every_row)
     }
 
     /// Whether pattern `signs` has a stable state (the tests' form of [`SheetModel::holds_on`]).
