@@ -72,6 +72,7 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
                 design,
                 model: &model,
                 analysis: &analysis,
+                as_built: &built,
                 pattern: &pattern,
                 base,
                 layers: &layers,

@@ -11,7 +11,7 @@ use crate::export::viewer::{
     write_viewer,
 };
 use crate::export::{OutputFile, OutputKind, write_output};
-use crate::layers::{AnchorPlan, AsBuilt, SheetLayers, sheet_anchors, sheet_layers};
+use crate::layers::{AnchorPlan, AsBuilt, SheetLayers, sheet_anchors, sheet_as_built, sheet_layers};
 use crate::mechanics::{AnalysisSettings, SheetAnalysis, SheetModel, Stability};
 use crate::pattern::Tessellation;
 use crate::simulation::{SimulationRun, SimulationSpec};
@@ -36,23 +36,17 @@ pub(super) fn cell_viewer_file(
     viewer_file(&scene, name)
 }
 
-/// The page of a sheet in the rigid model, with the anchor holes and layers `build` has `cut`
-/// already, or cut here.
+/// The page of a sheet in the rigid model as built, its strings at the anchor holes and of whole
+/// strands (as designed where the holes cannot be cut), with the anchor holes and layers `build`
+/// has `cut` already, or cut here. `designed` is the analysis of the design's `model`.
 pub(super) fn sheet_viewer_file(
     design: &Design,
     model: &SheetModel,
-    analysis: &SheetAnalysis,
+    designed: &SheetAnalysis,
     cut: Option<(&AnchorPlan, &SheetLayers)>,
     name: &str,
 ) -> Result<OutputFile, Error> {
     let [rows, columns] = model.shape();
-    let mut summary = vec![format!(
-        "{} stable states in the rigid model (rows are mode-locked: each row is expanded or reverted, and a row changes branch only where the whole sheet passes W1)",
-        analysis.states.len()
-    )];
-    if let Some(k) = analysis.least_energy {
-        summary.push(format!("least energy: state {} at {:.4} N*mm", k + 1, analysis.states[k].energy));
-    }
     // The covers and decorative paper as `build` cuts them; the panels bare where it cannot.
     let fab = design.fabrication();
     let cut_here;
@@ -67,6 +61,27 @@ pub(super) fn sheet_viewer_file(
             (cut_here.0.as_ref(), cut_here.1.as_ref())
         }
     };
+    let as_built = match &anchors {
+        Ok(_) => Some(sheet_as_built(design, model)?),
+        Err(_) => None,
+    };
+    let built_analysis = as_built.as_ref().map(SheetModel::analyze);
+    let locked = "rows are mode-locked: each row is expanded or reverted, and a row changes branch only where the whole sheet passes W1";
+    let (shown_model, analysis) = match (&as_built, &built_analysis) {
+        (Some(built), Some(analysis)) => (built, analysis),
+        _ => (model, designed),
+    };
+    let mut summary = vec![match &built_analysis {
+        Some(built) => format!(
+            "{} stable states in the rigid model as built, the strings at the anchor holes and of whole strands; {} as designed ({locked})",
+            built.states.len(),
+            designed.states.len()
+        ),
+        None => format!("{} stable states in the rigid model as designed ({locked})", designed.states.len()),
+    }];
+    if let Some(k) = analysis.least_energy {
+        summary.push(format!("least energy: state {} at {:.4} N*mm", k + 1, analysis.states[k].energy));
+    }
     match &layers {
         Ok(_) => summary.push("covers (outer face) and decorative paper (inner face) as build cuts them".into()),
         Err(err) => summary.push(format!("panels drawn bare: the covers and decorative paper cannot be cut ({err})")),
@@ -77,7 +92,7 @@ pub(super) fn sheet_viewer_file(
     }
     let title = format!("{}: {rows} x {columns} Morph origami-string sheet", design.name());
     let built = SheetBuilt { anchors: anchors.ok(), layers: layers.ok().map(|layers| (layers, fab)) };
-    let scene = sheet_scene(title, summary, model, analysis, built);
+    let scene = sheet_scene(title, summary, shown_model, analysis, built);
     viewer_file(&scene, name)
 }
 

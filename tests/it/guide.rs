@@ -373,3 +373,52 @@ fn a_long_sheets_plan_comes_in_parts_with_every_label_clear() {
     let unlabelled = said.map_or(0, |w| w[0].parse::<usize>().unwrap());
     assert_eq!(labelled.len() + unlabelled, seams, "the guide counts the seams without a number");
 }
+
+/// A sheet's guide and viewer give the sheet as built, its strings at the anchor holes and of
+/// whole strands, which is what the maker tests: soft bands of one strand on the uniform 4 × 3
+/// template have 11 stable states as designed and 8 as built, and the guide's table, its test and
+/// the viewer's summary are `check`'s as built.
+#[test]
+fn a_sheets_guide_and_viewer_give_the_sheet_as_built() {
+    if !tools_present() {
+        eprintln!("skipping: qpdf and poppler-utils not installed");
+        return;
+    }
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("guide").join("sheet-as-built");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let template = std::fs::read_to_string(format!("{}/templates/sheets/uniform-4x3.toml", env!("CARGO_MANIFEST_DIR")));
+    let design = dir.join("soft.toml");
+    let text = template.unwrap().replace("modulus = 12.0", "modulus = 0.2").replace("area = 3.0", "area = 1.79");
+    std::fs::write(&design, text.replace("name = \"uniform-4x3\"", "name = \"soft\"")).unwrap();
+    let morphcut = |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_morphcut")).args(args).output().unwrap();
+    let check = morphcut(&["check", design.to_str().unwrap(), "--json"]);
+    let report: serde_json::Value = serde_json::from_slice(&check.stdout).unwrap();
+    let sheet = &report["tessellation"];
+    let designed = sheet["stable_states"].as_array().unwrap().len();
+    let built = sheet["as_built"]["stable_states"].as_array().unwrap();
+    assert_eq!((designed, built.len()), (11, 8), "the counts differ, so the guide must say which");
+    let out = dir.join("out");
+    let build = morphcut(&["build", design.to_str().unwrap(), "--format", "pdf,html", "--out", out.to_str().unwrap()]);
+    assert!(build.status.success(), "{}", String::from_utf8_lossy(&build.stderr));
+    let guide: Vec<String> = words(&out.join("soft-assembly.pdf")).into_iter().map(|w| w.text).collect();
+    let guide = guide.join(" ");
+    let said = format!("the sheet has {} stable states in the rigid model; as designed, {designed}.", built.len());
+    assert!(guide.contains(&said), "'{said}' missing: {guide}");
+    // Each row of the table is a state as built: its number, reverted rows, length and energy.
+    for (k, state) in built.iter().enumerate() {
+        let rows: Vec<String> =
+            state["reverted_rows"].as_array().unwrap().iter().map(|r| (r.as_u64().unwrap() + 1).to_string()).collect();
+        let rows = if rows.is_empty() { "none".to_string() } else { rows.join(", ") };
+        let length = state["length"].as_f64().unwrap();
+        let energy = state["energy"].as_f64().unwrap();
+        let row = format!("{} {rows} {length:.2} {energy:.3}", k + 1);
+        assert!(guide.contains(&row), "state {} as built, '{row}', missing: {guide}", k + 1);
+    }
+    let barrier =
+        format!("Over the lowest barrier ({:.3} N*mm)", sheet["as_built"]["lowest_barrier"].as_f64().unwrap());
+    assert!(guide.contains(&barrier), "'{barrier}' missing: {guide}");
+    let page = std::fs::read_to_string(out.join("soft-viewer.html")).unwrap();
+    let summary = format!("{} stable states in the rigid model as built", built.len());
+    assert!(page.contains(&summary) && page.contains(&format!("; {designed} as designed")), "the viewer's summary");
+}

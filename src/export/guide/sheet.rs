@@ -21,8 +21,11 @@ pub struct SheetGuideInput<'a> {
     pub design: &'a Design,
     /// The sheet's rigid model.
     pub model: &'a SheetModel,
-    /// What it says: the stable states and barriers.
+    /// What the design's rigid model says: the stable states and barriers.
     pub analysis: &'a SheetAnalysis,
+    /// What the sheet as built says, its strings at the anchor holes and of whole strands: the
+    /// states and barriers the maker will find, which the guide tabulates and tests.
+    pub as_built: &'a SheetAnalysis,
     /// The sheet's panels and creases.
     pub pattern: &'a Tessellation,
     /// The base pieces and the net they come from.
@@ -92,7 +95,7 @@ fn rows_phrase(rows: &[usize]) -> String {
 }
 
 fn summary(flow: &mut Flow, input: &SheetGuideInput) {
-    let (design, analysis) = (input.design, input.analysis);
+    let (design, analysis) = (input.design, input.as_built);
     let [rows, columns] = analysis.shape;
     let cell = input.model.cell();
     flow.heading(&format!("Assembly guide: {} ({rows} x {columns} sheet)", design.name()), 40.0);
@@ -137,9 +140,12 @@ fn summary(flow: &mut Flow, input: &SheetGuideInput) {
     flow.table(&["", "value"], &table, &[30.0, flow.width() - 30.0]);
     flow.heading("What it does", 60.0);
     flow.paragraph(&format!(
-        "The rigid model finds {} stable states. Rows are mode-locked: each row is expanded or reverted, and a row changes \
-         branch only where the whole sheet passes W1, every row at psi_max.",
-        analysis.states.len()
+        "As built, its strings at the anchor holes and of whole strands, the sheet has {} stable states in the rigid \
+         model; as designed, {}. The table below and the test in step 6 are the sheet's as built. Rows are mode-locked: \
+         each row is expanded or reverted, and a row changes branch only where the whole sheet passes W1, every row at \
+         psi_max.",
+        analysis.states.len(),
+        input.analysis.states.len()
     ));
     let barrier = |to: usize| analysis.barriers.iter().find(|b| b.to == to);
     let states: Vec<Vec<String>> = analysis
@@ -326,7 +332,7 @@ fn band_and_test_steps(flow: &mut Flow, input: &SheetGuideInput) {
         &[w * 0.06, w * 0.09, w * 0.11, w * 0.09, w * 0.14, w * 0.14, w * 0.16, w * 0.21],
     );
     flow.heading("Step 6. Test the rows", 60.0);
-    let analysis = input.analysis;
+    let analysis = input.as_built;
     let mut text = format!(
         "Squeeze the sheet along its length. The rows stay expanded until the sheet is pressed through W1 (L = {} mm, \
          every row at psi_max); there the rows choose their branch.",
