@@ -155,6 +155,8 @@ fn the_cell_page_works_in_headless_chromium() {
     );
 }
 
+/// A sheet's page draws the sheet as built, its strings at the anchor holes: a path to each of
+/// `check`'s stable states as built, ending at its energy and length.
 #[test]
 fn the_sheet_page_lists_every_stable_state_with_its_path() {
     let dir = scratch("sheet");
@@ -162,7 +164,7 @@ fn the_sheet_page_lists_every_stable_state_with_its_path() {
     let page = built_page(&dir, &[&template]);
     let data = embedded(&std::fs::read_to_string(&page).unwrap());
     let check: Value = serde_json::from_slice(&morphcut(&["check", "--json", &template]).stdout).unwrap();
-    let states = check["tessellation"]["stable_states"].as_array().unwrap();
+    let states = check["tessellation"]["as_built"]["stable_states"].as_array().unwrap();
     let paths = data["paths"].as_array().unwrap();
     assert_eq!(paths.len(), states.len(), "a path per stable state");
     assert_eq!(data["length_axis"], "sheet length (mm)");
