@@ -12,8 +12,14 @@
 //! where `∇̄Π = ∇Π(x_mid) + [(Π(x1) − Π(x0) − ∇Π(x_mid)·Δ) / |Δ|²] Δ` makes `∇̄Π·Δ = Π(x1) − Π(x0)`
 //! exactly. Hence `K1 + Π1 = K0 + Π0 − Δᵀ C Δ / h`: without damping the energy is conserved to
 //! the solver's tolerance at any step size, which Newmark's trapezoidal rule only does for
-//! linear systems. Newton's iterations use the midpoint stiffness `(2/h²) M + ½ ∇²Π + C/h`;
-//! a step that does not converge is halved, and the step grows back after each success.
+//! linear systems. Newton's iterations use the residual's exact Jacobian: with
+//! `κ = (Π(x1) − Π(x0) − ∇Π(x_mid)·Δ) / |Δ|²`, it is
+//! `(2/h²) M + C/h + ½ ∇²Π(x_mid) + κ I + Δ ⊗ ∇κ`, where
+//! `∇κ = (∇Π(x1) − ∇Π(x_mid) − ½ ∇²Π(x_mid) Δ − 2κΔ) / |Δ|²`. The midpoint stiffness alone, which
+//! leaves out the last two terms, converged only linearly, or not at all, where the potential is
+//! far from quadratic over a step: the Fig. 4 cell past its reverted state, its creases near
+//! folding flat, with time steps of 2.5e-5 s, halved down to 4e-29 s in vain. A step that does
+//! not converge is halved, and the step grows back after each success.
 //!
 //! Masses are the layers' weights lumped at the nodes (the same integration as `gravity`),
 //! divided by g. Units: N, mm, s and tonnes (1 N = 1 t·mm/s²).
@@ -126,10 +132,17 @@ impl Integrator<'_> {
     /// ∇Π and ∇²Π on the unknowns at `x`.
     fn derivatives(&self, x: &DVector<f64>) -> (DVector<f64>, DMatrix<f64>) {
         let assembled = self.model.assemble(&positions_of(x));
-        let mut gradient =
-            DVector::from_iterator(self.unknowns.len(), self.unknowns.iter().map(|&d| assembled.gradient[d]));
+        (
+            self.gradient_of(&assembled.gradient),
+            assembled.hessian.dense().select_rows(&self.unknowns).select_columns(&self.unknowns),
+        )
+    }
+
+    /// ∇Π on the unknowns from ∇U on every coordinate.
+    fn gradient_of(&self, full: &DVector<f64>) -> DVector<f64> {
+        let mut gradient = DVector::from_iterator(self.unknowns.len(), self.unknowns.iter().map(|&d| full[d]));
         gradient[self.unknowns.len() - 1] += self.force;
-        (gradient, assembled.hessian.dense().select_rows(&self.unknowns).select_columns(&self.unknowns))
+        gradient
     }
 
     fn length(&self, x: &DVector<f64>) -> f64 {
@@ -138,6 +151,41 @@ impl Integrator<'_> {
 
     fn kinetic(&self, v: &DVector<f64>) -> f64 {
         0.5 * v.iter().zip(self.masses.iter()).map(|(v, m)| m * v * v).sum::<f64>()
+    }
+
+    /// The residual of a step of `h` from (x0, v0), Π0 = Π(x0), at the increment `delta` of the
+    /// unknowns, and its Jacobian in `delta` (see the module's docs).
+    fn residual(
+        &self,
+        x0: &DVector<f64>,
+        v0: &DVector<f64>,
+        potential0: f64,
+        h: f64,
+        delta: &DVector<f64>,
+    ) -> (DVector<f64>, DMatrix<f64>) {
+        let inertia = &self.masses * (2.0 / (h * h));
+        let (mut x1, mut mid) = (x0.clone(), x0.clone());
+        add_at(&mut x1, &self.unknowns, delta);
+        add_at(&mut mid, &self.unknowns, &(delta * 0.5));
+        let (gradient, hessian) = self.derivatives(&mid);
+        let mut jacobian = &hessian * 0.5 + &self.damping / h;
+        for (k, m) in inertia.iter().enumerate() {
+            jacobian[(k, k)] += m;
+        }
+        let squared = delta.norm_squared();
+        let discrete = if squared > 0.0 {
+            let at_end = self.model.assemble(&positions_of(&x1));
+            let end_gradient = self.gradient_of(&at_end.gradient);
+            let kappa =
+                (at_end.energies.total() + self.force * x1[self.driven] - potential0 - gradient.dot(delta)) / squared;
+            let kappa_gradient = (&end_gradient - &gradient - &hessian * delta * 0.5 - delta * (2.0 * kappa)) / squared;
+            jacobian += DMatrix::identity(delta.len(), delta.len()) * kappa + delta * kappa_gradient.transpose();
+            &gradient + delta * kappa
+        } else {
+            gradient
+        };
+        let residual = (delta - v0 * h).component_mul(&inertia) + discrete + &self.damping * delta / h;
+        (residual, jacobian)
     }
 
     /// One step of `h` from (x0, v0) with Π0 = Π(x0): the new coordinates and velocities, and
@@ -150,26 +198,10 @@ impl Integrator<'_> {
         h: f64,
     ) -> Option<(DVector<f64>, DVector<f64>, f64)> {
         let mut delta = v0 * h;
-        let inertia = &self.masses * (2.0 / (h * h));
         let balance_tol = BALANCE_REL_TOL * (potential0.abs() + self.kinetic(v0)).max(1.0);
         for _ in 0..MAX_NEWTON_ITERATIONS {
             self.newton_iterations += 1;
-            let (mut x1, mut mid) = (x0.clone(), x0.clone());
-            add_at(&mut x1, &self.unknowns, &delta);
-            add_at(&mut mid, &self.unknowns, &(&delta * 0.5));
-            let (gradient, hessian) = self.derivatives(&mid);
-            let squared = delta.norm_squared();
-            let discrete = if squared > 0.0 {
-                let correction = (self.potential(&x1) - potential0 - gradient.dot(&delta)) / squared;
-                &gradient + &delta * correction
-            } else {
-                gradient
-            };
-            let residual = (&delta - v0 * h).component_mul(&inertia) + discrete + &self.damping * &delta / h;
-            let mut jacobian = hessian * 0.5 + &self.damping / h;
-            for (k, m) in inertia.iter().enumerate() {
-                jacobian[(k, k)] += m;
-            }
+            let (residual, jacobian) = self.residual(x0, v0, potential0, h, &delta);
             let correction = jacobian.lu().solve(&(-&residual))?;
             if !correction.iter().all(|c| c.is_finite()) {
                 return None;
@@ -301,5 +333,82 @@ pub fn snap(
         newton_iterations: integrator.newton_iterations,
         stopped_at,
         smallest_step,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::{Design, SimulationTable};
+    use crate::pattern::MorphCell;
+    use crate::simulation::SimulationSpec;
+    use crate::simulation::model::coordinates_of;
+
+    /// Central-difference step on the increment Δ (mm).
+    const FD_STEP: f64 = 1e-6;
+    /// Agreement with central differences, relative to the Jacobian's largest entry.
+    const FD_REL_TOL: f64 = 1e-7;
+
+    /// A step's Jacobian is its residual's derivative in Δ: central differences of the residual
+    /// agree with it, and not with the midpoint stiffness alone, the discrete gradient's terms
+    /// mattering over a step of a few tenths of a millimetre on the bent cell.
+    #[test]
+    fn a_steps_jacobian_matches_central_differences_of_its_residual() {
+        let design = Design::default_design();
+        let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\nloading = \"force\"";
+        let table: SimulationTable = toml::from_str(keys).unwrap();
+        let spec = SimulationSpec::from_table(&table, &design).unwrap();
+        let model = BarHingeModel::new(&design, &spec);
+        let Supports { mut free, driven, origin } = Supports::corners(&model);
+        let driven = driven[0].0;
+        free.push(driven);
+        let n = free.len();
+        let cell = MorphCell::of(design.pattern());
+        let mut positions = model.mesh().rigid_positions(&cell, &cell.at(0.2));
+        for (k, p) in positions.iter_mut().enumerate() {
+            let t = k as f64;
+            *p += Vector3::new((0.7 * t).sin(), (1.3 * t).cos(), (0.4 * t).sin()) * 0.3;
+        }
+        let x0 = coordinates_of(&positions);
+        let masses = DVector::from_element(n, 1e-8);
+        let damping = DMatrix::identity(n, n) * 1e-4;
+        let integrator = Integrator {
+            model: &model,
+            unknowns: free,
+            driven,
+            origin,
+            force: 8.0,
+            masses,
+            damping,
+            tolerance: 1e-9,
+            newton_iterations: 0,
+        };
+        let v0 = DVector::from_fn(n, |k, _| 3e3 * (0.7 * k as f64).sin());
+        let (h, potential0) = (2.5e-5, integrator.potential(&x0));
+        let delta = DVector::from_fn(n, |k, _| 0.1 * (1.3 * k as f64).cos());
+        let (_, jacobian) = integrator.residual(&x0, &v0, potential0, h, &delta);
+        let midpoint = {
+            let mut mid = x0.clone();
+            add_at(&mut mid, &integrator.unknowns, &(&delta * 0.5));
+            let mut stiffness = integrator.derivatives(&mid).1 * 0.5 + &integrator.damping / h;
+            for (k, m) in integrator.masses.iter().enumerate() {
+                stiffness[(k, k)] += m * 2.0 / (h * h);
+            }
+            stiffness
+        };
+        let scale = jacobian.amax();
+        let (mut exact_error, mut midpoint_error) = (0.0f64, 0.0f64);
+        for j in 0..n {
+            let (mut plus, mut minus) = (delta.clone(), delta.clone());
+            plus[j] += FD_STEP;
+            minus[j] -= FD_STEP;
+            let column = (integrator.residual(&x0, &v0, potential0, h, &plus).0
+                - integrator.residual(&x0, &v0, potential0, h, &minus).0)
+                / (2.0 * FD_STEP);
+            exact_error = exact_error.max((&column - jacobian.column(j)).amax());
+            midpoint_error = midpoint_error.max((&column - midpoint.column(j)).amax());
+        }
+        assert!(exact_error <= FD_REL_TOL * scale, "{exact_error:e} against {scale:e}");
+        assert!(midpoint_error > 100.0 * FD_REL_TOL * scale, "the midpoint stiffness alone: {midpoint_error:e}");
     }
 }

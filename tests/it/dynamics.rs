@@ -60,6 +60,22 @@ fn without_damping_the_snap_conserves_energy() {
     assert!(snap.samples.iter().enumerate().all(|(k, s)| (s.time - k as f64 / 2000.0).abs() < 1e-12));
 }
 
+/// Steps of 2.5e-5 s, undamped: the cell folds past its reverted state, its creases near flat,
+/// where Newton's method on the midpoint stiffness alone cycled or converged linearly, and the
+/// integration stopped at 19.17 ms with its steps halved down to 4e-29 s. With the residual's
+/// exact Jacobian it runs to the end and conserves energy.
+#[test]
+fn the_snap_runs_to_the_end_where_the_potential_is_far_from_quadratic_over_a_step() {
+    let (_, run) = run(&format!("{}[dynamics]\nduration = 0.02\ntime_step = 2.5e-5", fig4("force")));
+    let snap = snap_of(&run);
+    assert_eq!(snap.stopped_at, None, "smallest step {:e} s", snap.smallest_step);
+    assert_eq!(snap.samples.len(), 41);
+    let (_, length) = snap.turns.expect("the cell turns back");
+    assert!(length < 11.0, "past the reverted state: L = {length} mm");
+    let peak_kinetic = snap.samples.iter().map(|s| s.kinetic).fold(0.0, f64::max);
+    assert!(snap.energy_error <= ENERGY_CONSERVATION_TOL, "{:e} of {peak_kinetic} N*mm", snap.energy_error);
+}
+
 #[test]
 fn with_damping_the_cell_settles_where_the_static_path_carries_the_force() {
     let damped = format!("{}[dynamics]\nduration = 0.05\ntime_step = 2e-5\nmass_damping = 1000", fig4("force"));
