@@ -18,8 +18,10 @@
 //! `∇κ = (∇Π(x1) − ∇Π(x_mid) − ½ ∇²Π(x_mid) Δ − 2κΔ) / |Δ|²`. The midpoint stiffness alone, which
 //! leaves out the last two terms, converged only linearly, or not at all, where the potential is
 //! far from quadratic over a step: the Fig. 4 cell past its reverted state, its creases near
-//! folding flat, with time steps of 2.5e-5 s, halved down to 4e-29 s in vain. A step that does
-//! not converge is halved, and the step grows back after each success.
+//! folding flat, with time steps of 2.5e-5 s, halved down to 4e-29 s in vain. Each correction is
+//! shortened until it lowers the residual, since across a kink of the potential's Hessian (a band
+//! going slack) full corrections can alternate between two points. A step that does not converge
+//! is halved, and the step grows back after each success.
 //!
 //! Masses are the layers' weights lumped at the nodes (the same integration as `gravity`),
 //! divided by g. Units: N, mm, s and tonnes (1 N = 1 t·mm/s²).
@@ -37,6 +39,9 @@ const MAX_NEWTON_ITERATIONS: usize = 30;
 /// residual, the energy it could still leave unbalanced, is below this fraction of the step's
 /// energy scale (its potential and kinetic energy, at least 1 N·mm): near round-off.
 const BALANCE_REL_TOL: f64 = 1e-13;
+/// The shortest fraction of a Newton correction tried before the step is given up: ten
+/// halvings, each of which failed to lower the residual.
+const MIN_CORRECTION_FRACTION: f64 = 1e-3;
 /// Times a time step may be halved in a row before the integration stops.
 const MAX_HALVINGS: u32 = 16;
 /// Time steps allowed per nominal step of the duration, halvings included.
@@ -199,21 +204,35 @@ impl Integrator<'_> {
     ) -> Option<(DVector<f64>, DVector<f64>, f64)> {
         let mut delta = v0 * h;
         let balance_tol = BALANCE_REL_TOL * (potential0.abs() + self.kinetic(v0)).max(1.0);
+        let (mut residual, mut jacobian) = self.residual(x0, v0, potential0, h, &delta);
         for _ in 0..MAX_NEWTON_ITERATIONS {
             self.newton_iterations += 1;
-            let (residual, jacobian) = self.residual(x0, v0, potential0, h, &delta);
             let correction = jacobian.lu().solve(&(-&residual))?;
             if !correction.iter().all(|c| c.is_finite()) {
                 return None;
             }
-            delta += &correction;
             if correction.amax() < self.tolerance && correction.dot(&residual).abs() < balance_tol {
+                delta += &correction;
                 let mut x1 = x0.clone();
                 add_at(&mut x1, &self.unknowns, &delta);
                 let v1 = &delta * (2.0 / h) - v0;
                 let dissipated = delta.dot(&(&self.damping * &delta)) / h;
                 return Some((x1, v1, dissipated));
             }
+            // The correction, shortened until it lowers the residual: across a kink of the
+            // potential's Hessian (a band going slack) full corrections can cycle.
+            let mut fraction = 1.0;
+            (delta, residual, jacobian) = loop {
+                let trial = &delta + &correction * fraction;
+                let (trial_residual, trial_jacobian) = self.residual(x0, v0, potential0, h, &trial);
+                if trial_residual.norm() < residual.norm() {
+                    break (trial, trial_residual, trial_jacobian);
+                }
+                if fraction < MIN_CORRECTION_FRACTION {
+                    return None;
+                }
+                fraction *= 0.5;
+            };
         }
         None
     }

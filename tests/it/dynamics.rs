@@ -76,6 +76,21 @@ fn the_snap_runs_to_the_end_where_the_potential_is_far_from_quadratic_over_a_ste
     assert!(snap.energy_error <= ENERGY_CONSERVATION_TOL, "{:e} of {peak_kinetic} N*mm", snap.energy_error);
 }
 
+/// Steps of 3e-5 s with α = 300 1/s: at 9.15 mm, past the reverted state, full Newton
+/// corrections of 0.037 mm alternated between two points for the 30 iterations allowed, however
+/// far the step was halved, and the integration stopped at 27.6 ms. Each correction is now
+/// shortened until it lowers the residual, and the snap runs to the end, its energy balanced.
+#[test]
+fn the_snap_runs_to_the_end_where_full_newton_corrections_cycle() {
+    let keys = format!("{}[dynamics]\nduration = 0.03\ntime_step = 3e-5\nmass_damping = 300", fig4("force"));
+    let (_, run) = run(&keys);
+    let snap = snap_of(&run);
+    assert_eq!(snap.stopped_at, None, "smallest step {:e} s", snap.smallest_step);
+    assert_eq!(snap.samples.len(), 61, "0 to 30 ms at 2000 Hz");
+    assert!(snap.energy_error <= ENERGY_CONSERVATION_TOL, "{:e}", snap.energy_error);
+    assert!(snap.dissipated() > 0.0);
+}
+
 #[test]
 fn with_damping_the_cell_settles_where_the_static_path_carries_the_force() {
     let damped = format!("{}[dynamics]\nduration = 0.05\ntime_step = 2e-5\nmass_damping = 1000", fig4("force"));
