@@ -2,7 +2,8 @@
 //! decorative paper and their adhesive (SVG, DXF, PDF), the bill of materials with where each
 //! piece lies (`NAME-bom.csv`, and in `manifest.json`), the band cut list per row
 //! (`NAME-bands.csv`), the FOLD of its nets and of the assembled sheet and its stable states, its
-//! assembly guide (`NAME-assembly.pdf`) and its viewer page.
+//! assembly guide (`NAME-assembly.pdf`) and its viewer page. The states in the FOLD, the guide
+//! and the viewer are the sheet's as built: its strings at the anchor holes and of whole strands.
 
 use super::build::{BuildOptions, Format, cut_files};
 use crate::Error;
@@ -36,7 +37,8 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
             "the sheet has a single stable state in the rigid model (see `morphcut check`); nothing written. Use --force to write the file anyway".into(),
         ));
     }
-    let built = sheet_as_built(design, &model)?.analyze();
+    let built_model = sheet_as_built(design, &model)?;
+    let built = built_model.analyze();
     if built.states.len() < 2 && !options.force {
         return Err(Error::NotBistable(
             "as built, its strings at the anchor holes and of whole strands, the sheet has a single stable state (see `morphcut check`); nothing written. Use --force to write the file anyway".into(),
@@ -87,7 +89,8 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
         cut_layers = Some(layers);
     }
     if let Some(base) = base.as_ref().filter(|_| folding) {
-        let bytes = write_sheet_fold(design.name(), &model, &analysis);
+        // The stable states as built, as the guide and the viewer number them.
+        let bytes = write_sheet_fold(design.name(), &built_model, &built);
         files.push(OutputFile::new(format!("{}-sheet.fold", design.name()), "fold", "sheet", bytes));
         let angles = rest_fold_angles(&model, &pattern);
         let bytes = write_net_fold(design.name(), &pattern, &base.net, &angles);

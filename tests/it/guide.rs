@@ -374,12 +374,12 @@ fn a_long_sheets_plan_comes_in_parts_with_every_label_clear() {
     assert_eq!(labelled.len() + unlabelled, seams, "the guide counts the seams without a number");
 }
 
-/// A sheet's guide and viewer give the sheet as built, its strings at the anchor holes and of
-/// whole strands, which is what the maker tests: soft bands of one strand on the uniform 4 × 3
-/// template have 11 stable states as designed and 8 as built, and the guide's table, its test and
-/// the viewer's summary are `check`'s as built.
+/// A sheet's guide, viewer and FOLD file give the sheet as built, its strings at the anchor
+/// holes and of whole strands, which is what the maker tests: soft bands of one strand on the
+/// uniform 4 × 3 template have 11 stable states as designed and 8 as built, and the guide's
+/// table, its test, the viewer's summary and the FOLD file's frames are `check`'s as built.
 #[test]
-fn a_sheets_guide_and_viewer_give_the_sheet_as_built() {
+fn a_sheets_guide_viewer_and_fold_file_give_the_sheet_as_built() {
     if !tools_present() {
         eprintln!("skipping: qpdf and poppler-utils not installed");
         return;
@@ -399,7 +399,8 @@ fn a_sheets_guide_and_viewer_give_the_sheet_as_built() {
     let built = sheet["as_built"]["stable_states"].as_array().unwrap();
     assert_eq!((designed, built.len()), (11, 8), "the counts differ, so the guide must say which");
     let out = dir.join("out");
-    let build = morphcut(&["build", design.to_str().unwrap(), "--format", "pdf,html", "--out", out.to_str().unwrap()]);
+    let build =
+        morphcut(&["build", design.to_str().unwrap(), "--format", "pdf,html,fold", "--out", out.to_str().unwrap()]);
     assert!(build.status.success(), "{}", String::from_utf8_lossy(&build.stderr));
     let guide: Vec<String> = words(&out.join("soft-assembly.pdf")).into_iter().map(|w| w.text).collect();
     let guide = guide.join(" ");
@@ -421,4 +422,14 @@ fn a_sheets_guide_and_viewer_give_the_sheet_as_built() {
     let page = std::fs::read_to_string(out.join("soft-viewer.html")).unwrap();
     let summary = format!("{} stable states in the rigid model as built", built.len());
     assert!(page.contains(&summary) && page.contains(&format!("; {designed} as designed")), "the viewer's summary");
+    // The FOLD file's frames are the same states, numbered as the guide numbers them.
+    let fold: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("soft-sheet.fold")).unwrap()).unwrap();
+    let frames = fold["file_frames"].as_array().unwrap();
+    assert_eq!(frames.len(), built.len(), "a frame per state as built");
+    for (k, (frame, state)) in frames.iter().zip(built).enumerate() {
+        assert_eq!(frame["morphcut:reverted_rows"], state["reverted_rows"], "state {}", k + 1);
+        let title = format!("stable state {}, U = {:.6} N*mm", k + 1, state["energy"].as_f64().unwrap());
+        assert_eq!(frame["frame_title"], title.as_str());
+    }
 }
