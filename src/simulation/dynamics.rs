@@ -19,8 +19,8 @@
 //! leaves out the last two terms, converged only linearly, or not at all, where the potential is
 //! far from quadratic over a step: the Fig. 4 cell past its reverted state, its creases near
 //! folding flat, with time steps of 2.5e-5 s, halved down to 4e-29 s in vain. Each correction is
-//! shortened until it lowers the residual, since across a kink of the potential's Hessian (a band
-//! going slack) full corrections can alternate between two points. A step that does not converge
+//! shortened until it lowers the residual, since where the potential's Hessian jumps (as where a
+//! band goes slack) full corrections can alternate between two points. A step that does not converge
 //! is halved, and the step grows back after each success.
 //!
 //! Masses are the layers' weights lumped at the nodes (the same integration as `gravity`),
@@ -131,7 +131,12 @@ struct Integrator<'a> {
 impl Integrator<'_> {
     /// Π at full coordinates `x` (N·mm).
     fn potential(&self, x: &DVector<f64>) -> f64 {
-        self.model.energies(&positions_of(x)).total() + self.force * x[self.driven]
+        self.potential_with(self.model.energies(&positions_of(x)).total(), x)
+    }
+
+    /// Π at full coordinates `x` where the model's energy is `energy` (N·mm).
+    fn potential_with(&self, energy: f64, x: &DVector<f64>) -> f64 {
+        energy + self.force * x[self.driven]
     }
 
     /// ∇Π and ∇²Π on the unknowns at `x`.
@@ -181,8 +186,8 @@ impl Integrator<'_> {
         let discrete = if squared > 0.0 {
             let at_end = self.model.assemble(&positions_of(&x1));
             let end_gradient = self.gradient_of(&at_end.gradient);
-            let kappa =
-                (at_end.energies.total() + self.force * x1[self.driven] - potential0 - gradient.dot(delta)) / squared;
+            let potential1 = self.potential_with(at_end.energies.total(), &x1);
+            let kappa = (potential1 - potential0 - gradient.dot(delta)) / squared;
             let kappa_gradient = (&end_gradient - &gradient - &hessian * delta * 0.5 - delta * (2.0 * kappa)) / squared;
             jacobian += DMatrix::identity(delta.len(), delta.len()) * kappa + delta * kappa_gradient.transpose();
             &gradient + delta * kappa
@@ -219,8 +224,8 @@ impl Integrator<'_> {
                 let dissipated = delta.dot(&(&self.damping * &delta)) / h;
                 return Some((x1, v1, dissipated));
             }
-            // The correction, shortened until it lowers the residual: across a kink of the
-            // potential's Hessian (a band going slack) full corrections can cycle.
+            // The correction, shortened until it lowers the residual: where the potential's
+            // Hessian jumps (as where a band goes slack) full corrections can cycle.
             let mut fraction = 1.0;
             (delta, residual, jacobian) = loop {
                 let trial = &delta + &correction * fraction;
