@@ -99,7 +99,13 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
     if options.formats.contains(&Format::Html) {
         let name = format!("{}-viewer.html", design.name());
         let cut = base.as_ref().zip(cut_layers.as_ref()).map(|(base, layers)| (&base.anchors, layers));
-        files.push(super::view::sheet_viewer_file(design, &model, &analysis, cut, &name)?);
+        files.push(super::view::sheet_viewer_file(
+            design,
+            (&model, &analysis),
+            Some((&built_model, &built)),
+            cut,
+            &name,
+        )?);
     }
     let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("morphcut-out").join(design.name()));
     write_output(&dir, OutputKind::Build, design.name(), &files)?;

@@ -36,13 +36,14 @@ pub(super) fn cell_viewer_file(
     viewer_file(&scene, name)
 }
 
-/// The page of a sheet in the rigid model as built, its strings at the anchor holes and of whole
-/// strands (as designed where the holes cannot be cut), with the anchor holes and layers `build`
-/// has `cut` already, or cut here. `designed` is the analysis of the design's `model`.
+/// The page of a sheet in the rigid model as built (`as_built`: its model and analysis, the
+/// strings at the anchor holes and of whole strands), or as designed where the holes cannot be
+/// cut, with the anchor holes and layers `build` has `cut` already, or cut here. `designed` is
+/// the analysis of the design's `model`.
 pub(super) fn sheet_viewer_file(
     design: &Design,
-    model: &SheetModel,
-    designed: &SheetAnalysis,
+    (model, designed): (&SheetModel, &SheetAnalysis),
+    as_built: Option<(&SheetModel, &SheetAnalysis)>,
     cut: Option<(&AnchorPlan, &SheetLayers)>,
     name: &str,
 ) -> Result<OutputFile, Error> {
@@ -61,24 +62,16 @@ pub(super) fn sheet_viewer_file(
             (cut_here.0.as_ref(), cut_here.1.as_ref())
         }
     };
-    let as_built = match &anchors {
-        Ok(_) => Some(sheet_as_built(design, model)?),
-        Err(_) => None,
-    };
-    let built_analysis = as_built.as_ref().map(SheetModel::analyze);
     let locked = "rows are mode-locked: each row is expanded or reverted, and a row changes branch only where the whole sheet passes W1";
-    let (shown_model, analysis) = match (&as_built, &built_analysis) {
-        (Some(built), Some(analysis)) => (built, analysis),
-        _ => (model, designed),
-    };
-    let mut summary = vec![match &built_analysis {
-        Some(built) => format!(
+    let mut summary = vec![match as_built {
+        Some((_, built)) => format!(
             "{} stable states in the rigid model as built, the strings at the anchor holes and of whole strands; {} as designed ({locked})",
             built.states.len(),
             designed.states.len()
         ),
         None => format!("{} stable states in the rigid model as designed ({locked})", designed.states.len()),
     }];
+    let (shown_model, analysis) = as_built.unwrap_or((model, designed));
     if let Some(k) = analysis.least_energy {
         summary.push(format!("least energy: state {} at {:.4} N*mm", k + 1, analysis.states[k].energy));
     }
@@ -194,7 +187,11 @@ pub fn view(
     let file = if design.tessellation().is_sheet() {
         let model = SheetModel::of(design);
         let analysis = model.analyze();
-        sheet_viewer_file(design, &model, &analysis, None, name)?
+        // As built where the anchor holes can be cut; the page says why not where they cannot.
+        let built_model = sheet_as_built(design, &model).ok();
+        let built = built_model.as_ref().map(SheetModel::analyze);
+        let as_built = built_model.as_ref().zip(built.as_ref());
+        sheet_viewer_file(design, (&model, &analysis), as_built, None, name)?
     } else {
         let Assessment { stability, built, .. } = assess(design, settings);
         let (as_built, built_check) = built?;
