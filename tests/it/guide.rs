@@ -192,6 +192,8 @@ fn issue_16_a_sheet_has_an_assembly_guide_with_its_join_order() {
         assert_no_word_covers_another(name, &words);
         let text: Vec<&str> = words.iter().map(|w| w.text.as_str()).collect();
         let joined = text.join(" ");
+        // Both templates have as many stable states as built as designed.
+        assert!(joined.contains("stable states in the rigid model; as many as designed."), "{name}: {joined}");
         for needle in [
             "What it does",
             "Bill of materials",

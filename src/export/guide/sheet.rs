@@ -139,13 +139,14 @@ fn summary(flow: &mut Flow, input: &SheetGuideInput) {
     ];
     flow.table(&["", "value"], &table, &[30.0, flow.width() - 30.0]);
     flow.heading("What it does", 60.0);
+    let (built, designed) = (analysis.states.len(), input.analysis.states.len());
+    let designed =
+        if built == designed { "as many as designed".to_string() } else { format!("as designed, {designed}") };
     flow.paragraph(&format!(
-        "As built, its strings at the anchor holes and of whole strands, the sheet has {} stable states in the rigid \
-         model; as designed, {}. The table below and the test in step 6 are the sheet's as built. Rows are mode-locked: \
-         each row is expanded or reverted, and a row changes branch only where the whole sheet passes W1, every row at \
-         psi_max.",
-        analysis.states.len(),
-        input.analysis.states.len()
+        "As built, its strings at the anchor holes and of whole strands, the sheet has {built} stable states in the rigid \
+         model; {designed}. The table below and the test in step 6 are the sheet's as built. Rows are mode-locked: each \
+         row is expanded or reverted, and a row changes branch only where the whole sheet passes W1, every row at \
+         psi_max."
     ));
     let barrier = |to: usize| analysis.barriers.iter().find(|b| b.to == to);
     let states: Vec<Vec<String>> = analysis
