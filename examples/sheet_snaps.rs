@@ -83,7 +83,7 @@ fn jumps(run: &SimulationRun) -> String {
 /// From which length on panels that share no crease pass through each other, which the model
 /// does not prevent, and the most pairs of their triangles that cross; "none" where none do.
 fn crossings(run: &SimulationRun) -> String {
-    let crossings = run.panel_crossings();
+    let crossings: Vec<usize> = run.panel_crossings().iter().map(Vec::len).collect();
     match crossings.iter().position(|&count| count > 0) {
         Some(first) => format!(
             "from L = {:.2} mm on (up to {} triangle pairs): not physical past there",

@@ -18,23 +18,23 @@ use std::collections::HashMap;
 /// longest edge: panels that touch, as at a shared vertex, do not cross by round-off.
 const VOLUME_ROUND_OFF: f64 = 1e-12;
 
-/// How many pairs of triangles, of panels that share no crease, cross each other at
-/// `positions` (mm).
-pub fn panel_crossings(mesh: &CellMesh, positions: &[Vector3<f64>]) -> usize {
+/// The panels of every pair of triangles, of panels that share no crease, that cross each other
+/// at `positions` (mm): a pair of panels (the lower index first) per pair of triangles.
+pub fn panel_crossings(mesh: &CellMesh, positions: &[Vector3<f64>]) -> Vec<[usize; 2]> {
     let per_panel = mesh.triangles.len() / mesh.pattern.panels.len().max(1);
     let panel_of = |triangle: usize| triangle / per_panel.max(1);
     let longest =
         mesh.edges.iter().map(|edge| (positions[edge.nodes[0]] - positions[edge.nodes[1]]).norm()).fold(0.0, f64::max);
     let round_off = VOLUME_ROUND_OFF * longest.powi(3);
     let boxes: Vec<([f64; 3], [f64; 3])> = mesh.triangles.iter().map(|(t, _)| bounding_box(t, positions)).collect();
-    let mut crossings = 0;
+    let mut crossings = Vec::new();
     for (first, second) in overlapping_boxes(&boxes) {
         let (p, q) = (panel_of(first), panel_of(second));
         if p == q || share_a_crease(mesh, p, q) {
             continue;
         }
         if triangles_cross(mesh.triangles[first].0, mesh.triangles[second].0, positions, round_off) {
-            crossings += 1;
+            crossings.push([p.min(q), p.max(q)]);
         }
     }
     crossings
@@ -215,7 +215,7 @@ mod tests {
             for k in 0..=40 {
                 let s = cell.rest_s() + (cell.reverted_s() - cell.rest_s()) * k as f64 / 40.0;
                 let positions = mesh.rigid_positions(&cell, &cell.at(s));
-                assert_eq!(panel_crossings(&mesh, &positions), 0, "{scheme:?} at s = {s}");
+                assert_eq!(panel_crossings(&mesh, &positions), Vec::<[usize; 2]>::new(), "{scheme:?} at s = {s}");
             }
         }
         // Panels 0 and 2 share only the vertex O. Panel 0's far corner and centre set either
@@ -231,11 +231,12 @@ mod tests {
         let mut through = rest.clone();
         through[far_corner] = inside - normal * height;
         through[centre] = inside + normal * height;
-        assert!(panel_crossings(&mesh, &through) > 0);
+        assert!(panel_crossings(&mesh, &through).iter().all(|&pair| pair == [0, 2]));
+        assert!(!panel_crossings(&mesh, &through).is_empty());
         let mut beside = rest.clone();
         beside[far_corner] = inside + normal * 2.0 * height;
         beside[centre] = inside + normal * height;
-        assert_eq!(panel_crossings(&mesh, &beside), 0);
+        assert!(panel_crossings(&mesh, &beside).is_empty());
     }
 
     /// Rows on either branch meet without crossing: every branch pattern of rigid 3 × 2 sheets
@@ -258,7 +259,7 @@ mod tests {
                     let t = cell.rest_s() * k as f64 / 20.0;
                     let points: Vec<_> = signs.iter().map(|&sign| cell.at(sign * t)).collect();
                     let (x, _) = sheet_positions(&cell, &pattern, &points, &signs);
-                    assert_eq!(panel_crossings(&mesh, &mesh.node_positions(&x)), 0, "{signs:?} at |s| = {t}");
+                    assert!(panel_crossings(&mesh, &mesh.node_positions(&x)).is_empty(), "{signs:?} at |s| = {t}");
                 }
             }
         }

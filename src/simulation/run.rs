@@ -263,10 +263,10 @@ impl SimulationRun {
         self.increments.iter().map(|step| self.mesh.creases_folded_flat(&step.positions, within)).collect()
     }
 
-    /// How many pairs of triangles, of panels that share no crease, cross each other at each
-    /// increment ([`panel_crossings`]): states the model reaches only because it has no contact
-    /// between them.
-    pub fn panel_crossings(&self) -> Vec<usize> {
+    /// The panels of each pair of triangles, of panels that share no crease, that cross each
+    /// other at each increment ([`panel_crossings`]): states the model reaches only because it
+    /// has no contact between them.
+    pub fn panel_crossings(&self) -> Vec<Vec<[usize; 2]>> {
         self.increments.iter().map(|step| panel_crossings(&self.mesh, &step.positions)).collect()
     }
 

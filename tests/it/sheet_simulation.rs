@@ -898,6 +898,21 @@ fn states_with_panels_passing_through_each_other_are_reported() {
         if crosses {
             let warned = warned.expect("the summary warns");
             assert!(warned.contains("the model has no contact between them"), "{warned}");
+            // It names the panels that cross first by their labels on the cut pieces.
+            let named = warned.split(", first ").nth(1).and_then(|rest| rest.split(':').next()).expect("named");
+            let pairs: Vec<&str> = named.split(", ").collect();
+            assert!(!pairs.is_empty() && pairs.len() <= 4, "{named}");
+            for pair in pairs.iter().filter(|pair| !pair.ends_with("more pairs")) {
+                let labels: Vec<&str> = pair.split(" and ").collect();
+                assert_eq!(labels.len(), 2, "{pair}");
+                for label in labels {
+                    let (cell, panel) = label.split_once(' ').expect("R_C_ and the panel");
+                    let (row, column) = cell.trim_start_matches('R').split_once('C').expect("R_C_");
+                    assert!((1..=4).contains(&row.parse::<usize>().unwrap()), "{label}");
+                    assert!((1..=3).contains(&column.parse::<usize>().unwrap()), "{label}");
+                    assert!(["A1", "A2", "B1", "B2"].contains(&panel), "{label}");
+                }
+            }
             assert!(crossings[120] > 0.0, "{crossings:?}");
             let page = std::fs::read_to_string(out.join("uniform-4x3-simulation-viewer.html")).unwrap();
             assert!(
