@@ -2,7 +2,11 @@
 //! apart only by the fold hinges' contact law, and panels that share no crease passing through
 //! each other, held apart by nothing. The summary, the CSV and the viewer page each say so.
 
+use crate::pattern::{CellPanel, Tessellation};
 use crate::simulation::{SimulationRun, SimulationSpec};
+
+/// Pairs of crossing panels named; beyond, they are counted.
+const NAMED_CROSSINGS: usize = 3;
 
 /// Per increment, the panels that meet where the scene's effects hold them apart only by a
 /// contact law, or not at all.
@@ -29,5 +33,22 @@ impl PanelContacts {
             crossings: pairs.iter().map(Vec::len).collect(),
             first_crossing,
         }
+    }
+
+    /// The pairs of panels of `pattern` that cross first, by their labels on the cut pieces:
+    /// "R2C3 A2 and R3C2 A1, …", at most [`NAMED_CROSSINGS`] and then how many more.
+    pub fn first_crossing_named(&self, pattern: &Tessellation) -> String {
+        let sheet = pattern.shape != [1, 1];
+        let label = |k: usize| {
+            let face = &pattern.panels[k];
+            CellPanel { cell: face.cell, panel: face.panel }.label(sheet)
+        };
+        let first = &self.first_crossing;
+        let mut named: Vec<String> =
+            first.iter().take(NAMED_CROSSINGS).map(|&[p, q]| format!("{} and {}", label(p), label(q))).collect();
+        if first.len() > NAMED_CROSSINGS {
+            named.push(format!("{} more pairs", first.len() - NAMED_CROSSINGS));
+        }
+        named.join(", ")
     }
 }

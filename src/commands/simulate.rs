@@ -8,15 +8,12 @@ use crate::export::mesh_view::plot_frames;
 use crate::export::simulation_plot::{LoadCurve, ShareCurve, load_curves_svg};
 use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold, write_snap_fold};
 use crate::mechanics::SheetModel;
-use crate::pattern::{CellPanel, CreasePlace, fold_angle, sheet_positions};
+use crate::pattern::{CreasePlace, fold_angle, sheet_positions};
 use crate::simulation::SimulationSpec;
 use crate::simulation::{Jump, MAX_STEPS_PER_NOMINAL, Snap};
 use crate::simulation::{LeadIn, ModelKind, RigidModel, RowBranch, SimulationRun, Watch, simulate as run_scene};
 use crate::units::rad_to_deg;
 use std::path::Path;
-
-/// Pairs of crossing panels the summary names; beyond, it counts them.
-const SHOWN_CROSSINGS: usize = 3;
 
 /// The analytical (rigid) energy and force at each increment's L, for the same effects: the
 /// run itself when the rigid model answered it. On a sheet, the rigid sheet in the pattern of
@@ -464,24 +461,13 @@ fn rows_summary(run: &SimulationRun) -> String {
 fn crossings_summary(run: &SimulationRun, contacts: &PanelContacts) -> String {
     let crossings = &contacts.crossings;
     let Some(span) = counted_span(run, crossings) else { return String::new() };
-    let pattern = &run.mesh.pattern;
-    let sheet = pattern.shape != [1, 1];
-    let label = |k: usize| {
-        let face = &pattern.panels[k];
-        CellPanel { cell: face.cell, panel: face.panel }.label(sheet)
-    };
-    let first = &contacts.first_crossing;
-    let mut named: Vec<String> =
-        first.iter().take(SHOWN_CROSSINGS).map(|&[p, q]| format!("{} and {}", label(p), label(q))).collect();
-    if first.len() > SHOWN_CROSSINGS {
-        named.push(format!("{} more pairs", first.len() - SHOWN_CROSSINGS));
-    }
+    let sheet = run.mesh.pattern.shape != [1, 1];
     format!(
         "  WARNING: panels that share no crease pass through each other {span}, up to {} pairs of their triangles, \
          first {}: the model has no contact between them, so those states are not ones the real {} reaches (column \
          panel_crossings)\n",
         crossings.iter().max().copied().unwrap_or(0),
-        named.join(", "),
+        contacts.first_crossing_named(&run.mesh.pattern),
         if sheet { "sheet" } else { "cell" }
     )
 }

@@ -121,10 +121,11 @@ pub(super) fn simulation_viewer_file(
     let crossings = &contacts.crossings;
     if let Some(first) = crossings.iter().position(|&count| count > 0) {
         summary.push(format!(
-            "WARNING: panels that share no crease pass through each other at {} increments, from L = {:.3} mm: \
+            "WARNING: panels that share no crease pass through each other at {} increments, from L = {:.3} mm, first {}: \
              the model has no contact between them, so those states are not physical (the simulation's CSV counts them)",
             crossings.iter().filter(|&&count| count > 0).count(),
-            run.increments[first].length
+            run.increments[first].length,
+            contacts.first_crossing_named(&run.mesh.pattern)
         ));
     }
     let page = simulation_scene(&SimulationViewInput {

@@ -919,6 +919,7 @@ fn states_with_panels_passing_through_each_other_are_reported() {
                 page.contains("WARNING: panels that share no crease pass through each other"),
                 "the page says so too"
             );
+            assert!(page.contains(&format!(", first {named}: the model")), "and names the same panels");
             let first = crossings.iter().position(|&count| count > 0.0).unwrap();
             assert!(warned.contains(&format!("from {first} (L = ")), "{warned}");
             let marked =
