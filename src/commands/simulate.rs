@@ -461,14 +461,13 @@ fn rows_summary(run: &SimulationRun) -> String {
 fn crossings_summary(run: &SimulationRun, contacts: &PanelContacts) -> String {
     let crossings = &contacts.crossings;
     let Some(span) = counted_span(run, crossings) else { return String::new() };
-    let sheet = run.mesh.pattern.shape != [1, 1];
     format!(
         "  WARNING: panels that share no crease pass through each other {span}, up to {} pairs of their triangles, \
          first {}: the model has no contact between them, so those states are not ones the real {} reaches (column \
          panel_crossings)\n",
         crossings.iter().max().copied().unwrap_or(0),
         contacts.first_crossing_named(&run.mesh.pattern),
-        if sheet { "sheet" } else { "cell" }
+        if run.mesh.pattern.shape == [1, 1] { "cell" } else { "sheet" }
     )
 }
 
