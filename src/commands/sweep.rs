@@ -5,7 +5,7 @@
 
 use super::Progress;
 use crate::Error;
-use crate::design::{Design, DesignFile};
+use crate::design::{Design, DesignError, DesignFile};
 use crate::export::phase_map::{MapAxis, MapCell, PhaseMap, phase_map_svg};
 use crate::export::{OutputFile, OutputKind, write_output};
 use crate::mechanics::{AnalysisSettings, analyze};
@@ -71,7 +71,32 @@ fn grid_value(from: f64, to: f64, t: f64) -> f64 {
     format!("{value:.*e}", GRID_SIGNIFICANT_DIGITS - 1).parse().unwrap_or(value)
 }
 
-/// One grid point's result; `None` where the design is invalid there.
+/// One grid point's result, or where the design is invalid there, why: [`PointResult`] or
+/// [`InvalidPoint`].
+pub type Point = Result<PointResult, InvalidPoint>;
+
+/// Why a grid point has no result: the design's problems there, as `check` would name them
+/// (`pattern.rest_psi = 95°: must be below psi_max …`), on one line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InvalidPoint(pub String);
+
+impl InvalidPoint {
+    fn of(error: &DesignError) -> InvalidPoint {
+        let problems = match error {
+            DesignError::Invalid(problems) => problems.iter().map(ToString::to_string).collect(),
+            DesignError::Syntax(_) => vec![error.to_string()],
+        };
+        // One CSV field: every run of white space, line breaks included, a single space.
+        InvalidPoint(problems.join("; ").split_whitespace().collect::<Vec<_>>().join(" "))
+    }
+
+    /// The reason as one CSV field, quoted (RFC 4180): it holds commas and may hold quotes.
+    fn csv_field(&self) -> String {
+        format!("\"{}\"", self.0.replace('"', "\"\""))
+    }
+}
+
+/// One grid point's analysis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointResult {
     /// Whether the cell snaps; for a sheet, whether it holds more than one state.
@@ -129,12 +154,7 @@ fn set_key(table: &mut toml::Table, key: &str, value: f64) -> Result<(), String>
 }
 
 /// Evaluates the grid over `axes` (one or two) for the design in `source`.
-pub fn sweep_grid(
-    source: &str,
-    name: &str,
-    axes: &[Axis],
-    progress: Progress,
-) -> Result<Vec<Option<PointResult>>, Error> {
+pub fn sweep_grid(source: &str, name: &str, axes: &[Axis], progress: Progress) -> Result<Vec<Point>, Error> {
     let base: toml::Table = toml::from_str(source).map_err(|err| Error::Design {
         path: name.into(),
         source: crate::design::DesignError::Syntax(err.to_string()),
@@ -166,29 +186,35 @@ pub fn sweep_grid(
     }
     let count: usize = axes.iter().map(|a| a.values.len()).product();
     let done = std::sync::atomic::AtomicUsize::new(0);
+    let point = |index: usize| -> Point {
+        let mut table = base.clone();
+        let mut rest = index;
+        for axis in axes.iter().rev() {
+            let k = rest % axis.values.len();
+            rest /= axis.values.len();
+            // Every key was set on the probe above, so this cannot fail; say so if it does.
+            set_key(&mut table, &axis.key, axis.values[k]).map_err(InvalidPoint)?;
+        }
+        let file = toml::Value::Table(table)
+            .try_into::<DesignFile>()
+            .map_err(|err| InvalidPoint::of(&DesignError::Syntax(err.message().to_string())))?;
+        let design = Design::from_file(file, name).map_err(|err| InvalidPoint::of(&err))?;
+        let result = if design.tessellation().is_sheet() {
+            PointResult::of_sheet(&design)
+        } else {
+            PointResult::of_cell(&design)
+        };
+        // A point whose analysis is not finite lies outside the model.
+        if result.barrier.iter().flatten().chain(&result.force).all(|v| v.is_finite()) {
+            Ok(result)
+        } else {
+            Err(InvalidPoint("the analysis gives a number that is not finite here".into()))
+        }
+    };
     let results = (0..count)
         .into_par_iter()
         .map(|index| {
-            let mut table = base.clone();
-            let mut rest = index;
-            for axis in axes.iter().rev() {
-                let k = rest % axis.values.len();
-                rest /= axis.values.len();
-                set_key(&mut table, &axis.key, axis.values[k]).ok()?;
-            }
-            let result = toml::Value::Table(table)
-                .try_into::<DesignFile>()
-                .ok()
-                .and_then(|file| Design::from_file(file, name).ok())
-                .map(|design| {
-                    if design.tessellation().is_sheet() {
-                        PointResult::of_sheet(&design)
-                    } else {
-                        PointResult::of_cell(&design)
-                    }
-                })
-                // A point whose analysis is not finite lies outside the model: an empty row.
-                .filter(|r| r.barrier.iter().flatten().chain(&r.force).all(|v| v.is_finite()));
+            let result = point(index);
             progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, count);
             result
         })
@@ -198,14 +224,14 @@ pub fn sweep_grid(
 
 /// The grid as CSV: a column per varied key, then the verdict, barriers and force extremes (for a
 /// `sheet`, whether it is multistable, its count of states and the barriers to the state reached
-/// first); invalid points have empty result columns, and points with no barrier empty barrier
-/// columns.
-pub fn to_csv(axes: &[Axis], results: &[Option<PointResult>], sheet: bool) -> String {
+/// first), and last why the design is invalid there; invalid points have empty result columns,
+/// valid ones an empty last column, and points with no barrier empty barrier columns.
+pub fn to_csv(axes: &[Axis], results: &[Point], sheet: bool) -> String {
     let mut out = axes.iter().map(|a| a.key.clone()).collect::<Vec<_>>().join(",");
     out += if sheet {
-        ",multistable,stable_states,barrier_forward,barrier_reverse\n"
+        ",multistable,stable_states,barrier_forward,barrier_reverse,invalid\n"
     } else {
-        ",bistable,barrier_forward,barrier_reverse,force_min,force_max\n"
+        ",bistable,barrier_forward,barrier_reverse,force_min,force_max,invalid\n"
     };
     for (index, result) in results.iter().enumerate() {
         let mut rest = index;
@@ -216,12 +242,14 @@ pub fn to_csv(axes: &[Axis], results: &[Option<PointResult>], sheet: bool) -> St
         }
         let keys: Vec<String> = coords.iter().map(|v| format!("{v}")).collect();
         // No barrier, no number: empty barrier columns, not a height of zero.
+        // A force that rounds to zero writes 0.000000000, not -0.000000000.
+        let force = |f: f64| format!("{:.9}", if f.abs() < 5e-10 { 0.0 } else { f });
         let barriers = |r: &PointResult| r.barrier.map_or(",".to_string(), |[f, b]| format!("{f:.9},{b:.9}"));
         let tail = match result {
-            Some(r) if sheet => format!("{},{},{}", r.bistable, r.states, barriers(r)),
-            Some(r) => format!("{},{},{:.9},{:.9}", r.bistable, barriers(r), r.force[0], r.force[1]),
-            None if sheet => ",,,".to_string(),
-            None => ",,,,".to_string(),
+            Ok(r) if sheet => format!("{},{},{},", r.bistable, r.states, barriers(r)),
+            Ok(r) => format!("{},{},{},{},", r.bistable, barriers(r), force(r.force[0]), force(r.force[1])),
+            Err(why) if sheet => format!(",,,,{}", why.csv_field()),
+            Err(why) => format!(",,,,,{}", why.csv_field()),
         };
         out += &format!("{},{tail}\n", keys.join(","));
     }
@@ -249,19 +277,14 @@ fn axis_label(key: &str) -> String {
 }
 
 /// The phase map of the grid: its axes with their units, a cell per point.
-pub fn phase_map(
-    axes: &[Axis],
-    results: &[Option<PointResult>],
-    design_point: Option<&[f64]>,
-    sheet: bool,
-) -> Result<String, Error> {
+pub fn phase_map(axes: &[Axis], results: &[Point], design_point: Option<&[f64]>, sheet: bool) -> Result<String, Error> {
     let axis = |axis: &Axis| MapAxis { label: axis_label(&axis.key), values: axis.values.clone() };
     let cells = results
         .iter()
         .map(|result| match result {
-            None => MapCell::Invalid,
-            Some(r) if r.bistable => MapCell::Bistable(r.barrier.map(|[forward, _]| forward)),
-            Some(_) => MapCell::Monostable,
+            Err(_) => MapCell::Invalid,
+            Ok(r) if r.bistable => MapCell::Bistable(r.barrier.map(|[forward, _]| forward)),
+            Ok(_) => MapCell::Monostable,
         })
         .collect();
     let map = PhaseMap {
@@ -334,10 +357,15 @@ pub fn sweep(
     ];
     write_output(dir, OutputKind::Sweep, design.name(), &files)?;
     let bistable = results.iter().flatten().filter(|r| r.bistable).count();
-    let invalid = results.iter().filter(|r| r.is_none()).count();
+    let invalid = results.iter().filter(|r| r.is_err()).count();
     let (many, one) = if sheet { ("multistable", "with one state") } else { ("bistable", "monostable") };
+    // The first invalid point's reason, so that a sweep of gaps says why without the CSV.
+    let why = match results.iter().find_map(|r| r.as_ref().err()) {
+        Some(InvalidPoint(reason)) => format!(" (the CSV's column invalid says why; the first: {reason})"),
+        None => String::new(),
+    };
     let text = format!(
-        "morphcut sweep: {} points in {:.2} s: {bistable} {many}, {} {one}, {invalid} invalid\nwrote sweep.csv and phase-map.svg to {}\n",
+        "morphcut sweep: {} points in {:.2} s: {bistable} {many}, {} {one}, {invalid} invalid{why}\nwrote sweep.csv and phase-map.svg to {}\n",
         results.len(),
         elapsed.as_secs_f64(),
         results.len() - bistable - invalid,
@@ -349,6 +377,14 @@ pub fn sweep(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An invalid point's reason is one CSV field: quoted, its quotes doubled, its lines joined.
+    #[test]
+    fn an_invalid_points_reason_is_one_csv_field() {
+        let error = DesignError::Syntax("unknown key \"k\", line 2\n  |\n2 | k = 1".into());
+        let field = InvalidPoint::of(&error).csv_field();
+        assert_eq!(field, r#""unknown key ""k"", line 2 | 2 | k = 1""#);
+    }
 
     #[test]
     fn an_axis_reads_as_its_steps_and_ends_where_it_was_told() {

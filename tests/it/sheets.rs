@@ -427,7 +427,10 @@ fn sweep_analyses_the_sheet_at_every_point() {
     assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("strings.rest_length,multistable,stable_states,barrier_forward,barrier_reverse"));
+    assert_eq!(
+        lines.next(),
+        Some("strings.rest_length,multistable,stable_states,barrier_forward,barrier_reverse,invalid")
+    );
     let mut counts = Vec::new();
     for line in lines {
         let fields: Vec<&str> = line.split(',').collect();

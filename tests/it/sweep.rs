@@ -19,8 +19,27 @@ fn sweep(name: &str, vary: &[&str]) -> (Output, Vec<Vec<String>>) {
     }
     let output = morphcut(&args);
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap_or_default();
-    let rows = csv.lines().map(|l| l.split(',').map(String::from).collect()).collect();
+    let rows = csv.lines().map(fields).collect();
     (output, rows)
+}
+
+/// The fields of one CSV line (RFC 4180): a quoted field may hold commas and doubled quotes.
+fn fields(line: &str) -> Vec<String> {
+    let (mut fields, mut field, mut quoted, mut chars) = (Vec::new(), String::new(), false, line.chars().peekable());
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                field.push('"');
+                chars.next();
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => fields.push(std::mem::take(&mut field)),
+            _ => field.push(c),
+        }
+    }
+    assert!(!quoted, "a quoted field ends on its line: {line}");
+    fields.push(field);
+    fields
 }
 
 fn limits() -> (f64, f64) {
@@ -42,7 +61,7 @@ fn the_swept_boundary_is_checks_limit() {
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     assert_eq!(
         rows[0],
-        ["strings.rest_length", "bistable", "barrier_forward", "barrier_reverse", "force_min", "force_max"]
+        ["strings.rest_length", "bistable", "barrier_forward", "barrier_reverse", "force_min", "force_max", "invalid"]
     );
     assert_eq!(rows.len(), 802);
     // The grid's values read as typed steps of 0.0025 mm, not with the round-off of adding them.
@@ -55,6 +74,7 @@ fn the_swept_boundary_is_checks_limit() {
         let barriers_given = !row[2].is_empty() && !row[3].is_empty();
         assert_eq!(row[1] == "true", barriers_given, "{row:?}");
         assert!(row[4].parse::<f64>().is_ok() && row[5].parse::<f64>().is_ok(), "{row:?}");
+        assert!(!row[4].starts_with("-0.000000000") && !row[5].starts_with("-0.000000000"), "{row:?}");
     }
     let found = boundary(&rows);
     assert!((found - max_rest).abs() < BOUNDARY_TOL * max_rest, "sweep {found}, check {max_rest}");
@@ -86,7 +106,30 @@ fn invalid_points_are_gaps_not_crashes() {
     let invalid: Vec<&Vec<String>> = rows[1..].iter().filter(|r| r[1].is_empty()).collect();
     // rest_psi >= 2 * beta = 90 is invalid: 90, 91, ..., 100.
     assert_eq!(invalid.len(), 11);
-    assert!(String::from_utf8_lossy(&output.stdout).contains("11 invalid"));
+    // Each row has every column, and an invalid one says why as `check` would, naming the key,
+    // its value and the limit; a valid one leaves the column empty.
+    for row in &rows[1..] {
+        assert_eq!(row.len(), 7, "{row:?}");
+        let why = format!("pattern.rest_psi = {}°: must be below psi_max = 2*beta = 90°", row[0]);
+        assert_eq!(row[6].starts_with(&why), row[1].is_empty(), "{row:?}");
+        assert_eq!(row[6].is_empty(), !row[1].is_empty(), "{row:?}");
+    }
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        stdout.contains("11 invalid (the CSV's column invalid says why; the first: pattern.rest_psi = 90°"),
+        "{stdout}"
+    );
+}
+
+/// A monostable cell's largest force is its rest state's zero: written 0.000000000, where it
+/// read -0.000000000 (at rest_psi = 80° and E_s = 2 MPa).
+#[test]
+fn a_force_that_rounds_to_zero_has_no_minus_sign() {
+    let (output, rows) = sweep("zero", &["pattern.rest_psi=80:85:2", "strings.modulus=2:5:2"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert_eq!(rows[1][..3], ["80", "2", "false"]);
+    assert_eq!(rows[1][6], "0.000000000", "{:?}", rows[1]);
+    assert!(rows.iter().flatten().all(|field| !field.starts_with("-0.000000000")), "{rows:?}");
 }
 
 #[test]
