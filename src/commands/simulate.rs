@@ -108,9 +108,15 @@ fn absolute_deviation(run: &SimulationRun, reference: &[Option<(f64, f64)>]) -> 
     [(du, u_scale), (df, f_scale)]
 }
 
+/// A CSV number in scientific notation, 9 decimals; zero without a sign (a negative zero would
+/// write `-0.000000000e0`, a push where there is none).
+fn sci(value: f64) -> String {
+    format!("{:.9e}", value + 0.0)
+}
+
 /// One row per increment, with how many creases are folded flat there and how many pairs of
-/// panel triangles cross (`contacts`); a sheet's adds, per row, how many of its cells are
-/// reverted. A rigid reference the sheet has not (a row parted) is left empty.
+/// panel triangles cross (`contacts`); a sheet's adds, per row (row 1 first, as the pieces
+/// number them), how many of its cells are reverted. A rigid reference the sheet has not (a row parted) is left empty.
 fn csv(
     scene: &SimulationSpec,
     run: &SimulationRun,
@@ -125,20 +131,20 @@ fn csv(
     }
     out += ",force_N,stable,jumps,rigid_energy_Nmm,rigid_force_N,creases_folded_flat,panel_crossings";
     if sheet {
-        (0..rows).for_each(|row| out += &format!(",row{row}_reverted_cells"));
+        (1..=rows).for_each(|row| out += &format!(",row{row}_reverted_cells"));
     }
     out += "\n";
     let each_contact = contacts.folded_flat.iter().zip(&contacts.crossings);
     for (n, ((step, reference), (flat, crossings))) in
         run.increments.iter().zip(reference).zip(each_contact).enumerate()
     {
-        out += &format!("{n},{:.9},{:.9e}", step.length, step.energy());
+        out += &format!("{n},{:.9},{}", step.length, sci(step.energy()));
         for &effect in &scene.effects {
-            out += &format!(",{:.9e}", step.energies[effect]);
+            out += &format!(",{}", sci(step.energies[effect]));
         }
-        out += &format!(",{:.9e},{},{}", step.force, u8::from(step.stable), step.jumps.len());
+        out += &format!(",{},{},{}", sci(step.force), u8::from(step.stable), step.jumps.len());
         out += &match reference {
-            Some((u, f)) => format!(",{u:.9e},{f:.9e}"),
+            Some((u, f)) => format!(",{},{}", sci(*u), sci(*f)),
             None => ",,".to_string(),
         };
         out += &format!(",{flat},{crossings}");
@@ -159,8 +165,12 @@ fn jumps_csv(run: &SimulationRun) -> String {
     for (n, step) in run.increments.iter().enumerate() {
         for jump in &step.jumps {
             out += &format!(
-                "{n},{:.9},{:.9e},{:.9e},{:.9e},{:.9e}\n",
-                jump.length, jump.energy_before, jump.energy_after, jump.force_before, jump.force_after
+                "{n},{:.9},{},{},{},{}\n",
+                jump.length,
+                sci(jump.energy_before),
+                sci(jump.energy_after),
+                sci(jump.force_before),
+                sci(jump.force_after)
             );
         }
     }
@@ -172,13 +182,13 @@ fn snap_csv(snap: &Snap) -> String {
     let mut out = String::from("time_s,L_mm,kinetic_Nmm,potential_Nmm,dissipated_Nmm,balance_Nmm\n");
     for s in &snap.samples {
         out += &format!(
-            "{:.9e},{:.9},{:.9e},{:.9e},{:.9e},{:.9e}\n",
-            s.time,
+            "{},{:.9},{},{},{},{}\n",
+            sci(s.time),
             s.length,
-            s.kinetic,
-            s.potential,
-            s.dissipated,
-            s.balance()
+            sci(s.kinetic),
+            sci(s.potential),
+            sci(s.dissipated),
+            sci(s.balance())
         );
     }
     out

@@ -1008,7 +1008,8 @@ fn simulate_runs_a_sheet_and_says_which_rows_snap() {
     assert!(stdout.contains("rows: at increment"), "{stdout}");
     let csv = std::fs::read_to_string(out.join("two-by-two-simulation.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    assert!(header.ends_with(",row0_reverted_cells,row1_reverted_cells"), "{header}");
+    // Rows numbered from 1, as the pieces and the summary number them.
+    assert!(header.ends_with(",row1_reverted_cells,row2_reverted_cells"), "{header}");
     let last = csv.lines().last().unwrap();
     assert!(last.ends_with(",2,2"), "every cell reverted at the end: {last}");
     // No crease of these stiff panels comes near folding flat.

@@ -384,6 +384,8 @@ fn simulate_on_the_template_scene_writes_csv_plot_and_fold_frames() {
     for column in ["panel_bending_Nmm", "force_N", "stable", "rigid_force_N"] {
         assert!(header.contains(&column), "{column}");
     }
+    // The force at rest is zero, written without a sign (it read -0.000000000e0).
+    assert!(csv.split([',', '\n']).all(|field| !field.starts_with("-0.000000000")), "{csv}");
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert_eq!(rows.len(), 121, "increments 0 to 120");
     for row in &rows {
