@@ -94,7 +94,7 @@ impl SheetBands {
         }
         let buy = &self.purchase;
         out += &format!(
-            "bands to buy,Mobilon Band {0:.0} ({0:.0} mm flat; cut open each gives {1}; cut lengths include {2:.1} mm per end for tying),{3},,,,\n",
+            "bands to buy,Mobilon Band {0:.0} latex bands ({0:.0} mm flat; cut open each gives {1}; cut lengths include {2:.1} mm per end for tying),{3},,,,\n",
             buy.flat_length,
             super::strands(buy.strands_per_band),
             self.tie_allowance,

@@ -206,6 +206,10 @@ fn issue_16_a_sheet_has_an_assembly_guide_with_its_join_order() {
         ] {
             assert!(joined.contains(needle), "{name}: '{needle}' missing");
         }
+        // The bands to buy by the name they are sold under, as the cell's guide and the BOM say.
+        assert!(joined.contains("Mobilon Band 55 latex bands (55 mm flat;"), "{name}: {joined}");
+        let bands = std::fs::read_to_string(dir.join(format!("{name}-bands.csv"))).unwrap();
+        assert!(bands.contains("bands to buy,Mobilon Band 55 latex bands (55 mm flat;"), "{name}: {bands}");
         // As many pieces and seams as the build says it cut.
         let (pieces, seams) = base_counts(&String::from_utf8_lossy(&output.stdout));
         for piece in 1..=pieces {

@@ -194,9 +194,10 @@ fn materials(flow: &mut Flow, input: &SheetGuideInput) {
     flow.table(&["layer", "material", "mm", "sheets", "pieces"], &rows, &[24.0, w - 24.0 - 48.0, 16.0, 16.0, 16.0]);
     let buy = &input.bands.purchase;
     flow.paragraph(&format!(
-        "Bands: {} Mobilon Band bands ({} mm flat; cut open, each gives {} of {} x {} mm), for the cut list in \
-         step 5.",
+        "Bands: {} Mobilon Band {} latex bands ({} mm flat; cut open, each gives {} of {} x {} mm), for the cut list \
+         in step 5.",
         buy.bands,
+        fmt(buy.flat_length, 0),
         fmt(buy.flat_length, 0),
         strands(buy.strands_per_band),
         fab.band_section[0],
