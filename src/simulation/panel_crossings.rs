@@ -241,11 +241,28 @@ mod tests {
 
     /// Rows on either branch meet without crossing: every branch pattern of rigid 3 × 2 sheets
     /// of three cells (the default; α = 75°, β = 30°, resting at 20°; and one resting at 89°,
-    /// next to ψmax), at every |s| from ψmax (s = 0) to the rest state's, each row on its
-    /// branch.
+    /// next to ψmax) and of 40 random ones (β from 5° to 85°, α between β and 89.5°, a and c
+    /// from 5 to 65 mm, resting from 5 % to 99 % of the way to ψmax), at every |s| from ψmax
+    /// (s = 0) to the rest state's, each row on its branch. (400 random cells, run once on
+    /// 3 × 3 sheets, crossed nothing either.)
     #[test]
     fn a_rigid_sheet_crosses_nothing_in_any_branch_pattern() {
-        let cells = [(60.0, 45.0, 25.0, 20.0, 60.0), (75.0, 30.0, 10.0, 40.0, 20.0), (45.5, 45.0, 25.0, 20.0, 89.0)]
+        let mut seed: u64 = 12_345;
+        let mut random = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let chosen = [(60.0, 45.0, 25.0, 20.0, 60.0), (75.0, 30.0, 10.0, 40.0, 20.0), (45.5, 45.0, 25.0, 20.0, 89.0)];
+        let random_cells: Vec<_> = (0..40)
+            .map(|_| {
+                let beta = 5.0 + 80.0 * random();
+                let alpha = beta + (89.5 - beta) * random().max(0.01);
+                (alpha, beta, 5.0 + 60.0 * random(), 5.0 + 60.0 * random(), 2.0 * beta * (0.05 + 0.94 * random()))
+            })
+            .collect();
+        let cells = chosen
+            .into_iter()
+            .chain(random_cells)
             .map(|(alpha, beta, a, c, psi)| MorphCell::new(deg_to_rad(alpha), deg_to_rad(beta), a, c, deg_to_rad(psi)));
         let rows = 3;
         let pattern = Tessellation::sheet(rows, 2);
