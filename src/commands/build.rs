@@ -131,17 +131,22 @@ pub(super) fn written(files: &[OutputFile], dir: &Path) -> String {
     format!("\nwrote {} files to {}\n", files.len() + 1, dir.display())
 }
 
-/// What the analysis says, before anything is written: the two models' verdicts, the holes,
-/// the clearance and its warning.
-pub(super) fn verdicts(design: &Design, ideal: &Stability, built: &Stability, as_built: &AsBuilt) -> String {
-    let AsBuilt { fabrication, bom, clearance, .. } = as_built;
-    let barrier = |check: &Stability| match &check.barrier {
+/// Whether `check` snaps, and how hard: its barriers and peak push.
+pub(super) fn snap_verdict(check: &Stability) -> String {
+    match &check.barrier {
         Some(b) => format!(
             "bistable, barrier {:.3} N*mm forward / {:.3} N*mm reverse, peak push {:.3} N",
             b.forward, b.reverse, -check.force_min.value
         ),
         None => "NOT bistable".to_string(),
-    };
+    }
+}
+
+/// What the analysis says, before anything is written: the two models' verdicts, the holes,
+/// the clearance and its warning.
+pub(super) fn verdicts(design: &Design, ideal: &Stability, built: &Stability, as_built: &AsBuilt) -> String {
+    let AsBuilt { fabrication, bom, clearance, .. } = as_built;
+    let barrier = snap_verdict;
     let anchors = &fabrication.anchors;
     let mut summary = format!("morphcut build: {}\n", design.name());
     summary += &format!("  corner-anchored model: {}\n", barrier(ideal));

@@ -11,8 +11,8 @@ use crate::export::viewer::{
     write_viewer,
 };
 use crate::export::{OutputFile, OutputKind, write_output};
-use crate::layers::{AnchorPlan, AsBuilt, SheetLayers, sheet_anchors, sheet_as_built, sheet_layers};
-use crate::mechanics::{AnalysisSettings, SheetAnalysis, SheetModel, Stability};
+use crate::layers::{AnchorPlan, AsBuilt, FabricationError, SheetLayers, sheet_anchors, sheet_as_built, sheet_layers};
+use crate::mechanics::{AnalysisSettings, EnergyModel, SheetAnalysis, SheetModel, Stability};
 use crate::pattern::Tessellation;
 use crate::simulation::{SimulationRun, SimulationSpec};
 use std::path::Path;
@@ -30,7 +30,30 @@ pub(super) fn cell_viewer_file(
         summary: verdicts.lines().skip(1).map(|line| line.trim().to_string()).collect(),
         model: &as_built.model,
         stability: built_check,
-        fabrication: &as_built.fabrication,
+        fabrication: Some(&as_built.fabrication),
+        fab: design.fabrication(),
+    });
+    viewer_file(&scene, name)
+}
+
+/// The page of the cell as designed, where it cannot be cut (`why`): its panels bare and its
+/// strings between the far corners, as the paper's model has them, analysed as `designed`.
+fn designed_cell_viewer_file(
+    design: &Design,
+    designed: &Stability,
+    why: &FabricationError,
+    name: &str,
+) -> Result<OutputFile, Error> {
+    let model = EnergyModel::of(design);
+    let scene = cell_scene(&CellViewInput {
+        title: format!("{}: Morph origami-string cell, as designed", design.name()),
+        summary: vec![
+            format!("corner-anchored model: {}", super::build::snap_verdict(designed)),
+            format!("panels drawn bare and strings between the far corners: the cell cannot be cut ({why})"),
+        ],
+        model: &model,
+        stability: designed,
+        fabrication: None,
         fab: design.fabrication(),
     });
     viewer_file(&scene, name)
@@ -195,9 +218,19 @@ pub fn view(
         sheet_viewer_file(design, (&model, &analysis), as_built, None, name)?
     } else {
         let Assessment { stability, built, .. } = assess(design, settings);
-        let (as_built, built_check) = built?;
-        let verdicts = super::build::verdicts(design, &stability, &built_check, &as_built);
-        cell_viewer_file(design, &as_built, &built_check, &verdicts, name)?
+        match built {
+            Ok((as_built, built_check)) => {
+                let verdicts = super::build::verdicts(design, &stability, &built_check, &as_built);
+                cell_viewer_file(design, &as_built, &built_check, &verdicts, name)?
+            }
+            // A cell that cannot be cut can still be turned as designed; the page says why.
+            Err(Error::Fabrication(why)) => {
+                writeln!(out, "note: the page shows the cell as designed, its panels bare: it cannot be cut ({why})")
+                    .map_err(|source| Error::Io { path: "<stdout>".into(), source })?;
+                designed_cell_viewer_file(design, &stability, &why, name)?
+            }
+            Err(err) => return Err(err),
+        }
     };
     write_page(design, path, file, out)
 }

@@ -368,6 +368,56 @@ fn view_writes_the_page_alone_and_only_to_an_html_file() {
     assert_eq!(std::fs::read_to_string(&outside).unwrap(), "mine");
 }
 
+/// A cell that cannot be cut, its bands too short for one strand, is still shown as designed:
+/// its panels bare, its strings between the far corners, its stable states those of `check`'s
+/// corner-anchored model; the page and the command say why. `view` refused it before (exit 2).
+#[test]
+fn a_cell_that_cannot_be_cut_is_shown_as_designed_and_says_why() {
+    let dir = scratch("uncut");
+    let design = dir.join("short-bands.toml");
+    let template = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/prototype.toml")).unwrap();
+    std::fs::write(&design, format!("{template}\n[fabrication]\nband_flat_length = 15\n")).unwrap();
+    let page_path = dir.join("cell.html");
+    let output = morphcut(&["view", design.to_str().unwrap(), "--out", page_path.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+    let why = "fabrication.band_flat_length = 15 mm: cut open, a band is a 30 mm strip, shorter than one strand";
+    assert!(stdout.contains("the page shows the cell as designed") && stdout.contains(why), "{stdout}");
+    let data = embedded(&std::fs::read_to_string(&page_path).unwrap());
+    assert!(data["title"].as_str().unwrap().ends_with("as designed"), "{}", data["title"]);
+    let summary: Vec<&str> = data["summary"].as_array().unwrap().iter().map(|line| line.as_str().unwrap()).collect();
+    assert!(summary.iter().any(|line| line.contains("cannot be cut") && line.contains(why)), "{summary:?}");
+    assert!(data["layers"].is_null(), "no layers to draw");
+    for face in data["faces"].as_array().unwrap() {
+        assert!(face["cover"].is_null() && face["decor"].is_null(), "bare: {face}");
+    }
+    // Strings between the far corners: vertices of the cell, no hole points after them.
+    let vertices = data["frames"][0]["points"].as_array().unwrap().len();
+    let corners: Vec<u64> = data["faces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|f| f["vertices"].as_array().unwrap().clone())
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert_eq!(corners.iter().max().map(|&v| v as usize + 1), Some(vertices), "every point is a vertex");
+    for string in data["strings"].as_array().unwrap() {
+        assert!(string["anchors"].as_array().unwrap().iter().all(|a| (a.as_u64().unwrap() as usize) < vertices));
+    }
+    // The stable states are the corner-anchored model's.
+    let check: Value =
+        serde_json::from_slice(&morphcut(&["check", "--json", design.to_str().unwrap()]).stdout).unwrap();
+    let path = &data["paths"][0];
+    let stable: Vec<&Value> = path["marks"].as_array().unwrap().iter().filter(|m| m["kind"] == "stable").collect();
+    let states = check["stable_states"].as_array().unwrap();
+    assert_eq!(stable.len(), states.len());
+    for (mark, state) in stable.iter().zip(states) {
+        let frame = &data["frames"][path["frames"][mark["at"].as_u64().unwrap() as usize].as_u64().unwrap() as usize];
+        close(&frame["energy"], state["energy"].as_f64().unwrap(), "stable energy");
+        close(&frame["length"], state["L"].as_f64().unwrap(), "stable length");
+    }
+}
+
 #[test]
 fn the_simulation_page_shows_every_increment_as_simulated() {
     let dir = scratch("simulation");

@@ -1,6 +1,8 @@
 //! The viewer's data for one cell as built: its panels with their covers and decorative paper,
 //! the strings between the anchor holes, and frames along the folding path from the expanded to
-//! the reverted state, with the stable states, the barrier and ψmax among them.
+//! the reverted state, with the stable states, the barrier and ψmax among them. Where the cell
+//! cannot be cut, its panels are drawn bare and its strings between the far corners, as the
+//! paper's model has them.
 
 use super::scene::{
     CELL_LENGTH_AXIS, Frame, LayerThicknesses, Mark, ViewFace, ViewPath, ViewString, ViewerScene, point, value,
@@ -9,7 +11,7 @@ use crate::design::FabricationSpec;
 use crate::export::fold_angle;
 use crate::layers::Fabrication;
 use crate::mechanics::{EnergyModel, Stability};
-use crate::pattern::{Panel, StringPair, Tessellation};
+use crate::pattern::{Panel, Tessellation};
 
 /// Evenly spaced frames along the path, before the marked states are added.
 const PATH_FRAMES: usize = 160;
@@ -26,8 +28,8 @@ pub struct CellViewInput<'a> {
     pub model: &'a EnergyModel,
     /// Its analysis.
     pub stability: &'a Stability,
-    /// The pieces: where the anchors, covers and decor are.
-    pub fabrication: &'a Fabrication,
+    /// The pieces: where the anchors, covers and decor are; `None` where the cell cannot be cut.
+    pub fabrication: Option<&'a Fabrication>,
     /// The layers' materials.
     pub fab: &'a FabricationSpec,
 }
@@ -70,7 +72,9 @@ pub fn cell_scene(input: &CellViewInput) -> ViewerScene {
             let at = cell.at(s);
             let energy = model.at(s);
             let mut points: Vec<[f64; 3]> = Tessellation::cell_positions(cell, &at).iter().map(point).collect();
-            points.extend(Panel::ALL.map(|panel| point(&fabrication.anchors.position(cell, &at, panel))));
+            if let Some(fabrication) = fabrication {
+                points.extend(Panel::ALL.map(|panel| point(&fabrication.anchors.position(cell, &at, panel))));
+            }
             Frame {
                 s: value(s),
                 length: value(at.length),
@@ -79,7 +83,7 @@ pub fn cell_scene(input: &CellViewInput) -> ViewerScene {
                 force: Some(value(model.force(s))),
                 points,
                 folds: pattern.creases.iter().map(|c| value(fold_angle(at.dihedral[c.crease.index()]))).collect(),
-                stretch: StringPair::ALL.map(|_| value(at.width / model.strings().rest_length)).to_vec(),
+                stretch: pattern.strings.iter().map(|_| value(at.width / model.strings().rest_length)).collect(),
                 parts: Vec::new(),
             }
         })
@@ -98,24 +102,30 @@ pub fn cell_scene(input: &CellViewInput) -> ViewerScene {
         .panels
         .iter()
         .map(|face| {
-            let layers = &fabrication.panel_layers[face.panel.index()];
-            let fraction = |corners: &[[f64; 2]]| {
-                corners.iter().map(|&[u, v]| [value(u / layers.lengths[0]), value(v / layers.lengths[1])]).collect()
+            let layers = fabrication.map(|fabrication| &fabrication.panel_layers[face.panel.index()]);
+            let fraction = |corners: &[[f64; 2]], lengths: [f64; 2]| {
+                corners.iter().map(|&[u, v]| [value(u / lengths[0]), value(v / lengths[1])]).collect()
             };
             ViewFace {
                 vertices: face.vertices.to_vec(),
                 name: face.panel.name().into(),
                 family: u8::from(matches!(face.panel, Panel::B1 | Panel::B2)),
-                cover: Some(fraction(&layers.cover)),
-                decor: Some(fraction(&layers.decor)),
+                cover: layers.map(|layers| fraction(&layers.cover, layers.lengths)),
+                decor: layers.map(|layers| fraction(&layers.decor, layers.lengths)),
             }
         })
         .collect();
-    let strings = StringPair::ALL
+    // A string ends at its panels' anchor holes, which follow the vertices in every frame, or
+    // at the far corners where there are none.
+    let strings = pattern
+        .strings
         .iter()
-        .map(|pair| ViewString {
-            name: format!("{} string", pair.name()),
-            anchors: pair.panels().map(|panel| vertex_count + panel.index()),
+        .map(|segment| ViewString {
+            name: format!("{} string", segment.pair.name()),
+            anchors: match fabrication {
+                Some(_) => segment.pair.panels().map(|panel| vertex_count + panel.index()),
+                None => segment.anchors,
+            },
         })
         .collect();
     ViewerScene {
@@ -127,7 +137,7 @@ pub fn cell_scene(input: &CellViewInput) -> ViewerScene {
         creases: pattern.creases.iter().map(|c| c.vertices).collect(),
         strings,
         parts: Vec::new(),
-        layers: Some(LayerThicknesses::of(input.fab)),
+        layers: fabrication.map(|_| LayerThicknesses::of(input.fab)),
         paths: vec![ViewPath { name: "expanded to reverted".into(), frames: (0..frames.len()).collect(), marks }],
         start_path: 0,
         frames,
