@@ -4,7 +4,7 @@
 use super::chart::{ChartStyle, Curve, Guide, LineChart, Marker, draw_line_chart, plot_error};
 use super::picture::{Picture, Shape, draw_picture};
 use crate::export::cell_view::{CellView, STRING_COLOR};
-use crate::mechanics::{EnergyModel, EnergyPoint, Stability};
+use crate::mechanics::{EnergyModel, EnergyPoint, PEAK_FORCE_ROUND_OFF, Stability};
 use plotters::prelude::*;
 
 /// Samples of every curve.
@@ -84,9 +84,11 @@ pub fn landscape_charts(model: &EnergyModel, stability: &Stability) -> [LineChar
         0.08,
         true,
     );
-    force.markers = [(&stability.force_min, "peak push"), (&stability.force_max, "peak pull")]
+    // A peak is a force the cell turns to, not a zero's round-off at rest.
+    force.markers = [(&stability.force_min, -1.0, "peak push"), (&stability.force_max, 1.0, "peak pull")]
         .iter()
-        .map(|(e, label)| Marker { at: (e.length, e.value), label: label.to_string() })
+        .filter(|(e, sign, _)| sign * e.value > PEAK_FORCE_ROUND_OFF)
+        .map(|(e, _, label)| Marker { at: (e.length, e.value), label: label.to_string() })
         .collect();
     force.guides = guides.clone();
 

@@ -84,6 +84,10 @@ impl Stability {
     }
 }
 
+/// A force extreme nearer zero than this (N) is a zero's round-off, as at a rest state where
+/// the force never turns the other way: no peak push or pull.
+pub const PEAK_FORCE_ROUND_OFF: f64 = 1e-9;
+
 /// The sample nodes of the path for `model`: an even grid plus every special point, ascending,
 /// and one more halfway from the outermost to each end of the path.
 ///

@@ -77,6 +77,31 @@ fn a_monostable_design_exits_3_and_says_which_limit_it_crossed() {
     assert!(message.contains("longer than the longest band that still snaps"), "{message}");
 }
 
+/// A monostable cell whose force never turns positive has no peak pull: its largest force is its
+/// rest state's zero, -1.3e-16 N by round-off, which the report printed as a pull of -0.000000 N
+/// and the plot marked as its peak pull.
+#[test]
+fn a_cell_that_never_pulls_back_has_no_peak_pull() {
+    let path = design_file(
+        "never-pulls",
+        "[pattern]\nalpha = 60.0\nbeta = 45.0\na = 25.0\nc = 20.0\nrest_psi = 80.0\n[strings]\nmodulus = 2.0\n",
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&morphcut(&["check", "--json", path.to_str().unwrap()]).stdout).unwrap();
+    assert!(json["force"]["max"]["value"].as_f64().unwrap().abs() < 1e-12, "{}", json["force"]);
+    let output = morphcut(&["check", path.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(text.contains("peak pull none: the force never turns positive along the path"), "{text}");
+    assert!(text.contains("peak push -0.522649 N"), "{text}");
+    assert!(!text.contains("-0.000000"), "{text}");
+    // The plot marks the peak push alone.
+    let svg = path.with_extension("svg");
+    let plotted = morphcut(&["plot", path.to_str().unwrap(), "--out", svg.to_str().unwrap()]);
+    assert!(plotted.status.success(), "{}", stderr(&plotted));
+    let svg = std::fs::read_to_string(svg).unwrap();
+    assert!(svg.contains("peak push") && !svg.contains("peak pull"), "the plot's markers");
+}
+
 /// Each way a design can be invalid: exit code 2 and a message naming the field.
 #[test]
 fn invalid_designs_exit_2_naming_the_field_and_reason() {
