@@ -45,6 +45,21 @@ fn the_landscape_has_labelled_axes_a_legend_and_key_frames() {
     assert!(morphcut(&["plot", "--out", out.to_str().unwrap()]).status.success());
 }
 
+/// The README's picture of the programmed sheet is what `plot` draws today. It had gone stale,
+/// its rows numbered from 0 after the plot numbered them from 1. To redraw it:
+/// `cargo run --release -- plot templates/sheets/programmed-4x3.toml --out docs/sheet-landscape.svg`.
+#[test]
+fn the_readmes_sheet_landscape_is_what_plot_draws() {
+    let out = path("sheet-landscape.svg");
+    let template = concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/programmed-4x3.toml");
+    let output = morphcut(&["plot", template, "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let drawn = std::fs::read_to_string(&out).unwrap();
+    let shown = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/sheet-landscape.svg")).unwrap();
+    assert!(drawn.contains("rows 1, 2, 3, 4 reverted"), "rows numbered from 1");
+    assert!(drawn == shown, "docs/sheet-landscape.svg is stale: redraw it as this test's doc says");
+}
+
 #[test]
 fn plot_refuses_foreign_files_and_unknown_formats() {
     let foreign = path("mine.svg");
