@@ -146,10 +146,9 @@ pub(super) fn snap_verdict(check: &Stability) -> String {
 /// the clearance and its warning.
 pub(super) fn verdicts(design: &Design, ideal: &Stability, built: &Stability, as_built: &AsBuilt) -> String {
     let AsBuilt { fabrication, bom, clearance, .. } = as_built;
-    let barrier = snap_verdict;
     let anchors = &fabrication.anchors;
     let mut summary = format!("morphcut build: {}\n", design.name());
-    summary += &format!("  corner-anchored model: {}\n", barrier(ideal));
+    summary += &format!("  corner-anchored model: {}\n", snap_verdict(ideal));
     summary += &format!(
         "  as built (holes {:.1} mm across, {:.2} / {:.2} mm in, spans {:.4} W front / {:.4} W rear, A_s {:.2} mm^2): {}\n",
         2.0 * anchors.radius,
@@ -158,7 +157,7 @@ pub(super) fn verdicts(design: &Design, ideal: &Stability, built: &Stability, as
         anchors.span_factors[0],
         anchors.span_factors[1],
         bom.area_built,
-        barrier(built)
+        snap_verdict(built)
     );
     let tightest = clearance.tightest();
     summary += &format!(

@@ -116,7 +116,8 @@ fn sci(value: f64) -> String {
 
 /// One row per increment, with how many creases are folded flat there and how many pairs of
 /// panel triangles cross (`contacts`); a sheet's adds, per row (row 1 first, as the pieces
-/// number them), how many of its cells are reverted. A rigid reference the sheet has not (a row parted) is left empty.
+/// number them), how many of its cells are reverted. A rigid reference the sheet has not (a row
+/// parted) is left empty.
 fn csv(
     scene: &SimulationSpec,
     run: &SimulationRun,

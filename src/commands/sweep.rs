@@ -7,7 +7,7 @@ use super::Progress;
 use crate::Error;
 use crate::design::{Design, DesignError, DesignFile};
 use crate::export::phase_map::{MapAxis, MapCell, PhaseMap, phase_map_svg};
-use crate::export::{OutputFile, OutputKind, write_output};
+use crate::export::{OutputFile, OutputKind, round_to, write_output};
 use crate::mechanics::{AnalysisSettings, analyze};
 use crate::mechanics::{EnergyModel, SheetModel, hinge_stiffness};
 use rayon::prelude::*;
@@ -243,7 +243,7 @@ pub fn to_csv(axes: &[Axis], results: &[Point], sheet: bool) -> String {
         let keys: Vec<String> = coords.iter().map(|v| format!("{v}")).collect();
         // No barrier, no number: empty barrier columns, not a height of zero.
         // A force that rounds to zero writes 0.000000000, not -0.000000000.
-        let force = |f: f64| format!("{:.9}", if f.abs() < 5e-10 { 0.0 } else { f });
+        let force = |f: f64| format!("{:.9}", round_to(f, 9));
         let barriers = |r: &PointResult| r.barrier.map_or(",".to_string(), |[f, b]| format!("{f:.9},{b:.9}"));
         let tail = match result {
             Ok(r) if sheet => format!("{},{},{},", r.bistable, r.states, barriers(r)),

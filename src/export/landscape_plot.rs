@@ -4,7 +4,7 @@
 use super::chart::{ChartStyle, Curve, Guide, LineChart, Marker, draw_line_chart, plot_error};
 use super::picture::{Picture, Shape, draw_picture};
 use crate::export::cell_view::{CellView, STRING_COLOR};
-use crate::mechanics::{EnergyModel, EnergyPoint, PEAK_FORCE_ROUND_OFF, Stability};
+use crate::mechanics::{EnergyModel, EnergyPoint, Stability, is_peak_force};
 use plotters::prelude::*;
 
 /// Samples of every curve.
@@ -85,10 +85,10 @@ pub fn landscape_charts(model: &EnergyModel, stability: &Stability) -> [LineChar
         true,
     );
     // A peak is a force the cell turns to, not a zero's round-off at rest.
-    force.markers = [(&stability.force_min, -1.0, "peak push"), (&stability.force_max, 1.0, "peak pull")]
+    force.markers = [(&stability.force_min, "peak push"), (&stability.force_max, "peak pull")]
         .iter()
-        .filter(|(e, sign, _)| sign * e.value > PEAK_FORCE_ROUND_OFF)
-        .map(|(e, _, label)| Marker { at: (e.length, e.value), label: label.to_string() })
+        .filter(|(e, _)| is_peak_force(e.value))
+        .map(|(e, label)| Marker { at: (e.length, e.value), label: label.to_string() })
         .collect();
     force.guides = guides.clone();
 

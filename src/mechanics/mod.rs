@@ -20,7 +20,7 @@ pub use energy::{EnergyModel, EnergyPoint};
 pub use hinge_stiffness::{KF_SCALE, hinge_stiffness_eq22};
 pub use limits::{Limits, programmability_limits};
 pub use sheet::{LoadingBranch, PatternCurve, RowLimit, SheetAnalysis, SheetBarrier, SheetModel, SheetState};
-pub use stability::{AnalysisSettings, Barrier, ForceExtreme, PEAK_FORCE_ROUND_OFF, Stability, analyze, is_bistable};
+pub use stability::{AnalysisSettings, Barrier, ForceExtreme, Stability, analyze, is_bistable, is_peak_force};
 pub use stationary::{Stationary, StationaryKind, stationary_points};
 pub use string_law::OgdenLaw;
 pub use strings::{Strand, StringSet};

@@ -86,7 +86,13 @@ impl Stability {
 
 /// A force extreme nearer zero than this (N) is a zero's round-off, as at a rest state where
 /// the force never turns the other way: no peak push or pull.
-pub const PEAK_FORCE_ROUND_OFF: f64 = 1e-9;
+const PEAK_FORCE_ROUND_OFF: f64 = 1e-9;
+
+/// Whether a force extreme along the path (the most negative force, or the most positive) is a
+/// peak push or pull, rather than the rest state's zero where the force never turns that way.
+pub fn is_peak_force(force: f64) -> bool {
+    force.abs() > PEAK_FORCE_ROUND_OFF
+}
 
 /// The sample nodes of the path for `model`: an even grid plus every special point, ascending,
 /// and one more halfway from the outermost to each end of the path.

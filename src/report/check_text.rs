@@ -2,7 +2,7 @@
 
 use super::precision::decimals_to_tell_apart;
 use super::{CheckReport, LandscapeReport};
-use crate::mechanics::PEAK_FORCE_ROUND_OFF;
+use crate::mechanics::is_peak_force;
 use std::fmt::Write;
 
 /// Renders `report` as a few lines of text for a terminal.
@@ -270,12 +270,12 @@ fn render_landscape(out: &mut String, landscape: &LandscapeReport) {
     let f = &landscape.force;
     // A monostable cell's largest force can be its rest state's zero, -1e-16 by round-off: no
     // pull, not a pull of -0.000000 N.
-    let _ = if f.min.value < -PEAK_FORCE_ROUND_OFF {
+    let _ = if is_peak_force(f.min.value) {
         writeln!(out, "force      peak push {:+.6} N at L = {:.4} mm", f.min.value, f.min.L)
     } else {
         writeln!(out, "force      peak push none: the force never turns negative along the path")
     };
-    let _ = if f.max.value > PEAK_FORCE_ROUND_OFF {
+    let _ = if is_peak_force(f.max.value) {
         writeln!(out, "           peak pull {:+.6} N at L = {:.4} mm", f.max.value, f.max.L)
     } else {
         writeln!(out, "           peak pull none: the force never turns positive along the path")

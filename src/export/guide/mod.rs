@@ -18,7 +18,7 @@ use crate::export::pdf_canvas::pdf_bytes;
 use crate::layers::AsBuilt;
 use crate::layers::polygon::P2;
 use crate::layers::{BandFit, Material, Sheet, strands};
-use crate::mechanics::{EnergyModel, PEAK_FORCE_ROUND_OFF, Stability};
+use crate::mechanics::{EnergyModel, Stability, is_peak_force};
 use crate::report::{CheckReport, decimals_to_tell_apart};
 use crate::units::rad_to_deg;
 use drawing::{draw_cell, draw_layer_stack, draw_pieces};
@@ -148,9 +148,8 @@ fn summary(flow: &mut Flow, input: &GuideInput) {
     flow.heading("Will it snap?", 60.0);
     flow.paragraph(&format!("Verdict: {}.", report.verdict));
     // A peak is a force the cell turns to, not a zero's round-off at rest.
-    let peak = |force: f64, length: f64| match force > PEAK_FORCE_ROUND_OFF {
-        true => format!("{} at L = {}", fmt(force, 3), fmt(length, 2)),
-        false => "none".to_string(),
+    let peak = |force: f64, length: f64| {
+        if is_peak_force(force) { format!("{} at L = {}", fmt(force, 3), fmt(length, 2)) } else { "none".to_string() }
     };
     let landscape_rows = |landscape: &crate::report::LandscapeReport| -> Vec<String> {
         let barrier = landscape.barrier.as_ref();
