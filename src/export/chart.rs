@@ -4,6 +4,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// A plotters error as the message the commands report.
 pub(super) fn plot_error(e: impl std::fmt::Display) -> String {
@@ -128,15 +129,28 @@ impl ChartStyle {
         ChartStyle { caption: 18, label: 14, margin: 12, x_area: 40, y_area: 70, line: 2, marker: 5 };
 }
 
-/// Draws `chart` into `area` with the sizes of `style`.
+/// Draws `chart` into `area` with the sizes of `style`. Its legend goes inside the plot where
+/// it hides nothing, else in a column beside it.
 pub fn draw_line_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     chart: &LineChart,
     style: &ChartStyle,
 ) -> Result<(), String> {
+    let size = area.dim_in_pixel();
+    let legend = Legend::of(chart).map(|legend| {
+        let place = legend.place(chart, plot_size(size, style), style);
+        (legend, place)
+    });
+    let column_width = legend.as_ref().map_or(0, |(legend, place)| legend.column_width(*place, size, style));
+    let (plot_area, column) = if column_width > 0 {
+        let (plot_area, column) = area.split_horizontally(area.dim_in_pixel().0.saturating_sub(column_width));
+        (plot_area, Some(column))
+    } else {
+        (area.clone(), None)
+    };
     let (x0, x1) = chart.x_range;
     let (y0, y1) = chart.y_range;
-    let mut context = ChartBuilder::on(area)
+    let mut context = ChartBuilder::on(&plot_area)
         .margin(style.margin)
         .x_label_area_size(style.x_area)
         .y_label_area_size(style.y_area)
@@ -154,33 +168,15 @@ pub fn draw_line_chart<DB: DrawingBackend>(
     if chart.zero_line {
         context.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK.mix(0.4))).map_err(plot_error)?;
     }
-    let mut labelled = false;
     for curve in &chart.curves {
         let line = curve.color.stroke_width(style.line);
         let points = curve.points.iter().copied();
-        let drawn = if curve.dashed {
+        if curve.dashed {
             context.draw_series(DashedLineSeries::new(points, 5 * style.line, 3 * style.line, line))
         } else {
             context.draw_series(LineSeries::new(points, line))
         }
         .map_err(plot_error)?;
-        if let Some(label) = &curve.label {
-            // The legend's sample is drawn as the curve is: a line, or two dashes.
-            let line_width = style.line as i32;
-            let entry = drawn.label(label.clone());
-            if curve.dashed {
-                let (dash, gap) = (5 * line_width, 3 * line_width);
-                entry.legend(move |at| {
-                    EmptyElement::at(at)
-                        + PathElement::new(vec![(0, 0), (dash, 0)], line)
-                        + PathElement::new(vec![(dash + gap, 0), (2 * dash + gap, 0)], line)
-                });
-            } else {
-                let length = 12 * line_width;
-                entry.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + length, y)], line));
-            }
-            labelled = true;
-        }
     }
     let (radius, offset) = (style.marker as i32, (style.marker as i32 + 3, -(style.label as i32)));
     context
@@ -204,105 +200,275 @@ pub fn draw_line_chart<DB: DrawingBackend>(
                 .map_err(plot_error)?;
         }
     }
-    if labelled {
-        let place = legend_place(chart, context.plotting_area().dim_in_pixel(), style);
-        context
-            .configure_series_labels()
-            .position(place)
-            .label_font(("sans-serif", style.label))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()
-            .map_err(plot_error)?;
+    let Some((legend, place)) = legend else { return Ok(()) };
+    // The plot's corners in pixels of the backend.
+    let (xs, ys) = context.plotting_area().get_pixel_range();
+    let plot = (f64::from(xs.end - xs.start), f64::from(ys.end - ys.start));
+    match (place, column) {
+        (LegendPlace::Inside(corner), _) => {
+            let size = legend.inside_size(style);
+            let (left, top) = corner.at(plot, size);
+            let base = plot_area.get_base_pixel();
+            legend.draw(
+                &plot_area,
+                (left + f64::from(xs.start - base.0), top + f64::from(ys.start - base.1)),
+                size,
+                style,
+            )
+        }
+        (LegendPlace::Beside, Some(column)) => {
+            let top = f64::from(ys.start - column.get_base_pixel().1).max(0.0);
+            legend.draw(&column, (0.0, top), legend.beside_size(plot.1, style), style)
+        }
+        (LegendPlace::Beside, None) => Err("a legend beside its plot has no column".into()),
     }
-    Ok(())
 }
 
-/// The legend's places, in the order taken when several are equally clear.
-const LEGEND_PLACES: [SeriesLabelPosition; 6] = [
-    SeriesLabelPosition::UpperRight,
-    SeriesLabelPosition::UpperLeft,
-    SeriesLabelPosition::MiddleRight,
-    SeriesLabelPosition::MiddleLeft,
-    SeriesLabelPosition::LowerRight,
-    SeriesLabelPosition::LowerLeft,
-];
-/// What covering a marker or a guide's label costs against a stretch of curve (curve pieces of
-/// [`CURVE_STEP`] pixels each cost 1): a hidden label is worse than a hidden bit of line.
-const LABEL_COST: usize = 1000;
-/// Curves are sampled at most this far apart (pixels).
-const CURVE_STEP: f64 = 4.0;
-/// Plotters' legend layout: the sample's width, the padding inside the box, its offset from
-/// the plot's edges (pixels).
-const LEGEND_SAMPLE: f64 = 30.0;
+/// The width (pixels) of the column beside the plot that `chart`'s legend takes in an area
+/// `size` pixels wide and tall, its margin included: 0 where the legend goes inside the plot,
+/// hiding nothing, or where there is none. A figure this much wider keeps its plot as wide.
+pub fn legend_column_width(chart: &LineChart, size: (u32, u32), style: &ChartStyle) -> u32 {
+    Legend::of(chart)
+        .map_or(0, |legend| legend.column_width(legend.place(chart, plot_size(size, style), style), size, style))
+}
+
+/// The plot's size (pixels) as plotters lays a chart out in an area `size` pixels wide and tall
+/// with `style`: the margins, the caption's line and the axes' label areas taken off.
+fn plot_size((w, h): (u32, u32), style: &ChartStyle) -> (f64, f64) {
+    let title = style.caption + 2 * (style.caption / 2).min(5);
+    let margins = 2 * style.margin;
+    (f64::from(w.saturating_sub(margins + style.y_area)), f64::from(h.saturating_sub(margins + title + style.x_area)))
+}
+
+/// The legend's padding inside its box and its offset from the plot's edges (pixels).
 const LEGEND_PADDING: f64 = 10.0;
 const LEGEND_OFFSET: f64 = 5.0;
-/// A label's width per character and its line's height, in font sizes.
+/// A label's width per character, its line's height and the gap between a sample and its
+/// label, in font sizes.
 const CHAR_WIDTH: f64 = 0.6;
 const LINE_HEIGHT: f64 = 1.25;
+const SAMPLE_GAP: f64 = 0.5;
+/// Curves are sampled at most this far apart (pixels) to find what a legend would cover.
+const CURVE_STEP: f64 = 4.0;
 
-/// Where the legend covers least of `chart` drawn in a plot `plot` pixels wide and tall: no
-/// marker or guide label if it can, then as little curve as it can.
-fn legend_place(chart: &LineChart, plot: (u32, u32), style: &ChartStyle) -> SeriesLabelPosition {
-    let (w, h) = (f64::from(plot.0), f64::from(plot.1));
-    let font = f64::from(style.label);
-    let labels: Vec<&String> = chart.curves.iter().filter_map(|curve| curve.label.as_ref()).collect();
-    let widest = labels.iter().map(|label| label.chars().count()).max().unwrap_or(0) as f64;
-    let size = (
-        CHAR_WIDTH * font * widest + LEGEND_SAMPLE + 2.0 * LEGEND_PADDING,
-        LINE_HEIGHT * font * labels.len() as f64 + 2.0 * LEGEND_PADDING,
-    );
-    let (x0, x1) = chart.x_range;
-    let (y0, y1) = chart.y_range;
-    let pixel = |(x, y): (f64, f64)| ((x - x0) / (x1 - x0) * w, (y1 - y) / (y1 - y0) * h);
-    let text = |at: (f64, f64), label: &str| {
-        let width = CHAR_WIDTH * font * label.chars().count() as f64;
-        ((at.0, at.1 - font), (at.0 + width, at.1))
-    };
-    // Boxes of the labels drawn on the plot, pixels from its upper-left corner.
-    let mut label_boxes = Vec::new();
-    for marker in &chart.markers {
-        let (x, y) = pixel(marker.at);
-        let offset = f64::from(style.marker) + 3.0;
-        label_boxes.push(((x - offset, y - font - offset), (x + offset, y + offset)));
-        label_boxes.push(text((x + offset, y), &marker.label));
+/// A legend's sample line, as long as two dashes and their gap (pixels).
+fn sample_length(style: &ChartStyle) -> f64 {
+    13.0 * f64::from(style.line)
+}
+
+/// One line of a legend: a curve's sample, drawn as the curve is, and its label.
+#[derive(Debug, Clone, PartialEq)]
+struct LegendEntry {
+    label: String,
+    color: RGBColor,
+    dashed: bool,
+}
+
+/// A chart's legend: an entry per labelled curve, in the curves' order.
+#[derive(Debug, Clone, PartialEq)]
+struct Legend {
+    entries: Vec<LegendEntry>,
+}
+
+/// Where a legend goes: at an edge or a corner inside the plot, or in a column beside it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum LegendPlace {
+    Inside(Corner),
+    Beside,
+}
+
+/// An edge or a corner inside a plot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Corner {
+    UpperRight,
+    UpperLeft,
+    MiddleRight,
+    MiddleLeft,
+    LowerRight,
+    LowerLeft,
+}
+
+/// The places inside the plot, in the order taken when several are clear.
+const CORNERS: [Corner; 6] = [
+    Corner::UpperRight,
+    Corner::UpperLeft,
+    Corner::MiddleRight,
+    Corner::MiddleLeft,
+    Corner::LowerRight,
+    Corner::LowerLeft,
+];
+
+impl Corner {
+    /// The upper-left corner of a legend `size` pixels wide and tall here inside a plot `plot`
+    /// pixels wide and tall, from the plot's upper-left corner.
+    fn at(self, plot: (f64, f64), size: (f64, f64)) -> (f64, f64) {
+        let left = match self {
+            Corner::UpperLeft | Corner::MiddleLeft | Corner::LowerLeft => LEGEND_OFFSET,
+            _ => plot.0 - size.0 - LEGEND_OFFSET,
+        };
+        let top = match self {
+            Corner::UpperLeft | Corner::UpperRight => LEGEND_OFFSET,
+            Corner::MiddleLeft | Corner::MiddleRight => 0.5 * (plot.1 - size.1),
+            _ => plot.1 - size.1 - LEGEND_OFFSET,
+        };
+        (left, top)
     }
-    for guide in chart.guides.iter().filter(|guide| !guide.label.is_empty()) {
-        let (x, _) = pixel((guide.x, y1));
-        label_boxes.push(text((x, font), &guide.label));
+}
+
+impl Legend {
+    /// The legend of `chart`'s labelled curves; none if no curve has a label.
+    fn of(chart: &LineChart) -> Option<Legend> {
+        let entries: Vec<LegendEntry> = chart
+            .curves
+            .iter()
+            .filter_map(|curve| {
+                Some(LegendEntry { label: curve.label.clone()?, color: curve.color, dashed: curve.dashed })
+            })
+            .collect();
+        (!entries.is_empty()).then_some(Legend { entries })
     }
-    let mut samples = Vec::new();
-    for curve in &chart.curves {
-        for pair in curve.points.windows(2) {
-            let (a, b) = (pixel(pair[0]), pixel(pair[1]));
-            let pieces = ((b.0 - a.0).hypot(b.1 - a.1) / CURVE_STEP).ceil().clamp(1.0, 1e4) as usize;
-            samples.extend((0..pieces).map(|k| {
-                let t = k as f64 / pieces as f64;
-                (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
-            }));
+
+    /// A line's height and a column's width (pixels).
+    fn line_and_column(&self, style: &ChartStyle) -> (f64, f64) {
+        let font = f64::from(style.label);
+        let widest = self.entries.iter().map(|entry| entry.label.chars().count()).max().unwrap_or(0) as f64;
+        (LINE_HEIGHT * font, sample_length(style) + (SAMPLE_GAP + CHAR_WIDTH * widest) * font)
+    }
+
+    /// Its size in one column (pixels).
+    fn inside_size(&self, style: &ChartStyle) -> (f64, f64) {
+        let (line, column) = self.line_and_column(style);
+        (column + 2.0 * LEGEND_PADDING, line * self.entries.len() as f64 + 2.0 * LEGEND_PADDING)
+    }
+
+    /// How many lines a column of a legend at most `height` pixels tall holds (at least one).
+    fn lines_per_column(&self, height: f64, style: &ChartStyle) -> usize {
+        let (line, _) = self.line_and_column(style);
+        let fit = ((height - 2.0 * LEGEND_PADDING) / line).floor();
+        (if fit >= 1.0 { fit as usize } else { 1 }).min(self.entries.len())
+    }
+
+    /// Its size beside a plot `height` pixels tall, in as many columns as it needs to fit.
+    fn beside_size(&self, height: f64, style: &ChartStyle) -> (f64, f64) {
+        let (line, column) = self.line_and_column(style);
+        let per_column = self.lines_per_column(height, style);
+        let columns = self.entries.len().div_ceil(per_column);
+        (column * columns as f64 + 2.0 * LEGEND_PADDING, line * per_column as f64 + 2.0 * LEGEND_PADDING)
+    }
+
+    /// Where it hides nothing of `chart` drawn in a plot `plot` pixels wide and tall: the first
+    /// place inside clear of every curve and every marker and guide label, else beside.
+    fn place(&self, chart: &LineChart, plot: (f64, f64), style: &ChartStyle) -> LegendPlace {
+        let size = self.inside_size(style);
+        if size.0 > plot.0 || size.1 > plot.1 {
+            return LegendPlace::Beside;
         }
-        samples.extend(curve.points.last().map(|&p| pixel(p)));
+        let drawn = Drawn::of(chart, plot, style);
+        CORNERS
+            .into_iter()
+            .find(|corner| !drawn.meets(corner.at(plot, size), size))
+            .map_or(LegendPlace::Beside, LegendPlace::Inside)
     }
-    let cost = |place: &SeriesLabelPosition| {
-        let left = match place {
-            SeriesLabelPosition::UpperLeft | SeriesLabelPosition::MiddleLeft | SeriesLabelPosition::LowerLeft => {
-                LEGEND_OFFSET
+
+    /// The width (pixels) of its column, its margin included, at `place` for a chart in an area
+    /// `size` pixels wide and tall: 0 inside the plot.
+    fn column_width(&self, place: LegendPlace, size: (u32, u32), style: &ChartStyle) -> u32 {
+        match place {
+            LegendPlace::Inside(_) => 0,
+            LegendPlace::Beside => self.beside_size(plot_size(size, style).1, style).0.ceil() as u32 + style.margin,
+        }
+    }
+
+    /// Draws it in `area`, `size` pixels wide and tall with its upper-left corner at `at`
+    /// (pixels of `area`), its lines in columns of as many as fit.
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        at: (f64, f64),
+        size: (f64, f64),
+        style: &ChartStyle,
+    ) -> Result<(), String> {
+        let pixel = |x: f64, y: f64| (x.round() as i32, y.round() as i32);
+        let corners = [pixel(at.0, at.1), pixel(at.0 + size.0, at.1 + size.1)];
+        area.draw(&Rectangle::new(corners, WHITE.mix(0.9).filled())).map_err(plot_error)?;
+        area.draw(&Rectangle::new(corners, BLACK)).map_err(plot_error)?;
+        let (line, column) = self.line_and_column(style);
+        let per_column = self.lines_per_column(size.1, style);
+        let text_style =
+            TextStyle::from(("sans-serif", style.label).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+        let (width, sample) = (f64::from(style.line), sample_length(style));
+        for (k, entry) in self.entries.iter().enumerate() {
+            let x = at.0 + LEGEND_PADDING + column * (k / per_column) as f64;
+            let y = at.1 + LEGEND_PADDING + line * ((k % per_column) as f64 + 0.5);
+            let stroke = entry.color.stroke_width(style.line);
+            // The sample is drawn as the curve is: a line, or two dashes and their gap.
+            let pieces = if entry.dashed {
+                vec![(x, x + 5.0 * width), (x + 8.0 * width, sample + x)]
+            } else {
+                vec![(x, x + sample)]
+            };
+            for (from, to) in pieces {
+                area.draw(&PathElement::new(vec![pixel(from, y), pixel(to, y)], stroke)).map_err(plot_error)?;
             }
-            _ => w - size.0 - LEGEND_OFFSET,
+            let label_at = pixel(x + sample + SAMPLE_GAP * f64::from(style.label), y);
+            area.draw(&Text::new(entry.label.clone(), label_at, text_style.clone())).map_err(plot_error)?;
+        }
+        Ok(())
+    }
+}
+
+/// What a chart draws in its plot that a legend must not hide, in pixels from the plot's
+/// upper-left corner: the boxes of its markers and their labels and of its guides' labels, and
+/// its curves sampled at most [`CURVE_STEP`] apart.
+struct Drawn {
+    label_boxes: Vec<((f64, f64), (f64, f64))>,
+    curve_samples: Vec<(f64, f64)>,
+}
+
+impl Drawn {
+    fn of(chart: &LineChart, plot: (f64, f64), style: &ChartStyle) -> Drawn {
+        let (w, h) = plot;
+        let font = f64::from(style.label);
+        let (x0, x1) = chart.x_range;
+        let (y0, y1) = chart.y_range;
+        let pixel = |(x, y): (f64, f64)| ((x - x0) / (x1 - x0) * w, (y1 - y) / (y1 - y0) * h);
+        let text = |at: (f64, f64), label: &str| {
+            let width = CHAR_WIDTH * font * label.chars().count() as f64;
+            ((at.0, at.1 - font), (at.0 + width, at.1))
         };
-        let top = match place {
-            SeriesLabelPosition::UpperLeft | SeriesLabelPosition::UpperRight => LEGEND_OFFSET,
-            SeriesLabelPosition::MiddleLeft | SeriesLabelPosition::MiddleRight => 0.5 * (h - size.1),
-            _ => h - size.1 - LEGEND_OFFSET,
-        };
-        let (lo, hi) = ((left, top), (left + size.0, top + size.1));
+        let mut label_boxes = Vec::new();
+        for marker in &chart.markers {
+            let (x, y) = pixel(marker.at);
+            let offset = f64::from(style.marker) + 3.0;
+            label_boxes.push(((x - offset, y - font - offset), (x + offset, y + offset)));
+            label_boxes.push(text((x + offset, y), &marker.label));
+        }
+        for guide in chart.guides.iter().filter(|guide| !guide.label.is_empty()) {
+            let (x, _) = pixel((guide.x, y1));
+            label_boxes.push(text((x, font), &guide.label));
+        }
+        let mut curve_samples = Vec::new();
+        for curve in &chart.curves {
+            for pair in curve.points.windows(2) {
+                let (a, b) = (pixel(pair[0]), pixel(pair[1]));
+                let pieces = ((b.0 - a.0).hypot(b.1 - a.1) / CURVE_STEP).ceil().clamp(1.0, 1e4) as usize;
+                curve_samples.extend((0..pieces).map(|k| {
+                    let t = k as f64 / pieces as f64;
+                    (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+                }));
+            }
+            curve_samples.extend(curve.points.last().map(|&p| pixel(p)));
+        }
+        Drawn { label_boxes, curve_samples }
+    }
+
+    /// Whether a box `size` wide and tall at `corner` meets any of it.
+    fn meets(&self, corner: (f64, f64), size: (f64, f64)) -> bool {
+        let (lo, hi) = (corner, (corner.0 + size.0, corner.1 + size.1));
         let inside = |&(x, y): &(f64, f64)| lo.0 <= x && x <= hi.0 && lo.1 <= y && y <= hi.1;
         let overlaps = |(a, b): &((f64, f64), (f64, f64))| a.0 < hi.0 && lo.0 < b.0 && a.1 < hi.1 && lo.1 < b.1;
-        LABEL_COST * label_boxes.iter().filter(|b| overlaps(b)).count() + samples.iter().filter(|p| inside(p)).count()
-    };
-    let costs: Vec<usize> = LEGEND_PLACES.iter().map(cost).collect();
-    let best = (0..LEGEND_PLACES.len()).min_by_key(|&k| (costs[k], k)).expect("a place");
-    LEGEND_PLACES[best].clone()
+        self.label_boxes.iter().any(overlaps) || self.curve_samples.iter().any(inside)
+    }
 }
 
 #[cfg(test)]
@@ -318,33 +484,108 @@ mod tests {
         chart
     }
 
-    fn place(chart: &LineChart) -> SeriesLabelPosition {
-        legend_place(chart, (800, 600), &ChartStyle::SVG)
+    fn place(chart: &LineChart) -> LegendPlace {
+        Legend::of(chart).expect("a legend").place(chart, (800.0, 600.0), &ChartStyle::SVG)
     }
 
     #[test]
     fn the_legend_goes_upper_right_where_nothing_is() {
         let along_the_bottom = (0..=100).map(|k| (f64::from(k), 5.0)).collect();
-        assert_eq!(place(&chart(along_the_bottom, &[50.0])), SeriesLabelPosition::UpperRight);
+        assert_eq!(place(&chart(along_the_bottom, &[50.0])), LegendPlace::Inside(Corner::UpperRight));
     }
 
     /// The prototype's energy chart labels L0 at its top right: the legend moves off it.
     #[test]
     fn the_legend_leaves_a_guides_label_uncovered() {
         let along_the_bottom: Vec<(f64, f64)> = (0..=100).map(|k| (f64::from(k), 5.0)).collect();
-        assert_eq!(place(&chart(along_the_bottom.clone(), &[97.0])), SeriesLabelPosition::UpperLeft);
-        assert_eq!(place(&chart(along_the_bottom, &[2.0, 97.0])), SeriesLabelPosition::MiddleRight);
+        assert_eq!(place(&chart(along_the_bottom.clone(), &[97.0])), LegendPlace::Inside(Corner::UpperLeft));
+        assert_eq!(place(&chart(along_the_bottom, &[2.0, 97.0])), LegendPlace::Inside(Corner::MiddleRight));
     }
 
-    /// Where every place has a label clear, the legend covers the least curve.
+    /// The legend goes where it covers no curve.
     #[test]
-    fn the_legend_covers_the_least_curve() {
+    fn the_legend_covers_no_curve() {
         // Down the left edge and across the middle: the upper right is clear.
         let mut points: Vec<(f64, f64)> = (0..=100).map(|k| (1.0, f64::from(k))).collect();
         points.extend((0..=100).map(|k| (f64::from(k), 50.0)));
-        assert_eq!(place(&chart(points.clone(), &[])), SeriesLabelPosition::UpperRight);
+        assert_eq!(place(&chart(points.clone(), &[])), LegendPlace::Inside(Corner::UpperRight));
         // A second stretch through the upper right sends it to the lower right.
         points.extend((0..=100).map(|k| (80.0 + 0.2 * f64::from(k), 99.0)));
-        assert_eq!(place(&chart(points, &[])), SeriesLabelPosition::LowerRight);
+        assert_eq!(place(&chart(points.clone(), &[])), LegendPlace::Inside(Corner::LowerRight));
+        // One through the lower right too, and every place inside covers some: it goes beside.
+        points.extend((0..=100).map(|k| (80.0 + 0.2 * f64::from(k), 1.0)));
+        assert_eq!(place(&chart(points, &[])), LegendPlace::Beside);
+    }
+
+    /// A legend taller than the plot goes beside it, in columns that fit its height.
+    #[test]
+    fn a_legend_taller_than_the_plot_goes_beside_it_in_columns() {
+        let mut many = chart(vec![(0.0, 0.0), (1.0, 0.0)], &[]);
+        many.curves = (0..50)
+            .map(|k| Curve {
+                label: Some(format!("curve {k}")),
+                points: vec![(0.0, 5.0)],
+                color: BLACK,
+                dashed: k % 2 == 0,
+            })
+            .collect();
+        assert_eq!(place(&many), LegendPlace::Beside);
+        let legend = Legend::of(&many).unwrap();
+        let (line, column) = legend.line_and_column(&ChartStyle::SVG);
+        let (width, height) = legend.beside_size(300.0, &ChartStyle::SVG);
+        assert!(height <= 300.0, "{height}");
+        let per_column = legend.lines_per_column(300.0, &ChartStyle::SVG);
+        assert_eq!(per_column, ((300.0 - 2.0 * LEGEND_PADDING) / line).floor() as usize);
+        assert_eq!(width, column * 50usize.div_ceil(per_column) as f64 + 2.0 * LEGEND_PADDING);
+    }
+
+    /// The x of every `<text>` of `svg` whose content is `label`.
+    fn text_x(svg: &str, label: &str) -> Vec<f64> {
+        svg.split("<text")
+            .skip(1)
+            .filter(|element| element.split_once('>').is_some_and(|(_, rest)| rest.trim_start().starts_with(label)))
+            .filter_map(|element| element.split("x=\"").nth(1)?.split('"').next()?.parse().ok())
+            .collect()
+    }
+
+    /// Drawn beside, the legend's labels lie right of the plot, and the plot right of them
+    /// keeps every curve whole; drawn inside, they lie in the plot.
+    #[test]
+    fn a_legend_beside_the_plot_is_drawn_right_of_it() {
+        let mut crossing = chart((0..=100).map(|k| (f64::from(k), f64::from(k))).collect(), &[]);
+        crossing.curves.push(Curve {
+            label: Some("the other diagonal".into()),
+            points: (0..=100).map(|k| (f64::from(k), f64::from(100 - k))).collect(),
+            color: RED,
+            dashed: true,
+        });
+        crossing.curves.push(Curve {
+            label: Some("across the middle".into()),
+            points: (0..=100).map(|k| (f64::from(k), 50.0)).collect(),
+            color: BLUE,
+            dashed: false,
+        });
+        let draw = |chart: &LineChart| {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
+                draw_line_chart(&root, chart, &ChartStyle::SVG).unwrap();
+                root.present().unwrap();
+            }
+            svg
+        };
+        let beside = draw(&crossing);
+        let legend = Legend::of(&crossing).unwrap();
+        let width = legend.beside_size(600.0, &ChartStyle::SVG).0;
+        for label in ["total U_T", "the other diagonal", "across the middle"] {
+            let x = text_x(&beside, label);
+            assert_eq!(x.len(), 1, "{label} drawn once");
+            assert!(x[0] > 800.0 - width, "{label} at x = {} is beside the plot", x[0]);
+        }
+        // Along the bottom only, the legend fits at the upper right, inside the plot.
+        let inside = draw(&chart((0..=100).map(|k| (f64::from(k), 5.0)).collect(), &[]));
+        let x = text_x(&inside, "total U_T");
+        assert_eq!(x.len(), 1);
+        assert!(x[0] < 800.0 - ChartStyle::SVG.margin as f64 && x[0] > 400.0, "{x:?}");
     }
 }

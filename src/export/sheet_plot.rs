@@ -2,7 +2,7 @@
 //! with the stable states marked, and the force a squeezed sheet needs from rest through W1 and
 //! along each branch it can follow with its length still decreasing.
 
-use super::chart::{ChartStyle, Curve, LineChart, Marker, draw_line_chart, plot_error, rgb};
+use super::chart::{ChartStyle, Curve, LineChart, Marker, draw_line_chart, legend_column_width, plot_error, rgb};
 use crate::mechanics::{PatternCurve, SheetAnalysis};
 use plotters::prelude::*;
 
@@ -123,9 +123,13 @@ pub fn sheet_charts(curves: &[PatternCurve], analysis: &SheetAnalysis) -> [LineC
 /// Renders the charts of `curves` and `analysis` as an SVG document.
 pub fn sheet_landscape_svg(curves: &[PatternCurve], analysis: &SheetAnalysis, title: &str) -> Result<String, String> {
     let charts = sheet_charts(curves, analysis);
+    // A legend too long for the plot goes beside it, and the picture widens to keep the plot.
+    let (width, height) = (1000, 1100);
+    let beside =
+        charts.iter().map(|chart| legend_column_width(chart, (width, height / 2), &ChartStyle::SVG)).max().unwrap_or(0);
     let mut buffer = String::new();
     {
-        let root = SVGBackend::with_string(&mut buffer, (1000, 1100)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut buffer, (width + beside, height)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
         let root = root.titled(title, ("sans-serif", 26)).map_err(plot_error)?;
         for (panel, chart) in root.split_evenly((2, 1)).iter().zip(&charts) {
@@ -160,6 +164,25 @@ mod tests {
                 (other.length - state.length).abs() <= SAME_POINT && (other.energy - state.energy).abs() <= SAME_POINT
             };
             assert!(named.iter().any(same), "state {} is named", k + 1);
+        }
+    }
+
+    /// A 10-row sheet has 20 classes of patterns: its legends go beside the plots, which keep
+    /// their 1000 pixels as the picture widens, and every class is named, its rows as ranges.
+    #[test]
+    fn a_long_legend_goes_beside_the_plot_and_the_picture_widens() {
+        let text = include_str!("../../templates/sheets/uniform-4x3.toml").replace("rows = 4 ", "rows = 10 ");
+        let model = SheetModel::of(&Design::from_toml(&text, "uniform-10x3").unwrap());
+        let (curves, analysis) = (model.landscape(), model.analyze());
+        let charts = sheet_charts(&curves, &analysis);
+        assert_eq!(charts[0].curves.len(), 20);
+        let beside = legend_column_width(&charts[0], (1000, 550), &ChartStyle::SVG);
+        assert!(beside > 0, "the energy legend goes beside its plot");
+        let svg = sheet_landscape_svg(&curves, &analysis, "uniform-10x3").unwrap();
+        let width: u32 = svg.split("width=\"").nth(1).and_then(|w| w.split('"').next()).unwrap().parse().unwrap();
+        assert!(width >= 1000 + beside, "{width}");
+        for label in ["none reverted", "rows 1-9 reverted and 8 alike", "rows 2-10 reverted", "rows 1-10 reverted"] {
+            assert!(svg.contains(&format!(">\n{label}\n</text>")), "{label} in the legend");
         }
     }
 }

@@ -15,5 +15,5 @@ pub use finite::first_non_finite;
 pub use precision::decimals_to_tell_apart;
 pub use sheet_report::{
     LoadingBranchReport, LoadingReport, RowLimitReport, SheetAsBuiltReport, SheetBarrierReport, SheetStateReport,
-    TessellationReport, reverted_rows_label,
+    TessellationReport, reverted_rows_label, row_numbers,
 };

@@ -4,16 +4,35 @@
 use crate::mechanics::{RowLimit, SheetAnalysis};
 use serde::Serialize;
 
-/// "none reverted", "row 2 reverted", "rows 1, 4 reverted": a pattern by its reverted rows
-/// (indices from 0), numbered from 1 as on the pieces (R1 is row 1).
+/// Rows (indices from 0) numbered from 1 as on the pieces, a run of three or more as its ends:
+/// "1, 2", "1-4, 7", "2, 5-10". A pattern of a 10-row sheet stays short enough to read on a
+/// chart's legend.
+pub fn row_numbers(rows: &[usize]) -> String {
+    let mut parts = Vec::new();
+    let mut start = 0;
+    while start < rows.len() {
+        let mut end = start;
+        while end + 1 < rows.len() && rows[end + 1] == rows[end] + 1 {
+            end += 1;
+        }
+        let (first, last) = (rows[start] + 1, rows[end] + 1);
+        match end - start {
+            0 => parts.push(first.to_string()),
+            1 => parts.extend([first.to_string(), last.to_string()]),
+            _ => parts.push(format!("{first}-{last}")),
+        }
+        start = end + 1;
+    }
+    parts.join(", ")
+}
+
+/// "none reverted", "row 2 reverted", "rows 1, 4 reverted", "rows 1-9 reverted": a pattern by its
+/// reverted rows (indices from 0), numbered from 1 as on the pieces (R1 is row 1).
 pub fn reverted_rows_label(rows: &[usize]) -> String {
     match rows {
         [] => "none reverted".to_string(),
         [row] => format!("row {} reverted", row + 1),
-        _ => {
-            let list: Vec<String> = rows.iter().map(|r| (r + 1).to_string()).collect();
-            format!("rows {} reverted", list.join(", "))
-        }
+        _ => format!("rows {} reverted", row_numbers(rows)),
     }
 }
 
@@ -202,4 +221,21 @@ fn state_reports(analysis: &SheetAnalysis) -> Vec<SheetStateReport> {
             energy: state.energy,
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_of_three_rows_or_more_are_written_as_their_ends() {
+        assert_eq!(row_numbers(&[]), "");
+        assert_eq!(row_numbers(&[0]), "1");
+        assert_eq!(row_numbers(&[0, 1]), "1, 2");
+        assert_eq!(row_numbers(&[0, 1, 2, 3, 6]), "1-4, 7");
+        assert_eq!(row_numbers(&[1, 4, 5, 6, 7, 8, 9]), "2, 5-10");
+        assert_eq!(row_numbers(&[0, 2, 4]), "1, 3, 5");
+        assert_eq!(reverted_rows_label(&(0..9).collect::<Vec<_>>()), "rows 1-9 reverted");
+        assert_eq!(reverted_rows_label(&[2]), "row 3 reverted");
+    }
 }

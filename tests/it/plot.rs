@@ -56,7 +56,7 @@ fn the_readmes_sheet_landscape_is_what_plot_draws() {
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let drawn = std::fs::read_to_string(&out).unwrap();
     let shown = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/sheet-landscape.svg")).unwrap();
-    assert!(drawn.contains("rows 1, 2, 3, 4 reverted"), "rows numbered from 1");
+    assert!(drawn.contains("rows 1-4 reverted"), "rows numbered from 1");
     assert!(drawn == shown, "docs/sheet-landscape.svg is stale: redraw it as this test's doc says");
 }
 

@@ -200,7 +200,7 @@ fn plot_draws_a_curve_per_class_of_patterns() {
         .skip(1)
         .filter_map(|t| t.split_once('>').and_then(|(_, rest)| rest.split_once("</text>")).map(|(text, _)| text.trim()))
         .collect();
-    for legend in ["none reverted", "row 1 reverted", "row 2 reverted and 2 alike", "rows 1, 2, 3, 4 reverted"] {
+    for legend in ["none reverted", "row 1 reverted", "row 2 reverted and 2 alike", "rows 1-4 reverted"] {
         assert!(texts.contains(&legend), "{legend} in the legend: {texts:?}");
     }
     let entries =

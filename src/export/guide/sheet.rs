@@ -78,14 +78,10 @@ fn sheet_files(files: &[OutputFile]) -> Vec<Vec<String>> {
 
 /// Reverted rows, 1-based, as a table cell.
 fn rows_text(rows: &[usize]) -> String {
-    if rows.is_empty() {
-        "none".into()
-    } else {
-        rows.iter().map(|r| (r + 1).to_string()).collect::<Vec<_>>().join(", ")
-    }
+    if rows.is_empty() { "none".into() } else { crate::report::row_numbers(rows) }
 }
 
-/// Reverted rows, 1-based, in a sentence: "no row", "row 2", "rows 1, 3".
+/// Reverted rows, 1-based, in a sentence: "no row", "row 2", "rows 1, 3", "rows 1-4".
 fn rows_phrase(rows: &[usize]) -> String {
     match rows.len() {
         0 => "no row".into(),
