@@ -137,11 +137,14 @@ pub fn draw_line_chart<DB: DrawingBackend>(
     style: &ChartStyle,
 ) -> Result<(), String> {
     let size = area.dim_in_pixel();
+    let caption = TextStyle::from(("sans-serif", style.caption).into_font());
+    let caption_height = area.estimate_text_size(&chart.caption, &caption).map_or(style.caption, |(_, height)| height);
+    let whole_plot = plot_size(size, caption_height, style);
     let legend = Legend::of(chart).map(|legend| {
-        let place = legend.place(chart, plot_size(size, style), style);
+        let place = legend.place(chart, whole_plot, style);
         (legend, place)
     });
-    let column_width = legend.as_ref().map_or(0, |(legend, place)| legend.column_width(*place, size, style));
+    let column_width = legend.as_ref().map_or(0, |(legend, place)| legend.column_width(*place, whole_plot.1, style));
     let (plot_area, column) = if column_width > 0 {
         let (plot_area, column) = area.split_horizontally(area.dim_in_pixel().0.saturating_sub(column_width));
         (plot_area, Some(column))
@@ -178,9 +181,14 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         }
         .map_err(plot_error)?;
     }
-    let (radius, offset) = (style.marker as i32, (style.marker as i32 + 3, -(style.label as i32)));
+    // The plot's corners in pixels of the backend.
+    let (xs, ys) = context.plotting_area().get_pixel_range();
+    let plot = (f64::from(xs.end - xs.start), f64::from(ys.end - ys.start));
+    let radius = style.marker as i32;
+    let labels = marker_labels(chart, plot, style);
     context
-        .draw_series(chart.markers.iter().map(|marker| {
+        .draw_series(chart.markers.iter().zip(&labels).map(|(marker, label)| {
+            let offset = (label.0.0.round() as i32, label.0.1.round() as i32);
             EmptyElement::at(marker.at)
                 + Circle::new((0, 0), radius, BLACK.filled())
                 + Text::new(marker.label.clone(), offset, ("sans-serif", style.label))
@@ -201,9 +209,6 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         }
     }
     let Some((legend, place)) = legend else { return Ok(()) };
-    // The plot's corners in pixels of the backend.
-    let (xs, ys) = context.plotting_area().get_pixel_range();
-    let plot = (f64::from(xs.end - xs.start), f64::from(ys.end - ys.start));
     match (place, column) {
         (LegendPlace::Inside(corner), _) => {
             let size = legend.inside_size(style);
@@ -228,16 +233,66 @@ pub fn draw_line_chart<DB: DrawingBackend>(
 /// `size` pixels wide and tall, its margin included: 0 where the legend goes inside the plot,
 /// hiding nothing, or where there is none. A figure this much wider keeps its plot as wide.
 pub fn legend_column_width(chart: &LineChart, size: (u32, u32), style: &ChartStyle) -> u32 {
-    Legend::of(chart)
-        .map_or(0, |legend| legend.column_width(legend.place(chart, plot_size(size, style), style), size, style))
+    Legend::of(chart).map_or(0, |legend| {
+        let plot = plot_size(size, style.caption, style);
+        legend.column_width(legend.place(chart, plot, style), plot.1, style)
+    })
 }
 
 /// The plot's size (pixels) as plotters lays a chart out in an area `size` pixels wide and tall
-/// with `style`: the margins, the caption's line and the axes' label areas taken off.
-fn plot_size((w, h): (u32, u32), style: &ChartStyle) -> (f64, f64) {
-    let title = style.caption + 2 * (style.caption / 2).min(5);
+/// with `style`, its caption's line `caption` pixels high: the margins, the caption's line and
+/// the axes' label areas taken off.
+fn plot_size((w, h): (u32, u32), caption: u32, style: &ChartStyle) -> (f64, f64) {
+    let title = caption + 2 * (caption / 2).min(5);
     let margins = 2 * style.margin;
     (f64::from(w.saturating_sub(margins + style.y_area)), f64::from(h.saturating_sub(margins + title + style.x_area)))
+}
+
+/// A box in pixels: its upper-left and lower-right corners.
+type PixelBox = ((f64, f64), (f64, f64));
+
+fn overlap(a: &PixelBox, b: &PixelBox) -> bool {
+    a.0.0 < b.1.0 && b.0.0 < a.1.0 && a.0.1 < b.1.1 && b.0.1 < a.1.1
+}
+
+/// Where each marker's label goes in a plot `plot` pixels wide and tall: its text box's offset
+/// from the marker's centre and the box in the plot's pixels. Each takes the first place by its
+/// marker (right, left, upper and lower right, above, below, upper and lower left) where it
+/// meets no marker and no label placed before it and stays in the plot, and the right if none
+/// is clear, so that the numbers of states close together stay apart.
+fn marker_labels(chart: &LineChart, plot: (f64, f64), style: &ChartStyle) -> Vec<((f64, f64), PixelBox)> {
+    let font = f64::from(style.label);
+    let (x0, x1) = chart.x_range;
+    let (y0, y1) = chart.y_range;
+    let pixel = |(x, y): (f64, f64)| ((x - x0) / (x1 - x0) * plot.0, (y1 - y) / (y1 - y0) * plot.1);
+    let reach = f64::from(style.marker) + 3.0;
+    let centres: Vec<(f64, f64)> = chart.markers.iter().map(|marker| pixel(marker.at)).collect();
+    let mut taken: Vec<PixelBox> =
+        centres.iter().map(|&(x, y)| ((x - reach, y - reach), (x + reach, y + reach))).collect();
+    let mut placed = Vec::new();
+    for (marker, &(x, y)) in chart.markers.iter().zip(&centres) {
+        let width = CHAR_WIDTH * font * marker.label.chars().count() as f64;
+        let (right, left) = (reach, -reach - width);
+        let sides = [
+            (right, -font),
+            (left, -font),
+            (right, -reach - font),
+            (right, reach),
+            (-0.5 * width, -reach - font),
+            (-0.5 * width, reach),
+            (left, -reach - font),
+            (left, reach),
+        ];
+        let boxed = |(dx, dy): (f64, f64)| ((x + dx, y + dy), (x + dx + width, y + dy + font));
+        let clear = |side: &(f64, f64)| {
+            let b = boxed(*side);
+            b.0.0 >= 0.0 && b.1.0 <= plot.0 && b.0.1 >= 0.0 && b.1.1 <= plot.1 && !taken.iter().any(|t| overlap(t, &b))
+        };
+        let side = sides.iter().copied().find(clear).unwrap_or(sides[0]);
+        taken.push(boxed(side));
+        placed.push((side, boxed(side)));
+    }
+    placed
 }
 
 /// The legend's padding inside its box and its offset from the plot's edges (pixels).
@@ -370,12 +425,12 @@ impl Legend {
             .map_or(LegendPlace::Beside, LegendPlace::Inside)
     }
 
-    /// The width (pixels) of its column, its margin included, at `place` for a chart in an area
-    /// `size` pixels wide and tall: 0 inside the plot.
-    fn column_width(&self, place: LegendPlace, size: (u32, u32), style: &ChartStyle) -> u32 {
+    /// The width (pixels) of its column at `place`, its margin included, beside a plot
+    /// `plot_height` pixels tall: 0 inside the plot.
+    fn column_width(&self, place: LegendPlace, plot_height: f64, style: &ChartStyle) -> u32 {
         match place {
             LegendPlace::Inside(_) => 0,
-            LegendPlace::Beside => self.beside_size(plot_size(size, style).1, style).0.ceil() as u32 + style.margin,
+            LegendPlace::Beside => self.beside_size(plot_height, style).0.ceil() as u32 + style.margin,
         }
     }
 
@@ -421,7 +476,7 @@ impl Legend {
 /// upper-left corner: the boxes of its markers and their labels and of its guides' labels, and
 /// its curves sampled at most [`CURVE_STEP`] apart.
 struct Drawn {
-    label_boxes: Vec<((f64, f64), (f64, f64))>,
+    label_boxes: Vec<PixelBox>,
     curve_samples: Vec<(f64, f64)>,
 }
 
@@ -436,13 +491,16 @@ impl Drawn {
             let width = CHAR_WIDTH * font * label.chars().count() as f64;
             ((at.0, at.1 - font), (at.0 + width, at.1))
         };
-        let mut label_boxes = Vec::new();
-        for marker in &chart.markers {
-            let (x, y) = pixel(marker.at);
-            let offset = f64::from(style.marker) + 3.0;
-            label_boxes.push(((x - offset, y - font - offset), (x + offset, y + offset)));
-            label_boxes.push(text((x + offset, y), &marker.label));
-        }
+        let reach = f64::from(style.marker) + 3.0;
+        let mut label_boxes: Vec<PixelBox> = chart
+            .markers
+            .iter()
+            .map(|marker| {
+                let (x, y) = pixel(marker.at);
+                ((x - reach, y - reach), (x + reach, y + reach))
+            })
+            .collect();
+        label_boxes.extend(marker_labels(chart, plot, style).into_iter().map(|(_, b)| b));
         for guide in chart.guides.iter().filter(|guide| !guide.label.is_empty()) {
             let (x, _) = pixel((guide.x, y1));
             label_boxes.push(text((x, font), &guide.label));
@@ -466,8 +524,7 @@ impl Drawn {
     fn meets(&self, corner: (f64, f64), size: (f64, f64)) -> bool {
         let (lo, hi) = (corner, (corner.0 + size.0, corner.1 + size.1));
         let inside = |&(x, y): &(f64, f64)| lo.0 <= x && x <= hi.0 && lo.1 <= y && y <= hi.1;
-        let overlaps = |(a, b): &((f64, f64), (f64, f64))| a.0 < hi.0 && lo.0 < b.0 && a.1 < hi.1 && lo.1 < b.1;
-        self.label_boxes.iter().any(overlaps) || self.curve_samples.iter().any(inside)
+        self.label_boxes.iter().any(|b| overlap(b, &(lo, hi))) || self.curve_samples.iter().any(inside)
     }
 }
 
@@ -587,5 +644,40 @@ mod tests {
         let x = text_x(&inside, "total U_T");
         assert_eq!(x.len(), 1);
         assert!(x[0] < 800.0 - ChartStyle::SVG.margin as f64 && x[0] > 400.0, "{x:?}");
+    }
+
+    /// States 40 pixels apart, closer than on a 12-row sheet's landscape: no label covers another or
+    /// a marker, and each stays by its own marker.
+    #[test]
+    fn labels_of_markers_close_together_stay_apart() {
+        let mut close = chart((0..=100).map(|k| (f64::from(k), 5.0)).collect(), &[]);
+        let spots = [(40.0, 30.0), (45.0, 29.0), (50.0, 28.0), (55.0, 27.5), (60.0, 27.0)];
+        close.markers = spots
+            .iter()
+            .enumerate()
+            .map(|(k, &at)| Marker { at, label: format!("{}, {}", 100 * k + 14, 100 * k + 25) })
+            .collect();
+        let style = ChartStyle::SVG;
+        let plot = (800.0, 600.0);
+        let placed = marker_labels(&close, plot, &style);
+        let reach = f64::from(style.marker) + 3.0;
+        let to_pixel = |(x, y): (f64, f64)| (x / 100.0 * plot.0, (100.0 - y) / 100.0 * plot.1);
+        for (k, (offset, label)) in placed.iter().enumerate() {
+            let centre = to_pixel(spots[k]);
+            assert!((label.0.0 - centre.0 - offset.0).abs() < 1e-9 && (label.0.1 - centre.1 - offset.1).abs() < 1e-9);
+            let near =
+                (label.0.0 - centre.0).abs().min((label.1.0 - centre.0).abs()) <= reach + 0.5 * (label.1.0 - label.0.0);
+            assert!(near, "label {k} by its marker");
+            for (j, (_, other)) in placed.iter().enumerate().filter(|(j, _)| *j != k) {
+                assert!(!overlap(label, other), "labels {k} and {j} overlap");
+            }
+            for (j, &spot) in spots.iter().enumerate() {
+                let (x, y) = to_pixel(spot);
+                assert!(
+                    !overlap(label, &((x - reach, y - reach), (x + reach, y + reach))),
+                    "label {k} covers marker {j}"
+                );
+            }
+        }
     }
 }
