@@ -46,7 +46,7 @@ pub fn mesh_picture(mesh: &CellMesh, step: &Increment) -> Picture {
 }
 
 /// The length, then on a sheet the rows (from 1) that are reverted and those parted: "79.6 mm:
-/// row 1 reverted", "68.7 mm: rows 2–4 reverted", "57.8 mm: all reverted", "95.3 mm: row 2: 1 of 3
+/// row 1 reverted", "68.7 mm: rows 2-4 reverted", "57.8 mm: all reverted", "95.3 mm: row 2: 1 of 3
 /// cells". Short enough to stand over a fifth of the plot's width.
 fn caption(mesh: &CellMesh, step: &Increment) -> String {
     let [rows, columns] = mesh.pattern.shape;
@@ -59,33 +59,12 @@ fn caption(mesh: &CellMesh, step: &Increment) -> String {
         0 if counts.iter().all(|&n| n == 0) => vec!["all expanded".into()],
         0 => Vec::new(),
         1 => vec![format!("row {} reverted", reverted[0] + 1)],
-        _ => vec![format!("rows {} reverted", row_list(&reverted))],
+        _ => vec![format!("rows {} reverted", crate::report::row_numbers(&reverted))],
     };
     for (row, &n) in counts.iter().enumerate().filter(|&(_, &n)| n > 0 && n < columns) {
         parts.push(format!("row {}: {n} of {columns} cells", row + 1));
     }
     format!("{:.1} mm: {}", step.length, parts.join("; "))
-}
-
-/// Rows (indices from 0) in increasing order, numbered from 1, runs of three or more as a range:
-/// "1, 2", "2–4", "1, 3–6".
-fn row_list(rows: &[usize]) -> String {
-    let rows: Vec<usize> = rows.iter().map(|row| row + 1).collect();
-    let mut parts = Vec::new();
-    let mut start = 0;
-    while start < rows.len() {
-        let mut end = start;
-        while end + 1 < rows.len() && rows[end + 1] == rows[end] + 1 {
-            end += 1;
-        }
-        match end - start {
-            0 => parts.push(rows[start].to_string()),
-            1 => parts.extend([rows[start].to_string(), rows[end].to_string()]),
-            _ => parts.push(format!("{}–{}", rows[start], rows[end])),
-        }
-        start = end + 1;
-    }
-    parts.join(", ")
 }
 
 /// Most frames drawn under a simulation's curves: more would be too small to read.
@@ -121,14 +100,6 @@ mod tests {
             positions: (0..nodes).map(|n| Vector3::new(n as f64, (n % 7) as f64, (n % 3) as f64)).collect(),
             reverted,
         }
-    }
-
-    #[test]
-    fn rows_are_numbered_from_1_with_runs_of_three_as_ranges() {
-        assert_eq!(row_list(&[0]), "1");
-        assert_eq!(row_list(&[0, 1]), "1, 2");
-        assert_eq!(row_list(&[1, 2, 3]), "2–4");
-        assert_eq!(row_list(&[0, 2, 3, 4, 5, 7, 8]), "1, 3–6, 8, 9");
     }
 
     /// A 3 × 2 sheet with row 1 reverted and one cell of row 3: one shape per triangle, the

@@ -95,7 +95,7 @@ impl AnchorPlan {
             insets[k] = fab.anchor_inset.max(needed_inset);
             if insets[k] > fab.anchor_inset {
                 notes.push(format!(
-                    "the anchor holes of the {which} sit {:.2} mm from the edges, not fabrication.anchor_inset = {} mm, so that min_web = {} mm of every layer remains around them",
+                    "the anchor holes of the {which} sit {:.2} mm from the far edges, not fabrication.anchor_inset = {} mm, so that min_web = {} mm of every layer remains between them and those edges",
                     insets[k], fab.anchor_inset, fab.min_web
                 ));
             }

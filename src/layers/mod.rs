@@ -137,11 +137,13 @@ pub fn fabricate(design: &Design) -> Result<Fabrication, FabricationError> {
     for panel in Panel::ALL {
         let flat = &base.panels[panel.index()];
         let cover = panel_piece::cover(flat, fab, &anchors);
-        panel_layers.push(panel_piece::panel_layers(flat, &cover, fab));
+        let paper = panel_piece::decorative(flat, fab, &anchors);
+        panel_layers.push(panel_piece::panel_layers(flat, &cover, &paper));
         warnings.extend(cover.warnings);
+        warnings.extend(paper.warning);
         cover_gaps[panel.index()] = cover.crease_gaps;
         covers.push(cover.piece);
-        decor.push(panel_piece::decorative(flat, fab, &anchors));
+        decor.push(paper.piece);
     }
     let adhesive: Vec<Piece> = covers
         .iter()

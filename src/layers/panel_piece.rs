@@ -1,7 +1,7 @@
 //! Pieces cut to one panel: its cover and its decorative paper.
 
 use super::base::FlatPanel;
-use super::polygon::{P2, inside_convex};
+use super::polygon::{P2, clip_half_plane, contains, inside_convex, point_segment};
 use super::{AnchorPlan, Face, Hole, Material, Piece};
 use crate::design::FabricationSpec;
 use crate::pattern::{CellPanel, Panel};
@@ -16,7 +16,67 @@ pub struct Cover {
     pub warnings: Vec<String>,
     /// Where it sits on its panel, before mirroring: corners in (u, v), mm along the panel's
     /// first and second crease.
-    pub on_panel: [[f64; 2]; 4],
+    pub on_panel: Vec<[f64; 2]>,
+}
+
+/// A decorative paper and what it means for the panel.
+pub struct Decorative {
+    /// The paper's piece.
+    pub piece: Piece,
+    /// Its corner cut off clear of the anchor hole, for the maker to know.
+    pub warning: Option<String>,
+    /// Where it sits on its panel: corners in (u, v), as [`Cover::on_panel`].
+    pub on_panel: Vec<[f64; 2]>,
+}
+
+/// Round-off allowed on a web the anchor plan sets to exactly `min_web` (mm).
+const WEB_ROUND_OFF: f64 = 1e-9;
+
+/// A layer's piece and how it meets the panel's anchor hole.
+pub(super) struct AroundAnchor {
+    /// The outline, its far corner cut off where it could not hold the hole.
+    pub outline: Vec<P2>,
+    /// The hole punched through it, where it holds the hole with `min_web` all round.
+    pub hole: Option<Hole>,
+    /// Whether its far corner was cut off to clear the hole by `min_web`.
+    pub corner_cut: bool,
+}
+
+/// A layer `outline` on `flat` and the panel's anchor hole: the hole is punched where the
+/// outline keeps `min_web` all round it; where the hole reaches the outline or comes within
+/// `min_web` of its edge (a panel too narrow, or a layer stopping short of the hole), the far
+/// corner is cut off across its bisector, `min_web` clear of the hole, and the band passes
+/// beside the layer. A web thinner than that the laser burns through.
+pub(super) fn around_anchor(
+    outline: Vec<P2>,
+    flat: &FlatPanel,
+    anchors: &AnchorPlan,
+    fab: &FabricationSpec,
+) -> AroundAnchor {
+    let hole = flat.anchor(anchors);
+    let room = hole.radius + fab.min_web;
+    // The anchor plan sets a hole exactly `min_web` from the far edges of the layers that decide
+    // its place: that web is kept, to round-off.
+    if outline.is_empty() || inside_convex(&outline, &hole.center, room - WEB_ROUND_OFF) {
+        let hole = (!outline.is_empty()).then_some(hole);
+        return AroundAnchor { outline, hole, corner_cut: false };
+    }
+    if !contains(&outline, &hole.center)
+        && edge_distance(&outline, &hole.center) - hole.radius >= fab.min_web - WEB_ROUND_OFF
+    {
+        return AroundAnchor { outline, hole: None, corner_cut: false };
+    }
+    let corner = flat.point(flat.lengths[0], flat.lengths[1]);
+    let towards = (corner - hole.center).normalize();
+    let outline = clip_half_plane(&outline, &(hole.center - towards * room), &towards);
+    AroundAnchor { outline, hole: None, corner_cut: true }
+}
+
+/// The distance from `point` to the nearest edge of `polygon` (mm).
+fn edge_distance(polygon: &[P2], point: &P2) -> f64 {
+    (0..polygon.len())
+        .map(|k| point_segment(point, &polygon[k], &polygon[(k + 1) % polygon.len()]))
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Where a panel's cover and decorative paper sit on it, for 3D views: each outline's corners
@@ -31,11 +91,6 @@ pub struct PanelLayers {
     pub cover: Vec<[f64; 2]>,
     /// The decorative paper, on the inner face, likewise.
     pub decor: Vec<[f64; 2]>,
-}
-
-/// The corners of `[u0, u1] × [v0, v1]` as (u, v), counter-clockwise like [`FlatPanel::quad`].
-fn corners([u0, u1]: [f64; 2], [v0, v1]: [f64; 2]) -> [[f64; 2]; 4] {
-    [[u0, v0], [u1, v0], [u1, v1], [u0, v1]]
 }
 
 /// The cover of `flat`: the panel scaled by `cover_scale` about its centre, with each edge on a
@@ -67,30 +122,52 @@ pub fn cover(flat: &FlatPanel, fab: &FabricationSpec, anchors: &AnchorPlan) -> C
         };
         *range = [start, length - scaled];
     }
-    let outline = flat.quad(ranges[0], ranges[1]);
+    let fitted = around_anchor(flat.quad(ranges[0], ranges[1]), flat, anchors, fab);
+    if fitted.corner_cut {
+        warnings.push(corner_cut_warning(&format!("cover of panel {name}"), fab));
+    }
     let identity = (vec![CellPanel::of_cell(flat.panel)], Face::Outer);
-    let piece =
-        Piece::labelled(&format!("cover {name} outer"), Material::Cover, identity, outline, flat.label_height());
-    let piece = with_anchor(piece, flat, anchors);
+    let on_panel = on_panel(flat, &fitted, ranges);
+    let mut piece =
+        Piece::labelled(&format!("cover {name} outer"), Material::Cover, identity, fitted.outline, flat.label_height());
+    piece.holes.extend(fitted.hole);
     // The edge v = v0 runs along the first crease, u = u0 along the second.
     let sin = flat.sector.sin();
-    Cover {
-        piece: mirror(piece),
-        crease_gaps: [ranges[1][0] * sin, ranges[0][0] * sin],
-        warnings,
-        on_panel: corners(ranges[0], ranges[1]),
+    Cover { piece: mirror(piece), crease_gaps: [ranges[1][0] * sin, ranges[0][0] * sin], warnings, on_panel }
+}
+
+/// Where a layer `fitted` from the parallelogram `[u0, u1] × [v0, v1]` (`ranges`) sits on its
+/// panel, in (u, v): those corners, or where its far corner was cut off, the outline's.
+fn on_panel(flat: &FlatPanel, fitted: &AroundAnchor, [[u0, u1], [v0, v1]]: [[f64; 2]; 2]) -> Vec<[f64; 2]> {
+    if fitted.corner_cut {
+        fitted.outline.iter().map(|p| flat.oblique(p)).collect()
+    } else {
+        vec![[u0, v0], [u1, v0], [u1, v1], [u0, v1]]
     }
+}
+
+/// What the maker is told of a layer whose far corner is cut off to clear its anchor hole.
+fn corner_cut_warning(what: &str, fab: &FabricationSpec) -> String {
+    format!(
+        "{what} cannot hold its anchor hole with min_web = {} mm all round: its far corner is cut off to clear the hole by that web, and the band passes beside it",
+        fab.min_web
+    )
 }
 
 /// The decorative paper of `flat` for the cell's inner face, the face the base layout shows, so it
 /// is cut as laid out (not mirrored), printed side up: clear of the hinge bands on the crease
 /// edges and `decor_margin` inside the free edges.
-pub fn decorative(flat: &FlatPanel, fab: &FabricationSpec, anchors: &AnchorPlan) -> Piece {
+pub fn decorative(flat: &FlatPanel, fab: &FabricationSpec, anchors: &AnchorPlan) -> Decorative {
     let ranges = decor_ranges(flat, fab);
-    let outline = flat.quad(ranges[0], ranges[1]);
+    let fitted = around_anchor(flat.quad(ranges[0], ranges[1]), flat, anchors, fab);
+    let warning =
+        fitted.corner_cut.then(|| corner_cut_warning(&format!("decorative paper of panel {}", flat.panel.name()), fab));
+    let on_panel = on_panel(flat, &fitted, ranges);
     let name = format!("decor {} inner", flat.panel.name());
     let identity = (vec![CellPanel::of_cell(flat.panel)], Face::Inner);
-    with_anchor(Piece::labelled(&name, Material::Decorative, identity, outline, flat.label_height()), flat, anchors)
+    let mut piece = Piece::labelled(&name, Material::Decorative, identity, fitted.outline, flat.label_height());
+    piece.holes.extend(fitted.hole);
+    Decorative { piece, warning, on_panel }
 }
 
 /// The decorative paper's ranges of u and v on `flat` (mm).
@@ -101,23 +178,8 @@ fn decor_ranges(flat: &FlatPanel, fab: &FabricationSpec) -> [[f64; 2]; 2] {
 }
 
 /// Where the cover and the decorative paper of `flat` sit on it.
-pub fn panel_layers(flat: &FlatPanel, cover: &Cover, fab: &FabricationSpec) -> PanelLayers {
-    let [u, v] = decor_ranges(flat, fab);
-    PanelLayers {
-        panel: flat.panel,
-        lengths: flat.lengths,
-        cover: cover.on_panel.to_vec(),
-        decor: corners(u, v).to_vec(),
-    }
-}
-
-/// Punches the panel's anchor hole through `piece`, since the band passes through every layer
-/// there. The anchor plan puts the hole `min_web` inside every layer's edge.
-fn with_anchor(mut piece: Piece, flat: &FlatPanel, anchors: &AnchorPlan) -> Piece {
-    let hole: Hole = flat.anchor(anchors);
-    debug_assert!(inside_convex(&piece.outline, &hole.center, hole.radius), "{} holds its anchor hole", piece.name);
-    piece.holes.push(hole);
-    piece
+pub fn panel_layers(flat: &FlatPanel, cover: &Cover, decor: &Decorative) -> PanelLayers {
+    PanelLayers { panel: flat.panel, lengths: flat.lengths, cover: cover.on_panel.clone(), decor: decor.on_panel.clone() }
 }
 
 /// Mirrors a piece across the y axis, keeping its outline counter-clockwise.

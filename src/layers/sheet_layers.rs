@@ -22,8 +22,8 @@
 
 use super::base::FlatPanel;
 use super::clearance::standoff_for_clearance;
-use super::panel_piece::{PanelLayers, mirror};
-use super::polygon::{P2, clip_half_plane, contains, inside_convex, point_segment, signed_area};
+use super::panel_piece::{AroundAnchor, PanelLayers, around_anchor, mirror};
+use super::polygon::{P2, signed_area};
 use super::{AnchorPlan, FabricationError, Face, Material, Piece};
 use crate::design::FabricationSpec;
 use crate::numerics::minimize_sampled;
@@ -210,20 +210,9 @@ impl Layer {
         let [lu, lv] = flat.lengths;
         let u = [from[0] / sin, lu - from[1] / sin];
         let v = [from[2] / sin, lv - from[3] / sin];
-        let mut outline = if u[1] > u[0] && v[1] > v[0] { flat.quad(u, v) } else { Vec::new() };
-        let hole = flat.anchor(anchors);
-        let room = hole.radius + fab.min_web;
-        let mut holes = Vec::new();
-        let reaches = !outline.is_empty() && inside_convex(&outline, &hole.center, room);
-        if reaches {
-            holes.push(hole);
-        } else if !outline.is_empty()
-            && (contains(&outline, &hole.center) || edge_distance(&outline, &hole.center) - hole.radius < fab.min_web)
-        {
-            // Cut the far corner off across its bisector, `min_web` clear of the hole.
-            let corner = flat.point(lu, lv);
-            let towards = (corner - hole.center).normalize();
-            outline = clip_half_plane(&outline, &(hole.center - towards * room), &towards);
+        let outline = if u[1] > u[0] && v[1] > v[0] { flat.quad(u, v) } else { Vec::new() };
+        let AroundAnchor { outline, hole, corner_cut } = around_anchor(outline, flat, anchors, fab);
+        if corner_cut {
             *trimmed.entry((self.material, panel.panel)).or_default() += 1;
         }
         if outline.len() < 3 || signed_area(&outline) <= 0.0 {
@@ -242,14 +231,7 @@ impl Layer {
         }
         let mut piece =
             Piece::labelled(&self.name, self.material, (vec![panel], self.face), outline, flat.label_height());
-        piece.holes = holes;
+        piece.holes.extend(hole);
         Ok(piece)
     }
-}
-
-/// The distance from `point` to the nearest edge of `polygon` (mm).
-fn edge_distance(polygon: &[P2], point: &P2) -> f64 {
-    (0..polygon.len())
-        .map(|k| point_segment(point, &polygon[k], &polygon[(k + 1) % polygon.len()]))
-        .fold(f64::INFINITY, f64::min)
 }

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 /// Rows (indices from 0) numbered from 1 as on the pieces, a run of three or more as its ends:
 /// "1, 2", "1-4, 7", "2, 5-10". A pattern of a 10-row sheet stays short enough to read on a
-/// chart's legend.
+/// chart's legend or under a simulation's frame.
 pub fn row_numbers(rows: &[usize]) -> String {
     let mut parts = Vec::new();
     let mut start = 0;
@@ -235,6 +235,7 @@ mod tests {
         assert_eq!(row_numbers(&[0, 1, 2, 3, 6]), "1-4, 7");
         assert_eq!(row_numbers(&[1, 4, 5, 6, 7, 8, 9]), "2, 5-10");
         assert_eq!(row_numbers(&[0, 2, 4]), "1, 3, 5");
+        assert_eq!(row_numbers(&[0, 2, 3, 4, 5, 7, 8]), "1, 3-6, 8, 9");
         assert_eq!(reverted_rows_label(&(0..9).collect::<Vec<_>>()), "rows 1-9 reverted");
         assert_eq!(reverted_rows_label(&[2]), "row 3 reverted");
     }

@@ -134,7 +134,7 @@ fn an_anchor_hole_near_a_cover_edge_is_moved_in_with_a_note() {
     // in would cut through it, so it moves to 1.95 + 1.2 + 1.0 (min_web) = 4.15 mm.
     let design = design("");
     let fabrication = fabricate(&design).unwrap();
-    let noted: Vec<_> = fabrication.warnings.iter().filter(|w| w.contains("sit 4.15 mm from the edges")).collect();
+    let noted: Vec<_> = fabrication.warnings.iter().filter(|w| w.contains("sit 4.15 mm from the far edges")).collect();
     assert_eq!(noted.len(), 1, "{:?}", fabrication.warnings);
     let web = design.fabrication().min_web;
     for piece in fabrication.pieces.iter().filter(|p| !p.name.starts_with("tab")) {

@@ -186,44 +186,78 @@ fn issue_12_item_1_every_piece_has_the_handedness_of_its_face() {
 fn issue_12_item_2_every_web_is_at_least_min_web() {
     for name in TEMPLATES {
         let dir = build(name, "webs", &["--format", "svg"]);
-        for material in ["base", "adhesive", "cover", "decorative"] {
-            for (n, sheet) in sheets(&dir, material).iter().enumerate() {
-                let place = format!("{name} {material} sheet {}", n + 1);
-                let outlines = &sheet.layers["CUT"].polygons;
-                let bands = &sheet.layers["ENGRAVE"].polygons;
-                let holes = &sheet.layers["CUT_INNER"].circles;
-                let on_sheet =
-                    |p: &Point| (0.0..=sheet.size[0]).contains(&p[0]) && (0.0..=sheet.size[1]).contains(&p[1]);
-                assert!(outlines.iter().chain(bands).flatten().all(on_sheet), "{place}: everything on the sheet");
-                for (i, a) in bands.iter().enumerate() {
-                    for b in &bands[i + 1..] {
-                        let gap = svg::boundary_distance(a, b);
-                        assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: two hinge bands {gap:.3} mm apart");
-                    }
-                    for outline in outlines {
-                        let gap = svg::boundary_distance(a, outline);
-                        assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: a hinge band {gap:.3} mm from an outline");
-                    }
-                    for &(centre, radius) in holes {
-                        let gap = svg::point_boundary(a, centre) - radius;
-                        assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: a hole {gap:.3} mm from a hinge band");
-                    }
+        assert_every_web_is_at_least_min_web(&dir, name);
+    }
+}
+
+/// The prototype with alpha = 77 degrees: b = a cos(alpha) / cos(beta) = 7.95 mm, so that its
+/// beta panels' covers and decorative paper cannot hold the 2.4 mm anchor hole with 1 mm all
+/// round (their webs to the crease edges were 0.94 and 0.44 mm, which the laser burns). They
+/// lose their far corner, cut 1 mm clear of the hole, and the build says so; every other layer
+/// keeps its hole, and every web on every sheet is at least min_web.
+#[test]
+fn a_layer_too_narrow_for_its_anchor_hole_has_its_corner_cut_clear_of_it() {
+    let narrow = scratch("narrow").with_extension("toml");
+    let text = std::fs::read_to_string(template("prototype")).unwrap().replace("alpha = 60.0 ", "alpha = 77.0 ");
+    std::fs::write(&narrow, text.replace("name = \"prototype\"", "name = \"narrow\"")).unwrap();
+    let dir = scratch("narrow-out");
+    let output = morphcut(&["build", narrow.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--format", "svg"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    for layer in
+        ["cover of panel B1", "decorative paper of panel B1", "cover of panel B2", "decorative paper of panel B2"]
+    {
+        let note =
+            format!("{layer} cannot hold its anchor hole with min_web = 1 mm all round: its far corner is cut off");
+        assert!(stdout.contains(&note), "{note}:\n{stdout}");
+    }
+    assert_eq!(stdout.matches("its far corner is cut off").count(), 4, "{stdout}");
+    // Two holes (A1, A2) on each cover and decorative sheet, four on the adhesive's, four on the base's.
+    for (material, holes) in [("cover", 2), ("decorative", 2), ("adhesive", 4), ("base", 4)] {
+        let found: usize = sheets(&dir, material).iter().map(|sheet| sheet.layers["CUT_INNER"].circles.len()).sum();
+        assert_eq!(found, holes, "{material}: anchor holes");
+    }
+    assert_every_web_is_at_least_min_web(&dir, "narrow");
+}
+
+/// Every hinge band, hole and outline on every cut sheet of `dir` keeps `MIN_WEB` from the others.
+fn assert_every_web_is_at_least_min_web(dir: &Path, name: &str) {
+    for material in ["base", "adhesive", "cover", "decorative"] {
+        for (n, sheet) in sheets(dir, material).iter().enumerate() {
+            let place = format!("{name} {material} sheet {}", n + 1);
+            let outlines = &sheet.layers["CUT"].polygons;
+            let bands = &sheet.layers["ENGRAVE"].polygons;
+            let holes = &sheet.layers["CUT_INNER"].circles;
+            let on_sheet = |p: &Point| (0.0..=sheet.size[0]).contains(&p[0]) && (0.0..=sheet.size[1]).contains(&p[1]);
+            assert!(outlines.iter().chain(bands).flatten().all(on_sheet), "{place}: everything on the sheet");
+            for (i, a) in bands.iter().enumerate() {
+                for b in &bands[i + 1..] {
+                    let gap = svg::boundary_distance(a, b);
+                    assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: two hinge bands {gap:.3} mm apart");
                 }
-                for (i, &(centre, radius)) in holes.iter().enumerate() {
-                    for outline in outlines {
-                        let gap = svg::point_boundary(outline, centre) - radius;
-                        assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: a hole {gap:.3} mm from an outline");
-                    }
-                    for &(other, r) in &holes[i + 1..] {
-                        let gap = (centre[0] - other[0]).hypot(centre[1] - other[1]) - radius - r;
-                        assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: two holes {gap:.3} mm apart");
-                    }
+                for outline in outlines {
+                    let gap = svg::boundary_distance(a, outline);
+                    assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: a hinge band {gap:.3} mm from an outline");
                 }
-                for (i, a) in outlines.iter().enumerate() {
-                    for b in &outlines[i + 1..] {
-                        let gap = svg::boundary_distance(a, b);
-                        assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: two outlines {gap:.3} mm apart");
-                    }
+                for &(centre, radius) in holes {
+                    let gap = svg::point_boundary(a, centre) - radius;
+                    assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: a hole {gap:.3} mm from a hinge band");
+                }
+            }
+            for (i, &(centre, radius)) in holes.iter().enumerate() {
+                for outline in outlines {
+                    let gap = svg::point_boundary(outline, centre) - radius;
+                    assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: a hole {gap:.3} mm from an outline");
+                }
+                for &(other, r) in &holes[i + 1..] {
+                    let gap = (centre[0] - other[0]).hypot(centre[1] - other[1]) - radius - r;
+                    assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: two holes {gap:.3} mm apart");
+                }
+            }
+            for (i, a) in outlines.iter().enumerate() {
+                for b in &outlines[i + 1..] {
+                    let gap = svg::boundary_distance(a, b);
+                    assert!(gap >= MIN_WEB - WRITTEN_TOL, "{place}: two outlines {gap:.3} mm apart");
                 }
             }
         }

@@ -269,3 +269,40 @@ fn issue_16_a_sheet_builds_its_covers_adhesive_and_decorative_paper() {
         }
     }
 }
+
+/// The large-panel design's anchor holes sit where its cell's covers keep exactly `min_web`
+/// from them; the covers at a 4 x 3 sheet's two edges (the B panels of row 1, the A panels of
+/// row 4), cut as the cell's, hold them with that web. Round-off once took the web for less and
+/// cut the corners of the six A covers.
+#[test]
+fn a_cover_that_keeps_exactly_min_web_holds_its_anchor_hole() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/large-panels.toml")).unwrap();
+    let design =
+        Design::from_toml(&format!("{text}\n[tessellation]\nrows = 4\ncolumns = 3\n"), "large-panels").unwrap();
+    let fab = design.fabrication();
+    let base = sheet_base(&design).unwrap();
+    let layers =
+        sheet_layers(&MorphCell::of(design.pattern()), &Tessellation::sheet(4, 3), fab, &base.anchors).unwrap();
+    assert!(layers.notes.iter().all(|note| !note.contains("far corner cut off")), "{:?}", layers.notes);
+    let holding: Vec<&Piece> =
+        layers.pieces.iter().filter(|piece| piece.material == Material::Cover && !piece.holes.is_empty()).collect();
+    let names: Vec<&str> = holding.iter().map(|piece| piece.name.as_str()).collect();
+    assert_eq!(holding.len(), 12, "{names:?}");
+    for column in 1..=3 {
+        for panel in ["A1", "A2"] {
+            let name = format!("cover R4C{column} {panel} outer");
+            assert!(names.contains(&name.as_str()), "{name} holds its hole: {names:?}");
+        }
+    }
+    for piece in holding {
+        let hole = &piece.holes[0];
+        let n = piece.outline.len();
+        let web = (0..n)
+            .map(|k| {
+                morphcut::layers::polygon::point_segment(&hole.center, &piece.outline[k], &piece.outline[(k + 1) % n])
+            })
+            .fold(f64::INFINITY, f64::min)
+            - hole.radius;
+        assert!(web >= fab.min_web - ROUND_OFF, "{}: a web of {web} mm", piece.name);
+    }
+}

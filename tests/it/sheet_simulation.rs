@@ -640,12 +640,16 @@ fn stiff_panels_follow_the_rigid_sheet_up_to_the_branch_point() {
 /// Gravity on a sheet: the sheet carries the layers `build` cuts for it, so a 4 x 3 sheet of the
 /// large-panel design weighs its base panels, covers and papers with their adhesive, less than
 /// twelve cells (its covers stand back further from the creases between cells); held as a cell
-/// is, it sags under that weight at rest.
+/// is, it sags under that weight at rest. Its anchor holes sit 5 mm in, so that the covers
+/// between cells, standing back, have their far corners cut off clear of the holes: the weight
+/// counts the covers as cut.
 #[test]
 fn a_large_panel_sheet_weighs_the_layers_cut_for_it_and_sags_at_rest() {
     use morphcut::layers::polygon::P2;
     use morphcut::layers::{FlatPanel, Material, sheet_anchors, sheet_layers};
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/large-panels.toml")).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/large-panels.toml"))
+        .unwrap()
+        .replace("anchor_inset = 3.0 ", "anchor_inset = 5.0 ");
     let single = Design::from_toml(&text, "large-panels").unwrap();
     let sheet = Design::from_toml(&format!("{text}\n[tessellation]\nrows = 4\ncolumns = 3\n"), "large-panels").unwrap();
     let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\", \"gravity\"]\n\
