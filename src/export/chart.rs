@@ -251,6 +251,7 @@ fn plot_size((w, h): (u32, u32), caption: u32, style: &ChartStyle) -> (f64, f64)
 /// A box in pixels: its upper-left and lower-right corners.
 type PixelBox = ((f64, f64), (f64, f64));
 
+/// Whether two boxes overlap; boxes that only touch do not.
 fn overlap(a: &PixelBox, b: &PixelBox) -> bool {
     a.0.0 < b.1.0 && b.0.0 < a.1.0 && a.0.1 < b.1.1 && b.0.1 < a.1.1
 }
