@@ -3,7 +3,7 @@
 
 use crate::Error;
 use crate::design::Design;
-use crate::layers::{AsBuilt, as_built, sheet_as_built};
+use crate::layers::{AsBuilt, as_built, sheet_anchors, sheet_as_built};
 use crate::mechanics::{AnalysisSettings, EnergyModel, SheetModel, Stability, analyze, programmability_limits};
 use crate::report::CheckReport;
 
@@ -50,7 +50,7 @@ pub fn assess(design: &Design, settings: &AnalysisSettings) -> Assessment {
         let sheet = SheetModel::of(design);
         let (analysis, row_limits) = sheet.analyze_with_row_limits();
         // Where its anchor holes cannot be laid out, the cell's fabrication problem says why.
-        let built = sheet_as_built(design, &sheet).ok().map(|built| built.analyze());
+        let built = sheet_anchors(design).ok().map(|anchors| sheet_as_built(design, &sheet, &anchors).analyze());
         (analysis, row_limits, built)
     };
     let cell_analysis = || {

@@ -14,8 +14,8 @@ use crate::export::{
     OutputFile, OutputKind, PlacedPiece, rest_fold_angles, write_net_fold, write_output, write_sheet_fold,
 };
 use crate::layers::{
-    Material, Piece, PieceLine, Sheet, SheetBase, SheetLayers, layout, piece_lines, sheet_as_built, sheet_bands,
-    sheet_base, sheet_bom_csv, sheet_layers,
+    Material, Piece, PieceLine, Sheet, SheetBase, SheetLayers, layout, piece_lines, sheet_anchors, sheet_as_built,
+    sheet_bands, sheet_base, sheet_bom_csv, sheet_layers,
 };
 use crate::mechanics::SheetModel;
 use crate::pattern::{MorphCell, Tessellation};
@@ -37,7 +37,8 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
             "the sheet has a single stable state in the rigid model (see `morphcut check`); nothing written. Use --force to write the file anyway".into(),
         ));
     }
-    let built_model = sheet_as_built(design, &model)?;
+    let anchors = sheet_anchors(design)?;
+    let built_model = sheet_as_built(design, &model, &anchors);
     let built = built_model.analyze();
     if built.states.len() < 2 && !options.force {
         return Err(Error::NotBistable(
@@ -98,7 +99,12 @@ pub fn build_sheet(design: &Design, options: &BuildOptions, out: &mut dyn Write)
     }
     if options.formats.contains(&Format::Html) {
         let name = format!("{}-viewer.html", design.name());
-        let cut = base.as_ref().zip(cut_layers.as_ref()).map(|(base, layers)| (&base.anchors, layers));
+        // The layers cut above, or cut here for the page alone.
+        let layers = match cut_layers {
+            Some(layers) => Ok(layers),
+            None => sheet_layers(&MorphCell::of(design.pattern()), &pattern, design.fabrication(), &anchors),
+        };
+        let cut = (Ok(&anchors), layers.as_ref());
         files.push(super::view::sheet_viewer_file(
             design,
             (&model, &analysis),

@@ -61,30 +61,18 @@ fn designed_cell_viewer_file(
 
 /// The page of a sheet in the rigid model as built (`as_built`: its model and analysis, the
 /// strings at the anchor holes and of whole strands), or as designed where the holes cannot be
-/// cut, with the anchor holes and layers `build` has `cut` already, or cut here. `designed` is
-/// the analysis of the design's `model`.
+/// cut, with the sheet's anchor holes and layers as `build` cuts them (`cut`), or why they
+/// cannot be. `designed` is the analysis of the design's `model`.
 pub(super) fn sheet_viewer_file(
     design: &Design,
     (model, designed): (&SheetModel, &SheetAnalysis),
     as_built: Option<(&SheetModel, &SheetAnalysis)>,
-    cut: Option<(&AnchorPlan, &SheetLayers)>,
+    (anchors, layers): (Result<&AnchorPlan, &FabricationError>, Result<&SheetLayers, &FabricationError>),
     name: &str,
 ) -> Result<OutputFile, Error> {
     let [rows, columns] = model.shape();
     // The covers and decorative paper as `build` cuts them; the panels bare where it cannot.
     let fab = design.fabrication();
-    let cut_here;
-    let (anchors, layers) = match cut {
-        Some((anchors, layers)) => (Ok(anchors), Ok(layers)),
-        None => {
-            let anchors = sheet_anchors(design);
-            let layers = anchors
-                .clone()
-                .and_then(|anchors| sheet_layers(model.cell(), &Tessellation::sheet(rows, columns), fab, &anchors));
-            cut_here = (anchors, layers);
-            (cut_here.0.as_ref(), cut_here.1.as_ref())
-        }
-    };
     let locked = "rows are mode-locked: each row is expanded or reverted, and a row changes branch only where the whole sheet passes W1";
     let mut summary = vec![match as_built {
         Some((_, built)) => format!(
@@ -212,10 +200,17 @@ pub fn view(
         let model = SheetModel::of(design);
         let analysis = model.analyze();
         // As built where the anchor holes can be cut; the page says why not where they cannot.
-        let built_model = sheet_as_built(design, &model).ok();
+        let anchors = sheet_anchors(design);
+        let [rows, columns] = model.shape();
+        let pattern = Tessellation::sheet(rows, columns);
+        let layers = anchors
+            .as_ref()
+            .map_err(Clone::clone)
+            .and_then(|anchors| sheet_layers(model.cell(), &pattern, design.fabrication(), anchors));
+        let built_model = anchors.as_ref().ok().map(|anchors| sheet_as_built(design, &model, anchors));
         let built = built_model.as_ref().map(SheetModel::analyze);
         let as_built = built_model.as_ref().zip(built.as_ref());
-        sheet_viewer_file(design, (&model, &analysis), as_built, None, name)?
+        sheet_viewer_file(design, (&model, &analysis), as_built, (anchors.as_ref(), layers.as_ref()), name)?
     } else {
         let Assessment { stability, built, .. } = assess(design, settings);
         match built {

@@ -2,7 +2,7 @@
 //! energy model with the strings at the anchor holes and made of whole band strands.
 
 use super::{
-    BillOfMaterials, Clearance, Fabrication, FabricationError, clearance, fabricate, sheet_anchors, strands_per_string,
+    AnchorPlan, BillOfMaterials, Clearance, Fabrication, FabricationError, clearance, fabricate, strands_per_string,
 };
 use crate::design::Design;
 use crate::mechanics::{EnergyModel, SheetModel, StringSet};
@@ -36,9 +36,9 @@ pub fn as_built(design: &Design, ideal: &EnergyModel) -> Result<AsBuilt, Fabrica
 
 /// The rigid model of `design`'s sheet (`ideal`, strings at the panel corners) as built: each
 /// row's strings at the sheet's anchor holes and made of whole strands of the band, as
-/// [`super::sheet_bands()`] cuts them, their span and area as on a cell built alone.
-pub fn sheet_as_built(design: &Design, ideal: &SheetModel) -> Result<SheetModel, FabricationError> {
-    let anchors = sheet_anchors(design)?;
+/// [`super::sheet_bands()`] cuts them, their span and area as on a cell built alone, with the
+/// sheet's `anchors` ([`super::sheet_anchors()`]).
+pub fn sheet_as_built(design: &Design, ideal: &SheetModel, anchors: &AnchorPlan) -> SheetModel {
     let [width, thickness] = design.fabrication().band_section;
     let strings = (0..ideal.shape()[0])
         .map(|row| {
@@ -49,5 +49,5 @@ pub fn sheet_as_built(design: &Design, ideal: &SheetModel) -> Result<SheetModel,
             StringSet::anchored(strings.law, area, strings.rest_length, anchors.span_factors)
         })
         .collect();
-    Ok(ideal.with_strings_of_rows(strings))
+    ideal.with_strings_of_rows(strings)
 }

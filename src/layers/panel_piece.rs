@@ -179,7 +179,12 @@ fn decor_ranges(flat: &FlatPanel, fab: &FabricationSpec) -> [[f64; 2]; 2] {
 
 /// Where the cover and the decorative paper of `flat` sit on it.
 pub fn panel_layers(flat: &FlatPanel, cover: &Cover, decor: &Decorative) -> PanelLayers {
-    PanelLayers { panel: flat.panel, lengths: flat.lengths, cover: cover.on_panel.clone(), decor: decor.on_panel.clone() }
+    PanelLayers {
+        panel: flat.panel,
+        lengths: flat.lengths,
+        cover: cover.on_panel.clone(),
+        decor: decor.on_panel.clone(),
+    }
 }
 
 /// Mirrors a piece across the y axis, keeping its outline counter-clockwise.

@@ -482,18 +482,18 @@ fn check_reports_each_rows_band_limits() {
 #[test]
 fn the_sheet_as_built_strings_its_rows_as_a_cell_is_built() {
     use morphcut::design::Design;
-    use morphcut::layers::{as_built, sheet_as_built, strands_per_string};
+    use morphcut::layers::{as_built, sheet_anchors, sheet_as_built, strands_per_string};
     use morphcut::mechanics::{EnergyModel, SheetModel};
     let load = |name: &str| Design::from_toml(&std::fs::read_to_string(template(name)).unwrap(), name).unwrap();
     let uniform = load("uniform-4x3");
     let cell = as_built(&uniform, &EnergyModel::of(&uniform)).unwrap();
-    let sheet = sheet_as_built(&uniform, &SheetModel::of(&uniform)).unwrap();
+    let sheet = sheet_as_built(&uniform, &SheetModel::of(&uniform), &sheet_anchors(&uniform).unwrap());
     for row in 0..4 {
         assert_eq!(sheet.row_strings(row), cell.model.strings(), "row {}", row + 1);
     }
     let programmed = load("programmed-4x3");
     let ideal = SheetModel::of(&programmed);
-    let built = sheet_as_built(&programmed, &ideal).unwrap();
+    let built = sheet_as_built(&programmed, &ideal, &sheet_anchors(&programmed).unwrap());
     let section = programmed.fabrication().band_section;
     for row in 0..4 {
         let (designed, strung) = (ideal.row_strings(row), built.row_strings(row));
