@@ -140,16 +140,17 @@ pub fn draw_line_chart<DB: DrawingBackend>(
     let caption = TextStyle::from(("sans-serif", style.caption).into_font());
     let caption_height = area.estimate_text_size(&chart.caption, &caption).map_or(style.caption, |(_, height)| height);
     let whole_plot = plot_size(size, caption_height, style);
-    let legend = Legend::of(chart).map(|legend| {
-        let place = legend.place(chart, whole_plot, style);
-        (legend, place)
-    });
-    let column_width = legend.as_ref().map_or(0, |(legend, place)| legend.column_width(*place, whole_plot.1, style));
-    let (plot_area, column) = if column_width > 0 {
-        let (plot_area, column) = area.split_horizontally(area.dim_in_pixel().0.saturating_sub(column_width));
-        (plot_area, Some(column))
-    } else {
-        (area.clone(), None)
+    // The legend at a corner of the plot, or the column beside it that it takes.
+    let (plot_area, legend) = match Legend::of(chart) {
+        None => (area.clone(), None),
+        Some(legend) => match legend.place(chart, whole_plot, style) {
+            LegendPlace::Inside(corner) => (area.clone(), Some((legend, LegendArea::Corner(corner)))),
+            place @ LegendPlace::Beside => {
+                let width = legend.column_width(place, whole_plot.1, style);
+                let (plot_area, column) = area.split_horizontally(size.0.saturating_sub(width));
+                (plot_area, Some((legend, LegendArea::Column(column))))
+            }
+        },
     };
     let (x0, x1) = chart.x_range;
     let (y0, y1) = chart.y_range;
@@ -208,9 +209,9 @@ pub fn draw_line_chart<DB: DrawingBackend>(
                 .map_err(plot_error)?;
         }
     }
-    let Some((legend, place)) = legend else { return Ok(()) };
-    match (place, column) {
-        (LegendPlace::Inside(corner), _) => {
+    let Some((legend, at)) = legend else { return Ok(()) };
+    match at {
+        LegendArea::Corner(corner) => {
             let size = legend.inside_size(style);
             let (left, top) = corner.at(plot, size);
             let base = plot_area.get_base_pixel();
@@ -221,11 +222,10 @@ pub fn draw_line_chart<DB: DrawingBackend>(
                 style,
             )
         }
-        (LegendPlace::Beside, Some(column)) => {
+        LegendArea::Column(column) => {
             let top = f64::from(ys.start - column.get_base_pixel().1).max(0.0);
             legend.draw(&column, (0.0, top), legend.beside_size(plot.1, style), style)
         }
-        (LegendPlace::Beside, None) => Err("a legend beside its plot has no column".into()),
     }
 }
 
@@ -331,6 +331,12 @@ struct Legend {
 enum LegendPlace {
     Inside(Corner),
     Beside,
+}
+
+/// Where a chart's legend is drawn: at a corner inside its plot, or in the column beside it.
+enum LegendArea<A> {
+    Corner(Corner),
+    Column(A),
 }
 
 /// An edge or a corner inside a plot.
