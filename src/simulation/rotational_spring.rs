@@ -19,9 +19,20 @@ pub trait HingeLaw {
     fn tangent_stiffness(&self, angle: f64) -> f64;
 }
 
-/// MERLIN2's "enhanced linear" spring law (Liu and Paulino 2017) with one contact angle θ_c:
-/// `M = k (θ − θ0)` on `[θ_c, 2π − θ_c]` and, beyond, a tangent branch that keeps M and its slope
-/// continuous and grows to infinity at 0 and 2π.
+/// A linear spring with one contact angle θ_c: `M = k (θ − θ0)` on `[θ_c, 2π − θ_c]` and,
+/// beyond, a branch that keeps the energy, M and its slope continuous and grows without bound at
+/// 0 and 2π. With `u = π (θ − e) / (2 θ_c)` from the linear range's nearer end e, the branch adds
+/// `E = (2 k θ_c² / π²) tan² u` to the linear range's tangent line, so that
+/// `M = k (e − θ0) + (2 k θ_c / π) tan u sec² u`.
+///
+/// MERLIN2's "enhanced linear" law (Liu and Paulino 2017) adds the moment `(2 k θ_c / π) tan u`
+/// there, without the factor sec² u, and its energy `−(4 k θ_c² / π²) ln cos u` grows only as the
+/// logarithm of the distance to flat. That holds a static state, but not a snap: the kinetic
+/// energy of a few N·mm that a snap throws at a crease drove it within 1e-7 rad of flat and on
+/// towards distances no float holds, where the time steps halved to nothing
+/// (`creases_slammed_shut_turn_back_short_of_flat` in the dynamics tests). The energy here
+/// grows as the inverse square of the distance, so any energy stops the hinge at a distance that
+/// is a power of it, and it departs from the linear law's only at fourth order in u.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotationalSpring {
     /// Stiffness k of the whole hinge (N·mm/rad): modulus per length times hinge length.
@@ -33,7 +44,7 @@ pub struct RotationalSpring {
 }
 
 impl RotationalSpring {
-    /// The linear range's end nearest to `angle`, and the tangent branch's argument there
+    /// The linear range's end nearest to `angle`, and the contact branch's argument there
     /// (zero inside the linear range).
     fn branch(&self, angle: f64) -> (f64, f64) {
         let (low, high) = (self.contact_angle, TAU - self.contact_angle);
@@ -46,19 +57,19 @@ impl HingeLaw for RotationalSpring {
     fn energy(&self, angle: f64) -> f64 {
         let (edge, u) = self.branch(angle);
         let (k, turn) = (self.stiffness, edge - self.rest_angle);
-        let tangent_part = -4.0 * k * self.contact_angle.powi(2) / (PI * PI) * u.cos().ln();
-        0.5 * k * turn * turn + k * turn * (angle - edge) + tangent_part
+        let contact_part = 2.0 * k * (self.contact_angle / PI).powi(2) * u.tan().powi(2);
+        0.5 * k * turn * turn + k * turn * (angle - edge) + contact_part
     }
 
     fn moment(&self, angle: f64) -> f64 {
         let (edge, u) = self.branch(angle);
         let k = self.stiffness;
-        k * (edge - self.rest_angle) + 2.0 * k * self.contact_angle / PI * u.tan()
+        k * (edge - self.rest_angle) + 2.0 * k * self.contact_angle / PI * u.tan() / u.cos().powi(2)
     }
 
     fn tangent_stiffness(&self, angle: f64) -> f64 {
         let (_, u) = self.branch(angle);
-        self.stiffness / u.cos().powi(2)
+        self.stiffness * (1.0 + 3.0 * u.tan().powi(2)) / u.cos().powi(2)
     }
 }
 
@@ -148,6 +159,26 @@ mod tests {
         assert_eq!(spring.tangent_stiffness(1.0), 1.1);
         assert!(spring.tangent_stiffness(0.01) > 100.0 * 1.1);
         assert!(spring.moment(1e-9) < -1e6 && spring.moment(TAU - 1e-9) > 1e6);
+    }
+
+    /// The energy that brings the hinge within d of flat grows as 1/d², to `8 k θ_c⁴ / (π⁴ d²)`,
+    /// at both ends: a snap's few N·mm of kinetic energy hold it a representable distance from
+    /// flat, where the logarithm of MERLIN2's law let it come within 1e-7 rad and nearer.
+    #[test]
+    fn the_energy_towards_flat_grows_as_the_inverse_square_of_the_distance() {
+        let spring = spring();
+        let (k, theta_c) = (spring.stiffness, spring.contact_angle);
+        let limit = 8.0 * k * theta_c.powi(4) / PI.powi(4);
+        for distance in [1e-4, 1e-6, 1e-8] {
+            for angle in [distance, TAU - distance] {
+                let scaled = spring.energy(angle) * distance * distance;
+                assert!((scaled - limit).abs() <= 1e-3 * limit, "{scaled:e} against {limit:e} at {angle}");
+            }
+        }
+        // The prototype's crease X (K_f = 0.044 N·mm/(mm·rad) over its 25 mm, a 5° contact angle)
+        // holds more than 100 N·mm 1e-4 rad short of flat; MERLIN2's law held 0.02 N·mm there.
+        let crease = RotationalSpring { stiffness: 1.1, rest_angle: 2.0, contact_angle: 5f64.to_radians() };
+        assert!(crease.energy(1e-4) > 100.0, "{} N*mm", crease.energy(1e-4));
     }
 
     #[test]

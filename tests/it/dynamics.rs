@@ -4,7 +4,9 @@
 
 use crate::common;
 use morphcut::design::{Design, SimulationTable};
-use morphcut::simulation::{RELEASE_OVERLOAD, SimulationRun, SimulationSpec, Snap, simulate};
+use morphcut::pattern::fold_angle;
+use morphcut::simulation::{EdgeKind, RELEASE_OVERLOAD, SimulationRun, SimulationSpec, Snap, simulate};
+use std::f64::consts::TAU;
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -175,5 +177,63 @@ fn simulate_writes_the_snap_as_csv_and_fold_frames() {
     assert_eq!(fold["file_frames"][19]["morphcut:time_s"].as_f64().unwrap(), 0.01);
     if let Some(report) = common::npm_fold_report(&out.join("prototype-snap.fold")) {
         assert!(report.contains(r#""frames":21"#), "{report}");
+    }
+}
+
+/// Snaps that slam a crease shut: random scans' designs and scenes, in which, under MERLIN2's
+/// contact law (its energy growing as the logarithm of the distance to flat), the snap's kinetic
+/// energy drove a crease on towards flat until no step converged, even halved to 1e-19 s and
+/// below, and the integration stopped between 2.8 and 17.4 ms. Each: alpha, beta, a, c,
+/// rest_psi (degrees, mm), the bands' modulus (MPa) and area (mm²), K_b/K_f, the duration and
+/// time step (s) and the mass damping (1/s).
+const SLAMMED_SHUT: [[f64; 11]; 9] = [
+    [52.84, 31.11, 29.74, 22.72, 51.57, 19.77, 3.73, 10.0, 0.02, 2e-5, 0.0],
+    [71.04, 34.37, 31.88, 24.12, 54.03, 28.76, 3.895, 1.0, 0.02, 1.145e-5, 0.0],
+    [52.55, 35.65, 21.68, 27.0, 43.72, 26.24, 1.846, 100.0, 0.02, 3.968e-5, 300.0],
+    [70.87, 40.51, 34.94, 23.73, 38.21, 9.246, 3.194, 1000.0, 0.05, 1.147e-5, 300.0],
+    [56.21, 48.87, 31.62, 20.97, 31.83, 10.61, 2.212, 10.0, 0.05, 4.089e-5, 50.0],
+    [55.27, 47.71, 33.0, 28.64, 48.66, 21.08, 4.997, 100.0, 0.02, 4.259e-5, 50.0],
+    [66.88, 49.84, 20.71, 28.91, 41.78, 24.64, 4.375, 1.0, 0.02, 1.308e-5, 50.0],
+    [52.23, 46.11, 32.31, 21.86, 45.68, 27.63, 3.862, 100.0, 0.02, 4.392e-5, 300.0],
+    [60.5933, 37.3761, 24.0274, 16.1981, 39.0236, 24.7322, 1.4054, 1000.0, 0.05, 3.5054e-5, 300.0],
+];
+
+/// Under a contact energy growing as the inverse square of the distance to flat, each of
+/// [`SLAMMED_SHUT`] runs to the end with its energy balanced, and in its samples (at 2000 Hz)
+/// a crease comes within the 5° contact angle of flat and stays more than 1e-4 rad clear of it.
+#[test]
+fn creases_slammed_shut_turn_back_short_of_flat() {
+    let contact_angle = 5f64.to_radians();
+    for [alpha, beta, a, c, rest_psi, modulus, area, ratio, duration, time_step, damping] in SLAMMED_SHUT {
+        let text = format!(
+            "[pattern]\nalpha = {alpha}\nbeta = {beta}\na = {a}\nc = {c}\nrest_psi = {rest_psi}\n\
+             [strings]\nmodulus = {modulus}\narea = {area}\n"
+        );
+        let design = Design::from_toml(&text, "slammed").expect("the design");
+        let keys = format!(
+            "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+             bending_ratio = {ratio}\nloading = \"force\"\n[dynamics]\nduration = {duration}\ntime_step = {time_step}\n\
+             mass_damping = {damping}"
+        );
+        let table: SimulationTable = toml::from_str(&keys).expect("scene TOML");
+        let spec = SimulationSpec::from_table(&table, &design).expect("valid scene");
+        let run = simulate(&design, &spec, &mut morphcut::simulation::unwatched).expect("the loading runs");
+        let snap = snap_of(&run);
+        let case = format!("alpha = {alpha}, K_b/K_f = {ratio}, time step {time_step} s");
+        assert_eq!(snap.stopped_at, None, "{case}: smallest step {:e} s", snap.smallest_step);
+        assert_eq!(snap.samples.len(), (duration * 2000.0).round() as usize + 1, "{case}");
+        assert!(snap.energy_error <= ENERGY_CONSERVATION_TOL, "{case}: {:e}", snap.energy_error);
+        let nearest_flat = snap
+            .samples
+            .iter()
+            .flat_map(|sample| {
+                run.mesh.hinges.iter().filter(|hinge| matches!(hinge.kind, EdgeKind::Crease(_))).map(|hinge| {
+                    let [i, j, k, l] = hinge.nodes.map(|node| sample.positions[node]);
+                    let angle = fold_angle(&i, &j, &k, &l).angle;
+                    angle.min(TAU - angle)
+                })
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(nearest_flat > 1e-4 && nearest_flat < contact_angle, "{case}: {nearest_flat:e} rad from flat");
     }
 }

@@ -941,9 +941,9 @@ fn states_with_panels_passing_through_each_other_are_reported() {
 /// crease angles do (within the 5° contact angle of ±180°), and the viewer's page says so too.
 /// This 2 × 2 sheet (a random scene's), from every row reverted back to its rest length, starts
 /// folded nearly flat (its rigid reverted state folds creases to 3.8° of flat, where `check`
-/// says its covers would touch), jumps at 47.1 and 48.4 mm, and ends at its rest length with
-/// creases pressed flat: 45.9 N·mm in its hinges where the rigid sheet has none, a state the
-/// hinges' contact law holds.
+/// says its covers would touch) and jumps at 45.0 mm onto a branch with creases pressed flat,
+/// 100 N·mm in its hinges where the rigid sheet's pattern has no state, a branch the hinges'
+/// contact law holds until the last jump, at 72.5 mm, lets them go.
 #[test]
 fn states_with_creases_folded_flat_are_reported() {
     let scene = scene_file(
@@ -962,12 +962,14 @@ fn states_with_creases_folded_flat_are_reported() {
     let csv = std::fs::read_to_string(out.join("folded-flat-simulation.csv")).unwrap();
     let counts = csv_column(&csv, "creases_folded_flat");
     assert_eq!(counts.len(), 121);
-    assert!(counts[0] > 0.0 && counts[120] > 0.0, "{counts:?}");
+    assert!(counts[0] > 0.0, "it starts folded nearly flat: {counts:?}");
+    let increments_folded_flat = counts.iter().filter(|&&count| count > 0.0).count();
+    assert!(said.contains(&format!("at {increments_folded_flat} of the increments")), "{said}");
     let fold: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("folded-flat-simulation.fold")).unwrap()).unwrap();
     let assignments = fold["edges_assignment"].as_array().unwrap().clone();
     let frames = std::iter::once(&fold).chain(fold["file_frames"].as_array().unwrap());
-    let mut compared = 0;
+    let (mut compared, mut frames_folded_flat) = (0, 0);
     for frame in frames {
         let increment = frame["morphcut:increment"].as_u64().unwrap() as usize;
         let flat = frame["edges_foldAngle"]
@@ -981,8 +983,10 @@ fn states_with_creases_folded_flat_are_reported() {
             .count();
         assert_eq!(flat as f64, counts[increment], "increment {increment}");
         compared += 1;
+        frames_folded_flat += usize::from(flat > 0);
     }
     assert_eq!(compared, 5);
+    assert!(frames_folded_flat >= 2, "the frames compared include states folded flat: {counts:?}");
     let page = std::fs::read_to_string(out.join("folded-flat-simulation-viewer.html")).unwrap();
     let flat = counts.iter().filter(|&&count| count > 0.0).count();
     assert!(
