@@ -549,12 +549,13 @@ fn snap_summary(snap: &Snap) -> String {
     }
     let end = snap.samples.last().expect("the release is sampled");
     text += &format!(
-        "  snap: peak speed {:.4} m/s; dissipated {:.4} N*mm; at {:.3} ms L = {:.3} mm, kinetic {:.4e} N*mm; energy balance within {:.1e} of the peak kinetic energy\n",
+        "  snap: peak speed {:.4} m/s; dissipated {:.4} N*mm; at {:.3} ms L = {:.3} mm, kinetic {:.4e} N*mm; energy balance within {:.1e} N*mm, {:.1e} of the peak kinetic energy\n",
         1e-3 * snap.peak_speed,
         snap.dissipated(),
         1e3 * end.time,
         end.length,
         end.kinetic,
+        snap.energy_imbalance,
         snap.energy_error
     );
     if let Some(time) = snap.stopped_at {

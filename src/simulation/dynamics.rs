@@ -93,7 +93,9 @@ pub struct Snap {
     pub turns: Option<(f64, f64)>,
     /// The fastest any node moves (mm/s).
     pub peak_speed: f64,
-    /// The largest |K + Π + D − E0| over the steps, relative to the largest kinetic energy.
+    /// The largest |K + Π + D − E0| over the steps (N·mm).
+    pub energy_imbalance: f64,
+    /// [`Snap::energy_imbalance`] relative to the largest kinetic energy.
     pub energy_error: f64,
     /// Time steps taken.
     pub steps: usize,
@@ -352,6 +354,7 @@ pub fn snap(
         reaches_target,
         turns,
         peak_speed,
+        energy_imbalance: largest_imbalance,
         energy_error: if largest_kinetic > 0.0 { largest_imbalance / largest_kinetic } else { 0.0 },
         steps,
         newton_iterations: integrator.newton_iterations,

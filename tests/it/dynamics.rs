@@ -171,6 +171,14 @@ fn simulate_writes_the_snap_as_csv_and_fold_frames() {
         csv.lines().skip(1).map(|line| line.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert_eq!(rows.len(), 21, "0 to 10 ms at 2000 Hz");
     assert!(rows.iter().flatten().all(|v| v.is_finite()));
+    // The balance is given in N·mm and over the peak kinetic energy, which is at least the
+    // samples' (column 2), to the two digits printed.
+    let balance = summary.split("energy balance within ").nth(1).expect("the balance is reported");
+    let (absolute, relative) = balance.split_once(" N*mm, ").expect("in N*mm, then relative");
+    let relative = relative.split(' ').next().unwrap();
+    let (absolute, relative): (f64, f64) = (absolute.parse().unwrap(), relative.parse().unwrap());
+    let sampled_peak = rows.iter().map(|row| row[2]).fold(0.0, f64::max);
+    assert!(absolute > 0.0 && relative > 0.0 && absolute / relative >= 0.9 * sampled_peak, "{balance}");
     let fold: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("prototype-snap.fold")).unwrap()).unwrap();
     assert_eq!(fold["file_frames"].as_array().unwrap().len(), 20);
