@@ -176,7 +176,8 @@ mod tests {
             }
         }
         // The prototype's crease X (K_f = 0.044 N·mm/(mm·rad) over its 25 mm, a 5° contact angle)
-        // holds more than 100 N·mm 1e-4 rad short of flat; MERLIN2's law held 0.02 N·mm there.
+        // holds more than 100 N·mm 1e-4 rad short of flat, where the linear part is 2.2 N·mm and
+        // MERLIN2's contact part was 0.02 N·mm.
         let crease = RotationalSpring { stiffness: 1.1, rest_angle: 2.0, contact_angle: 5f64.to_radians() };
         assert!(crease.energy(1e-4) > 100.0, "{} N*mm", crease.energy(1e-4));
     }
