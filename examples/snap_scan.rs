@@ -93,10 +93,10 @@ fn main() {
         if let Some(time) = snap.stopped_at {
             stopped.push(format!("scene {n}: stopped at {:.3} ms", 1e3 * time));
         }
-        assert!(snap.energy_error.is_finite() && snap.energy_imbalance.is_finite(), "scene {n}");
-        let peak = snap.energy_imbalance / snap.energy_error;
-        if snap.energy_error > worst_relative.0 {
-            worst_relative = (snap.energy_error, format!("scene {n}, its kinetic energy peaking at {peak:.1e} N·mm"));
+        assert!(snap.energy_imbalance.is_finite() && snap.peak_kinetic.is_finite(), "scene {n}");
+        let peak = snap.peak_kinetic;
+        if snap.energy_error() > worst_relative.0 {
+            worst_relative = (snap.energy_error(), format!("scene {n}, its kinetic energy peaking at {peak:.1e} N·mm"));
         }
         if snap.energy_imbalance > worst_absolute.0 {
             worst_absolute =

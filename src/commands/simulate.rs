@@ -556,7 +556,7 @@ fn snap_summary(snap: &Snap) -> String {
         end.length,
         end.kinetic,
         snap.energy_imbalance,
-        snap.energy_error
+        snap.energy_error()
     );
     if let Some(time) = snap.stopped_at {
         text += &format!(

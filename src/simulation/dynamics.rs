@@ -95,8 +95,8 @@ pub struct Snap {
     pub peak_speed: f64,
     /// The largest |K + Π + D − E0| over the steps (N·mm).
     pub energy_imbalance: f64,
-    /// [`Snap::energy_imbalance`] relative to the largest kinetic energy.
-    pub energy_error: f64,
+    /// The largest kinetic energy over the steps (N·mm).
+    pub peak_kinetic: f64,
     /// Time steps taken.
     pub steps: usize,
     /// Newton iterations over the integration.
@@ -112,6 +112,11 @@ impl Snap {
     /// The dissipated energy at the end (N·mm).
     pub fn dissipated(&self) -> f64 {
         self.samples.last().map_or(0.0, |s| s.dissipated)
+    }
+
+    /// [`Snap::energy_imbalance`] relative to [`Snap::peak_kinetic`] (0 where nothing moved).
+    pub fn energy_error(&self) -> f64 {
+        if self.peak_kinetic > 0.0 { self.energy_imbalance / self.peak_kinetic } else { 0.0 }
     }
 }
 
@@ -355,7 +360,7 @@ pub fn snap(
         turns,
         peak_speed,
         energy_imbalance: largest_imbalance,
-        energy_error: if largest_kinetic > 0.0 { largest_imbalance / largest_kinetic } else { 0.0 },
+        peak_kinetic: largest_kinetic,
         steps,
         newton_iterations: integrator.newton_iterations,
         stopped_at,

@@ -4,9 +4,7 @@
 
 use crate::common;
 use morphcut::design::{Design, SimulationTable};
-use morphcut::pattern::fold_angle;
-use morphcut::simulation::{EdgeKind, RELEASE_OVERLOAD, SimulationRun, SimulationSpec, Snap, simulate};
-use std::f64::consts::TAU;
+use morphcut::simulation::{RELEASE_OVERLOAD, SimulationRun, SimulationSpec, Snap, simulate};
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -52,7 +50,7 @@ fn without_damping_the_snap_conserves_energy() {
         let drift = (sample.balance() - start).abs() / peak_kinetic;
         assert!(drift <= ENERGY_CONSERVATION_TOL, "at {} s the energy drifted by {drift:e}", sample.time);
     }
-    assert!(snap.energy_error <= ENERGY_CONSERVATION_TOL, "{:e} over every step", snap.energy_error);
+    assert!(snap.energy_error() <= ENERGY_CONSERVATION_TOL, "{:e} over every step", snap.energy_error());
     // It snaps through: the first turn is past the reverted state, on the far side of the barrier.
     let (time, length) = snap.turns.expect("the cell turns back");
     assert!(time > 0.0 && time < 0.02 && length < 11.0, "turns at L = {length} mm after {time} s");
@@ -75,7 +73,7 @@ fn the_snap_runs_to_the_end_where_the_potential_is_far_from_quadratic_over_a_ste
     let (_, length) = snap.turns.expect("the cell turns back");
     assert!(length < 11.0, "past the reverted state: L = {length} mm");
     let peak_kinetic = snap.samples.iter().map(|s| s.kinetic).fold(0.0, f64::max);
-    assert!(snap.energy_error <= ENERGY_CONSERVATION_TOL, "{:e} of {peak_kinetic} N*mm", snap.energy_error);
+    assert!(snap.energy_error() <= ENERGY_CONSERVATION_TOL, "{:e} of {peak_kinetic} N*mm", snap.energy_error());
 }
 
 /// Steps of 3e-5 s with α = 300 1/s: at 9.15 mm, past the reverted state, full Newton
@@ -89,7 +87,7 @@ fn the_snap_runs_to_the_end_where_full_newton_corrections_cycle() {
     let snap = snap_of(&run);
     assert_eq!(snap.stopped_at, None, "smallest step {:e} s", snap.smallest_step);
     assert_eq!(snap.samples.len(), 61, "0 to 30 ms at 2000 Hz");
-    assert!(snap.energy_error <= ENERGY_CONSERVATION_TOL, "{:e}", snap.energy_error);
+    assert!(snap.energy_error() <= ENERGY_CONSERVATION_TOL, "{:e}", snap.energy_error());
     assert!(snap.dissipated() > 0.0);
 }
 
@@ -230,18 +228,12 @@ fn creases_slammed_shut_turn_back_short_of_flat() {
         let case = format!("alpha = {alpha}, K_b/K_f = {ratio}, time step {time_step} s");
         assert_eq!(snap.stopped_at, None, "{case}: smallest step {:e} s", snap.smallest_step);
         assert_eq!(snap.samples.len(), (duration * 2000.0).round() as usize + 1, "{case}");
-        assert!(snap.energy_error <= ENERGY_CONSERVATION_TOL, "{case}: {:e}", snap.energy_error);
-        let nearest_flat = snap
-            .samples
-            .iter()
-            .flat_map(|sample| {
-                run.mesh.hinges.iter().filter(|hinge| matches!(hinge.kind, EdgeKind::Crease(_))).map(|hinge| {
-                    let [i, j, k, l] = hinge.nodes.map(|node| sample.positions[node]);
-                    let angle = fold_angle(&i, &j, &k, &l).angle;
-                    angle.min(TAU - angle)
-                })
-            })
-            .fold(f64::INFINITY, f64::min);
-        assert!(nearest_flat > 1e-4 && nearest_flat < contact_angle, "{case}: {nearest_flat:e} rad from flat");
+        assert!(snap.energy_error() <= ENERGY_CONSERVATION_TOL, "{case}: {:e}", snap.energy_error());
+        let folded_within =
+            |angle: f64| snap.samples.iter().any(|sample| run.mesh.creases_folded_flat(&sample.positions, angle) > 0);
+        assert!(
+            folded_within(contact_angle) && !folded_within(1e-4),
+            "{case}: a crease within 1e-4 rad of flat, or none within 5°"
+        );
     }
 }

@@ -988,9 +988,8 @@ fn states_with_creases_folded_flat_are_reported() {
     assert_eq!(compared, 5);
     assert!(frames_folded_flat >= 2, "the frames compared include states folded flat: {counts:?}");
     let page = std::fs::read_to_string(out.join("folded-flat-simulation-viewer.html")).unwrap();
-    let flat = counts.iter().filter(|&&count| count > 0.0).count();
     assert!(
-        page.contains(&format!("creases folded flat, panels on each other: at {flat} increments")),
+        page.contains(&format!("creases folded flat, panels on each other: at {increments_folded_flat} increments")),
         "the viewer says so"
     );
 }
