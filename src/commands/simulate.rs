@@ -10,7 +10,7 @@ use crate::export::{OutputFile, OutputKind, write_output, write_simulation_fold,
 use crate::mechanics::SheetModel;
 use crate::pattern::{CreasePlace, fold_angle, sheet_positions};
 use crate::simulation::SimulationSpec;
-use crate::simulation::{Jump, MAX_STEPS_PER_NOMINAL, Snap};
+use crate::simulation::{DeadLoadSnap, Jump, MAX_ARC_STEPS_PER_INCREMENT, MAX_STEPS_PER_NOMINAL, PathEnd, Snap};
 use crate::simulation::{LeadIn, ModelKind, RigidModel, RowBranch, SimulationRun, Watch, simulate as run_scene};
 use crate::units::rad_to_deg;
 use std::path::Path;
@@ -178,6 +178,30 @@ fn jumps_csv(run: &SimulationRun) -> String {
     out
 }
 
+/// One row per snap under a dead weight, in the loading's order: the length it snaps from and
+/// lands at, the weight's force, the energy before and after, and the increment it lands in
+/// (empty for a cell's landing, which lies off its traced path, or where none was found).
+fn dead_load_csv(run: &SimulationRun) -> String {
+    let mut out = String::from("from_L_mm,to_L_mm,force_N,energy_before_Nmm,energy_after_Nmm,landing_increment\n");
+    for snap in &run.dead_load_snaps {
+        let released = run.increments.iter().find(|step| step.length == snap.from);
+        let before = released.map_or(String::new(), |step| sci(step.energy()));
+        let (to, after, increment) = match &snap.landing {
+            Some(landing) => {
+                let increment = run.increments.iter().position(|step| step == landing);
+                (
+                    format!("{:.9}", landing.length),
+                    sci(landing.energy()),
+                    increment.map_or(String::new(), |n| n.to_string()),
+                )
+            }
+            None => (String::new(), String::new(), String::new()),
+        };
+        out += &format!("{:.9},{to},{},{before},{after},{increment}\n", snap.from, sci(snap.force));
+    }
+    out
+}
+
 /// The snap's samples: time, L, and the energy balance's terms.
 fn snap_csv(snap: &Snap) -> String {
     let mut out = String::from("time_s,L_mm,kinetic_Nmm,potential_Nmm,dissipated_Nmm,balance_Nmm\n");
@@ -219,7 +243,11 @@ pub fn simulate(
             "simulation",
             csv(scene, &run, &reference, &contacts).into_bytes(),
         ));
-        files.push(OutputFile::new(format!("{name}-jumps.csv"), "csv", "simulation", jumps_csv(&run).into_bytes()));
+        let (jumps, text) = match scene.loading {
+            Loading::Displacement => ("jumps", jumps_csv(&run)),
+            Loading::Force => ("snaps", dead_load_csv(&run)),
+        };
+        files.push(OutputFile::new(format!("{name}-{jumps}.csv"), "csv", "simulation", text.into_bytes()));
     }
     if scene.writes(SimulationOutput::Plot) {
         let mut curves = vec![LoadCurve {
@@ -312,9 +340,28 @@ fn summary(
         run.newton_iterations,
         elapsed.as_secs_f64() * 1e3
     );
+    let [rows, columns] = run.mesh.pattern.shape;
+    let what = if rows * columns > 1 { "sheet" } else { "cell" };
+    let last = run.increments.last().map_or(from, |step| step.length);
+    match run.end {
+        PathEnd::Reached => {}
+        PathEnd::TurnedBack => {
+            text += &format!("  end: the path turned back past the loading's start; it ends at L = {last:.3} mm\n")
+        }
+        PathEnd::NotLanded => {
+            text += &format!(
+                "  end: the loading ends at L = {last:.3} mm, where the {what} snaps and no landing was found\n"
+            )
+        }
+        PathEnd::StepsUsed { steps } => {
+            text += &format!(
+                "  end: the path ends at L = {last:.3} mm, short of the loading's end, its {steps} arc-length steps ({MAX_ARC_STEPS_PER_INCREMENT} an increment) used up\n"
+            )
+        }
+    }
     if let LeadIn::SetDown { lost_at } = run.lead_in {
         text += &format!(
-            "  start: driven from rest, the path was lost at L = {lost_at:.4} mm, where the cell would snap on the way; it was \
+            "  start: driven from rest, the path was lost at L = {lost_at:.4} mm, where the {what} would snap on the way; it was \
              set down in its rigid shape at L = {from:.3} mm instead and settled there\n"
         );
     }
@@ -332,13 +379,12 @@ fn summary(
             Loading::Force => "under the force",
         };
         text +=
-            &format!("  {unstable} increments are unstable {held} (column `stable` = 0): a real cell jumps there\n");
+            &format!("  {unstable} increments are unstable {held} (column `stable` = 0): a real {what} jumps there\n");
     }
     let one_cell = run.mesh.pattern.shape == [1, 1];
     if let Some(weight) = run.self_weight {
         let sag = match weight.sag {
             Some(sag) => {
-                let what = if one_cell { "cell" } else { "sheet" };
                 format!("at rest the {what} sags {sag:.4} mm under it (its largest node displacement)")
             }
             None => "rigid panels do not sag; it adds its potential to the energy".to_string(),
@@ -368,21 +414,25 @@ fn summary(
         };
     }
     for point in &run.limit_points {
-        let what = if point.force < 0.0 { "push" } else { "pull" };
+        let pressed = if point.force < 0.0 { "push" } else { "pull" };
         let lands = match point.lands_at {
-            Some(length) => format!("the cell jumps to L = {length:.3} mm, where the path carries the same force"),
-            None => "no state along the loading carries that force: the cell jumps beyond it".to_string(),
+            Some(length) => format!("the {what} jumps to L = {length:.3} mm, where the path carries the same force"),
+            None => format!("no state along the loading carries that force: the {what} jumps beyond it"),
         };
-        text +=
-            &format!("  limit point: a {what} of {:.4} N at L = {:.3} mm; {lands}\n", point.force.abs(), point.length);
+        text += &format!(
+            "  limit point: a {pressed} of {:.4} N at L = {:.3} mm; {lands}\n",
+            point.force.abs(),
+            point.length
+        );
+    }
+    for snap in &run.dead_load_snaps {
+        text += &dead_load_summary(run, snap, what);
     }
     if let Some(snap) = &run.snap {
         text += &snap_summary(snap);
     } else if scene.dynamics.is_some() {
         text += "  snap: the loading passes no limit point, so there is no snap to release\n";
     }
-    let [rows, columns] = run.mesh.pattern.shape;
-    let what = if rows * columns > 1 { "sheet" } else { "cell" };
     for (n, step) in run.increments.iter().enumerate() {
         for &Jump { length, energy_before, energy_after, force_before, force_after } in &step.jumps {
             text += &format!(
@@ -440,6 +490,32 @@ fn summary(
 
 /// A sheet's lines of the summary: which rows change branch, where, and the force and energy
 /// at the ends of the increment it happens in (each jump's own are on the jump's line).
+/// Where the cell or sheet (`what`) pressed by a dead weight snaps and lands.
+fn dead_load_summary(run: &SimulationRun, snap: &DeadLoadSnap, what: &str) -> String {
+    let pressed = if snap.force < 0.0 { "pushed" } else { "pulled" };
+    let held = format!(
+        "{pressed} by a dead weight of {:.4} N, the {what} snaps from L = {:.3} mm",
+        snap.force.abs(),
+        snap.from
+    );
+    match &snap.landing {
+        Some(landing) => {
+            let rows = if run.mesh.pattern.shape == [1, 1] {
+                String::new()
+            } else {
+                let branches: Vec<String> = run.row_branches(landing).iter().map(RowBranch::to_string).collect();
+                format!(", rows {} (row 1 first)", branches.join(", "))
+            };
+            format!(
+                "  dead weight: {held} and lands at L = {:.3} mm{rows}; energy {:.4} N*mm there (the potential with the force held, descended)\n",
+                landing.length,
+                landing.energy()
+            )
+        }
+        None => format!("  dead weight: {held}; the descent with the force held found no stable state to land on\n"),
+    }
+}
+
 fn rows_summary(run: &SimulationRun) -> String {
     let snaps = run.row_snaps();
     let mut text = String::new();

@@ -1,8 +1,10 @@
-//! Force control: a force P along L on the far end of crease Y, followed through its limit
-//! points by the cylindrical arc-length method (Crisfield, 1981).
+//! Force control: a force P along L on the far end of crease Y (on a sheet, on the Y ends of its
+//! first row, pressed by a plate), followed through its limit points by the cylindrical
+//! arc-length method (Crisfield, 1981).
 //!
-//! The unknowns are the free coordinates and the end's x (which L moves), plus the load factor
-//! λ = P = dU/dL (N). Equilibrium is `r = ∇U − λ q = 0` with `q = −e_Y` (L shrinks as x_Y grows);
+//! The unknowns are the free coordinates and the loaded ends' x, which L moves together
+//! ([`LoadedEnds`]), plus the load factor λ = P = dU/dL (N). Equilibrium is `r = ∇U − λ q = 0`
+//! with `q = −e_Y` (L shrinks as x_Y grows);
 //! each step keeps the length of the displacement increment, `|Δx| = Δl`, and solves for Δx and
 //! Δλ together, so it passes the limit points where a cell pressed by hand jumps (the tangent
 //! stiffness is singular there and plain load control stops) and any snap-back in L.
@@ -12,9 +14,9 @@
 //! root is chosen reliably by the angle to the previous increment. MGDCM avoids that choice but
 //! needs a reference stiffness parameter; both pass the same points.
 
-use super::linear_solver::{Factor, ReducedSystem};
+use super::loaded_ends::{LoadedEnds, LoadedFactor};
 use super::model::{BarHingeModel, positions_of};
-use super::path::{Equilibrium, Supports, add_at};
+use super::path::{Equilibrium, Supports};
 use super::stiffness::Stiffness;
 use nalgebra::DVector;
 
@@ -32,11 +34,10 @@ pub struct LoadedState {
 /// The force-controlled solver of one model.
 pub struct ForceFollower<'a> {
     model: &'a BarHingeModel,
-    /// The system on the free coordinates and the loaded end's x, in that order.
-    system: ReducedSystem,
-    /// The driven coordinate at L = 0 (see [`Supports`]).
+    /// The free coordinates and the loaded ends' x, in that order.
+    unknowns: LoadedEnds,
+    /// The first loaded end's x at L = 0 (see [`Supports`]).
     origin: f64,
-    driven: usize,
     tolerance: f64,
     /// Corrector iterations since construction (for cost reports).
     pub newton_iterations: usize,
@@ -45,35 +46,38 @@ pub struct ForceFollower<'a> {
 impl<'a> ForceFollower<'a> {
     /// A solver for `model` converging when the largest correction is below `tolerance` (mm).
     pub fn new(model: &'a BarHingeModel, tolerance: f64) -> Self {
-        // One loaded end: force control holds a cell (or a sheet) at its first column's corners.
-        let Supports { mut free, driven, origin } = Supports::corners(model);
-        let driven = driven[0].0;
-        free.push(driven);
-        let system = ReducedSystem::new(model.pattern(), Some(model.rest_positions()), free);
-        ForceFollower { model, system, origin, driven, tolerance, newton_iterations: 0 }
+        // Held as displacement control holds it: a sheet pressed across its width.
+        let supports = Supports::press(model);
+        let origin = supports.origin;
+        ForceFollower { model, unknowns: LoadedEnds::new(model, supports), origin, tolerance, newton_iterations: 0 }
+    }
+
+    /// The unknowns it solves for.
+    pub fn unknowns(&self) -> &LoadedEnds {
+        &self.unknowns
     }
 
     /// The cell length L of a state (mm).
     pub fn length(&self, state: &Equilibrium) -> f64 {
-        self.origin - state.coordinates[self.driven]
+        self.origin - self.unknowns.end_x(&state.coordinates)
     }
 
     /// How far the unknowns move between the coordinates `from` and `to` (mm), the measure of an
     /// arc-length step.
     pub fn displacement(&self, from: &DVector<f64>, to: &DVector<f64>) -> f64 {
-        self.system.free().iter().map(|&dof| (to[dof] - from[dof]).powi(2)).sum::<f64>().sqrt()
+        self.unknowns.displacement(from, to)
     }
 
-    /// The load vector q on the unknowns: −1 on the loaded end's x.
+    /// The load vector q on the unknowns: −1 on the loaded ends' x.
     fn load(&self) -> DVector<f64> {
-        let mut q = DVector::zeros(self.system.free().len());
-        q[self.system.free().len() - 1] = -1.0;
+        let mut q = DVector::zeros(self.unknowns.len());
+        q[self.unknowns.end()] = -1.0;
         q
     }
 
     /// The equilibrium `state` (reached any way) under the force it carries: the reaction dU/dL.
     pub fn loaded(&self, state: Equilibrium) -> LoadedState {
-        let force = -state.assembled.gradient[self.driven];
+        let force = -self.unknowns.on_unknowns(&state.assembled.gradient)[self.unknowns.end()];
         let stable = self.is_positive_definite(&state.assembled.hessian);
         LoadedState { equilibrium: Equilibrium { stable, ..state }, force }
     }
@@ -94,7 +98,7 @@ impl<'a> ForceFollower<'a> {
         let direction = match previous {
             Some(previous) => tangent.dot(previous),
             // L shrinks as the end's x grows.
-            None => -towards * tangent[self.system.free().len() - 1],
+            None => -towards * tangent[self.unknowns.end()],
         };
         let load_step = direction.signum() * arc / tangent.norm();
         if !load_step.is_finite() {
@@ -103,13 +107,14 @@ impl<'a> ForceFollower<'a> {
         let mut increment = &tangent * load_step;
         let mut force = state.force + load_step;
         let mut coordinates = state.equilibrium.coordinates.clone();
-        add_at(&mut coordinates, self.system.free(), &increment);
+        self.unknowns.add(&mut coordinates, &increment);
         for _ in 0..MAX_CORRECTOR_ITERATIONS {
             self.newton_iterations += 1;
             let assembled = self.model.assemble(&positions_of(&coordinates));
+            let gradient = self.unknowns.on_unknowns(&assembled.gradient);
             let residual = DVector::from_iterator(
-                self.system.free().len(),
-                self.system.free().iter().zip(q.iter()).map(|(&dof, &load)| -(assembled.gradient[dof] - force * load)),
+                self.unknowns.len(),
+                gradient.iter().zip(q.iter()).map(|(&along, &load)| -(along - force * load)),
             );
             let stiffness = self.factor(&assembled.hessian)?;
             let to_equilibrium = stiffness.solve(&residual)?;
@@ -131,7 +136,7 @@ impl<'a> ForceFollower<'a> {
             if !correction.iter().all(|c| c.is_finite()) {
                 return None;
             }
-            add_at(&mut coordinates, self.system.free(), &correction);
+            self.unknowns.add(&mut coordinates, &correction);
             increment += &correction;
             force += load_correction;
             if correction.amax() < self.tolerance {
@@ -147,11 +152,11 @@ impl<'a> ForceFollower<'a> {
     /// Stable under the applied force: the Hessian on every unknown, the loaded end's x
     /// included, is positive definite.
     fn is_positive_definite(&self, hessian: &Stiffness) -> bool {
-        self.system.is_positive_definite(hessian)
+        self.unknowns.is_positive_definite(hessian)
     }
 
     /// The factorised stiffness on the unknowns (indefinite past a limit point).
-    fn factor<'s>(&'s self, hessian: &Stiffness) -> Option<Factor<'s>> {
-        self.system.factor(hessian, 0.0)
+    fn factor<'s>(&'s self, hessian: &Stiffness) -> Option<LoadedFactor<'s>> {
+        self.unknowns.factor(hessian)
     }
 }

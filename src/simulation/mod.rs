@@ -15,8 +15,10 @@ mod cover_approach;
 mod displacement_loading;
 mod dynamics;
 mod effects;
+mod force_landing;
 mod limit_points;
 mod linear_solver;
+mod loaded_ends;
 mod mesh;
 mod model;
 mod ordering;
@@ -42,8 +44,8 @@ pub use path::{Equilibrium, Followed, NoConvergence, PathFollower};
 pub use rigid::RigidModel;
 pub use rotational_spring::{Hinge, HingeLaw, HingeState, HingeVector, RotationalSpring};
 pub use run::{
-    Increment, Jump, LeadIn, ModelKind, RowBranch, RowSnap, RunProgress, SelfWeight, SimulationError, SimulationRun,
-    Watch, schedule, simulate, unwatched,
+    DeadLoadSnap, Increment, Jump, LeadIn, MAX_ARC_STEPS_PER_INCREMENT, ModelKind, PathEnd, RowBranch, RowSnap,
+    RunProgress, SelfWeight, SimulationError, SimulationRun, Watch, schedule, simulate, unwatched,
 };
 pub use scene::{DynamicsSpec, SimulationSpec};
 pub use stiffness::{BlockPattern, SparseStiffness, Stiffness};

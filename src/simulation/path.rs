@@ -91,7 +91,7 @@ const BALANCED_FORCE: f64 = 1e-6;
 /// descent there stopped at the cap (`a_soft_sheets_descents_land_where_they_need_more_than_500_steps`).
 /// The eight scenes of docs/sheet-solver.md's tables stop no descent at 500, and their CSVs and
 /// Newton iterations are the same with either cap.
-const MAX_SETTLE_ITERATIONS: usize = 2000;
+pub(super) const MAX_SETTLE_ITERATIONS: usize = 2000;
 /// A descent has stuck at a saddle once this many steps in a row, each on a shifted Hessian,
 /// lowered the energy by less than [`STUCK_DECREASE`] of itself: it gives up, and the jump is
 /// sought from the rigid sheet or along the unstable modes. Measured on the 10 × 10 template,
@@ -106,16 +106,16 @@ const MAX_SETTLE_ITERATIONS: usize = 2000;
 /// leaves every CSV the same byte for byte, and the stiff sheet's loading takes 1,589 Newton
 /// iterations instead of 1,934, the 10⁷ one 3,142 instead of 4,152. A foot set by the negative
 /// eigenvalue would leave such saddles sooner, but changes where other descents land.
-const STUCK_ITERATIONS: usize = 150;
+pub(super) const STUCK_ITERATIONS: usize = 150;
 /// See [`STUCK_ITERATIONS`]: a decrease this small of the energy, relative to it.
-const STUCK_DECREASE: f64 = 1e-10;
+pub(super) const STUCK_DECREASE: f64 = 1e-10;
 /// First diagonal shift of an indefinite Hessian, relative to its largest diagonal entry.
-const SHIFT_START: f64 = 1e-8;
+pub(super) const SHIFT_START: f64 = 1e-8;
 /// Most tenfold shifts tried: from 1e-8 of the diagonal to 1e22 of it, past any finite Hessian.
-const MAX_SHIFTS: usize = 30;
+pub(super) const MAX_SHIFTS: usize = 30;
 /// A promised energy decrease below this fraction of the energy is round-off to the line search
 /// (the energy sums thousands of terms, each to about 1e-16 of itself).
-const ENERGY_ROUND_OFF: f64 = 1e-12;
+pub(super) const ENERGY_ROUND_OFF: f64 = 1e-12;
 
 /// Whether `energy` lies below `than` (N·mm) by more than their round-off
 /// ([`ENERGY_ROUND_OFF`]): two descents that land on one state reach energies that differ in
@@ -125,9 +125,9 @@ pub(super) fn lower_beyond_round_off(energy: f64, than: f64) -> bool {
 }
 
 /// Sufficient-decrease constant of the line search.
-const ARMIJO: f64 = 1e-4;
+pub(super) const ARMIJO: f64 = 1e-4;
 /// Smallest line-search step, as a fraction of the Newton step, before the descent gives up.
-const MIN_STEP_FRACTION: f64 = 1e-12;
+pub(super) const MIN_STEP_FRACTION: f64 = 1e-12;
 /// Most doublings of a full descent step on a shifted Hessian, each taken while the energy still
 /// falls. At a saddle, or just past a fold, the shifted step moves along the unstable mode by a
 /// small fraction of what the energy allows: the descents crept there for up to 150 steps and
@@ -141,7 +141,7 @@ const MIN_STEP_FRACTION: f64 = 1e-12;
 /// of the 10 × 10 template, are the same byte for byte, the stiff sheet's to 3e-10. The 5 × 5
 /// and 6 × 6 sheets land elsewhere from their third and seventh jumps on (their later snaps are
 /// one of many sequences the model allows), and the 10⁷ sheet's two jumps at 71.414 mm are one.
-const ESCAPE_DOUBLINGS: usize = 20;
+pub(super) const ESCAPE_DOUBLINGS: usize = 20;
 /// How far (mm, over the free coordinates' unit mode) an unstable state is pushed along its most
 /// unstable mode before it settles.
 const UNSTABLE_MODE_KICK: f64 = 1e-2;

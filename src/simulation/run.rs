@@ -9,6 +9,7 @@ use super::cover_approach::{CoverApproach, cover_approaches};
 use super::displacement_loading::{DisplacementLoading, MAX_JUMPS_PER_STEP, RigidShapeDescents};
 use super::dynamics::{RELEASE_OVERLOAD, Snap, snap};
 use super::effects::nodal_weights;
+use super::force_landing::ForceLanding;
 use super::limit_points::{LimitPoint, limit_points};
 use super::mesh::CellMesh;
 use super::model::{BarHingeModel, EffectEnergies, coordinates_of};
@@ -27,7 +28,10 @@ use std::ops::ControlFlow;
 /// measured 1.2e-7 N at rest with E_p = 1e8 MPa, against 24 N at most along the loading.
 const STATIONARY_FORCE_FRACTION: f64 = 1e-6;
 /// Arc-length steps allowed per scheduled increment under force control, halvings included.
-const MAX_ARC_STEPS_PER_INCREMENT: usize = 8;
+pub const MAX_ARC_STEPS_PER_INCREMENT: usize = 8;
+/// Under a dead weight, a sheet's step that turns unstable is halved down to this fraction of
+/// the nominal step before the sheet snaps from the state before it: six halvings.
+const TURN_LOCATED_FRACTION: f64 = 1.0 / 64.0;
 /// Times an arc-length step may be halved before the solver gives up.
 const MAX_ARC_HALVINGS: u32 = 12;
 
@@ -182,6 +186,44 @@ pub struct SimulationRun {
     pub snap: Option<Snap>,
     /// How the loading reached its start from rest.
     pub lead_in: LeadIn,
+    /// Where the loading's path ended.
+    pub end: PathEnd,
+    /// Under force control, where the cell or sheet snaps as a dead weight presses it: a cell's
+    /// first snap, where its path turns unstable under the force; each of a sheet's, whose
+    /// loading goes on from each landing.
+    pub dead_load_snaps: Vec<DeadLoadSnap>,
+}
+
+/// Where a cell or sheet pressed by a dead weight snaps and lands: released from the last state
+/// stable under the force, the force where the path turns unstable held
+/// ([`super::force_landing`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DeadLoadSnap {
+    /// L of the state it snaps from (mm).
+    pub from: f64,
+    /// The force held (N): where the path turns unstable, [`RELEASE_OVERLOAD`] beyond it, as the
+    /// snap in time is released (see [`release_force`]).
+    pub force: f64,
+    /// The stable state under that force it lands on; `None` where the descent found none.
+    pub landing: Option<Increment>,
+}
+
+/// Where a loading's path ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PathEnd {
+    /// At the loading's end.
+    Reached,
+    /// Under force control, back past the loading's start, where the path turned round.
+    TurnedBack,
+    /// Under a dead weight, a sheet's, where the descent from a snap found no stable state to
+    /// land on.
+    NotLanded,
+    /// Under force control, where its arc-length steps ran out, short of the loading's end:
+    /// the most allowed, `steps`, taken.
+    StepsUsed {
+        /// The arc-length steps taken.
+        steps: usize,
+    },
 }
 
 /// What gravity does to the cell at rest.
@@ -474,6 +516,8 @@ fn rigid(design: &Design, scene: &SimulationSpec, watch: Watch) -> Result<Simula
         cover_approaches,
         snap: None,
         lead_in: LeadIn::Driven,
+        end: PathEnd::Reached,
+        dead_load_snaps: Vec::new(),
     })
 }
 
@@ -561,6 +605,8 @@ fn bar_and_hinge_with(
         self_weight,
         snap: None,
         lead_in,
+        end: PathEnd::Reached,
+        dead_load_snaps: Vec::new(),
     })
 }
 
@@ -597,11 +643,16 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
             positions,
         }
     };
+    let dead_load = model.mesh().pattern.shape != [1, 1];
+    let mut dead_load_snaps = Vec::new();
+    let mut landing_iterations = 0;
     let mut increments = vec![record(&solver, &state)];
     let mut arcs = vec![0.0];
     let mut previous: Option<DVector<f64>> = None;
     let mut arc = nominal;
-    for _ in 0..MAX_ARC_STEPS_PER_INCREMENT * scene.increments {
+    let most_steps = MAX_ARC_STEPS_PER_INCREMENT * scene.increments;
+    let mut end = PathEnd::StepsUsed { steps: most_steps };
+    for _ in 0..most_steps {
         let mut halvings = 0;
         let (next, increment) = loop {
             match solver.step(&state, arc, previous.as_ref(), towards) {
@@ -624,8 +675,9 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         // Past the loading's end the loading ends there: the part of the step up to it is taken
         // under displacement control, on the same branch, so that a stable state at the end (as
         // rest, for a loading from the reverted state) is one the loading holds. Where that
-        // fails, it ends at the last step before.
+        // fails, it ends at the last step before, within a step of the end.
         if (length - to) * towards > 0.0 {
+            end = PathEnd::Reached;
             let before = state.equilibrium.coordinates.clone();
             if let Ok(end) = lead.advance(state.equilibrium, to) {
                 let end = solver.loaded(end);
@@ -637,7 +689,38 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         }
         // Back past its start: the loading is done.
         if (length - from) * towards < 0.0 {
+            end = PathEnd::TurnedBack;
             break;
+        }
+        // A sheet under a dead weight leaves the path where it turns unstable under the force,
+        // located to within a short step, and lands at that force.
+        if dead_load && state.equilibrium.stable && !next.equilibrium.stable {
+            if arc > nominal * TURN_LOCATED_FRACTION {
+                arc *= 0.5;
+                continue;
+            }
+            let reached = (arcs.last().copied().unwrap_or(0.0) + arc, length, next.force);
+            let force = release_force(&path_tail(&increments, &arcs, 2), reached, towards);
+            let mut descent = ForceLanding::new(&model, solver.unknowns(), force, scene.tolerance);
+            let landing = descent.land(state.equilibrium.coordinates.clone()).map(|landed| solver.loaded(landed));
+            landing_iterations += descent.newton_iterations;
+            let from_length = solver.length(&state.equilibrium);
+            let Some(landing) = landing else {
+                dead_load_snaps.push(DeadLoadSnap { from: from_length, force, landing: None });
+                end = PathEnd::NotLanded;
+                break;
+            };
+            dead_load_snaps.push(DeadLoadSnap { from: from_length, force, landing: Some(record(&solver, &landing)) });
+            let moved = solver.displacement(&state.equilibrium.coordinates, &landing.equilibrium.coordinates);
+            arcs.push(arcs.last().copied().unwrap_or(0.0) + moved);
+            increments.push(record(&solver, &landing));
+            // A landing past the loading's end ends it there: the weight holds it beyond.
+            if (solver.length(&landing.equilibrium) - to) * towards >= 0.0 {
+                end = PathEnd::Reached;
+                break;
+            }
+            (state, previous, arc) = (landing, None, nominal);
+            continue;
         }
         state = next;
         previous = Some(increment);
@@ -660,7 +743,17 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
                 .expect("the start is recorded")
         })
         .collect();
-    let limit_points = limit_points(&path);
+    // A sheet's path holds its jumps, across which no limit point is read; a cell's is one
+    // curve, its limit points read from it, and its first snap landed as a sheet's are.
+    let limit_points = if dead_load { Vec::new() } else { limit_points(&path) };
+    if !dead_load && let Some((release, point)) = release_point(&increments, &limit_points) {
+        let force = point.force * (1.0 + RELEASE_OVERLOAD);
+        let mut descent = ForceLanding::new(&model, solver.unknowns(), force, scene.tolerance);
+        let landing = descent.land(coordinates_of(&release.positions));
+        let landing = landing.map(|state| record(&solver, &solver.loaded(state)));
+        landing_iterations += descent.newton_iterations;
+        dead_load_snaps.push(DeadLoadSnap { from: release.length, force, landing });
+    }
     let snap = scene.dynamics.as_ref().and_then(|dynamics| {
         let (release, point) = release_point(&increments, &limit_points)?;
         let coordinates = coordinates_of(&release.positions);
@@ -673,14 +766,36 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         mesh: model.mesh().clone(),
         increments,
         frames,
-        newton_iterations: lead.newton_iterations + solver.newton_iterations,
+        newton_iterations: lead.newton_iterations + solver.newton_iterations + landing_iterations,
         jumps_gone_back: 0,
         descents_behind_at_most: 0,
         limit_points,
         self_weight,
         snap,
         lead_in,
+        end,
+        dead_load_snaps,
     })
+}
+
+/// The last `count` states of a traced path as (arc length, L, force): see [`limit_points`].
+fn path_tail(increments: &[Increment], arcs: &[f64], count: usize) -> Vec<(f64, f64, f64)> {
+    let from = increments.len().saturating_sub(count);
+    increments[from..].iter().zip(&arcs[from..]).map(|(step, &arc)| (arc, step.length, step.force)).collect()
+}
+
+/// The force a dead weight holds where a path loaded towards `towards` (the sign of the change
+/// of L) turns unstable, between the last stable states `stable` and the first unstable one
+/// `reached` (each as (arc length, L, force)): the largest in the loading's sense of their
+/// forces and, at a limit point, of the parabola's peak through the last three, then
+/// [`RELEASE_OVERLOAD`] beyond it. At a limit point the peak lies between the states; at a
+/// bifurcation the force still grows, and the unstable state's is the largest.
+fn release_force(stable: &[(f64, f64, f64)], reached: (f64, f64, f64), towards: f64) -> f64 {
+    let mut path = stable.to_vec();
+    path.push(reached);
+    let peak = limit_points(&path).into_iter().map(|point| point.force);
+    let largest = path.iter().map(|state| state.2).chain(peak).max_by(|a, b| (a * towards).total_cmp(&(b * towards)));
+    largest.expect("a state") * (1.0 + RELEASE_OVERLOAD)
 }
 
 /// The ends of `count` equal steps of L from `start` to `end` (mm), the last exactly `end`.
@@ -806,6 +921,22 @@ mod tests {
     use super::*;
     use crate::design::SimulationTable;
     use crate::simulation::displacement_loading::MAX_DESCENTS_BEHIND;
+
+    /// A weight is released at the peak push between the last stable states and the first
+    /// unstable one, where the push peaks there, and at the unstable state's, where the push
+    /// still grows (a bifurcation): 0.1 % beyond, pushing or pulling as the loading goes.
+    #[test]
+    fn a_weight_is_released_at_the_largest_force_where_the_path_turns_unstable() {
+        // F = −(4 − (s − 1)²) along s: the push peaks at 4 N at s = 1.
+        let peaked = [(0.0, 10.0, -3.0), (0.5, 9.5, -3.75)];
+        let force = release_force(&peaked, (1.6, 8.4, -3.64), -1.0);
+        assert!((force + 4.0 * (1.0 + RELEASE_OVERLOAD)).abs() < 1e-12, "{force}");
+        let growing = [(0.0, 10.0, -1.0), (1.0, 9.0, -2.0)];
+        assert_eq!(release_force(&growing, (2.0, 8.0, -3.0), -1.0), -3.0 * (1.0 + RELEASE_OVERLOAD));
+        // Pulled towards longer L, the largest pull.
+        let pulled = [(0.0, 10.0, 1.0), (1.0, 11.0, 2.0)];
+        assert_eq!(release_force(&pulled, (2.0, 12.0, 3.0), 1.0), 3.0 * (1.0 + RELEASE_OVERLOAD));
+    }
 
     /// The uniform 4 × 3 template at `bending_ratio`, squeezed from rest in `increments`, its
     /// jumps' descents from the rigid shape run as `descents` says.

@@ -438,8 +438,7 @@ fn check_gravity_direction(table: &SimulationTable, findings: &mut Findings) -> 
 }
 
 /// What a sheet's scene may ask for so far: the bar-and-hinge model (the rigid sheet is
-/// `morphcut check`'s) under a prescribed length, without force control and the snap in time,
-/// which are modelled on one cell only.
+/// `morphcut check`'s), without the snap in time, which is modelled on one cell only.
 fn check_sheet_scene(table: &SimulationTable, effects: &[Effect], findings: &mut Findings) {
     let listed = format!("{:?}", effects.iter().map(|effect| effect.name()).collect::<Vec<_>>());
     if !effects.iter().any(|effect| effect.is_panel_compliance()) {
@@ -447,13 +446,6 @@ fn check_sheet_scene(table: &SimulationTable, effects: &[Effect], findings: &mut
             "simulation.effects",
             listed,
             "a sheet is simulated with compliant panels; add panel_bending and panel_stretching (`morphcut check` analyses the rigid sheet)",
-        );
-    }
-    if table.loading == Loading::Force {
-        findings.add(
-            "simulation.loading",
-            "\"force\"",
-            "force control is simulated on one cell only so far; a sheet is pressed with its length prescribed (\"displacement\")",
         );
     }
     if table.dynamics.is_some() {

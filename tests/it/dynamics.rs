@@ -121,6 +121,14 @@ fn with_damping_the_cell_settles_where_the_static_path_carries_the_force() {
         snap.force
     );
     assert!(end.length < 10.5, "in the reverted well, past the barrier: L = {}", end.length);
+    // The dead weight's landing, found apart from the snap by descending the potential with the
+    // same force held, is the state the damped snap comes to rest in.
+    let [dead] = &run.dead_load_snaps[..] else { panic!("one snap: {:?}", run.dead_load_snaps) };
+    assert_eq!(dead.force, snap.force, "released alike");
+    let landing = dead.landing.as_ref().expect("a stable landing");
+    let apart = landing.positions.iter().zip(&end.positions).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+    assert!(apart < 1e-6, "the landing and the rest state {apart:e} mm apart");
+    assert!((landing.force - snap.force).abs() <= 1e-9 * snap.force.abs(), "{} N held", landing.force);
 }
 
 #[test]

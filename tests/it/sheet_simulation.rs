@@ -9,9 +9,10 @@ use morphcut::design::{Design, SimulationTable};
 use morphcut::mechanics::SheetModel;
 use morphcut::pattern::MorphCell;
 use morphcut::simulation::{
-    BarHingeModel, Equilibrium, Followed, PathFollower, RowBranch, RunProgress, SimulationError, SimulationRun,
-    SimulationSpec, positions_of, simulate, unwatched,
+    BarHingeModel, Equilibrium, Followed, Increment, PathEnd, PathFollower, RowBranch, RunProgress, SimulationError,
+    SimulationRun, SimulationSpec, positions_of, simulate, unwatched,
 };
+use nalgebra::DVector;
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::process::Command;
@@ -1276,5 +1277,121 @@ fn the_load_curve_drops_at_each_jumps_own_length() {
         let at = points.iter().position(|p| p.0 == jump.length && p.1 == jump.energy_before).expect("the state left");
         assert_eq!(points[at + 1], (jump.length, jump.energy_after, jump.force_after));
         assert_eq!(points[at].2, jump.force_before);
+    }
+}
+
+/// The uniform 4 × 3 template with panels `bending_ratio` times stiffer than its hinges in
+/// bending, pressed by a force from rest to `to` (a length in mm, or "reverted") in 30
+/// increments: the design, the scene's
+/// keys without the loading, and the run.
+fn pressed_uniform_template(bending_ratio: f64, to: &str) -> (Design, String, SimulationRun) {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
+    let design = Design::from_toml(&text, "uniform-4x3").unwrap();
+    let keys = format!(
+        "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = {bending_ratio}\n"
+    );
+    let scene = spec(&design, &format!("{keys}loading = \"force\"\nto = {to}\nincrements = 30\n"));
+    let run = simulate(&design, &scene, &mut unwatched).expect("the pressed sheet runs");
+    (design, keys, run)
+}
+
+/// A sheet pressed by a force across its width, its first row's Y ends moving together, passes
+/// through the states its length prescribed holds: at every step of the force-controlled path up
+/// to its snap, the displacement-controlled one at the same length carries the same force and
+/// energy, to the solvers' tolerance. The stiff uniform template's push peaks at 104.2 mm, 24 mm
+/// before its first row snaps with L held: the sheet under a weight snaps there, at the largest
+/// push its length prescribed meets (0.1 % beyond it, as released), and with L held the push
+/// falls beyond.
+#[test]
+fn a_sheet_pressed_by_a_force_follows_the_states_its_length_holds() {
+    let (design, keys, pressed) = pressed_uniform_template(1e5, "100");
+    let model = sheet_model(&design, &keys);
+    let mut held = PathFollower::new(&model, 1e-9);
+    let mut state = held.rest();
+    let [snap] = &pressed.dead_load_snaps[..] else { panic!("one snap: {:?}", pressed.dead_load_snaps) };
+    let weight = -snap.force;
+    let largest_energy = pressed.increments.iter().map(|step| step.energies.total().abs()).fold(0.0, f64::max);
+    let before_snap = pressed.increments.iter().take_while(|step| step.length >= snap.from).skip(1);
+    let mut largest_push: f64 = 0.0;
+    for step in before_snap {
+        state = held.advance(state, step.length).expect("the length holds the branch");
+        assert!(state.stable && step.stable, "stable at {} mm", step.length);
+        let (force, energy) = (held.force(&state), state.energy());
+        assert!(
+            (force - step.force).abs() <= 1e-6 * weight,
+            "{} mm: {force} N held, {} N pressed",
+            step.length,
+            step.force
+        );
+        assert!(
+            (energy - step.energies.total()).abs() <= 1e-6 * largest_energy,
+            "{} mm: {energy} N·mm held, {} N·mm pressed",
+            step.length,
+            step.energies.total()
+        );
+        largest_push = largest_push.max(-force);
+    }
+    assert!((snap.from - 104.2).abs() < 0.1, "the sheet snaps from {} mm", snap.from);
+    assert!(weight >= largest_push && weight <= largest_push * (1.0 + 1.1e-3), "{weight} N against {largest_push} N");
+    let beyond = held.advance(state, snap.from - 0.5).expect("the length holds the branch on");
+    assert!(-held.force(&beyond) < largest_push, "the push falls beyond the snap: {} N", held.force(&beyond));
+}
+
+/// A sheet pressed by a dead weight from rest to its reverted length snaps wherever its path
+/// turns unstable under the weight, and lands on a state stable under it, of lower potential
+/// `U − P·L`, carrying it, and held there with its length prescribed as well: with L held there
+/// the sheet stays in that state and needs the weight's force. The loading goes on from each
+/// landing, so that the weight only grows. Measured, not assumed: with panels 10⁵ times stiffer
+/// than the hinges in bending, 32.1 N reverts every row at once, past the reverted length; with
+/// panels 1000 times stiffer, the rows snap one at a time, the first at 24.6 N, then the third,
+/// the fourth and the second.
+#[test]
+fn a_sheet_pressed_by_a_dead_weight_lands_where_the_weight_is_carried() {
+    use RowBranch::{Expanded as E, Reverted as R};
+    let one_at_a_time = vec![[R, E, E, E], [R, E, R, E], [R, E, R, R], [R; 4]];
+    for (bending_ratio, rows_landed) in [(1e5, vec![[R; 4]]), (1e3, one_at_a_time)] {
+        let (design, keys, pressed) = pressed_uniform_template(bending_ratio, "\"reverted\"");
+        assert!(pressed.limit_points.is_empty(), "a sheet's snaps are its landings");
+        assert_eq!(pressed.end, PathEnd::Reached);
+        let landed: Vec<Vec<RowBranch>> = pressed
+            .dead_load_snaps
+            .iter()
+            .map(|snap| pressed.row_branches(snap.landing.as_ref().expect("a stable landing")))
+            .collect();
+        assert_eq!(landed, rows_landed, "{bending_ratio}: the rows landed on, row 1 first, snap by snap");
+        let model = sheet_model(&design, &keys);
+        let mut held = PathFollower::new(&model, 1e-9);
+        let mut weight = 0.0;
+        for snap in &pressed.dead_load_snaps {
+            let landing = snap.landing.as_ref().unwrap();
+            assert!(-snap.force > weight, "{bending_ratio}: the weight grows, {} N after {weight} N", -snap.force);
+            weight = -snap.force;
+            assert!(landing.stable, "{bending_ratio}: stable under the weight at {} mm", landing.length);
+            assert!(
+                (landing.force - snap.force).abs() <= 1e-9 * weight,
+                "{} N against {} N",
+                landing.force,
+                snap.force
+            );
+            let released =
+                pressed.increments.iter().find(|step| step.length == snap.from).expect("released from a step");
+            assert!(released.stable, "released from a stable state");
+            let potential = |step: &Increment| step.energy() - snap.force * step.length;
+            assert!(potential(landing) < potential(released), "the potential falls");
+            let coordinates = DVector::from_iterator(
+                3 * landing.positions.len(),
+                landing.positions.iter().flat_map(|p| p.iter().copied()),
+            );
+            let state = held.settle(coordinates, landing.length).expect("a state with L held");
+            let moved =
+                state.positions().iter().zip(&landing.positions).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+            assert!(state.stable && moved < 1e-6, "{bending_ratio}: with L held the landing moves {moved:e} mm");
+            assert!((held.force(&state) - snap.force).abs() <= 1e-6 * weight, "{} N with L held", held.force(&state));
+        }
+        assert!(
+            pressed.increments.iter().all(|step| step.stable),
+            "{bending_ratio}: only stable states under the weight"
+        );
     }
 }
