@@ -429,7 +429,7 @@ fn summary(
         text += &dead_load_summary(run, snap, what);
     }
     if let Some(snap) = &run.snap {
-        text += &snap_summary(snap);
+        text += &snap_summary(run, snap, what);
     } else if scene.dynamics.is_some() {
         text += "  snap: the loading passes no limit point, so there is no snap to release\n";
     }
@@ -598,27 +598,30 @@ fn folded_flat_summary(scene: &SimulationSpec, run: &SimulationRun, folded_flat:
     )
 }
 
-/// The snap's lines of the summary.
-fn snap_summary(snap: &Snap) -> String {
-    let what = if snap.force < 0.0 { "push" } else { "pull" };
+/// The summary's lines on the snap in time of `run`'s cell or sheet (`what`).
+fn snap_summary(run: &SimulationRun, snap: &Snap, what: &str) -> String {
+    let pressed = if snap.force < 0.0 { "push" } else { "pull" };
+    let sheet = run.mesh.pattern.shape != [1, 1];
     let mut text = format!(
-        "  snap: released at L = {:.3} mm under a {what} of {:.4} N held constant; {} steps, {} Newton iterations\n",
+        "  snap: released at L = {:.3} mm under a {pressed} of {:.4} N held constant; {} steps, {} Newton iterations\n",
         snap.released_at,
         snap.force.abs(),
         snap.steps,
         snap.newton_iterations
     );
     text += &match (snap.target, snap.reaches_target) {
-        (Some(target), Some(time)) => format!(
-            "  snap: reaches L = {target:.3} mm, where the path carries that force, after {:.3} ms\n",
-            1e3 * time
-        ),
+        (Some(target), Some(time)) => {
+            format!(
+                "  snap: reaches L = {target:.3} mm, where the dead weight's descent lands, after {:.3} ms\n",
+                1e3 * time
+            )
+        }
         (Some(target), None) => format!("  snap: does not reach L = {target:.3} mm within the simulated time\n"),
-        (None, _) => "  snap: no state along the loading carries that force\n".to_string(),
+        (None, _) => "  snap: the dead weight's descent found no state to land on\n".to_string(),
     };
     if let Some((time, length)) = snap.turns {
         text += &format!(
-            "  snap: the cell travels from L = {:.3} mm to L = {length:.3} mm, where it first turns back, in {:.3} ms\n",
+            "  snap: the {what} travels from L = {:.3} mm to L = {length:.3} mm, where it first turns back, in {:.3} ms\n",
             snap.released_at,
             1e3 * time
         );
@@ -634,6 +637,11 @@ fn snap_summary(snap: &Snap) -> String {
         snap.energy_imbalance,
         snap.energy_error()
     );
+    if sheet {
+        let reverted = run.mesh.reverted_cells(&end.positions);
+        let rows = run.row_branches_of(&reverted).iter().map(RowBranch::to_string).collect::<Vec<_>>();
+        text += &format!("  snap: at {:.3} ms the rows are {} (row 1 first)\n", 1e3 * end.time, rows.join(", "));
+    }
     if let Some(time) = snap.stopped_at {
         text += &format!(
             "  snap: the time integration stopped at {:.3} ms, its steps down to {:.2e} s: a step would not converge even \

@@ -5,7 +5,7 @@ use super::assess::{Assessment, assess};
 use super::panel_contacts::PanelContacts;
 use crate::Error;
 use crate::design::Design;
-use crate::design::Effect;
+use crate::design::{Effect, Loading};
 use crate::export::viewer::{
     CellViewInput, SheetBuilt, SimulationViewInput, ViewerScene, cell_scene, sheet_scene, simulation_scene,
     write_viewer,
@@ -115,10 +115,22 @@ pub(super) fn simulation_viewer_file(
     });
     let effects: Vec<&str> = scene.effects.iter().map(|effect| effect.name()).collect();
     let [from, to] = scene.lengths;
-    let mut summary = vec![
-        format!("effects: {}", effects.join(", ")),
-        format!("loading: L from {from:.3} mm to {to:.3} mm in {} increments", scene.increments),
-    ];
+    let loading = match scene.loading {
+        Loading::Displacement => format!("L from {from:.3} mm to {to:.3} mm in {} increments", scene.increments),
+        Loading::Force => format!("a force along L from {from:.3} mm to {to:.3} mm, {} states", run.increments.len()),
+    };
+    let mut summary = vec![format!("effects: {}", effects.join(", ")), format!("loading: {loading}")];
+    for snap in &run.dead_load_snaps {
+        let landed = match &snap.landing {
+            Some(landing) => format!("lands at L = {:.3} mm", landing.length),
+            None => "finds no landing".to_string(),
+        };
+        summary.push(format!(
+            "dead weight of {:.4} N: snaps from L = {:.3} mm and {landed}",
+            snap.force.abs(),
+            snap.from
+        ));
+    }
     let minima: Vec<String> = run.energy_minima().iter().map(|l| format!("{l:.3}")).collect();
     summary.push(format!("energy minima at L = {} mm", minima.join(", ")));
     let folded_flat = &contacts.folded_flat;

@@ -1,5 +1,6 @@
-//! The snap in time: the cell released just past the first limit point of force control, under
-//! that force held constant, with the layers' masses and Rayleigh damping.
+//! The snap in time: the cell released just past the first limit point of force control (a
+//! sheet where its path under a dead weight first turns unstable), under that force held
+//! constant, with the layers' masses and Rayleigh damping.
 //!
 //! ## The integrator
 //!
@@ -23,15 +24,23 @@
 //! band goes slack) full corrections can alternate between two points. A step that does not converge
 //! is halved, and the step grows back after each success.
 //!
+//! The unknowns are force control's ([`LoadedEnds`]: a sheet's plate's ends move as one), and the
+//! Jacobian is solved without forming it: its symmetric part (inertia, damping and the midpoint
+//! stiffness on every coordinate, dense or in the model's sparse pattern, plus κ on every
+//! unknown) factored on the unknowns, and the rank-one term by Sherman–Morrison,
+//! `x = S⁻¹r − S⁻¹Δ (∇κ·S⁻¹r) / (1 + ∇κ·S⁻¹Δ)`.
+//!
 //! Masses are the layers' weights lumped at the nodes (the same integration as `gravity`),
 //! divided by g. Units: N, mm, s and tonnes (1 N = 1 t·mm/s²).
 
 use super::effects::{LayerPatch, nodal_weights};
+use super::loaded_ends::LoadedEnds;
 use super::model::{BarHingeModel, positions_of};
-use super::path::{Supports, add_at};
+use super::path::Supports;
 use super::scene::DynamicsSpec;
+use super::stiffness::Stiffness;
 use crate::units::STANDARD_GRAVITY;
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DVector, Vector3};
 
 /// Newton iterations allowed in one time step before it is halved.
 const MAX_NEWTON_ITERATIONS: usize = 30;
@@ -83,7 +92,8 @@ pub struct Snap {
     pub force: f64,
     /// L at the release (mm).
     pub released_at: f64,
-    /// Where the cell lands at that force along the static path (mm), if a state carries it.
+    /// Where the dead weight's descent lands at that force (mm; [`super::force_landing`]), if it
+    /// found a landing.
     pub target: Option<f64>,
     /// The samples, at the scene's frame rate from the release.
     pub samples: Vec<SnapSample>,
@@ -123,16 +133,47 @@ impl Snap {
 /// The integrator for one model, one release and one force.
 struct Integrator<'a> {
     model: &'a BarHingeModel,
-    /// Free coordinates and the loaded end's x, in that order.
-    unknowns: Vec<usize>,
-    driven: usize,
+    /// The free coordinates and the loaded ends' x ([`LoadedEnds`]).
+    unknowns: LoadedEnds,
+    /// The first loaded end's x at L = 0.
     origin: f64,
     force: f64,
-    /// Lumped mass of each unknown (t).
+    /// Lumped mass of each coordinate (t).
     masses: DVector<f64>,
-    damping: DMatrix<f64>,
+    /// Lumped mass of each unknown (t): the loaded ends' summed.
+    unknown_masses: DVector<f64>,
+    /// Rayleigh damping on every coordinate (N·s/mm).
+    damping: Stiffness,
     tolerance: f64,
     newton_iterations: usize,
+}
+
+/// A step's Jacobian: a symmetric part, the midpoint stiffness, damping and inertia on every
+/// coordinate plus κ on every unknown, and the rank-one term Δ ⊗ ∇κ.
+struct Jacobian {
+    symmetric: Stiffness,
+    kappa: f64,
+    delta: DVector<f64>,
+    kappa_gradient: DVector<f64>,
+}
+
+impl Jacobian {
+    /// The Jacobian times `x` (on the unknowns).
+    #[cfg(test)]
+    fn times(&self, unknowns: &LoadedEnds, x: &DVector<f64>) -> DVector<f64> {
+        unknowns.times(&self.symmetric, x) + x * self.kappa + &self.delta * self.kappa_gradient.dot(x)
+    }
+
+    /// The solution of J x = `rhs`: the symmetric part factored on the unknowns, the rank-one
+    /// term by Sherman–Morrison. `None` where a solve is not finite or the update singular.
+    fn solve(&self, unknowns: &LoadedEnds, rhs: &DVector<f64>) -> Option<DVector<f64>> {
+        let factor = unknowns.factor_shifted(&self.symmetric, self.kappa)?;
+        let plain = factor.solve(rhs)?;
+        let along = factor.solve(&self.delta)?;
+        let denominator = 1.0 + self.kappa_gradient.dot(&along);
+        let x = &plain - along * (self.kappa_gradient.dot(&plain) / denominator);
+        (denominator != 0.0 && x.iter().all(|v| v.is_finite())).then_some(x)
+    }
 }
 
 impl Integrator<'_> {
@@ -143,31 +184,29 @@ impl Integrator<'_> {
 
     /// Π at full coordinates `x` where the model's energy is `energy` (N·mm).
     fn potential_with(&self, energy: f64, x: &DVector<f64>) -> f64 {
-        energy + self.force * x[self.driven]
-    }
-
-    /// ∇Π and ∇²Π on the unknowns at `x`.
-    fn derivatives(&self, x: &DVector<f64>) -> (DVector<f64>, DMatrix<f64>) {
-        let assembled = self.model.assemble(&positions_of(x));
-        (
-            self.gradient_of(&assembled.gradient),
-            assembled.hessian.dense().select_rows(&self.unknowns).select_columns(&self.unknowns),
-        )
+        energy + self.force * self.unknowns.end_x(x)
     }
 
     /// ∇Π on the unknowns from ∇U on every coordinate.
     fn gradient_of(&self, full: &DVector<f64>) -> DVector<f64> {
-        let mut gradient = DVector::from_iterator(self.unknowns.len(), self.unknowns.iter().map(|&d| full[d]));
-        gradient[self.unknowns.len() - 1] += self.force;
+        let mut gradient = self.unknowns.on_unknowns(full);
+        gradient[self.unknowns.end()] += self.force;
         gradient
     }
 
+    /// `x0` moved by `delta` on the unknowns.
+    fn moved(&self, x0: &DVector<f64>, delta: &DVector<f64>) -> DVector<f64> {
+        let mut x = x0.clone();
+        self.unknowns.add(&mut x, delta);
+        x
+    }
+
     fn length(&self, x: &DVector<f64>) -> f64 {
-        self.origin - x[self.driven]
+        self.origin - self.unknowns.end_x(x)
     }
 
     fn kinetic(&self, v: &DVector<f64>) -> f64 {
-        0.5 * v.iter().zip(self.masses.iter()).map(|(v, m)| m * v * v).sum::<f64>()
+        0.5 * v.iter().zip(self.unknown_masses.iter()).map(|(v, m)| m * v * v).sum::<f64>()
     }
 
     /// The residual of a step of `h` from (x0, v0), Π0 = Π(x0), at the increment `delta` of the
@@ -179,30 +218,26 @@ impl Integrator<'_> {
         potential0: f64,
         h: f64,
         delta: &DVector<f64>,
-    ) -> (DVector<f64>, DMatrix<f64>) {
-        let inertia = &self.masses * (2.0 / (h * h));
-        let (mut x1, mut mid) = (x0.clone(), x0.clone());
-        add_at(&mut x1, &self.unknowns, delta);
-        add_at(&mut mid, &self.unknowns, &(delta * 0.5));
-        let (gradient, hessian) = self.derivatives(&mid);
-        let mut jacobian = &hessian * 0.5 + &self.damping / h;
-        for (k, m) in inertia.iter().enumerate() {
-            jacobian[(k, k)] += m;
-        }
+    ) -> (DVector<f64>, Jacobian) {
+        let inertia = &self.unknown_masses * (2.0 / (h * h));
+        let (x1, mid) = (self.moved(x0, delta), self.moved(x0, &(delta * 0.5)));
+        let at_mid = self.model.assemble(&positions_of(&mid));
+        let gradient = self.gradient_of(&at_mid.gradient);
+        let symmetric = at_mid.hessian.combined(0.5, &self.damping, 1.0 / h, &(&self.masses * (2.0 / (h * h))));
         let squared = delta.norm_squared();
-        let discrete = if squared > 0.0 {
+        let (kappa, kappa_gradient) = if squared > 0.0 {
             let at_end = self.model.assemble(&positions_of(&x1));
             let end_gradient = self.gradient_of(&at_end.gradient);
             let potential1 = self.potential_with(at_end.energies.total(), &x1);
             let kappa = (potential1 - potential0 - gradient.dot(delta)) / squared;
-            let kappa_gradient = (&end_gradient - &gradient - &hessian * delta * 0.5 - delta * (2.0 * kappa)) / squared;
-            jacobian += DMatrix::identity(delta.len(), delta.len()) * kappa + delta * kappa_gradient.transpose();
-            &gradient + delta * kappa
+            let curvature = self.unknowns.times(&at_mid.hessian, delta);
+            (kappa, (&end_gradient - &gradient - curvature * 0.5 - delta * (2.0 * kappa)) / squared)
         } else {
-            gradient
+            (0.0, DVector::zeros(delta.len()))
         };
-        let residual = (delta - v0 * h).component_mul(&inertia) + discrete + &self.damping * delta / h;
-        (residual, jacobian)
+        let damped = self.unknowns.times(&self.damping, delta) / h;
+        let residual = (delta - v0 * h).component_mul(&inertia) + gradient + delta * kappa + damped;
+        (residual, Jacobian { symmetric, kappa, delta: delta.clone(), kappa_gradient })
     }
 
     /// One step of `h` from (x0, v0) with Π0 = Π(x0): the new coordinates and velocities, and
@@ -219,17 +254,12 @@ impl Integrator<'_> {
         let (mut residual, mut jacobian) = self.residual(x0, v0, potential0, h, &delta);
         for _ in 0..MAX_NEWTON_ITERATIONS {
             self.newton_iterations += 1;
-            let correction = jacobian.lu().solve(&(-&residual))?;
-            if !correction.iter().all(|c| c.is_finite()) {
-                return None;
-            }
+            let correction = jacobian.solve(&self.unknowns, &(-&residual))?;
             if correction.amax() < self.tolerance && correction.dot(&residual).abs() < balance_tol {
                 delta += &correction;
-                let mut x1 = x0.clone();
-                add_at(&mut x1, &self.unknowns, &delta);
                 let v1 = &delta * (2.0 / h) - v0;
-                let dissipated = delta.dot(&(&self.damping * &delta)) / h;
-                return Some((x1, v1, dissipated));
+                let dissipated = delta.dot(&self.unknowns.times(&self.damping, &delta)) / h;
+                return Some((self.moved(x0, &delta), v1, dissipated));
             }
             // The correction, shortened until it lowers the residual: where the potential's
             // Hessian jumps (as where a band goes slack) full corrections can cycle.
@@ -251,7 +281,8 @@ impl Integrator<'_> {
 }
 
 /// Runs the snap of `model` from the equilibrium `coordinates` under the force `force` (N), for
-/// `spec`'s duration, with Newton's `tolerance` (mm); `target` is where the static path lands.
+/// `spec`'s duration, with Newton's `tolerance` (mm); `target` is where the dead weight's
+/// descent lands (mm).
 pub fn snap(
     model: &BarHingeModel,
     layers: &[LayerPatch],
@@ -261,18 +292,16 @@ pub fn snap(
     spec: &DynamicsSpec,
     tolerance: f64,
 ) -> Snap {
-    let Supports { mut free, driven, origin } = Supports::corners(model);
-    let driven = driven[0].0;
-    free.push(driven);
-    let unknowns = free;
+    let supports = Supports::press(model);
+    let origin = supports.origin;
+    let unknowns = LoadedEnds::new(model, supports);
     let weights = nodal_weights(model.mesh(), model.rest_positions(), layers);
-    let masses =
-        DVector::from_iterator(unknowns.len(), unknowns.iter().map(|&dof| weights[dof / 3] / GRAVITY_MM_PER_S2));
-    let assembled = model.assemble(&positions_of(&coordinates));
-    let stiffness = assembled.hessian.dense().select_rows(&unknowns).select_columns(&unknowns);
-    let damping = DMatrix::from_diagonal(&masses) * spec.mass_damping + stiffness * spec.stiffness_damping;
+    let masses = DVector::from_fn(3 * weights.len(), |dof, _| weights[dof / 3] / GRAVITY_MM_PER_S2);
+    let unknown_masses = unknowns.on_unknowns(&masses);
+    let stiffness = model.assemble(&positions_of(&coordinates)).hessian;
+    let damping = stiffness.combined(spec.stiffness_damping, &stiffness, 0.0, &(&masses * spec.mass_damping));
     let mut integrator =
-        Integrator { model, unknowns, driven, origin, force, masses, damping, tolerance, newton_iterations: 0 };
+        Integrator { model, unknowns, origin, force, masses, unknown_masses, damping, tolerance, newton_iterations: 0 };
 
     let sample_interval = 1.0 / spec.frame_rate;
     let mut x = coordinates;
@@ -330,11 +359,8 @@ pub fn snap(
                 let kinetic = integrator.kinetic(&v);
                 largest_kinetic = largest_kinetic.max(kinetic);
                 largest_imbalance = largest_imbalance.max((kinetic + potential + dissipated - start_energy).abs());
-                let mut speeds = vec![0.0f64; model.mesh().node_count];
-                for (&dof, rate) in integrator.unknowns.iter().zip(v.iter()) {
-                    speeds[dof / 3] += rate * rate;
-                }
-                peak_speed = speeds.iter().fold(peak_speed, |peak, squared| peak.max(squared.sqrt()));
+                let velocities = positions_of(&integrator.moved(&DVector::zeros(x.len()), &v));
+                peak_speed = velocities.iter().fold(peak_speed, |peak, velocity| peak.max(velocity.norm()));
                 if time >= step_to - 1e-15 * spec.duration {
                     time = step_to;
                     samples.push(sample(&integrator, &x, &v, time, potential, dissipated));
@@ -374,7 +400,7 @@ mod tests {
     use crate::design::{Design, SimulationTable};
     use crate::pattern::MorphCell;
     use crate::simulation::SimulationSpec;
-    use crate::simulation::model::coordinates_of;
+    use crate::simulation::model::{coordinates_of, test_sheet};
 
     /// Central-difference step on the increment Δ (mm).
     const FD_STEP: f64 = 1e-6;
@@ -383,64 +409,70 @@ mod tests {
 
     /// A step's Jacobian is its residual's derivative in Δ: central differences of the residual
     /// agree with it, and not with the midpoint stiffness alone, the discrete gradient's terms
-    /// mattering over a step of a few tenths of a millimetre on the bent cell.
+    /// mattering over a step of a few tenths of a millimetre on the bent cell, and on a bent
+    /// 2 × 2 sheet, stored sparse, whose plate's ends move as one unknown.
     #[test]
     fn a_steps_jacobian_matches_central_differences_of_its_residual() {
         let design = Design::default_design();
         let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 100\nloading = \"force\"";
         let table: SimulationTable = toml::from_str(keys).unwrap();
         let spec = SimulationSpec::from_table(&table, &design).unwrap();
-        let model = BarHingeModel::new(&design, &spec);
-        let Supports { mut free, driven, origin } = Supports::corners(&model);
-        let driven = driven[0].0;
-        free.push(driven);
-        let n = free.len();
-        let cell = MorphCell::of(design.pattern());
-        let mut positions = model.mesh().rigid_positions(&cell, &cell.at(0.2));
-        for (k, p) in positions.iter_mut().enumerate() {
-            let t = k as f64;
-            *p += Vector3::new((0.7 * t).sin(), (1.3 * t).cos(), (0.4 * t).sin()) * 0.3;
-        }
-        let x0 = coordinates_of(&positions);
-        let masses = DVector::from_element(n, 1e-8);
-        let damping = DMatrix::identity(n, n) * 1e-4;
-        let integrator = Integrator {
-            model: &model,
-            unknowns: free,
-            driven,
-            origin,
-            force: 8.0,
-            masses,
-            damping,
-            tolerance: 1e-9,
-            newton_iterations: 0,
-        };
-        let v0 = DVector::from_fn(n, |k, _| 3e3 * (0.7 * k as f64).sin());
-        let (h, potential0) = (2.5e-5, integrator.potential(&x0));
-        let delta = DVector::from_fn(n, |k, _| 0.1 * (1.3 * k as f64).cos());
-        let (_, jacobian) = integrator.residual(&x0, &v0, potential0, h, &delta);
-        let midpoint = {
-            let mut mid = x0.clone();
-            add_at(&mut mid, &integrator.unknowns, &(&delta * 0.5));
-            let mut stiffness = integrator.derivatives(&mid).1 * 0.5 + &integrator.damping / h;
-            for (k, m) in integrator.masses.iter().enumerate() {
-                stiffness[(k, k)] += m * 2.0 / (h * h);
+        let cell = BarHingeModel::new(&design, &spec);
+        let shape = MorphCell::of(design.pattern());
+        let bent_cell = cell.mesh().rigid_positions(&shape, &shape.at(0.2));
+        let sheet = test_sheet(2, 2, &format!("{}\nsolver = \"sparse\"", &keys[..keys.len() - 18]));
+        let sheet_rest = sheet.rest_positions().to_vec();
+        for (model, mut positions) in [(&cell, bent_cell), (&sheet, sheet_rest)] {
+            for (k, p) in positions.iter_mut().enumerate() {
+                let t = k as f64;
+                *p += Vector3::new((0.7 * t).sin(), (1.3 * t).cos(), (0.4 * t).sin()) * 0.3;
             }
-            stiffness
-        };
-        let scale = jacobian.amax();
-        let (mut exact_error, mut midpoint_error) = (0.0f64, 0.0f64);
-        for j in 0..n {
-            let (mut plus, mut minus) = (delta.clone(), delta.clone());
-            plus[j] += FD_STEP;
-            minus[j] -= FD_STEP;
-            let column = (integrator.residual(&x0, &v0, potential0, h, &plus).0
-                - integrator.residual(&x0, &v0, potential0, h, &minus).0)
-                / (2.0 * FD_STEP);
-            exact_error = exact_error.max((&column - jacobian.column(j)).amax());
-            midpoint_error = midpoint_error.max((&column - midpoint.column(j)).amax());
+            let x0 = coordinates_of(&positions);
+            let supports = Supports::press(model);
+            let origin = supports.origin;
+            let unknowns = LoadedEnds::new(model, supports);
+            let n = unknowns.len();
+            let masses = DVector::from_element(x0.len(), 1e-8);
+            let mut damping = model.assemble(&positions).hessian;
+            damping = damping.combined(0.0, &damping, 0.0, &DVector::from_element(x0.len(), 1e-4));
+            let integrator = Integrator {
+                model,
+                unknown_masses: unknowns.on_unknowns(&masses),
+                unknowns,
+                origin,
+                force: 8.0,
+                masses,
+                damping,
+                tolerance: 1e-9,
+                newton_iterations: 0,
+            };
+            let v0 = DVector::from_fn(n, |k, _| 3e3 * (0.7 * k as f64).sin());
+            let (h, potential0) = (2.5e-5, integrator.potential(&x0));
+            let delta = DVector::from_fn(n, |k, _| 0.1 * (1.3 * k as f64).cos());
+            let (_, jacobian) = integrator.residual(&x0, &v0, potential0, h, &delta);
+            let unit = |j: usize| DVector::from_fn(n, |k, _| if k == j { 1.0 } else { 0.0 });
+            let exact: Vec<DVector<f64>> = (0..n).map(|j| jacobian.times(&integrator.unknowns, &unit(j))).collect();
+            let midpoint: Vec<DVector<f64>> =
+                (0..n).map(|j| integrator.unknowns.times(&jacobian.symmetric, &unit(j))).collect();
+            let scale = exact.iter().map(|column| column.amax()).fold(0.0, f64::max);
+            let (mut exact_error, mut midpoint_error) = (0.0f64, 0.0f64);
+            for j in 0..n {
+                let (mut plus, mut minus) = (delta.clone(), delta.clone());
+                plus[j] += FD_STEP;
+                minus[j] -= FD_STEP;
+                let column = (integrator.residual(&x0, &v0, potential0, h, &plus).0
+                    - integrator.residual(&x0, &v0, potential0, h, &minus).0)
+                    / (2.0 * FD_STEP);
+                exact_error = exact_error.max((&column - &exact[j]).amax());
+                midpoint_error = midpoint_error.max((&column - &midpoint[j]).amax());
+            }
+            assert!(exact_error <= FD_REL_TOL * scale, "{n} unknowns: {exact_error:e} against {scale:e}");
+            assert!(midpoint_error > 100.0 * FD_REL_TOL * scale, "the midpoint stiffness alone: {midpoint_error:e}");
+            // The solve inverts the product.
+            let rhs = DVector::from_fn(n, |k, _| ((k * 13 % 7) as f64 - 3.0) * 1e-3);
+            let x = jacobian.solve(&integrator.unknowns, &rhs).expect("solved");
+            let back = jacobian.times(&integrator.unknowns, &x);
+            assert!((back - &rhs).amax() <= 1e-9 * rhs.amax(), "{n} unknowns: J x = rhs");
         }
-        assert!(exact_error <= FD_REL_TOL * scale, "{exact_error:e} against {scale:e}");
-        assert!(midpoint_error > 100.0 * FD_REL_TOL * scale, "the midpoint stiffness alone: {midpoint_error:e}");
     }
 }

@@ -97,6 +97,14 @@ impl LoadedEnds {
         }
     }
 
+    /// `stiffness` times `x` on the unknowns: Tᵀ K T x, where T moves each free coordinate alone
+    /// and every loaded end with the last unknown.
+    pub fn times(&self, stiffness: &Stiffness, x: &DVector<f64>) -> DVector<f64> {
+        let mut full = DVector::zeros(stiffness.dofs());
+        self.add(&mut full, x);
+        self.on_unknowns(&stiffness.times(&full))
+    }
+
     /// How far the unknowns move between the coordinates `from` and `to` (mm).
     pub fn displacement(&self, from: &DVector<f64>, to: &DVector<f64>) -> f64 {
         let free = self.system.free().iter().map(|&dof| (to[dof] - from[dof]).powi(2)).sum::<f64>();

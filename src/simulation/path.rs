@@ -395,17 +395,20 @@ pub(super) struct Supports {
 }
 
 impl Supports {
-    /// Fig. 4A's supports of `model`'s mesh, with one driven end. On a sheet of rows × columns cells, the fixed end is the
-    /// far end of X in the last row's first cell, the driven one the far end of Y in the first
-    /// row's first cell, and the O held in y = 0 is the first cell's: the same six constraints
-    /// as on a cell, on the line the sheet's length runs along (X − Y is horizontal in every row).
+    /// Fig. 4A's supports of `model`'s mesh alone, with one driven end: the six constraints that
+    /// remove the rigid motions, as [`Supports::press`] holds a cell (the tests' check of them).
+    #[cfg(test)]
     pub fn corners(model: &BarHingeModel) -> Supports {
         Supports::held(model, false)
     }
 
-    /// [`Supports::corners`], and a sheet pressed between two plates across its width: the X
-    /// ends of its last row's other cells held in x, the Y ends of its first row's other cells
-    /// driven in x with the first. On one cell, the corners.
+    /// Fig. 4A's supports of `model`'s mesh, and a sheet pressed between two plates across its
+    /// width. On a sheet of rows × columns cells, the fixed end is the far end of X in the last
+    /// row's first cell, the driven one the far end of Y in the first row's first cell, and the
+    /// O held in y = 0 is the first cell's: the same six constraints as on a cell, on the line the
+    /// sheet's length runs along (X − Y is horizontal in every row). The X ends of its last
+    /// row's other cells are held in x, the Y ends of its first row's other cells driven in x
+    /// with the first. On one cell, the corners alone.
     pub fn press(model: &BarHingeModel) -> Supports {
         Supports::held(model, true)
     }

@@ -182,7 +182,8 @@ pub struct SimulationRun {
     pub self_weight: Option<SelfWeight>,
     /// With `cover_contact`: how close the covers come across each crease (empty without it).
     pub cover_approaches: Vec<CoverApproach>,
-    /// With `dynamics`: the snap in time from the first limit point, if the loading has one.
+    /// With `dynamics`: the snap in time released as the first of [`SimulationRun::dead_load_snaps`],
+    /// if the loading has one.
     pub snap: Option<Snap>,
     /// How the loading reached its start from rest.
     pub lead_in: LeadIn,
@@ -289,7 +290,13 @@ impl SimulationRun {
 
     /// The branch of every row at `step`.
     pub fn row_branches(&self, step: &Increment) -> Vec<RowBranch> {
-        step.reverted
+        self.row_branches_of(&step.reverted)
+    }
+
+    /// Each row's branch, row 1 first, from whether each cell is reverted (`reverted`, cell by
+    /// cell, row by row).
+    pub fn row_branches_of(&self, reverted: &[bool]) -> Vec<RowBranch> {
+        reverted
             .chunks(self.mesh.pattern.shape[1])
             .map(|cells| match cells.iter().filter(|&&reverted| reverted).count() {
                 0 => RowBranch::Expanded,
@@ -754,11 +761,14 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         landing_iterations += descent.newton_iterations;
         dead_load_snaps.push(DeadLoadSnap { from: release.length, force, landing });
     }
+    // The snap in time is released as the first dead-weight snap: a cell's from its first limit
+    // point, a sheet's where its path turned unstable; its target is where the descent landed.
     let snap = scene.dynamics.as_ref().and_then(|dynamics| {
-        let (release, point) = release_point(&increments, &limit_points)?;
+        let first = dead_load_snaps.first()?;
+        let release = increments.iter().find(|step| step.length == first.from)?;
+        let target = first.landing.as_ref().map(|landing| landing.length);
         let coordinates = coordinates_of(&release.positions);
-        let force = point.force * (1.0 + RELEASE_OVERLOAD);
-        Some(snap(&model, &scene.self_weight, coordinates, force, point.lands_at, dynamics, scene.tolerance))
+        Some(snap(&model, &scene.self_weight, coordinates, first.force, target, dynamics, scene.tolerance))
     });
     Ok(SimulationRun {
         kind: ModelKind::BarAndHinge(scene.mesh),

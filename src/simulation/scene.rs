@@ -140,7 +140,7 @@ impl SimulationSpec {
             check_loading_steps(steps(increments), longest_step, &mut findings);
         }
         if design.tessellation().is_sheet() {
-            check_sheet_scene(table, &effects, &mut findings);
+            check_sheet_scene(&effects, &mut findings);
             let coordinates = sheet_coordinates(design, table.mesh);
             check_dense_size(design, coordinates, table.solver, &mut findings);
             if loading_valid {
@@ -437,22 +437,14 @@ fn check_gravity_direction(table: &SimulationTable, findings: &mut Findings) -> 
     direction / norm
 }
 
-/// What a sheet's scene may ask for so far: the bar-and-hinge model (the rigid sheet is
-/// `morphcut check`'s), without the snap in time, which is modelled on one cell only.
-fn check_sheet_scene(table: &SimulationTable, effects: &[Effect], findings: &mut Findings) {
+/// What a sheet's scene needs: the bar-and-hinge model (the rigid sheet is `morphcut check`'s).
+fn check_sheet_scene(effects: &[Effect], findings: &mut Findings) {
     let listed = format!("{:?}", effects.iter().map(|effect| effect.name()).collect::<Vec<_>>());
     if !effects.iter().any(|effect| effect.is_panel_compliance()) {
         findings.add(
             "simulation.effects",
             listed,
             "a sheet is simulated with compliant panels; add panel_bending and panel_stretching (`morphcut check` analyses the rigid sheet)",
-        );
-    }
-    if table.dynamics.is_some() {
-        findings.add(
-            "simulation.dynamics",
-            "(a table)",
-            "the snap in time is simulated on one cell only so far; leave it out for a sheet",
         );
     }
 }

@@ -248,6 +248,29 @@ impl Stiffness {
         }
     }
 
+    /// `self` times `factor` plus `other` times `other_factor`, entry by entry, and `diagonal`
+    /// (one value per coordinate) on the diagonal: the time integration's matrices.
+    ///
+    /// # Panics
+    /// When the two are not both dense of one size or both sparse in one pattern.
+    pub fn combined(&self, factor: f64, other: &Stiffness, other_factor: f64, diagonal: &DVector<f64>) -> Stiffness {
+        match (self, other) {
+            (Stiffness::Dense(matrix), Stiffness::Dense(other)) => {
+                Stiffness::Dense(matrix * factor + other * other_factor + DMatrix::from_diagonal(diagonal))
+            }
+            (Stiffness::Sparse(sparse), Stiffness::Sparse(other)) => {
+                assert!(Arc::ptr_eq(&sparse.pattern, &other.pattern), "stiffnesses in one pattern");
+                let mut values: Vec<f64> =
+                    sparse.values.iter().zip(&other.values).map(|(a, b)| a * factor + b * other_factor).collect();
+                for (dof, value) in diagonal.iter().enumerate() {
+                    values[sparse.pattern.slot(dof, dof).expect("every node couples with itself")] += value;
+                }
+                Stiffness::Sparse(SparseStiffness { pattern: Arc::clone(&sparse.pattern), values })
+            }
+            _ => panic!("a dense and a sparse stiffness cannot be combined"),
+        }
+    }
+
     /// Every entry back to zero, keeping its storage.
     pub fn clear(&mut self) {
         match self {

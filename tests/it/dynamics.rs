@@ -1,6 +1,7 @@
 //! The snap in time (`[simulation.dynamics]`): released just past the first limit point of force
 //! control on the Fig. 4 scene, it conserves energy without damping, and with damping it comes
-//! to rest in a static equilibrium under the force it is held at.
+//! to rest in a static equilibrium under the force it is held at; a sheet's, released where its
+//! path under a dead weight turns unstable, comes to rest where the weight's descent lands.
 
 use crate::common;
 use morphcut::design::{Design, SimulationTable};
@@ -244,4 +245,36 @@ fn creases_slammed_shut_turn_back_short_of_flat() {
             "{case}: a crease within 1e-4 rad of flat, or none within 5°"
         );
     }
+}
+
+/// A sheet's snap in time is released where its path under a dead weight first turns unstable,
+/// and, damped, comes to rest in the state the weight's descent lands on, with its energy
+/// balanced: the uniform template at K_b/K_f = 1000, pressed from rest, snaps its first row
+/// alone (its plate's ends move as one unknown, the sheet stored sparse).
+#[test]
+fn with_damping_a_pressed_sheet_comes_to_rest_where_the_dead_weight_lands() {
+    use morphcut::simulation::RowBranch::{Expanded, Reverted};
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/templates/sheets/uniform-4x3.toml")).unwrap();
+    let design = Design::from_toml(&text, "uniform-4x3").unwrap();
+    let keys = "effects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\nbending_ratio = 1000\n\
+                loading = \"force\"\nto = \"reverted\"\nincrements = 30\n\
+                [dynamics]\nduration = 0.2\ntime_step = 1e-4\nmass_damping = 400\nstiffness_damping = 1e-5\n";
+    let table: SimulationTable = toml::from_str(keys).unwrap();
+    let spec = SimulationSpec::from_table(&table, &design).expect("a sheet may ask for the snap in time");
+    let run = simulate(&design, &spec, &mut morphcut::simulation::unwatched).expect("the loading runs");
+    let snap = snap_of(&run);
+    let first = run.dead_load_snaps.first().expect("the sheet snaps under the weight");
+    assert_eq!((snap.force, snap.released_at), (first.force, first.from), "released as the first dead-weight snap");
+    let landing = first.landing.as_ref().expect("a landing");
+    let end = snap.samples.last().unwrap();
+    assert!(snap.stopped_at.is_none() && end.time == 0.2, "runs to the end");
+    assert!(end.kinetic < 1e-9 * snap.peak_kinetic, "at rest: {} of {} N*mm", end.kinetic, snap.peak_kinetic);
+    assert!(snap.energy_error() <= ENERGY_CONSERVATION_TOL, "{:e}", snap.energy_error());
+    // Measured 3.3e-6 mm: at rest to 1e-9 of the peak kinetic energy, the sheet still drifts
+    // along its softest mode, far softer than the cell's.
+    let apart = landing.positions.iter().zip(&end.positions).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+    assert!(apart < 1e-5, "the landing and the rest state {apart:e} mm apart");
+    let rows = run.row_branches_of(&run.mesh.reverted_cells(&end.positions));
+    assert_eq!(rows, [Reverted, Expanded, Expanded, Expanded], "the first row snapped alone");
 }
