@@ -350,7 +350,7 @@ fn summary(
         }
         PathEnd::NotLanded => {
             text += &format!(
-                "  end: the loading ends at L = {last:.3} mm, where the {what} snaps and no landing was found\n"
+                "  end: the loading ends at L = {last:.3} mm, where the {what} snaps and lands nowhere it can rest\n"
             )
         }
         PathEnd::StepsUsed { steps } => {
@@ -512,7 +512,15 @@ fn dead_load_summary(run: &SimulationRun, snap: &DeadLoadSnap, what: &str) -> St
                 landing.energy()
             )
         }
-        None => format!("  dead weight: {held}; the descent with the force held found no stable state to land on\n"),
+        None => match snap.past_flat {
+            Some(reached) => format!(
+                "  dead weight: {held}; the descent with the force held goes on to L = {reached:.3} mm, past where the {what} folds \
+                 flat: the weight presses it through flat, where the model has no contact between panels\n"
+            ),
+            None => {
+                format!("  dead weight: {held}; the descent with the force held found no stable state to land on\n")
+            }
+        },
     }
 }
 

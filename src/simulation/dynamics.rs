@@ -280,18 +280,28 @@ impl Integrator<'_> {
     }
 }
 
-/// Runs the snap of `model` from the equilibrium `coordinates` under the force `force` (N), for
-/// `spec`'s duration, with Newton's `tolerance` (mm); `target` is where the dead weight's
-/// descent lands (mm).
+/// Where and how a snap starts.
+pub struct Release {
+    /// The equilibrium it starts from: every coordinate (mm).
+    pub coordinates: DVector<f64>,
+    /// The force held on the cell or sheet (N).
+    pub force: f64,
+    /// Where the dead weight's descent lands (L, mm), if it found a landing.
+    pub target: Option<f64>,
+}
+
+/// Runs the snap of `model` from `release`, with the layers' masses from `layers`, for `spec`'s
+/// duration, with Newton's `tolerance` (mm). `stop` is asked at every sample, with the energy
+/// there (N·mm), whether to stop: then `None`.
 pub fn snap(
     model: &BarHingeModel,
     layers: &[LayerPatch],
-    coordinates: DVector<f64>,
-    force: f64,
-    target: Option<f64>,
+    release: Release,
     spec: &DynamicsSpec,
     tolerance: f64,
-) -> Snap {
+    stop: &mut dyn FnMut(f64) -> bool,
+) -> Option<Snap> {
+    let Release { coordinates, force, target } = release;
     let supports = Supports::press(model);
     let origin = supports.origin;
     let unknowns = LoadedEnds::new(model, supports);
@@ -364,6 +374,9 @@ pub fn snap(
                 if time >= step_to - 1e-15 * spec.duration {
                     time = step_to;
                     samples.push(sample(&integrator, &x, &v, time, potential, dissipated));
+                    if stop(potential + integrator.kinetic(&v)) {
+                        return None;
+                    }
                 }
                 h = (2.0 * h).min(spec.time_step);
             }
@@ -377,7 +390,7 @@ pub fn snap(
             }
         }
     }
-    Snap {
+    Some(Snap {
         force,
         released_at,
         target,
@@ -391,7 +404,7 @@ pub fn snap(
         newton_iterations: integrator.newton_iterations,
         stopped_at,
         smallest_step,
-    }
+    })
 }
 
 #[cfg(test)]

@@ -17,6 +17,7 @@ mod dynamics;
 mod effects;
 mod force_landing;
 mod limit_points;
+mod line_search;
 mod linear_solver;
 mod loaded_ends;
 mod mesh;

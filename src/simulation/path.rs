@@ -22,6 +22,7 @@
 //! end of its first row driven in x with the first ([`Supports::press`]).
 
 use super::convergence::Convergence;
+use super::line_search::{backtrack, doubled_while_falling};
 use super::linear_solver::ReducedSystem;
 use super::model::{Assembled, BarHingeModel, coordinates_of, positions_of};
 use super::pieces::{BISECT_FROM_PIECES, Pieces};
@@ -124,27 +125,9 @@ pub(super) fn lower_beyond_round_off(energy: f64, than: f64) -> bool {
     energy < than - ENERGY_ROUND_OFF * energy.abs().max(than.abs())
 }
 
-/// Sufficient-decrease constant of the line search.
-pub(super) const ARMIJO: f64 = 1e-4;
-/// Smallest line-search step, as a fraction of the Newton step, before the descent gives up.
-pub(super) const MIN_STEP_FRACTION: f64 = 1e-12;
-/// Most doublings of a full descent step on a shifted Hessian, each taken while the energy still
-/// falls. At a saddle, or just past a fold, the shifted step moves along the unstable mode by a
-/// small fraction of what the energy allows: the descents crept there for up to 150 steps and
-/// gave up ([`STUCK_ITERATIONS`]), and the stiff 4 × 3 sheet squeezed from 72 to 70 mm in 2 or 4
-/// increments lost its path at its fold, 70.9718 mm, both descents stuck and no landing found.
-/// Doubled, they land where finer loadings do. Measured (Newton iterations without and with the
-/// doublings, 2026-12-24): the 10 × 10 template 3,642 and 3,418 (5.97 and 5.60 s, two runs each,
-/// alternating), the 6 × 6 sheet with bands of 16 mm 5,432 and 4,615 (6.82 and 5.69 s), the
-/// 4 × 3 template at K_b/K_f = 10⁷ (E_p = 10⁸ MPa, 60 increments) 2,805 and 2,204; the cell
-/// 429, as before. The cell's CSV, and those of the uniform 4 × 3 template at 1000 and 10⁵ and
-/// of the 10 × 10 template, are the same byte for byte, the stiff sheet's to 3e-10. The 5 × 5
-/// and 6 × 6 sheets land elsewhere from their third and seventh jumps on (their later snaps are
-/// one of many sequences the model allows), and the 10⁷ sheet's two jumps at 71.414 mm are one.
-pub(super) const ESCAPE_DOUBLINGS: usize = 20;
 /// How far (mm, over the free coordinates' unit mode) an unstable state is pushed along its most
 /// unstable mode before it settles.
-const UNSTABLE_MODE_KICK: f64 = 1e-2;
+pub(super) const UNSTABLE_MODE_KICK: f64 = 1e-2;
 /// Most unstable modes an unstable state is left along: each costs two descents.
 const MAX_UNSTABLE_MODES: usize = 8;
 /// How many times farther than the last the descent of [`PathFollower::land_from_beyond`] is
@@ -158,7 +141,7 @@ const BEYOND_TRIES: usize = 4;
 /// definite has no part along the negative eigenvalue's mode: found among random scenes, a
 /// 3 × 1 sheet's descents sat for 150 steps each, 0.53 N/mm shifted, on a saddle 929 N·mm below
 /// where its branch ended, each step 7e-8 mm, and the run stopped with the path lost.
-const MAX_SADDLE_ESCAPES: usize = 4;
+pub(super) const MAX_SADDLE_ESCAPES: usize = 4;
 
 /// Equilibria the predictors extrapolate from: two, for the tangent's bend ([`bend`]) and the
 /// fallback secant. Measured on the uniform template at 10 × 10 cells, K_b/K_f = 100, 120
@@ -786,7 +769,6 @@ impl<'a> PathFollower<'a> {
     /// leaves it along the lowest mode ([`PathFollower::off_saddle`]).
     pub fn settle(&mut self, mut coordinates: DVector<f64>, length: f64) -> Option<Equilibrium> {
         self.driven.iter().for_each(|&(dof, offset)| coordinates[dof] = self.origin - length + offset);
-        let energy = |x: &DVector<f64>| self.model.energies(&positions_of(x)).total();
         // The last iteration's rung on the ladder of shifts, where the next one's search starts.
         let mut rung = 0;
         let mut stuck = 0;
@@ -823,25 +805,9 @@ impl<'a> PathFollower<'a> {
                 stuck = 0;
                 continue;
             }
-            let mut fraction = 1.0;
-            let reached = loop {
-                let mut trial = coordinates.clone();
-                self.add_free(&mut trial, &(&step * fraction));
-                let reached = energy(&trial);
-                if reached <= start + ARMIJO * fraction * slope {
-                    let (best, lowest) = if fraction == 1.0 && shift > 0.0 {
-                        self.doubled_while_falling(&coordinates, &step, 1.0, (trial, reached))
-                    } else {
-                        (trial, reached)
-                    };
-                    coordinates = best;
-                    break lowest;
-                }
-                fraction *= 0.5;
-                if fraction < MIN_STEP_FRACTION {
-                    return None;
-                }
-            };
+            let (best, reached) =
+                backtrack(|multiple| self.moved(&coordinates, &step, multiple), start, slope, shift > 0.0)?;
+            coordinates = best;
             if let Some(watch) = &self.watch {
                 watch.energy.store(reached.to_bits(), Ordering::Relaxed);
             }
@@ -866,7 +832,8 @@ impl<'a> PathFollower<'a> {
             if !lower_beyond_round_off(kicked.1, energy) {
                 continue;
             }
-            let (moved, lowest) = self.doubled_while_falling(&coordinates, mode, kick, kicked);
+            let (moved, lowest) =
+                doubled_while_falling(|multiple| self.moved(&coordinates, mode, multiple), kick, kicked);
             if best.as_ref().is_none_or(|(_, best)| lowest < *best) {
                 best = Some((moved, lowest));
             }
@@ -881,29 +848,6 @@ impl<'a> PathFollower<'a> {
         self.add_free(&mut moved, &(direction * multiple));
         let energy = self.model.energies(&positions_of(&moved)).total();
         (moved, energy)
-    }
-
-    /// From `reached`, `coordinates` moved by `direction` times `multiple` and its energy, the
-    /// move doubled while the energy still falls, at most [`ESCAPE_DOUBLINGS`] times: the
-    /// farthest such point and its energy (N·mm).
-    fn doubled_while_falling(
-        &self,
-        coordinates: &DVector<f64>,
-        direction: &DVector<f64>,
-        mut multiple: f64,
-        reached: (DVector<f64>, f64),
-    ) -> (DVector<f64>, f64) {
-        let (mut best, mut lowest) = reached;
-        for _ in 0..ESCAPE_DOUBLINGS {
-            multiple *= 2.0;
-            let (longer, energy) = self.moved(coordinates, direction, multiple);
-            // A longer move counts only where its energy is a number, and lower.
-            if energy.is_nan() || energy >= lowest {
-                break;
-            }
-            (best, lowest) = (longer, energy);
-        }
-        (best, lowest)
     }
 
     /// Where the cell lands after its branch ended at a fold, when no descent at `failed_at` (mm)

@@ -7,7 +7,7 @@ use super::SimulationSpec;
 use super::arc_length::ForceFollower;
 use super::cover_approach::{CoverApproach, cover_approaches};
 use super::displacement_loading::{DisplacementLoading, MAX_JUMPS_PER_STEP, RigidShapeDescents};
-use super::dynamics::{RELEASE_OVERLOAD, Snap, snap};
+use super::dynamics::{RELEASE_OVERLOAD, Release, Snap, snap};
 use super::effects::nodal_weights;
 use super::force_landing::ForceLanding;
 use super::limit_points::{LimitPoint, limit_points};
@@ -205,8 +205,12 @@ pub struct DeadLoadSnap {
     /// The force held (N): where the path turns unstable, [`RELEASE_OVERLOAD`] beyond it, as the
     /// snap in time is released (see [`release_force`]).
     pub force: f64,
-    /// The stable state under that force it lands on; `None` where the descent found none.
+    /// The stable state under that force it lands on; `None` where the descent found none, or
+    /// went past where the cell or sheet folds flat.
     pub landing: Option<Increment>,
+    /// Where the descent went instead (L, mm), past the lengths where the cell or sheet folds
+    /// flat: the weight presses it through flat, where the model has no contact between panels.
+    pub past_flat: Option<f64>,
 }
 
 /// Where a loading's path ended.
@@ -217,7 +221,7 @@ pub enum PathEnd {
     /// Under force control, back past the loading's start, where the path turned round.
     TurnedBack,
     /// Under a dead weight, a sheet's, where the descent from a snap found no stable state to
-    /// land on.
+    /// land on, or went past where the sheet folds flat ([`DeadLoadSnap::past_flat`]).
     NotLanded,
     /// Under force control, where its arc-length steps ran out, short of the loading's end:
     /// the most allowed, `steps`, taken.
@@ -651,6 +655,11 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         }
     };
     let dead_load = model.mesh().pattern.shape != [1, 1];
+    // The lengths between where the cell, or each row of the sheet, folds flat either way.
+    let rows = model.mesh().pattern.shape[0] as f64;
+    let (low, high) = cell.path_bounds();
+    let (shortest, longest) = (rows * cell.length_at(low), rows * cell.length_at(high));
+    let folds_within = |length: f64| (shortest..=longest).contains(&length);
     let mut dead_load_snaps = Vec::new();
     let mut landing_iterations = 0;
     let mut increments = vec![record(&solver, &state)];
@@ -712,12 +721,15 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
             let landing = descent.land(state.equilibrium.coordinates.clone()).map(|landed| solver.loaded(landed));
             landing_iterations += descent.newton_iterations;
             let from_length = solver.length(&state.equilibrium);
-            let Some(landing) = landing else {
-                dead_load_snaps.push(DeadLoadSnap { from: from_length, force, landing: None });
+            let past_flat =
+                landing.as_ref().map(|landed| solver.length(&landed.equilibrium)).filter(|&l| !folds_within(l));
+            let Some(landing) = landing.filter(|_| past_flat.is_none()) else {
+                dead_load_snaps.push(DeadLoadSnap { from: from_length, force, landing: None, past_flat });
                 end = PathEnd::NotLanded;
                 break;
             };
-            dead_load_snaps.push(DeadLoadSnap { from: from_length, force, landing: Some(record(&solver, &landing)) });
+            let landed = Some(record(&solver, &landing));
+            dead_load_snaps.push(DeadLoadSnap { from: from_length, force, landing: landed, past_flat: None });
             let moved = solver.displacement(&state.equilibrium.coordinates, &landing.equilibrium.coordinates);
             arcs.push(arcs.last().copied().unwrap_or(0.0) + moved);
             increments.push(record(&solver, &landing));
@@ -759,17 +771,29 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         let landing = descent.land(coordinates_of(&release.positions));
         let landing = landing.map(|state| record(&solver, &solver.loaded(state)));
         landing_iterations += descent.newton_iterations;
-        dead_load_snaps.push(DeadLoadSnap { from: release.length, force, landing });
+        let past_flat = landing.as_ref().map(|landed| landed.length).filter(|&l| !folds_within(l));
+        let landing = landing.filter(|_| past_flat.is_none());
+        dead_load_snaps.push(DeadLoadSnap { from: release.length, force, landing, past_flat });
     }
     // The snap in time is released as the first dead-weight snap: a cell's from its first limit
     // point, a sheet's where its path turned unstable; its target is where the descent landed.
-    let snap = scene.dynamics.as_ref().and_then(|dynamics| {
-        let first = dead_load_snaps.first()?;
-        let release = increments.iter().find(|step| step.length == first.from)?;
-        let target = first.landing.as_ref().map(|landing| landing.length);
-        let coordinates = coordinates_of(&release.positions);
-        Some(snap(&model, &scene.self_weight, coordinates, first.force, target, dynamics, scene.tolerance))
-    });
+    // It tells `watch` of every sample, as of the loading's last increment, and stops when told.
+    let first = dead_load_snaps.first();
+    let release = first.and_then(|first| increments.iter().find(|step| step.length == first.from));
+    let snap = match (scene.dynamics.as_ref(), first, release) {
+        (Some(dynamics), Some(first), Some(release)) => {
+            let release = Release {
+                coordinates: coordinates_of(&release.positions),
+                force: first.force,
+                target: first.landing.as_ref().map(|landing| landing.length),
+            };
+            let total = scene.increments;
+            let mut stop = |energy: f64| report(watch, total, total, energy).is_err();
+            let snapped = snap(&model, &scene.self_weight, release, dynamics, scene.tolerance, &mut stop);
+            Some(snapped.ok_or(SimulationError::Interrupted { increment: total, total })?)
+        }
+        _ => None,
+    };
     Ok(SimulationRun {
         kind: ModelKind::BarAndHinge(scene.mesh),
         cover_approaches: approaches(scene, model.mesh(), &increments),

@@ -278,3 +278,19 @@ fn with_damping_a_pressed_sheet_comes_to_rest_where_the_dead_weight_lands() {
     let rows = run.row_branches_of(&run.mesh.reverted_cells(&end.positions));
     assert_eq!(rows, [Reverted, Expanded, Expanded, Expanded], "the first row snapped alone");
 }
+
+/// The snap in time tells the run's watch of every sample and stops when told: a Ctrl-C during
+/// a long snap ends the run as interrupted, before anything is written.
+#[test]
+fn a_snap_in_time_stops_when_its_watch_says_so() {
+    let (design, spec) = spec(&format!("{}[dynamics]\nduration = 0.02\ntime_step = 2e-5", fig4("force")));
+    let mut at_the_end = 0;
+    let mut watch = |progress: morphcut::simulation::RunProgress| {
+        at_the_end += usize::from(progress.done == progress.total);
+        if at_the_end > 10 { std::ops::ControlFlow::Break(()) } else { std::ops::ControlFlow::Continue(()) }
+    };
+    let stopped = simulate(&design, &spec, &mut watch);
+    let total = spec.increments;
+    assert_eq!(stopped.err(), Some(morphcut::simulation::SimulationError::Interrupted { increment: total, total }));
+    assert!(at_the_end > 10, "stopped during the snap's samples, not before");
+}

@@ -1344,18 +1344,32 @@ fn a_sheet_pressed_by_a_force_follows_the_states_its_length_holds() {
 /// the sheet stays in that state and needs the weight's force. The loading goes on from each
 /// landing, so that the weight only grows. Measured, not assumed: with panels 10⁵ times stiffer
 /// than the hinges in bending, 32.1 N reverts every row at once, past the reverted length; with
-/// panels 1000 times stiffer, the rows snap one at a time, the first at 24.6 N, then the third,
-/// the fourth and the second.
+/// panels 1000 times stiffer, the rows snap one at a time, the first at 24.6 N, then the third
+/// and the fourth, and the weight that reverts the second, 120.2 N, presses the sheet through
+/// flat: its descent goes on to 36.32 mm, short of the 36.60 mm where the rows fold flat.
 #[test]
 fn a_sheet_pressed_by_a_dead_weight_lands_where_the_weight_is_carried() {
     use RowBranch::{Expanded as E, Reverted as R};
-    let one_at_a_time = vec![[R, E, E, E], [R, E, R, E], [R, E, R, R], [R; 4]];
-    for (bending_ratio, rows_landed) in [(1e5, vec![[R; 4]]), (1e3, one_at_a_time)] {
+    let one_at_a_time = vec![[R, E, E, E], [R, E, R, E], [R, E, R, R]];
+    for (bending_ratio, rows_landed, through_flat) in [(1e5, vec![[R; 4]], false), (1e3, one_at_a_time, true)] {
         let (design, keys, pressed) = pressed_uniform_template(bending_ratio, "\"reverted\"");
         assert!(pressed.limit_points.is_empty(), "a sheet's snaps are its landings");
-        assert_eq!(pressed.end, PathEnd::Reached);
-        let landed: Vec<Vec<RowBranch>> = pressed
-            .dead_load_snaps
+        let (landings, last) = match through_flat {
+            true => (&pressed.dead_load_snaps[..pressed.dead_load_snaps.len() - 1], pressed.dead_load_snaps.last()),
+            false => (&pressed.dead_load_snaps[..], None),
+        };
+        if let Some(last) = last {
+            assert_eq!(pressed.end, PathEnd::NotLanded);
+            let cell = MorphCell::of(design.pattern());
+            let shortest = 4.0 * cell.length_at(cell.path_bounds().0);
+            assert!(
+                last.landing.is_none() && last.past_flat.is_some_and(|l| l < shortest),
+                "{last:?} past {shortest} mm"
+            );
+        } else {
+            assert_eq!(pressed.end, PathEnd::Reached);
+        }
+        let landed: Vec<Vec<RowBranch>> = landings
             .iter()
             .map(|snap| pressed.row_branches(snap.landing.as_ref().expect("a stable landing")))
             .collect();
@@ -1363,7 +1377,7 @@ fn a_sheet_pressed_by_a_dead_weight_lands_where_the_weight_is_carried() {
         let model = sheet_model(&design, &keys);
         let mut held = PathFollower::new(&model, 1e-9);
         let mut weight = 0.0;
-        for snap in &pressed.dead_load_snaps {
+        for snap in landings {
             let landing = snap.landing.as_ref().unwrap();
             assert!(-snap.force > weight, "{bending_ratio}: the weight grows, {} N after {weight} N", -snap.force);
             weight = -snap.force;
@@ -1393,5 +1407,49 @@ fn a_sheet_pressed_by_a_dead_weight_lands_where_the_weight_is_carried() {
             pressed.increments.iter().all(|step| step.stable),
             "{bending_ratio}: only stable states under the weight"
         );
+    }
+}
+
+/// A weight more than any state short of folding flat carries presses the sheet through flat,
+/// and the loading says so instead of reporting the descent's state: a random 3 × 1 sheet
+/// (found by a scan of small sheets under force) turns unstable under 3.19 N 1.6 mm from rest,
+/// where its rows start to part, and its descent goes on past where its rows fold flat, to
+/// negative L. With L held, the sheet carries that much push nowhere more than a millimetre
+/// further on but where its panels pass through each other.
+#[test]
+fn a_weight_no_state_short_of_flat_carries_presses_the_sheet_through_flat() {
+    let design = "[pattern]\nalpha = 52.149\nbeta = 37.171\na = 19.813\nc = 21.919\nrest_psi = 32.030\n\
+                  [tessellation]\nrows = 3\ncolumns = 1\n";
+    let scene = |loading: &str| {
+        format!(
+            "[simulation]\neffects = [\"fold_hinges\", \"strings\", \"panel_bending\", \"panel_stretching\"]\n\
+             bending_ratio = 100\nincrements = 30\nloading = \"{loading}\"\noutputs = [\"csv\"]\n"
+        )
+    };
+    let (output, out) =
+        simulate_into(&scene_file("through-flat.toml", &format!("{design}{}", scene("force"))), "through-flat");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        stdout.contains("past where the sheet folds flat") && stdout.contains("lands nowhere it can rest"),
+        "{stdout}"
+    );
+    let snaps = std::fs::read_to_string(out.join("through-flat-snaps.csv")).unwrap();
+    let [snap] = snaps.lines().skip(1).collect::<Vec<_>>()[..] else { panic!("{snaps}") };
+    let fields: Vec<&str> = snap.split(',').collect();
+    let (from, weight): (f64, f64) = (fields[0].parse().unwrap(), -fields[2].parse::<f64>().unwrap());
+    assert_eq!(fields[1], "", "no landing: {snap}");
+    let (output, out) = simulate_into(
+        &scene_file("through-flat-held.toml", &format!("{design}{}", scene("displacement"))),
+        "through-flat-held",
+    );
+    assert!(output.status.success());
+    let csv = std::fs::read_to_string(out.join("through-flat-held-simulation.csv")).unwrap();
+    let (lengths, forces, crossings) =
+        (csv_column(&csv, "L_mm"), csv_column(&csv, "force_N"), csv_column(&csv, "panel_crossings"));
+    for ((length, force), crossing) in lengths.iter().zip(&forces).zip(&crossings) {
+        if *length < from - 1.0 && -force >= weight {
+            assert!(*crossing > 0.0, "at {length} mm a state carries {} N of the {weight} N weight", -force);
+        }
     }
 }
