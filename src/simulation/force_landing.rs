@@ -72,8 +72,9 @@ impl<'a> ForceLanding<'a> {
     /// mode), creeps ([`STUCK_ITERATIONS`]), its line search fails, or it runs out of iterations
     /// ([`MAX_SETTLE_ITERATIONS`]). Where the path turns unstable at a bifurcation rather than a
     /// limit point, the descent from the last stable state comes to the unstable one beyond it,
-    /// a saddle, and leaves along its unstable mode.
-    pub fn land(&mut self, mut coordinates: DVector<f64>) -> Option<Equilibrium> {
+    /// a saddle, and leaves along its unstable mode. `stop` is asked at every iteration, with the
+    /// potential there (N·mm), whether to give up (`None` then too).
+    pub fn land(&mut self, mut coordinates: DVector<f64>, stop: &mut dyn FnMut(f64) -> bool) -> Option<Equilibrium> {
         let mut rung = 0;
         let mut stuck = 0;
         let mut saddles_left = MAX_SADDLE_ESCAPES;
@@ -85,6 +86,9 @@ impl<'a> ForceLanding<'a> {
             let (found, step) = self.shifted_step(&assembled.hessian, &gradient, rung)?;
             rung = found;
             let start = self.potential(assembled.energies.total(), &coordinates);
+            if stop(start) {
+                return None;
+            }
             let slope = gradient.dot(&step);
             let unshifted = rung == 0;
             // Near a minimum Newton's method finishes in full steps, whose decrease drowns in the

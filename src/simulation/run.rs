@@ -175,8 +175,8 @@ pub struct SimulationRun {
     /// The most descents from the rigid shape that ran behind the path at once (for cost
     /// reports).
     pub descents_behind_at_most: usize,
-    /// Under force control, where the applied force passes an extreme (empty under displacement
-    /// control).
+    /// Under force control, where a cell's applied force passes an extreme (empty under
+    /// displacement control, and on a sheet, whose snaps are [`SimulationRun::dead_load_snaps`]).
     pub limit_points: Vec<LimitPoint>,
     /// With `gravity`: what the layers weigh and how far the cell sags under it.
     pub self_weight: Option<SelfWeight>,
@@ -664,6 +664,10 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     let mut landing_iterations = 0;
     let mut increments = vec![record(&solver, &state)];
     let mut arcs = vec![0.0];
+    // The states recorded on the path's branch since the start or the last landing: a snap's
+    // force is read from them alone, not across a jump.
+    let mut on_branch = 1;
+    let increments_done = |length: f64| ((length - from) / (to - from) * scene.increments as f64) as usize;
     let mut previous: Option<DVector<f64>> = None;
     let mut arc = nominal;
     let most_steps = MAX_ARC_STEPS_PER_INCREMENT * scene.increments;
@@ -716,10 +720,18 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
                 continue;
             }
             let reached = (arcs.last().copied().unwrap_or(0.0) + arc, length, next.force);
-            let force = release_force(&path_tail(&increments, &arcs, 2), reached, towards);
+            let force = release_force(&path_tail(&increments, &arcs, 2.min(on_branch)), reached, towards);
             let mut descent = ForceLanding::new(&model, solver.unknowns(), force, scene.tolerance);
-            let landing = descent.land(state.equilibrium.coordinates.clone()).map(|landed| solver.loaded(landed));
+            let (done, mut interrupted) = (increments_done(length), false);
+            let mut stop = |potential: f64| {
+                interrupted |= report(watch, done, scene.increments, potential).is_err();
+                interrupted
+            };
+            let landing = descent.land(state.equilibrium.coordinates.clone(), &mut stop).map(|l| solver.loaded(l));
             landing_iterations += descent.newton_iterations;
+            if interrupted {
+                return Err(SimulationError::Interrupted { increment: done, total: scene.increments });
+            }
             let from_length = solver.length(&state.equilibrium);
             let past_flat =
                 landing.as_ref().map(|landed| solver.length(&landed.equilibrium)).filter(|&l| !folds_within(l));
@@ -728,11 +740,17 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
                 end = PathEnd::NotLanded;
                 break;
             };
-            let landed = Some(record(&solver, &landing));
-            dead_load_snaps.push(DeadLoadSnap { from: from_length, force, landing: landed, past_flat: None });
+            let landed = record(&solver, &landing);
+            dead_load_snaps.push(DeadLoadSnap {
+                from: from_length,
+                force,
+                landing: Some(landed.clone()),
+                past_flat: None,
+            });
             let moved = solver.displacement(&state.equilibrium.coordinates, &landing.equilibrium.coordinates);
             arcs.push(arcs.last().copied().unwrap_or(0.0) + moved);
-            increments.push(record(&solver, &landing));
+            increments.push(landed);
+            on_branch = 1;
             // A landing past the loading's end ends it there: the weight holds it beyond.
             if (solver.length(&landing.equilibrium) - to) * towards >= 0.0 {
                 end = PathEnd::Reached;
@@ -745,8 +763,8 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         previous = Some(increment);
         arcs.push(arcs.last().copied().unwrap_or(0.0) + arc);
         increments.push(record(&solver, &state));
-        let done = ((length - from) / (to - from) * scene.increments as f64) as usize;
-        report(watch, done, scene.increments, state.equilibrium.energy())?;
+        on_branch += 1;
+        report(watch, increments_done(length), scene.increments, state.equilibrium.energy())?;
         arc = (2.0 * arc).min(nominal);
     }
     let path: Vec<(f64, f64, f64)> = increments.iter().zip(&arcs).map(|(s, &a)| (a, s.length, s.force)).collect();
@@ -768,7 +786,15 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     if !dead_load && let Some((release, point)) = release_point(&increments, &limit_points) {
         let force = point.force * (1.0 + RELEASE_OVERLOAD);
         let mut descent = ForceLanding::new(&model, solver.unknowns(), force, scene.tolerance);
-        let landing = descent.land(coordinates_of(&release.positions));
+        let mut interrupted = false;
+        let mut stop = |potential: f64| {
+            interrupted |= report(watch, scene.increments, scene.increments, potential).is_err();
+            interrupted
+        };
+        let landing = descent.land(coordinates_of(&release.positions), &mut stop);
+        if interrupted {
+            return Err(SimulationError::Interrupted { increment: scene.increments, total: scene.increments });
+        }
         let landing = landing.map(|state| record(&solver, &solver.loaded(state)));
         landing_iterations += descent.newton_iterations;
         let past_flat = landing.as_ref().map(|landed| landed.length).filter(|&l| !folds_within(l));

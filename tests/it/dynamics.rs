@@ -294,3 +294,20 @@ fn a_snap_in_time_stops_when_its_watch_says_so() {
     assert_eq!(stopped.err(), Some(morphcut::simulation::SimulationError::Interrupted { increment: total, total }));
     assert!(at_the_end > 10, "stopped during the snap's samples, not before");
 }
+
+/// So does the descent that lands a dead weight's snap, which runs after the loading's last
+/// increment: told to stop during it, the run ends as interrupted.
+#[test]
+fn a_dead_weights_descent_stops_when_its_watch_says_so() {
+    let (design, spec) = spec(&fig4("force"));
+    let mut at_the_end = 0;
+    let mut watch = |progress: morphcut::simulation::RunProgress| {
+        at_the_end += usize::from(progress.done == progress.total);
+        if at_the_end > 5 { std::ops::ControlFlow::Break(()) } else { std::ops::ControlFlow::Continue(()) }
+    };
+    let stopped = simulate(&design, &spec, &mut watch);
+    let total = spec.increments;
+    assert_eq!(stopped.err(), Some(morphcut::simulation::SimulationError::Interrupted { increment: total, total }));
+    let run = simulate(&design, &spec, &mut morphcut::simulation::unwatched).expect("runs when not stopped");
+    assert!(run.dead_load_snaps[0].landing.is_some(), "the descent it stopped lands when let run");
+}
