@@ -57,6 +57,16 @@ impl<'a> ForceFollower<'a> {
         &self.unknowns
     }
 
+    /// The model it solves.
+    pub fn model(&self) -> &'a BarHingeModel {
+        self.model
+    }
+
+    /// Newton's tolerance (mm).
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
     /// The cell length L of a state (mm).
     pub fn length(&self, state: &Equilibrium) -> f64 {
         self.origin - self.unknowns.end_x(&state.coordinates)

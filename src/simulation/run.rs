@@ -4,7 +4,7 @@
 //! and, under force control, its limit points.
 
 use super::SimulationSpec;
-use super::arc_length::ForceFollower;
+use super::arc_length::{ForceFollower, LoadedState};
 use super::cover_approach::{CoverApproach, cover_approaches};
 use super::displacement_loading::{DisplacementLoading, MAX_JUMPS_PER_STEP, RigidShapeDescents};
 use super::dynamics::{RELEASE_OVERLOAD, Release, Snap, snap};
@@ -642,7 +642,7 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     let [from, to] = scene.lengths;
     let towards = (to - from).signum();
     let nominal = (to - from).abs() / scene.increments as f64;
-    let record = |solver: &ForceFollower, state: &super::arc_length::LoadedState| {
+    let record = |solver: &ForceFollower, state: &LoadedState| {
         let positions = state.equilibrium.positions();
         Increment {
             length: solver.length(&state.equilibrium),
@@ -721,21 +721,12 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
             }
             let reached = (arcs.last().copied().unwrap_or(0.0) + arc, length, next.force);
             let force = release_force(&path_tail(&increments, &arcs, 2.min(on_branch)), reached, towards);
-            let mut descent = ForceLanding::new(&model, solver.unknowns(), force, scene.tolerance);
-            let (done, mut interrupted) = (increments_done(length), false);
-            let mut stop = |potential: f64| {
-                interrupted |= report(watch, done, scene.increments, potential).is_err();
-                interrupted
-            };
-            let landing = descent.land(state.equilibrium.coordinates.clone(), &mut stop).map(|l| solver.loaded(l));
-            landing_iterations += descent.newton_iterations;
-            if interrupted {
-                return Err(SimulationError::Interrupted { increment: done, total: scene.increments });
-            }
+            let progress = [increments_done(length), scene.increments];
+            let coordinates = state.equilibrium.coordinates.clone();
+            let (landing, past_flat) =
+                land_dead_weight(&solver, coordinates, force, &folds_within, watch, progress, &mut landing_iterations)?;
             let from_length = solver.length(&state.equilibrium);
-            let past_flat =
-                landing.as_ref().map(|landed| solver.length(&landed.equilibrium)).filter(|&l| !folds_within(l));
-            let Some(landing) = landing.filter(|_| past_flat.is_none()) else {
+            let Some(landing) = landing else {
                 dead_load_snaps.push(DeadLoadSnap { from: from_length, force, landing: None, past_flat });
                 end = PathEnd::NotLanded;
                 break;
@@ -785,20 +776,11 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
     let limit_points = if dead_load { Vec::new() } else { limit_points(&path) };
     if !dead_load && let Some((release, point)) = release_point(&increments, &limit_points) {
         let force = point.force * (1.0 + RELEASE_OVERLOAD);
-        let mut descent = ForceLanding::new(&model, solver.unknowns(), force, scene.tolerance);
-        let mut interrupted = false;
-        let mut stop = |potential: f64| {
-            interrupted |= report(watch, scene.increments, scene.increments, potential).is_err();
-            interrupted
-        };
-        let landing = descent.land(coordinates_of(&release.positions), &mut stop);
-        if interrupted {
-            return Err(SimulationError::Interrupted { increment: scene.increments, total: scene.increments });
-        }
-        let landing = landing.map(|state| record(&solver, &solver.loaded(state)));
-        landing_iterations += descent.newton_iterations;
-        let past_flat = landing.as_ref().map(|landed| landed.length).filter(|&l| !folds_within(l));
-        let landing = landing.filter(|_| past_flat.is_none());
+        let progress = [scene.increments, scene.increments];
+        let coordinates = coordinates_of(&release.positions);
+        let (landing, past_flat) =
+            land_dead_weight(&solver, coordinates, force, &folds_within, watch, progress, &mut landing_iterations)?;
+        let landing = landing.map(|landed| record(&solver, &landed));
         dead_load_snaps.push(DeadLoadSnap { from: release.length, force, landing, past_flat });
     }
     // The snap in time is released as the first dead-weight snap: a cell's from its first limit
@@ -836,6 +818,36 @@ fn force_controlled(design: &Design, scene: &SimulationSpec, watch: Watch) -> Re
         end,
         dead_load_snaps,
     })
+}
+
+/// Where a dead weight of `force` (N) lands the model of `solver` from `coordinates`, the
+/// descent telling `watch` of each iteration as of `progress` (increments done, of how many):
+/// the landing, `None` where the descent found none or went past the lengths `folds_within`
+/// holds, and then where it went (mm). The descent's Newton iterations are added to
+/// `iterations`.
+fn land_dead_weight(
+    solver: &ForceFollower,
+    coordinates: DVector<f64>,
+    force: f64,
+    folds_within: &dyn Fn(f64) -> bool,
+    watch: Watch,
+    [done, total]: [usize; 2],
+    iterations: &mut usize,
+) -> Result<(Option<LoadedState>, Option<f64>), SimulationError> {
+    let mut descent = ForceLanding::new(solver.model(), solver.unknowns(), force, solver.tolerance());
+    let mut interrupted = false;
+    let mut stop = |potential: f64| {
+        interrupted |= report(watch, done, total, potential).is_err();
+        interrupted
+    };
+    let landing = descent.land(coordinates, &mut stop);
+    *iterations += descent.newton_iterations;
+    if interrupted {
+        return Err(SimulationError::Interrupted { increment: done, total });
+    }
+    let landing = landing.map(|landed| solver.loaded(landed));
+    let past_flat = landing.as_ref().map(|landed| solver.length(&landed.equilibrium)).filter(|&l| !folds_within(l));
+    Ok((landing.filter(|_| past_flat.is_none()), past_flat))
 }
 
 /// The last `count` states of a traced path as (arc length, L, force): see [`limit_points`].

@@ -284,15 +284,22 @@ fn with_damping_a_pressed_sheet_comes_to_rest_where_the_dead_weight_lands() {
 #[test]
 fn a_snap_in_time_stops_when_its_watch_says_so() {
     let (design, spec) = spec(&format!("{}[dynamics]\nduration = 0.02\ntime_step = 2e-5", fig4("force")));
+    assert_stopped_after_the_loading(&design, &spec, 10);
+}
+
+/// `spec` run on `design` with a watch that stops it once told `calls` times of the loading's
+/// last increment (a snap's samples and a landing's descent are told so): the run ends as
+/// interrupted there.
+fn assert_stopped_after_the_loading(design: &Design, spec: &SimulationSpec, calls: usize) {
     let mut at_the_end = 0;
     let mut watch = |progress: morphcut::simulation::RunProgress| {
         at_the_end += usize::from(progress.done == progress.total);
-        if at_the_end > 10 { std::ops::ControlFlow::Break(()) } else { std::ops::ControlFlow::Continue(()) }
+        if at_the_end > calls { std::ops::ControlFlow::Break(()) } else { std::ops::ControlFlow::Continue(()) }
     };
-    let stopped = simulate(&design, &spec, &mut watch);
+    let stopped = simulate(design, spec, &mut watch);
     let total = spec.increments;
     assert_eq!(stopped.err(), Some(morphcut::simulation::SimulationError::Interrupted { increment: total, total }));
-    assert!(at_the_end > 10, "stopped during the snap's samples, not before");
+    assert!(at_the_end > calls, "stopped after the loading, not before");
 }
 
 /// So does the descent that lands a dead weight's snap, which runs after the loading's last
@@ -300,14 +307,7 @@ fn a_snap_in_time_stops_when_its_watch_says_so() {
 #[test]
 fn a_dead_weights_descent_stops_when_its_watch_says_so() {
     let (design, spec) = spec(&fig4("force"));
-    let mut at_the_end = 0;
-    let mut watch = |progress: morphcut::simulation::RunProgress| {
-        at_the_end += usize::from(progress.done == progress.total);
-        if at_the_end > 5 { std::ops::ControlFlow::Break(()) } else { std::ops::ControlFlow::Continue(()) }
-    };
-    let stopped = simulate(&design, &spec, &mut watch);
-    let total = spec.increments;
-    assert_eq!(stopped.err(), Some(morphcut::simulation::SimulationError::Interrupted { increment: total, total }));
+    assert_stopped_after_the_loading(&design, &spec, 5);
     let run = simulate(&design, &spec, &mut morphcut::simulation::unwatched).expect("runs when not stopped");
     assert!(run.dead_load_snaps[0].landing.is_some(), "the descent it stopped lands when let run");
 }
